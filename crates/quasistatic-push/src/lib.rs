@@ -1,5 +1,48 @@
 //! # graspless-quasistatic-push
 //!
-//! Quasi-static pushing (thesis ch. 2 and 3): time-optimal two-mode stable-push planning,
-//! two-agent virtual-fence push planning, and a quasi-static simulator that checks them.
-//! Work in progress.
+//! Quasi-static pushing (thesis ch. 2 and 3).
+//!
+//! ## Time-optimal stable pushing ([`stable_push`], ch. 2)
+//!
+//! A robot that can only run two stable pushes moves a part between two poses in the
+//! obstacle-free plane. With the part pose `q = (x, y, θ)` and the switching signal
+//! `u₁ ∈ {0, 1}`, the switched system is eq. (2.52) (with ERRATA 5):
+//!
+//! ```text
+//! q̇ = u₁ (−rω sin θ, rω cos θ, ω) + (1 − u₁) v (−sin θ, cos θ, 0)
+//! ```
+//!
+//! an **R** motion (`u₁ = 1`) turns the part counter-clockwise on a circle of radius `r` at
+//! angular speed `ω`, a **P** motion (`u₁ = 0`) pushes it forward, tangent to that circle, at
+//! speed `v`. Neither can run backwards. The planner minimises the time `J = ∫ 1 dt`
+//! (eq. (2.8)) to reach the goal: the optimum is an RPR or a PRP sequence or one of their
+//! degenerate forms (Theorem 2.2), computed in closed form.
+//!
+//! ```
+//! use graspless_core_types::Pose2;
+//! use graspless_quasistatic_push::stable_push::{plan, Family, Motion, PushPrimitives};
+//! use std::f64::consts::PI;
+//!
+//! // §2.4, first example: from the origin to (5, 0, 3π/2) with r = ω = v = 1.
+//! let p = plan(&Pose2::IDENTITY, &Pose2::new(5.0, 0.0, 1.5 * PI), &PushPrimitives::UNIT)?;
+//! assert_eq!(p.sequence.to_string(), "PRP");
+//! let motions: Vec<Motion> = p.segments.iter().map(|s| s.motion).collect();
+//! assert_eq!(motions, [Motion::P, Motion::R, Motion::P]);
+//! // P 1.0, R 3π/2, P 6.0 (ERRATA 3): 11.712 s; the RPR candidate takes 17.078 s.
+//! assert!((p.total_time - 11.712).abs() < 1e-3);
+//! assert!((p.candidate(Family::Rpr).unwrap().total_time - 17.078).abs() < 1e-3);
+//! // The sampler: the pose at the first switch, then the goal.
+//! assert!(p.pose_at(1.0).distance(&Pose2::new(0.0, 1.0, 0.0)) < 1e-12);
+//! assert!(p.pose_at(p.total_time).distance(&p.goal) < 1e-12);
+//!
+//! // General primitives and start: r = 0.15 m, ω = 2 rad/s, v = 0.1 m/s.
+//! let prims = PushPrimitives::new(0.15, 2.0, 0.1)?;
+//! let start = Pose2::new(1.0, -0.5, 0.3);
+//! let goal = Pose2::new(0.2, 0.4, -2.0);
+//! let q = plan(&start, &goal, &prims)?;
+//! assert!(q.goal_error.position < 1e-12 && q.goal_error.orientation < 1e-12);
+//! assert!(q.candidates.iter().all(|c| c.total_time >= q.total_time));
+//! # Ok::<(), graspless_quasistatic_push::stable_push::StablePushError>(())
+//! ```
+
+pub mod stable_push;

@@ -1,0 +1,5 @@
+//! One module per subcommand.
+
+pub mod part;
+pub mod slide;
+pub mod stable_push;

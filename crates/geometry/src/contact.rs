@@ -1,0 +1,214 @@
+//! Two-point contact of a part with two pushing fingers: the virtual fence (§3.2.2,
+//! eqs. (3.7)–(3.11)).
+//!
+//! The agent frame `XOY` sits at finger tip `A₁`; finger `A₂` is at `(x_a2, y_a2)` with
+//! `x_a2 > 0`; both push along `+Y`. Finger `A₁` touches the part at `P = γ(t_p)`, `A₂` at
+//! `Q = γ(t_q)` with `|PQ| = |A₁A₂|` (3.8). The part's pose in the agent frame follows from
+//! (3.9)–(3.10); its centre of mass gives the depth `r_d = y_o` and width `r_w = x_o`.
+//! Local minima of the depth over complete pushes (3.11) are the equilibrium orientations,
+//! and `PQ` is their virtual stable edge.
+
+use crate::boundary::{cross, Boundary};
+use crate::part::Part;
+use crate::GeometryError;
+use graspless_core_types::{angle::wrap_pi, ensure_finite, Pose2};
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+/// The relative position of finger `A₂` in the agent frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FingerSpacing {
+    /// x of `A₂` (m, > 0).
+    pub x_a2: f64,
+    /// y of `A₂` (m).
+    pub y_a2: f64,
+}
+
+impl FingerSpacing {
+    /// Validates `x_a2 > 0` and finite values.
+    pub fn new(x_a2: f64, y_a2: f64) -> Result<Self, GeometryError> {
+        ensure_finite("x_a2", x_a2)?;
+        ensure_finite("y_a2", y_a2)?;
+        if x_a2 <= 0.0 {
+            return Err(GeometryError::InvalidSpacing(format!(
+                "x_a2 must be positive (A2 right of A1), got {x_a2}"
+            )));
+        }
+        Ok(Self { x_a2, y_a2 })
+    }
+
+    /// `|A₁A₂|`, the right-hand side of eq. (3.8).
+    pub fn distance(&self) -> f64 {
+        self.x_a2.hypot(self.y_a2)
+    }
+}
+
+/// One two-point contact configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TwoPointContact {
+    /// Parameter of `P` (finger `A₁`).
+    pub t_p: f64,
+    /// Parameter of `Q` (finger `A₂`), from eq. (3.8).
+    pub t_q: f64,
+    /// `P` in the body frame.
+    pub p: Vector2<f64>,
+    /// `Q` in the body frame.
+    pub q: Vector2<f64>,
+    /// The part's pose `(x_o, y_o, θ_o)` in the agent frame, eqs. (3.9)–(3.10).
+    pub pose: Pose2,
+    /// Depth `r_d = y_o`.
+    pub depth: f64,
+    /// Width `r_w = x_o`.
+    pub width: f64,
+    /// Whether the complete-push conditions (3.11) hold.
+    pub complete: bool,
+}
+
+/// An equilibrium orientation: a local minimum of depth over complete pushes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Equilibrium {
+    /// The contact at the minimum.
+    pub contact: TwoPointContact,
+    /// The virtual stable edge `PQ` (body frame).
+    pub virtual_edge: [Vector2<f64>; 2],
+}
+
+/// Parameter `t_q` of the second contact point for `t_p`: the first boundary point after
+/// `P` (counter-clockwise) at distance `|A₁A₂|` (eq. (3.8)), or `None` if the part is too
+/// small for the spacing.
+pub fn second_contact(boundary: &Boundary, t_p: f64, spacing: &FingerSpacing) -> Option<f64> {
+    let p = boundary.point(t_p);
+    let target = spacing.distance();
+    let dist = |dt: f64| (boundary.point(t_p + dt) - p).norm() - target;
+    let n = 1024;
+    let mut prev = 0.0;
+    for k in 1..n {
+        let dt = k as f64 / n as f64;
+        if dist(dt) >= 0.0 {
+            let (mut lo, mut hi) = (prev, dt);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if dist(mid) >= 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            return Some((t_p + 0.5 * (lo + hi)).rem_euclid(1.0));
+        }
+        prev = dt;
+    }
+    None
+}
+
+/// The contact configuration for finger `A₁` at `t_p` (eqs. (3.7)–(3.11)).
+pub fn contact_at(
+    boundary: &Boundary,
+    t_p: f64,
+    spacing: &FingerSpacing,
+) -> Option<TwoPointContact> {
+    if !t_p.is_finite() {
+        return None;
+    }
+    let t_p = t_p.rem_euclid(1.0);
+    let t_q = second_contact(boundary, t_p, spacing)?;
+    let bp = boundary.at(t_p);
+    let bq = boundary.at(t_q);
+    let (p, q) = (bp.point, bq.point);
+    let beta = (q - p).y.atan2((q - p).x);
+    let alpha = spacing.y_a2.atan2(spacing.x_a2);
+    let theta = wrap_pi(alpha - beta); // (3.9)
+    let (s, c) = theta.sin_cos();
+    let rot = |v: Vector2<f64>| Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y);
+    let o = rot(-p); // (3.10)
+    // (3.11b): the contact tangents, seen in the agent frame, have slopes of opposite sign,
+    // i.e. the part's boundary is trapped in the V the two contacts form. We evaluate the
+    // one-sided tangents that face the other finger (left tangent at P points back along
+    // −t, right tangent at Q forward along +t).
+    let tp = rot(boundary.at(t_p - 1e-9).tangent);
+    let tq = rot(boundary.at(t_q + 1e-9).tangent);
+    let slope_sign = |t: Vector2<f64>| t.y * t.x.signum();
+    let trapped = slope_sign(tp) * slope_sign(tq) < 0.0 && tp.y < 0.0 && tq.y > 0.0;
+    let complete = o.x > 0.0 && o.x < spacing.x_a2 && trapped;
+    Some(TwoPointContact {
+        t_p,
+        t_q,
+        p,
+        q,
+        pose: Pose2::new(o.x, o.y, theta),
+        depth: o.y,
+        width: o.x,
+        complete,
+    })
+}
+
+/// The depth function sampled at `n` contact parameters (`None` where no contact exists).
+pub fn depth_function(
+    boundary: &Boundary,
+    spacing: &FingerSpacing,
+    n: usize,
+) -> Vec<Option<TwoPointContact>> {
+    (0..n)
+        .map(|k| contact_at(boundary, k as f64 / n as f64, spacing))
+        .collect()
+}
+
+/// Every equilibrium orientation of `part` for the spacing: local minima of the depth
+/// function among complete pushes, refined by golden-section search.
+pub fn equilibria(part: &Part, spacing: &FingerSpacing) -> Vec<Equilibrium> {
+    let b = part.boundary();
+    let n = 2048;
+    let samples = depth_function(b, spacing, n);
+    let depth = |t: f64| {
+        contact_at(b, t, spacing)
+            .filter(|c| c.complete)
+            .map_or(f64::INFINITY, |c| c.depth)
+    };
+    let mut out: Vec<Equilibrium> = Vec::new();
+    for k in 0..n {
+        let get = |i: usize| {
+            samples[i % n]
+                .filter(|c| c.complete)
+                .map_or(f64::INFINITY, |c| c.depth)
+        };
+        let (dm, d0, dp) = (get(k + n - 1), get(k), get(k + 1));
+        if !(d0.is_finite() && d0 <= dm && d0 < dp) {
+            continue;
+        }
+        let h = 1.0 / n as f64;
+        let (mut lo, mut hi) = (k as f64 * h - h, k as f64 * h + h);
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..100 {
+            let m1 = hi - g * (hi - lo);
+            let m2 = lo + g * (hi - lo);
+            if depth(m1) < depth(m2) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        if let Some(c) = contact_at(b, 0.5 * (lo + hi), spacing).filter(|c| c.complete) {
+            // A minimum sitting on a flat stretch shows up at several samples: keep one.
+            let dup = out.iter().any(|e| {
+                (wrap_pi(e.contact.pose.theta - c.pose.theta)).abs() < 1e-6
+                    && (e.contact.depth - c.depth).abs() < 1e-9
+            });
+            if !dup {
+                out.push(Equilibrium {
+                    contact: c,
+                    virtual_edge: [c.p, c.q],
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Whether `p` lies on the inner side of every straight piece (a quick sanity test used by
+/// the tests; curved pieces are not checked).
+pub fn inside_straight_pieces(boundary: &Boundary, p: Vector2<f64>) -> bool {
+    boundary.pieces().iter().all(|piece| match *piece {
+        crate::boundary::Piece::Segment { a, b } => cross(b - a, p - a) >= 0.0,
+        _ => true,
+    })
+}

@@ -1,0 +1,190 @@
+//! Density (and pressure) fields over a part: uniform, step and linear ("slope").
+//!
+//! A field is piecewise linear: the part is cut into convex [`Region`]s on each of which the
+//! field is `a + b · p`. A step field cuts the part along its step line into two regions.
+
+use crate::boundary::Boundary;
+use crate::GeometryError;
+use graspless_core_types::{ensure_finite, Positive};
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+/// A scalar field over the plane (file coordinates): areal density in kg/m², thickness in m,
+/// or pressure in Pa, depending on use.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScalarField {
+    /// The same value everywhere.
+    Uniform(f64),
+    /// `below` where `normal · p < offset`, `above` elsewhere (the thesis's "step" part).
+    Step {
+        /// Normal of the step line.
+        normal: [f64; 2],
+        /// Offset of the step line along `normal`.
+        offset: f64,
+        /// Value on the side `normal · p < offset`.
+        below: f64,
+        /// Value on the other side.
+        above: f64,
+    },
+    /// `at_origin + gradient · p` (the thesis's "slope" part).
+    Linear {
+        /// Value at the file origin.
+        at_origin: f64,
+        /// Gradient (per metre).
+        gradient: [f64; 2],
+    },
+}
+
+impl ScalarField {
+    /// The same field multiplied by `k` (e.g. thickness × volumetric density).
+    pub fn scaled(&self, k: f64) -> Self {
+        match *self {
+            ScalarField::Uniform(v) => ScalarField::Uniform(v * k),
+            ScalarField::Step {
+                normal,
+                offset,
+                below,
+                above,
+            } => ScalarField::Step {
+                normal,
+                offset,
+                below: below * k,
+                above: above * k,
+            },
+            ScalarField::Linear {
+                at_origin,
+                gradient,
+            } => ScalarField::Linear {
+                at_origin: at_origin * k,
+                gradient: [gradient[0] * k, gradient[1] * k],
+            },
+        }
+    }
+
+    /// The value at `p`.
+    pub fn value(&self, p: Vector2<f64>) -> f64 {
+        match *self {
+            ScalarField::Uniform(v) => v,
+            ScalarField::Step {
+                normal,
+                offset,
+                below,
+                above,
+            } => {
+                if normal[0] * p.x + normal[1] * p.y < offset {
+                    below
+                } else {
+                    above
+                }
+            }
+            ScalarField::Linear {
+                at_origin,
+                gradient,
+            } => at_origin + gradient[0] * p.x + gradient[1] * p.y,
+        }
+    }
+
+    fn check_finite(&self) -> Result<(), GeometryError> {
+        let vals: Vec<f64> = match *self {
+            ScalarField::Uniform(v) => vec![v],
+            ScalarField::Step {
+                normal,
+                offset,
+                below,
+                above,
+            } => vec![normal[0], normal[1], offset, below, above],
+            ScalarField::Linear {
+                at_origin,
+                gradient,
+            } => vec![at_origin, gradient[0], gradient[1]],
+        };
+        for v in vals {
+            ensure_finite("density field", v)?;
+        }
+        Ok(())
+    }
+
+    /// Cuts `boundary` into regions of linear density, checking that the field is positive
+    /// over the whole part.
+    pub fn regions(&self, boundary: &Boundary) -> Result<Vec<Region>, GeometryError> {
+        self.check_finite()?;
+        let regions = match *self {
+            ScalarField::Uniform(v) => vec![Region::new(boundary.clone(), v, Vector2::zeros())],
+            ScalarField::Linear {
+                at_origin,
+                gradient,
+            } => vec![Region::new(boundary.clone(), at_origin, Vector2::from(gradient))],
+            ScalarField::Step {
+                normal,
+                offset,
+                below,
+                above,
+            } => {
+                let n = Vector2::from(normal);
+                let len = Positive::named("step normal length", n.norm())?.get();
+                let (n, d) = (n / len, offset / len);
+                let mut out = Vec::new();
+                if let Some(b) = boundary.clip(n, d) {
+                    out.push(Region::new(b, below, Vector2::zeros()));
+                }
+                if let Some(b) = boundary.clip(-n, -d) {
+                    out.push(Region::new(b, above, Vector2::zeros()));
+                }
+                if out.is_empty() {
+                    return Err(GeometryError::Degenerate);
+                }
+                out
+            }
+        };
+        for r in &regions {
+            let min = r.min_value();
+            if !(min > 0.0) {
+                return Err(GeometryError::NonPositiveDensity { min });
+            }
+        }
+        Ok(regions)
+    }
+}
+
+/// A convex region with a linear field `a + b · p` on it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Region {
+    /// The region's boundary.
+    pub boundary: Boundary,
+    /// Field value at the origin of the coordinates.
+    pub a: f64,
+    /// Field gradient.
+    pub b: Vector2<f64>,
+}
+
+impl Region {
+    /// A region with field `a + b · p`.
+    pub fn new(boundary: Boundary, a: f64, b: Vector2<f64>) -> Self {
+        Self { boundary, a, b }
+    }
+
+    /// The field at `p`.
+    pub fn value(&self, p: Vector2<f64>) -> f64 {
+        self.a + self.b.dot(&p)
+    }
+
+    /// The smallest value of the field over the region (at its support point along −b).
+    pub fn min_value(&self) -> f64 {
+        if self.b == Vector2::zeros() {
+            self.a
+        } else {
+            let (_, p) = self.boundary.support(-self.b);
+            self.value(p)
+        }
+    }
+
+    /// The same region with coordinates shifted so that the point `origin` becomes 0.
+    pub fn recentred(&self, origin: Vector2<f64>) -> Self {
+        Self {
+            boundary: self.boundary.translated(-origin),
+            a: self.a + self.b.dot(&origin),
+            b: self.b,
+        }
+    }
+}

@@ -1,0 +1,96 @@
+//! Mass properties and area quadrature (appendix A, eqs. (A.1)–(A.14)).
+//!
+//! Integrals over a convex region are taken as fans from an interior point (see
+//! [`crate::quadrature`]): Gauss–Legendre in the radial coordinate `s` and along each
+//! boundary piece. Polynomial integrands over straight-edged regions are integrated exactly
+//! (up to degree 13); on arcs the rule converges exponentially (pieces are cut to at most
+//! π/8 of angle).
+
+use crate::boundary::{cross, Boundary, Piece};
+use crate::density::Region;
+use crate::quadrature::{gauss8, GaussRule};
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+/// Mass, centre of mass and moment of inertia about the centre of mass.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MassProperties {
+    /// Mass (kg), eq. (A.1).
+    pub mass: f64,
+    /// Centre of mass in the part file's frame (m), eq. (A.2).
+    pub com: Vector2<f64>,
+    /// Moment of inertia about the centre of mass (kg·m²), eq. (A.6).
+    pub inertia: f64,
+}
+
+/// Sub-intervals of a piece's parameter range for quadrature: arcs cut into at most π/8.
+pub(crate) fn piece_intervals(p: &Piece) -> impl Iterator<Item = (f64, f64)> {
+    let (u0, u1) = p.range();
+    let n = if p.is_straight() {
+        1
+    } else {
+        (((u1 - u0) / (std::f64::consts::PI / 8.0)).ceil() as usize).max(1)
+    };
+    let h = (u1 - u0) / n as f64;
+    (0..n).map(move |k| (u0 + h * k as f64, u0 + h * (k + 1) as f64))
+}
+
+/// ∫ f(p) ρ(p) dA over `region` by the fan from `centre`, with radial rule `rs` and
+/// boundary rule `rz`.
+pub fn fan_integrate(
+    region: &Region,
+    centre: Vector2<f64>,
+    rs: &GaussRule,
+    rz: &GaussRule,
+    mut f: impl FnMut(Vector2<f64>) -> f64,
+) -> f64 {
+    let mut total = 0.0;
+    for piece in region.boundary.pieces() {
+        for (a, b) in piece_intervals(piece) {
+            let h = b - a;
+            for (zn, zw) in rz.nodes.iter().zip(&rz.weights) {
+                let u = a + h * zn;
+                let d = piece.point(u) - centre;
+                let jac = cross(d, piece.derivative(u));
+                if jac == 0.0 {
+                    continue;
+                }
+                let mut inner = 0.0;
+                for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
+                    let p = centre + d * *sn;
+                    inner += sw * f(p) * region.value(p) * sn;
+                }
+                total += zw * h * jac * inner;
+            }
+        }
+    }
+    total
+}
+
+/// ∫ f ρ dA over several regions, each from its own interior point.
+pub fn integrate_regions(regions: &[Region], mut f: impl FnMut(Vector2<f64>) -> f64) -> f64 {
+    regions
+        .iter()
+        .map(|r| {
+            let c = r.boundary.interior_point();
+            fan_integrate(r, c, gauss8(), gauss8(), &mut f)
+        })
+        .sum()
+}
+
+/// Signed area of a closed boundary (positive for counter-clockwise).
+pub fn signed_area(b: &Boundary) -> f64 {
+    let region = Region::new(b.clone(), 1.0, Vector2::zeros());
+    let c = b.interior_point();
+    fan_integrate(&region, c, gauss8(), gauss8(), |_| 1.0)
+}
+
+/// Mass properties of a part made of `regions` (file coordinates).
+pub fn mass_properties(regions: &[Region]) -> MassProperties {
+    let mass = integrate_regions(regions, |_| 1.0);
+    let mx = integrate_regions(regions, |p| p.x);
+    let my = integrate_regions(regions, |p| p.y);
+    let com = Vector2::new(mx, my) / mass;
+    let inertia = integrate_regions(regions, |p| (p - com).norm_squared());
+    MassProperties { mass, com, inertia }
+}

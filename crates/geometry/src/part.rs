@@ -1,0 +1,449 @@
+//! A part: a validated convex outline with a density field, its mass properties, and the
+//! support friction it meets when it moves.
+
+use crate::boundary::Boundary;
+use crate::density::{Region, ScalarField};
+use crate::mass::{integrate_regions, mass_properties, MassProperties};
+use crate::shape::{ArcEdge, Shape};
+use crate::support::friction_wrench;
+use crate::GeometryError;
+use graspless_core_types::{ensure_finite, Positive, Twist2, Wrench2};
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+/// Thickness of a plate part: a constant or a profile.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Thickness {
+    /// Uniform thickness (m).
+    Constant(f64),
+    /// A step or linear profile (m).
+    Profile(ThicknessProfile),
+}
+
+/// A non-uniform thickness profile (file coordinates).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ThicknessProfile {
+    /// `below` where `normal · p < offset`, `above` elsewhere.
+    Step {
+        /// Normal of the step line.
+        normal: [f64; 2],
+        /// Offset of the line along the normal.
+        offset: f64,
+        /// Thickness on the `normal · p < offset` side (m).
+        below: f64,
+        /// Thickness on the other side (m).
+        above: f64,
+    },
+    /// `at_origin + gradient · p`.
+    Linear {
+        /// Thickness at the file origin (m).
+        at_origin: f64,
+        /// Gradient (m/m).
+        gradient: [f64; 2],
+    },
+}
+
+/// The part file's JSON form (see `docs/data-formats.md`). Exactly one of `polygon`,
+/// `disk`, `ellipse`, `samples`; either `areal_density` or `volumetric_density` with
+/// `thickness`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PartSpec {
+    /// Free-form name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Free-form description.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// Convex polygon vertices.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polygon: Option<Vec<[f64; 2]>>,
+    /// Polygon edges replaced by circular arcs.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub arcs: Vec<ArcEdge>,
+    /// A disk.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub disk: Option<DiskSpec>,
+    /// An ellipse.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ellipse: Option<EllipseSpec>,
+    /// Samples of a convex closed curve.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<Vec<[f64; 2]>>,
+    /// Uniform areal density (kg/m²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub areal_density: Option<f64>,
+    /// Volumetric density (kg/m³), with `thickness`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub volumetric_density: Option<f64>,
+    /// Thickness (m): a number or a profile.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness: Option<Thickness>,
+    /// Coulomb friction coefficient of the support.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+}
+
+/// A disk in a part file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiskSpec {
+    /// Radius (m).
+    pub radius: f64,
+    /// Centre (default origin).
+    #[serde(default)]
+    pub center: [f64; 2],
+}
+
+/// An ellipse in a part file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EllipseSpec {
+    /// Semi-axis a (m).
+    pub a: f64,
+    /// Semi-axis b (m).
+    pub b: f64,
+    /// Centre (default origin).
+    #[serde(default)]
+    pub center: [f64; 2],
+    /// Rotation (rad).
+    #[serde(default)]
+    pub rotation: f64,
+}
+
+impl PartSpec {
+    /// The shape this spec describes.
+    pub fn shape(&self) -> Result<Shape, GeometryError> {
+        let count = [
+            self.polygon.is_some(),
+            self.disk.is_some(),
+            self.ellipse.is_some(),
+            self.samples.is_some(),
+        ]
+        .iter()
+        .filter(|b| **b)
+        .count();
+        if count != 1 {
+            return Err(GeometryError::Format(format!(
+                "give exactly one of polygon, disk, ellipse, samples (got {count})"
+            )));
+        }
+        if !self.arcs.is_empty() && self.polygon.is_none() {
+            return Err(GeometryError::Format("arcs need a polygon".into()));
+        }
+        Ok(if let Some(v) = &self.polygon {
+            Shape::Polygon {
+                vertices: v.clone(),
+                arcs: self.arcs.clone(),
+            }
+        } else if let Some(d) = self.disk {
+            Shape::Disk {
+                radius: d.radius,
+                center: d.center,
+            }
+        } else if let Some(e) = self.ellipse {
+            Shape::Ellipse {
+                a: e.a,
+                b: e.b,
+                center: e.center,
+                rotation: e.rotation,
+            }
+        } else {
+            Shape::Samples {
+                points: self.samples.clone().unwrap_or_default(),
+            }
+        })
+    }
+
+    /// The areal density field (kg/m²) this spec describes.
+    pub fn density(&self) -> Result<ScalarField, GeometryError> {
+        match (self.areal_density, self.volumetric_density, self.thickness) {
+            (Some(rho), None, None) => Ok(ScalarField::Uniform(
+                Positive::named("areal_density", rho)?.get(),
+            )),
+            (None, Some(rho_v), Some(t)) => {
+                let rho_v = Positive::named("volumetric_density", rho_v)?.get();
+                let field = match t {
+                    Thickness::Constant(t) => {
+                        ScalarField::Uniform(Positive::named("thickness", t)?.get())
+                    }
+                    Thickness::Profile(ThicknessProfile::Step {
+                        normal,
+                        offset,
+                        below,
+                        above,
+                    }) => ScalarField::Step {
+                        normal,
+                        offset,
+                        below: Positive::named("thickness below", below)?.get(),
+                        above: Positive::named("thickness above", above)?.get(),
+                    },
+                    Thickness::Profile(ThicknessProfile::Linear {
+                        at_origin,
+                        gradient,
+                    }) => ScalarField::Linear {
+                        at_origin,
+                        gradient,
+                    },
+                };
+                Ok(field.scaled(rho_v))
+            }
+            _ => Err(GeometryError::Format(
+                "give either areal_density, or volumetric_density with thickness".into(),
+            )),
+        }
+    }
+}
+
+/// A validated convex part with a density field.
+///
+/// Its *body frame* has the axes of the part file's coordinates and its origin at the
+/// centre of mass: a pose `(x, y, θ)` of the part places this frame in the world. Every
+/// query below except [`Part::com`] and [`Part::file_boundary`] is in the body frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Part {
+    shape: Shape,
+    density: ScalarField,
+    friction: Option<f64>,
+    file_boundary: Boundary,
+    boundary: Boundary,
+    regions: Vec<Region>,
+    mass: MassProperties,
+    radius: f64,
+}
+
+impl Part {
+    /// Validates `shape` and `density` (areal density, kg/m², file coordinates).
+    pub fn new(shape: Shape, density: ScalarField) -> Result<Self, GeometryError> {
+        let file_boundary = shape.boundary()?;
+        let file_regions = density.regions(&file_boundary)?;
+        let mass = mass_properties(&file_regions);
+        if !(mass.mass > 0.0 && mass.mass.is_finite() && mass.inertia > 0.0) {
+            return Err(GeometryError::Degenerate);
+        }
+        let boundary = file_boundary.translated(-mass.com);
+        let regions: Vec<Region> = file_regions.iter().map(|r| r.recentred(mass.com)).collect();
+        let radius = boundary
+            .outline(256)
+            .iter()
+            .map(|p| p.norm())
+            .fold(0.0, f64::max);
+        Ok(Self {
+            shape,
+            density,
+            friction: None,
+            file_boundary,
+            boundary,
+            regions,
+            mass,
+            radius,
+        })
+    }
+
+    /// A convex polygon with uniform areal density `rho` (kg/m²).
+    pub fn polygon(vertices: &[[f64; 2]], rho: f64) -> Result<Self, GeometryError> {
+        Self::new(
+            Shape::Polygon {
+                vertices: vertices.to_vec(),
+                arcs: Vec::new(),
+            },
+            ScalarField::Uniform(Positive::named("areal density", rho)?.get()),
+        )
+    }
+
+    /// A disk of radius `r` centred at the file origin with uniform areal density `rho`.
+    pub fn disk(r: f64, rho: f64) -> Result<Self, GeometryError> {
+        Self::new(
+            Shape::Disk {
+                radius: r,
+                center: [0.0, 0.0],
+            },
+            ScalarField::Uniform(Positive::named("areal density", rho)?.get()),
+        )
+    }
+
+    /// Builds a part from its file form.
+    pub fn from_spec(spec: &PartSpec) -> Result<Self, GeometryError> {
+        let mut part = Self::new(spec.shape()?, spec.density()?)?;
+        if let Some(mu) = spec.friction {
+            part = part.with_friction(mu)?;
+        }
+        Ok(part)
+    }
+
+    /// Parses a part file (JSON).
+    pub fn from_json_str(text: &str) -> Result<Self, GeometryError> {
+        let spec: PartSpec =
+            serde_json::from_str(text).map_err(|e| GeometryError::Format(e.to_string()))?;
+        Self::from_spec(&spec)
+    }
+
+    /// Reads a part file.
+    pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Self, GeometryError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| GeometryError::Format(format!("{}: {e}", path.display())))?;
+        Self::from_json_str(&text)
+    }
+
+    /// The same part with a support friction coefficient.
+    pub fn with_friction(mut self, mu: f64) -> Result<Self, GeometryError> {
+        self.friction = Some(Positive::named("friction", mu)?.get());
+        Ok(self)
+    }
+
+    /// The support's Coulomb friction coefficient from the part file, if given.
+    pub fn friction(&self) -> Option<f64> {
+        self.friction
+    }
+
+    /// The outline as given.
+    pub fn shape(&self) -> &Shape {
+        &self.shape
+    }
+
+    /// The areal density field as given (file coordinates, kg/m²).
+    pub fn density(&self) -> &ScalarField {
+        &self.density
+    }
+
+    /// Mass properties (centre of mass in file coordinates).
+    pub fn mass_properties(&self) -> MassProperties {
+        self.mass
+    }
+
+    /// Mass (kg).
+    pub fn mass(&self) -> f64 {
+        self.mass.mass
+    }
+
+    /// Moment of inertia about the centre of mass (kg·m²).
+    pub fn inertia(&self) -> f64 {
+        self.mass.inertia
+    }
+
+    /// Centre of mass in the part file's coordinates.
+    pub fn com(&self) -> Vector2<f64> {
+        self.mass.com
+    }
+
+    /// Largest distance from the centre of mass to the boundary (m).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// The boundary in the body frame (origin at the centre of mass).
+    pub fn boundary(&self) -> &Boundary {
+        &self.boundary
+    }
+
+    /// The boundary in file coordinates.
+    pub fn file_boundary(&self) -> &Boundary {
+        &self.file_boundary
+    }
+
+    /// The density regions in the body frame.
+    pub fn regions(&self) -> &[Region] {
+        &self.regions
+    }
+
+    /// Boundary points in the body frame for drawing: `n` samples plus every corner.
+    pub fn outline(&self, n: usize) -> Vec<Vector2<f64>> {
+        self.boundary.outline(n)
+    }
+
+    /// Whether a body-frame point lies in the part (boundary included). Polygons are tested
+    /// by parry2d; curved outlines by the outward normal at the nearest boundary point.
+    pub fn contains(&self, p: Vector2<f64>) -> bool {
+        let pieces = self.boundary.pieces();
+        if pieces.iter().all(|q| q.is_straight()) {
+            let v: Vec<Vector2<f64>> = pieces.iter().map(|q| q.start()).collect();
+            return crate::parry_bridge::convex_polygon(&v)
+                .is_some_and(|poly| crate::parry_bridge::contains(&poly, p));
+        }
+        let (t, d) = self.boundary.nearest(p);
+        d <= 1e-12 * self.radius || (p - self.boundary.point(t)).dot(&self.boundary.at(t).normal) <= 0.0
+    }
+
+    /// The areal density at a body-frame point (kg/m²).
+    pub fn density_at(&self, p: Vector2<f64>) -> f64 {
+        self.density.value(p + self.mass.com)
+    }
+
+    /// ∫ f(p) ρ(p) dA over the part, `p` in the body frame (appendix A quadrature).
+    pub fn integrate(&self, f: impl FnMut(Vector2<f64>) -> f64) -> f64 {
+        integrate_regions(&self.regions, f)
+    }
+
+    /// ∫ f(p) dA over the part (area measure, no density), `p` in the body frame.
+    pub fn integrate_area(&self, f: impl FnMut(Vector2<f64>) -> f64) -> f64 {
+        let unit: Vec<Region> = self
+            .regions
+            .iter()
+            .map(|r| Region::new(r.boundary.clone(), 1.0, Vector2::zeros()))
+            .collect();
+        integrate_regions(&unit, f)
+    }
+
+    /// Support friction on the part moving with `twist` — the velocity of its centre of mass
+    /// in body axes and its spin — under a pressure equal to its weight `ρ g`:
+    /// force in body axes and torque about the centre of mass. Eqs. (4.13)–(4.17).
+    ///
+    /// A zero twist gives a zero wrench (static friction is not determined by the twist).
+    /// NaN or infinite input gives NaN output.
+    pub fn support_load(&self, twist: &Twist2, mu: f64, g: f64) -> Wrench2 {
+        friction_wrench(&self.regions, twist, self.radius) * (mu * g)
+    }
+
+    /// Power dissipated by the support friction for `twist` (W, non-negative):
+    /// `−(F · v + T ω)`.
+    pub fn support_power(&self, twist: &Twist2, mu: f64, g: f64) -> f64 {
+        -self.support_load(twist, mu, g).power(twist)
+    }
+
+    /// Support friction under a given pressure field (Pa) instead of the part's weight.
+    pub fn support_load_with_pressure(
+        &self,
+        twist: &Twist2,
+        mu: f64,
+        pressure: &SupportPressure,
+    ) -> Wrench2 {
+        friction_wrench(&pressure.regions, twist, self.radius) * mu
+    }
+}
+
+/// A support pressure distribution over a part (normal load per area, Pa), prepared for
+/// [`Part::support_load_with_pressure`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SupportPressure {
+    regions: Vec<Region>,
+    total: f64,
+}
+
+impl SupportPressure {
+    /// A pressure field given in the part file's coordinates, positive over the part.
+    pub fn new(part: &Part, field: &ScalarField) -> Result<Self, GeometryError> {
+        let regions: Vec<Region> = field
+            .regions(part.file_boundary())?
+            .iter()
+            .map(|r| r.recentred(part.com()))
+            .collect();
+        let total = integrate_regions(&regions, |_| 1.0);
+        ensure_finite("total normal load", total)?;
+        Ok(Self { regions, total })
+    }
+
+    /// A uniform pressure carrying a total normal load `normal_force` (N).
+    pub fn uniform(part: &Part, normal_force: f64) -> Result<Self, GeometryError> {
+        let f = Positive::named("normal force", normal_force)?.get();
+        let area = part.integrate_area(|_| 1.0);
+        Self::new(part, &ScalarField::Uniform(f / area))
+    }
+
+    /// The total normal load ∫ p dA (N).
+    pub fn total(&self) -> f64 {
+        self.total
+    }
+}

@@ -1,0 +1,124 @@
+//! What the simulator needs of a sliding part, and the support it slides on.
+
+use crate::SlidingError;
+use graspless_core_types::{ensure_finite, FrictionCoefficient, Positive, Twist2, Wrench2};
+use graspless_geometry::Part;
+use serde::{Deserialize, Serialize};
+
+/// Standard gravity used by the thesis (m/s²).
+pub const DEFAULT_GRAVITY: f64 = 9.8;
+
+/// A rigid part sliding flat on a horizontal support: its mass properties and the Coulomb
+/// friction load of the support (eqs. 4.13–4.17).
+///
+/// Implemented for [`graspless_geometry::Part`], which computes the load once for the whole
+/// workspace; the simulator only calls these methods.
+pub trait SlidingBody {
+    /// Mass m (kg), eq. (A.1).
+    fn mass(&self) -> f64;
+    /// Moment of inertia I₀ about the centre of mass (kg·m²), eq. (A.6).
+    fn inertia(&self) -> f64;
+    /// The support friction force (body axes) and torque about the centre of mass for the
+    /// part moving with `body_twist` (velocity of the COM in body axes, spin), eqs. (4.13)–(4.17).
+    fn support_load(&self, body_twist: &Twist2, mu: f64, g: f64) -> Wrench2;
+    /// ∫∫ r ρ dA (kg·m): the first radial moment of the mass about the centre of mass, which
+    /// sets the friction torque of a spin in place (eq. 4.64 with ERRATA 9).
+    fn radial_moment(&self) -> f64;
+}
+
+impl SlidingBody for Part {
+    fn mass(&self) -> f64 {
+        Part::mass(self)
+    }
+    fn inertia(&self) -> f64 {
+        Part::inertia(self)
+    }
+    fn support_load(&self, body_twist: &Twist2, mu: f64, g: f64) -> Wrench2 {
+        Part::support_load(self, body_twist, mu, g)
+    }
+    fn radial_moment(&self) -> f64 {
+        self.integrate(|p| p.norm())
+    }
+}
+
+/// The support surface: Coulomb friction coefficient μ and gravity g.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Support {
+    /// Coulomb friction coefficient μ (dimensionless, > 0).
+    pub mu: f64,
+    /// Gravity g (m/s², > 0; default [`DEFAULT_GRAVITY`]).
+    pub g: f64,
+}
+
+impl Support {
+    /// A validated support.
+    pub fn new(mu: f64, g: f64) -> Result<Self, SlidingError> {
+        let mu = FrictionCoefficient::new(mu)?.get();
+        let g = Positive::named("gravity", g)?.get();
+        Ok(Self { mu, g })
+    }
+
+    /// The support with friction `mu` and the default gravity 9.8 m/s².
+    pub fn with_friction(mu: f64) -> Result<Self, SlidingError> {
+        Self::new(mu, DEFAULT_GRAVITY)
+    }
+
+    /// Checks both fields (for values built by hand or deserialised).
+    pub fn validate(&self) -> Result<Self, SlidingError> {
+        Self::new(self.mu, self.g)
+    }
+
+    /// The friction deceleration μg (m/s²) of a translating part.
+    pub fn deceleration(&self) -> f64 {
+        self.mu * self.g
+    }
+}
+
+/// The validated mass properties the dynamics (4.18) need, with the radius of gyration
+/// k = sqrt(I₀/m) that makes translation and spin commensurate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MassProperties {
+    /// Mass m (kg).
+    pub mass: f64,
+    /// Inertia I₀ about the COM (kg·m²).
+    pub inertia: f64,
+    /// Radius of gyration k = sqrt(I₀/m) (m).
+    pub gyration_radius: f64,
+    /// Mean contact radius r̄ = ∫∫ r ρ dA / m (m).
+    pub mean_radius: f64,
+}
+
+impl MassProperties {
+    /// Reads and checks the body's mass properties.
+    pub fn of<B: SlidingBody + ?Sized>(body: &B) -> Result<Self, SlidingError> {
+        let m = body.mass();
+        let i = body.inertia();
+        let r = body.radial_moment();
+        let bad = |what: &str, v: f64| {
+            SlidingError::InvalidBody(format!("{what} must be finite and positive, got {v}"))
+        };
+        if !(m.is_finite() && m > 0.0) {
+            return Err(bad("mass", m));
+        }
+        if !(i.is_finite() && i > 0.0) {
+            return Err(bad("inertia", i));
+        }
+        if !(r.is_finite() && r > 0.0) {
+            return Err(bad("radial moment", r));
+        }
+        Ok(Self {
+            mass: m,
+            inertia: i,
+            gyration_radius: (i / m).sqrt(),
+            mean_radius: r / m,
+        })
+    }
+}
+
+/// Checks that a twist is finite.
+pub(crate) fn finite_twist(what: &'static str, t: &Twist2) -> Result<Twist2, SlidingError> {
+    ensure_finite(what, t.vx)?;
+    ensure_finite(what, t.vy)?;
+    ensure_finite(what, t.omega)?;
+    Ok(*t)
+}

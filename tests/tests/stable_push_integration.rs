@@ -1,0 +1,288 @@
+//! Stable-push plans judged by forward integration (thesis ch. 2, eq. (2.52)).
+//!
+//! The referee is a fixed-step RK4 integrator of the two vector fields written out here
+//! (eq. (2.52) with ERRATA 5: `X₁ = (−rω sin θ, rω cos θ, ω)`, `X₂ = v (−sin θ, cos θ, 0)`),
+//! not the planner's closed forms: each returned segment is integrated for exactly its
+//! duration, and the end must be the goal within 1e-9 (θ modulo 2π).
+//!
+//! Also pinned here: the thesis's §2.4 cases with ERRATA 1–4 (11.712 s PRP and 17.078 s RPR
+//! for (5, 0, 3π/2); RPR only for (5, 5, π/2) and (−2.3, −2.7, 7π/4)), typed errors and the
+//! absence of panics on any input. Cases: `PROPTEST_CASES` (default 64).
+
+use graspless_core_types::{angle::wrap_pi, strategies, Pose2};
+use graspless_quasistatic_push::stable_push::{
+    plan, plan_family, Family, Motion, PushPrimitives, StablePushError, StablePushPlan,
+};
+use proptest::prelude::*;
+use std::f64::consts::PI;
+
+const GOAL_TOL: f64 = 1e-9;
+
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+/// `q̇` of eq. (2.52) (ERRATA 5) for the switching signal of `motion`.
+fn field(m: Motion, r: f64, w: f64, v: f64, q: [f64; 3]) -> [f64; 3] {
+    let (s, c) = q[2].sin_cos();
+    match m {
+        Motion::R => [-r * w * s, r * w * c, w],
+        Motion::P => [-v * s, v * c, 0.0],
+    }
+}
+
+/// RK4 with steps of at most 1e-3 rad of turn (or 1e-3 of the duration), integrating
+/// exactly `duration`.
+fn rk4(m: Motion, prims: &PushPrimitives, q0: [f64; 3], duration: f64) -> [f64; 3] {
+    let (r, w, v) = (prims.radius, prims.omega, prims.speed);
+    let n = ((w * duration / 1e-3).ceil() as usize).clamp(1000, 50_000);
+    let h = duration / n as f64;
+    let mut q = q0;
+    let add = |q: [f64; 3], k: [f64; 3], s: f64| [q[0] + s * k[0], q[1] + s * k[1], q[2] + s * k[2]];
+    for _ in 0..n {
+        let k1 = field(m, r, w, v, q);
+        let k2 = field(m, r, w, v, add(q, k1, h / 2.0));
+        let k3 = field(m, r, w, v, add(q, k2, h / 2.0));
+        let k4 = field(m, r, w, v, add(q, k3, h));
+        for i in 0..3 {
+            q[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+    q
+}
+
+/// Integrates the plan's segments from its start; returns the pose after each segment.
+fn integrate(p: &StablePushPlan) -> Vec<[f64; 3]> {
+    let mut q = p.start.to_array();
+    p.segments
+        .iter()
+        .map(|s| {
+            q = rk4(s.motion, &p.primitives, q, s.duration);
+            q
+        })
+        .collect()
+}
+
+fn assert_reaches(p: &StablePushPlan, goal: &Pose2) {
+    let ends = integrate(p);
+    let q = ends.last().copied().unwrap_or(p.start.to_array());
+    let (dx, dy) = (q[0] - goal.x, q[1] - goal.y);
+    let pos = dx.hypot(dy);
+    let ang = wrap_pi(q[2] - goal.theta).abs();
+    assert!(
+        pos < GOAL_TOL && ang < GOAL_TOL,
+        "integrated end {q:?} misses goal {goal:?} by {pos:e} m, {ang:e} rad; plan {}",
+        p.sequence
+    );
+    // The reported switch poses are where the integrator is at the switching times.
+    for (sw, e) in p.switch_poses.iter().zip(&ends) {
+        assert!((sw.x - e[0]).hypot(sw.y - e[1]) < GOAL_TOL);
+        assert!(wrap_pi(sw.theta - e[2]).abs() < GOAL_TOL);
+    }
+}
+
+fn primitives() -> impl Strategy<Value = PushPrimitives> {
+    (0.1f64..3.0, 0.2f64..5.0, 0.1f64..5.0)
+        .prop_map(|(r, w, v)| PushPrimitives::new(r, w, v).expect("positive"))
+}
+
+fn unit(goal: Pose2) -> StablePushPlan {
+    plan(&Pose2::IDENTITY, &goal, &PushPrimitives::UNIT).expect("valid input")
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(64)))]
+
+    /// The RK4 referee ends at the goal for random starts, goals and primitives.
+    #[test]
+    fn integrated_plan_reaches_goal(
+        start in strategies::pose(10.0),
+        goal in strategies::pose(10.0),
+        prims in primitives(),
+    ) {
+        let p = plan(&start, &goal, &prims).expect("valid input");
+        assert_reaches(&p, &goal);
+        // Bookkeeping: switching times are the segment ends, durations sum to the total,
+        // the optimum is the fastest candidate, and the sampler agrees with the segments.
+        let ends: Vec<f64> = p.segments.iter().map(|s| s.end_time()).collect();
+        prop_assert_eq!(&p.switching_times[..], &ends[..ends.len().saturating_sub(1)]);
+        let sum: f64 = p.segments.iter().map(|s| s.duration).sum();
+        prop_assert!((sum - p.total_time).abs() <= 1e-12 * (1.0 + sum));
+        for c in &p.candidates {
+            prop_assert!(p.total_time <= c.total_time * (1.0 + 1e-12));
+        }
+        prop_assert_eq!(p.sequence.len(), p.segments.len());
+        prop_assert!(p.segments.iter().all(|s| s.duration > 0.0));
+        prop_assert!(p.segments.windows(2).all(|w| w[0].motion != w[1].motion));
+        prop_assert!(p.pose_at(p.total_time).distance(&p.final_pose) < 1e-12);
+    }
+
+    /// Each existing candidate, not only the fastest, reaches the goal under RK4.
+    #[test]
+    fn every_candidate_reaches_goal(
+        start in strategies::pose(5.0),
+        goal in strategies::pose(5.0),
+        prims in primitives(),
+    ) {
+        for family in [Family::Rpr, Family::Prp] {
+            if let Some(p) = plan_family(&start, &goal, &prims, family).expect("valid") {
+                assert_reaches(&p, &goal);
+            }
+        }
+    }
+
+    /// No input makes the planner panic; non-finite poses and non-positive primitives are
+    /// typed errors, and any plan returned is finite.
+    #[test]
+    fn no_panics(v in proptest::collection::vec(strategies::any_f64(), 9)) {
+        let start = Pose2::new(v[0], v[1], v[2]);
+        let goal = Pose2::new(v[3], v[4], v[5]);
+        let prims = PushPrimitives { radius: v[6], omega: v[7], speed: v[8] };
+        match plan(&start, &goal, &prims) {
+            Ok(p) => {
+                prop_assert!(p.total_time.is_finite());
+                let _ = p.pose_at(v[0]);
+            }
+            Err(e) => {
+                let bad_pose = v[..6].iter().any(|x| !x.is_finite());
+                let bad_prims = v[6..].iter().any(|x| !(x.is_finite() && *x > 0.0));
+                match e {
+                    StablePushError::Start(_) | StablePushError::Goal(_) => prop_assert!(bad_pose),
+                    StablePushError::Primitives(_) => prop_assert!(bad_prims && !bad_pose),
+                    StablePushError::Overflow(_) => prop_assert!(!bad_pose && !bad_prims),
+                    other => prop_assert!(false, "unexpected {other:?}"),
+                }
+            }
+        }
+    }
+}
+
+/// §2.4, first example, with ERRATA 3: PRP = P 1.0, R 3π/2, P 6.0 → 11.712 s (thesis 11.71);
+/// RPR from the corrected eq. (2.43) → 17.078 s (thesis prints 17.05).
+#[test]
+fn thesis_first_example_5_0_3pi2() {
+    let goal = Pose2::new(5.0, 0.0, 1.5 * PI);
+    let p = unit(goal);
+    assert_eq!(p.sequence, "PRP");
+    assert_eq!(p.family, Some(Family::Prp));
+    let d: Vec<f64> = p.segments.iter().map(|s| s.duration).collect();
+    assert!((d[0] - 1.0).abs() < 1e-12 && (d[1] - 1.5 * PI).abs() < 1e-12);
+    assert!((d[2] - 6.0).abs() < 1e-12);
+    assert!((p.total_time - 11.712).abs() < 5e-4, "{}", p.total_time);
+    assert!((p.total_time - 11.71).abs() < 5e-3, "thesis 11.71");
+    // The R segment turns 3π/2 (the thesis's "π/2" is ERRATA 3).
+    assert!((p.segments[1].rotation - 1.5 * PI).abs() < 1e-12);
+    let rpr = p.candidate(Family::Rpr).expect("RPR always exists");
+    assert_eq!(rpr.sequence, "RPR");
+    assert!((rpr.total_time - 17.078).abs() < 5e-4, "{}", rpr.total_time);
+    // RPR: ᾱ = atan2(−6, 1) mod 2π, push √37, last turn (3π/2 − ᾱ) mod 2π (ERRATA 1).
+    let alpha = (-6.0f64).atan2(1.0) + 2.0 * PI;
+    assert!((rpr.amounts[0] - alpha).abs() < 1e-12);
+    assert!((rpr.amounts[1] - 37f64.sqrt()).abs() < 1e-12);
+    assert!((rpr.amounts[2] - (1.5 * PI - alpha + 2.0 * PI)).abs() < 1e-12);
+    assert_eq!(p.switching_times, vec![1.0, 1.0 + 1.5 * PI]);
+    assert!(p.switch_poses[0].distance(&Pose2::new(0.0, 1.0, 0.0)) < 1e-12);
+    assert_reaches(&p, &goal);
+    let rpr_plan = plan_family(&Pose2::IDENTITY, &goal, &PushPrimitives::UNIT, Family::Rpr)
+        .unwrap()
+        .unwrap();
+    assert_reaches(&rpr_plan, &goal);
+}
+
+/// §2.4, second example: (5, 5, π/2) has no PRP; the optimum is RPR.
+#[test]
+fn thesis_second_example_5_5_pi2() {
+    let goal = Pose2::new(5.0, 5.0, PI / 2.0);
+    let p = unit(goal);
+    assert_eq!(p.sequence, "RPR");
+    assert_eq!(p.candidates.len(), 1);
+    assert!(p.candidate(Family::Prp).is_none());
+    assert!(plan_family(&Pose2::IDENTITY, &goal, &PushPrimitives::UNIT, Family::Prp)
+        .unwrap()
+        .is_none());
+    assert_reaches(&p, &goal);
+}
+
+/// §2.4, experiment: (−2.3, −2.7, 7π/4) has no PRP; the optimum is RPR.
+#[test]
+fn thesis_experiment() {
+    let goal = Pose2::new(-2.3, -2.7, 1.75 * PI);
+    let p = unit(goal);
+    assert_eq!(p.sequence, "RPR");
+    assert_eq!(p.candidates.len(), 1);
+    assert_reaches(&p, &goal);
+    // Scaled by the robot's r = 15 cm (and ω = 1 rad/s, v = 0.15 m/s), the plan is the
+    // same sequence with the same times.
+    let prims = PushPrimitives::new(0.15, 1.0, 0.15).unwrap();
+    let goal_m = Pose2::new(-2.3 * 0.15, -2.7 * 0.15, 1.75 * PI);
+    let q = plan(&Pose2::IDENTITY, &goal_m, &prims).unwrap();
+    assert_eq!(q.sequence, "RPR");
+    assert!((q.total_time - p.total_time).abs() < 1e-12);
+    assert_reaches(&q, &goal_m);
+}
+
+/// Theorem 2.5's cases (c) and (d) and the other degenerate forms, in a general start frame.
+#[test]
+fn degenerate_forms_from_a_general_start() {
+    let start = Pose2::new(2.0, -1.0, 0.7);
+    let prims = PushPrimitives::new(0.5, 2.0, 3.0).unwrap();
+    let at = |g: Pose2| start.compose(&g);
+    let cases = [
+        (Pose2::new(0.0, 2.0, 0.0), "P"),
+        (Pose2::new(-0.5, 0.5, PI / 2.0), "R"),
+        (Pose2::new(-1.0, 1.0, PI), "PR"),
+        (Pose2::new(-1.0, -1.0, PI), "RP"),
+        (Pose2::new(-0.5, 2.5, PI / 2.0), "PR"),
+    ];
+    for (g, seq) in cases {
+        let goal = at(g);
+        let p = plan(&start, &goal, &prims).unwrap();
+        assert_eq!(p.sequence, seq, "goal {g:?}");
+        assert_reaches(&p, &goal);
+    }
+    let e = plan(&start, &start, &prims).unwrap();
+    assert!(e.sequence.is_empty() && e.segments.is_empty() && e.candidates.is_empty());
+    assert_eq!(e.total_time, 0.0);
+    assert_eq!(e.pose_at(3.0), start);
+}
+
+#[test]
+fn typed_errors() {
+    let g = Pose2::new(1.0, 1.0, 1.0);
+    let u = PushPrimitives::UNIT;
+    assert!(matches!(
+        plan(&Pose2::new(f64::NAN, 0.0, 0.0), &g, &u),
+        Err(StablePushError::Start(_))
+    ));
+    assert!(matches!(
+        plan(&Pose2::IDENTITY, &Pose2::new(0.0, f64::INFINITY, 0.0), &u),
+        Err(StablePushError::Goal(_))
+    ));
+    for (r, w, v) in [(0.0, 1.0, 1.0), (1.0, -1.0, 1.0), (1.0, 1.0, f64::NAN)] {
+        let p = PushPrimitives { radius: r, omega: w, speed: v };
+        assert!(matches!(
+            plan(&Pose2::IDENTITY, &g, &p),
+            Err(StablePushError::Primitives(_))
+        ));
+    }
+    let tiny = PushPrimitives { radius: 1.0, omega: 1.0, speed: 1e-320 };
+    assert!(matches!(
+        plan(&Pose2::IDENTITY, &Pose2::new(0.0, 1e10, 0.0), &tiny),
+        Err(StablePushError::Overflow(_))
+    ));
+}
+
+#[test]
+fn plan_serde_round_trip() {
+    let p = unit(Pose2::new(5.0, 0.0, 1.5 * PI));
+    let json = serde_json::to_value(&p).unwrap();
+    assert_eq!(json["sequence"], "PRP");
+    assert_eq!(json["segments"][0]["motion"], "P");
+    assert_eq!(json["candidates"][1]["family"], "PRP");
+    let back: StablePushPlan = serde_json::from_value(json).unwrap();
+    assert_eq!(back.sequence, p.sequence);
+    assert!((back.total_time - p.total_time).abs() < 1e-12);
+}
