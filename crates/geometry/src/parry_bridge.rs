@@ -27,12 +27,6 @@ pub fn vertices(poly: &ConvexPolygon) -> Vec<Vector2<f64>> {
     poly.points().iter().copied().map(from_parry).collect()
 }
 
-/// Whether `p` lies in the polygon (boundary included).
-pub fn contains(poly: &ConvexPolygon, p: Vector2<f64>) -> bool {
-    use parry2d_f64::query::PointQuery;
-    poly.contains_local_point(to_parry(p))
-}
-
 /// The convex hull of a point cloud (parry's hull), as counter-clockwise vertices.
 pub fn convex_hull(points: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
     let pts: Vec<PVector> = points.iter().copied().map(to_parry).collect();

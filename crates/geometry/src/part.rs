@@ -354,17 +354,30 @@ impl Part {
         self.boundary.outline(n)
     }
 
-    /// Whether a body-frame point lies in the part (boundary included). Polygons are tested
-    /// by parry2d; curved outlines by the outward normal at the nearest boundary point.
+    /// Whether a body-frame point lies in the part (boundary included): on the inner side
+    /// of every straight piece, and for every arc inside its ellipse or on the inner side of
+    /// its chord.
     pub fn contains(&self, p: Vector2<f64>) -> bool {
-        let pieces = self.boundary.pieces();
-        if pieces.iter().all(|q| q.is_straight()) {
-            let v: Vec<Vector2<f64>> = pieces.iter().map(|q| q.start()).collect();
-            return crate::parry_bridge::convex_polygon(&v)
-                .is_some_and(|poly| crate::parry_bridge::contains(&poly, p));
-        }
-        let (t, d) = self.boundary.nearest(p);
-        d <= 1e-12 * self.radius || (p - self.boundary.point(t)).dot(&self.boundary.at(t).normal) <= 0.0
+        use crate::boundary::{cross, Piece};
+        let tol = 1e-12 * self.radius * self.radius;
+        self.boundary.pieces().iter().all(|piece| match *piece {
+            Piece::Segment { a, b } => cross(b - a, p - a) >= -tol,
+            Piece::Arc {
+                centre,
+                semi_a,
+                semi_b,
+                rotation,
+                u0,
+                u1,
+            } => {
+                let (s, c) = rotation.sin_cos();
+                let d = p - centre;
+                let (x, y) = (c * d.x + s * d.y, -s * d.x + c * d.y);
+                let in_ellipse = (x / semi_a).powi(2) + (y / semi_b).powi(2) <= 1.0 + 1e-12;
+                let full = u1 - u0 >= std::f64::consts::TAU - 1e-12;
+                in_ellipse || (!full && cross(piece.point(u1) - piece.point(u0), p - piece.point(u0)) >= -tol)
+            }
+        })
     }
 
     /// The areal density at a body-frame point (kg/m²).
