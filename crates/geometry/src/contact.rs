@@ -154,23 +154,19 @@ pub fn depth_function(
 }
 
 /// Every equilibrium orientation of `part` for the spacing: local minima of the depth
-/// function among complete pushes, refined by golden-section search.
+/// function `r_d(t_p)` (refined by golden-section search) at which the push is complete.
+///
+/// The minimum is taken of the depth function itself, not of its restriction to complete
+/// pushes: an end of a complete-push interval where the depth keeps falling is not an
+/// equilibrium (the part would keep turning).
 pub fn equilibria(part: &Part, spacing: &FingerSpacing) -> Vec<Equilibrium> {
     let b = part.boundary();
     let n = 2048;
     let samples = depth_function(b, spacing, n);
-    let depth = |t: f64| {
-        contact_at(b, t, spacing)
-            .filter(|c| c.complete)
-            .map_or(f64::INFINITY, |c| c.depth)
-    };
+    let depth = |t: f64| contact_at(b, t, spacing).map_or(f64::INFINITY, |c| c.depth);
     let mut out: Vec<Equilibrium> = Vec::new();
     for k in 0..n {
-        let get = |i: usize| {
-            samples[i % n]
-                .filter(|c| c.complete)
-                .map_or(f64::INFINITY, |c| c.depth)
-        };
+        let get = |i: usize| samples[i % n].map_or(f64::INFINITY, |c| c.depth);
         let (dm, d0, dp) = (get(k + n - 1), get(k), get(k + 1));
         if !(d0.is_finite() && d0 <= dm && d0 < dp) {
             continue;
@@ -187,7 +183,16 @@ pub fn equilibria(part: &Part, spacing: &FingerSpacing) -> Vec<Equilibrium> {
                 lo = m1;
             }
         }
-        if let Some(c) = contact_at(b, 0.5 * (lo + hi), spacing).filter(|c| c.complete) {
+        let t = 0.5 * (lo + hi);
+        // Refuse minima that sit on a jump of the depth function (where the second contact
+        // jumps to another stretch of boundary): a true minimum has no lower neighbour.
+        let is_min = [1e-7, 1e-6, 1e-5, 1e-4]
+            .iter()
+            .all(|&e| depth(t - e) >= depth(t) - 1e-13 && depth(t + e) >= depth(t) - 1e-13);
+        if !is_min {
+            continue;
+        }
+        if let Some(c) = contact_at(b, t, spacing).filter(|c| c.complete) {
             // A minimum sitting on a flat stretch shows up at several samples: keep one.
             let dup = out.iter().any(|e| {
                 (wrap_pi(e.contact.pose.theta - c.pose.theta)).abs() < 1e-6
