@@ -37,9 +37,8 @@ fn main() {
     let rest = &args[1..];
     let result: DynResult<()> = match cmd.as_str() {
         "figures" => {
-            let out = PathBuf::from(
-                flag_value(rest, "--out").unwrap_or_else(|| "target/figures".into()),
-            );
+            let out =
+                PathBuf::from(flag_value(rest, "--out").unwrap_or_else(|| "target/figures".into()));
             figures::run(&out)
         }
         "proptest" => {
@@ -52,9 +51,8 @@ fn main() {
                 .transpose()
                 .unwrap_or_else(|_| usage())
                 .unwrap_or(1000);
-            let out = PathBuf::from(
-                flag_value(rest, "--out").unwrap_or_else(|| "target/figures".into()),
-            );
+            let out =
+                PathBuf::from(flag_value(rest, "--out").unwrap_or_else(|| "target/figures".into()));
             sliding_bench::run(goals, &out)
         }
         _ => usage(),
@@ -62,5 +60,28 @@ fn main() {
     if let Err(e) = result {
         eprintln!("xtask {cmd}: {e}");
         std::process::exit(1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// `cargo xtask figures` works end to end (into a temporary folder) and every report
+    /// row names a thesis value and ours.
+    #[test]
+    fn figures_regenerate() {
+        let out = std::env::temp_dir().join(format!("graspless-figures-{}", std::process::id()));
+        crate::figures::run(&out).expect("figures");
+        let rows: Vec<serde_json::Value> =
+            serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap())
+                .unwrap();
+        assert!(!rows.is_empty());
+        for r in &rows {
+            for k in ["item", "quantity", "thesis", "ours", "unit", "note"] {
+                assert!(r.get(k).is_some(), "row without {k}: {r}");
+            }
+            assert!(!r["ours"].as_str().unwrap().is_empty(), "{r}");
+        }
+        assert!(out.join("fig3_14_depth_function.svg").exists());
+        let _ = std::fs::remove_dir_all(&out);
     }
 }

@@ -310,7 +310,11 @@ impl Boundary {
     /// At a vertex (a corner between pieces) the tangent is that of the piece that starts
     /// there; the outward normal is the tangent turned clockwise.
     pub fn at(&self, t: f64) -> BoundaryPoint {
-        let t = if t.is_finite() { t.rem_euclid(1.0) } else { 0.0 };
+        let t = if t.is_finite() {
+            t.rem_euclid(1.0)
+        } else {
+            0.0
+        };
         let (i, u) = self.locate(t);
         let p = &self.pieces[i];
         let d = p.derivative(u);
@@ -365,7 +369,10 @@ impl Boundary {
                 corner += 1;
             }
             let p = self.point(t);
-            if pts.last().is_none_or(|q: &Vector2<f64>| (q - p).norm() > 1e-12) {
+            if pts
+                .last()
+                .is_none_or(|q: &Vector2<f64>| (q - p).norm() > 1e-12)
+            {
                 pts.push(p);
             }
         }
@@ -466,8 +473,7 @@ impl Boundary {
         for p in &self.pieces {
             for sub in split_at_line(p, n, d) {
                 let (a, b) = sub.range();
-                if inside(sub.point(0.5 * (a + b))) && inside(sub.start()) && inside(sub.end())
-                {
+                if inside(sub.point(0.5 * (a + b))) && inside(sub.start()) && inside(sub.end()) {
                     kept.push(sub);
                 }
             }

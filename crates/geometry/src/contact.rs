@@ -121,10 +121,10 @@ pub fn contact_at(
     let (s, c) = theta.sin_cos();
     let rot = |v: Vector2<f64>| Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y);
     let o = rot(-p); // (3.10)
-    // (3.11b): the contact tangents, seen in the agent frame, have slopes of opposite sign,
-    // i.e. the part's boundary is trapped in the V the two contacts form. We evaluate the
-    // one-sided tangents that face the other finger (left tangent at P points back along
-    // −t, right tangent at Q forward along +t).
+                     // (3.11b): the contact tangents, seen in the agent frame, have slopes of opposite sign,
+                     // i.e. the part's boundary is trapped in the V the two contacts form. We evaluate the
+                     // one-sided tangents that face the other finger (left tangent at P points back along
+                     // −t, right tangent at Q forward along +t).
     let tp = rot(boundary.at(t_p - 1e-9).tangent);
     let tq = rot(boundary.at(t_q + 1e-9).tangent);
     let slope_sign = |t: Vector2<f64>| t.y * t.x.signum();

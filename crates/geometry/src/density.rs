@@ -114,7 +114,11 @@ impl ScalarField {
             ScalarField::Linear {
                 at_origin,
                 gradient,
-            } => vec![Region::new(boundary.clone(), at_origin, Vector2::from(gradient))],
+            } => vec![Region::new(
+                boundary.clone(),
+                at_origin,
+                Vector2::from(gradient),
+            )],
             ScalarField::Step {
                 normal,
                 offset,

@@ -375,7 +375,9 @@ impl Part {
                 let (x, y) = (c * d.x + s * d.y, -s * d.x + c * d.y);
                 let in_ellipse = (x / semi_a).powi(2) + (y / semi_b).powi(2) <= 1.0 + 1e-12;
                 let full = u1 - u0 >= std::f64::consts::TAU - 1e-12;
-                in_ellipse || (!full && cross(piece.point(u1) - piece.point(u0), p - piece.point(u0)) >= -tol)
+                in_ellipse
+                    || (!full
+                        && cross(piece.point(u1) - piece.point(u0), p - piece.point(u0)) >= -tol)
             }
         })
     }

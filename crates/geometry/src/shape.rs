@@ -196,8 +196,7 @@ impl Shape {
                     let k = origin.iter().position(|&o| o == arc.edge).ok_or_else(|| {
                         GeometryError::InvalidArc {
                             edge: arc.edge,
-                            reason: "its start vertex was removed as duplicate or collinear"
-                                .into(),
+                            reason: "its start vertex was removed as duplicate or collinear".into(),
                         }
                     })?;
                     // If the input was clockwise the polygon was reversed: edge i→i+1 of the
@@ -209,7 +208,11 @@ impl Shape {
                             .sum();
                         area2 < 0.0
                     };
-                    let k = if reversed { (k + v.len() - 1) % v.len() } else { k };
+                    let k = if reversed {
+                        (k + v.len() - 1) % v.len()
+                    } else {
+                        k
+                    };
                     mapped.push((k, arc.edge, arc.radius));
                 }
                 polygon_boundary(&v, &mapped)

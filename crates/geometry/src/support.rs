@@ -17,7 +17,7 @@
 use crate::boundary::{cross, Piece};
 use crate::density::Region;
 use crate::mass::{fan_integrate, piece_intervals};
-use crate::quadrature::{gauss6, gauss8, gauss12};
+use crate::quadrature::{gauss12, gauss6, gauss8};
 use graspless_core_types::{Twist2, Wrench2};
 use nalgebra::Vector2;
 
@@ -120,7 +120,10 @@ fn graded(
     piece: &Piece,
     scale: f64,
 ) -> Vec<(f64, f64, &'static crate::quadrature::GaussRule)> {
-    let speed = piece.derivative(u_star.clamp(a, b)).norm().max(f64::MIN_POSITIVE);
+    let speed = piece
+        .derivative(u_star.clamp(a, b))
+        .norm()
+        .max(f64::MIN_POSITIVE);
     let len = (b - a) * speed;
     if h >= 0.5 * len {
         return vec![(a, b, gauss12())];

@@ -6,8 +6,11 @@ use graspless_geometry::{FingerSpacing, Part};
 use nalgebra::Vector2;
 
 fn ch3_triangle() -> Part {
-    Part::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/data/parts/ch3_triangle.json"))
-        .unwrap()
+    Part::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/data/parts/ch3_triangle.json"
+    ))
+    .unwrap()
 }
 
 /// Independent check of the §3.6 equilibrium: the fingers span the right angle at B with a
@@ -37,7 +40,12 @@ fn ch3_triangle_equilibrium_matches_direct_minimisation() {
         .iter()
         .find(|e| e.contact.pose.theta > 0.0)
         .expect("the AB-BC equilibrium");
-    assert!((ours.contact.depth - best.0).abs() < 1e-9, "{} vs {}", ours.contact.depth, best.0);
+    assert!(
+        (ours.contact.depth - best.0).abs() < 1e-9,
+        "{} vs {}",
+        ours.contact.depth,
+        best.0
+    );
     // θ_o = α − β with β the angle of PQ in the part frame (3.9).
     let theta_direct = best.1; // β = −φ, α = 0
     assert!((ours.contact.pose.theta - theta_direct).abs() < 1e-4);
@@ -52,7 +60,9 @@ fn contact_geometry_is_consistent() {
     let sp = FingerSpacing::new(0.06, 0.01).unwrap();
     for k in 0..200 {
         let t = k as f64 / 200.0;
-        let Some(c) = contact_at(part.boundary(), t, &sp) else { continue };
+        let Some(c) = contact_at(part.boundary(), t, &sp) else {
+            continue;
+        };
         // |PQ| = |A1A2| (3.8).
         assert!(((c.q - c.p).norm() - sp.distance()).abs() < 1e-9);
         // P maps to A1 = origin and Q to A2 under the pose (3.9)-(3.10).
@@ -87,7 +97,11 @@ fn a_square_settles_with_a_corner_between_the_fingers() {
         let th = e.contact.pose.theta.rem_euclid(std::f64::consts::FRAC_PI_2);
         assert!((th - std::f64::consts::FRAC_PI_4).abs() < 1e-6, "{th}");
         let expected = std::f64::consts::SQRT_2 / 2.0 - 0.25;
-        assert!((e.contact.depth - expected).abs() < 1e-9, "{}", e.contact.depth);
+        assert!(
+            (e.contact.depth - expected).abs() < 1e-9,
+            "{}",
+            e.contact.depth
+        );
     }
     assert_eq!(eq.len(), 4);
 }

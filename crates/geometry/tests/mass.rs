@@ -9,8 +9,16 @@ fn rel(a: f64, b: f64) -> f64 {
 #[test]
 fn rectangle_closed_form() {
     let (w, h, rho) = (0.3, 0.12, 7.5);
-    let p = Part::polygon(&[[1.0, 2.0], [1.0 + w, 2.0], [1.0 + w, 2.0 + h], [1.0, 2.0 + h]], rho)
-        .unwrap();
+    let p = Part::polygon(
+        &[
+            [1.0, 2.0],
+            [1.0 + w, 2.0],
+            [1.0 + w, 2.0 + h],
+            [1.0, 2.0 + h],
+        ],
+        rho,
+    )
+    .unwrap();
     let m = rho * w * h;
     assert!(rel(p.mass(), m) < 1e-12);
     assert!(rel(p.inertia(), m * (w * w + h * h) / 12.0) < 1e-12);
@@ -46,7 +54,9 @@ fn triangle_closed_form() {
     let v = [[0.1, -0.2], [0.5, 0.1], [-0.05, 0.3]];
     let p = Part::polygon(&v, 4.0).unwrap();
     let d = |i: usize, j: usize| ((v[i][0] - v[j][0]).powi(2) + (v[i][1] - v[j][1]).powi(2));
-    let area = 0.5 * ((v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1])).abs();
+    let area = 0.5
+        * ((v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1]))
+            .abs();
     let m = 4.0 * area;
     assert!(rel(p.mass(), m) < 1e-12);
     assert!(rel(p.inertia(), m * (d(0, 1) + d(1, 2) + d(2, 0)) / 36.0) < 1e-12);
@@ -56,8 +66,11 @@ fn triangle_closed_form() {
 #[test]
 fn chapter5_triangle() {
     let a = std::f64::consts::FRAC_PI_6;
-    let p = Part::polygon(&[[0.0, 0.0], [0.17, 0.0], [0.2 * a.cos(), 0.2 * a.sin()]], 200.0)
-        .unwrap();
+    let p = Part::polygon(
+        &[[0.0, 0.0], [0.17, 0.0], [0.2 * a.cos(), 0.2 * a.sin()]],
+        200.0,
+    )
+    .unwrap();
     assert!(rel(p.mass(), 1.7) < 1e-12);
     assert!((p.inertia() - 0.00373).abs() < 5e-6, "{}", p.inertia());
 }
@@ -103,19 +116,27 @@ fn arc_polygon_is_between_chord_and_disk() {
     let area = s * s + std::f64::consts::PI * s * s / 8.0;
     assert!(rel(p.mass(), area) < 1e-12, "{} vs {area}", p.mass());
     // Centroid x: (s²·s/2 + (πs²/8)(s + 4(s/2)/(3π))) / area.
-    let cx = (s * s * s / 2.0 + std::f64::consts::PI * s * s / 8.0 * (s + 2.0 * s / (3.0 * std::f64::consts::PI))) / area;
+    let cx = (s * s * s / 2.0
+        + std::f64::consts::PI * s * s / 8.0 * (s + 2.0 * s / (3.0 * std::f64::consts::PI)))
+        / area;
     assert!((p.com().x - cx).abs() < 1e-13);
 }
 
 #[test]
 fn refuses_bad_parts() {
     use graspless_geometry::GeometryError as E;
-    assert!(matches!(Part::polygon(&[[0., 0.], [1., 0.]], 1.0), Err(E::TooFewVertices(_))));
+    assert!(matches!(
+        Part::polygon(&[[0., 0.], [1., 0.]], 1.0),
+        Err(E::TooFewVertices(_))
+    ));
     assert!(matches!(
         Part::polygon(&[[0., 0.], [2., 0.], [1., 0.3], [2., 2.], [0., 2.]], 1.0),
         Err(E::NonConvex { .. })
     ));
-    assert!(matches!(Part::polygon(&[[0., 0.], [1., 0.], [2., 0.]], 1.0), Err(E::Degenerate)));
+    assert!(matches!(
+        Part::polygon(&[[0., 0.], [1., 0.], [2., 0.]], 1.0),
+        Err(E::Degenerate)
+    ));
     assert!(Part::polygon(&[[0., 0.], [1., f64::NAN], [0., 1.]], 1.0).is_err());
     assert!(Part::polygon(&[[0., 0.], [1., 0.], [0., 1.]], 0.0).is_err());
     assert!(Part::polygon(&[[0., 0.], [1., 0.], [0., 1.]], -2.0).is_err());
@@ -126,7 +147,10 @@ fn refuses_bad_parts() {
             [a.cos(), a.sin()]
         })
         .collect();
-    assert!(matches!(Part::polygon(&star, 1.0), Err(E::SelfIntersecting { .. })));
+    assert!(matches!(
+        Part::polygon(&star, 1.0),
+        Err(E::SelfIntersecting { .. })
+    ));
     // Slope thickness negative somewhere.
     assert!(matches!(
         Part::from_json_str(
@@ -137,15 +161,29 @@ fn refuses_bad_parts() {
     ));
     assert!(Part::from_json_str("{").is_err());
     assert!(Part::from_json_str(r#"{"polygon": [[0,0],[1,0],[0,1]]}"#).is_err());
-    assert!(Part::from_json_str(r#"{"disk": {"radius": 1}, "polygon": [[0,0],[1,0],[0,1]], "areal_density": 1}"#).is_err());
-    let _ = Shape::Disk { radius: 1.0, center: [0.0, 0.0] };
+    assert!(Part::from_json_str(
+        r#"{"disk": {"radius": 1}, "polygon": [[0,0],[1,0],[0,1]], "areal_density": 1}"#
+    )
+    .is_err());
+    let _ = Shape::Disk {
+        radius: 1.0,
+        center: [0.0, 0.0],
+    };
     let _ = ScalarField::Uniform(1.0);
 }
 
 #[test]
 fn clockwise_input_and_duplicates_are_normalised() {
-    let cw = Part::polygon(&[[0., 0.], [0., 1.], [0., 1.], [1., 1.], [1., 0.5], [1., 0.]], 1.0).unwrap();
+    let cw = Part::polygon(
+        &[[0., 0.], [0., 1.], [0., 1.], [1., 1.], [1., 0.5], [1., 0.]],
+        1.0,
+    )
+    .unwrap();
     let ccw = Part::polygon(&[[0., 0.], [1., 0.], [1., 1.], [0., 1.]], 1.0).unwrap();
     assert!(rel(cw.mass(), ccw.mass()) < 1e-12);
-    assert_eq!(cw.boundary().pieces().len(), 4, "collinear and duplicate vertices removed");
+    assert_eq!(
+        cw.boundary().pieces().len(),
+        4,
+        "collinear and duplicate vertices removed"
+    );
 }

@@ -8,7 +8,10 @@ use nalgebra::Vector2;
 /// Midpoint sum of −μ g ρ v̂ over an `n × n` grid covering the part's bounding box.
 fn brute_force(part: &Part, twist: &Twist2, mu: f64, g: f64, n: usize) -> Wrench2 {
     let pts = part.outline(512);
-    let (mut lo, mut hi) = (Vector2::repeat(f64::INFINITY), Vector2::repeat(f64::NEG_INFINITY));
+    let (mut lo, mut hi) = (
+        Vector2::repeat(f64::INFINITY),
+        Vector2::repeat(f64::NEG_INFINITY),
+    );
     for p in &pts {
         lo = lo.inf(p);
         hi = hi.sup(p);
@@ -52,7 +55,14 @@ fn brute_force(part: &Part, twist: &Twist2, mu: f64, g: f64, n: usize) -> Wrench
     w
 }
 
-fn assert_close(ours: Wrench2, reference: Wrench2, scale_f: f64, scale_t: f64, tol: f64, what: &str) {
+fn assert_close(
+    ours: Wrench2,
+    reference: Wrench2,
+    scale_f: f64,
+    scale_t: f64,
+    tol: f64,
+    what: &str,
+) {
     let ef = (ours.force() - reference.force()).norm() / scale_f;
     let et = (ours.torque - reference.torque).abs() / scale_t;
     assert!(
@@ -104,7 +114,11 @@ fn pure_translation_is_mu_m_g() {
         assert!((w.fx - (-0.6 * f)).abs() < 1e-12 * f, "{name}");
         assert!((w.fy - 0.8 * f).abs() < 1e-12 * f, "{name}");
         // Torque about the centre of mass vanishes by its definition.
-        assert!(w.torque.abs() < 1e-12 * f * part.radius(), "{name}: {}", w.torque);
+        assert!(
+            w.torque.abs() < 1e-12 * f * part.radius(),
+            "{name}: {}",
+            w.torque
+        );
     }
 }
 
@@ -115,7 +129,10 @@ fn pure_spin_of_a_disk() {
     for w in [2.0, -5.0] {
         let load = disk.support_load(&Twist2::new(0.0, 0.0, w), mu, g);
         let t = 2.0 / 3.0 * mu * disk.mass() * g * r;
-        assert!((load.torque + w.signum() * t).abs() < 1e-12 * t, "{load:?} vs {t}");
+        assert!(
+            (load.torque + w.signum() * t).abs() < 1e-12 * t,
+            "{load:?} vs {t}"
+        );
         assert!(load.force().norm() < 1e-12 * mu * disk.mass() * g);
     }
 }
@@ -137,7 +154,11 @@ fn matches_brute_force_with_cor_inside_and_outside() {
             let ours = part.support_load(tw, mu, g);
             let bf = brute_force(&part, tw, mu, g, 1000);
             // The grid sum itself is only ~1e-4 accurate on the edges of the part.
-            eprintln!("ERR {name} {:.2e} {:.2e}", (ours.force() - bf.force()).norm() / sf, (ours.torque - bf.torque).abs() / st);
+            eprintln!(
+                "ERR {name} {:.2e} {:.2e}",
+                (ours.force() - bf.force()).norm() / sf,
+                (ours.torque - bf.torque).abs() / st
+            );
             assert_close(ours, bf, sf, st, 2e-3, &format!("{name} {tw:?}"));
         }
     }
@@ -204,4 +225,3 @@ fn zero_and_nan_twists_do_not_panic() {
     let _ = part.support_load(&Twist2::new(f64::INFINITY, 0.0, 1e300), 0.1, 9.8);
     let _ = part.support_load(&Twist2::new(1e-300, 0.0, 1e300), 0.1, 9.8);
 }
-

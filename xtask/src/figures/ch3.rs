@@ -1,10 +1,208 @@
-//! Figures and report rows of thesis chapter 3.
+//! Figures and report rows of thesis chapter 3 (the foundation's part: Fig. 3.14, the depth
+//! function of the §3.6 triangle and its virtual edge) and the shared-geometry numbers
+//! (the chapter 5 triangle's mass properties).
 
 use super::Report;
 use crate::DynResult;
+use graspless_geometry::contact::{depth_function, equilibria};
+use graspless_geometry::{FingerSpacing, Part};
+use plotters::prelude::*;
 use std::path::Path;
 
-/// Draws this chapter's figures into `out` and appends its report rows.
-pub fn run(_out: &Path, _report: &mut Report) -> DynResult<()> {
+/// The §3.6 triangle from the shared data folder.
+pub fn ch3_triangle() -> DynResult<Part> {
+    Ok(Part::from_file(crate::figures::data_path(
+        "parts/ch3_triangle.json",
+    ))?)
+}
+
+/// Draws Fig. 3.14 and the triangle with its virtual edge; adds the report rows.
+pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
+    let part = ch3_triangle()?;
+    let spacing = FingerSpacing::new(0.06, 0.0)?;
+    let samples = depth_function(part.boundary(), &spacing, 1440);
+    let eq = equilibria(&part, &spacing);
+    let main = eq
+        .iter()
+        .filter(|e| e.contact.pose.theta > 0.0)
+        .min_by(|a, b| a.contact.depth.total_cmp(&b.contact.depth))
+        .ok_or("no equilibrium with the AB-BC virtual edge")?;
+
+    // Fig. 3.14: depth r_d against the orientation θ_o, complete pushes in blue.
+    let path = out.join("fig3_14_depth_function.svg");
+    {
+        let root = SVGBackend::new(&path, (720, 480)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                "Fig. 3.14: depth function of the triangle (x_a2 = 0.06 m)",
+                ("sans-serif", 18),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(-180.0..180.0, -0.02..0.03)?;
+        chart
+            .configure_mesh()
+            .x_desc("θ_o (deg)")
+            .y_desc("depth r_d (m)")
+            .draw()?;
+        let pts = |complete: bool| {
+            samples
+                .iter()
+                .flatten()
+                .filter(move |c| c.complete == complete)
+                .map(|c| (c.pose.theta.to_degrees(), c.depth))
+                .collect::<Vec<_>>()
+        };
+        chart
+            .draw_series(
+                pts(false)
+                    .into_iter()
+                    .map(|p| Circle::new(p, 1, RGBColor(180, 180, 180).filled())),
+            )?
+            .label("incomplete push")
+            .legend(|(x, y)| Circle::new((x, y), 3, RGBColor(180, 180, 180).filled()));
+        chart
+            .draw_series(
+                pts(true)
+                    .into_iter()
+                    .map(|p| Circle::new(p, 2, BLUE.filled())),
+            )?
+            .label("complete push (3.11)")
+            .legend(|(x, y)| Circle::new((x, y), 3, BLUE.filled()));
+        chart
+            .draw_series(eq.iter().map(|e| {
+                Cross::new(
+                    (e.contact.pose.theta.to_degrees(), e.contact.depth),
+                    6,
+                    RED.stroke_width(2),
+                )
+            }))?
+            .label("equilibrium (local minimum of depth)")
+            .legend(|(x, y)| Cross::new((x, y), 4, RED.stroke_width(2)));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+    }
+
+    // The triangle at the equilibrium, in the agent frame, with fingers and virtual edge.
+    let path = out.join("fig3_14_triangle_virtual_edge.svg");
+    {
+        let root = SVGBackend::new(&path, (520, 520)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!(
+                    "Triangle at θ_o = {:.1}°, virtual edge PQ",
+                    main.contact.pose.theta.to_degrees()
+                ),
+                ("sans-serif", 18),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(-0.06..0.1, -0.04..0.12)?;
+        chart
+            .configure_mesh()
+            .x_desc("X (m)")
+            .y_desc("Y (m)")
+            .draw()?;
+        let pose = main.contact.pose;
+        let mut outline: Vec<(f64, f64)> = part
+            .outline(3)
+            .iter()
+            .map(|p| {
+                let w = pose.transform_point(*p);
+                (w.x, w.y)
+            })
+            .collect();
+        outline.push(outline[0]);
+        chart.draw_series(LineSeries::new(outline, BLACK.stroke_width(2)))?;
+        let p = pose.transform_point(main.virtual_edge[0]);
+        let q = pose.transform_point(main.virtual_edge[1]);
+        chart
+            .draw_series(LineSeries::new(
+                [(p.x, p.y), (q.x, q.y)],
+                RED.stroke_width(2),
+            ))?
+            .label("virtual edge")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 15, y)], RED));
+        chart.draw_series([(0.0, 0.0), (0.06, 0.0)].map(|a| Circle::new(a, 5, BLUE.filled())))?;
+        chart.draw_series([Cross::new((pose.x, pose.y), 5, BLACK)])?;
+        chart.configure_series_labels().border_style(BLACK).draw()?;
+        root.present()?;
+    }
+
+    let c = &main.contact;
+    report.add(
+        "Fig. 3.14",
+        "equilibrium orientation θ_o",
+        "53 (text), 57 (caption)",
+        format!("{:.2}", c.pose.theta.to_degrees()),
+        "deg",
+        "ERRATA 6; part frame at B with x along BC; our depth minimum, golden-section refined",
+    );
+    report.add(
+        "Fig. 3.14",
+        "x_e (width at equilibrium)",
+        "0.021",
+        format!("{:.4}", c.width),
+        "m",
+        "",
+    );
+    report.add(
+        "Fig. 3.14",
+        "y_e (depth at equilibrium)",
+        "0.003",
+        format!("{:.4}", c.depth),
+        "m",
+        "ours is the exact COM-to-chord distance (checked by direct minimisation in tests); the thesis's value is likely read off its plot",
+    );
+    let others: Vec<String> = eq
+        .iter()
+        .filter(|e| !std::ptr::eq(*e, main))
+        .map(|e| {
+            format!(
+                "{:.1}° (depth {:.4} m)",
+                e.contact.pose.theta.to_degrees(),
+                e.contact.depth
+            )
+        })
+        .collect();
+    report.add(
+        "Fig. 3.14",
+        "other equilibria for x_a2 = 0.06 m",
+        "not discussed",
+        if others.is_empty() { "none".to_string() } else { others.join("; ") },
+        "",
+        "local minima of r_d(t_p) at complete pushes (3.11); the complete-push window with corner C between the fingers ends where the depth still falls, so it holds no equilibrium",
+    );
+
+    // The chapter 5 triangle (a = 0.2 m, b = 0.17 m, ∠A = π/6, ρ = 200 kg/m²).
+    let a = std::f64::consts::FRAC_PI_6;
+    let tri = Part::polygon(
+        &[[0.0, 0.0], [0.17, 0.0], [0.2 * a.cos(), 0.2 * a.sin()]],
+        200.0,
+    )?;
+    report.add(
+        "§5.3",
+        "triangle mass m",
+        "1.7",
+        format!("{:.6}", tri.mass()),
+        "kg",
+        "",
+    );
+    report.add(
+        "§5.3",
+        "triangle inertia I₀",
+        "0.00373",
+        format!("{:.6}", tri.inertia()),
+        "kg·m²",
+        "about the centre of mass, closed form m(a²+b²+c²)/36 matches to 1e-12",
+    );
     Ok(())
 }

@@ -78,6 +78,13 @@ impl Report {
     }
 }
 
+/// A path in the shared data folder `docs/data/`.
+pub fn data_path(rel: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../docs/data")
+        .join(rel)
+}
+
 /// Regenerates everything under `out`.
 pub fn run(out: &Path) -> DynResult<()> {
     std::fs::create_dir_all(out)?;
@@ -92,7 +99,10 @@ pub fn run(out: &Path) -> DynResult<()> {
         }
     }
     std::fs::write(out.join("report.md"), report.to_markdown())?;
-    std::fs::write(out.join("report.json"), serde_json::to_string_pretty(&report.rows)?)?;
+    std::fs::write(
+        out.join("report.json"),
+        serde_json::to_string_pretty(&report.rows)?,
+    )?;
     println!(
         "wrote {} report rows and figures to {}",
         report.rows.len(),

@@ -74,9 +74,9 @@ pub fn friction_and_gravity(
 ) -> Result<(f64, f64), CliError> {
     let mu = match mu {
         Some(s) => parse_number("--mu", s)?,
-        None => part.friction().ok_or_else(|| {
-            CliError::Usage("the part file gives no friction: pass --mu".into())
-        })?,
+        None => part
+            .friction()
+            .ok_or_else(|| CliError::Usage("the part file gives no friction: pass --mu".into()))?,
     };
     let g = g.map_or(Ok(9.8), |s| parse_number("--g", s))?;
     if !(mu > 0.0) {
