@@ -181,6 +181,35 @@ impl Piece {
                 };
                 (u, (self.point(u) - p).norm())
             }
+            Piece::Arc {
+                centre,
+                semi_a,
+                semi_b,
+                rotation,
+                u0,
+                u1,
+            } if semi_a == semi_b => {
+                // Circle: the nearest point is along the ray from the centre, if that angle
+                // is on the arc; otherwise an end point.
+                let d = p - centre;
+                let mut best = (u0, (self.point(u0) - p).norm());
+                let e1 = (self.point(u1) - p).norm();
+                if e1 < best.1 {
+                    best = (u1, e1);
+                }
+                if d.norm() > 0.0 {
+                    let ang = d.y.atan2(d.x) - rotation;
+                    let tau = std::f64::consts::TAU;
+                    let u = u0 + (ang - u0).rem_euclid(tau);
+                    if u <= u1 {
+                        let e = (d.norm() - semi_a).abs();
+                        if e < best.1 {
+                            best = (u, e);
+                        }
+                    }
+                }
+                best
+            }
             Piece::Arc { u0, u1, .. } => {
                 // Dense sample, then golden-section refinement around the best sample.
                 let n = 64;
@@ -263,7 +292,7 @@ impl Boundary {
             acc += p.length();
         }
         cumulative.push(acc);
-        if !(acc > 0.0) || !acc.is_finite() {
+        if acc.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) || !acc.is_finite() {
             return Err(GeometryError::Degenerate);
         }
         Ok(Self { pieces, cumulative })

@@ -143,7 +143,7 @@ impl ScalarField {
         };
         for r in &regions {
             let min = r.min_value();
-            if !(min > 0.0) {
+            if min.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 return Err(GeometryError::NonPositiveDensity { min });
             }
         }

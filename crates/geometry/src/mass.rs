@@ -23,13 +23,14 @@ pub struct MassProperties {
     pub inertia: f64,
 }
 
-/// Sub-intervals of a piece's parameter range for quadrature: arcs cut into at most π/8.
-pub(crate) fn piece_intervals(p: &Piece) -> impl Iterator<Item = (f64, f64)> {
+/// Sub-intervals of a piece's parameter range for quadrature: arcs cut into at most
+/// `max_angle` of their parameter.
+pub(crate) fn piece_intervals(p: &Piece, max_angle: f64) -> impl Iterator<Item = (f64, f64)> {
     let (u0, u1) = p.range();
     let n = if p.is_straight() {
         1
     } else {
-        (((u1 - u0) / (std::f64::consts::PI / 8.0)).ceil() as usize).max(1)
+        (((u1 - u0) / max_angle).ceil() as usize).max(1)
     };
     let h = (u1 - u0) / n as f64;
     (0..n).map(move |k| (u0 + h * k as f64, u0 + h * (k + 1) as f64))
@@ -46,7 +47,7 @@ pub fn fan_integrate(
 ) -> f64 {
     let mut total = 0.0;
     for piece in region.boundary.pieces() {
-        for (a, b) in piece_intervals(piece) {
+        for (a, b) in piece_intervals(piece, std::f64::consts::FRAC_PI_8) {
             let h = b - a;
             for (zn, zw) in rz.nodes.iter().zip(&rz.weights) {
                 let u = a + h * zn;

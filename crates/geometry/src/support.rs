@@ -11,15 +11,19 @@
 //! ray from `c` the velocity direction is constant, so the radial integral is done in closed
 //! form (the field is linear on each region), and along the boundary a Gauss rule is
 //! refined geometrically toward the point nearest to `c` (where the direction turns
-//! fastest). When `c` is far away (or for a pure translation) the integrand is smooth and a
+//! fastest). When `c` is more than five part radii away (or for a pure translation) the integrand is smooth and a
 //! plain fan rule from an interior point is exact to rounding.
 
 use crate::boundary::{cross, Piece};
 use crate::density::Region;
-use crate::mass::{fan_integrate, piece_intervals};
+use crate::mass::piece_intervals;
 use crate::quadrature::{gauss12, gauss6, gauss8};
 use graspless_core_types::{Twist2, Wrench2};
 use nalgebra::Vector2;
+
+/// The centre of rotation is the fan apex while it is within this many part radii of the
+/// centre of mass; farther away the smooth rule is used.
+const COR_FAN_RANGE: f64 = 5.0;
 
 fn perp(v: Vector2<f64>) -> Vector2<f64> {
     Vector2::new(-v.y, v.x)
@@ -42,33 +46,50 @@ pub(crate) fn friction_wrench(regions: &[Region], twist: &Twist2, scale: f64) ->
     // c = (−vy/ω, vx/ω): where v + ω × c = 0.
     let near_cor = (w != 0.0)
         .then(|| Vector2::new(-v.y / w, v.x / w))
-        .filter(|c| c.norm() <= 3.0 * scale);
+        .filter(|c| c.norm() <= COR_FAN_RANGE * scale);
     match near_cor {
         Some(c) => regions
             .iter()
             .map(|r| cor_fan(r, c, w.signum(), scale))
             .fold(Wrench2::ZERO, |a, b| a + b),
-        None => {
-            let mut total = Wrench2::ZERO;
-            for r in regions {
-                let centre = r.boundary.interior_point();
-                let dir = |p: Vector2<f64>| {
-                    let u = twist.point_velocity(p);
-                    let n = u.norm();
-                    if n > 0.0 {
-                        u / n
-                    } else {
-                        Vector2::zeros()
+        None => regions
+            .iter()
+            .map(|r| smooth_fan(r, twist))
+            .fold(Wrench2::ZERO, |a, b| a + b),
+    }
+}
+
+/// The plain fan rule from an interior point, for a centre of rotation far away (or a pure
+/// translation): the direction field is smooth over the part. One pass for all three
+/// components.
+fn smooth_fan(region: &Region, twist: &Twist2) -> Wrench2 {
+    let centre = region.boundary.interior_point();
+    let (rs, rz) = (gauss8(), gauss8());
+    let mut w = Wrench2::ZERO;
+    for piece in region.boundary.pieces() {
+        for (a, b) in piece_intervals(piece, std::f64::consts::FRAC_PI_4) {
+            let h = b - a;
+            for (zn, zw) in rz.nodes.iter().zip(&rz.weights) {
+                let u = a + h * zn;
+                let d = piece.point(u) - centre;
+                let jac = cross(d, piece.derivative(u));
+                if jac == 0.0 {
+                    continue;
+                }
+                for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
+                    let p = centre + d * *sn;
+                    let v = twist.point_velocity(p);
+                    let n = v.norm();
+                    if n == 0.0 {
+                        continue;
                     }
-                };
-                let fx = fan_integrate(r, centre, gauss8(), gauss8(), |p| -dir(p).x);
-                let fy = fan_integrate(r, centre, gauss8(), gauss8(), |p| -dir(p).y);
-                let t = fan_integrate(r, centre, gauss8(), gauss8(), |p| -cross(p, dir(p)));
-                total += Wrench2::new(fx, fy, t);
+                    let k = -(zw * h * jac * sw * sn * region.value(p)) / n;
+                    w += Wrench2::new(v.x * k, v.y * k, cross(p, v) * k);
+                }
             }
-            total
         }
     }
+    w
 }
 
 /// The fan from the centre of rotation `c` over one region; `sign` is the sign of ω.
@@ -97,7 +118,7 @@ fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
             // r × û with r = c + s d; d × û = sign |d|.
             t -= (cross(c, uhat) * m0 + sign * dn * m1) * jac * wt;
         };
-        for (a, b) in piece_intervals(piece) {
+        for (a, b) in piece_intervals(piece, std::f64::consts::FRAC_PI_8) {
             for (lo, hi, rule) in graded(a, b, u_star, h, piece, scale) {
                 let len = hi - lo;
                 for (zn, zw) in rule.nodes.iter().zip(&rule.weights) {

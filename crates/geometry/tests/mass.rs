@@ -53,7 +53,7 @@ fn ellipse_closed_form() {
 fn triangle_closed_form() {
     let v = [[0.1, -0.2], [0.5, 0.1], [-0.05, 0.3]];
     let p = Part::polygon(&v, 4.0).unwrap();
-    let d = |i: usize, j: usize| ((v[i][0] - v[j][0]).powi(2) + (v[i][1] - v[j][1]).powi(2));
+    let d = |i: usize, j: usize| (v[i][0] - v[j][0]).powi(2) + (v[i][1] - v[j][1]).powi(2);
     let area = 0.5
         * ((v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1]))
             .abs();

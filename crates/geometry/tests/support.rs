@@ -19,7 +19,7 @@ fn brute_force(part: &Part, twist: &Twist2, mu: f64, g: f64, n: usize) -> Wrench
     let h = (hi - lo) / n as f64;
     let da = h.x * h.y;
     let mut w = Wrench2::ZERO;
-    let mut add = |p: Vector2<f64>, da: f64, w: &mut Wrench2| {
+    let add = |p: Vector2<f64>, da: f64, w: &mut Wrench2| {
         let v = twist.point_velocity(p);
         let vn = v.norm();
         if vn > 0.0 {
@@ -224,4 +224,45 @@ fn zero_and_nan_twists_do_not_panic() {
     assert!(w.fx.is_nan());
     let _ = part.support_load(&Twist2::new(f64::INFINITY, 0.0, 1e300), 0.1, 9.8);
     let _ = part.support_load(&Twist2::new(1e-300, 0.0, 1e300), 0.1, 9.8);
+}
+
+/// Both quadratures (apex at the centre of rotation, used up to five part radii, and the
+/// smooth rule beyond) match a 40 × 40-point reference wherever the centre of rotation is
+/// outside the part (where that reference is converged), on both sides of the hand-over.
+#[test]
+fn quadratures_match_a_converged_reference_outside() {
+    use graspless_geometry::boundary::cross;
+    use graspless_geometry::mass::fan_integrate;
+    use graspless_geometry::quadrature::GaussRule;
+    let r40 = GaussRule::new(40);
+    for (name, part) in test_parts() {
+        for dir in [0.0f64, 1.0, 2.5, 4.0] {
+            for k in [2.0, 3.0, 4.99, 5.01, 8.0, 50.0] {
+                let c = Vector2::new(dir.cos(), dir.sin()) * (k * part.radius());
+                let tw = Twist2::new(c.y, -c.x, 1.0);
+                let ours = part.support_load(&tw, 1.0, 1.0);
+                let dir_at = |p: Vector2<f64>| {
+                    let u = tw.point_velocity(p);
+                    u / u.norm()
+                };
+                let mut reference = Wrench2::ZERO;
+                for reg in part.regions() {
+                    let a = reg.boundary.interior_point();
+                    reference += Wrench2::new(
+                        fan_integrate(reg, a, &r40, &r40, |p| -dir_at(p).x),
+                        fan_integrate(reg, a, &r40, &r40, |p| -dir_at(p).y),
+                        fan_integrate(reg, a, &r40, &r40, |p| -cross(p, dir_at(p))),
+                    );
+                }
+                assert_close(
+                    ours,
+                    reference,
+                    part.mass(),
+                    part.mass() * part.radius(),
+                    1e-12,
+                    &format!("{name} dir {dir} k {k}"),
+                );
+            }
+        }
+    }
 }
