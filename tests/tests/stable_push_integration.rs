@@ -41,7 +41,8 @@ fn rk4(m: Motion, prims: &PushPrimitives, q0: [f64; 3], duration: f64) -> [f64; 
     let n = ((w * duration / 1e-3).ceil() as usize).clamp(1000, 50_000);
     let h = duration / n as f64;
     let mut q = q0;
-    let add = |q: [f64; 3], k: [f64; 3], s: f64| [q[0] + s * k[0], q[1] + s * k[1], q[2] + s * k[2]];
+    let add =
+        |q: [f64; 3], k: [f64; 3], s: f64| [q[0] + s * k[0], q[1] + s * k[1], q[2] + s * k[2]];
     for _ in 0..n {
         let k1 = field(m, r, w, v, q);
         let k2 = field(m, r, w, v, add(q, k1, h / 2.0));
@@ -183,7 +184,9 @@ fn thesis_first_example_5_0_3pi2() {
     assert!((rpr.amounts[0] - alpha).abs() < 1e-12);
     assert!((rpr.amounts[1] - 37f64.sqrt()).abs() < 1e-12);
     assert!((rpr.amounts[2] - (1.5 * PI - alpha + 2.0 * PI)).abs() < 1e-12);
-    assert_eq!(p.switching_times, vec![1.0, 1.0 + 1.5 * PI]);
+    assert_eq!(p.switching_times.len(), 2);
+    assert!((p.switching_times[0] - 1.0).abs() < 1e-12);
+    assert!((p.switching_times[1] - (1.0 + 1.5 * PI)).abs() < 1e-12);
     assert!(p.switch_poses[0].distance(&Pose2::new(0.0, 1.0, 0.0)) < 1e-12);
     assert_reaches(&p, &goal);
     let rpr_plan = plan_family(&Pose2::IDENTITY, &goal, &PushPrimitives::UNIT, Family::Rpr)
@@ -200,9 +203,11 @@ fn thesis_second_example_5_5_pi2() {
     assert_eq!(p.sequence, "RPR");
     assert_eq!(p.candidates.len(), 1);
     assert!(p.candidate(Family::Prp).is_none());
-    assert!(plan_family(&Pose2::IDENTITY, &goal, &PushPrimitives::UNIT, Family::Prp)
-        .unwrap()
-        .is_none());
+    assert!(
+        plan_family(&Pose2::IDENTITY, &goal, &PushPrimitives::UNIT, Family::Prp)
+            .unwrap()
+            .is_none()
+    );
     assert_reaches(&p, &goal);
 }
 
@@ -222,6 +227,51 @@ fn thesis_experiment() {
     assert_eq!(q.sequence, "RPR");
     assert!((q.total_time - p.total_time).abs() < 1e-12);
     assert_reaches(&q, &goal_m);
+}
+
+/// Theorem 2.5 (a)/(b) as printed (r = 1, start at the origin) decides when PRP exists, and
+/// its first push is the circle centre of eqs. (2.41)–(2.42): y_cl = y_D − tan(θ_f/2) for
+/// θ_f ∈ (0, π), y_cu = y_D + tan(π − θ_f/2) for θ_f ∈ (π, 2π) (ERRATA 4); the last push is
+/// the square root of ERRATA 2.
+#[test]
+fn prp_region_is_theorem_2_5() {
+    let mut seen = (0, 0);
+    for i in 0..41 {
+        for j in 0..41 {
+            for k in 1..24 {
+                let (x, y) = (-6.0 + 0.3 * i as f64, -6.0 + 0.3 * j as f64);
+                let th = 2.0 * PI * k as f64 / 24.0;
+                if (th - PI).abs() < 1e-9 {
+                    continue;
+                }
+                let y_d = y + th.cos() / th.sin() * x;
+                let (centre, reachable) = if th < PI {
+                    let y_cl = y_d - (th / 2.0).tan();
+                    (y_cl, y_cl >= 0.0 && x <= -1.0 + th.cos())
+                } else {
+                    let y_cu = y_d + (PI - th / 2.0).tan();
+                    (y_cu, y_cu >= 0.0 && x >= -1.0 + th.cos())
+                };
+                let p = unit(Pose2::new(x, y, th));
+                let prp = p.candidate(Family::Prp);
+                // Skip goals on the region's boundary (within rounding).
+                let margin = centre.abs().min((x + 1.0 - th.cos()).abs());
+                if margin < 1e-9 {
+                    continue;
+                }
+                assert_eq!(prp.is_some(), reachable, "goal ({x}, {y}, {th})");
+                if let Some(c) = prp {
+                    seen.0 += 1;
+                    assert!((c.amounts[0] - centre).abs() < 1e-9);
+                    let last = (x - th.cos() + 1.0).hypot(y - centre - th.sin());
+                    assert!((c.amounts[2] - last).abs() < 1e-9);
+                } else {
+                    seen.1 += 1;
+                }
+            }
+        }
+    }
+    assert!(seen.0 > 1000 && seen.1 > 1000, "{seen:?}");
 }
 
 /// Theorem 2.5's cases (c) and (d) and the other degenerate forms, in a general start frame.
@@ -249,6 +299,16 @@ fn degenerate_forms_from_a_general_start() {
     assert_eq!(e.pose_at(3.0), start);
 }
 
+/// The referee is sharp: a plan with one duration off by 1e-7 s misses the goal.
+#[test]
+fn referee_rejects_a_perturbed_plan() {
+    let goal = Pose2::new(5.0, 5.0, PI / 2.0);
+    let mut p = unit(goal);
+    p.segments[1].duration += 1e-7;
+    let q = integrate(&p).last().copied().unwrap();
+    assert!((q[0] - goal.x).hypot(q[1] - goal.y) > 10.0 * GOAL_TOL);
+}
+
 #[test]
 fn typed_errors() {
     let g = Pose2::new(1.0, 1.0, 1.0);
@@ -262,13 +322,21 @@ fn typed_errors() {
         Err(StablePushError::Goal(_))
     ));
     for (r, w, v) in [(0.0, 1.0, 1.0), (1.0, -1.0, 1.0), (1.0, 1.0, f64::NAN)] {
-        let p = PushPrimitives { radius: r, omega: w, speed: v };
+        let p = PushPrimitives {
+            radius: r,
+            omega: w,
+            speed: v,
+        };
         assert!(matches!(
             plan(&Pose2::IDENTITY, &g, &p),
             Err(StablePushError::Primitives(_))
         ));
     }
-    let tiny = PushPrimitives { radius: 1.0, omega: 1.0, speed: 1e-320 };
+    let tiny = PushPrimitives {
+        radius: 1.0,
+        omega: 1.0,
+        speed: 1e-320,
+    };
     assert!(matches!(
         plan(&Pose2::IDENTITY, &Pose2::new(0.0, 1e10, 0.0), &tiny),
         Err(StablePushError::Overflow(_))

@@ -44,5 +44,33 @@
 //! assert!(q.candidates.iter().all(|c| c.total_time >= q.total_time));
 //! # Ok::<(), graspless_quasistatic_push::stable_push::StablePushError>(())
 //! ```
+//!
+//! Errors ([`stable_push::StablePushError`]) are only for invalid input: non-finite poses,
+//! non-positive r, ω, v, or a plan that overflows `f64`. A goal equal to the start is the
+//! empty plan.
+//!
+//! ### Are the primitives stable pushes?
+//!
+//! The thesis assumes the part sticks to the pusher. [`stable_push::StabilityCheck`] tests
+//! it: the wrench the pusher must supply against the support friction of the motion
+//! (from `graspless_geometry::Part::support_load`) must lie strictly inside the friction
+//! cone of wrenches of the flat contact edge.
+//!
+//! ```
+//! use graspless_geometry::Part;
+//! use graspless_quasistatic_push::stable_push::{PusherEdge, StabilityCheck, Support};
+//! use nalgebra::Vector2;
+//!
+//! // A 1 m square pushed on its whole bottom edge with μ_c = 1.
+//! let part = Part::polygon(&[[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]], 1.0).unwrap();
+//! let edge = PusherEdge::new(&part, Vector2::new(-0.5, -0.5), Vector2::new(0.5, -0.5), 1.0)?;
+//! let check = StabilityCheck::new(&part, edge, Support::Weight { friction: 0.3, gravity: 9.8 })?;
+//! assert!(check.push().stable);
+//! let radii = check.stable_radii(0.01, 100.0, 60)?;
+//! let r_min = radii.min_stable_radius().unwrap();
+//! assert!(r_min > 0.1 && r_min < 0.5 && radii.intervals[0].open_above);
+//! assert!(!check.rotation(0.05).stable); // turning about a point inside the part
+//! # Ok::<(), graspless_quasistatic_push::stable_push::StablePushError>(())
+//! ```
 
 pub mod stable_push;

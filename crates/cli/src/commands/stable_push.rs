@@ -1,6 +1,8 @@
 //! `graspless stable-push`: the time-optimal R/P plan (thesis ch. 2).
 
+use crate::args::{parse_number, parse_pose, parse_pose_or_identity};
 use crate::error::CliError;
+use graspless_quasistatic_push::stable_push::{plan, PushPrimitives};
 
 /// Arguments of `graspless stable-push`.
 #[derive(Debug, clap::Args)]
@@ -22,7 +24,56 @@ pub struct Args {
     pub speed: Option<String>,
 }
 
-/// Runs the command (filled in by the stable-push issue).
-pub fn run(_args: &Args) -> Result<serde_json::Value, CliError> {
-    Err(CliError::Method("stable-push is not implemented yet".into()))
+/// Runs the command: the plan as JSON — `sequence` (`"PRP"`), `family`, `segments` (each
+/// with `motion`, `duration`, `start_time`, `start`, `end`, `rotation`, `travel`),
+/// `switching_times`, `switch_poses`, `total_time`, `final_pose`, `goal_error` and
+/// `candidates` (each with `family`, `sequence`, `durations`, `amounts`, `total_time`).
+pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
+    let goal = parse_pose("--goal", &args.goal)?;
+    let start = parse_pose_or_identity("--start", args.start.as_deref())?;
+    let number = |what: &str, s: &Option<String>| -> Result<f64, CliError> {
+        s.as_deref().map_or(Ok(1.0), |s| parse_number(what, s))
+    };
+    let primitives = PushPrimitives {
+        radius: number("--radius", &args.radius)?,
+        omega: number("--omega", &args.omega)?,
+        speed: number("--speed", &args.speed)?,
+    };
+    let p = plan(&start, &goal, &primitives).map_err(|e| CliError::Method(e.to_string()))?;
+    serde_json::to_value(&p)
+        .map_err(|e| CliError::Method(format!("cannot serialise the plan: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(goal: &str) -> Args {
+        Args {
+            goal: goal.into(),
+            start: None,
+            radius: None,
+            omega: None,
+            speed: None,
+        }
+    }
+
+    #[test]
+    fn thesis_first_example() {
+        let v = run(&args("5,0,4.71238898038469")).unwrap();
+        assert_eq!(v["sequence"], "PRP");
+        assert_eq!(v["segments"][1]["motion"], "R");
+        assert!((v["total_time"].as_f64().unwrap() - 11.712).abs() < 1e-3);
+        assert_eq!(v["candidates"][0]["sequence"], "RPR");
+        assert!(v["final_pose"]["x"].as_f64().is_some());
+    }
+
+    #[test]
+    fn refuses_bad_primitives() {
+        let mut a = args("1,1,1");
+        a.radius = Some("-1".into());
+        assert!(matches!(run(&a), Err(CliError::Method(_))));
+        a.radius = Some("x".into());
+        assert!(matches!(run(&a), Err(CliError::Usage(_))));
+    }
 }

@@ -4,7 +4,7 @@
 //! This is the model the planner uses; it never calls the planner.
 
 use super::StablePushError;
-use graspless_core_types::{Positive, Pose2, Twist2};
+use graspless_core_types::{Pose2, Positive, Twist2};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -210,8 +210,7 @@ pub(crate) fn pose_along(
     segments: &[Segment],
     t: f64,
 ) -> Pose2 {
-    // `!(t > 0)` also catches NaN.
-    if !(t > 0.0) || segments.is_empty() {
+    if t.is_nan() || t <= 0.0 || segments.is_empty() {
         return *start;
     }
     for seg in segments {
@@ -405,11 +404,11 @@ mod tests {
         assert!(PushPrimitives::new(0.0, 1.0, 1.0).is_err());
         assert!(PushPrimitives::new(1.0, -1.0, 1.0).is_err());
         assert!(PushPrimitives::new(1.0, 1.0, f64::NAN).is_err());
-        let bad = SwitchedTrajectory::new(
-            Pose2::IDENTITY,
-            PushPrimitives::UNIT,
-            &[(Motion::P, -1.0)],
-        );
-        assert!(matches!(bad, Err(StablePushError::Duration { index: 0, .. })));
+        let bad =
+            SwitchedTrajectory::new(Pose2::IDENTITY, PushPrimitives::UNIT, &[(Motion::P, -1.0)]);
+        assert!(matches!(
+            bad,
+            Err(StablePushError::Duration { index: 0, .. })
+        ));
     }
 }

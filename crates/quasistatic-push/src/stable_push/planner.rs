@@ -83,9 +83,7 @@ pub struct Sequence {
 
 impl Sequence {
     /// The empty sequence.
-    pub const EMPTY: Sequence = Sequence {
-        motions: [None; 3],
-    };
+    pub const EMPTY: Sequence = Sequence { motions: [None; 3] };
 
     fn push(&mut self, m: Motion) {
         if let Some(slot) = self.motions.iter_mut().find(|s| s.is_none()) {
@@ -138,9 +136,7 @@ impl std::str::FromStr for Sequence {
 
 impl PartialEq<&str> for Sequence {
     fn eq(&self, other: &&str) -> bool {
-        self.motions()
-            .map(Motion::letter)
-            .eq(other.chars())
+        self.motions().map(Motion::letter).eq(other.chars())
     }
 }
 
@@ -258,10 +254,10 @@ struct Relative {
 
 fn snap_angle(a: f64) -> f64 {
     let a = wrap_two_pi(a);
-    if a > TAU - ANGLE_TOLERANCE || a < ANGLE_TOLERANCE {
-        0.0
-    } else {
+    if (ANGLE_TOLERANCE..=TAU - ANGLE_TOLERANCE).contains(&a) {
         a
+    } else {
+        0.0
     }
 }
 
@@ -370,15 +366,15 @@ fn build(
     let mut t = 0.0;
     if let Some(c) = chosen {
         let motions = c.family.motions();
-        for i in 0..3 {
-            if c.durations[i] > 0.0 {
+        for (&motion, &duration) in motions.iter().zip(&c.durations) {
+            if duration > 0.0 {
                 if !segments.is_empty() {
                     switching_times.push(t);
                     switch_poses.push(pose);
                 }
-                let seg = Segment::new(p, motions[i], pose, t, c.durations[i]);
+                let seg = Segment::new(p, motion, pose, t, duration);
                 pose = seg.end;
-                t += c.durations[i];
+                t += duration;
                 segments.push(seg);
             }
         }
