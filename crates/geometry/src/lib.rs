@@ -59,9 +59,7 @@ pub use contact::{Equilibrium, FingerSpacing, TwoPointContact};
 pub use density::{Region, ScalarField};
 pub use error::GeometryError;
 pub use mass::MassProperties;
-pub use part::{
-    DiskSpec, EllipseSpec, Part, PartSpec, SupportPressure, Thickness, ThicknessProfile,
-};
+pub use part::{DiskSpec, EllipseSpec, Part, PartSpec, SupportPressure, Thickness};
 pub use shape::{ArcEdge, Shape};
 
 /// Convex hull of a point cloud (parry2d), counter-clockwise; for building test parts.

@@ -36,6 +36,32 @@ pub(crate) fn piece_intervals(p: &Piece, max_angle: f64) -> impl Iterator<Item =
     (0..n).map(move |k| (u0 + h * k as f64, u0 + h * (k + 1) as f64))
 }
 
+/// Visits the boundary nodes of the fan from `centre`: for each Gauss node of rule `rz` on
+/// each piece (arcs cut to at most `max_angle`), calls `f(d, w)` with `d = γ(z) − centre`
+/// and `w` the node's weight times the Jacobian `d × γ'(z)`, so that
+/// `∫ g dA = Σ w ∫₀¹ g(centre + s d) s ds`.
+pub(crate) fn for_each_fan_ray(
+    region: &Region,
+    centre: Vector2<f64>,
+    rz: &GaussRule,
+    max_angle: f64,
+    mut f: impl FnMut(Vector2<f64>, f64),
+) {
+    for piece in region.boundary.pieces() {
+        for (a, b) in piece_intervals(piece, max_angle) {
+            let h = b - a;
+            for (zn, zw) in rz.nodes.iter().zip(&rz.weights) {
+                let u = a + h * zn;
+                let d = piece.point(u) - centre;
+                let jac = cross(d, piece.derivative(u));
+                if jac != 0.0 {
+                    f(d, zw * h * jac);
+                }
+            }
+        }
+    }
+}
+
 /// ∫ f(p) ρ(p) dA over `region` by the fan from `centre`, with radial rule `rs` and
 /// boundary rule `rz`.
 pub fn fan_integrate(
@@ -46,25 +72,14 @@ pub fn fan_integrate(
     mut f: impl FnMut(Vector2<f64>) -> f64,
 ) -> f64 {
     let mut total = 0.0;
-    for piece in region.boundary.pieces() {
-        for (a, b) in piece_intervals(piece, std::f64::consts::FRAC_PI_8) {
-            let h = b - a;
-            for (zn, zw) in rz.nodes.iter().zip(&rz.weights) {
-                let u = a + h * zn;
-                let d = piece.point(u) - centre;
-                let jac = cross(d, piece.derivative(u));
-                if jac == 0.0 {
-                    continue;
-                }
-                let mut inner = 0.0;
-                for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
-                    let p = centre + d * *sn;
-                    inner += sw * f(p) * region.value(p) * sn;
-                }
-                total += zw * h * jac * inner;
-            }
+    for_each_fan_ray(region, centre, rz, std::f64::consts::FRAC_PI_8, |d, w| {
+        let mut inner = 0.0;
+        for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
+            let p = centre + d * *sn;
+            inner += sw * f(p) * region.value(p) * sn;
         }
-    }
+        total += w * inner;
+    });
     total
 }
 

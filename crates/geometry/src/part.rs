@@ -11,38 +11,15 @@ use graspless_core_types::{ensure_finite, Positive, Twist2, Wrench2};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-/// Thickness of a plate part: a constant or a profile.
+/// Thickness of a plate part: a constant, or a step or linear profile (metres, file
+/// coordinates), written as `{"step": {...}}` or `{"linear": {...}}` like a [`ScalarField`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Thickness {
     /// Uniform thickness (m).
     Constant(f64),
-    /// A step or linear profile (m).
-    Profile(ThicknessProfile),
-}
-
-/// A non-uniform thickness profile (file coordinates).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ThicknessProfile {
-    /// `below` where `normal · p < offset`, `above` elsewhere.
-    Step {
-        /// Normal of the step line.
-        normal: [f64; 2],
-        /// Offset of the line along the normal.
-        offset: f64,
-        /// Thickness on the `normal · p < offset` side (m).
-        below: f64,
-        /// Thickness on the other side (m).
-        above: f64,
-    },
-    /// `at_origin + gradient · p`.
-    Linear {
-        /// Thickness at the file origin (m).
-        at_origin: f64,
-        /// Gradient (m/m).
-        gradient: [f64; 2],
-    },
+    /// A thickness field (m).
+    Profile(ScalarField),
 }
 
 /// The part file's JSON form (see `docs/data-formats.md`). Exactly one of `polygon`,
@@ -169,24 +146,7 @@ impl PartSpec {
                     Thickness::Constant(t) => {
                         ScalarField::Uniform(Positive::named("thickness", t)?.get())
                     }
-                    Thickness::Profile(ThicknessProfile::Step {
-                        normal,
-                        offset,
-                        below,
-                        above,
-                    }) => ScalarField::Step {
-                        normal,
-                        offset,
-                        below: Positive::named("thickness below", below)?.get(),
-                        above: Positive::named("thickness above", above)?.get(),
-                    },
-                    Thickness::Profile(ThicknessProfile::Linear {
-                        at_origin,
-                        gradient,
-                    }) => ScalarField::Linear {
-                        at_origin,
-                        gradient,
-                    },
+                    Thickness::Profile(f) => f,
                 };
                 Ok(field.scaled(rho_v))
             }

@@ -16,7 +16,7 @@
 
 use crate::boundary::{cross, Piece};
 use crate::density::Region;
-use crate::mass::piece_intervals;
+use crate::mass::{for_each_fan_ray, piece_intervals};
 use crate::quadrature::{gauss12, gauss6, gauss8};
 use graspless_core_types::{Twist2, Wrench2};
 use nalgebra::Vector2;
@@ -64,31 +64,25 @@ pub(crate) fn friction_wrench(regions: &[Region], twist: &Twist2, scale: f64) ->
 /// components.
 fn smooth_fan(region: &Region, twist: &Twist2) -> Wrench2 {
     let centre = region.boundary.interior_point();
-    let (rs, rz) = (gauss8(), gauss8());
+    let rs = gauss8();
     let mut w = Wrench2::ZERO;
-    for piece in region.boundary.pieces() {
-        for (a, b) in piece_intervals(piece, std::f64::consts::FRAC_PI_4) {
-            let h = b - a;
-            for (zn, zw) in rz.nodes.iter().zip(&rz.weights) {
-                let u = a + h * zn;
-                let d = piece.point(u) - centre;
-                let jac = cross(d, piece.derivative(u));
-                if jac == 0.0 {
-                    continue;
-                }
-                for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
-                    let p = centre + d * *sn;
-                    let v = twist.point_velocity(p);
-                    let n = v.norm();
-                    if n == 0.0 {
-                        continue;
-                    }
-                    let k = -(zw * h * jac * sw * sn * region.value(p)) / n;
+    for_each_fan_ray(
+        region,
+        centre,
+        gauss8(),
+        std::f64::consts::FRAC_PI_4,
+        |d, wz| {
+            for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
+                let p = centre + d * *sn;
+                let v = twist.point_velocity(p);
+                let n = v.norm();
+                if n > 0.0 {
+                    let k = -(wz * sw * sn * region.value(p)) / n;
                     w += Wrench2::new(v.x * k, v.y * k, cross(p, v) * k);
                 }
             }
-        }
-    }
+        },
+    );
     w
 }
 
