@@ -24,6 +24,10 @@ pub trait SlidingBody {
     /// ∫∫ r ρ dA (kg·m): the first radial moment of the mass about the centre of mass, which
     /// sets the friction torque of a spin in place (eq. 4.64 with ERRATA 9).
     fn radial_moment(&self) -> f64;
+    /// The second moments `[∫∫ ρ x² dA, ∫∫ ρ x y dA, ∫∫ ρ y² dA]` about the centre of mass in
+    /// the body frame (kg·m²); their trace is I₀ (A.6)–(A.8). They set how fast a spin decays
+    /// during a fast translation (used for initial guesses only).
+    fn second_moments(&self) -> [f64; 3];
 }
 
 impl SlidingBody for Part {
@@ -38,6 +42,13 @@ impl SlidingBody for Part {
     }
     fn radial_moment(&self) -> f64 {
         self.integrate(|p| p.norm())
+    }
+    fn second_moments(&self) -> [f64; 3] {
+        [
+            self.integrate(|p| p.x * p.x),
+            self.integrate(|p| p.x * p.y),
+            self.integrate(|p| p.y * p.y),
+        ]
     }
 }
 
@@ -86,6 +97,8 @@ pub struct MassProperties {
     pub gyration_radius: f64,
     /// Mean contact radius r̄ = ∫∫ r ρ dA / m (m).
     pub mean_radius: f64,
+    /// `[∫∫ ρ x², ∫∫ ρ x y, ∫∫ ρ y²]` about the COM, body frame (kg·m²).
+    pub second_moments: [f64; 3],
 }
 
 impl MassProperties {
@@ -106,11 +119,19 @@ impl MassProperties {
         if !(r.is_finite() && r > 0.0) {
             return Err(bad("radial moment", r));
         }
+        let j = body.second_moments();
+        if !(j[0].is_finite() && j[1].is_finite() && j[2].is_finite() && j[0] >= 0.0 && j[2] >= 0.0)
+        {
+            return Err(SlidingError::InvalidBody(format!(
+                "second moments must be finite, got {j:?}"
+            )));
+        }
         Ok(Self {
             mass: m,
             inertia: i,
             gyration_radius: (i / m).sqrt(),
             mean_radius: r / m,
+            second_moments: j,
         })
     }
 }

@@ -202,6 +202,12 @@ pub struct SlideState {
     pub velocity: Twist2,
     /// Whether the part has already stopped.
     pub stopped: bool,
+    /// Time elapsed since the stop (s; 0 while moving).
+    pub overrun: f64,
+    /// Past the stop, the velocity the final motion would have if its deceleration went on
+    /// through zero (pointing backwards, growing linearly with [`SlideState::overrun`]); a
+    /// smooth continuation for the fixed-time shooting of §4.2. Zero while moving.
+    pub overrun_velocity: Twist2,
 }
 
 /// The final pose of a slide and its derivative with respect to the release velocity.
@@ -234,7 +240,6 @@ struct Scales {
 struct RunEnd<const N: usize> {
     y: [f64; N],
     f: [f64; N],
-    stopped: bool,
     stats: IntegrationStats,
 }
 
@@ -364,7 +369,11 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
     }
 
     /// The pose at rest and the travel time, without a trajectory (the planner's shot).
-    pub fn final_pose(&self, start: &Pose2, velocity: &Twist2) -> Result<(Pose2, f64), SlidingError> {
+    pub fn final_pose(
+        &self,
+        start: &Pose2,
+        velocity: &Twist2,
+    ) -> Result<(Pose2, f64), SlidingError> {
         let (sc, y0) = self.prepare(start, velocity)?;
         let Some(sc) = sc else {
             return Ok((*start, 0.0));
@@ -391,6 +400,8 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
                 pose: *start,
                 velocity: Twist2::ZERO,
                 stopped: true,
+                overrun: time.max(0.0),
+                overrun_velocity: Twist2::ZERO,
             });
         };
         if time <= 0.0 {
@@ -399,6 +410,8 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
                 pose: *start,
                 velocity: *velocity,
                 stopped: false,
+                overrun: 0.0,
+                overrun_velocity: Twist2::ZERO,
             });
         }
         let target = time / sc.time;
@@ -419,6 +432,8 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
                 pose: s.pose,
                 velocity: s.velocity,
                 stopped: false,
+                overrun: 0.0,
+                overrun_velocity: Twist2::ZERO,
             });
         }
         // Inside the analytic closing (or after the stop): constant deceleration.
@@ -426,11 +441,22 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
         let c = self.sample(&sc, &end.y);
         let remaining = (t_f - c.time).max(0.0);
         if time >= t_f || remaining == 0.0 {
+            let back = if remaining > 0.0 {
+                (t_f - time) / remaining
+            } else {
+                0.0
+            };
             return Ok(SlideState {
                 time,
                 pose: pose_f,
                 velocity: Twist2::ZERO,
                 stopped: true,
+                overrun: (time - t_f).max(0.0),
+                overrun_velocity: Twist2::new(
+                    c.velocity.vx * back,
+                    c.velocity.vy * back,
+                    c.velocity.omega * back,
+                ),
             });
         }
         let left = (t_f - time) / remaining; // fraction of the closing speed left
@@ -449,6 +475,8 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
                 c.velocity.omega * left,
             ),
             stopped: false,
+            overrun: 0.0,
+            overrun_velocity: Twist2::ZERO,
         })
     }
 
@@ -540,22 +568,23 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
         let end = self.run(&sc, y, |_, _, _| false)?;
         let (p0, t0) = self.close(&sc, &end.y[..M], &end.f[..M]);
         check_finite_pose(&p0)?;
-        let mut jac = [[0.0; 3]; 3];
-        for j in 0..3 {
+        // Column j: the pose at rest of member j + 1, differenced against the nominal.
+        let column = |j: usize| {
             let o = (j + 1) * M;
             let (pj, _) = self.close(&sc, &end.y[o..o + M], &end.f[o..o + M]);
             let step = if j == 2 { dq / k } else { dq };
-            let d = [
+            [
                 (pj.x - p0.x) / step,
                 (pj.y - p0.y) / step,
                 (pj.theta - p0.theta) / step,
-            ];
-            for (i, di) in d.iter().enumerate() {
-                jac[i][j] = *di;
-            }
-        }
+            ]
+        };
+        let cols = [column(0), column(1), column(2)];
+        let jac: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| cols[j][i]));
         if jac.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(SlidingError::Quantity("the slide's Jacobian is not finite".into()));
+            return Err(SlidingError::Quantity(
+                "the slide's Jacobian is not finite".into(),
+            ));
         }
         Ok(SlideSensitivity {
             final_pose: p0,
@@ -683,64 +712,55 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
             .fixed_step
             .unwrap_or(0.05 * (self.settings.tolerance / 1e-10).powf(0.2));
         let h_max = 4.0;
-        let mut stopped = false;
-        for _ in 0..self.settings.max_steps {
-            if y[LN_S] <= ln_stop {
-                stopped = true;
-                break;
+        let mut budget = self.settings.max_steps;
+        while y[LN_S] > ln_stop {
+            if budget == 0 || !(h > 1e-12) {
+                // A dissipative load keeps every scaled equation bounded, so neither can
+                // happen short of a load that does not brake the part.
+                return Err(SlidingError::DidNotStop {
+                    max_steps: self.settings.max_steps,
+                });
             }
-            let out = ode.step(&y, &f, h);
+            budget -= 1;
+            // Goal-oriented error weights: an error δ in the direction or in ln s moves the
+            // rest of the slide by about σ δ in time and σ² δ in place, so late in the slide
+            // (σ small) they may grow as 1/σ, up to a relative 1e-6.
+            let sigma = y[LN_S].exp();
+            let loose = (1.0 / sigma).min((1e-6 / self.settings.tolerance).max(1.0));
+            // The scaled angle kθ/L is measured in units of L/k rad; weight it so the
+            // orientation is as accurate in radians as the position is in metres.
+            let w_angle = (self.props.gyration_radius / sc.length).clamp(1e-3, 1.0);
+            let weight = [1.0, 1.0, w_angle, loose, loose, loose, loose, 1.0];
+            let out = ode.step(&y, &f, h, &weight);
             if let Some(e) = nonfinite(&bad) {
                 return Err(e);
             }
-            let accept = self.settings.fixed_step.is_some() || out.err <= 1.0;
-            if accept {
-                let mut y_new = out.y_new;
-                for m in 0..members {
-                    let o = m * M;
-                    let n = (y_new[o + 3].powi(2) + y_new[o + 4].powi(2) + y_new[o + 5].powi(2))
-                        .sqrt();
-                    for v in &mut y_new[o + 3..o + 6] {
-                        *v /= n;
-                    }
-                }
-                stats.steps += 1;
-                let halt = observe(&y, &y_new, &out.dense);
-                y = y_new;
-                f = out.f_new;
-                if halt {
-                    break;
-                }
-                if self.settings.fixed_step.is_none() {
-                    h = (h * crate::ode::step_factor(out.err)).min(h_max);
-                }
-            } else {
+            if self.settings.fixed_step.is_none() && out.err > 1.0 {
                 stats.rejected_steps += 1;
                 h *= crate::ode::step_factor(out.err).min(0.9);
+                continue;
             }
-            if !(h > 1e-12) {
-                // Cannot happen for a dissipative load (every scaled equation is bounded);
-                // treated as a failure to stop rather than a hang.
+            let mut y_new = out.y_new;
+            for m in 0..members {
+                let o = m * M;
+                let n = (y_new[o + 3].powi(2) + y_new[o + 4].powi(2) + y_new[o + 5].powi(2)).sqrt();
+                for v in &mut y_new[o + 3..o + 6] {
+                    *v /= n;
+                }
+            }
+            stats.steps += 1;
+            let halt = observe(&y, &y_new, &out.dense);
+            y = y_new;
+            f = out.f_new;
+            if halt {
                 break;
+            }
+            if self.settings.fixed_step.is_none() {
+                h = (h * crate::ode::step_factor(out.err)).min(h_max);
             }
         }
         stats.load_evaluations = ode.evaluations * members;
-        if !stopped && !(y[LN_S] <= ln_stop) && stats.steps + stats.rejected_steps >= self.settings.max_steps {
-            return Err(SlidingError::DidNotStop {
-                max_steps: self.settings.max_steps,
-            });
-        }
-        if !stopped && !(y[LN_S] <= ln_stop) && !(h > 1e-12) {
-            return Err(SlidingError::DidNotStop {
-                max_steps: self.settings.max_steps,
-            });
-        }
-        Ok(RunEnd {
-            y,
-            f,
-            stopped: stopped || y[LN_S] <= ln_stop,
-            stats,
-        })
+        Ok(RunEnd { y, f, stats })
     }
 
     /// The stop: closes the remaining motion of a member analytically (direction frozen,
@@ -814,7 +834,9 @@ fn norm3(q: &[f64; 3]) -> f64 {
 }
 
 fn check_finite_pose(p: &Pose2) -> Result<(), SlidingError> {
-    p.validate().map(|_| ()).map_err(|e| SlidingError::Quantity(format!("final pose: {e}")))
+    p.validate()
+        .map(|_| ())
+        .map_err(|e| SlidingError::Quantity(format!("final pose: {e}")))
 }
 
 /// The fraction θ ∈ [0, 1] of a step where `g(dense(θ))` changes sign from ≤ 0 to > 0

@@ -1,10 +1,606 @@
-//! Figures and report rows of thesis chapter 4.
+//! Figures and report rows of thesis chapter 4 (free sliding): the reconstructed parts of
+//! Fig. 4.2, Tables 4.1 and 4.2 (thesis beside ours, for every method), Fig. 4.3 (the
+//! rectangle's iterates and velocity components per iteration), a trajectory plot of one
+//! slide, and the known-physics checks of ERRATA 14.
 
 use super::Report;
 use crate::DynResult;
+use graspless_core_types::{Pose2, Twist2};
+use graspless_geometry::Part;
+use graspless_sliding_dynamics::{
+    thesis, Method, PlanRequest, PlannerSettings, ReleasePlan, ReleasePlanner, SlideSimulator,
+    Support,
+};
+use plotters::prelude::*;
 use std::path::Path;
 
-/// Draws this chapter's figures into `out` and appends its report rows.
-pub fn run(_out: &Path, _report: &mut Report) -> DynResult<()> {
+/// One of the six parts, read from the shared data folder (the files the CLI reads).
+pub fn ch4_part(name: &str) -> DynResult<Part> {
+    Ok(Part::from_file(crate::figures::data_path(&format!(
+        "parts/{name}.json"
+    )))?)
+}
+
+fn support() -> DynResult<Support> {
+    Ok(Support::new(thesis::MU, thesis::G)?)
+}
+
+fn v3(v: [f64; 3]) -> String {
+    format!("{}, {}, {}", v[0], v[1], v[2])
+}
+
+fn t3(t: &Twist2) -> String {
+    format!("{:.4}, {:.4}, {:.4}", t.vx, t.vy, t.omega)
+}
+
+fn p3(p: &Pose2) -> String {
+    format!("{:.6}, {:.6}, {:.6}", p.x, p.y, p.theta)
+}
+
+/// A velocity component to plot.
+type Component = fn(&Twist2) -> f64;
+
+fn outline_at(part: &Part, pose: &Pose2) -> Vec<(f64, f64)> {
+    let mut pts: Vec<(f64, f64)> = part
+        .outline(96)
+        .iter()
+        .map(|p| {
+            let q = pose.transform_point(*p);
+            (q.x, q.y)
+        })
+        .collect();
+    if let Some(first) = pts.first().copied() {
+        pts.push(first);
+    }
+    pts
+}
+
+fn status_word(plan: &ReleasePlan) -> String {
+    format!("{:?}", plan.status).to_lowercase()
+}
+
+/// Draws the chapter 4 figures into `out` and appends the report rows.
+pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
+    let support = support()?;
+    let parts: Vec<(&str, Part)> = thesis::PART_NAMES
+        .iter()
+        .map(|n| ch4_part(n).map(|p| (*n, p)))
+        .collect::<DynResult<_>>()?;
+    fig_4_2(out, &parts)?;
+    parts_rows(report, &parts, support)?;
+    table_4_1(report, &parts, support)?;
+    table_4_2(report, &parts, support)?;
+    fig_4_3(out, report, &parts, support)?;
+    slide_trajectory(out, &parts, support)?;
+    physics_rows(report, support)?;
+    Ok(())
+}
+
+/// Fig. 4.2 (reconstructed, ERRATA 12): the six parts' outlines in their body frames.
+fn fig_4_2(out: &Path, parts: &[(&str, Part)]) -> DynResult<()> {
+    let path = out.join("fig4_2_parts.svg");
+    let root = SVGBackend::new(&path, (960, 560)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (title, body) = root.split_vertically(40);
+    title.titled(
+        "Fig. 4.2 (reconstructed): the six aluminium parts, body frames (cm), COM at the origin",
+        ("sans-serif", 18),
+    )?;
+    let cells = body.split_evenly((2, 3));
+    for ((name, part), cell) in parts.iter().zip(cells.iter()) {
+        let mut chart = ChartBuilder::on(cell)
+            .caption(
+                format!(
+                    "{name}: m = {:.4} kg, I₀ = {:.3e} kg·m²",
+                    part.mass(),
+                    part.inertia()
+                ),
+                ("sans-serif", 13),
+            )
+            .margin(8)
+            .x_label_area_size(24)
+            .y_label_area_size(30)
+            .build_cartesian_2d(-6.0..6.0, -4.0..4.0)?;
+        chart.configure_mesh().x_labels(7).y_labels(5).draw()?;
+        let pts: Vec<(f64, f64)> = outline_at(part, &Pose2::IDENTITY)
+            .iter()
+            .map(|(x, y)| (100.0 * x, 100.0 * y))
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(
+            pts.clone(),
+            RGBColor(200, 210, 235).filled(),
+        )))?;
+        chart.draw_series(LineSeries::new(pts, BLUE.stroke_width(2)))?;
+        chart.draw_series(std::iter::once(Cross::new(
+            (0.0, 0.0),
+            5,
+            RED.stroke_width(2),
+        )))?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+fn parts_rows(report: &mut Report, parts: &[(&str, Part)], support: Support) -> DynResult<()> {
+    for (name, part) in parts {
+        let (thesis_m, thesis_i, note) = if *name == "curved" {
+            (
+                thesis::CURVED_MASS.to_string(),
+                thesis::CURVED_INERTIA.to_string(),
+                "ERRATA 12: fitted to the thesis's m, I₀ and the mean radius implied by its bound 10.885 rad/s; the thesis computed them on a pentagon approximation",
+            )
+        } else {
+            (
+                "not given".to_string(),
+                "not given".to_string(),
+                "ERRATA 12: geometry only in the missing Fig. 4.2; ours in docs/sliding.md",
+            )
+        };
+        report.add(
+            "Fig. 4.2",
+            &format!("{name}: mass m"),
+            thesis_m,
+            format!("{:.5}", part.mass()),
+            "kg",
+            note,
+        );
+        report.add(
+            "Fig. 4.2",
+            &format!("{name}: inertia I₀ about the COM"),
+            thesis_i,
+            format!("{:.4e}", part.inertia()),
+            "kg·m²",
+            "",
+        );
+    }
+    let curved = &parts
+        .iter()
+        .find(|(n, _)| *n == "curved")
+        .ok_or("no curved part")?
+        .1;
+    let planner = ReleasePlanner::new(curved, support, PlannerSettings::default())?;
+    let b = planner.bounds(&Pose2::IDENTITY, &Pose2::from(thesis::TABLE_4_2_GOAL));
+    report.add(
+        "Eq. (4.66)",
+        "curved part: bounds on Ẋ, Ẏ, θ̇",
+        v3(thesis::CURVED_BOUNDS),
+        format!("{:.4}, {:.4}, {:.3}", b.vx, b.vy, b.omega),
+        "m/s, m/s, rad/s",
+        "(4.63) per axis (ERRATA 10); (4.64) with the integral inside the root (ERRATA 9)",
+    );
+    Ok(())
+}
+
+fn planner_for(
+    part: &Part,
+    support: Support,
+    method: Method,
+) -> DynResult<ReleasePlanner<'_, Part>> {
+    Ok(ReleasePlanner::new(
+        part,
+        support,
+        PlannerSettings::with_method(method),
+    )?)
+}
+
+/// Table 4.1: from the thesis's guesses, every method; the pose at rest by simulation.
+fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: Support) -> DynResult<()> {
+    for row in &thesis::TABLE_4_1 {
+        let part = &parts
+            .iter()
+            .find(|(n, _)| *n == row.part)
+            .ok_or("missing part")?
+            .1;
+        let goal = Pose2::from(row.goal);
+        let guess = Twist2::new(row.guess[0], row.guess[1], row.guess[2]);
+        let item = format!("Table 4.1 {}", row.part);
+        report.add(
+            &item,
+            "goal displacement Go",
+            v3(row.goal),
+            v3(row.goal),
+            "m, m, rad",
+            "from (0, 0, 0)",
+        );
+        report.add(
+            &item,
+            "initial guess G",
+            v3(row.guess),
+            v3(row.guess),
+            "m/s, m/s, rad/s",
+            "the thesis's guess, used for every method below",
+        );
+        let mut iterations = Vec::new();
+        for method in Method::ALL {
+            let plan = planner_for(part, support, method)?
+                .plan(&PlanRequest::from_origin(goal).with_guess(guess))?;
+            let name = match method.thesis_algorithm() {
+                Some(k) => format!("Alg. {k} ({method})"),
+                None => format!("ours ({method})"),
+            };
+            if method == Method::LineSearch || method == Method::TrustRegion {
+                report.add(
+                    &item,
+                    &format!("planned velocity P, {name}"),
+                    v3(row.planned),
+                    t3(&plan.release_velocity),
+                    "m/s, m/s, rad/s",
+                    "the thesis used Alg. 3",
+                );
+                report.add(
+                    &item,
+                    &format!("achieved displacement A, {name}"),
+                    v3(row.achieved),
+                    p3(&plan.final_pose),
+                    "m, m, rad",
+                    &format!(
+                        "ours simulated to rest; misses the goal by {:.1e} m, {:.1e} rad (thesis: up to 8 mm, ERRATA 12)",
+                        plan.position_error(),
+                        plan.angle_error()
+                    ),
+                );
+            }
+            iterations.push(format!(
+                "{name}: {} ({})",
+                plan.iterations,
+                status_word(&plan)
+            ));
+        }
+        let ours_default = planner_for(part, support, Method::TrustRegion)?
+            .plan(&PlanRequest::from_origin(goal))?;
+        iterations.push(format!(
+            "ours from its default guess ({}): {}",
+            t3(&ours_default.initial_guess),
+            ours_default.iterations
+        ));
+        report.add(
+            &item,
+            "iterations per algorithm",
+            format!("{} (Alg. 3)", row.iterations),
+            iterations.join("; "),
+            "",
+            "tolerance 1e-9 m / 1e-9 rad on the pose at rest",
+        );
+    }
+    Ok(())
+}
+
+/// Table 4.2: the eight guesses for the curved part, every method.
+fn table_4_2(report: &mut Report, parts: &[(&str, Part)], support: Support) -> DynResult<()> {
+    let part = &parts
+        .iter()
+        .find(|(n, _)| *n == "curved")
+        .ok_or("missing curved part")?
+        .1;
+    let goal = Pose2::from(thesis::TABLE_4_2_GOAL);
+    for row in &thesis::TABLE_4_2 {
+        let guess = Twist2::new(row.guess[0], row.guess[1], row.guess[2]);
+        let mut cells = Vec::new();
+        let mut ours_velocity = String::new();
+        for method in Method::ALL {
+            let plan = planner_for(part, support, method)?
+                .plan(&PlanRequest::from_origin(goal).with_guess(guess))?;
+            let ok = plan.converged() && plan.position_error() < 1e-6 && plan.angle_error() < 1e-6;
+            cells.push(format!(
+                "{method}: {} {}",
+                plan.iterations,
+                if ok { "ok" } else { "FAILED" }
+            ));
+            if method == Method::TrustRegion {
+                ours_velocity = t3(&plan.release_velocity);
+            }
+        }
+        let item = format!("Table 4.2 case {}", row.case);
+        report.add(
+            &item,
+            &format!("iterations and success from guess ({})", v3(row.guess)),
+            format!("{} (Alg. 3), converged", row.iterations),
+            cells.join("; "),
+            "",
+            "curved part, goal (0.16, 0.057, 1.6572)",
+        );
+        report.add(
+            &item,
+            "planned velocity",
+            v3(row.planned),
+            ours_velocity,
+            "m/s, m/s, rad/s",
+            "ours: every method converges to the same velocity (unique solution near these guesses)",
+        );
+    }
+    Ok(())
+}
+
+/// Fig. 4.3: the rectangle's pose after each iteration and the velocity components per
+/// iteration, for Alg. 3 (the thesis's figure) and ours, from the thesis's guess.
+fn fig_4_3(
+    out: &Path,
+    report: &mut Report,
+    parts: &[(&str, Part)],
+    support: Support,
+) -> DynResult<()> {
+    let part = &parts
+        .iter()
+        .find(|(n, _)| *n == "rectangle")
+        .ok_or("missing rectangle")?
+        .1;
+    let row = thesis::table_4_1("rectangle").ok_or("no Table 4.1 row")?;
+    let goal = Pose2::from(row.goal);
+    let guess = Twist2::new(row.guess[0], row.guess[1], row.guess[2]);
+    let sim = SlideSimulator::new(part, support)?;
+    let mut runs = Vec::new();
+    for method in [Method::LineSearch, Method::TrustRegion] {
+        let plan = planner_for(part, support, method)?
+            .plan(&PlanRequest::from_origin(goal).with_guess(guess))?;
+        // The pose at rest of every iterate (the thesis's methods see the pose at T_f).
+        let rests: Vec<Pose2> = plan
+            .history
+            .iter()
+            .map(|h| {
+                sim.final_pose(&Pose2::IDENTITY, &h.release_velocity)
+                    .map(|r| r.0)
+            })
+            .collect::<Result<_, _>>()?;
+        runs.push((method, plan, rests));
+    }
+    // (a) poses after each iteration.
+    let path = out.join("fig4_3a_rectangle_iterates.svg");
+    {
+        let root = SVGBackend::new(&path, (1000, 480)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let panels = root.split_evenly((1, 2));
+        for ((method, plan, rests), panel) in runs.iter().zip(panels.iter()) {
+            let mut chart = ChartBuilder::on(panel)
+                .caption(
+                    format!(
+                        "Fig. 4.3(a): pose at rest after each iteration, {} ({} iterations)",
+                        method, plan.iterations
+                    ),
+                    ("sans-serif", 14),
+                )
+                .margin(10)
+                .x_label_area_size(30)
+                .y_label_area_size(40)
+                .build_cartesian_2d(-0.05..0.32, -0.05..0.22)?;
+            chart
+                .configure_mesh()
+                .x_desc("X (m)")
+                .y_desc("Y (m)")
+                .draw()?;
+            chart.draw_series(LineSeries::new(
+                outline_at(part, &goal),
+                RED.stroke_width(3),
+            ))?;
+            chart.draw_series(std::iter::once(Text::new(
+                "G",
+                (goal.x, goal.y),
+                ("sans-serif", 14).into_font().color(&RED),
+            )))?;
+            for (i, p) in rests.iter().enumerate() {
+                let shade = 60 + (150 * i / rests.len().max(1)) as u8;
+                chart.draw_series(LineSeries::new(
+                    outline_at(part, p),
+                    RGBColor(0, 0, shade).stroke_width(1),
+                ))?;
+                chart.draw_series(std::iter::once(Text::new(
+                    format!("{i}"),
+                    (p.x, p.y),
+                    ("sans-serif", 11),
+                )))?;
+            }
+            chart.draw_series(std::iter::once(Circle::new((0.0, 0.0), 3, BLACK.filled())))?;
+        }
+        root.present()?;
+    }
+    // (b)–(d) velocity components per iteration.
+    let path = out.join("fig4_3bcd_velocity_per_iteration.svg");
+    {
+        let root = SVGBackend::new(&path, (1000, 360)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let panels = root.split_evenly((1, 3));
+        let comps: [(&str, Component); 3] = [
+            ("(b) Ẋ₀ (m/s)", |t| t.vx),
+            ("(c) Ẏ₀ (m/s)", |t| t.vy),
+            ("(d) θ̇₀ (rad/s)", |t| t.omega),
+        ];
+        for ((label, get), panel) in comps.iter().zip(panels.iter()) {
+            let values: Vec<f64> = runs
+                .iter()
+                .flat_map(|(_, p, _)| p.history.iter().map(|h| get(&h.release_velocity)))
+                .collect();
+            let lo = values.iter().cloned().fold(f64::INFINITY, f64::min);
+            let hi = values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let pad = 0.1 * (hi - lo).max(1e-3);
+            let n = runs
+                .iter()
+                .map(|(_, p, _)| p.history.len())
+                .max()
+                .unwrap_or(1);
+            let mut chart = ChartBuilder::on(panel)
+                .caption(format!("Fig. 4.3{label}"), ("sans-serif", 14))
+                .margin(10)
+                .x_label_area_size(30)
+                .y_label_area_size(50)
+                .build_cartesian_2d(0.0..(n as f64 - 0.5).max(1.0), (lo - pad)..(hi + pad))?;
+            chart.configure_mesh().x_desc("iteration").draw()?;
+            for ((method, plan, _), colour) in runs.iter().zip([BLUE, RED]) {
+                let pts: Vec<(f64, f64)> = plan
+                    .history
+                    .iter()
+                    .enumerate()
+                    .map(|(i, h)| (i as f64, get(&h.release_velocity)))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))?
+                    .label(method.name())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
+                chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, colour.filled())))?;
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()?;
+        }
+        root.present()?;
+    }
+    for (method, plan, _) in &runs {
+        report.add(
+            "Fig. 4.3",
+            &format!("rectangle: iterations to the goal, {method}"),
+            "7 (Alg. 3)",
+            plan.iterations.to_string(),
+            "",
+            "from the thesis's Table 4.1 guess",
+        );
+    }
+    Ok(())
+}
+
+/// One slide of the rectangle at its planned Table 4.1 velocity: COM path with outlines,
+/// and the velocity components against time.
+fn slide_trajectory(out: &Path, parts: &[(&str, Part)], support: Support) -> DynResult<()> {
+    let part = &parts
+        .iter()
+        .find(|(n, _)| *n == "rectangle")
+        .ok_or("missing rectangle")?
+        .1;
+    let row = thesis::table_4_1("rectangle").ok_or("no Table 4.1 row")?;
+    let plan = planner_for(part, support, Method::TrustRegion)?
+        .plan(&PlanRequest::from_origin(Pose2::from(row.goal)))?;
+    let sim = SlideSimulator::new(part, support)?.with_settings(
+        graspless_sliding_dynamics::SimulationSettings {
+            sample_interval: Some(0.005),
+            ..Default::default()
+        },
+    )?;
+    let slide = sim.simulate(&Pose2::IDENTITY, &plan.release_velocity)?;
+    let path = out.join("fig4_slide_trajectory.svg");
+    let root = SVGBackend::new(&path, (1000, 440)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (left, right) = root.split_horizontally(520);
+    {
+        let mut chart = ChartBuilder::on(&left)
+            .caption(
+                format!(
+                    "Rectangle released at ({:.3}, {:.3}, {:.3}): stops at t = {:.3} s",
+                    plan.release_velocity.vx,
+                    plan.release_velocity.vy,
+                    plan.release_velocity.omega,
+                    slide.travel_time
+                ),
+                ("sans-serif", 14),
+            )
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(40)
+            .build_cartesian_2d(-0.05..0.3, -0.05..0.2)?;
+        chart
+            .configure_mesh()
+            .x_desc("X (m)")
+            .y_desc("Y (m)")
+            .draw()?;
+        let every = (slide.trajectory.len() / 10).max(1);
+        for s in slide
+            .trajectory
+            .iter()
+            .step_by(every)
+            .chain(slide.trajectory.last())
+        {
+            chart.draw_series(LineSeries::new(
+                outline_at(part, &s.pose),
+                RGBColor(120, 120, 200),
+            ))?;
+        }
+        chart.draw_series(LineSeries::new(
+            slide.trajectory.iter().map(|s| (s.pose.x, s.pose.y)),
+            BLUE.stroke_width(2),
+        ))?;
+    }
+    {
+        let wmax = plan.release_velocity.omega.abs().max(1.0);
+        let mut chart = ChartBuilder::on(&right)
+            .caption(
+                "velocity against time (θ̇ scaled by 0.1)",
+                ("sans-serif", 14),
+            )
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(40)
+            .build_cartesian_2d(0.0..slide.travel_time * 1.05, -0.05..(0.1 * wmax).max(0.8))?;
+        chart.configure_mesh().x_desc("t (s)").draw()?;
+        let series: [(&str, RGBColor, Component); 3] = [
+            ("Ẋ (m/s)", BLUE, |t| t.vx),
+            ("Ẏ (m/s)", GREEN, |t| t.vy),
+            ("0.1 θ̇ (rad/s)", RED, |t| 0.1 * t.omega),
+        ];
+        for (label, colour, get) in series {
+            chart
+                .draw_series(LineSeries::new(
+                    slide.trajectory.iter().map(|s| (s.time, get(&s.velocity))),
+                    colour.stroke_width(2),
+                ))?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// ERRATA 14: the known-physics checks, as report rows.
+fn physics_rows(report: &mut Report, support: Support) -> DynResult<()> {
+    let r = 0.05;
+    let disk = Part::from_json_str(&format!(
+        r#"{{"disk": {{"radius": {r}}}, "areal_density": 27.0}}"#
+    ))?;
+    let sim = SlideSimulator::new(&disk, support)?;
+    let mug = support.deceleration();
+    let v = 0.6;
+    let s = sim.simulate(&Pose2::IDENTITY, &Twist2::new(v, 0.0, 0.0))?;
+    report.add(
+        "ERRATA 14",
+        "pure translation: distance v²/(2μg), v = 0.6 m/s",
+        format!("{:.9}", v * v / (2.0 * mug)),
+        format!("{:.9}", s.final_pose.x),
+        "m",
+        "stop detected as an event (ERRATA 13)",
+    );
+    report.add(
+        "ERRATA 14",
+        "pure translation: time v/(μg)",
+        format!("{:.9}", v / mug),
+        format!("{:.9}", s.travel_time),
+        "s",
+        "",
+    );
+    let w = 10.0;
+    let s = sim.simulate(&Pose2::IDENTITY, &Twist2::new(0.0, 0.0, w))?;
+    report.add(
+        "ERRATA 14",
+        "disk (R = 5 cm) spun in place at 10 rad/s: turn 3ω²R/(8μg)",
+        format!("{:.9}", 3.0 * w * w * r / (8.0 * mug)),
+        format!("{:.9}", s.final_pose.theta),
+        "rad",
+        "",
+    );
+    let s = sim.simulate(&Pose2::IDENTITY, &Twist2::new(0.3, 0.0, 10.0))?;
+    let k = r / 2f64.sqrt();
+    report.add(
+        "ERRATA 14",
+        "sliding and spinning disk: v/(Rω) just before the stop",
+        "0.653 (Farkas et al. 2003)",
+        format!(
+            "{:.4}",
+            s.final_motion.speed_ratio.unwrap_or(f64::NAN) * k / r
+        ),
+        "",
+        "both motions stop at the same instant",
+    );
     Ok(())
 }

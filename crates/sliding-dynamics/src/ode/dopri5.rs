@@ -61,7 +61,8 @@ impl<const N: usize> Dense<N> {
     pub fn eval_component(&self, i: usize, theta: f64) -> f64 {
         let t1 = 1.0 - theta;
         self.r[0][i]
-            + theta * (self.r[1][i] + t1 * (self.r[2][i] + theta * (self.r[3][i] + t1 * self.r[4][i])))
+            + theta
+                * (self.r[1][i] + t1 * (self.r[2][i] + theta * (self.r[3][i] + t1 * self.r[4][i])))
     }
 }
 
@@ -118,8 +119,10 @@ impl<const N: usize, F: FnMut(&[f64; N]) -> [f64; N]> Dopri5<N, F> {
         (self.f)(y)
     }
 
-    /// Attempts a step of size `h` from `y` with `k1 = f(y)`.
-    pub fn step(&mut self, y: &[f64; N], k1: &[f64; N], h: f64) -> StepOutcome<N> {
+    /// Attempts a step of size `h` from `y` with `k1 = f(y)`; component `i` of the error
+    /// is measured against `weight[i] · tol · (1 + |y_i|)` (`weight` shorter than `n_err`
+    /// counts as 1).
+    pub fn step(&mut self, y: &[f64; N], k1: &[f64; N], h: f64, weight: &[f64]) -> StepOutcome<N> {
         let y2 = axpy(y, h, &[(k1, A21)]);
         let k2 = self.rhs(&y2);
         let y3 = axpy(y, h, &[(k1, A31), (&k2, A32)]);
@@ -142,9 +145,10 @@ impl<const N: usize, F: FnMut(&[f64; N]) -> [f64; N]> Dopri5<N, F> {
         let k7 = self.rhs(&y_new);
         let mut sum = 0.0;
         for i in 0..self.n_err {
-            let e = h
-                * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            let sc = self.tol * (1.0 + y[i].abs().max(y_new[i].abs()));
+            let e =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let wi = weight.get(i).copied().unwrap_or(1.0);
+            let sc = wi * self.tol * (1.0 + y[i].abs().max(y_new[i].abs()));
             sum += (e / sc) * (e / sc);
         }
         let err = if self.n_err == 0 {
@@ -160,8 +164,8 @@ impl<const N: usize, F: FnMut(&[f64; N]) -> [f64; N]> Dopri5<N, F> {
             r[1][i] = ydiff;
             r[2][i] = bspl;
             r[3][i] = ydiff - h * k7[i] - bspl;
-            r[4][i] = h
-                * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            r[4][i] =
+                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
         StepOutcome {
             y_new,
@@ -196,17 +200,25 @@ mod tests {
             let h = 1.0 / n as f64;
             for _ in 0..n {
                 let k1 = ode.rhs(&y);
-                y = ode.step(&y, &k1, h).y_new;
+                y = ode.step(&y, &k1, h, &[]).y_new;
             }
             (y[0] - (-1.0f64).exp()).abs()
         };
         let (e1, e2) = (run(4), run(8));
         assert!(e1 / e2 > 25.0, "ratio {}", e1 / e2);
+        // Dense output: fourth order, so its mid-step error falls 32-fold per halving.
+        let dense_err = |h: f64| {
+            let mut ode = Dopri5::new(|y: &[f64; 1]| [-y[0]], 1, 1.0);
+            let k1 = ode.rhs(&[1.0]);
+            let out = ode.step(&[1.0], &k1, h, &[]);
+            (out.dense.eval(0.5)[0] - (-0.5 * h).exp()).abs()
+        };
+        let (d1, d2) = (dense_err(0.1), dense_err(0.05));
+        assert!(d1 < 1e-8 && d1 / d2 > 25.0, "dense errors {d1:e}, {d2:e}");
         let mut ode = Dopri5::new(|y: &[f64; 1]| [-y[0]], 1, 1.0);
         let k1 = ode.rhs(&[1.0]);
-        let out = ode.step(&[1.0], &k1, 0.1);
-        let mid = out.dense.eval(0.5)[0];
-        assert!((mid - (-0.05f64).exp()).abs() < 1e-9);
+        let out = ode.step(&[1.0], &k1, 0.1, &[]);
+        assert!((out.dense.eval_component(0, 0.5) - out.dense.eval(0.5)[0]).abs() < 1e-16);
         assert!((out.dense.eval(1.0)[0] - out.y_new[0]).abs() < 1e-15);
     }
 

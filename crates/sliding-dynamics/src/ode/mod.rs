@@ -9,4 +9,4 @@
 
 mod dopri5;
 
-pub(crate) use dopri5::{Dense, Dopri5};
+pub(crate) use dopri5::{step_factor, Dense, Dopri5};

@@ -1,0 +1,63 @@
+//! Sliding on random convex parts from geometry's strategies: the slide stops in finite time
+//! with monotone energy, translation obeys v²/(2μg), and plans are confirmed by simulation.
+//! `PROPTEST_CASES` raises the case count (`cargo xtask proptest`).
+
+use graspless_core_types::{strategies, Pose2, Twist2};
+use graspless_geometry::strategies::polygon_part;
+use graspless_sliding_dynamics::{
+    PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
+};
+use proptest::prelude::*;
+
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(12), ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_parts_slide_and_stop(
+        part in polygon_part(0.05),
+        mu in strategies::friction(),
+        v in strategies::twist(1.0, 30.0),
+        start in strategies::pose(1.0),
+    ) {
+        let support = Support::new(mu, 9.8).unwrap();
+        let sim = SlideSimulator::new(&part, support).unwrap();
+        let s = sim.simulate(&start, &v).unwrap();
+        prop_assert!(s.travel_time.is_finite() && s.travel_time >= 0.0);
+        prop_assert!(s.stats.steps < 400);
+        for w in s.trajectory.windows(2) {
+            prop_assert!(w[1].kinetic_energy <= w[0].kinetic_energy * (1.0 + 1e-12));
+        }
+        // Speed bound: the friction force is at most μmg, so |Δp| ≥ ... and t ≥ |v|/(μg)·…;
+        // a translation alone gives the exact law.
+        let speed = v.vx.hypot(v.vy);
+        if speed > 0.0 {
+            let t = sim.simulate(&start, &Twist2::new(v.vx, v.vy, 0.0)).unwrap();
+            let d = t.final_pose.distance(&start);
+            prop_assert!((d - speed * speed / (2.0 * mu * 9.8)).abs() < 1e-8 * d.max(1e-12));
+        }
+    }
+
+    #[test]
+    fn random_parts_plans_are_confirmed(
+        part in polygon_part(0.05),
+        v in strategies::twist(0.8, 8.0),
+    ) {
+        let support = Support::new(0.2, 9.8).unwrap();
+        let sim = SlideSimulator::new(&part, support).unwrap();
+        let goal = sim.simulate(&Pose2::IDENTITY, &v).unwrap().final_pose;
+        prop_assume!(goal.distance(&Pose2::IDENTITY) > 1e-3 || goal.theta.abs() > 1e-2);
+        let planner = ReleasePlanner::new(&part, support, PlannerSettings::default()).unwrap();
+        let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
+        prop_assert_eq!(plan.status, PlanStatus::Converged);
+        let check = sim.simulate(&Pose2::IDENTITY, &plan.release_velocity).unwrap();
+        prop_assert!(check.final_pose.distance(&goal) < 1e-6);
+        prop_assert!((check.final_pose.theta - goal.theta).abs() < 1e-6);
+    }
+}
