@@ -22,4 +22,12 @@ pub enum CliError {
     /// A planner or simulator refused the task or failed.
     #[error("{0}")]
     Method(String),
+    /// A planner ran but its plan does not reach the goal: `output` is still printed.
+    #[error("{message}")]
+    NotReached {
+        /// The command's JSON answer.
+        output: serde_json::Value,
+        /// Why the goal was not reached.
+        message: String,
+    },
 }

@@ -1,7 +1,8 @@
 //! # graspless — the command-line front end
 //!
 //! Every planner and simulator of the workspace from JSON part files, answering in JSON on
-//! stdout. Errors print one line on stderr and exit with code 2. Vectors and poses are given
+//! stdout. Errors print one line on stderr and exit with code 2; a planner that runs but does not
+//! reach its goal prints its answer and a one-line reason on stderr and exits with code 1. Vectors and poses are given
 //! as comma-separated numbers (`--goal -0.2,0.25,2.98`). See `docs/cli.md`.
 
 mod args;
@@ -62,16 +63,36 @@ fn main() {
         }
     };
     match run(&cli) {
-        Ok(v) => match serde_json::to_string_pretty(&v) {
-            Ok(s) => println!("{s}"),
-            Err(e) => {
-                eprintln!("graspless: cannot serialise output: {e}");
-                std::process::exit(2);
-            }
-        },
+        Ok(v) => print_json(&v),
+        Err(CliError::NotReached { output, message }) => {
+            // The answer is still printed (it says how close the plan got), but the command
+            // fails: a plan that misses its goal is not a result.
+            print_json(&output);
+            eprintln!("graspless: {}", message.replace('\n', " "));
+            std::process::exit(1);
+        }
         Err(e) => {
             let line = e.to_string().replace('\n', " ");
             eprintln!("graspless: {line}");
+            std::process::exit(2);
+        }
+    }
+}
+
+/// Prints pretty JSON on stdout; a closed pipe (`graspless ... | head`) is not an error.
+fn print_json(v: &serde_json::Value) {
+    use std::io::Write;
+    let text = match serde_json::to_string_pretty(v) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("graspless: cannot serialise output: {e}");
+            std::process::exit(2);
+        }
+    };
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = writeln!(out, "{text}").and_then(|()| out.flush()) {
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            eprintln!("graspless: cannot write output: {e}");
             std::process::exit(2);
         }
     }

@@ -130,3 +130,163 @@ fn errors_are_one_line_with_exit_code_2() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+fn json_of(out: &str) -> serde_json::Value {
+    serde_json::from_str(out).expect("JSON on stdout")
+}
+
+#[test]
+fn stable_push_thesis_case_with_negative_goal() {
+    let (code, out, err) = graspless(&["stable-push", "--goal", "5,0,4.71238898038469"]);
+    assert_eq!(code, 0, "{err}");
+    let v = json_of(&out);
+    assert_eq!(v["sequence"], "PRP");
+    assert!((v["total_time"].as_f64().unwrap() - 11.712).abs() < 1e-3);
+    assert_eq!(v["segments"].as_array().unwrap().len(), 3);
+    assert!(v["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|c| c["sequence"] == "RPR"));
+    // The experiment goal, typed with negative components as a user would.
+    let (code, out, err) = graspless(&[
+        "stable-push",
+        "--goal",
+        "-2.3,-2.7,5.497787143782138",
+        "--start",
+        "0,0,0",
+        "--radius",
+        "0.15",
+        "--omega",
+        "1",
+        "--speed",
+        "0.15",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = json_of(&out);
+    assert_eq!(v["sequence"], "RPR");
+    let fp = &v["final_pose"];
+    assert!(
+        (fp["x"].as_f64().unwrap() + 2.3).abs() < 1e-9
+            && (fp["y"].as_f64().unwrap() + 2.7).abs() < 1e-9
+    );
+    let (code, _, err) = graspless(&["stable-push", "--goal", "1,1,1", "--speed", "0"]);
+    assert_eq!(code, 2);
+    assert_eq!(err.lines().count(), 1);
+}
+
+#[test]
+fn simulate_slide_pure_translation_stops_at_v2_over_2_mu_g() {
+    let f = temp_file(
+        "slide-disk.json",
+        r#"{"disk": {"radius": 0.03}, "areal_density": 8.1, "friction": 0.2}"#,
+    );
+    let (code, out, err) = graspless(&[
+        "simulate-slide",
+        "--part",
+        &f,
+        "--velocity",
+        "-0.5,0,0",
+        "--start",
+        "1,2,0.3",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = json_of(&out);
+    let d = 0.25 / (2.0 * 0.2 * 9.8);
+    let fp = &v["final_pose"];
+    assert!((fp[0].as_f64().unwrap() - (1.0 - d)).abs() < 1e-9, "{fp}");
+    assert!((fp[1].as_f64().unwrap() - 2.0).abs() < 1e-12);
+    assert!((v["travel_time"].as_f64().unwrap() - 0.5 / (0.2 * 9.8)).abs() < 1e-9);
+}
+
+/// `slide` plans, and an independent `simulate-slide` of its release velocity lands on the goal.
+#[test]
+fn slide_plan_checked_by_simulate_slide() {
+    let part = "docs/data/parts/curved.json";
+    let (code, out, err) = graspless(&[
+        "slide",
+        "--part",
+        part,
+        "--goal",
+        "0.16,-0.057,-1.6572",
+        "--start",
+        "0.1,0.2,0.5",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = json_of(&out);
+    assert_eq!(v["status"], "converged");
+    let rv: Vec<f64> = v["release_velocity"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let vel = format!("{},{},{}", rv[0], rv[1], rv[2]);
+    let (code, out, err) = graspless(&[
+        "simulate-slide",
+        "--part",
+        part,
+        "--velocity",
+        &vel,
+        "--start",
+        "0.1,0.2,0.5",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let fp = &json_of(&out)["final_pose"];
+    for (k, goal) in [0.16, -0.057, -1.6572].iter().enumerate() {
+        assert!((fp[k].as_f64().unwrap() - goal).abs() < 1e-6, "{fp}");
+    }
+}
+
+#[test]
+fn slide_that_misses_prints_its_answer_and_exits_1() {
+    let (code, out, err) = graspless(&[
+        "slide",
+        "--part",
+        "docs/data/parts/curved.json",
+        "--goal",
+        "0.3,0.3,-40",
+        "--method",
+        "basic-shooting",
+        "--guess",
+        "10,-10,100",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert_ne!(json_of(&out)["status"], "converged");
+    assert_eq!(err.trim_end().lines().count(), 1);
+    assert!(err.starts_with("graspless: slide did not reach the goal"));
+    let (code, _, err) = graspless(&[
+        "slide",
+        "--part",
+        "docs/data/parts/curved.json",
+        "--goal",
+        "0.1,0,0",
+        "--method",
+        "magic",
+    ]);
+    assert_eq!(code, 2);
+    assert_eq!(err.trim_end().lines().count(), 1);
+}
+
+#[test]
+fn a_closed_stdout_pipe_is_not_a_panic() {
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_graspless"))
+        .args([
+            "simulate-slide",
+            "--part",
+            "docs/data/parts/rectangle.json",
+            "--velocity",
+            "0.6,0.3,4",
+        ])
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away at once
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(out.status.success(), "{err}");
+}

@@ -9,7 +9,8 @@ use crate::commands::part::friction_and_gravity;
 use crate::error::CliError;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_sliding_dynamics::{
-    GoalOrientation, Method, PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
+    GoalOrientation, Method, PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner,
+    SlideSimulator, Support,
 };
 use serde_json::json;
 
@@ -150,7 +151,7 @@ pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
         initial_guess: guess,
     };
     let plan = planner.plan(&request).map_err(method_error)?;
-    Ok(json!({
+    let output = json!({
         "status": plan.status,
         "method": plan.method,
         "release_velocity": twist(&plan.release_velocity),
@@ -166,5 +167,15 @@ pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
         "solve_time": plan.solve_time,
         "mu": mu,
         "g": g,
-    }))
+    });
+    if plan.status != PlanStatus::Converged {
+        return Err(CliError::NotReached {
+            message: format!(
+                "slide did not reach the goal: status {:?} after {} iterations, residual [{:.3e}, {:.3e}, {:.3e}]",
+                plan.status, plan.iterations, plan.residual[0], plan.residual[1], plan.residual[2]
+            ),
+            output,
+        });
+    }
+    Ok(output)
 }
