@@ -241,11 +241,27 @@ impl Piece {
 }
 
 /// A closed, convex, counter-clockwise boundary with its arc-length parametrisation.
+///
+/// Serialised as its list of pieces; deserialisation validates them like [`Boundary::new`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "Vec<Piece>", into = "Vec<Piece>")]
 pub struct Boundary {
     pieces: Vec<Piece>,
     /// Cumulative length at the start of each piece, plus the total at the end.
     cumulative: Vec<f64>,
+}
+
+impl TryFrom<Vec<Piece>> for Boundary {
+    type Error = GeometryError;
+    fn try_from(pieces: Vec<Piece>) -> Result<Self, Self::Error> {
+        Boundary::new(pieces)
+    }
+}
+
+impl From<Boundary> for Vec<Piece> {
+    fn from(b: Boundary) -> Self {
+        b.pieces
+    }
 }
 
 /// A point of the boundary with its frame.

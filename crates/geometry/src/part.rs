@@ -11,8 +11,9 @@ use graspless_core_types::{ensure_finite, Positive, Twist2, Wrench2};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-/// Thickness of a plate part: a constant, or a step or linear profile (metres, file
-/// coordinates), written as `{"step": {...}}` or `{"linear": {...}}` like a [`ScalarField`].
+/// A plate's thickness (m) or a part's areal density (kg/m²): a constant, or a step or
+/// linear field (file coordinates), written as `{"step": {...}}` or `{"linear": {...}}`
+/// like a [`ScalarField`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Thickness {
@@ -49,9 +50,9 @@ pub struct PartSpec {
     /// Samples of a convex closed curve.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub samples: Option<Vec<[f64; 2]>>,
-    /// Uniform areal density (kg/m²).
+    /// Areal density (kg/m²): a number, or a step or linear field.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub areal_density: Option<f64>,
+    pub areal_density: Option<Thickness>,
     /// Volumetric density (kg/m³), with `thickness`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub volumetric_density: Option<f64>,
@@ -91,6 +92,44 @@ pub struct EllipseSpec {
 }
 
 impl PartSpec {
+    /// The spec of a shape with an areal density field.
+    pub fn from_shape(shape: &Shape, density: &ScalarField) -> Self {
+        let mut spec = PartSpec {
+            areal_density: Some(match *density {
+                ScalarField::Uniform(v) => Thickness::Constant(v),
+                f => Thickness::Profile(f),
+            }),
+            ..PartSpec::default()
+        };
+        match shape {
+            Shape::Polygon { vertices, arcs } => {
+                spec.polygon = Some(vertices.clone());
+                spec.arcs = arcs.clone();
+            }
+            Shape::Disk { radius, center } => {
+                spec.disk = Some(DiskSpec {
+                    radius: *radius,
+                    center: *center,
+                })
+            }
+            Shape::Ellipse {
+                a,
+                b,
+                center,
+                rotation,
+            } => {
+                spec.ellipse = Some(EllipseSpec {
+                    a: *a,
+                    b: *b,
+                    center: *center,
+                    rotation: *rotation,
+                })
+            }
+            Shape::Samples { points } => spec.samples = Some(points.clone()),
+        }
+        spec
+    }
+
     /// The shape this spec describes.
     pub fn shape(&self) -> Result<Shape, GeometryError> {
         let count = [
@@ -137,9 +176,10 @@ impl PartSpec {
     /// The areal density field (kg/m²) this spec describes.
     pub fn density(&self) -> Result<ScalarField, GeometryError> {
         match (self.areal_density, self.volumetric_density, self.thickness) {
-            (Some(rho), None, None) => Ok(ScalarField::Uniform(
+            (Some(Thickness::Constant(rho)), None, None) => Ok(ScalarField::Uniform(
                 Positive::named("areal_density", rho)?.get(),
             )),
+            (Some(Thickness::Profile(field)), None, None) => Ok(field),
             (None, Some(rho_v), Some(t)) => {
                 let rho_v = Positive::named("volumetric_density", rho_v)?.get();
                 let field = match t {
@@ -162,8 +202,12 @@ impl PartSpec {
 /// Its *body frame* has the axes of the part file's coordinates and its origin at the
 /// centre of mass: a pose `(x, y, θ)` of the part places this frame in the world. Every
 /// query below except [`Part::com`] and [`Part::file_boundary`] is in the body frame.
+///
+/// Serialised as its [`PartSpec`] (the part file form); deserialisation validates it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "PartSpec", into = "PartSpec")]
 pub struct Part {
+    spec: PartSpec,
     shape: Shape,
     density: ScalarField,
     friction: Option<f64>,
@@ -191,6 +235,7 @@ impl Part {
             .map(|p| p.norm())
             .fold(0.0, f64::max);
         Ok(Self {
+            spec: PartSpec::from_shape(&shape, &density),
             shape,
             density,
             friction: None,
@@ -230,7 +275,13 @@ impl Part {
         if let Some(mu) = spec.friction {
             part = part.with_friction(mu)?;
         }
+        part.spec = spec.clone();
         Ok(part)
+    }
+
+    /// The part's file form.
+    pub fn spec(&self) -> &PartSpec {
+        &self.spec
     }
 
     /// Parses a part file (JSON).
@@ -251,6 +302,7 @@ impl Part {
     /// The same part with a support friction coefficient.
     pub fn with_friction(mut self, mu: f64) -> Result<Self, GeometryError> {
         self.friction = Some(Positive::named("friction", mu)?.get());
+        self.spec.friction = self.friction;
         Ok(self)
     }
 
@@ -386,6 +438,19 @@ impl Part {
         pressure: &SupportPressure,
     ) -> Wrench2 {
         friction_wrench(&pressure.regions, twist, self.radius) * mu
+    }
+}
+
+impl TryFrom<PartSpec> for Part {
+    type Error = GeometryError;
+    fn try_from(spec: PartSpec) -> Result<Self, Self::Error> {
+        Part::from_spec(&spec)
+    }
+}
+
+impl From<Part> for PartSpec {
+    fn from(p: Part) -> Self {
+        p.spec
     }
 }
 

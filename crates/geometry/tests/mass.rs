@@ -187,3 +187,37 @@ fn clockwise_input_and_duplicates_are_normalised() {
         "collinear and duplicate vertices removed"
     );
 }
+
+/// A part serialises as its file form and deserialises only through validation.
+#[test]
+fn serde_round_trip_validates() {
+    let step = Part::from_json_str(
+        r#"{"polygon": [[0,0],[0.1,0],[0.1,0.04],[0,0.04]], "volumetric_density": 2700, "friction": 0.2,
+            "thickness": {"step": {"normal": [1, 0], "offset": 0.06, "below": 0.002, "above": 0.005}}}"#,
+    )
+    .unwrap();
+    let text = serde_json::to_string(&step).unwrap();
+    let back: Part = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, step);
+    let built = Part::new(
+        Shape::Disk {
+            radius: 0.1,
+            center: [0.0, 0.0],
+        },
+        ScalarField::Linear {
+            at_origin: 2.0,
+            gradient: [1.0, 0.0],
+        },
+    )
+    .unwrap();
+    let back: Part = serde_json::from_str(&serde_json::to_string(&built).unwrap()).unwrap();
+    assert!((back.mass() - built.mass()).abs() < 1e-15);
+    assert!(serde_json::from_str::<Part>(
+        r#"{"polygon": [[0,0],[1,0],[2,0]], "areal_density": 1}"#
+    )
+    .is_err());
+    // A boundary refuses pieces that do not close.
+    let bad = r#"[{"Segment": {"a": [0.0, 0.0], "b": [1.0, 0.0]}}]"#;
+    assert!(serde_json::from_str::<graspless_geometry::Boundary>(bad).is_err());
+    assert!(serde_json::from_str::<graspless_geometry::Boundary>("[]").is_err());
+}
