@@ -8,7 +8,7 @@ use std::process::Command;
 pub fn run(cases: &str) -> DynResult<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(cargo)
-        .args(["test", "--workspace", "--release"])
+        .args(["test", "--workspace", "--release", "--no-fail-fast"])
         .env("PROPTEST_CASES", cases)
         .env("GRASPLESS_HEAVY", "1")
         .status()?;

@@ -7,7 +7,7 @@
 //! - Report rows for every number the chapter prints (with ERRATA 1–5), and the stable
 //!   radius range of R for a triangle on a sand-papered pusher edge (the §2.4 assumption).
 
-use super::Report;
+use super::{outline_at, Report};
 use crate::DynResult;
 use graspless_core_types::Pose2;
 use graspless_geometry::Part;
@@ -26,16 +26,6 @@ fn drawing_triangle() -> DynResult<Part> {
         &[[-0.35, -0.25], [0.35, -0.25], [0.0, 0.45]],
         1.0,
     )?)
-}
-
-fn outline_at(part: &Part, pose: &Pose2) -> Vec<(f64, f64)> {
-    part.outline(3)
-        .iter()
-        .map(|p| {
-            let q = pose.transform_point(*p);
-            (q.x, q.y)
-        })
-        .collect()
 }
 
 /// Expands `(x0, x1, y0, y1)` so that one unit is the same length on both axes in a
@@ -73,7 +63,7 @@ fn draw_trajectory(
         f64::NEG_INFINITY,
     );
     for q in samples.iter().map(|(_, q)| q).chain(&drawn) {
-        for (x, y) in outline_at(part, q) {
+        for (x, y) in outline_at(part, q, 3) {
             bbox = (bbox.0.min(x), bbox.1.max(x), bbox.2.min(y), bbox.3.max(y));
         }
     }
@@ -100,13 +90,12 @@ fn draw_trajectory(
     let grey = RGBColor(170, 170, 170);
     for q in [plan.start, plan.goal] {
         chart.draw_series(std::iter::once(Polygon::new(
-            outline_at(part, &q),
+            outline_at(part, &q, 3),
             grey.mix(0.8).filled(),
         )))?;
     }
     for q in &drawn {
-        let mut pts = outline_at(part, q);
-        pts.push(pts[0]);
+        let pts = outline_at(part, q, 3);
         chart.draw_series(std::iter::once(PathElement::new(pts, BLUE.mix(0.6))))?;
     }
     chart.draw_series(LineSeries::new(
@@ -213,8 +202,7 @@ fn fig_2_2(out: &Path, report: &mut Report) -> DynResult<()> {
         .build_cartesian_2d(x0..x1, y0..y1)?;
     plane.configure_mesh().x_desc("x").y_desc("y").draw()?;
     for (_, q) in traj.sample(10) {
-        let mut pts = outline_at(&part, &q);
-        pts.push(pts[0]);
+        let pts = outline_at(&part, &q, 3);
         plane.draw_series(std::iter::once(PathElement::new(pts, BLUE.mix(0.6))))?;
     }
     plane.draw_series(LineSeries::new(

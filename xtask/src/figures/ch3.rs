@@ -112,15 +112,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             .y_desc("Y (m)")
             .draw()?;
         let pose = main.contact.pose;
-        let mut outline: Vec<(f64, f64)> = part
-            .outline(3)
-            .iter()
-            .map(|p| {
-                let w = pose.transform_point(*p);
-                (w.x, w.y)
-            })
-            .collect();
-        outline.push(outline[0]);
+        let outline = super::outline_at(&part, &pose, 3);
         chart.draw_series(LineSeries::new(outline, BLACK.stroke_width(2)))?;
         let p = pose.transform_point(main.virtual_edge[0]);
         let q = pose.transform_point(main.virtual_edge[1]);

@@ -3,7 +3,7 @@
 //! rectangle's iterates and velocity components per iteration), a trajectory plot of one
 //! slide, and the known-physics checks of ERRATA 14.
 
-use super::Report;
+use super::{outline_at, Report};
 use crate::DynResult;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::Part;
@@ -39,21 +39,6 @@ fn p3(p: &Pose2) -> String {
 
 /// A velocity component to plot.
 type Component = fn(&Twist2) -> f64;
-
-fn outline_at(part: &Part, pose: &Pose2) -> Vec<(f64, f64)> {
-    let mut pts: Vec<(f64, f64)> = part
-        .outline(96)
-        .iter()
-        .map(|p| {
-            let q = pose.transform_point(*p);
-            (q.x, q.y)
-        })
-        .collect();
-    if let Some(first) = pts.first().copied() {
-        pts.push(first);
-    }
-    pts
-}
 
 fn status_word(plan: &ReleasePlan) -> String {
     format!("{:?}", plan.status).to_lowercase()
@@ -102,7 +87,7 @@ fn fig_4_2(out: &Path, parts: &[(&str, Part)]) -> DynResult<()> {
             .y_label_area_size(30)
             .build_cartesian_2d(-6.0..6.0, -4.0..4.0)?;
         chart.configure_mesh().x_labels(7).y_labels(5).draw()?;
-        let pts: Vec<(f64, f64)> = outline_at(part, &Pose2::IDENTITY)
+        let pts: Vec<(f64, f64)> = outline_at(part, &Pose2::IDENTITY, 96)
             .iter()
             .map(|(x, y)| (100.0 * x, 100.0 * y))
             .collect();
@@ -368,7 +353,7 @@ fn fig_4_3(
                 .y_desc("Y (m)")
                 .draw()?;
             chart.draw_series(LineSeries::new(
-                outline_at(part, &goal),
+                outline_at(part, &goal, 96),
                 RED.stroke_width(3),
             ))?;
             chart.draw_series(std::iter::once(Text::new(
@@ -379,7 +364,7 @@ fn fig_4_3(
             for (i, p) in rests.iter().enumerate() {
                 let shade = 60 + (150 * i / rests.len().max(1)) as u8;
                 chart.draw_series(LineSeries::new(
-                    outline_at(part, p),
+                    outline_at(part, p, 96),
                     RGBColor(0, 0, shade).stroke_width(1),
                 ))?;
                 chart.draw_series(std::iter::once(Text::new(
@@ -508,7 +493,7 @@ fn slide_trajectory(out: &Path, parts: &[(&str, Part)], support: Support) -> Dyn
             .chain(slide.trajectory.last())
         {
             chart.draw_series(LineSeries::new(
-                outline_at(part, &s.pose),
+                outline_at(part, &s.pose, 96),
                 RGBColor(120, 120, 200),
             ))?;
         }

@@ -78,6 +78,27 @@ impl Report {
     }
 }
 
+/// The part's outline placed at `pose`, as a closed polyline (`n` samples plus the corners,
+/// first point repeated at the end).
+pub fn outline_at(
+    part: &graspless_geometry::Part,
+    pose: &graspless_core_types::Pose2,
+    n: usize,
+) -> Vec<(f64, f64)> {
+    let mut pts: Vec<(f64, f64)> = part
+        .outline(n)
+        .iter()
+        .map(|p| {
+            let q = pose.transform_point(*p);
+            (q.x, q.y)
+        })
+        .collect();
+    if let Some(first) = pts.first().copied() {
+        pts.push(first);
+    }
+    pts
+}
+
 /// A path in the shared data folder `docs/data/`.
 pub fn data_path(rel: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
