@@ -41,6 +41,9 @@ fn rk4(m: Motion, prims: &PushPrimitives, q0: [f64; 3], duration: f64) -> [f64; 
     let n = ((w * duration / 1e-3).ceil() as usize).clamp(1000, 50_000);
     let h = duration / n as f64;
     let mut q = q0;
+    // Compensated (Kahan) accumulation of the steps: over tens of thousands of steps the
+    // rounding of a plain sum would otherwise dominate the 1e-9 check on long plans.
+    let mut comp = [0.0f64; 3];
     let add =
         |q: [f64; 3], k: [f64; 3], s: f64| [q[0] + s * k[0], q[1] + s * k[1], q[2] + s * k[2]];
     for _ in 0..n {
@@ -49,7 +52,10 @@ fn rk4(m: Motion, prims: &PushPrimitives, q0: [f64; 3], duration: f64) -> [f64; 
         let k3 = field(m, r, w, v, add(q, k2, h / 2.0));
         let k4 = field(m, r, w, v, add(q, k3, h));
         for i in 0..3 {
-            q[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            let y = h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) - comp[i];
+            let t = q[i] + y;
+            comp[i] = (t - q[i]) - y;
+            q[i] = t;
         }
     }
     q
@@ -353,4 +359,19 @@ fn plan_serde_round_trip() {
     let back: StablePushPlan = serde_json::from_value(json).unwrap();
     assert_eq!(back.sequence, p.sequence);
     assert!((back.total_time - p.total_time).abs() < 1e-12);
+}
+
+/// Regression (found by `cargo xtask proptest` at 1000 cases): a PRP candidate whose turn is
+/// within 1.4e-3 rad of π has a push of hundreds of metres; the RK4 referee's plain step
+/// sum then missed the goal by 3e-9 m from its own rounding. The referee now sums with
+/// compensation, and the candidate reaches the goal within 1e-9.
+#[test]
+fn near_half_turn_prp_candidate_reaches_goal() {
+    let start = Pose2::new(0.0, 0.0, -1.887271879539305);
+    let goal = Pose2::new(0.0, -4.181377399018729, 1.2557624386472994);
+    let prims = PushPrimitives::new(0.1, 0.2, 0.1).unwrap();
+    let p = plan_family(&start, &goal, &prims, Family::Prp)
+        .unwrap()
+        .expect("PRP exists");
+    assert_reaches(&p, &goal);
 }
