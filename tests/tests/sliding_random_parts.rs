@@ -2,19 +2,13 @@
 //! with monotone energy, translation obeys v²/(2μg), and plans are confirmed by simulation.
 //! `PROPTEST_CASES` raises the case count (`cargo xtask proptest`).
 
+use graspless_core_types::strategies::cases;
 use graspless_core_types::{strategies, Pose2, Twist2};
 use graspless_geometry::strategies::polygon_part;
 use graspless_sliding_dynamics::{
     PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
 };
 use proptest::prelude::*;
-
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
-}
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: cases(12), ..ProptestConfig::default() })]

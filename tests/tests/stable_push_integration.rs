@@ -9,6 +9,7 @@
 //! for (5, 0, 3π/2); RPR only for (5, 5, π/2) and (−2.3, −2.7, 7π/4)), typed errors and the
 //! absence of panics on any input. Cases: `PROPTEST_CASES` (default 64).
 
+use graspless_core_types::strategies::cases;
 use graspless_core_types::{angle::wrap_pi, strategies, Pose2};
 use graspless_quasistatic_push::stable_push::{
     plan, plan_family, Family, Motion, PushPrimitives, StablePushError, StablePushPlan,
@@ -17,13 +18,6 @@ use proptest::prelude::*;
 use std::f64::consts::PI;
 
 const GOAL_TOL: f64 = 1e-9;
-
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
-}
 
 /// `q̇` of eq. (2.52) (ERRATA 5) for the switching signal of `motion`.
 fn field(m: Motion, r: f64, w: f64, v: f64, q: [f64; 3]) -> [f64; 3] {

@@ -22,19 +22,13 @@
 //!
 //! Cases: `PROPTEST_CASES` (default 24); `cargo xtask proptest` runs many more.
 
+use graspless_core_types::strategies::cases;
 use graspless_core_types::{angle::wrap_two_pi, strategies, Pose2};
 use graspless_quasistatic_push::stable_push::{plan, Motion, PushPrimitives};
 use proptest::prelude::*;
 use std::f64::consts::{PI, TAU};
 
 const REL_TOL: f64 = 1e-6;
-
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
-}
 
 #[derive(Clone, Copy)]
 struct Problem {

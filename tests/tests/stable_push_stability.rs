@@ -10,19 +10,13 @@
 //! - the stable set grows with the pusher friction and with the contact width (nested
 //!   cones), and does not depend on the support's friction coefficient or gravity.
 
+use graspless_core_types::strategies::cases;
 use graspless_geometry::{Part, ScalarField, SupportPressure};
 use graspless_quasistatic_push::stable_push::{
     PushPrimitives, PusherEdge, StabilityCheck, Support,
 };
 use nalgebra::Vector2;
 use proptest::prelude::*;
-
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
-}
 
 const WEIGHT: Support<'static> = Support::Weight {
     friction: 0.3,

@@ -38,3 +38,12 @@ pub fn any_f64() -> impl Strategy<Value = f64> {
         -10.0f64..10.0,
     ]
 }
+
+/// The number of cases a property test runs: `PROPTEST_CASES` if set (as
+/// `cargo xtask proptest` does), else `default`.
+pub fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}

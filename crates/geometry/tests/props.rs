@@ -10,11 +10,7 @@ use nalgebra::Vector2;
 use proptest::prelude::*;
 
 fn cases(default: u32) -> ProptestConfig {
-    let n = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default);
-    ProptestConfig::with_cases(n)
+    ProptestConfig::with_cases(graspless_core_types::strategies::cases(default))
 }
 
 proptest! {

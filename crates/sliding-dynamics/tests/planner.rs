@@ -1,6 +1,7 @@
 //! The release-velocity planners (§4.1.2–4.2) judged by forward simulation: Table 4.1 for
 //! every method, Table 4.2's eight guesses, goal branches, statuses and bad input.
 
+use graspless_core_types::strategies::cases;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::Part;
 use graspless_sliding_dynamics::{
@@ -334,13 +335,6 @@ fn bounds_reproduce_the_thesis_curved_part_numbers() {
             && g.omega > 0.0
             && g.omega <= b.omega
     );
-}
-
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
 }
 
 proptest! {
