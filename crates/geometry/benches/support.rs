@@ -19,6 +19,11 @@ fn bench(c: &mut Criterion) {
             b.iter(|| part.support_load(black_box(&Twist2::new(0.5, 0.2, 0.3)), 0.11, 9.8))
         });
     }
+    let tri = Part::polygon(&[[0.0, 0.0], [0.05, 0.0], [0.0, 0.1]], 1.0).unwrap();
+    let spacing = graspless_geometry::FingerSpacing::new(0.06, 0.0).unwrap();
+    c.bench_function("contact/equilibria/ch3_triangle", |b| {
+        b.iter(|| graspless_geometry::contact::equilibria(black_box(&tri), &spacing))
+    });
     c.bench_function("part/new/rectangle", |b| {
         b.iter(|| {
             Part::polygon(

@@ -8,7 +8,7 @@
 //! Local minima of the depth over complete pushes (3.11) are the equilibrium orientations,
 //! and `PQ` is their virtual stable edge.
 
-use crate::boundary::{cross, Boundary};
+use crate::boundary::{cross, Boundary, Piece};
 use crate::part::Part;
 use crate::GeometryError;
 use graspless_core_types::{angle::wrap_pi, ensure_finite, Pose2};
@@ -76,9 +76,86 @@ pub struct Equilibrium {
 /// Parameter `t_q` of the second contact point for `t_p`: the first boundary point after
 /// `P` (counter-clockwise) at distance `|A₁A₂|` (eq. (3.8)), or `None` if the part is too
 /// small for the spacing.
+///
+/// The crossings of the circle of radius `|A₁A₂|` about `P` with segments and circular arcs
+/// are found in closed form; elliptic arcs fall back to a scan with bisection.
 pub fn second_contact(boundary: &Boundary, t_p: f64, spacing: &FingerSpacing) -> Option<f64> {
     let p = boundary.point(t_p);
     let target = spacing.distance();
+    let starts = boundary.piece_starts();
+    let perimeter = boundary.perimeter();
+    let mut best: Option<f64> = None; // smallest Δt = (t − t_p) mod 1
+    for (i, piece) in boundary.pieces().iter().enumerate() {
+        let Some(us) = circle_crossings(piece, p, target) else {
+            return second_contact_scan(boundary, t_p, target);
+        };
+        for u in us {
+            let t = starts[i] + piece.length_to(u) / perimeter;
+            let dt = (t - t_p).rem_euclid(1.0);
+            if dt > 1e-12 && dt < 1.0 - 1e-12 && best.is_none_or(|b| dt < b) {
+                best = Some(dt);
+            }
+        }
+    }
+    best.map(|dt| (t_p + dt).rem_euclid(1.0))
+}
+
+/// Local parameters where `piece` meets the circle of radius `r` about `p`, or `None` for an
+/// elliptic arc (no closed form used).
+fn circle_crossings(piece: &Piece, p: Vector2<f64>, r: f64) -> Option<Vec<f64>> {
+    match *piece {
+        Piece::Segment { a, b } => {
+            // |a + u e − p|² = r²
+            let e = b - a;
+            let w = a - p;
+            let (qa, qb, qc) = (e.norm_squared(), 2.0 * e.dot(&w), w.norm_squared() - r * r);
+            let disc = qb * qb - 4.0 * qa * qc;
+            if qa == 0.0 || disc < 0.0 {
+                return Some(Vec::new());
+            }
+            let sq = disc.sqrt();
+            Some(
+                [(-qb - sq) / (2.0 * qa), (-qb + sq) / (2.0 * qa)]
+                    .into_iter()
+                    .filter(|u| (0.0..=1.0).contains(u))
+                    .collect(),
+            )
+        }
+        Piece::Arc {
+            centre,
+            semi_a,
+            semi_b,
+            rotation,
+            u0,
+            u1,
+        } if semi_a == semi_b => {
+            // Two circles: centres `centre` (radius R) and `p` (radius r).
+            let d = p - centre;
+            let dist = d.norm();
+            let big = semi_a;
+            if dist == 0.0 || dist > big + r || dist < (big - r).abs() {
+                return Some(Vec::new());
+            }
+            let cos_half =
+                ((big * big + dist * dist - r * r) / (2.0 * big * dist)).clamp(-1.0, 1.0);
+            let half = cos_half.acos();
+            let base = d.y.atan2(d.x) - rotation;
+            let tau = std::f64::consts::TAU;
+            Some(
+                [base - half, base + half]
+                    .into_iter()
+                    .map(|ang| u0 + (ang - u0).rem_euclid(tau))
+                    .filter(|u| *u <= u1)
+                    .collect(),
+            )
+        }
+        Piece::Arc { .. } => None,
+    }
+}
+
+/// The scan-and-bisect form of [`second_contact`], for any boundary.
+fn second_contact_scan(boundary: &Boundary, t_p: f64, target: f64) -> Option<f64> {
+    let p = boundary.point(t_p);
     let dist = |dt: f64| (boundary.point(t_p + dt) - p).norm() - target;
     let n = 1024;
     let mut prev = 0.0;
@@ -99,6 +176,44 @@ pub fn second_contact(boundary: &Boundary, t_p: f64, spacing: &FingerSpacing) ->
         prev = dt;
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed-form crossing is at distance |A₁A₂|, nothing before it along the boundary
+    /// reaches that distance (fine scan), and it is never later than the coarse scan's
+    /// (which can step over a short excursion above |A₁A₂| near a corner).
+    #[test]
+    fn closed_form_second_contact_is_the_first_crossing() {
+        for text in [
+            r#"{"polygon": [[0,0],[0.05,0],[0,0.1]], "areal_density": 1}"#,
+            r#"{"polygon": [[0,0],[0.08,0],[0.08,0.05],[0,0.05]], "arcs": [{"edge": 1, "radius": 0.03}], "areal_density": 1}"#,
+            r#"{"disk": {"radius": 0.04}, "areal_density": 1}"#,
+        ] {
+            let part = Part::from_json_str(text).unwrap();
+            let b = part.boundary();
+            let sp = FingerSpacing::new(0.05, 0.01).unwrap();
+            let target = sp.distance();
+            for k in 0..200 {
+                let t = k as f64 / 200.0;
+                let p = b.point(t);
+                let a = second_contact(b, t, &sp);
+                let s = second_contact_scan(b, t, target);
+                assert_eq!(a.is_some(), s.is_some(), "{text}: t = {t}");
+                let (Some(a), Some(s)) = (a, s) else { continue };
+                let da = (a - t).rem_euclid(1.0);
+                let ds = (s - t).rem_euclid(1.0);
+                assert!(((b.point(a) - p).norm() - target).abs() < 1e-12);
+                assert!(da <= ds + 1e-9, "{text}: t = {t}: {a} after the scan's {s}");
+                for m in 1..2000 {
+                    let q = b.point(t + da * m as f64 / 2000.0);
+                    assert!((q - p).norm() < target + 1e-12, "{text}: t = {t}");
+                }
+            }
+        }
+    }
 }
 
 /// The contact configuration for finger `A₁` at `t_p` (eqs. (3.7)–(3.11)).
@@ -213,7 +328,7 @@ pub fn equilibria(part: &Part, spacing: &FingerSpacing) -> Vec<Equilibrium> {
 /// the tests; curved pieces are not checked).
 pub fn inside_straight_pieces(boundary: &Boundary, p: Vector2<f64>) -> bool {
     boundary.pieces().iter().all(|piece| match *piece {
-        crate::boundary::Piece::Segment { a, b } => cross(b - a, p - a) >= 0.0,
+        Piece::Segment { a, b } => cross(b - a, p - a) >= 0.0,
         _ => true,
     })
 }
