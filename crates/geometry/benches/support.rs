@@ -11,7 +11,14 @@ fn bench(c: &mut Criterion) {
         r#"{"polygon": [[0,0],[0.08,0],[0.08,0.05],[0,0.05]], "arcs": [{"edge": 1, "radius": 0.03}], "areal_density": 8.1}"#,
     )
     .unwrap();
-    for (name, part) in [("rectangle", &rect), ("curved", &curved)] {
+    let ellipse =
+        Part::from_json_str(r#"{"ellipse": {"a": 0.05, "b": 0.02}, "areal_density": 8.1}"#)
+            .unwrap();
+    for (name, part) in [
+        ("rectangle", &rect),
+        ("curved", &curved),
+        ("ellipse", &ellipse),
+    ] {
         c.bench_function(&format!("support_load/{name}/cor_inside"), |b| {
             b.iter(|| part.support_load(black_box(&Twist2::new(0.01, 0.005, 1.0)), 0.11, 9.8))
         });

@@ -210,9 +210,10 @@ impl Piece {
                 }
                 best
             }
-            Piece::Arc { u0, u1, .. } => {
-                // Dense sample, then golden-section refinement around the best sample.
-                let n = 64;
+            Piece::Arc { centre, u0, u1, .. } => {
+                // Ellipse: sample, then Newton on (γ − p) · γ' = 0 from the best sample,
+                // kept inside the sample's bracket (γ'' = −(γ − centre) on an ellipse).
+                let n = 32;
                 let h = (u1 - u0) / n as f64;
                 let mut best = (u0, f64::INFINITY);
                 for k in 0..=n {
@@ -222,19 +223,29 @@ impl Piece {
                         best = (u, d);
                     }
                 }
-                let (mut lo, mut hi) = ((best.0 - h).max(u0), (best.0 + h).min(u1));
-                let g = 0.5 * (5f64.sqrt() - 1.0);
-                for _ in 0..80 {
-                    let m1 = hi - g * (hi - lo);
-                    let m2 = lo + g * (hi - lo);
-                    if (self.point(m1) - p).norm() < (self.point(m2) - p).norm() {
-                        hi = m2;
-                    } else {
-                        lo = m1;
+                let (lo, hi) = ((best.0 - h).max(u0), (best.0 + h).min(u1));
+                let mut u = best.0;
+                for _ in 0..30 {
+                    let g = self.point(u);
+                    let d1 = self.derivative(u);
+                    let f = (g - p).dot(&d1);
+                    let df = d1.norm_squared() - (g - p).dot(&(g - centre));
+                    if df <= 0.0 {
+                        break;
+                    }
+                    let next = (u - f / df).clamp(lo, hi);
+                    let done = (next - u).abs() < 1e-15 * (1.0 + u.abs());
+                    u = next;
+                    if done {
+                        break;
                     }
                 }
-                let u = 0.5 * (lo + hi);
-                (u, (self.point(u) - p).norm())
+                let d = (self.point(u) - p).norm();
+                if d <= best.1 {
+                    (u, d)
+                } else {
+                    best
+                }
             }
         }
     }

@@ -96,6 +96,13 @@ fn test_parts() -> Vec<(&'static str, Part)> {
             .unwrap(),
         ),
         (
+            "ellipse",
+            Part::from_json_str(
+                r#"{"ellipse": {"a": 0.05, "b": 0.02, "center": [0.01, 0.0], "rotation": 0.3}, "areal_density": 8.1}"#,
+            )
+            .unwrap(),
+        ),
+        (
             "curved",
             Part::from_json_str(
                 r#"{"polygon": [[0,0],[0.08,0],[0.08,0.05],[0,0.05]], "arcs": [{"edge": 1, "radius": 0.03}], "areal_density": 8.1}"#,
