@@ -53,10 +53,11 @@ impl Piece {
         }
     }
 
-    /// Point at local parameter `u`.
-    pub fn point(&self, u: f64) -> Vector2<f64> {
+    /// For an arc: its centre and semi-axis vectors `(centre, e_a, e_b)`, so that
+    /// `γ(u) = centre + e_a cos u + e_b sin u`; `None` for a segment.
+    pub fn ellipse_axes(&self) -> Option<(Vector2<f64>, Vector2<f64>, Vector2<f64>)> {
         match *self {
-            Piece::Segment { a, b } => a + (b - a) * u,
+            Piece::Segment { .. } => None,
             Piece::Arc {
                 centre,
                 semi_a,
@@ -65,27 +66,55 @@ impl Piece {
                 ..
             } => {
                 let (s, c) = rotation.sin_cos();
+                Some((
+                    centre,
+                    Vector2::new(c, s) * semi_a,
+                    Vector2::new(-s, c) * semi_b,
+                ))
+            }
+        }
+    }
+
+    /// For an arc: the angle parameter `u` (any winding) brought onto the arc's range, or
+    /// `None` if it is off the arc (or the piece is a segment).
+    pub fn arc_param(&self, u: f64) -> Option<f64> {
+        match *self {
+            Piece::Segment { .. } => None,
+            Piece::Arc { u0, u1, .. } => {
+                let w = u0 + (u - u0).rem_euclid(std::f64::consts::TAU);
+                (w <= u1).then_some(w)
+            }
+        }
+    }
+
+    /// Point at local parameter `u`.
+    pub fn point(&self, u: f64) -> Vector2<f64> {
+        match self.ellipse_axes() {
+            None => {
+                let Piece::Segment { a, b } = *self else {
+                    unreachable!()
+                };
+                a + (b - a) * u
+            }
+            Some((centre, ea, eb)) => {
                 let (su, cu) = u.sin_cos();
-                let (x, y) = (semi_a * cu, semi_b * su);
-                centre + Vector2::new(c * x - s * y, s * x + c * y)
+                centre + ea * cu + eb * su
             }
         }
     }
 
     /// Derivative dγ/du at `u`.
     pub fn derivative(&self, u: f64) -> Vector2<f64> {
-        match *self {
-            Piece::Segment { a, b } => b - a,
-            Piece::Arc {
-                semi_a,
-                semi_b,
-                rotation,
-                ..
-            } => {
-                let (s, c) = rotation.sin_cos();
+        match self.ellipse_axes() {
+            None => {
+                let Piece::Segment { a, b } = *self else {
+                    unreachable!()
+                };
+                b - a
+            }
+            Some((_, ea, eb)) => {
                 let (su, cu) = u.sin_cos();
-                let (x, y) = (-semi_a * su, semi_b * cu);
-                Vector2::new(c * x - s * y, s * x + c * y)
+                eb * cu - ea * su
             }
         }
     }
@@ -198,10 +227,7 @@ impl Piece {
                     best = (u1, e1);
                 }
                 if d.norm() > 0.0 {
-                    let ang = d.y.atan2(d.x) - rotation;
-                    let tau = std::f64::consts::TAU;
-                    let u = u0 + (ang - u0).rem_euclid(tau);
-                    if u <= u1 {
+                    if let Some(u) = self.arc_param(d.y.atan2(d.x) - rotation) {
                         let e = (d.norm() - semi_a).abs();
                         if e < best.1 {
                             best = (u, e);
@@ -489,28 +515,14 @@ impl Boundary {
             if v > best.2 {
                 best = (starts[i], q, v);
             }
-            if let Piece::Arc {
-                semi_a,
-                semi_b,
-                rotation,
-                u0,
-                u1,
-                ..
-            } = *p
-            {
-                // Maximise dir · R (a cos u, b sin u).
-                let (s, c) = rotation.sin_cos();
-                let dl = Vector2::new(c * dir.x + s * dir.y, -s * dir.x + c * dir.y);
-                let u_star = (semi_b * dl.y).atan2(semi_a * dl.x);
-                for k in -2..=2 {
-                    let u = u_star + k as f64 * std::f64::consts::TAU;
-                    if u > u0 && u < u1 {
-                        let q = p.point(u);
-                        let v = q.dot(&dir);
-                        if v > best.2 {
-                            let t = (self.cumulative[i] + p.length_to(u)) / self.perimeter();
-                            best = (t, q, v);
-                        }
+            if let Some((_, ea, eb)) = p.ellipse_axes() {
+                // dir · (e_a cos u + e_b sin u) is largest at u = atan2(dir · e_b, dir · e_a).
+                if let Some(u) = p.arc_param(dir.dot(&eb).atan2(dir.dot(&ea))) {
+                    let q = p.point(u);
+                    let v = q.dot(&dir);
+                    if v > best.2 {
+                        let t = (self.cumulative[i] + p.length_to(u)) / self.perimeter();
+                        best = (t, q, v);
                     }
                 }
             }
@@ -579,9 +591,7 @@ fn split_at_line(p: &Piece, n: Vector2<f64>, d: f64) -> Vec<Piece> {
             u1,
         } => {
             // n·γ(u) − d = n·centre − d + A cos u + B sin u.
-            let (s, c) = rotation.sin_cos();
-            let ex = Vector2::new(c, s) * semi_a;
-            let ey = Vector2::new(-s, c) * semi_b;
+            let (_, ex, ey) = p.ellipse_axes().expect("an arc");
             let (aa, bb, k) = (n.dot(&ex), n.dot(&ey), n.dot(&centre) - d);
             let r = (aa * aa + bb * bb).sqrt();
             let mut cuts = Vec::new();

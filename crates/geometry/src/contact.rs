@@ -126,8 +126,7 @@ fn circle_crossings(piece: &Piece, p: Vector2<f64>, r: f64) -> Option<Vec<f64>> 
             semi_a,
             semi_b,
             rotation,
-            u0,
-            u1,
+            ..
         } if semi_a == semi_b => {
             // Two circles: centres `centre` (radius R) and `p` (radius r).
             let d = p - centre;
@@ -140,12 +139,10 @@ fn circle_crossings(piece: &Piece, p: Vector2<f64>, r: f64) -> Option<Vec<f64>> 
                 ((big * big + dist * dist - r * r) / (2.0 * big * dist)).clamp(-1.0, 1.0);
             let half = cos_half.acos();
             let base = d.y.atan2(d.x) - rotation;
-            let tau = std::f64::consts::TAU;
             Some(
                 [base - half, base + half]
                     .into_iter()
-                    .map(|ang| u0 + (ang - u0).rem_euclid(tau))
-                    .filter(|u| *u <= u1)
+                    .filter_map(|ang| piece.arc_param(ang))
                     .collect(),
             )
         }
@@ -176,44 +173,6 @@ fn second_contact_scan(boundary: &Boundary, t_p: f64, target: f64) -> Option<f64
         prev = dt;
     }
     None
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The closed-form crossing is at distance |A₁A₂|, nothing before it along the boundary
-    /// reaches that distance (fine scan), and it is never later than the coarse scan's
-    /// (which can step over a short excursion above |A₁A₂| near a corner).
-    #[test]
-    fn closed_form_second_contact_is_the_first_crossing() {
-        for text in [
-            r#"{"polygon": [[0,0],[0.05,0],[0,0.1]], "areal_density": 1}"#,
-            r#"{"polygon": [[0,0],[0.08,0],[0.08,0.05],[0,0.05]], "arcs": [{"edge": 1, "radius": 0.03}], "areal_density": 1}"#,
-            r#"{"disk": {"radius": 0.04}, "areal_density": 1}"#,
-        ] {
-            let part = Part::from_json_str(text).unwrap();
-            let b = part.boundary();
-            let sp = FingerSpacing::new(0.05, 0.01).unwrap();
-            let target = sp.distance();
-            for k in 0..200 {
-                let t = k as f64 / 200.0;
-                let p = b.point(t);
-                let a = second_contact(b, t, &sp);
-                let s = second_contact_scan(b, t, target);
-                assert_eq!(a.is_some(), s.is_some(), "{text}: t = {t}");
-                let (Some(a), Some(s)) = (a, s) else { continue };
-                let da = (a - t).rem_euclid(1.0);
-                let ds = (s - t).rem_euclid(1.0);
-                assert!(((b.point(a) - p).norm() - target).abs() < 1e-12);
-                assert!(da <= ds + 1e-9, "{text}: t = {t}: {a} after the scan's {s}");
-                for m in 1..2000 {
-                    let q = b.point(t + da * m as f64 / 2000.0);
-                    assert!((q - p).norm() < target + 1e-12, "{text}: t = {t}");
-                }
-            }
-        }
-    }
 }
 
 /// The contact configuration for finger `A₁` at `t_p` (eqs. (3.7)–(3.11)).
@@ -331,4 +290,42 @@ pub fn inside_straight_pieces(boundary: &Boundary, p: Vector2<f64>) -> bool {
         Piece::Segment { a, b } => cross(b - a, p - a) >= 0.0,
         _ => true,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed-form crossing is at distance |A₁A₂|, nothing before it along the boundary
+    /// reaches that distance (fine scan), and it is never later than the coarse scan's
+    /// (which can step over a short excursion above |A₁A₂| near a corner).
+    #[test]
+    fn closed_form_second_contact_is_the_first_crossing() {
+        for text in [
+            r#"{"polygon": [[0,0],[0.05,0],[0,0.1]], "areal_density": 1}"#,
+            r#"{"polygon": [[0,0],[0.08,0],[0.08,0.05],[0,0.05]], "arcs": [{"edge": 1, "radius": 0.03}], "areal_density": 1}"#,
+            r#"{"disk": {"radius": 0.04}, "areal_density": 1}"#,
+        ] {
+            let part = Part::from_json_str(text).unwrap();
+            let b = part.boundary();
+            let sp = FingerSpacing::new(0.05, 0.01).unwrap();
+            let target = sp.distance();
+            for k in 0..200 {
+                let t = k as f64 / 200.0;
+                let p = b.point(t);
+                let a = second_contact(b, t, &sp);
+                let s = second_contact_scan(b, t, target);
+                assert_eq!(a.is_some(), s.is_some(), "{text}: t = {t}");
+                let (Some(a), Some(s)) = (a, s) else { continue };
+                let da = (a - t).rem_euclid(1.0);
+                let ds = (s - t).rem_euclid(1.0);
+                assert!(((b.point(a) - p).norm() - target).abs() < 1e-12);
+                assert!(da <= ds + 1e-9, "{text}: t = {t}: {a} after the scan's {s}");
+                for m in 1..2000 {
+                    let q = b.point(t + da * m as f64 / 2000.0);
+                    assert!((q - p).norm() < target + 1e-12, "{text}: t = {t}");
+                }
+            }
+        }
+    }
 }

@@ -375,16 +375,15 @@ impl Part {
         self.boundary.pieces().iter().all(|piece| match *piece {
             Piece::Segment { a, b } => cross(b - a, p - a) >= -tol,
             Piece::Arc {
-                centre,
                 semi_a,
                 semi_b,
-                rotation,
                 u0,
                 u1,
+                ..
             } => {
-                let (s, c) = rotation.sin_cos();
+                let (centre, ea, eb) = piece.ellipse_axes().expect("an arc");
                 let d = p - centre;
-                let (x, y) = (c * d.x + s * d.y, -s * d.x + c * d.y);
+                let (x, y) = (d.dot(&ea) / semi_a, d.dot(&eb) / semi_b);
                 let in_ellipse = (x / semi_a).powi(2) + (y / semi_b).powi(2) <= 1.0 + 1e-12;
                 let full = u1 - u0 >= std::f64::consts::TAU - 1e-12;
                 in_ellipse
