@@ -117,7 +117,14 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
             return finish(PlanStatus::Converged, &cur.x, it - 1, simulations, history);
         }
         let g = j.transpose() * cur.r;
-        let Some(p) = dogleg(&j, &cur.r, &g, radius) else {
+        // A step that promises descent, with the decrease the linear model predicts.
+        let step = dogleg(&j, &cur.r, &g, radius).and_then(|p| {
+            let predicted = 0.5 * cur.r.norm_squared() - 0.5 * (cur.r + j * p).norm_squared();
+            (predicted > 1e-30 * cur.r.norm_squared()).then_some((p, predicted))
+        });
+        let Some((p, predicted)) = step else {
+            // No descent left: refresh a stale Jacobian once, else the goal is unreachable
+            // from here.
             if !fresh {
                 if let Some((pt, jn)) = jacobian(&cur.x, &mut simulations) {
                     (cur, j, fresh) = (pt, jn, true);
@@ -132,22 +139,6 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
                 history,
             );
         };
-        let predicted = 0.5 * cur.r.norm_squared() - 0.5 * (cur.r + j * p).norm_squared();
-        if !(predicted > 1e-30 * cur.r.norm_squared()) {
-            if !fresh {
-                if let Some((pt, jn)) = jacobian(&cur.x, &mut simulations) {
-                    (cur, j, fresh) = (pt, jn, true);
-                    continue;
-                }
-            }
-            return finish(
-                PlanStatus::GoalUnreachable,
-                &cur.x,
-                it - 1,
-                simulations,
-                history,
-            );
-        }
         let trial = shoot(&(cur.x + p), &mut simulations);
         let rho = match &trial {
             Some(t) => (0.5 * cur.r.norm_squared() - 0.5 * t.r.norm_squared()) / predicted,
