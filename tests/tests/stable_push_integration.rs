@@ -57,11 +57,11 @@ fn rk4(m: Motion, prims: &PushPrimitives, q0: [f64; 3], duration: f64) -> [f64; 
 
 /// Integrates the plan's segments from its start; returns the pose after each segment.
 fn integrate(p: &StablePushPlan) -> Vec<[f64; 3]> {
-    let mut q = p.start.to_array();
-    p.segments
+    let mut q = p.start().to_array();
+    p.segments()
         .iter()
         .map(|s| {
-            q = rk4(s.motion, &p.primitives, q, s.duration);
+            q = rk4(s.motion, &p.primitives(), q, s.duration);
             q
         })
         .collect()
@@ -69,7 +69,7 @@ fn integrate(p: &StablePushPlan) -> Vec<[f64; 3]> {
 
 fn assert_reaches(p: &StablePushPlan, goal: &Pose2) {
     let ends = integrate(p);
-    let q = ends.last().copied().unwrap_or(p.start.to_array());
+    let q = ends.last().copied().unwrap_or(p.start().to_array());
     let (dx, dy) = (q[0] - goal.x, q[1] - goal.y);
     let pos = dx.hypot(dy);
     let ang = wrap_pi(q[2] - goal.theta).abs();
@@ -79,7 +79,7 @@ fn assert_reaches(p: &StablePushPlan, goal: &Pose2) {
         p.sequence
     );
     // The reported switch poses are where the integrator is at the switching times.
-    for (sw, e) in p.switch_poses.iter().zip(&ends) {
+    for (sw, e) in p.switch_poses().iter().zip(&ends) {
         assert!((sw.x - e[0]).hypot(sw.y - e[1]) < GOAL_TOL);
         assert!(wrap_pi(sw.theta - e[2]).abs() < GOAL_TOL);
     }
@@ -108,16 +108,16 @@ proptest! {
         assert_reaches(&p, &goal);
         // Bookkeeping: switching times are the segment ends, durations sum to the total,
         // the optimum is the fastest candidate, and the sampler agrees with the segments.
-        let ends: Vec<f64> = p.segments.iter().map(|s| s.end_time()).collect();
-        prop_assert_eq!(&p.switching_times[..], &ends[..ends.len().saturating_sub(1)]);
-        let sum: f64 = p.segments.iter().map(|s| s.duration).sum();
+        let ends: Vec<f64> = p.segments().iter().map(|s| s.end_time()).collect();
+        prop_assert_eq!(&p.switching_times()[..], &ends[..ends.len().saturating_sub(1)]);
+        let sum: f64 = p.segments().iter().map(|s| s.duration).sum();
         prop_assert!((sum - p.total_time).abs() <= 1e-12 * (1.0 + sum));
         for c in &p.candidates {
             prop_assert!(p.total_time <= c.total_time * (1.0 + 1e-12));
         }
-        prop_assert_eq!(p.sequence.len(), p.segments.len());
-        prop_assert!(p.segments.iter().all(|s| s.duration > 0.0));
-        prop_assert!(p.segments.windows(2).all(|w| w[0].motion != w[1].motion));
+        prop_assert_eq!(p.sequence.len(), p.segments().len());
+        prop_assert!(p.segments().iter().all(|s| s.duration > 0.0));
+        prop_assert!(p.segments().windows(2).all(|w| w[0].motion != w[1].motion));
         prop_assert!(p.pose_at(p.total_time).distance(&p.final_pose) < 1e-12);
     }
 
@@ -169,13 +169,13 @@ fn thesis_first_example_5_0_3pi2() {
     let p = unit(goal);
     assert_eq!(p.sequence, "PRP");
     assert_eq!(p.family, Some(Family::Prp));
-    let d: Vec<f64> = p.segments.iter().map(|s| s.duration).collect();
+    let d: Vec<f64> = p.segments().iter().map(|s| s.duration).collect();
     assert!((d[0] - 1.0).abs() < 1e-12 && (d[1] - 1.5 * PI).abs() < 1e-12);
     assert!((d[2] - 6.0).abs() < 1e-12);
     assert!((p.total_time - 11.712).abs() < 5e-4, "{}", p.total_time);
     assert!((p.total_time - 11.71).abs() < 5e-3, "thesis 11.71");
     // The R segment turns 3π/2 (the thesis's "π/2" is ERRATA 3).
-    assert!((p.segments[1].rotation - 1.5 * PI).abs() < 1e-12);
+    assert!((p.segments()[1].rotation - 1.5 * PI).abs() < 1e-12);
     let rpr = p.candidate(Family::Rpr).expect("RPR always exists");
     assert_eq!(rpr.sequence, "RPR");
     assert!((rpr.total_time - 17.078).abs() < 5e-4, "{}", rpr.total_time);
@@ -184,10 +184,10 @@ fn thesis_first_example_5_0_3pi2() {
     assert!((rpr.amounts[0] - alpha).abs() < 1e-12);
     assert!((rpr.amounts[1] - 37f64.sqrt()).abs() < 1e-12);
     assert!((rpr.amounts[2] - (1.5 * PI - alpha + 2.0 * PI)).abs() < 1e-12);
-    assert_eq!(p.switching_times.len(), 2);
-    assert!((p.switching_times[0] - 1.0).abs() < 1e-12);
-    assert!((p.switching_times[1] - (1.0 + 1.5 * PI)).abs() < 1e-12);
-    assert!(p.switch_poses[0].distance(&Pose2::new(0.0, 1.0, 0.0)) < 1e-12);
+    assert_eq!(p.switching_times().len(), 2);
+    assert!((p.switching_times()[0] - 1.0).abs() < 1e-12);
+    assert!((p.switching_times()[1] - (1.0 + 1.5 * PI)).abs() < 1e-12);
+    assert!(p.switch_poses()[0].distance(&Pose2::new(0.0, 1.0, 0.0)) < 1e-12);
     assert_reaches(&p, &goal);
     let rpr_plan = plan_family(&Pose2::IDENTITY, &goal, &PushPrimitives::UNIT, Family::Rpr)
         .unwrap()
@@ -294,7 +294,7 @@ fn degenerate_forms_from_a_general_start() {
         assert_reaches(&p, &goal);
     }
     let e = plan(&start, &start, &prims).unwrap();
-    assert!(e.sequence.is_empty() && e.segments.is_empty() && e.candidates.is_empty());
+    assert!(e.sequence.is_empty() && e.segments().is_empty() && e.candidates.is_empty());
     assert_eq!(e.total_time, 0.0);
     assert_eq!(e.pose_at(3.0), start);
 }
@@ -304,7 +304,7 @@ fn degenerate_forms_from_a_general_start() {
 fn referee_rejects_a_perturbed_plan() {
     let goal = Pose2::new(5.0, 5.0, PI / 2.0);
     let mut p = unit(goal);
-    p.segments[1].duration += 1e-7;
+    p.trajectory.segments[1].duration += 1e-7;
     let q = integrate(&p).last().copied().unwrap();
     assert!((q[0] - goal.x).hypot(q[1] - goal.y) > 10.0 * GOAL_TOL);
 }
@@ -348,7 +348,8 @@ fn plan_serde_round_trip() {
     let p = unit(Pose2::new(5.0, 0.0, 1.5 * PI));
     let json = serde_json::to_value(&p).unwrap();
     assert_eq!(json["sequence"], "PRP");
-    assert_eq!(json["segments"][0]["motion"], "P");
+    assert_eq!(json["trajectory"]["segments"][0]["motion"], "P");
+    assert_eq!(json["status"], "optimal");
     assert_eq!(json["candidates"][1]["family"], "PRP");
     let back: StablePushPlan = serde_json::from_value(json).unwrap();
     assert_eq!(back.sequence, p.sequence);

@@ -142,7 +142,7 @@ fn stable_push_thesis_case_with_negative_goal() {
     let v = json_of(&out);
     assert_eq!(v["sequence"], "PRP");
     assert!((v["total_time"].as_f64().unwrap() - 11.712).abs() < 1e-3);
-    assert_eq!(v["segments"].as_array().unwrap().len(), 3);
+    assert_eq!(v["trajectory"]["segments"].as_array().unwrap().len(), 3);
     assert!(v["candidates"]
         .as_array()
         .unwrap()

@@ -1,7 +1,8 @@
 //! # graspless-core-types
 //!
 //! The one math vocabulary of the graspless workspace: planar poses, twists and wrenches,
-//! angle helpers, and validated positive physical quantities. Every other crate speaks these
+//! angle helpers, the goal error every planner reports, and validated positive physical
+//! quantities. Every other crate speaks these
 //! types; none defines its own pose.
 //!
 //! Conventions (used throughout the workspace):
@@ -34,6 +35,7 @@
 
 pub mod angle;
 mod error;
+mod goal;
 mod pose;
 mod quantity;
 #[cfg(feature = "proptest-support")]
@@ -42,6 +44,7 @@ mod twist;
 mod wrench;
 
 pub use error::QuantityError;
+pub use goal::GoalError;
 pub use pose::Pose2;
 pub use quantity::{ensure_finite, FrictionCoefficient, Length, Mass, Positive, Speed};
 pub use twist::Twist2;

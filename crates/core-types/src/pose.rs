@@ -101,15 +101,6 @@ impl Pose2 {
         (self.position() - other.position()).norm()
     }
 
-    /// Largest of position distance and wrapped orientation difference, a convenient
-    /// scalar error (m and rad mixed; use only with a tolerance stated in both units).
-    pub fn error_to(&self, other: &Pose2) -> (f64, f64) {
-        (
-            self.distance(other),
-            wrap_pi(other.theta - self.theta).abs(),
-        )
-    }
-
     /// As `[x, y, θ]`.
     pub fn to_array(&self) -> [f64; 3] {
         [self.x, self.y, self.theta]

@@ -26,7 +26,7 @@
 //! // §2.4, first example: from the origin to (5, 0, 3π/2) with r = ω = v = 1.
 //! let p = plan(&Pose2::IDENTITY, &Pose2::new(5.0, 0.0, 1.5 * PI), &PushPrimitives::UNIT)?;
 //! assert_eq!(p.sequence.to_string(), "PRP");
-//! let motions: Vec<Motion> = p.segments.iter().map(|s| s.motion).collect();
+//! let motions: Vec<Motion> = p.segments().iter().map(|s| s.motion).collect();
 //! assert_eq!(motions, [Motion::P, Motion::R, Motion::P]);
 //! // P 1.0, R 3π/2, P 6.0 (ERRATA 3): 11.712 s; the RPR candidate takes 17.078 s.
 //! assert!((p.total_time - 11.712).abs() < 1e-3);
@@ -41,6 +41,7 @@
 //! let goal = Pose2::new(0.2, 0.4, -2.0);
 //! let q = plan(&start, &goal, &prims)?;
 //! assert!(q.goal_error.position < 1e-12 && q.goal_error.orientation < 1e-12);
+//! assert_eq!(q.status, graspless_quasistatic_push::stable_push::StablePushStatus::Optimal);
 //! assert!(q.candidates.iter().all(|c| c.total_time >= q.total_time));
 //! # Ok::<(), graspless_quasistatic_push::stable_push::StablePushError>(())
 //! ```

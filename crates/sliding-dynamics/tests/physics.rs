@@ -1,7 +1,7 @@
 //! The simulator against known physics (ERRATA 13–14): closed-form stops, the Farkas ratio,
 //! energy, symmetry, event-based stopping, convergence in step size, and bad input.
 
-use graspless_core_types::{Pose2, Twist2, Wrench2};
+use graspless_core_types::{GoalError, Pose2, Twist2, Wrench2};
 use graspless_geometry::Part;
 use graspless_sliding_dynamics::{
     thesis, FinalMotionKind, SimulationSettings, SlideSimulator, SlidingBody, SlidingError, Support,
@@ -295,8 +295,8 @@ fn converges_in_step_size() {
                 .unwrap()
                 .simulate(&Pose2::IDENTITY, &v)
                 .unwrap();
-            let (d, a) = s.final_pose.error_to(&reference.final_pose);
-            d.max(0.02 * a)
+            let e = GoalError::modulo_turn(&s.final_pose, &reference.final_pose);
+            e.position.max(0.02 * e.orientation)
         };
         let fixed: Vec<f64> = [0.8, 0.4, 0.2, 0.1]
             .iter()

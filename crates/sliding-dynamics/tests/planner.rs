@@ -220,7 +220,7 @@ fn statuses() {
             .plan(&PlanRequest::from_origin(goal).with_guess(far))
             .unwrap();
         assert_eq!(plan.status, PlanStatus::MaxIterations, "{method}");
-        assert!(plan.residual.iter().all(|r| r.is_finite()));
+        assert!(plan.goal_error.is_finite());
     }
     // A simulation budget too small for any slide: every shot fails, the plan diverges.
     let starved = ReleasePlanner::new(

@@ -88,7 +88,7 @@ fn draw_trajectory(
         .y_desc("y (units of r)")
         .draw()?;
     let grey = RGBColor(170, 170, 170);
-    for q in [plan.start, plan.goal] {
+    for q in [plan.start(), plan.goal] {
         chart.draw_series(std::iter::once(Polygon::new(
             outline_at(part, &q, 3),
             grey.mix(0.8).filled(),
@@ -103,7 +103,7 @@ fn draw_trajectory(
         BLACK.stroke_width(2),
     ))?;
     chart.draw_series(
-        plan.switch_poses
+        plan.switch_poses()
             .iter()
             .map(|q| Circle::new((q.x, q.y), 4, RED.filled())),
     )?;
@@ -238,7 +238,7 @@ fn fmt_list(v: &[f64]) -> String {
 }
 
 fn durations(p: &StablePushPlan) -> String {
-    p.segments
+    p.segments()
         .iter()
         .map(|s| format!("{} {:.4}", s.motion, s.duration))
         .collect::<Vec<_>>()
@@ -296,7 +296,7 @@ fn trajectories(out: &Path, report: &mut Report) -> DynResult<()> {
         "§2.4 / Fig. 2.7",
         "PRP rotation (length of the R motion)",
         "π/2",
-        format!("{:.4} (= 3π/2)", prp1.segments[1].rotation),
+        format!("{:.4} (= 3π/2)", prp1.segments()[1].rotation),
         "rad",
         "ERRATA 3: the printed π/2 cannot reach θ_f = 3π/2",
     );

@@ -157,7 +157,7 @@ pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
         "release_velocity": twist(&plan.release_velocity),
         "travel_time": plan.travel_time,
         "final_pose": pose(&plan.final_pose),
-        "residual": plan.residual,
+        "goal_error": plan.goal_error,
         "iterations": plan.iterations,
         "simulations": plan.simulations,
         "initial_guess": twist(&plan.initial_guess),
@@ -171,8 +171,8 @@ pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
     if plan.status != PlanStatus::Converged {
         return Err(CliError::NotReached {
             message: format!(
-                "slide did not reach the goal: status {:?} after {} iterations, residual [{:.3e}, {:.3e}, {:.3e}]",
-                plan.status, plan.iterations, plan.residual[0], plan.residual[1], plan.residual[2]
+                "slide did not reach the goal: status {:?} after {} iterations, {:.3e} m and {:.3e} rad from it",
+                plan.status, plan.iterations, plan.goal_error.position, plan.goal_error.orientation
             ),
             output,
         });

@@ -62,7 +62,7 @@ mod tests {
     fn thesis_first_example() {
         let v = run(&args("5,0,4.71238898038469")).unwrap();
         assert_eq!(v["sequence"], "PRP");
-        assert_eq!(v["segments"][1]["motion"], "R");
+        assert_eq!(v["trajectory"]["segments"][1]["motion"], "R");
         assert!((v["total_time"].as_f64().unwrap() - 11.712).abs() < 1e-3);
         assert_eq!(v["candidates"][0]["sequence"], "RPR");
         assert!(v["final_pose"]["x"].as_f64().is_some());

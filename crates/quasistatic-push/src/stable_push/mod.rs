@@ -15,7 +15,7 @@ pub mod stability;
 pub use error::StablePushError;
 pub use model::{Motion, PushPrimitives, Segment, SwitchedTrajectory};
 pub use planner::{
-    plan, plan_family, Candidate, Family, GoalError, Sequence, StablePushPlan, ANGLE_TOLERANCE,
-    RELATIVE_LENGTH_TOLERANCE,
+    plan, plan_family, Candidate, Family, Sequence, StablePushPlan, StablePushStatus,
+    ANGLE_TOLERANCE, GOAL_TOLERANCE, RELATIVE_LENGTH_TOLERANCE,
 };
 pub use stability::*;

@@ -202,30 +202,6 @@ impl Segment {
     }
 }
 
-/// The pose at time `t` along consecutive `segments` starting at `start`; clamps `t` to the
-/// trajectory's time span (NaN gives the start).
-pub(crate) fn pose_along(
-    primitives: &PushPrimitives,
-    start: &Pose2,
-    segments: &[Segment],
-    t: f64,
-) -> Pose2 {
-    if t.is_nan() || t <= 0.0 || segments.is_empty() {
-        return *start;
-    }
-    for seg in segments {
-        if t < seg.end_time() {
-            return primitives.advance(seg.motion, &seg.start, (t - seg.start_time).max(0.0));
-        }
-    }
-    segments.last().map_or(*start, |s| s.end)
-}
-
-/// The sequence letters of `segments` (`"RPRP"`).
-pub(crate) fn letters(segments: &[Segment]) -> String {
-    segments.iter().map(|s| s.motion.letter()).collect()
-}
-
 /// A trajectory of the switched system (2.52) for a given switching sequence and switching
 /// times: the forward problem of Fig. 2.2.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -297,48 +273,52 @@ impl SwitchedTrajectory {
         self.segments.last().map_or(self.start, |s| s.end)
     }
 
+    /// The poses at the switching times (the starts of all segments but the first).
+    pub fn switch_poses(&self) -> Vec<Pose2> {
+        self.segments.iter().skip(1).map(|s| s.start).collect()
+    }
+
     /// The letters of the sequence (`"RPRP"`).
     pub fn sequence(&self) -> String {
-        letters(&self.segments)
+        self.segments.iter().map(|s| s.motion.letter()).collect()
     }
 
     /// The pose at time `t` (clamped to `[0, total_time]`; NaN gives the start).
     pub fn pose_at(&self, t: f64) -> Pose2 {
-        pose_along(&self.primitives, &self.start, &self.segments, t)
+        if t.is_nan() || t <= 0.0 {
+            return self.start;
+        }
+        for seg in &self.segments {
+            if t < seg.end_time() {
+                return self.primitives.advance(
+                    seg.motion,
+                    &seg.start,
+                    (t - seg.start_time).max(0.0),
+                );
+            }
+        }
+        self.final_pose()
     }
 
     /// The motion running at time `t` (`None` outside the trajectory).
     pub fn motion_at(&self, t: f64) -> Option<Motion> {
-        motion_along(&self.segments, t)
+        self.segments
+            .iter()
+            .find(|s| t >= s.start_time && t < s.end_time())
+            .map(|s| s.motion)
     }
 
     /// `n + 1` evenly spaced `(t, pose)` samples from 0 to the total time (`n ≥ 1`).
     pub fn sample(&self, n: usize) -> Vec<(f64, Pose2)> {
-        sample_along(&self.primitives, &self.start, &self.segments, n)
+        let n = n.max(1);
+        let total = self.total_time();
+        (0..=n)
+            .map(|i| {
+                let t = total * i as f64 / n as f64;
+                (t, self.pose_at(t))
+            })
+            .collect()
     }
-}
-
-pub(crate) fn motion_along(segments: &[Segment], t: f64) -> Option<Motion> {
-    segments
-        .iter()
-        .find(|s| t >= s.start_time && t < s.end_time())
-        .map(|s| s.motion)
-}
-
-pub(crate) fn sample_along(
-    primitives: &PushPrimitives,
-    start: &Pose2,
-    segments: &[Segment],
-    n: usize,
-) -> Vec<(f64, Pose2)> {
-    let n = n.max(1);
-    let total = segments.last().map_or(0.0, Segment::end_time);
-    (0..=n)
-        .map(|i| {
-            let t = total * i as f64 / n as f64;
-            (t, pose_along(primitives, start, segments, t))
-        })
-        .collect()
 }
 
 #[cfg(test)]

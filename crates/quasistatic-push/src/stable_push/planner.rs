@@ -24,9 +24,8 @@
 //! thesis claims for general r, ω, v without proof) is checked numerically by the
 //! brute-force search in `tests/tests/stable_push_optimality.rs`.
 
-use super::model::{letters, motion_along, pose_along, sample_along};
-use super::{Motion, PushPrimitives, Segment, StablePushError};
-use graspless_core_types::{angle::wrap_two_pi, Pose2};
+use super::{Motion, PushPrimitives, Segment, StablePushError, SwitchedTrajectory};
+use graspless_core_types::{angle::wrap_two_pi, GoalError, Pose2};
 use serde::de::{self, Deserializer};
 use serde::{Deserialize, Serialize, Serializer};
 use std::f64::consts::TAU;
@@ -174,68 +173,90 @@ pub struct Candidate {
     pub total_time: f64,
 }
 
-/// How closely the plan's final pose reaches the goal.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct GoalError {
-    /// Distance between the final and goal positions (m).
-    pub position: f64,
-    /// |final θ − goal θ| wrapped to [0, π] (rad).
-    pub orientation: f64,
+/// How a stable-push plan ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StablePushStatus {
+    /// The time-optimal plan, reaching the goal within [`GOAL_TOLERANCE`] (relative to the
+    /// task's scale) and [`ANGLE_TOLERANCE`]-scale orientation error.
+    Optimal,
+    /// The closed form's exact flow misses the goal by more than that (rounding at poses
+    /// so large that `f64` cannot resolve the task): the plan is the best found.
+    Approximate,
 }
+
+/// Goal-position tolerance of [`StablePushStatus::Optimal`], relative to
+/// `r + |goal − start|`; the orientation tolerance is this in radians.
+pub const GOAL_TOLERANCE: f64 = 1e-9;
 
 /// A time-optimal stable-push plan: which primitive to run when (§2.3.3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StablePushPlan {
-    /// Start pose of the part.
-    pub start: Pose2,
+    /// Whether the plan is optimal and reaches the goal.
+    pub status: StablePushStatus,
     /// Goal pose of the part.
     pub goal: Pose2,
-    /// The primitives planned for.
-    pub primitives: PushPrimitives,
     /// The optimal sequence (`"PRP"`; `""` when the goal is the start).
     pub sequence: Sequence,
     /// The family the optimum belongs to (`None` for the empty plan).
     pub family: Option<Family>,
-    /// The segments, each with motion, duration and start/end poses.
-    pub segments: Vec<Segment>,
-    /// The switching times t₁, t₂ (s; one fewer than the segments).
-    pub switching_times: Vec<f64>,
-    /// The part's pose at each switching time.
-    pub switch_poses: Vec<Pose2>,
+    /// The plan as a trajectory of the switched system: start, primitives and segments
+    /// (each with motion, duration and start/end poses).
+    pub trajectory: SwitchedTrajectory,
     /// Total time t₃ (s).
     pub total_time: f64,
     /// The pose the segments end at (θ unwrapped: the start's plus the total turn).
     pub final_pose: Pose2,
-    /// Distance of `final_pose` from `goal`.
+    /// Distance of `final_pose` from `goal` (orientation modulo 2π).
     pub goal_error: GoalError,
     /// Every candidate that exists, with its time (RPR first, then PRP if it exists).
     pub candidates: Vec<Candidate>,
 }
 
 impl StablePushPlan {
+    /// Start pose of the part.
+    pub fn start(&self) -> Pose2 {
+        self.trajectory.start
+    }
+
+    /// The primitives planned for.
+    pub fn primitives(&self) -> &PushPrimitives {
+        &self.trajectory.primitives
+    }
+
+    /// The segments in order.
+    pub fn segments(&self) -> &[Segment] {
+        &self.trajectory.segments
+    }
+
+    /// The switching times t₁, t₂ (s; one fewer than the segments).
+    pub fn switching_times(&self) -> Vec<f64> {
+        self.trajectory.switching_times()
+    }
+
+    /// The part's pose at each switching time.
+    pub fn switch_poses(&self) -> Vec<Pose2> {
+        self.trajectory.switch_poses()
+    }
+
     /// The pose at time `t` (clamped to `[0, total_time]`; NaN gives the start).
     pub fn pose_at(&self, t: f64) -> Pose2 {
-        pose_along(&self.primitives, &self.start, &self.segments, t)
+        self.trajectory.pose_at(t)
     }
 
     /// The motion running at time `t` (`None` outside the plan).
     pub fn motion_at(&self, t: f64) -> Option<Motion> {
-        motion_along(&self.segments, t)
+        self.trajectory.motion_at(t)
     }
 
     /// `n + 1` evenly spaced `(t, pose)` samples from 0 to the total time (`n ≥ 1`).
     pub fn sample(&self, n: usize) -> Vec<(f64, Pose2)> {
-        sample_along(&self.primitives, &self.start, &self.segments, n)
+        self.trajectory.sample(n)
     }
 
     /// The candidate of `family`, if it exists.
     pub fn candidate(&self, family: Family) -> Option<&Candidate> {
         self.candidates.iter().find(|c| c.family == family)
-    }
-
-    /// The sequence as letters (same as `sequence.to_string()`).
-    pub fn sequence_letters(&self) -> String {
-        letters(&self.segments)
     }
 }
 
@@ -358,45 +379,47 @@ fn build(
     p: &PushPrimitives,
     chosen: Option<&Candidate>,
     candidates: Vec<Candidate>,
-) -> StablePushPlan {
-    let mut segments = Vec::with_capacity(3);
-    let mut switching_times = Vec::with_capacity(2);
-    let mut switch_poses = Vec::with_capacity(2);
-    let mut pose = *start;
-    let mut t = 0.0;
-    if let Some(c) = chosen {
-        let motions = c.family.motions();
-        for (&motion, &duration) in motions.iter().zip(&c.durations) {
-            if duration > 0.0 {
-                if !segments.is_empty() {
-                    switching_times.push(t);
-                    switch_poses.push(pose);
-                }
-                let seg = Segment::new(p, motion, pose, t, duration);
-                pose = seg.end;
-                t += duration;
-                segments.push(seg);
-            }
-        }
+) -> Result<StablePushPlan, StablePushError> {
+    let motions: Vec<(Motion, f64)> = chosen
+        .map(|c| {
+            c.family
+                .motions()
+                .into_iter()
+                .zip(c.durations)
+                .filter(|&(_, d)| d > 0.0)
+                .collect()
+        })
+        .unwrap_or_default();
+    if motions.iter().any(|(_, d)| !d.is_finite()) {
+        return Err(StablePushError::Overflow("total time"));
     }
-    let (position, orientation) = pose.error_to(goal);
-    StablePushPlan {
-        start: *start,
+    let trajectory = SwitchedTrajectory::new(*start, *p, &motions)?;
+    let final_pose = trajectory.final_pose();
+    let total_time = trajectory.total_time();
+    if !total_time.is_finite() {
+        return Err(StablePushError::Overflow("total time"));
+    }
+    if final_pose.validate().is_err() {
+        return Err(StablePushError::Overflow("final pose"));
+    }
+    let goal_error = GoalError::modulo_turn(&final_pose, goal);
+    let scale = p.radius + start.distance(goal);
+    let status = if goal_error.within(GOAL_TOLERANCE * scale, GOAL_TOLERANCE) {
+        StablePushStatus::Optimal
+    } else {
+        StablePushStatus::Approximate
+    };
+    Ok(StablePushPlan {
+        status,
         goal: *goal,
-        primitives: *p,
         sequence: chosen.map_or(Sequence::EMPTY, |c| c.sequence),
         family: chosen.filter(|c| !c.sequence.is_empty()).map(|c| c.family),
-        segments,
-        switching_times,
-        switch_poses,
-        total_time: t,
-        final_pose: pose,
-        goal_error: GoalError {
-            position,
-            orientation,
-        },
+        trajectory,
+        total_time,
+        final_pose,
+        goal_error,
         candidates,
-    }
+    })
 }
 
 fn validate(start: &Pose2, goal: &Pose2, p: &PushPrimitives) -> Result<(), StablePushError> {
@@ -442,21 +465,9 @@ pub fn plan(
     let chosen = candidates[best];
     if chosen.sequence.is_empty() {
         // Goal equal to the start: the empty plan, and no candidates to compare.
-        return Ok(build(start, goal, primitives, None, Vec::new()));
+        return build(start, goal, primitives, None, Vec::new());
     }
-    finite(build(start, goal, primitives, Some(&chosen), candidates))
-}
-
-/// Refuses plans whose times or poses overflowed.
-fn finite(p: StablePushPlan) -> Result<StablePushPlan, StablePushError> {
-    if !p.total_time.is_finite() {
-        return Err(StablePushError::Overflow("total time"));
-    }
-    let f = p.final_pose;
-    if !(f.x.is_finite() && f.y.is_finite() && f.theta.is_finite()) {
-        return Err(StablePushError::Overflow("final pose"));
-    }
-    Ok(p)
+    build(start, goal, primitives, Some(&chosen), candidates)
 }
 
 /// The best plan within one `family` (for drawing a non-optimal candidate, as Fig. 2.6
@@ -473,7 +484,7 @@ pub fn plan_family(
         Family::Rpr => Some(rpr(&rel, primitives)),
         Family::Prp => prp(&rel, primitives),
     };
-    c.map(|c| finite(build(start, goal, primitives, Some(&c), vec![c])))
+    c.map(|c| build(start, goal, primitives, Some(&c), vec![c]))
         .transpose()
 }
 
@@ -497,7 +508,8 @@ mod tests {
         let rpr = p.candidate(Family::Rpr).unwrap();
         assert!((rpr.total_time - 17.078).abs() < 5e-4, "{}", rpr.total_time);
         assert!(p.goal_error.position < 1e-12 && p.goal_error.orientation < 1e-12);
-        assert_eq!(p.switching_times.len(), 2);
+        assert_eq!(p.switching_times().len(), 2);
+        assert_eq!(p.status, StablePushStatus::Optimal);
     }
 
     #[test]
@@ -513,7 +525,7 @@ mod tests {
         assert_eq!(unit(Pose2::new(-2.0, 0.0, PI)).sequence, "R");
         // Empty plan.
         let e = unit(Pose2::IDENTITY);
-        assert!(e.sequence.is_empty() && e.segments.is_empty() && e.total_time == 0.0);
+        assert!(e.sequence.is_empty() && e.segments().is_empty() && e.total_time == 0.0);
         let e = plan(
             &Pose2::new(1.0, 2.0, 0.5),
             &Pose2::new(1.0, 2.0, 0.5 + TAU),

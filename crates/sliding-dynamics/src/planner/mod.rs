@@ -30,7 +30,7 @@ pub use guess::VelocityBounds;
 
 use crate::simulator::SimulationSettings;
 use crate::{SlideSimulator, SlidingBody, SlidingError, Support};
-use graspless_core_types::{angle::wrap_pi, Pose2, Twist2};
+use graspless_core_types::{angle::wrap_pi, GoalError, Pose2, Twist2};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 use std::str::FromStr;
@@ -268,8 +268,8 @@ pub struct ReleasePlan {
     pub travel_time: f64,
     /// The pose at rest with this velocity, by the simulator.
     pub final_pose: Pose2,
-    /// `final_pose − goal` as (x, y, θ) (m, m, rad; θ exact, not wrapped).
-    pub residual: [f64; 3],
+    /// How far `final_pose` is from `goal` (orientation compared exactly: turns count).
+    pub goal_error: GoalError,
     /// The goal actually targeted (with [`GoalOrientation::Modulo2Pi`], the branch chosen).
     pub goal: Pose2,
     /// Iterations (updates of the unknowns).
@@ -287,14 +287,14 @@ pub struct ReleasePlan {
 }
 
 impl ReleasePlan {
-    /// Largest position residual |Δx|, |Δy| (m).
+    /// Distance of the pose at rest from the goal position (m).
     pub fn position_error(&self) -> f64 {
-        self.residual[0].abs().max(self.residual[1].abs())
+        self.goal_error.position
     }
 
-    /// Orientation residual |Δθ| (rad).
+    /// Orientation error |Δθ| at rest (rad, exact: turns count).
     pub fn angle_error(&self) -> f64 {
-        self.residual[2].abs()
+        self.goal_error.orientation
     }
 
     /// Whether the plan converged.
@@ -418,7 +418,9 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
                         self.sim.kinetic_energy(&plan.release_velocity)
                             < self.sim.kinetic_energy(&b.release_velocity)
                     }
-                    (false, false) => residual_norm(&plan.residual) < residual_norm(&b.residual),
+                    (false, false) => {
+                        plan.goal_error.max_component() < b.goal_error.max_component()
+                    }
                 },
             };
             if better {
@@ -469,18 +471,13 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
             Ok((p, t)) => (p, t, o.status),
             Err(_) => (*start, f64::NAN, PlanStatus::Diverged),
         };
-        let residual = [
-            final_pose.x - goal.x,
-            final_pose.y - goal.y,
-            final_pose.theta - goal.theta,
-        ];
         Ok(ReleasePlan {
             method: self.settings.method,
             status,
             release_velocity: o.velocity,
             travel_time,
             final_pose,
-            residual,
+            goal_error: GoalError::exact(&final_pose, goal),
             goal: *goal,
             iterations: o.iterations,
             simulations: o.simulations,
@@ -492,6 +489,16 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
     }
 }
 
-fn residual_norm(r: &[f64; 3]) -> f64 {
-    r.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+/// Broyden's rank-one secant update (4.48), `B += (y − B d) dᵀ / (dᵀ d)`, shared by the
+/// thesis's Algorithms 2–3 and our trust region; a zero or non-finite step leaves `B` as is.
+pub(crate) fn broyden_update<const N: usize>(
+    b: &mut nalgebra::SMatrix<f64, N, N>,
+    d: &nalgebra::SVector<f64, N>,
+    y: &nalgebra::SVector<f64, N>,
+) {
+    let dd = d.norm_squared();
+    if dd > 0.0 && dd.is_finite() {
+        let u = (y - *b * d) / dd;
+        *b += u * d.transpose();
+    }
 }

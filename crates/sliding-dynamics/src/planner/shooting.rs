@@ -10,7 +10,7 @@
 //! interpolation down to α = 10⁻³, and if no step length gives a sufficient decrease we refresh
 //! the Broyden matrix by finite differences once before declaring a stationary point.
 
-use super::{Method, PlanIterate, PlanStatus, ReleasePlanner, SolverOutcome};
+use super::{broyden_update, Method, PlanIterate, PlanStatus, ReleasePlanner, SolverOutcome};
 use crate::SlidingBody;
 use graspless_core_types::{Pose2, Twist2};
 use nalgebra::{Matrix4, Vector4};
@@ -251,15 +251,6 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
         return sh.finish(PlanStatus::Converged, &s, Some(&g), max_it);
     }
     sh.finish(PlanStatus::MaxIterations, &s, Some(&g), max_it)
-}
-
-/// Broyden's rank-one update (4.48): B += (y − B d) dᵀ / (dᵀ d).
-fn broyden_update(b: &mut Matrix4<f64>, d: &Vector4<f64>, y: &Vector4<f64>) {
-    let dd = d.norm_squared();
-    if dd > 0.0 && dd.is_finite() {
-        let u = (y - *b * d) / dd;
-        *b += u * d.transpose();
-    }
 }
 
 /// The Newton direction (4.53) if it satisfies the angle condition (4.54), else the

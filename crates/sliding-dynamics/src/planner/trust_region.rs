@@ -10,7 +10,7 @@
 //! Each iteration is one trial step chosen by Powell's dogleg inside the trust radius.
 
 use super::guess::{from_w, to_w};
-use super::{PlanIterate, PlanStatus, ReleasePlanner, SolverOutcome};
+use super::{broyden_update, PlanIterate, PlanStatus, ReleasePlanner, SolverOutcome};
 use crate::SlidingBody;
 use graspless_core_types::{Pose2, Twist2};
 use nalgebra::{Matrix3, Vector3};
@@ -159,8 +159,7 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
         let accepted = rho > 1e-4;
         if let Some(t) = trial {
             // Broyden's secant update (as in (4.48)), on every trial that gave a value.
-            let y = t.r - cur.r;
-            j += (y - j * p) * p.transpose() / p.norm_squared();
+            broyden_update(&mut j, &p, &(t.r - cur.r));
             fresh = false;
             if accepted {
                 cur = t;
