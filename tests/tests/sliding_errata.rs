@@ -3,9 +3,9 @@
 
 use graspless_core_types::{Pose2, Twist2};
 use graspless_sliding_dynamics::{
-    thesis, Method, PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, SlideSimulator,
-    Support,
+    Method, PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
 };
+use graspless_thesis_data::ch4 as thesis;
 
 fn support() -> Support {
     Support::new(thesis::MU, thesis::G).unwrap()
@@ -17,7 +17,7 @@ fn support() -> Support {
 fn errata_9_and_10_bounds() {
     let part = thesis::part("curved").unwrap().unwrap();
     let planner = ReleasePlanner::new(&part, support(), PlannerSettings::default()).unwrap();
-    let goal = Pose2::from(thesis::TABLE_4_2_GOAL);
+    let goal = Pose2::from(thesis::table_4_2_goal());
     let b = planner.bounds(&Pose2::IDENTITY, &goal);
     assert!((b.vx - 0.5873).abs() < 5e-5 && (b.vy - 0.3506).abs() < 5e-5);
     assert!((b.omega - 10.885).abs() / 10.885 < 5e-3, "{}", b.omega);

@@ -12,8 +12,9 @@ use crate::DynResult;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::Part;
 use graspless_sliding_dynamics::{
-    thesis, Method, PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
+    Method, PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
 };
+use graspless_thesis_data::ch4 as thesis;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -63,8 +64,10 @@ pub fn run(goals: usize, out: &Path) -> DynResult<()> {
     let mut rows = Vec::new();
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     for name in thesis::PART_NAMES {
-        let part = Part::from_file(crate::figures::data_path(&format!("parts/{name}.json")))?;
-        let row41 = thesis::table_4_1(name).ok_or("no Table 4.1 row")?;
+        let part = Part::from_file(graspless_thesis_data::data_path(&format!(
+            "parts/{name}.json"
+        )))?;
+        let row41 = thesis::table_4_1_row(name).ok_or("no Table 4.1 row")?;
         let sim = SlideSimulator::new(&part, support)?;
         let mut targets = Vec::with_capacity(goals);
         for _ in 0..goals {

@@ -5,7 +5,7 @@ use std::process::Command;
 fn graspless(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_graspless"))
         .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .current_dir(graspless_thesis_data::data_dir().join("../.."))
         .output()
         .expect("run graspless");
     (
@@ -279,7 +279,7 @@ fn a_closed_stdout_pipe_is_not_a_panic() {
             "--velocity",
             "0.6,0.3,4",
         ])
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .current_dir(graspless_thesis_data::data_dir().join("../.."))
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()

@@ -6,11 +6,7 @@ use graspless_geometry::{FingerSpacing, Part};
 use nalgebra::Vector2;
 
 fn ch3_triangle() -> Part {
-    Part::from_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../docs/data/parts/ch3_triangle.json"
-    ))
-    .unwrap()
+    graspless_thesis_data::part_file("ch3_triangle").unwrap()
 }
 
 /// Independent check of the §3.6 equilibrium: the fingers span the right angle at B with a

@@ -5,13 +5,14 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use graspless_core_types::{Pose2, Twist2};
 use graspless_sliding_dynamics::{
-    thesis, Method, PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
+    Method, PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
 };
+use graspless_thesis_data::ch4 as thesis;
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
     let part = thesis::part("rectangle").unwrap().unwrap();
-    let row = thesis::table_4_1("rectangle").unwrap();
+    let row = thesis::table_4_1_row("rectangle").unwrap();
     let support = Support::new(thesis::MU, thesis::G).unwrap();
     let sim = SlideSimulator::new(&part, support).unwrap();
     let v = Twist2::new(row.planned[0], row.planned[1], row.planned[2]);

@@ -63,7 +63,6 @@ mod error;
 mod ode;
 pub mod planner;
 pub mod simulator;
-pub mod thesis;
 
 pub use body::{MassProperties, SlidingBody, Support, DEFAULT_GRAVITY};
 pub use error::SlidingError;

@@ -4,8 +4,9 @@
 use graspless_core_types::{GoalError, Pose2, Twist2, Wrench2};
 use graspless_geometry::Part;
 use graspless_sliding_dynamics::{
-    thesis, FinalMotionKind, SimulationSettings, SlideSimulator, SlidingBody, SlidingError, Support,
+    FinalMotionKind, SimulationSettings, SlideSimulator, SlidingBody, SlidingError, Support,
 };
+use graspless_thesis_data::ch4 as thesis;
 
 const MU: f64 = 0.2;
 const G: f64 = 9.8;

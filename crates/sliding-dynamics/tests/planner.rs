@@ -5,9 +5,10 @@ use graspless_core_types::strategies::cases;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::Part;
 use graspless_sliding_dynamics::{
-    thesis, GoalOrientation, Method, PlanRequest, PlanStatus, PlannerSettings, ReleasePlan,
-    ReleasePlanner, SimulationSettings, SlideSimulator, SlidingError, Support,
+    GoalOrientation, Method, PlanRequest, PlanStatus, PlannerSettings, ReleasePlan, ReleasePlanner,
+    SimulationSettings, SlideSimulator, SlidingError, Support,
 };
+use graspless_thesis_data::ch4 as thesis;
 use proptest::prelude::*;
 
 /// The bar: the pose at rest matches the goal within 1e-6 m and 1e-6 rad.
@@ -51,8 +52,8 @@ fn part(name: &str) -> Part {
 /// Table 4.1: every part, every method, from our default guess and from the thesis's.
 #[test]
 fn table_4_1_every_method_reaches_the_goal() {
-    for row in &thesis::TABLE_4_1 {
-        let p = part(row.part);
+    for row in thesis::table_4_1() {
+        let p = part(&row.part);
         let goal = Pose2::from(row.goal);
         for method in Method::ALL {
             let planner =
@@ -92,11 +93,11 @@ fn table_4_1_every_method_reaches_the_goal() {
 #[test]
 fn table_4_2_eight_guesses_for_the_curved_part() {
     let p = part("curved");
-    let goal = Pose2::from(thesis::TABLE_4_2_GOAL);
+    let goal = Pose2::from(thesis::table_4_2_goal());
     for method in Method::ALL {
         let planner =
             ReleasePlanner::new(&p, support(), PlannerSettings::with_method(method)).unwrap();
-        for row in &thesis::TABLE_4_2 {
+        for row in thesis::table_4_2() {
             let guess = Twist2::new(row.guess[0], row.guess[1], row.guess[2]);
             let plan = planner
                 .plan(&PlanRequest::from_origin(goal).with_guess(guess))
@@ -120,7 +121,7 @@ fn table_4_2_eight_guesses_for_the_curved_part() {
 #[test]
 fn history_records_every_iterate() {
     let p = part("rectangle");
-    let row = thesis::table_4_1("rectangle").unwrap();
+    let row = thesis::table_4_1_row("rectangle").unwrap();
     for method in Method::ALL {
         let planner =
             ReleasePlanner::new(&p, support(), PlannerSettings::with_method(method)).unwrap();
@@ -311,7 +312,7 @@ fn bad_input_is_a_typed_error() {
 fn bounds_reproduce_the_thesis_curved_part_numbers() {
     let p = part("curved");
     let planner = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
-    let b = planner.bounds(&Pose2::IDENTITY, &Pose2::from(thesis::TABLE_4_2_GOAL));
+    let b = planner.bounds(&Pose2::IDENTITY, &Pose2::from(thesis::table_4_2_goal()));
     let [vx, vy, w] = thesis::CURVED_BOUNDS;
     assert!(
         (b.vx - vx).abs() < 5e-5 && (b.vy - vy).abs() < 5e-5,
@@ -321,12 +322,12 @@ fn bounds_reproduce_the_thesis_curved_part_numbers() {
     assert!((b.omega - w).abs() < 0.05, "{b:?}");
     // The printed (4.64), integral outside the root, is far off.
     let props = planner.simulator().mass_properties();
-    let printed = (2.0 * thesis::MU * thesis::G * thesis::TABLE_4_2_GOAL[2]).sqrt()
+    let printed = (2.0 * thesis::MU * thesis::G * thesis::table_4_2_goal()[2]).sqrt()
         * (props.mean_radius * props.mass)
         / props.inertia;
     assert!(printed > 5.0 * w, "printed form gives {printed}");
     // The default guess lies inside the box (4.65).
-    let g = planner.default_guess(&Pose2::IDENTITY, &Pose2::from(thesis::TABLE_4_2_GOAL));
+    let g = planner.default_guess(&Pose2::IDENTITY, &Pose2::from(thesis::table_4_2_goal()));
     assert!(
         g.vx > 0.0
             && g.vx <= b.vx
@@ -348,8 +349,8 @@ proptest! {
         fx in 0.5f64..1.5, fy in 0.5f64..1.5, fw in 0.5f64..1.5,
         heading in -0.5f64..0.5,
     ) {
-        let row = &thesis::TABLE_4_1[part_index];
-        let p = part(row.part);
+        let row = &thesis::table_4_1()[part_index];
+        let p = part(&row.part);
         let (c, s) = heading.sin_cos();
         let v = Twist2::new(row.planned[0] * fx * s - row.planned[1] * fy * c,
                             row.planned[0] * fx * c + row.planned[1] * fy * s,
@@ -359,7 +360,7 @@ proptest! {
         let goal = sim.simulate(&start, &v).unwrap().final_pose;
         let planner = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
         let plan = planner.plan(&PlanRequest { start, goal, initial_guess: None }).unwrap();
-        check_by_simulation(&p, &start, &plan, &goal, row.part);
+        check_by_simulation(&p, &start, &plan, &goal, &row.part);
         prop_assert!(plan.iterations <= 8);
     }
 

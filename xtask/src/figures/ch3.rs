@@ -11,7 +11,7 @@ use std::path::Path;
 
 /// The §3.6 triangle from the shared data folder.
 pub fn ch3_triangle() -> DynResult<Part> {
-    Ok(Part::from_file(crate::figures::data_path(
+    Ok(Part::from_file(graspless_thesis_data::data_path(
         "parts/ch3_triangle.json",
     ))?)
 }

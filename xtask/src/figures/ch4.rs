@@ -8,17 +8,17 @@ use crate::DynResult;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::Part;
 use graspless_sliding_dynamics::{
-    thesis, Method, PlanRequest, PlannerSettings, ReleasePlan, ReleasePlanner, SlideSimulator,
-    Support,
+    Method, PlanRequest, PlannerSettings, ReleasePlan, ReleasePlanner, SlideSimulator, Support,
 };
+use graspless_thesis_data::ch4 as thesis;
 use plotters::prelude::*;
 use std::path::Path;
 
 /// One of the six parts, read from the shared data folder (the files the CLI reads).
 pub fn ch4_part(name: &str) -> DynResult<Part> {
-    Ok(Part::from_file(crate::figures::data_path(&format!(
-        "parts/{name}.json"
-    )))?)
+    Ok(Part::from_file(graspless_thesis_data::data_path(
+        &format!("parts/{name}.json"),
+    ))?)
 }
 
 fn support() -> DynResult<Support> {
@@ -144,7 +144,7 @@ fn parts_rows(report: &mut Report, parts: &[(&str, Part)], support: Support) -> 
         .ok_or("no curved part")?
         .1;
     let planner = ReleasePlanner::new(curved, support, PlannerSettings::default())?;
-    let b = planner.bounds(&Pose2::IDENTITY, &Pose2::from(thesis::TABLE_4_2_GOAL));
+    let b = planner.bounds(&Pose2::IDENTITY, &Pose2::from(thesis::table_4_2_goal()));
     report.add(
         "Eq. (4.66)",
         "curved part: bounds on Ẋ, Ẏ, θ̇",
@@ -170,7 +170,7 @@ fn planner_for(
 
 /// Table 4.1: from the thesis's guesses, every method; the pose at rest by simulation.
 fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: Support) -> DynResult<()> {
-    for row in &thesis::TABLE_4_1 {
+    for row in thesis::table_4_1() {
         let part = &parts
             .iter()
             .find(|(n, _)| *n == row.part)
@@ -257,8 +257,8 @@ fn table_4_2(report: &mut Report, parts: &[(&str, Part)], support: Support) -> D
         .find(|(n, _)| *n == "curved")
         .ok_or("missing curved part")?
         .1;
-    let goal = Pose2::from(thesis::TABLE_4_2_GOAL);
-    for row in &thesis::TABLE_4_2 {
+    let goal = Pose2::from(thesis::table_4_2_goal());
+    for row in thesis::table_4_2() {
         let guess = Twist2::new(row.guess[0], row.guess[1], row.guess[2]);
         let mut cells = Vec::new();
         let mut ours_velocity = String::new();
@@ -309,7 +309,7 @@ fn fig_4_3(
         .find(|(n, _)| *n == "rectangle")
         .ok_or("missing rectangle")?
         .1;
-    let row = thesis::table_4_1("rectangle").ok_or("no Table 4.1 row")?;
+    let row = thesis::table_4_1_row("rectangle").ok_or("no Table 4.1 row")?;
     let goal = Pose2::from(row.goal);
     let guess = Twist2::new(row.guess[0], row.guess[1], row.guess[2]);
     let sim = SlideSimulator::new(part, support)?;
@@ -450,7 +450,7 @@ fn slide_trajectory(out: &Path, parts: &[(&str, Part)], support: Support) -> Dyn
         .find(|(n, _)| *n == "rectangle")
         .ok_or("missing rectangle")?
         .1;
-    let row = thesis::table_4_1("rectangle").ok_or("no Table 4.1 row")?;
+    let row = thesis::table_4_1_row("rectangle").ok_or("no Table 4.1 row")?;
     let plan = planner_for(part, support, Method::TrustRegion)?
         .plan(&PlanRequest::from_origin(Pose2::from(row.goal)))?;
     let sim = SlideSimulator::new(part, support)?.with_settings(

@@ -220,13 +220,6 @@ pub fn outline_at(
     pts
 }
 
-/// A path in the shared data folder `docs/data/`.
-pub fn data_path(rel: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../docs/data")
-        .join(rel)
-}
-
 /// Regenerates everything under `out`.
 pub fn run(out: &Path) -> DynResult<()> {
     std::fs::create_dir_all(out)?;
