@@ -4,11 +4,11 @@
 use graspless_core_types::{Pose2, Twist2};
 use graspless_sliding_dynamics::{
     thesis, Method, PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, SlideSimulator,
-    Support,
+    SupportModel,
 };
 
-fn support() -> Support {
-    Support::new(thesis::MU, thesis::G).unwrap()
+fn support() -> SupportModel {
+    SupportModel::new(thesis::MU, thesis::G).unwrap()
 }
 
 /// ERRATA 10: (4.63) is a per-axis bound and reproduces the thesis's 0.5873 and 0.3506 m/s.

@@ -6,7 +6,7 @@ use graspless_core_types::strategies::cases;
 use graspless_core_types::{strategies, Pose2, Twist2};
 use graspless_geometry::strategies::polygon_part;
 use graspless_sliding_dynamics::{
-    PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
+    PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, SlideSimulator, SupportModel,
 };
 use proptest::prelude::*;
 
@@ -20,8 +20,8 @@ proptest! {
         v in strategies::twist(1.0, 30.0),
         start in strategies::pose(1.0),
     ) {
-        let support = Support::new(mu, 9.8).unwrap();
-        let sim = SlideSimulator::new(&part, support).unwrap();
+        let support = SupportModel::new(mu, 9.8).unwrap();
+        let sim = SlideSimulator::new(&part, support.clone()).unwrap();
         let s = sim.simulate(&start, &v).unwrap();
         prop_assert!(s.travel_time.is_finite() && s.travel_time >= 0.0);
         // No step-size collapse: the step count grows only with the turns to resolve (about
@@ -48,8 +48,8 @@ proptest! {
         part in polygon_part(0.05),
         v in strategies::twist(0.8, 8.0),
     ) {
-        let support = Support::new(0.2, 9.8).unwrap();
-        let sim = SlideSimulator::new(&part, support).unwrap();
+        let support = SupportModel::new(0.2, 9.8).unwrap();
+        let sim = SlideSimulator::new(&part, support.clone()).unwrap();
         let goal = sim.simulate(&Pose2::IDENTITY, &v).unwrap().final_pose;
         prop_assume!(goal.distance(&Pose2::IDENTITY) > 1e-3 || goal.theta.abs() > 1e-2);
         let planner = ReleasePlanner::new(&part, support, PlannerSettings::default()).unwrap();

@@ -11,17 +11,13 @@
 //!   cones), and does not depend on the support's friction coefficient or gravity.
 
 use graspless_core_types::strategies::cases;
-use graspless_geometry::{Part, ScalarField, SupportPressure};
-use graspless_quasistatic_push::stable_push::{
-    PushPrimitives, PusherEdge, StabilityCheck, Support,
-};
+use graspless_geometry::{Part, ScalarField, SupportModel, SupportPressure};
+use graspless_quasistatic_push::stable_push::{PushPrimitives, PusherEdge, StabilityCheck};
 use nalgebra::Vector2;
 use proptest::prelude::*;
 
-const WEIGHT: Support<'static> = Support::Weight {
-    friction: 0.3,
-    gravity: 9.8,
-};
+static WEIGHT: std::sync::LazyLock<SupportModel> =
+    std::sync::LazyLock::new(|| SupportModel::new(0.3, 9.8).unwrap());
 
 fn square() -> Part {
     Part::polygon(&[[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]], 1.0).unwrap()
@@ -61,7 +57,7 @@ fn triangle_edge(part: &Part, mu: f64) -> PusherEdge {
 #[test]
 fn wide_high_friction_pusher_is_stable_for_large_radii() {
     let part = square();
-    let check = StabilityCheck::new(&part, bottom(&part, 1.0, 1.0), WEIGHT).unwrap();
+    let check = StabilityCheck::new(&part, bottom(&part, 1.0, 1.0), &WEIGHT).unwrap();
     let radii = check.stable_radii(0.01, 100.0, 60).unwrap();
     assert_eq!(radii.intervals.len(), 1, "{:?}", radii.intervals);
     let iv = radii.intervals[0];
@@ -82,12 +78,12 @@ fn wide_high_friction_pusher_is_stable_for_large_radii() {
 fn point_like_contact_is_not_stable() {
     let part = square();
     let point = PusherEdge::point(&part, Vector2::new(0.0, -0.5), 1.0).unwrap();
-    let check = StabilityCheck::new(&part, point, WEIGHT).unwrap();
+    let check = StabilityCheck::new(&part, point, &WEIGHT).unwrap();
     let radii = check.stable_radii(0.01, 100.0, 60).unwrap();
     assert!(radii.intervals.is_empty(), "{:?}", radii.intervals);
     assert!(!radii.push.stable, "a point contact cannot hold the push");
     // A contact 0.1 mm wide on a 1 m part needs radii far beyond the scan.
-    let narrow = StabilityCheck::new(&part, bottom(&part, 1e-4, 1.0), WEIGHT).unwrap();
+    let narrow = StabilityCheck::new(&part, bottom(&part, 1e-4, 1.0), &WEIGHT).unwrap();
     assert!(narrow
         .stable_radii(0.01, 100.0, 60)
         .unwrap()
@@ -100,7 +96,7 @@ fn stable_radius_shrinks_as_the_contact_widens() {
     let part = square();
     let mut last = f64::INFINITY;
     for w in [0.05, 0.2, 0.5, 1.0] {
-        let check = StabilityCheck::new(&part, bottom(&part, w, 1.0), WEIGHT).unwrap();
+        let check = StabilityCheck::new(&part, bottom(&part, w, 1.0), &WEIGHT).unwrap();
         let r = check
             .stable_radii(0.01, 1000.0, 80)
             .unwrap()
@@ -117,7 +113,7 @@ fn stable_radius_shrinks_as_the_contact_widens() {
 #[test]
 fn triangle_on_its_short_leg() {
     let part = ch3_triangle();
-    let check = StabilityCheck::new(&part, triangle_edge(&part, 0.8), WEIGHT).unwrap();
+    let check = StabilityCheck::new(&part, triangle_edge(&part, 0.8), &WEIGHT).unwrap();
     let radii = check.stable_radii(1e-3, 10.0, 80).unwrap();
     let r0 = radii.min_stable_radius().expect("stable for large radii");
     assert!(r0 > 1e-3 && r0 < 0.15, "{r0}");
@@ -148,7 +144,7 @@ fn tilted_push_is_stable(beta: f64, mu: f64) -> bool {
         mu,
     )
     .unwrap();
-    StabilityCheck::new(&part, edge, WEIGHT)
+    StabilityCheck::new(&part, edge, &WEIGHT)
         .unwrap()
         .push()
         .stable
@@ -159,16 +155,9 @@ fn tilted_push_is_stable(beta: f64, mu: f64) -> bool {
 fn pressure_matters_but_not_its_scale() {
     let part = square();
     let edge = bottom(&part, 0.6, 1.0);
-    let a = StabilityCheck::new(&part, edge, WEIGHT).unwrap();
-    let b = StabilityCheck::new(
-        &part,
-        edge,
-        Support::Weight {
-            friction: 0.9,
-            gravity: 1.6,
-        },
-    )
-    .unwrap();
+    let a = StabilityCheck::new(&part, edge, &WEIGHT).unwrap();
+    let other = SupportModel::new(0.9, 1.6).unwrap();
+    let b = StabilityCheck::new(&part, edge, &other).unwrap();
     for r in [0.3, 0.45, 0.6, 2.0] {
         assert!((a.rotation(r).margin - b.rotation(r).margin).abs() < 1e-9);
     }
@@ -178,11 +167,8 @@ fn pressure_matters_but_not_its_scale() {
         gradient: [0.0, 1.9],
     };
     let pressure = SupportPressure::new(&part, &field).unwrap();
-    let support = Support::Pressure {
-        friction: 0.3,
-        pressure: &pressure,
-    };
-    let c = StabilityCheck::new(&part, edge, support).unwrap();
+    let support = SupportModel::with_pressure(0.3, pressure).unwrap();
+    let c = StabilityCheck::new(&part, edge, &support).unwrap();
     let uniform = a
         .stable_radii(0.05, 50.0, 60)
         .unwrap()
@@ -207,7 +193,7 @@ proptest! {
     #[test]
     fn square_agrees_with_line_of_action_rule(w in 0.05f64..1.0, r in 0.05f64..20.0, mu in 0.05f64..1.5) {
         let part = square();
-        let check = StabilityCheck::new(&part, bottom(&part, w, mu), WEIGHT).unwrap();
+        let check = StabilityCheck::new(&part, bottom(&part, w, mu), &WEIGHT).unwrap();
         let rep = check.rotation(r);
         let f = rep.required_wrench;
         prop_assert!(f.fx.abs() < 1e-9 * f.fy.abs());
@@ -236,9 +222,9 @@ proptest! {
             let c = 0.025;
             PusherEdge::new(&part, Vector2::new(c - w * 0.025, 0.0) - com, Vector2::new(c + w * 0.025, 0.0) - com, mu).unwrap()
         };
-        let base = StabilityCheck::new(&part, edge(w, mu), WEIGHT).unwrap().rotation(r);
-        let grippier = StabilityCheck::new(&part, edge(w, 2.0 * mu), WEIGHT).unwrap().rotation(r);
-        let wider = StabilityCheck::new(&part, edge((w * 1.1).min(1.0), mu), WEIGHT).unwrap().rotation(r);
+        let base = StabilityCheck::new(&part, edge(w, mu), &WEIGHT).unwrap().rotation(r);
+        let grippier = StabilityCheck::new(&part, edge(w, 2.0 * mu), &WEIGHT).unwrap().rotation(r);
+        let wider = StabilityCheck::new(&part, edge((w * 1.1).min(1.0), mu), &WEIGHT).unwrap().rotation(r);
         if base.stable {
             prop_assert!(grippier.stable && wider.stable);
         }

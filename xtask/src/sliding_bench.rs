@@ -12,7 +12,7 @@ use crate::DynResult;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::Part;
 use graspless_sliding_dynamics::{
-    thesis, Method, PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
+    thesis, Method, PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, SupportModel,
 };
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -59,13 +59,13 @@ pub fn run(goals: usize, out: &Path) -> DynResult<()> {
         return Err("--goals must be at least 1".into());
     }
     std::fs::create_dir_all(out)?;
-    let support = Support::new(thesis::MU, thesis::G)?;
+    let support = SupportModel::new(thesis::MU, thesis::G)?;
     let mut rows = Vec::new();
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     for name in thesis::PART_NAMES {
         let part = Part::from_file(crate::figures::data_path(&format!("parts/{name}.json")))?;
         let row41 = thesis::table_4_1(name).ok_or("no Table 4.1 row")?;
-        let sim = SlideSimulator::new(&part, support)?;
+        let sim = SlideSimulator::new(&part, support.clone())?;
         let mut targets = Vec::with_capacity(goals);
         for _ in 0..goals {
             let v = Twist2::new(
@@ -80,7 +80,7 @@ pub fn run(goals: usize, out: &Path) -> DynResult<()> {
                 record_history: false,
                 ..PlannerSettings::with_method(method)
             };
-            let planner = ReleasePlanner::new(&part, support, settings)?;
+            let planner = ReleasePlanner::new(&part, support.clone(), settings)?;
             let mut iterations = Vec::with_capacity(goals);
             let mut times = Vec::with_capacity(goals);
             let mut sims = Vec::with_capacity(goals);

@@ -2,7 +2,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use graspless_core_types::Twist2;
-use graspless_geometry::Part;
+use graspless_geometry::{Part, SupportModel};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -14,16 +14,17 @@ fn bench(c: &mut Criterion) {
     let ellipse =
         Part::from_json_str(r#"{"ellipse": {"a": 0.05, "b": 0.02}, "areal_density": 8.1}"#)
             .unwrap();
+    let support = SupportModel::new(0.11, 9.8).unwrap();
     for (name, part) in [
         ("rectangle", &rect),
         ("curved", &curved),
         ("ellipse", &ellipse),
     ] {
         c.bench_function(&format!("support_load/{name}/cor_inside"), |b| {
-            b.iter(|| part.support_load(black_box(&Twist2::new(0.01, 0.005, 1.0)), 0.11, 9.8))
+            b.iter(|| support.load(part, black_box(&Twist2::new(0.01, 0.005, 1.0))))
         });
         c.bench_function(&format!("support_load/{name}/cor_far"), |b| {
-            b.iter(|| part.support_load(black_box(&Twist2::new(0.5, 0.2, 0.3)), 0.11, 9.8))
+            b.iter(|| support.load(part, black_box(&Twist2::new(0.5, 0.2, 0.3))))
         });
     }
     let tri = Part::polygon(&[[0.0, 0.0], [0.05, 0.0], [0.0, 0.1]], 1.0).unwrap();

@@ -6,15 +6,11 @@
 //! parameter `t` is the travelled fraction of the perimeter from the first vertex, so a
 //! particle moving at constant speed covers the boundary in unit time, as in eq. (3.6).
 
+use crate::math::cross;
 use crate::quadrature::gauss16;
 use crate::GeometryError;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
-
-/// `a × b` (the z component of the 3-D cross product).
-pub fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
-    a.x * b.y - a.y * b.x
-}
 
 /// One boundary piece, parametrised by a local `u` in its own range.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -132,6 +128,19 @@ impl Piece {
     /// Whether the piece is straight.
     pub fn is_straight(&self) -> bool {
         matches!(self, Piece::Segment { .. })
+    }
+
+    /// Sub-intervals of the parameter range for quadrature: one for a segment, arcs cut
+    /// into at most `max_angle` of their parameter each.
+    pub fn intervals(&self, max_angle: f64) -> impl Iterator<Item = (f64, f64)> {
+        let (u0, u1) = self.range();
+        let n = if self.is_straight() {
+            1
+        } else {
+            (((u1 - u0) / max_angle).ceil() as usize).max(1)
+        };
+        let h = (u1 - u0) / n as f64;
+        (0..n).map(move |k| (u0 + h * k as f64, u0 + h * (k + 1) as f64))
     }
 
     /// Arc length from the start of the piece to local parameter `u`.
@@ -530,6 +539,24 @@ impl Boundary {
         (best.0, best.1)
     }
 
+    /// Signed area `½ ∮ γ × γ' du` (positive for counter-clockwise): exact on segments,
+    /// Gauss–Legendre on arcs cut to at most π/8.
+    pub fn signed_area(&self) -> f64 {
+        let rule = gauss16();
+        self.pieces
+            .iter()
+            .map(|p| match *p {
+                Piece::Segment { a, b } => 0.5 * cross(a, b),
+                _ => p
+                    .intervals(std::f64::consts::FRAC_PI_8)
+                    .map(|(a, b)| {
+                        rule.integrate(a, b, |u| 0.5 * cross(p.point(u), p.derivative(u)))
+                    })
+                    .sum(),
+            })
+            .sum()
+    }
+
     /// Clips the boundary to the half-plane `n · p ≤ d`, returning the boundary of the
     /// intersection (convex), or `None` if the intersection has no area.
     pub fn clip(&self, n: Vector2<f64>, d: f64) -> Option<Boundary> {
@@ -564,7 +591,7 @@ impl Boundary {
         }
         closed.retain(|p| p.length() > tol.max(1e-15));
         let b = Boundary::new(closed).ok()?;
-        (crate::mass::signed_area(&b) > 1e-12 * scale * scale).then_some(b)
+        (b.signed_area() > 1e-12 * scale * scale).then_some(b)
     }
 }
 

@@ -142,10 +142,7 @@ impl ScalarField {
             }
         };
         for r in &regions {
-            let min = r.min_value();
-            if min.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-                return Err(GeometryError::NonPositiveDensity { min });
-            }
+            r.check_positive()?;
         }
         Ok(regions)
     }
@@ -181,6 +178,18 @@ impl Region {
             let (_, p) = self.boundary.support(-self.b);
             self.value(p)
         }
+    }
+
+    /// Checks that the field is finite and positive over the whole region.
+    pub fn check_positive(&self) -> Result<(), GeometryError> {
+        ensure_finite("field value", self.a)?;
+        ensure_finite("field gradient", self.b.x)?;
+        ensure_finite("field gradient", self.b.y)?;
+        let min = self.min_value();
+        if min.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return Err(GeometryError::NonPositiveDensity { min });
+        }
+        Ok(())
     }
 
     /// The same region with coordinates shifted so that the point `origin` becomes 0.

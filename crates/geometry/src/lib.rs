@@ -9,18 +9,21 @@
 //!   arc edges (the thesis's "curved" part) and sampled convex curves.
 //! - [`boundary`]: the arc-length parametrisation `t ∈ [0, 1)` of eqs. (3.1)–(3.6): point,
 //!   tangent and outward normal at `t`, and the parameter of a boundary point.
-//! - [`contact`]: two-finger contact, depth and width functions, complete-push test and
-//!   equilibrium orientations with their virtual edges (eqs. (3.7)–(3.11)).
+//! - [`contact`]: point contacts with friction cones and wrench matrices (eq. (5.2)), the
+//!   wrench-cone margin, and two-finger contact, depth and width functions, complete-push
+//!   test and equilibrium orientations with their virtual edges (eqs. (3.7)–(3.11)).
 //! - [`density`] and [`mass`]: uniform, step and linear ("slope") density fields; mass,
 //!   centre of mass and moment of inertia by fan partition and Gauss rules (appendix A);
 //!   a general area quadrature ([`Part::integrate`]).
-//! - [`support`]: the support's Coulomb friction force and torque on a part moving with a
+//! - [`support`]: the one support model ([`SupportModel`]: μ, g, the part's weight or a
+//!   given pressure) and its Coulomb friction force and torque on a part moving with a
 //!   twist (eqs. (4.13)–(4.17)), accurate when the centre of rotation is inside the part.
+//! - [`math`]: the planar cross product and quarter turn every module shares.
 //!
 //! A [`Part`]'s body frame has the file's axes and its origin at the centre of mass.
 //!
 //! ```
-//! use graspless_geometry::Part;
+//! use graspless_geometry::{Part, SupportModel};
 //! use graspless_core_types::Twist2;
 //!
 //! // The chapter 5 triangle: a = 0.2 m, b = 0.17 m, ∠A = π/6, ρ = 200 kg/m².
@@ -31,12 +34,14 @@
 //! assert!((part.inertia() - 0.00373).abs() < 1e-5);
 //!
 //! // Pure translation: friction μ m g against the motion, no torque about the COM.
-//! let w = part.support_load(&Twist2::new(0.3, 0.0, 0.0), 0.2, 9.8);
+//! let support = SupportModel::new(0.2, 9.8).unwrap();
+//! let w = support.load(&part, &Twist2::new(0.3, 0.0, 0.0));
 //! assert!((w.fx + 0.2 * 1.7 * 9.8).abs() < 1e-9 && w.torque.abs() < 1e-9);
 //!
 //! // Bad input is a typed error, not a panic.
 //! assert!(Part::polygon(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]], 1.0).is_err());
 //! assert!(Part::from_json_str(r#"{"disk": {"radius": -1}, "areal_density": 1}"#).is_err());
+//! assert!(SupportModel::new(-0.2, 9.8).is_err());
 //! ```
 
 #![warn(missing_docs)]
@@ -46,6 +51,7 @@ pub mod contact;
 pub mod density;
 mod error;
 pub mod mass;
+pub mod math;
 mod parry_bridge;
 mod part;
 pub mod quadrature;
@@ -55,12 +61,13 @@ pub mod strategies;
 pub mod support;
 
 pub use boundary::{Boundary, BoundaryPoint, Piece};
-pub use contact::{Equilibrium, FingerSpacing, TwoPointContact};
+pub use contact::{Equilibrium, FingerSpacing, PointContact, TwoPointContact};
 pub use density::{Region, ScalarField};
 pub use error::GeometryError;
 pub use mass::MassProperties;
-pub use part::{DiskSpec, EllipseSpec, Part, PartSpec, SupportPressure, Thickness};
+pub use part::{DiskSpec, EllipseSpec, Part, PartSpec, Thickness};
 pub use shape::{ArcEdge, Shape};
+pub use support::{SupportModel, SupportPressure, DEFAULT_GRAVITY};
 
 /// Convex hull of a point cloud (parry2d), counter-clockwise; for building test parts.
 pub fn convex_hull(points: &[nalgebra::Vector2<f64>]) -> Vec<nalgebra::Vector2<f64>> {

@@ -6,8 +6,8 @@
 //! (up to degree 13); on arcs the rule converges exponentially (pieces are cut to at most
 //! π/8 of angle).
 
-use crate::boundary::{cross, Boundary, Piece};
 use crate::density::Region;
+use crate::math::cross;
 use crate::quadrature::{gauss8, GaussRule};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -23,19 +23,6 @@ pub struct MassProperties {
     pub inertia: f64,
 }
 
-/// Sub-intervals of a piece's parameter range for quadrature: arcs cut into at most
-/// `max_angle` of their parameter.
-pub(crate) fn piece_intervals(p: &Piece, max_angle: f64) -> impl Iterator<Item = (f64, f64)> {
-    let (u0, u1) = p.range();
-    let n = if p.is_straight() {
-        1
-    } else {
-        (((u1 - u0) / max_angle).ceil() as usize).max(1)
-    };
-    let h = (u1 - u0) / n as f64;
-    (0..n).map(move |k| (u0 + h * k as f64, u0 + h * (k + 1) as f64))
-}
-
 /// Visits the boundary nodes of the fan from `centre`: for each Gauss node of rule `rz` on
 /// each piece (arcs cut to at most `max_angle`), calls `f(d, w)` with `d = γ(z) − centre`
 /// and `w` the node's weight times the Jacobian `d × γ'(z)`, so that
@@ -48,7 +35,7 @@ pub(crate) fn for_each_fan_ray(
     mut f: impl FnMut(Vector2<f64>, f64),
 ) {
     for piece in region.boundary.pieces() {
-        for (a, b) in piece_intervals(piece, max_angle) {
+        for (a, b) in piece.intervals(max_angle) {
             let h = b - a;
             for (zn, zw) in rz.nodes.iter().zip(&rz.weights) {
                 let u = a + h * zn;
@@ -92,13 +79,6 @@ pub fn integrate_regions(regions: &[Region], mut f: impl FnMut(Vector2<f64>) -> 
             fan_integrate(r, c, gauss8(), gauss8(), &mut f)
         })
         .sum()
-}
-
-/// Signed area of a closed boundary (positive for counter-clockwise).
-pub fn signed_area(b: &Boundary) -> f64 {
-    let region = Region::new(b.clone(), 1.0, Vector2::zeros());
-    let c = b.interior_point();
-    fan_integrate(&region, c, gauss8(), gauss8(), |_| 1.0)
 }
 
 /// Mass properties of a part made of `regions` (file coordinates).

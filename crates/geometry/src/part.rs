@@ -5,9 +5,8 @@ use crate::boundary::Boundary;
 use crate::density::{Region, ScalarField};
 use crate::mass::{integrate_regions, mass_properties, MassProperties};
 use crate::shape::{ArcEdge, Shape};
-use crate::support::friction_wrench;
 use crate::GeometryError;
-use graspless_core_types::{ensure_finite, Positive, Twist2, Wrench2};
+use graspless_core_types::Positive;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -370,7 +369,8 @@ impl Part {
     /// of every straight piece, and for every arc inside its ellipse or on the inner side of
     /// its chord.
     pub fn contains(&self, p: Vector2<f64>) -> bool {
-        use crate::boundary::{cross, Piece};
+        use crate::boundary::Piece;
+        use crate::math::cross;
         let tol = 1e-12 * self.radius * self.radius;
         self.boundary.pieces().iter().all(|piece| match *piece {
             Piece::Segment { a, b } => cross(b - a, p - a) >= -tol,
@@ -412,32 +412,6 @@ impl Part {
             .collect();
         integrate_regions(&unit, f)
     }
-
-    /// Support friction on the part moving with `twist` — the velocity of its centre of mass
-    /// in body axes and its spin — under a pressure equal to its weight `ρ g`:
-    /// force in body axes and torque about the centre of mass. Eqs. (4.13)–(4.17).
-    ///
-    /// A zero twist gives a zero wrench (static friction is not determined by the twist).
-    /// NaN or infinite input gives NaN output.
-    pub fn support_load(&self, twist: &Twist2, mu: f64, g: f64) -> Wrench2 {
-        friction_wrench(&self.regions, twist, self.radius) * (mu * g)
-    }
-
-    /// Power dissipated by the support friction for `twist` (W, non-negative):
-    /// `−(F · v + T ω)`.
-    pub fn support_power(&self, twist: &Twist2, mu: f64, g: f64) -> f64 {
-        -self.support_load(twist, mu, g).power(twist)
-    }
-
-    /// Support friction under a given pressure field (Pa) instead of the part's weight.
-    pub fn support_load_with_pressure(
-        &self,
-        twist: &Twist2,
-        mu: f64,
-        pressure: &SupportPressure,
-    ) -> Wrench2 {
-        friction_wrench(&pressure.regions, twist, self.radius) * mu
-    }
 }
 
 impl TryFrom<PartSpec> for Part {
@@ -450,39 +424,5 @@ impl TryFrom<PartSpec> for Part {
 impl From<Part> for PartSpec {
     fn from(p: Part) -> Self {
         p.spec
-    }
-}
-
-/// A support pressure distribution over a part (normal load per area, Pa), prepared for
-/// [`Part::support_load_with_pressure`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SupportPressure {
-    regions: Vec<Region>,
-    total: f64,
-}
-
-impl SupportPressure {
-    /// A pressure field given in the part file's coordinates, positive over the part.
-    pub fn new(part: &Part, field: &ScalarField) -> Result<Self, GeometryError> {
-        let regions: Vec<Region> = field
-            .regions(part.file_boundary())?
-            .iter()
-            .map(|r| r.recentred(part.com()))
-            .collect();
-        let total = integrate_regions(&regions, |_| 1.0);
-        ensure_finite("total normal load", total)?;
-        Ok(Self { regions, total })
-    }
-
-    /// A uniform pressure carrying a total normal load `normal_force` (N).
-    pub fn uniform(part: &Part, normal_force: f64) -> Result<Self, GeometryError> {
-        let f = Positive::named("normal force", normal_force)?.get();
-        let area = part.integrate_area(|_| 1.0);
-        Self::new(part, &ScalarField::Uniform(f / area))
-    }
-
-    /// The total normal load ∫ p dA (N).
-    pub fn total(&self) -> f64 {
-        self.total
     }
 }

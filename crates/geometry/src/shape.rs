@@ -1,6 +1,7 @@
 //! Convex part outlines: validated polygons and curved convex boundaries.
 
-use crate::boundary::{cross, Boundary, Piece};
+use crate::boundary::{Boundary, Piece};
+use crate::math::cross;
 use crate::parry_bridge;
 use crate::GeometryError;
 use graspless_core_types::{ensure_finite, Positive};

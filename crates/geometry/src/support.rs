@@ -14,19 +14,260 @@
 //! fastest). When `c` is more than five part radii away (or for a pure translation) the integrand is smooth and a
 //! plain fan rule from an interior point is exact to rounding.
 
-use crate::boundary::{cross, Piece};
-use crate::density::Region;
-use crate::mass::{for_each_fan_ray, piece_intervals};
+use crate::boundary::Piece;
+use crate::density::{Region, ScalarField};
+use crate::mass::{for_each_fan_ray, integrate_regions};
+use crate::math::{cross, perp};
+use crate::part::Part;
 use crate::quadrature::{gauss12, gauss6, gauss8};
-use graspless_core_types::{Twist2, Wrench2};
+use crate::GeometryError;
+use graspless_core_types::{ensure_finite, FrictionCoefficient, Positive, Twist2, Wrench2};
 use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
 
 /// The centre of rotation is the fan apex while it is within this many part radii of the
 /// centre of mass; farther away the smooth rule is used.
 const COR_FAN_RANGE: f64 = 5.0;
 
-fn perp(v: Vector2<f64>) -> Vector2<f64> {
-    Vector2::new(-v.y, v.x)
+/// Standard gravity used by the thesis and by every crate of the workspace (m/s²).
+pub const DEFAULT_GRAVITY: f64 = 9.8;
+
+/// The support a part slides or is pushed on: Coulomb friction coefficient μ, gravity g,
+/// and the normal load — the part's own weight (pressure `ρ g`) or a given
+/// [`SupportPressure`]. The one support model of the workspace; validated once, here.
+///
+/// Serialised as `{"mu": .., "gravity": .., "pressure": ..}` (`gravity` defaults to
+/// [`DEFAULT_GRAVITY`], `pressure` is omitted for the weight); deserialisation validates
+/// like [`SupportModel::new`].
+///
+/// ```
+/// use graspless_geometry::{support::SupportModel, Part};
+/// use graspless_core_types::Twist2;
+/// let part = Part::disk(0.05, 10.0).unwrap();
+/// let support = SupportModel::new(0.2, 9.8).unwrap();
+/// let w = support.load(&part, &Twist2::new(0.3, 0.0, 0.0));
+/// assert!((w.fx + 0.2 * part.mass() * 9.8).abs() < 1e-9);
+/// assert!(SupportModel::new(-0.2, 9.8).is_err() && SupportModel::new(0.2, 0.0).is_err());
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "SupportModelSpec", into = "SupportModelSpec")]
+pub struct SupportModel {
+    mu: FrictionCoefficient,
+    gravity: f64,
+    pressure: Option<SupportPressure>,
+}
+
+/// The serde form of [`SupportModel`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SupportModelSpec {
+    mu: f64,
+    #[serde(default = "default_gravity")]
+    gravity: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pressure: Option<SupportPressure>,
+}
+
+fn default_gravity() -> f64 {
+    DEFAULT_GRAVITY
+}
+
+impl TryFrom<SupportModelSpec> for SupportModel {
+    type Error = GeometryError;
+    fn try_from(s: SupportModelSpec) -> Result<Self, Self::Error> {
+        let model = Self::new(s.mu, s.gravity)?;
+        match s.pressure {
+            None => Ok(model),
+            Some(p) => Ok(Self {
+                pressure: Some(p.validate()?),
+                ..model
+            }),
+        }
+    }
+}
+
+impl From<SupportModel> for SupportModelSpec {
+    fn from(m: SupportModel) -> Self {
+        Self {
+            mu: m.mu.get(),
+            gravity: m.gravity,
+            pressure: m.pressure,
+        }
+    }
+}
+
+impl SupportModel {
+    /// The part resting on its own weight (pressure `ρ g`) on a support with friction
+    /// coefficient `mu`, under gravity `gravity`. Both finite and strictly positive.
+    pub fn new(mu: f64, gravity: f64) -> Result<Self, GeometryError> {
+        Ok(Self {
+            mu: FrictionCoefficient::new(mu)?,
+            gravity: Positive::named("gravity", gravity)?.get(),
+            pressure: None,
+        })
+    }
+
+    /// [`SupportModel::new`] with [`DEFAULT_GRAVITY`].
+    pub fn with_friction(mu: f64) -> Result<Self, GeometryError> {
+        Self::new(mu, DEFAULT_GRAVITY)
+    }
+
+    /// A given pressure distribution (the normal load) with friction coefficient `mu`;
+    /// the pressure must have been built for the part the model is used with. The
+    /// gravity is [`DEFAULT_GRAVITY`]: it does not enter the load, only the time scale of
+    /// [`SupportModel::deceleration`].
+    pub fn with_pressure(mu: f64, pressure: SupportPressure) -> Result<Self, GeometryError> {
+        Ok(Self {
+            pressure: Some(pressure.validate()?),
+            ..Self::new(mu, DEFAULT_GRAVITY)?
+        })
+    }
+
+    /// Re-checks a model built by hand or deserialised.
+    pub fn validate(&self) -> Result<Self, GeometryError> {
+        let model = Self::new(self.mu.get(), self.gravity)?;
+        Ok(Self {
+            pressure: self.pressure.clone().map(|p| p.validate()).transpose()?,
+            ..model
+        })
+    }
+
+    /// The Coulomb friction coefficient μ.
+    pub fn mu(&self) -> f64 {
+        self.mu.get()
+    }
+
+    /// The friction coefficient as a validated quantity.
+    pub fn friction(&self) -> FrictionCoefficient {
+        self.mu
+    }
+
+    /// Gravity g (m/s²).
+    pub fn gravity(&self) -> f64 {
+        self.gravity
+    }
+
+    /// The given pressure distribution, or `None` when the part rests on its weight.
+    pub fn pressure(&self) -> Option<&SupportPressure> {
+        self.pressure.as_ref()
+    }
+
+    /// μg (m/s²): the friction deceleration of a translating part on its weight (the
+    /// time scale of the sliding simulator).
+    pub fn deceleration(&self) -> f64 {
+        self.mu.get() * self.gravity
+    }
+
+    /// Support friction on `part` moving with `body_twist` — the velocity of its centre of
+    /// mass in body axes and its spin: force in body axes and torque about the centre of
+    /// mass. Eqs. (4.13)–(4.17).
+    ///
+    /// A zero twist gives a zero wrench (static friction is not determined by the twist).
+    /// NaN or infinite input gives NaN output.
+    pub fn load(&self, part: &Part, body_twist: &Twist2) -> Wrench2 {
+        match &self.pressure {
+            None => {
+                friction_wrench(part.regions(), body_twist, part.radius())
+                    * (self.mu.get() * self.gravity)
+            }
+            Some(p) => friction_wrench(&p.regions, body_twist, part.radius()) * self.mu.get(),
+        }
+    }
+
+    /// Power dissipated by the support friction for `body_twist` (W, non-negative):
+    /// `−(F · v + T ω)`.
+    pub fn power(&self, part: &Part, body_twist: &Twist2) -> f64 {
+        -self.load(part, body_twist).power(body_twist)
+    }
+}
+
+/// A support pressure distribution over a part (normal load per area, Pa, body frame),
+/// for [`SupportModel::with_pressure`].
+///
+/// Deserialisation re-checks that the pressure is positive and its total finite.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "SupportPressureSpec", into = "SupportPressureSpec")]
+pub struct SupportPressure {
+    regions: Vec<Region>,
+    total: f64,
+}
+
+/// The serde form of [`SupportPressure`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SupportPressureSpec {
+    regions: Vec<Region>,
+    total: f64,
+}
+
+impl TryFrom<SupportPressureSpec> for SupportPressure {
+    type Error = GeometryError;
+    fn try_from(s: SupportPressureSpec) -> Result<Self, Self::Error> {
+        Self {
+            regions: s.regions,
+            total: s.total,
+        }
+        .validate()
+    }
+}
+
+impl From<SupportPressure> for SupportPressureSpec {
+    fn from(p: SupportPressure) -> Self {
+        Self {
+            regions: p.regions,
+            total: p.total,
+        }
+    }
+}
+
+impl SupportPressure {
+    /// A pressure field given in the part file's coordinates, positive over the part.
+    pub fn new(part: &Part, field: &ScalarField) -> Result<Self, GeometryError> {
+        let regions: Vec<Region> = field
+            .regions(part.file_boundary())?
+            .iter()
+            .map(|r| r.recentred(part.com()))
+            .collect();
+        Self::from_regions(regions)
+    }
+
+    /// A uniform pressure carrying a total normal load `normal_force` (N).
+    pub fn uniform(part: &Part, normal_force: f64) -> Result<Self, GeometryError> {
+        let f = Positive::named("normal force", normal_force)?.get();
+        let area = part.integrate_area(|_| 1.0);
+        Self::new(part, &ScalarField::Uniform(f / area))
+    }
+
+    fn from_regions(regions: Vec<Region>) -> Result<Self, GeometryError> {
+        if regions.is_empty() {
+            return Err(GeometryError::Degenerate);
+        }
+        let total = integrate_regions(&regions, |_| 1.0);
+        ensure_finite("total normal load", total)?;
+        Positive::named("total normal load", total)?;
+        Ok(Self { regions, total })
+    }
+
+    /// Re-checks a pressure (deserialised or cloned): every region's field positive over
+    /// its boundary and the stored total equal to the integral.
+    fn validate(self) -> Result<Self, GeometryError> {
+        for r in &self.regions {
+            r.check_positive()?;
+        }
+        let checked = Self::from_regions(self.regions)?;
+        if !((checked.total - self.total).abs() <= 1e-9 * checked.total) {
+            return Err(GeometryError::Format(format!(
+                "support pressure total {} does not match its regions ({})",
+                self.total, checked.total
+            )));
+        }
+        Ok(checked)
+    }
+
+    /// The total normal load ∫ p dA (N).
+    pub fn total(&self) -> f64 {
+        self.total
+    }
 }
 
 /// Friction wrench `(F, T)` per unit μ (i.e. `−∫ p v̂ dA`, `−∫ r × p v̂ dA`) over `regions`
@@ -112,7 +353,7 @@ fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
             // r × û with r = c + s d; d × û = sign |d|.
             t -= (cross(c, uhat) * m0 + sign * dn * m1) * jac * wt;
         };
-        for (a, b) in piece_intervals(piece, std::f64::consts::FRAC_PI_8) {
+        for (a, b) in piece.intervals(std::f64::consts::FRAC_PI_8) {
             for (lo, hi, rule) in graded(a, b, u_star, h, piece, scale) {
                 let len = hi - lo;
                 for (zn, zw) in rule.nodes.iter().zip(&rule.weights) {

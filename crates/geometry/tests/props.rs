@@ -5,7 +5,7 @@ use graspless_core_types::strategies::{any_f64, pose, twist};
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::contact::{contact_at, equilibria};
 use graspless_geometry::strategies::convex_polygon;
-use graspless_geometry::{FingerSpacing, Part};
+use graspless_geometry::{FingerSpacing, Part, SupportModel};
 use nalgebra::Vector2;
 use proptest::prelude::*;
 
@@ -38,7 +38,7 @@ proptest! {
         let part = Part::polygon(&v, rho).unwrap();
         prop_assert!(part.contains(Vector2::zeros()));
         // And the support load of a pure translation has no torque about it.
-        let w = part.support_load(&Twist2::new(0.3, -0.1, 0.0), 0.5, 9.8);
+        let w = SupportModel::new(0.5, 9.8).unwrap().load(&part, &Twist2::new(0.3, -0.1, 0.0));
         prop_assert!(w.torque.abs() <= 1e-10 * part.mass() * part.radius());
     }
 
@@ -54,10 +54,10 @@ proptest! {
     #[test]
     fn support_power_is_dissipative(v in convex_polygon(0.2), tw in twist(1.0, 20.0)) {
         let part = Part::polygon(&v, 3.0).unwrap();
-        let p = part.support_power(&tw, 0.3, 9.8);
+        let p = SupportModel::new(0.3, 9.8).unwrap().power(&part, &tw);
         prop_assert!(p >= -1e-12);
         // |F| ≤ μ m g.
-        let w = part.support_load(&tw, 0.3, 9.8);
+        let w = SupportModel::new(0.3, 9.8).unwrap().load(&part, &tw);
         prop_assert!(w.force().norm() <= 0.3 * part.mass() * 9.8 * (1.0 + 1e-9));
     }
 }
@@ -113,7 +113,7 @@ proptest! {
     #[test]
     fn queries_never_panic(v in convex_polygon(0.2), a in any_f64(), b in any_f64(), c in any_f64()) {
         let part = Part::polygon(&v, 1.0).unwrap();
-        let _ = part.support_load(&Twist2::new(a, b, c), 0.3, 9.8);
+        let _ = SupportModel::new(0.3, 9.8).unwrap().load(&part, &Twist2::new(a, b, c));
         let _ = part.boundary().point(a);
         let _ = part.boundary().at(b);
         let _ = part.boundary().param_of(Vector2::new(a, b));

@@ -2,7 +2,7 @@
 //! closed forms, including a centre of rotation inside the part.
 
 use graspless_core_types::{Twist2, Wrench2};
-use graspless_geometry::{Part, ScalarField, SupportPressure};
+use graspless_geometry::{Part, ScalarField, SupportModel, SupportPressure};
 use nalgebra::Vector2;
 
 /// Midpoint sum of −μ g ρ v̂ over an `n × n` grid covering the part's bounding box.
@@ -116,7 +116,9 @@ fn test_parts() -> Vec<(&'static str, Part)> {
 fn pure_translation_is_mu_m_g() {
     for (name, part) in test_parts() {
         let (mu, g) = (0.11, 9.8);
-        let w = part.support_load(&Twist2::new(0.3, -0.4, 0.0), mu, g);
+        let w = SupportModel::new(mu, g)
+            .unwrap()
+            .load(&part, &Twist2::new(0.3, -0.4, 0.0));
         let f = mu * part.mass() * g;
         assert!((w.fx - (-0.6 * f)).abs() < 1e-12 * f, "{name}");
         assert!((w.fy - 0.8 * f).abs() < 1e-12 * f, "{name}");
@@ -134,7 +136,9 @@ fn pure_spin_of_a_disk() {
     let (r, rho, mu, g) = (0.05, 10.0, 0.3, 9.8);
     let disk = Part::disk(r, rho).unwrap();
     for w in [2.0, -5.0] {
-        let load = disk.support_load(&Twist2::new(0.0, 0.0, w), mu, g);
+        let load = SupportModel::new(mu, g)
+            .unwrap()
+            .load(&disk, &Twist2::new(0.0, 0.0, w));
         let t = 2.0 / 3.0 * mu * disk.mass() * g * r;
         assert!(
             (load.torque + w.signum() * t).abs() < 1e-12 * t,
@@ -158,7 +162,7 @@ fn matches_brute_force_with_cor_inside_and_outside() {
         let sf = mu * part.mass() * g;
         let st = sf * part.radius();
         for tw in &twists {
-            let ours = part.support_load(tw, mu, g);
+            let ours = SupportModel::new(mu, g).unwrap().load(&part, tw);
             let bf = brute_force(&part, tw, mu, g, 1000);
             // The grid sum itself is only ~1e-4 accurate on the edges of the part.
             eprintln!(
@@ -177,7 +181,7 @@ fn matches_brute_force_with_cor_inside_and_outside() {
 fn brute_force_converges_to_ours() {
     let (_, part) = &test_parts()[1];
     let tw = Twist2::new(0.01, 0.005, 1.0);
-    let ours = part.support_load(&tw, 1.0, 1.0);
+    let ours = SupportModel::new(1.0, 1.0).unwrap().load(part, &tw);
     let err = |n| {
         let bf = brute_force(part, &tw, 1.0, 1.0, n);
         (ours.force() - bf.force()).norm() + (ours.torque - bf.torque).abs() / part.radius()
@@ -197,7 +201,7 @@ fn converged_with_cor_inside() {
     for k in 0..200 {
         let c = Vector2::new(-0.03 + 0.0003 * k as f64, 0.004);
         let tw = Twist2::new(c.y, -c.x, 1.0); // v = −ω × c
-        let w = part.support_load(&tw, 1.0, 1.0);
+        let w = SupportModel::new(1.0, 1.0).unwrap().load(part, &tw);
         if let Some(p) = prev {
             let jump = (w.force() - p.force()).norm() / part.mass();
             assert!(jump < 0.05, "jump {jump} at k = {k}");
@@ -210,27 +214,88 @@ fn converged_with_cor_inside() {
 fn dissipation_is_non_negative_and_given_pressure_scales() {
     for (name, part) in test_parts() {
         for tw in [Twist2::new(0.1, 0.2, -3.0), Twist2::new(-0.01, 0.0, 0.7)] {
-            assert!(part.support_power(&tw, 0.2, 9.8) > 0.0, "{name}");
+            assert!(
+                SupportModel::new(0.2, 9.8).unwrap().power(&part, &tw) > 0.0,
+                "{name}"
+            );
         }
         // A uniform pressure with the part's weight as total load equals the weight-driven
         // load when the density is uniform.
         let p = SupportPressure::uniform(&part, part.mass() * 9.8).unwrap();
         assert!((p.total() - part.mass() * 9.8).abs() < 1e-12 * p.total());
         let tw = Twist2::new(0.05, 0.0, 0.0);
-        let a = part.support_load_with_pressure(&tw, 0.2, &p);
+        let a = SupportModel::with_pressure(0.2, p)
+            .unwrap()
+            .load(&part, &tw);
         assert!((a.fx + 0.2 * part.mass() * 9.8).abs() < 1e-10, "{name}");
     }
     assert!(SupportPressure::new(&test_parts()[0].1, &ScalarField::Uniform(-1.0)).is_err());
 }
 
+/// The support model validates μ and g once: a negative μ no longer gives a propulsive
+/// "friction"; zero, negative and non-finite values are typed errors.
+#[test]
+fn support_model_refuses_bad_friction_and_gravity() {
+    use graspless_core_types::QuantityError;
+    use graspless_geometry::GeometryError;
+    for bad in [0.0, -0.0, -0.2, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for e in [
+            SupportModel::new(bad, 9.8).unwrap_err(),
+            SupportModel::new(0.2, bad).unwrap_err(),
+        ] {
+            assert!(
+                matches!(
+                    e,
+                    GeometryError::Quantity(
+                        QuantityError::NonPositive { .. } | QuantityError::NonFinite { .. }
+                    )
+                ),
+                "{e:?}"
+            );
+        }
+    }
+    let (_, part) = &test_parts()[0];
+    let p = SupportPressure::uniform(part, 1.0).unwrap();
+    assert!(SupportModel::with_pressure(-0.1, p.clone()).is_err());
+    // Serde goes through the same validation, and round-trips.
+    let m: SupportModel = serde_json::from_str(r#"{"mu": 0.3, "gravity": 9.8}"#).unwrap();
+    assert_eq!(m, SupportModel::new(0.3, 9.8).unwrap());
+    let d: SupportModel = serde_json::from_str(r#"{"mu": 0.3}"#).unwrap();
+    assert_eq!(d.gravity(), graspless_geometry::DEFAULT_GRAVITY);
+    assert!(serde_json::from_str::<SupportModel>(r#"{"mu": -0.3, "gravity": 9.8}"#).is_err());
+    assert!(serde_json::from_str::<SupportModel>(r#"{"mu": 0.3, "gravity": 0}"#).is_err());
+    assert!(serde_json::from_str::<SupportModel>(r#"{"mu": 0.3, "g": 9.8}"#).is_err());
+    let with_p = SupportModel::with_pressure(0.3, p).unwrap();
+    let text = serde_json::to_string(&with_p).unwrap();
+    let back: SupportModel = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, with_p);
+    // A tampered pressure (negative field) is refused on the way in.
+    let tampered = text.replacen("\"a\":", "\"a\":-", 1);
+    assert!(
+        serde_json::from_str::<SupportModel>(&tampered).is_err(),
+        "{tampered}"
+    );
+}
+
 #[test]
 fn zero_and_nan_twists_do_not_panic() {
     let (_, part) = &test_parts()[0];
-    assert_eq!(part.support_load(&Twist2::ZERO, 0.1, 9.8), Wrench2::ZERO);
-    let w = part.support_load(&Twist2::new(f64::NAN, 0.0, 1.0), 0.1, 9.8);
+    assert_eq!(
+        SupportModel::new(0.1, 9.8)
+            .unwrap()
+            .load(part, &Twist2::ZERO),
+        Wrench2::ZERO
+    );
+    let w = SupportModel::new(0.1, 9.8)
+        .unwrap()
+        .load(part, &Twist2::new(f64::NAN, 0.0, 1.0));
     assert!(w.fx.is_nan());
-    let _ = part.support_load(&Twist2::new(f64::INFINITY, 0.0, 1e300), 0.1, 9.8);
-    let _ = part.support_load(&Twist2::new(1e-300, 0.0, 1e300), 0.1, 9.8);
+    let _ = SupportModel::new(0.1, 9.8)
+        .unwrap()
+        .load(part, &Twist2::new(f64::INFINITY, 0.0, 1e300));
+    let _ = SupportModel::new(0.1, 9.8)
+        .unwrap()
+        .load(part, &Twist2::new(1e-300, 0.0, 1e300));
 }
 
 /// Both quadratures (apex at the centre of rotation, used up to five part radii, and the
@@ -238,8 +303,8 @@ fn zero_and_nan_twists_do_not_panic() {
 /// outside the part (where that reference is converged), on both sides of the hand-over.
 #[test]
 fn quadratures_match_a_converged_reference_outside() {
-    use graspless_geometry::boundary::cross;
     use graspless_geometry::mass::fan_integrate;
+    use graspless_geometry::math::cross;
     use graspless_geometry::quadrature::GaussRule;
     let r40 = GaussRule::new(40);
     for (name, part) in test_parts() {
@@ -247,7 +312,7 @@ fn quadratures_match_a_converged_reference_outside() {
             for k in [2.0, 3.0, 4.99, 5.01, 8.0, 50.0] {
                 let c = Vector2::new(dir.cos(), dir.sin()) * (k * part.radius());
                 let tw = Twist2::new(c.y, -c.x, 1.0);
-                let ours = part.support_load(&tw, 1.0, 1.0);
+                let ours = SupportModel::new(1.0, 1.0).unwrap().load(&part, &tw);
                 let dir_at = |p: Vector2<f64>| {
                     let u = tw.point_velocity(p);
                     u / u.norm()

@@ -53,18 +53,19 @@
 //!
 //! The thesis assumes the part sticks to the pusher. [`stable_push::StabilityCheck`] tests
 //! it: the wrench the pusher must supply against the support friction of the motion
-//! (from `graspless_geometry::Part::support_load`) must lie strictly inside the friction
+//! (from `graspless_geometry::SupportModel::load`) must lie strictly inside the friction
 //! cone of wrenches of the flat contact edge.
 //!
 //! ```
-//! use graspless_geometry::Part;
-//! use graspless_quasistatic_push::stable_push::{PusherEdge, StabilityCheck, Support};
+//! use graspless_geometry::{Part, SupportModel};
+//! use graspless_quasistatic_push::stable_push::{PusherEdge, StabilityCheck};
 //! use nalgebra::Vector2;
 //!
 //! // A 1 m square pushed on its whole bottom edge with μ_c = 1.
 //! let part = Part::polygon(&[[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]], 1.0).unwrap();
 //! let edge = PusherEdge::new(&part, Vector2::new(-0.5, -0.5), Vector2::new(0.5, -0.5), 1.0)?;
-//! let check = StabilityCheck::new(&part, edge, Support::Weight { friction: 0.3, gravity: 9.8 })?;
+//! let support = SupportModel::new(0.3, 9.8).unwrap();
+//! let check = StabilityCheck::new(&part, edge, &support)?;
 //! assert!(check.push().stable);
 //! let radii = check.stable_radii(0.01, 100.0, 60)?;
 //! let r_min = radii.min_stable_radius().unwrap();

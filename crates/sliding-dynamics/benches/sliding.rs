@@ -5,15 +5,15 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use graspless_core_types::{Pose2, Twist2};
 use graspless_sliding_dynamics::{
-    thesis, Method, PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
+    thesis, Method, PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, SupportModel,
 };
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
     let part = thesis::part("rectangle").unwrap().unwrap();
     let row = thesis::table_4_1("rectangle").unwrap();
-    let support = Support::new(thesis::MU, thesis::G).unwrap();
-    let sim = SlideSimulator::new(&part, support).unwrap();
+    let support = SupportModel::new(thesis::MU, thesis::G).unwrap();
+    let sim = SlideSimulator::new(&part, support.clone()).unwrap();
     let v = Twist2::new(row.planned[0], row.planned[1], row.planned[2]);
     c.bench_function("slide rectangle (Table 4.1 velocity)", |b| {
         b.iter(|| {
@@ -27,7 +27,7 @@ fn benches(c: &mut Criterion) {
             record_history: false,
             ..PlannerSettings::with_method(method)
         };
-        let planner = ReleasePlanner::new(&part, support, settings).unwrap();
+        let planner = ReleasePlanner::new(&part, support.clone(), settings).unwrap();
         c.bench_function(&format!("plan rectangle (Table 4.1 goal, {method})"), |b| {
             b.iter(|| {
                 planner

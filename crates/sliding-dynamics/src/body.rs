@@ -1,12 +1,10 @@
-//! What the simulator needs of a sliding part, and the support it slides on.
+//! What the simulator needs of a sliding part. The support it slides on is geometry's
+//! [`SupportModel`], the one support model of the workspace.
 
 use crate::SlidingError;
-use graspless_core_types::{ensure_finite, FrictionCoefficient, Positive, Twist2, Wrench2};
-use graspless_geometry::Part;
+use graspless_core_types::{ensure_finite, Twist2, Wrench2};
+use graspless_geometry::{Part, SupportModel};
 use serde::{Deserialize, Serialize};
-
-/// Standard gravity used by the thesis (m/s²).
-pub const DEFAULT_GRAVITY: f64 = 9.8;
 
 /// A rigid part sliding flat on a horizontal support: its mass properties and the Coulomb
 /// friction load of the support (eqs. 4.13–4.17).
@@ -19,8 +17,9 @@ pub trait SlidingBody {
     /// Moment of inertia I₀ about the centre of mass (kg·m²), eq. (A.6).
     fn inertia(&self) -> f64;
     /// The support friction force (body axes) and torque about the centre of mass for the
-    /// part moving with `body_twist` (velocity of the COM in body axes, spin), eqs. (4.13)–(4.17).
-    fn support_load(&self, body_twist: &Twist2, mu: f64, g: f64) -> Wrench2;
+    /// part moving with `body_twist` (velocity of the COM in body axes, spin) on `support`,
+    /// eqs. (4.13)–(4.17).
+    fn support_load(&self, body_twist: &Twist2, support: &SupportModel) -> Wrench2;
     /// ∫∫ r ρ dA (kg·m): the first radial moment of the mass about the centre of mass, which
     /// sets the friction torque of a spin in place (eq. 4.64 with ERRATA 9).
     fn radial_moment(&self) -> f64;
@@ -37,8 +36,8 @@ impl SlidingBody for Part {
     fn inertia(&self) -> f64 {
         Part::inertia(self)
     }
-    fn support_load(&self, body_twist: &Twist2, mu: f64, g: f64) -> Wrench2 {
-        Part::support_load(self, body_twist, mu, g)
+    fn support_load(&self, body_twist: &Twist2, support: &SupportModel) -> Wrench2 {
+        support.load(self, body_twist)
     }
     fn radial_moment(&self) -> f64 {
         self.integrate(|p| p.norm())
@@ -49,39 +48,6 @@ impl SlidingBody for Part {
             self.integrate(|p| p.x * p.y),
             self.integrate(|p| p.y * p.y),
         ]
-    }
-}
-
-/// The support surface: Coulomb friction coefficient μ and gravity g.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Support {
-    /// Coulomb friction coefficient μ (dimensionless, > 0).
-    pub mu: f64,
-    /// Gravity g (m/s², > 0; default [`DEFAULT_GRAVITY`]).
-    pub g: f64,
-}
-
-impl Support {
-    /// A validated support.
-    pub fn new(mu: f64, g: f64) -> Result<Self, SlidingError> {
-        let mu = FrictionCoefficient::new(mu)?.get();
-        let g = Positive::named("gravity", g)?.get();
-        Ok(Self { mu, g })
-    }
-
-    /// The support with friction `mu` and the default gravity 9.8 m/s².
-    pub fn with_friction(mu: f64) -> Result<Self, SlidingError> {
-        Self::new(mu, DEFAULT_GRAVITY)
-    }
-
-    /// Checks both fields (for values built by hand or deserialised).
-    pub fn validate(&self) -> Result<Self, SlidingError> {
-        Self::new(self.mu, self.g)
-    }
-
-    /// The friction deceleration μg (m/s²) of a translating part.
-    pub fn deceleration(&self) -> f64 {
-        self.mu * self.g
     }
 }
 

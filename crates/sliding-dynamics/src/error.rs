@@ -4,6 +4,7 @@
 //! they are recorded on [`crate::ReleasePlan::status`].
 
 use graspless_core_types::QuantityError;
+use graspless_geometry::GeometryError;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -13,6 +14,10 @@ pub enum SlidingError {
     /// A pose, velocity or physical constant is NaN, infinite, or not positive.
     #[error("{0}")]
     Quantity(String),
+    /// A part, support model or contact refused by geometry.
+    #[error(transparent)]
+    #[serde(skip)]
+    Geometry(#[from] GeometryError),
     /// The body's mass or inertia is not finite and positive.
     #[error("invalid sliding body: {0}")]
     InvalidBody(String),

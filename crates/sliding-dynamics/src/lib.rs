@@ -12,7 +12,7 @@
 //! F = −μ g ∫∫ ρ v̂_A dA,   T = −μ g ∫∫ ρ r × v̂_A dA,   v_A = v + ω × r,
 //! ```
 //!
-//! computed once for the workspace by `graspless_geometry::Part::support_load`. The motion
+//! computed once for the workspace by geometry's [`SupportModel::load`]. The motion
 //! (4.18) is `m Ẍ = F_X`, `m Ÿ = F_Y`, `I₀ θ̈ = T` with the state (X, Y, θ, Ẋ, Ẏ, θ̇) in the
 //! world frame (ERRATA 11). The part stops in finite time; [`SlideSimulator`] integrates the
 //! motion in a dissipation time in which the stop is approached smoothly and closes it as an
@@ -31,17 +31,17 @@
 //! use graspless_core_types::{Pose2, Twist2};
 //! use graspless_geometry::Part;
 //! use graspless_sliding_dynamics::{PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner,
-//!     SlideSimulator, Support};
+//!     SlideSimulator, SupportModel};
 //!
 //! // An aluminium plate 8 cm × 5 cm × 1 cm on a support with μ = 0.11.
 //! let part = Part::from_json_str(
 //!     r#"{"polygon": [[0,0],[0.08,0],[0.08,0.05],[0,0.05]], "areal_density": 27.0}"#,
 //! ).unwrap();
-//! let support = Support::new(0.11, 9.8).unwrap();
+//! let support = SupportModel::new(0.11, 9.8).unwrap();
 //!
 //! // Simulate: the slide stops in finite time. Spinning while sliding lasts longer than the
 //! // pure translation's |v|/(μg) (§4.2), and the last sample is at rest.
-//! let sim = SlideSimulator::new(&part, support).unwrap();
+//! let sim = SlideSimulator::new(&part, support.clone()).unwrap();
 //! let slide = sim.simulate(&Pose2::IDENTITY, &Twist2::new(0.6, 0.35, 4.0)).unwrap();
 //! let translation_time = 0.6f64.hypot(0.35) / (0.11 * 9.8);
 //! assert!(slide.travel_time > translation_time && slide.travel_time < 2.0 * translation_time);
@@ -65,8 +65,9 @@ pub mod planner;
 pub mod simulator;
 pub mod thesis;
 
-pub use body::{MassProperties, SlidingBody, Support, DEFAULT_GRAVITY};
+pub use body::{MassProperties, SlidingBody};
 pub use error::SlidingError;
+pub use graspless_geometry::support::{SupportModel, DEFAULT_GRAVITY};
 pub use planner::{
     GoalOrientation, Method, PlanIterate, PlanRequest, PlanStatus, PlannerSettings, ReleasePlan,
     ReleasePlanner, VelocityBounds,

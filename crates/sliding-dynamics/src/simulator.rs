@@ -33,10 +33,11 @@
 //! (lengths in units of `s₀²/(μg)`, times in `s₀/(μg)`); its dense output locates the
 //! fixed-time and `v_f = ε` events the thesis's formulation (4.21)–(4.31) needs.
 
-use crate::body::{finite_twist, MassProperties, Support};
+use crate::body::{finite_twist, MassProperties};
 use crate::ode::{Dense, Dopri5};
 use crate::{SlidingBody, SlidingError};
 use graspless_core_types::{ensure_finite, Pose2, Twist2};
+use graspless_geometry::SupportModel;
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 
@@ -246,11 +247,11 @@ struct RunEnd<const N: usize> {
 /// Simulates free slides of one body on one support.
 ///
 /// ```
-/// # use graspless_sliding_dynamics::{SlideSimulator, Support};
+/// # use graspless_sliding_dynamics::{SlideSimulator, SupportModel};
 /// # use graspless_geometry::Part;
 /// # use graspless_core_types::{Pose2, Twist2};
 /// let part = Part::from_json_str(r#"{"disk": {"radius": 0.05}, "areal_density": 10.0}"#).unwrap();
-/// let sim = SlideSimulator::new(&part, Support::new(0.2, 9.8).unwrap()).unwrap();
+/// let sim = SlideSimulator::new(&part, SupportModel::new(0.2, 9.8).unwrap()).unwrap();
 /// // Pure translation stops after v²/(2μg) in v/(μg) (ERRATA 14).
 /// let slide = sim.simulate(&Pose2::IDENTITY, &Twist2::new(0.5, 0.0, 0.0)).unwrap();
 /// assert!((slide.final_pose.x - 0.25 / (2.0 * 0.2 * 9.8)).abs() < 1e-9);
@@ -259,14 +260,14 @@ struct RunEnd<const N: usize> {
 #[derive(Debug, Clone)]
 pub struct SlideSimulator<'a, B: SlidingBody + ?Sized> {
     body: &'a B,
-    support: Support,
+    support: SupportModel,
     props: MassProperties,
     settings: SimulationSettings,
 }
 
 impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
     /// A simulator with the default [`SimulationSettings`].
-    pub fn new(body: &'a B, support: Support) -> Result<Self, SlidingError> {
+    pub fn new(body: &'a B, support: SupportModel) -> Result<Self, SlidingError> {
         Ok(Self {
             body,
             support: support.validate()?,
@@ -287,8 +288,8 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
     }
 
     /// The support.
-    pub fn support(&self) -> Support {
-        self.support
+    pub fn support(&self) -> &SupportModel {
+        &self.support
     }
 
     /// The settings.
@@ -638,7 +639,7 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
         let body = Twist2::new(u[0], u[1], u[2] / k).world_to_body(&pose);
         let w = self
             .body
-            .support_load(&body, self.support.mu, self.support.g)
+            .support_load(&body, &self.support)
             .body_to_world(&pose);
         let mug = self.support.deceleration();
         let a = [

@@ -4,7 +4,8 @@
 use graspless_core_types::{Pose2, Twist2, Wrench2};
 use graspless_geometry::Part;
 use graspless_sliding_dynamics::{
-    thesis, FinalMotionKind, SimulationSettings, SlideSimulator, SlidingBody, SlidingError, Support,
+    thesis, FinalMotionKind, SimulationSettings, SlideSimulator, SlidingBody, SlidingError,
+    SupportModel,
 };
 
 const MU: f64 = 0.2;
@@ -17,8 +18,8 @@ fn disk(radius: f64) -> Part {
     .unwrap()
 }
 
-fn support() -> Support {
-    Support::new(MU, G).unwrap()
+fn support() -> SupportModel {
+    SupportModel::new(MU, G).unwrap()
 }
 
 fn six_parts() -> Vec<(&'static str, Part)> {
@@ -379,7 +380,7 @@ impl SlidingBody for Frictionless {
     fn inertia(&self) -> f64 {
         1.0
     }
-    fn support_load(&self, _: &Twist2, _: f64, _: f64) -> Wrench2 {
+    fn support_load(&self, _: &Twist2, _: &SupportModel) -> Wrench2 {
         Wrench2::ZERO
     }
     fn radial_moment(&self) -> f64 {
@@ -399,7 +400,7 @@ impl SlidingBody for Broken {
     fn inertia(&self) -> f64 {
         1.0
     }
-    fn support_load(&self, _: &Twist2, _: f64, _: f64) -> Wrench2 {
+    fn support_load(&self, _: &Twist2, _: &SupportModel) -> Wrench2 {
         Wrench2::new(f64::NAN, 0.0, 0.0)
     }
     fn radial_moment(&self) -> f64 {
@@ -424,10 +425,10 @@ fn bad_input_is_a_typed_error() {
             .simulate(&Pose2::new(0.0, bad, 0.0), &Twist2::new(0.1, 0.0, 0.0))
             .is_err());
         assert!(sim.state_at(&o, &Twist2::new(0.1, 0.0, 0.0), bad).is_err());
-        assert!(Support::new(bad, 9.8).is_err() && Support::new(0.1, bad).is_err());
+        assert!(SupportModel::new(bad, 9.8).is_err() && SupportModel::new(0.1, bad).is_err());
     }
     assert!(sim.simulate(&o, &Twist2::new(1e7, 0.0, 0.0)).is_err());
-    assert!(Support::new(0.0, 9.8).is_err() && Support::new(0.2, -9.8).is_err());
+    assert!(SupportModel::new(0.0, 9.8).is_err() && SupportModel::new(0.2, -9.8).is_err());
     assert!(sim
         .time_to_speed(&o, &Twist2::new(0.1, 0.0, 0.0), 0.0)
         .is_err());

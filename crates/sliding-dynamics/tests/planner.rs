@@ -6,7 +6,7 @@ use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::Part;
 use graspless_sliding_dynamics::{
     thesis, GoalOrientation, Method, PlanRequest, PlanStatus, PlannerSettings, ReleasePlan,
-    ReleasePlanner, SimulationSettings, SlideSimulator, SlidingError, Support,
+    ReleasePlanner, SimulationSettings, SlideSimulator, SlidingError, SupportModel,
 };
 use proptest::prelude::*;
 
@@ -14,8 +14,8 @@ use proptest::prelude::*;
 const POSITION_TOL: f64 = 1e-6;
 const ANGLE_TOL: f64 = 1e-6;
 
-fn support() -> Support {
-    Support::new(thesis::MU, thesis::G).unwrap()
+fn support() -> SupportModel {
+    SupportModel::new(thesis::MU, thesis::G).unwrap()
 }
 
 /// The referee: an independent simulator (default settings) slides the planned velocity.

@@ -13,7 +13,7 @@ use graspless_core_types::Pose2;
 use graspless_geometry::Part;
 use graspless_quasistatic_push::stable_push::{
     plan, plan_family, Family, Motion, PushPrimitives, PusherEdge, StabilityCheck, StablePushPlan,
-    Support, SwitchedTrajectory,
+    SwitchedTrajectory,
 };
 use nalgebra::Vector2;
 use plotters::prelude::*;
@@ -419,10 +419,7 @@ fn stability(report: &mut Report) -> DynResult<()> {
     );
     let part = Part::from_file(path)?;
     let com = part.com();
-    let support = Support::Weight {
-        friction: 0.3,
-        gravity: 9.8,
-    };
+    let support = graspless_geometry::SupportModel::new(0.3, 9.8)?;
     // The edge BC runs from (0, 0) to (0.05, 0) in the file frame.
     let at = |x: f64| Vector2::new(x, 0.0) - com;
     let contacts = [
@@ -444,7 +441,7 @@ fn stability(report: &mut Report) -> DynResult<()> {
         ),
     ];
     for (what, edge) in contacts {
-        let check = StabilityCheck::new(&part, edge, support)?;
+        let check = StabilityCheck::new(&part, edge, &support)?;
         let radii = check.stable_radii(1e-3, 10.0, 80)?;
         let range = match radii.intervals.as_slice() {
             [] => "none".to_string(),

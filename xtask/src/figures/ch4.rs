@@ -9,7 +9,7 @@ use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::Part;
 use graspless_sliding_dynamics::{
     thesis, Method, PlanRequest, PlannerSettings, ReleasePlan, ReleasePlanner, SlideSimulator,
-    Support,
+    SupportModel,
 };
 use plotters::prelude::*;
 use std::path::Path;
@@ -21,8 +21,8 @@ pub fn ch4_part(name: &str) -> DynResult<Part> {
     )))?)
 }
 
-fn support() -> DynResult<Support> {
-    Ok(Support::new(thesis::MU, thesis::G)?)
+fn support() -> DynResult<SupportModel> {
+    Ok(SupportModel::new(thesis::MU, thesis::G)?)
 }
 
 fn v3(v: [f64; 3]) -> String {
@@ -52,12 +52,12 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
         .map(|n| ch4_part(n).map(|p| (*n, p)))
         .collect::<DynResult<_>>()?;
     fig_4_2(out, &parts)?;
-    parts_rows(report, &parts, support)?;
-    table_4_1(report, &parts, support)?;
-    table_4_2(report, &parts, support)?;
-    fig_4_3(out, report, &parts, support)?;
-    slide_trajectory(out, &parts, support)?;
-    physics_rows(report, support)?;
+    parts_rows(report, &parts, &support)?;
+    table_4_1(report, &parts, &support)?;
+    table_4_2(report, &parts, &support)?;
+    fig_4_3(out, report, &parts, &support)?;
+    slide_trajectory(out, &parts, &support)?;
+    physics_rows(report, &support)?;
     Ok(())
 }
 
@@ -106,7 +106,11 @@ fn fig_4_2(out: &Path, parts: &[(&str, Part)]) -> DynResult<()> {
     Ok(())
 }
 
-fn parts_rows(report: &mut Report, parts: &[(&str, Part)], support: Support) -> DynResult<()> {
+fn parts_rows(
+    report: &mut Report,
+    parts: &[(&str, Part)],
+    support: &SupportModel,
+) -> DynResult<()> {
     for (name, part) in parts {
         let (thesis_m, thesis_i, note) = if *name == "curved" {
             (
@@ -143,7 +147,7 @@ fn parts_rows(report: &mut Report, parts: &[(&str, Part)], support: Support) -> 
         .find(|(n, _)| *n == "curved")
         .ok_or("no curved part")?
         .1;
-    let planner = ReleasePlanner::new(curved, support, PlannerSettings::default())?;
+    let planner = ReleasePlanner::new(curved, support.clone(), PlannerSettings::default())?;
     let b = planner.bounds(&Pose2::IDENTITY, &Pose2::from(thesis::TABLE_4_2_GOAL));
     report.add(
         "Eq. (4.66)",
@@ -158,7 +162,7 @@ fn parts_rows(report: &mut Report, parts: &[(&str, Part)], support: Support) -> 
 
 fn planner_for(
     part: &Part,
-    support: Support,
+    support: SupportModel,
     method: Method,
 ) -> DynResult<ReleasePlanner<'_, Part>> {
     Ok(ReleasePlanner::new(
@@ -169,7 +173,7 @@ fn planner_for(
 }
 
 /// Table 4.1: from the thesis's guesses, every method; the pose at rest by simulation.
-fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: Support) -> DynResult<()> {
+fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: &SupportModel) -> DynResult<()> {
     for row in &thesis::TABLE_4_1 {
         let part = &parts
             .iter()
@@ -197,7 +201,7 @@ fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: Support) -> D
         );
         let mut iterations = Vec::new();
         for method in Method::ALL {
-            let plan = planner_for(part, support, method)?
+            let plan = planner_for(part, support.clone(), method)?
                 .plan(&PlanRequest::from_origin(goal).with_guess(guess))?;
             let name = match method.thesis_algorithm() {
                 Some(k) => format!("Alg. {k} ({method})"),
@@ -231,7 +235,7 @@ fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: Support) -> D
                 status_word(&plan)
             ));
         }
-        let ours_default = planner_for(part, support, Method::TrustRegion)?
+        let ours_default = planner_for(part, support.clone(), Method::TrustRegion)?
             .plan(&PlanRequest::from_origin(goal))?;
         iterations.push(format!(
             "ours from its default guess ({}): {}",
@@ -251,7 +255,7 @@ fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: Support) -> D
 }
 
 /// Table 4.2: the eight guesses for the curved part, every method.
-fn table_4_2(report: &mut Report, parts: &[(&str, Part)], support: Support) -> DynResult<()> {
+fn table_4_2(report: &mut Report, parts: &[(&str, Part)], support: &SupportModel) -> DynResult<()> {
     let part = &parts
         .iter()
         .find(|(n, _)| *n == "curved")
@@ -263,7 +267,7 @@ fn table_4_2(report: &mut Report, parts: &[(&str, Part)], support: Support) -> D
         let mut cells = Vec::new();
         let mut ours_velocity = String::new();
         for method in Method::ALL {
-            let plan = planner_for(part, support, method)?
+            let plan = planner_for(part, support.clone(), method)?
                 .plan(&PlanRequest::from_origin(goal).with_guess(guess))?;
             let ok = plan.converged() && plan.position_error() < 1e-6 && plan.angle_error() < 1e-6;
             cells.push(format!(
@@ -302,7 +306,7 @@ fn fig_4_3(
     out: &Path,
     report: &mut Report,
     parts: &[(&str, Part)],
-    support: Support,
+    support: &SupportModel,
 ) -> DynResult<()> {
     let part = &parts
         .iter()
@@ -312,10 +316,10 @@ fn fig_4_3(
     let row = thesis::table_4_1("rectangle").ok_or("no Table 4.1 row")?;
     let goal = Pose2::from(row.goal);
     let guess = Twist2::new(row.guess[0], row.guess[1], row.guess[2]);
-    let sim = SlideSimulator::new(part, support)?;
+    let sim = SlideSimulator::new(part, support.clone())?;
     let mut runs = Vec::new();
     for method in [Method::LineSearch, Method::TrustRegion] {
-        let plan = planner_for(part, support, method)?
+        let plan = planner_for(part, support.clone(), method)?
             .plan(&PlanRequest::from_origin(goal).with_guess(guess))?;
         // The pose at rest of every iterate (the thesis's methods see the pose at T_f).
         let rests: Vec<Pose2> = plan
@@ -444,16 +448,16 @@ fn fig_4_3(
 
 /// One slide of the rectangle at its planned Table 4.1 velocity: COM path with outlines,
 /// and the velocity components against time.
-fn slide_trajectory(out: &Path, parts: &[(&str, Part)], support: Support) -> DynResult<()> {
+fn slide_trajectory(out: &Path, parts: &[(&str, Part)], support: &SupportModel) -> DynResult<()> {
     let part = &parts
         .iter()
         .find(|(n, _)| *n == "rectangle")
         .ok_or("missing rectangle")?
         .1;
     let row = thesis::table_4_1("rectangle").ok_or("no Table 4.1 row")?;
-    let plan = planner_for(part, support, Method::TrustRegion)?
+    let plan = planner_for(part, support.clone(), Method::TrustRegion)?
         .plan(&PlanRequest::from_origin(Pose2::from(row.goal)))?;
-    let sim = SlideSimulator::new(part, support)?.with_settings(
+    let sim = SlideSimulator::new(part, support.clone())?.with_settings(
         graspless_sliding_dynamics::SimulationSettings {
             sample_interval: Some(0.005),
             ..Default::default()
@@ -539,12 +543,12 @@ fn slide_trajectory(out: &Path, parts: &[(&str, Part)], support: Support) -> Dyn
 }
 
 /// ERRATA 14: the known-physics checks, as report rows.
-fn physics_rows(report: &mut Report, support: Support) -> DynResult<()> {
+fn physics_rows(report: &mut Report, support: &SupportModel) -> DynResult<()> {
     let r = 0.05;
     let disk = Part::from_json_str(&format!(
         r#"{{"disk": {{"radius": {r}}}, "areal_density": 27.0}}"#
     ))?;
-    let sim = SlideSimulator::new(&disk, support)?;
+    let sim = SlideSimulator::new(&disk, support.clone())?;
     let mug = support.deceleration();
     let v = 0.6;
     let s = sim.simulate(&Pose2::IDENTITY, &Twist2::new(v, 0.0, 0.0))?;

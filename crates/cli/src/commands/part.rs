@@ -93,7 +93,9 @@ pub fn run_support_load(args: &SupportLoadArgs) -> Result<serde_json::Value, Cli
     let part = load_part(&args.part)?;
     let twist = parse_twist("--twist", &args.twist)?;
     let (mu, g) = friction_and_gravity(&part, args.mu.as_deref(), args.g.as_deref())?;
-    let w = part.support_load(&twist, mu, g);
+    let support =
+        graspless_geometry::SupportModel::new(mu, g).map_err(|e| CliError::Usage(e.to_string()))?;
+    let w = support.load(&part, &twist);
     Ok(json!({
         "force": [w.fx, w.fy],
         "torque": w.torque,

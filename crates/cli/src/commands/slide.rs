@@ -10,7 +10,7 @@ use crate::error::CliError;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_sliding_dynamics::{
     GoalOrientation, Method, PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner,
-    SlideSimulator, Support,
+    SlideSimulator, SupportModel,
 };
 use serde_json::json;
 
@@ -26,7 +26,7 @@ pub struct SimulateArgs {
     /// Start pose X,Y,TH (default 0,0,0).
     #[arg(long, allow_hyphen_values = true)]
     pub start: Option<String>,
-    /// Support friction coefficient (overrides the part's `friction`).
+    /// SupportModel friction coefficient (overrides the part's `friction`).
     #[arg(long, allow_hyphen_values = true)]
     pub mu: Option<String>,
     /// Gravity (m/s², default 9.8).
@@ -52,7 +52,7 @@ pub struct SlideArgs {
     /// Initial guess VX,VY,W.
     #[arg(long, allow_hyphen_values = true)]
     pub guess: Option<String>,
-    /// Support friction coefficient (overrides the part's `friction`).
+    /// SupportModel friction coefficient (overrides the part's `friction`).
     #[arg(long, allow_hyphen_values = true)]
     pub mu: Option<String>,
     /// Gravity (m/s², default 9.8).
@@ -82,7 +82,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<serde_json::Value, CliError> 
     let velocity = parse_twist("--velocity", &args.velocity)?;
     let start = parse_pose_or_identity("--start", args.start.as_deref())?;
     let (mu, g) = friction_and_gravity(&part, args.mu.as_deref(), args.g.as_deref())?;
-    let support = Support::new(mu, g).map_err(method_error)?;
+    let support = SupportModel::new(mu, g).map_err(|e| method_error(e.into()))?;
     let sim = SlideSimulator::new(&part, support).map_err(method_error)?;
     let slide = sim.simulate(&start, &velocity).map_err(method_error)?;
     let fm = &slide.final_motion;
@@ -133,7 +133,7 @@ pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
         None => Method::default(),
     };
     let (mu, g) = friction_and_gravity(&part, args.mu.as_deref(), args.g.as_deref())?;
-    let support = Support::new(mu, g).map_err(method_error)?;
+    let support = SupportModel::new(mu, g).map_err(|e| method_error(e.into()))?;
     let settings = PlannerSettings {
         method,
         orientation: if args.modulo_2pi {

@@ -1,7 +1,8 @@
 //! Initial guesses: the bounds (4.63)–(4.65) and the default energy-balance guess.
 
-use crate::body::{MassProperties, Support};
+use crate::body::MassProperties;
 use graspless_core_types::{Pose2, Twist2};
+use graspless_geometry::SupportModel;
 use serde::{Deserialize, Serialize};
 
 /// The bounds (4.63)–(4.65) on the release velocity for a displacement (ΔX, ΔY, Δθ).
@@ -21,7 +22,12 @@ pub struct VelocityBounds {
 
 impl VelocityBounds {
     /// The bounds for the displacement from `start` to `goal` (world frame).
-    pub fn new(props: &MassProperties, support: Support, start: &Pose2, goal: &Pose2) -> Self {
+    pub fn new(
+        props: &MassProperties,
+        support: &SupportModel,
+        start: &Pose2,
+        goal: &Pose2,
+    ) -> Self {
         let two_mug = 2.0 * support.deceleration();
         let dth = goal.theta - start.theta;
         Self {
@@ -49,7 +55,7 @@ impl VelocityBounds {
 /// between the largest one and their sum (the friction work of the composite motion).
 pub(crate) fn energy_guess(
     props: &MassProperties,
-    support: Support,
+    support: &SupportModel,
     start: &Pose2,
     goal: &Pose2,
 ) -> Twist2 {
@@ -75,7 +81,7 @@ pub(crate) fn energy_guess(
 /// one-dimensional model (no support-load evaluations).
 pub(crate) fn default_guess(
     props: &MassProperties,
-    support: Support,
+    support: &SupportModel,
     start: &Pose2,
     goal: &Pose2,
 ) -> Twist2 {
@@ -213,7 +219,8 @@ mod tests {
     #[test]
     fn guesses_are_exact_for_a_translation_and_inside_the_box() {
         let props = disk_props(0.05);
-        let support = Support::new(0.2, 9.8).unwrap();
+        let support = SupportModel::new(0.2, 9.8).unwrap();
+        let support = &support;
         let goal = Pose2::new(0.3, -0.4, 0.0);
         for g in [
             default_guess(&props, support, &Pose2::IDENTITY, &goal),

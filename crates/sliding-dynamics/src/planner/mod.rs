@@ -29,7 +29,7 @@ mod trust_region;
 pub use guess::VelocityBounds;
 
 use crate::simulator::SimulationSettings;
-use crate::{SlideSimulator, SlidingBody, SlidingError, Support};
+use crate::{SlideSimulator, SlidingBody, SlidingError, SupportModel};
 use graspless_core_types::{angle::wrap_pi, Pose2, Twist2};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -316,13 +316,13 @@ pub(crate) struct SolverOutcome {
 /// Plans release velocities for one body on one support.
 ///
 /// ```
-/// # use graspless_sliding_dynamics::{ReleasePlanner, PlannerSettings, PlanRequest, Support, PlanStatus};
+/// # use graspless_sliding_dynamics::{ReleasePlanner, PlannerSettings, PlanRequest, SupportModel, PlanStatus};
 /// # use graspless_geometry::Part;
 /// # use graspless_core_types::Pose2;
 /// let part = Part::from_json_str(
 ///     r#"{"polygon": [[0,0],[0.08,0],[0.08,0.05],[0,0.05]], "areal_density": 27.0}"#,
 /// ).unwrap();
-/// let planner = ReleasePlanner::new(&part, Support::new(0.11, 9.8).unwrap(),
+/// let planner = ReleasePlanner::new(&part, SupportModel::new(0.11, 9.8).unwrap(),
 ///     PlannerSettings::default()).unwrap();
 /// let plan = planner.plan(&PlanRequest::from_origin(Pose2::new(0.228, 0.131, 1.786))).unwrap();
 /// assert_eq!(plan.status, PlanStatus::Converged);
@@ -338,7 +338,7 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
     /// A planner for `body` on `support`.
     pub fn new(
         body: &'a B,
-        support: Support,
+        support: SupportModel,
         settings: PlannerSettings,
     ) -> Result<Self, SlidingError> {
         let settings = settings.validate()?;

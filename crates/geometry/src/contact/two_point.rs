@@ -8,7 +8,8 @@
 //! Local minima of the depth over complete pushes (3.11) are the equilibrium orientations,
 //! and `PQ` is their virtual stable edge.
 
-use crate::boundary::{cross, Boundary, Piece};
+use crate::boundary::{Boundary, Piece};
+use crate::math::cross;
 use crate::part::Part;
 use crate::GeometryError;
 use graspless_core_types::{angle::wrap_pi, ensure_finite, Pose2};
