@@ -2,7 +2,7 @@
 
 use crate::error::CliError;
 use graspless_core_types::{Pose2, Twist2};
-use graspless_geometry::Part;
+use graspless_geometry::{Part, SupportModel, DEFAULT_GRAVITY};
 
 /// Parses `N` comma-separated finite numbers (`"-0.2,0.25,2.98"`).
 pub fn parse_vec<const N: usize>(what: &str, s: &str) -> Result<[f64; N], CliError> {
@@ -36,9 +36,15 @@ pub fn parse_pose_or_identity(what: &str, s: Option<&str>) -> Result<Pose2, CliE
     s.map_or(Ok(Pose2::IDENTITY), |s| parse_pose(what, s))
 }
 
-/// Parses `VX,VY,W` as a twist.
+/// Parses `VX,VY,W` as a twist whose speed `|(VX, VY)|` is finite too.
 pub fn parse_twist(what: &str, s: &str) -> Result<Twist2, CliError> {
-    parse_vec::<3>(what, s).map(|[a, b, c]| Twist2::new(a, b, c))
+    let [a, b, c] = parse_vec::<3>(what, s)?;
+    if !a.hypot(b).is_finite() {
+        return Err(CliError::Usage(format!(
+            "{what}: the speed |(VX, VY)| overflows f64"
+        )));
+    }
+    Ok(Twist2::new(a, b, c))
 }
 
 /// Parses a single finite number.
@@ -52,7 +58,30 @@ pub fn load_part(path: &str) -> Result<Part, CliError> {
         path: path.to_string(),
         source,
     })?;
-    Ok(Part::from_json_str(&text)?)
+    Part::from_json_str(&text).map_err(|source| CliError::Part {
+        path: path.to_string(),
+        source,
+    })
+}
+
+/// The support model of a command: `--mu` overrides the part file's `friction`; `--g`
+/// defaults to [`DEFAULT_GRAVITY`]. Validated by [`SupportModel::new`].
+pub fn support_model(
+    part: &Part,
+    mu: Option<&str>,
+    g: Option<&str>,
+) -> Result<SupportModel, CliError> {
+    let mu = match mu {
+        Some(s) => parse_number("--mu", s)?,
+        None => part
+            .friction()
+            .ok_or_else(|| CliError::Usage("the part file gives no friction: pass --mu".into()))?,
+    };
+    let g = g.map_or(Ok(DEFAULT_GRAVITY), |s| parse_number("--g", s))?;
+    SupportModel::new(mu, g).map_err(|source| CliError::Argument {
+        flag: "--mu/--g",
+        source,
+    })
 }
 
 #[cfg(test)]

@@ -1,11 +1,15 @@
-//! The CLI's error type: every failure becomes one line on stderr and exit code 2.
+//! The CLI's error type: every failure becomes one line on stderr and exit code 2 (a plan
+//! that ran but missed its goal: exit code 1, with its answer still printed).
 
+use graspless_geometry::GeometryError;
+use graspless_quasistatic_push::stable_push::StablePushError;
+use graspless_sliding_dynamics::SlidingError;
 use thiserror::Error;
 
-/// Why a command failed.
+/// Why a command failed, labelled by what was wrong.
 #[derive(Debug, Error)]
 pub enum CliError {
-    /// A malformed argument (vector with the wrong count, unparsable number, ...).
+    /// A malformed argument (vector with the wrong count, unparsable or non-finite number, ...).
     #[error("{0}")]
     Usage(String),
     /// A file could not be read.
@@ -17,11 +21,37 @@ pub enum CliError {
         source: std::io::Error,
     },
     /// The part file is malformed or describes an invalid part.
-    #[error("invalid part: {0}")]
-    Part(#[from] graspless_geometry::GeometryError),
-    /// A planner or simulator refused the task or failed.
-    #[error("{0}")]
-    Method(String),
+    #[error("invalid part file {path}: {source}")]
+    Part {
+        /// The path given.
+        path: String,
+        /// What is wrong with it.
+        source: GeometryError,
+    },
+    /// A flag's value was refused by the geometry's validation (`--spacing`, `--mu`, `--g`).
+    #[error("{flag}: {source}")]
+    Argument {
+        /// The flag (`"--spacing"`).
+        flag: &'static str,
+        /// What is wrong with its value.
+        source: GeometryError,
+    },
+    /// The stable-push planner refused the task.
+    #[error("stable push: {0}")]
+    StablePush(#[from] StablePushError),
+    /// The sliding simulator or planner refused the task.
+    #[error("sliding: {0}")]
+    Sliding(#[from] SlidingError),
+    /// The answer would contain a non-finite number: the inputs are beyond what `f64` can
+    /// resolve for this command.
+    #[error("the inputs are out of range: the answer's `{field}` is not finite")]
+    NonFinite {
+        /// Where in the answer (`"wrench.fx"`).
+        field: String,
+    },
+    /// The answer could not be serialised.
+    #[error("cannot serialise the answer: {0}")]
+    Serialise(#[from] serde_json::Error),
     /// A planner ran but its plan does not reach the goal: `output` is still printed.
     #[error("{message}")]
     NotReached {

@@ -35,9 +35,9 @@ fn part_prints_mass_properties_and_equilibria() {
     assert!((v["com"][0].as_f64().unwrap() - 0.05 / 3.0).abs() < 1e-15);
     assert!(v["inertia"].as_f64().unwrap() > 0.0);
     let eq = v["equilibria"].as_array().unwrap();
-    assert!(eq
-        .iter()
-        .any(|e| (e["theta"].as_f64().unwrap().to_degrees() - 53.0).abs() < 0.5));
+    assert!(eq.iter().any(
+        |e| (e["contact"]["pose"]["theta"].as_f64().unwrap().to_degrees() - 53.0).abs() < 0.5
+    ));
 }
 
 #[test]
@@ -80,7 +80,7 @@ fn support_load_with_negative_components() {
     ]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert!((v["force"][0].as_f64().unwrap() - 0.5 * m * 10.0).abs() < 1e-12);
+    assert!((v["fx"].as_f64().unwrap() - 0.5 * m * 10.0).abs() < 1e-12);
 }
 
 #[test]
@@ -194,8 +194,8 @@ fn simulate_slide_pure_translation_stops_at_v2_over_2_mu_g() {
     let v = json_of(&out);
     let d = 0.25 / (2.0 * 0.2 * 9.8);
     let fp = &v["final_pose"];
-    assert!((fp[0].as_f64().unwrap() - (1.0 - d)).abs() < 1e-9, "{fp}");
-    assert!((fp[1].as_f64().unwrap() - 2.0).abs() < 1e-12);
+    assert!((fp["x"].as_f64().unwrap() - (1.0 - d)).abs() < 1e-9, "{fp}");
+    assert!((fp["y"].as_f64().unwrap() - 2.0).abs() < 1e-12);
     assert!((v["travel_time"].as_f64().unwrap() - 0.5 / (0.2 * 9.8)).abs() < 1e-9);
 }
 
@@ -215,11 +215,9 @@ fn slide_plan_checked_by_simulate_slide() {
     assert_eq!(code, 0, "{err}");
     let v = json_of(&out);
     assert_eq!(v["status"], "converged");
-    let rv: Vec<f64> = v["release_velocity"]
-        .as_array()
-        .unwrap()
+    let rv: Vec<f64> = ["vx", "vy", "omega"]
         .iter()
-        .map(|x| x.as_f64().unwrap())
+        .map(|k| v["release_velocity"][k].as_f64().unwrap())
         .collect();
     let vel = format!("{},{},{}", rv[0], rv[1], rv[2]);
     let (code, out, err) = graspless(&[
@@ -233,7 +231,7 @@ fn slide_plan_checked_by_simulate_slide() {
     ]);
     assert_eq!(code, 0, "{err}");
     let fp = &json_of(&out)["final_pose"];
-    for (k, goal) in [0.16, -0.057, -1.6572].iter().enumerate() {
+    for (k, goal) in ["x", "y", "theta"].iter().zip([0.16, -0.057, -1.6572]) {
         assert!((fp[k].as_f64().unwrap() - goal).abs() < 1e-6, "{fp}");
     }
 }

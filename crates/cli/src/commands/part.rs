@@ -1,10 +1,12 @@
 //! `graspless part` and `graspless support-load`.
 
-use crate::args::{load_part, parse_number, parse_twist, parse_vec};
+use crate::answer::answer;
+use crate::args::{load_part, parse_twist, parse_vec, support_model};
 use crate::error::CliError;
+use graspless_core_types::{Twist2, Wrench2};
 use graspless_geometry::contact::equilibria;
-use graspless_geometry::FingerSpacing;
-use serde_json::json;
+use graspless_geometry::{Equilibrium, FingerSpacing, MassProperties, SupportModel};
+use serde::Serialize;
 
 /// Arguments of `graspless part`.
 #[derive(Debug, clap::Args)]
@@ -32,75 +34,67 @@ pub struct SupportLoadArgs {
     pub g: Option<String>,
 }
 
+/// The answer of `graspless part`.
+#[derive(Debug, Serialize)]
+struct PartAnswer {
+    /// Mass, centre of mass (file frame), inertia about the COM.
+    #[serde(flatten)]
+    mass_properties: MassProperties,
+    /// The file's support friction, if it gives one.
+    friction: Option<f64>,
+    /// The finger spacing asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    spacing: Option<FingerSpacing>,
+    /// The equilibrium orientations at that spacing.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    equilibria: Option<Vec<Equilibrium>>,
+}
+
 /// Runs `graspless part`.
 pub fn run_part(args: &PartArgs) -> Result<serde_json::Value, CliError> {
     let part = load_part(&args.part)?;
-    let com = part.com();
-    let mut out = json!({
-        "mass": part.mass(),
-        "com": [com.x, com.y],
-        "inertia": part.inertia(),
-        "friction": part.friction(),
-    });
-    if let Some(s) = &args.spacing {
-        let [x, y] = parse_vec::<2>("--spacing", s)?;
-        let spacing = FingerSpacing::new(x, y)?;
-        let eq: Vec<_> = equilibria(&part, &spacing)
-            .iter()
-            .map(|e| {
-                let c = &e.contact;
-                json!({
-                    "theta": c.pose.theta,
-                    "x_e": c.pose.x,
-                    "y_e": c.pose.y,
-                    "t_p": c.t_p,
-                    "t_q": c.t_q,
-                    "virtual_edge": [[c.p.x, c.p.y], [c.q.x, c.q.y]],
-                })
+    let spacing = args
+        .spacing
+        .as_deref()
+        .map(|s| {
+            let [x, y] = parse_vec::<2>("--spacing", s)?;
+            FingerSpacing::new(x, y).map_err(|source| CliError::Argument {
+                flag: "--spacing",
+                source,
             })
-            .collect();
-        out["spacing"] = json!([x, y]);
-        out["equilibria"] = json!(eq);
-    }
-    Ok(out)
+        })
+        .transpose()?;
+    answer(&PartAnswer {
+        mass_properties: part.mass_properties(),
+        friction: part.friction(),
+        equilibria: spacing.map(|s| equilibria(&part, &s)),
+        spacing,
+    })
 }
 
-/// The support friction coefficient and gravity for a command: `--mu` overrides the part
-/// file's `friction`; g defaults to 9.8 m/s².
-pub fn friction_and_gravity(
-    part: &graspless_geometry::Part,
-    mu: Option<&str>,
-    g: Option<&str>,
-) -> Result<(f64, f64), CliError> {
-    let mu = match mu {
-        Some(s) => parse_number("--mu", s)?,
-        None => part
-            .friction()
-            .ok_or_else(|| CliError::Usage("the part file gives no friction: pass --mu".into()))?,
-    };
-    let g = g.map_or(Ok(9.8), |s| parse_number("--g", s))?;
-    if !(mu > 0.0) {
-        return Err(CliError::Usage(format!("--mu must be positive, got {mu}")));
-    }
-    if !(g > 0.0) {
-        return Err(CliError::Usage(format!("--g must be positive, got {g}")));
-    }
-    Ok((mu, g))
+/// The answer of `graspless support-load`.
+#[derive(Debug, Serialize)]
+struct SupportLoadAnswer {
+    /// The twist asked for (part frame).
+    twist: Twist2,
+    /// The support's friction force (part frame) and torque about the centre of mass.
+    #[serde(flatten)]
+    wrench: Wrench2,
+    /// The power the friction dissipates (W, ≥ 0).
+    power: f64,
+    /// The support model used.
+    support: SupportModel,
 }
 
 /// Runs `graspless support-load`.
 pub fn run_support_load(args: &SupportLoadArgs) -> Result<serde_json::Value, CliError> {
     let part = load_part(&args.part)?;
     let twist = parse_twist("--twist", &args.twist)?;
-    let (mu, g) = friction_and_gravity(&part, args.mu.as_deref(), args.g.as_deref())?;
-    let support =
-        graspless_geometry::SupportModel::new(mu, g).map_err(|e| CliError::Usage(e.to_string()))?;
-    let w = support.load(&part, &twist);
-    Ok(json!({
-        "force": [w.fx, w.fy],
-        "torque": w.torque,
-        "power": -w.power(&twist),
-        "mu": mu,
-        "g": g,
-    }))
+    let support = support_model(&part, args.mu.as_deref(), args.g.as_deref())?;
+    answer(&SupportLoadAnswer {
+        twist,
+        wrench: support.load(&part, &twist),
+        power: support.power(&part, &twist),
+        support,
+    })
 }

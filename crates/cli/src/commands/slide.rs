@@ -2,17 +2,18 @@
 //!
 //! Both read a part file; `--mu` overrides its `friction` and `--g` the default 9.8 m/s².
 //! Velocities are the centre of mass's in the world frame (m/s) and the spin (rad/s); poses
-//! are `[x, y, θ]` of the centre of mass. See `docs/sliding.md`.
+//! are `{x, y, theta}` of the centre of mass. See `docs/sliding.md`.
 
-use crate::args::{load_part, parse_pose, parse_pose_or_identity, parse_twist};
-use crate::commands::part::friction_and_gravity;
+use crate::answer::answer;
+use crate::args::{load_part, parse_pose, parse_pose_or_identity, parse_twist, support_model};
 use crate::error::CliError;
-use graspless_core_types::{Pose2, Twist2};
+use graspless_core_types::Pose2;
+use graspless_geometry::SupportModel;
 use graspless_sliding_dynamics::{
-    GoalOrientation, Method, PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner,
-    SlideSimulator, SupportModel,
+    GoalOrientation, Method, PlanRequest, PlanStatus, PlannerSettings, ReleasePlan, ReleasePlanner,
+    Slide, SlideSimulator,
 };
-use serde_json::json;
+use serde::Serialize;
 
 /// Arguments of `graspless simulate-slide`.
 #[derive(Debug, clap::Args)]
@@ -26,7 +27,7 @@ pub struct SimulateArgs {
     /// Start pose X,Y,TH (default 0,0,0).
     #[arg(long, allow_hyphen_values = true)]
     pub start: Option<String>,
-    /// SupportModel friction coefficient (overrides the part's `friction`).
+    /// Support friction coefficient (overrides the part's `friction`).
     #[arg(long, allow_hyphen_values = true)]
     pub mu: Option<String>,
     /// Gravity (m/s², default 9.8).
@@ -52,7 +53,7 @@ pub struct SlideArgs {
     /// Initial guess VX,VY,W.
     #[arg(long, allow_hyphen_values = true)]
     pub guess: Option<String>,
-    /// SupportModel friction coefficient (overrides the part's `friction`).
+    /// Support friction coefficient (overrides the part's `friction`).
     #[arg(long, allow_hyphen_values = true)]
     pub mu: Option<String>,
     /// Gravity (m/s², default 9.8).
@@ -64,16 +65,12 @@ pub struct SlideArgs {
     pub modulo_2pi: bool,
 }
 
-fn pose(p: &Pose2) -> [f64; 3] {
-    [p.x, p.y, p.theta]
-}
-
-fn twist(t: &Twist2) -> [f64; 3] {
-    [t.vx, t.vy, t.omega]
-}
-
-fn method_error(e: graspless_sliding_dynamics::SlidingError) -> CliError {
-    CliError::Method(e.to_string())
+/// The answer of `simulate-slide`: the crate's `Slide` and the support it slid on.
+#[derive(Debug, Serialize)]
+struct SimulateAnswer {
+    #[serde(flatten)]
+    slide: Slide,
+    support: SupportModel,
 }
 
 /// Runs `simulate-slide`: the slide from release to rest.
@@ -81,39 +78,19 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<serde_json::Value, CliError> 
     let part = load_part(&args.part)?;
     let velocity = parse_twist("--velocity", &args.velocity)?;
     let start = parse_pose_or_identity("--start", args.start.as_deref())?;
-    let (mu, g) = friction_and_gravity(&part, args.mu.as_deref(), args.g.as_deref())?;
-    let support = SupportModel::new(mu, g).map_err(|e| method_error(e.into()))?;
-    let sim = SlideSimulator::new(&part, support).map_err(method_error)?;
-    let slide = sim.simulate(&start, &velocity).map_err(method_error)?;
-    let fm = &slide.final_motion;
-    let trajectory: Vec<_> = slide
-        .trajectory
-        .iter()
-        .map(|s| {
-            json!({
-                "time": s.time,
-                "pose": pose(&s.pose),
-                "velocity": twist(&s.velocity),
-                "kinetic_energy": s.kinetic_energy,
-            })
-        })
-        .collect();
-    Ok(json!({
-        "start": pose(&start),
-        "release_velocity": twist(&velocity),
-        "final_pose": pose(&slide.final_pose),
-        "travel_time": slide.travel_time,
-        "final_motion": {
-            "kind": fm.kind,
-            "direction": twist(&fm.direction),
-            "centre_of_rotation": fm.centre_of_rotation,
-            "speed_ratio": fm.speed_ratio,
-        },
-        "mu": mu,
-        "g": g,
-        "steps": slide.stats.steps,
-        "trajectory": trajectory,
-    }))
+    let support = support_model(&part, args.mu.as_deref(), args.g.as_deref())?;
+    let sim = SlideSimulator::new(&part, support.clone())?;
+    let slide = sim.simulate(&start, &velocity)?;
+    answer(&SimulateAnswer { slide, support })
+}
+
+/// The answer of `slide`: the crate's `ReleasePlan`, its start and the support.
+#[derive(Debug, Serialize)]
+struct SlideAnswer {
+    start: Pose2,
+    #[serde(flatten)]
+    plan: ReleasePlan,
+    support: SupportModel,
 }
 
 /// Runs `slide`: plans the release velocity to the goal and simulates it.
@@ -132,8 +109,7 @@ pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
             .map_err(|e| CliError::Usage(format!("--method: {e}")))?,
         None => Method::default(),
     };
-    let (mu, g) = friction_and_gravity(&part, args.mu.as_deref(), args.g.as_deref())?;
-    let support = SupportModel::new(mu, g).map_err(|e| method_error(e.into()))?;
+    let support = support_model(&part, args.mu.as_deref(), args.g.as_deref())?;
     let settings = PlannerSettings {
         method,
         orientation: if args.modulo_2pi {
@@ -144,35 +120,25 @@ pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
         record_history: false,
         ..PlannerSettings::default()
     };
-    let planner = ReleasePlanner::new(&part, support, settings).map_err(method_error)?;
+    let planner = ReleasePlanner::new(&part, support.clone(), settings)?;
     let request = PlanRequest {
         start,
         goal,
         initial_guess: guess,
     };
-    let plan = planner.plan(&request).map_err(method_error)?;
-    let output = json!({
-        "status": plan.status,
-        "method": plan.method,
-        "release_velocity": twist(&plan.release_velocity),
-        "travel_time": plan.travel_time,
-        "final_pose": pose(&plan.final_pose),
-        "goal_error": plan.goal_error,
-        "iterations": plan.iterations,
-        "simulations": plan.simulations,
-        "initial_guess": twist(&plan.initial_guess),
-        "start": pose(&start),
-        "goal": pose(&plan.goal),
-        "shooting_residual": plan.shooting_residual,
-        "solve_time": plan.solve_time,
-        "mu": mu,
-        "g": g,
-    });
-    if plan.status != PlanStatus::Converged {
+    let plan = planner.plan(&request)?;
+    let status = plan.status;
+    let (iterations, err) = (plan.iterations, plan.goal_error);
+    let output = answer(&SlideAnswer {
+        start,
+        plan,
+        support,
+    })?;
+    if status != PlanStatus::Converged {
         return Err(CliError::NotReached {
             message: format!(
-                "slide did not reach the goal: status {:?} after {} iterations, {:.3e} m and {:.3e} rad from it",
-                plan.status, plan.iterations, plan.goal_error.position, plan.goal_error.orientation
+                "slide did not reach the goal: status {status:?} after {iterations} iterations, {:.3e} m and {:.3e} rad from it",
+                err.position, err.orientation
             ),
             output,
         });

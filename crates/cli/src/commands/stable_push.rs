@@ -1,8 +1,9 @@
 //! `graspless stable-push`: the time-optimal R/P plan (thesis ch. 2).
 
+use crate::answer::answer;
 use crate::args::{parse_number, parse_pose, parse_pose_or_identity};
 use crate::error::CliError;
-use graspless_quasistatic_push::stable_push::{plan, PushPrimitives};
+use graspless_quasistatic_push::stable_push::{plan, PushPrimitives, StablePushStatus};
 
 /// Arguments of `graspless stable-push`.
 #[derive(Debug, clap::Args)]
@@ -24,24 +25,30 @@ pub struct Args {
     pub speed: Option<String>,
 }
 
-/// Runs the command: the plan as JSON — `sequence` (`"PRP"`), `family`, `segments` (each
-/// with `motion`, `duration`, `start_time`, `start`, `end`, `rotation`, `travel`),
-/// `switching_times`, `switch_poses`, `total_time`, `final_pose`, `goal_error` and
-/// `candidates` (each with `family`, `sequence`, `durations`, `amounts`, `total_time`).
+/// Runs the command: the crate's `StablePushPlan` as JSON (see `docs/cli.md`).
 pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
     let goal = parse_pose("--goal", &args.goal)?;
     let start = parse_pose_or_identity("--start", args.start.as_deref())?;
     let number = |what: &str, s: &Option<String>| -> Result<f64, CliError> {
         s.as_deref().map_or(Ok(1.0), |s| parse_number(what, s))
     };
-    let primitives = PushPrimitives {
-        radius: number("--radius", &args.radius)?,
-        omega: number("--omega", &args.omega)?,
-        speed: number("--speed", &args.speed)?,
-    };
-    let p = plan(&start, &goal, &primitives).map_err(|e| CliError::Method(e.to_string()))?;
-    serde_json::to_value(&p)
-        .map_err(|e| CliError::Method(format!("cannot serialise the plan: {e}")))
+    let primitives = PushPrimitives::new(
+        number("--radius", &args.radius)?,
+        number("--omega", &args.omega)?,
+        number("--speed", &args.speed)?,
+    )?;
+    let p = plan(&start, &goal, &primitives)?;
+    let output = answer(&p)?;
+    if p.status != StablePushStatus::Optimal {
+        return Err(CliError::NotReached {
+            message: format!(
+                "the plan misses the goal by {:.3e} m and {:.3e} rad (f64 cannot resolve this task)",
+                p.goal_error.position, p.goal_error.orientation
+            ),
+            output,
+        });
+    }
+    Ok(output)
 }
 
 #[cfg(test)]
@@ -62,6 +69,7 @@ mod tests {
     fn thesis_first_example() {
         let v = run(&args("5,0,4.71238898038469")).unwrap();
         assert_eq!(v["sequence"], "PRP");
+        assert_eq!(v["status"], "optimal");
         assert_eq!(v["trajectory"]["segments"][1]["motion"], "R");
         assert!((v["total_time"].as_f64().unwrap() - 11.712).abs() < 1e-3);
         assert_eq!(v["candidates"][0]["sequence"], "RPR");
@@ -72,8 +80,13 @@ mod tests {
     fn refuses_bad_primitives() {
         let mut a = args("1,1,1");
         a.radius = Some("-1".into());
-        assert!(matches!(run(&a), Err(CliError::Method(_))));
+        assert!(matches!(run(&a), Err(CliError::StablePush(_))));
         a.radius = Some("x".into());
         assert!(matches!(run(&a), Err(CliError::Usage(_))));
+    }
+
+    #[test]
+    fn huge_goal_is_an_error_not_null() {
+        assert!(run(&args("1e300,0,1")).is_err());
     }
 }

@@ -403,6 +403,9 @@ fn build(
         return Err(StablePushError::Overflow("final pose"));
     }
     let goal_error = GoalError::modulo_turn(&final_pose, goal);
+    if !goal_error.is_finite() {
+        return Err(StablePushError::Overflow("goal error"));
+    }
     let scale = p.radius + start.distance(goal);
     let status = if goal_error.within(GOAL_TOLERANCE * scale, GOAL_TOLERANCE) {
         StablePushStatus::Optimal
