@@ -1,6 +1,8 @@
 //! # graspless-sliding-dynamics
 //!
-//! Free sliding under Coulomb friction and release-velocity planning (thesis ch. 4).
+//! The planar dynamics of a part on its support — free sliding under Coulomb friction, the
+//! pushed-body plant with external agent wrenches ([`plant`], eq. (5.1)) — and
+//! release-velocity planning (thesis ch. 4).
 //!
 //! ## The model
 //!
@@ -62,6 +64,7 @@ mod body;
 mod error;
 mod ode;
 pub mod planner;
+pub mod plant;
 pub mod simulator;
 pub mod thesis;
 

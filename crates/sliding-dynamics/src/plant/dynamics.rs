@@ -1,0 +1,401 @@
+//! The plant's scaled equations of motion, its step loop with the stop closing, and the
+//! stick (friction-limit) test at rest. See [`super`] for the rules.
+
+use super::{PlantState, PushedPlant};
+use crate::ode::{step_factor, Dopri5};
+use crate::{IntegrationStats, SlidingError};
+use graspless_core_types::{Pose2, Twist2, Wrench2};
+
+/// Scaled state: `[X/L, Y/L, kθ/L, vx/V, vy/V, kω/V, W/E, D/E, t V/L]` with `W` the
+/// external work and `D` the dissipated energy in units of `E = m V²`.
+const N: usize = 9;
+/// Index of the scaled time.
+const TIME: usize = 8;
+/// Components in the step-size control (pose and velocity; the energy counters follow).
+const N_ERR: usize = 6;
+/// A break-away needs `max (w·ξ − P(ξ))` above this, in units of `m V²/L · V` per unit
+/// scaled speed (the support's dissipation at unit speed is of order 1 in these units).
+const STICK_TOLERANCE: f64 = 1e-9;
+/// The scaled speed up to which a motion opening from rest keeps its break-away direction
+/// (below it the direction equation is too stiff for an explicit method: its rate is the
+/// friction over the speed).
+const OPEN_SPEED: f64 = 1e-3;
+
+/// The plant's units.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Scales {
+    /// Length L: the part's radius (m).
+    length: f64,
+    /// Speed V = sqrt(μ g L) (m/s).
+    speed: f64,
+    /// Time L/V (s).
+    time: f64,
+    /// Radius of gyration k (m).
+    k: f64,
+}
+
+impl Scales {
+    pub(super) fn new(
+        part: &graspless_geometry::Part,
+        support: &graspless_geometry::SupportModel,
+        props: &crate::MassProperties,
+    ) -> Self {
+        let length = part.radius();
+        let speed = (support.deceleration() * length).sqrt();
+        Self {
+            length,
+            speed,
+            time: length / speed,
+            k: props.gyration_radius,
+        }
+    }
+}
+
+/// The result of one integration.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Run {
+    pub state: PlantState,
+    pub external_work: f64,
+    pub dissipated_energy: f64,
+    pub stats: IntegrationStats,
+}
+
+impl Run {
+    /// Accumulates a following run (its state replaces this one's).
+    pub fn add(&mut self, r: &Run) {
+        self.state = r.state;
+        self.external_work += r.external_work;
+        self.dissipated_energy += r.dissipated_energy;
+        self.stats.steps += r.stats.steps;
+        self.stats.rejected_steps += r.stats.rejected_steps;
+        self.stats.load_evaluations += r.stats.load_evaluations;
+    }
+}
+
+/// One integration of the plant under one wrench function.
+pub(super) struct Integration<'a, W> {
+    plant: &'a PushedPlant,
+    wrench: W,
+    sc: Scales,
+    loads: usize,
+    bad: Option<SlidingError>,
+}
+
+fn norm3(q: &[f64]) -> f64 {
+    (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt()
+}
+
+impl<'a, W: FnMut(f64, &PlantState) -> Wrench2> Integration<'a, W> {
+    pub(super) fn new(plant: &'a PushedPlant, wrench: W) -> Self {
+        Self {
+            plant,
+            wrench,
+            sc: plant.scales,
+            loads: 0,
+            bad: None,
+        }
+    }
+
+    fn to_scaled(&self, s: &PlantState) -> [f64; N] {
+        let (l, v, k) = (self.sc.length, self.sc.speed, self.sc.k);
+        [
+            s.pose.x / l,
+            s.pose.y / l,
+            k * s.pose.theta / l,
+            s.twist.vx / v,
+            s.twist.vy / v,
+            k * s.twist.omega / v,
+            0.0,
+            0.0,
+            0.0,
+        ]
+    }
+
+    fn state_of(&self, z: &[f64]) -> PlantState {
+        let (l, v, k) = (self.sc.length, self.sc.speed, self.sc.k);
+        PlantState {
+            pose: Pose2::new(z[0] * l, z[1] * l, z[2] * l / k),
+            twist: Twist2::new(z[3] * v, z[4] * v, z[5] * v / k),
+        }
+    }
+
+    /// The external wrench at scaled time `tau`, checked finite.
+    fn external(&mut self, tau: f64, s: &PlantState) -> Wrench2 {
+        let w = (self.wrench)(tau * self.sc.time, s);
+        if !(w.fx.is_finite() && w.fy.is_finite() && w.torque.is_finite()) && self.bad.is_none() {
+            self.bad = Some(SlidingError::Quantity(format!(
+                "the external wrench is not finite at t = {}: ({}, {}, {})",
+                tau * self.sc.time,
+                w.fx,
+                w.fy,
+                w.torque
+            )));
+        }
+        w
+    }
+
+    /// Scaled support wrench `(F/(mV²/L), τ/(k mV²/L))` in the world frame for the scaled
+    /// world twist direction `q` at orientation `theta`.
+    fn support_scaled(&mut self, q: &[f64], theta: f64) -> [f64; 3] {
+        let (v, k) = (self.sc.speed, self.sc.k);
+        let pose = Pose2::new(0.0, 0.0, theta);
+        let body = Twist2::new(q[0] * v, q[1] * v, q[2] * v / k).world_to_body(&pose);
+        self.loads += 1;
+        let w = self
+            .plant
+            .support
+            .load(&self.plant.part, &body)
+            .body_to_world(&pose);
+        if !(w.fx.is_finite() && w.fy.is_finite() && w.torque.is_finite()) && self.bad.is_none() {
+            self.bad = Some(SlidingError::NonFiniteLoad {
+                vx: body.vx,
+                vy: body.vy,
+                omega: body.omega,
+            });
+        }
+        self.scale_wrench(&w)
+    }
+
+    fn scale_wrench(&self, w: &Wrench2) -> [f64; 3] {
+        let unit = self.plant.props.mass * self.sc.speed * self.sc.speed / self.sc.length;
+        [w.fx / unit, w.fy / unit, w.torque / (self.sc.k * unit)]
+    }
+
+    /// The scaled right-hand side; with `frozen`, the velocity keeps that (unit, world)
+    /// direction and only its speed evolves (the opening of a motion from rest).
+    fn rhs(&mut self, z: &[f64; N], frozen: Option<[f64; 3]>) -> [f64; N] {
+        let tau = z[TIME];
+        let s = self.state_of(z);
+        let q = [z[3], z[4], z[5]];
+        let ext = self.external(tau, &s);
+        let ext = self.scale_wrench(&ext);
+        let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let (sup, acc) = match frozen {
+            Some(u) => {
+                let sup = self.support_scaled(&u, s.pose.theta);
+                let along = dot(&ext, &u) + dot(&sup, &u);
+                (sup, [u[0] * along, u[1] * along, u[2] * along])
+            }
+            None if norm3(&q) > 0.0 => {
+                let sup = self.support_scaled(&q, s.pose.theta);
+                (sup, [ext[0] + sup[0], ext[1] + sup[1], ext[2] + sup[2]])
+            }
+            None => ([0.0; 3], ext),
+        };
+        [
+            q[0],
+            q[1],
+            q[2],
+            acc[0],
+            acc[1],
+            acc[2],
+            dot(&ext, &q),
+            -dot(&sup, &q),
+            1.0,
+        ]
+    }
+
+    /// At rest at scaled time `tau`: `None` if the external wrench is inside the friction
+    /// limit (stick), else the world-frame scaled direction of the break-away twist.
+    fn breakaway(&mut self, tau: f64, st: &PlantState) -> Result<Option<[f64; 3]>, SlidingError> {
+        let ext = self.external(tau, st);
+        if let Some(e) = self.bad.take() {
+            return Err(e);
+        }
+        let pose = Pose2::new(0.0, 0.0, st.pose.theta);
+        let w = self.scale_wrench(&ext.world_to_body(&pose));
+        let wn = norm3(&w);
+        if wn == 0.0 {
+            return Ok(None);
+        }
+        // g(ξ) = w·ξ − P(ξ) = (w + F_s(ξ))·ξ, concave, maximised over the unit ball.
+        let g = |xi: &[f64; 3], this: &mut Self| {
+            let sup = this.support_scaled(xi, 0.0);
+            let grad = [w[0] + sup[0], w[1] + sup[1], w[2] + sup[2]];
+            (grad[0] * xi[0] + grad[1] * xi[1] + grad[2] * xi[2], grad)
+        };
+        let mut xi = [w[0] / wn, w[1] / wn, w[2] / wn];
+        let (mut val, mut grad) = g(&xi, self);
+        let mut alpha = 0.5;
+        for _ in 0..80 {
+            let mut cand = [0.0; 3];
+            for i in 0..3 {
+                cand[i] = xi[i] + alpha * grad[i];
+            }
+            let n = norm3(&cand);
+            if n == 0.0 || !n.is_finite() {
+                break;
+            }
+            if n > 1.0 {
+                cand.iter_mut().for_each(|c| *c /= n);
+            }
+            let (gv, gg) = g(&cand, self);
+            if gv > val {
+                let moved = norm3(&[cand[0] - xi[0], cand[1] - xi[1], cand[2] - xi[2]]);
+                (xi, val, grad) = (cand, gv, gg);
+                alpha *= 1.5;
+                if moved < 1e-12 {
+                    break;
+                }
+            } else {
+                alpha *= 0.3;
+                if alpha < 1e-12 {
+                    break;
+                }
+            }
+        }
+        if let Some(e) = self.bad.take() {
+            return Err(e);
+        }
+        if val <= STICK_TOLERANCE {
+            return Ok(None);
+        }
+        let n = norm3(&xi);
+        // Back to the world frame.
+        let v = pose.rotate(nalgebra::Vector2::new(xi[0] / n, xi[1] / n));
+        Ok(Some([v.x, v.y, xi[2] / n]))
+    }
+
+    /// Integrates from `state` at `t0` for `dt` seconds.
+    pub(super) fn run(
+        mut self,
+        state: &PlantState,
+        t0: f64,
+        dt: f64,
+        mut observe: impl FnMut(f64, &PlantState),
+    ) -> Result<Run, SlidingError> {
+        let settings = self.plant.settings;
+        let mut z = self.to_scaled(state);
+        let mut tau = t0 / self.sc.time;
+        z[TIME] = tau;
+        let end = (t0 + dt) / self.sc.time;
+        let s_close = settings.closing_speed_ratio;
+        let mut stats = IntegrationStats::default();
+        let mut budget = settings.max_steps;
+        let mut h = settings
+            .fixed_step
+            .unwrap_or(0.05 * (settings.tolerance / 1e-10).powf(0.2));
+        // The direction of an opening motion (frozen until the speed reaches OPEN_SPEED).
+        let mut frozen: Option<[f64; 3]> = None;
+        let mut f: Option<[f64; N]> = None;
+        while tau < end {
+            if budget == 0 {
+                return Err(SlidingError::DidNotStop {
+                    max_steps: settings.max_steps,
+                });
+            }
+            budget -= 1;
+            let speed = norm3(&z[3..6]);
+            if speed == 0.0 && frozen.is_none() {
+                // At rest: stick, or break away (now or later in this rest step).
+                f = None;
+                let st = self.state_of(&z);
+                if let Some(dir) = self.breakaway(tau, &st)? {
+                    frozen = Some(dir);
+                    continue;
+                }
+                let next = (tau + 1.0).min(end);
+                if self.breakaway(next, &st)?.is_none() {
+                    tau = next;
+                } else {
+                    // Bisect on time for the first break-away.
+                    let (mut lo, mut hi) = (tau, next);
+                    for _ in 0..50 {
+                        let mid = 0.5 * (lo + hi);
+                        if self.breakaway(mid, &st)?.is_some() {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    tau = hi;
+                    frozen = self.breakaway(hi, &st)?;
+                }
+                z[TIME] = tau;
+                stats.steps += 1;
+                observe(tau * self.sc.time, &self.state_of(&z));
+                continue;
+            }
+            let k1 = match f {
+                Some(f) => f,
+                None => self.rhs(&z, frozen),
+            };
+            if let Some(e) = self.bad.take() {
+                return Err(e);
+            }
+            let ds = if speed > 0.0 {
+                (k1[3] * z[3] + k1[4] * z[4] + k1[5] * z[5]) / speed
+            } else {
+                norm3(&k1[3..6])
+            };
+            // Closing: below the closing speed and slowing down.
+            if speed <= s_close && ds < 0.0 {
+                let t_stop = speed / -ds;
+                let span = t_stop.min(end - tau);
+                let left = 1.0 - span / t_stop; // remaining fraction of the speed
+                                                // Work and dissipation over the closing: the powers per unit speed times
+                                                // the distance travelled.
+                let travelled = speed * span + 0.5 * ds * span * span;
+                z[6] += k1[6] / speed * travelled;
+                z[7] += k1[7] / speed * travelled;
+                for i in 0..3 {
+                    let u = z[3 + i] / speed;
+                    z[i] += u * travelled;
+                    z[3 + i] = if left > 0.0 { u * speed * left } else { 0.0 };
+                }
+                tau = if end - tau <= span { end } else { tau + span };
+                z[TIME] = tau;
+                f = None;
+                frozen = None;
+                stats.steps += 1;
+                observe(tau * self.sc.time, &self.state_of(&z));
+                continue;
+            }
+            let mut step = h.min(end - tau);
+            if ds < 0.0 {
+                step = step.min(0.5 * speed / -ds);
+            }
+            let out = {
+                let this = &mut self;
+                let mut ode = Dopri5::new(
+                    |y: &[f64; N]| this.rhs(y, frozen),
+                    N_ERR,
+                    settings.tolerance,
+                );
+                ode.step(&z, &k1, step, &[])
+            };
+            if let Some(e) = self.bad.take() {
+                return Err(e);
+            }
+            if settings.fixed_step.is_none() && out.err > 1.0 {
+                stats.rejected_steps += 1;
+                h = step * step_factor(out.err).min(0.9);
+                continue;
+            }
+            stats.steps += 1;
+            z = out.y_new;
+            f = Some(out.f_new);
+            tau = if end - tau <= step { end } else { tau + step };
+            z[TIME] = tau;
+            if frozen.is_some() && norm3(&z[3..6]) >= OPEN_SPEED {
+                frozen = None;
+                f = None;
+            }
+            observe(tau * self.sc.time, &self.state_of(&z));
+            if settings.fixed_step.is_none() {
+                h = (step * step_factor(out.err)).min(4.0);
+            }
+        }
+        if let Some(e) = self.bad.take() {
+            return Err(e);
+        }
+        stats.load_evaluations = self.loads;
+        let energy = self.plant.props.mass * self.sc.speed * self.sc.speed;
+        Ok(Run {
+            state: self.state_of(&z),
+            external_work: z[6] * energy,
+            dissipated_energy: z[7] * energy,
+            stats,
+        })
+    }
+}

@@ -1,0 +1,251 @@
+//! The pushed-body plant: a part on its support under an external wrench (the agents'),
+//! `m v̇ = F_support + Σ F_i`, `I₀ ω̇ = τ_support + Σ τ_i` — eq. (5.1) with the support
+//! friction of eqs. (4.13)–(4.17), the plant of ch. 5–6 and of the accelerate stage. Free
+//! sliding (eq. (4.18)) is this plant with a zero wrench.
+//!
+//! # Integration
+//!
+//! The state is integrated in physical time with the Dormand–Prince 5(4) pair of
+//! [`crate::SlideSimulator`] and the same [`SimulationSettings`], on scaled variables
+//! (lengths in units of the part's radius `L`, speeds in `V = sqrt(μ g L)`, times in `L/V`;
+//! the spin as `k ω` with `k = sqrt(I₀/m)`). Coulomb friction depends only on the direction
+//! of the twist, so the stop is the one delicate event:
+//!
+//! - **Stop.** While the scaled speed `s = |(v, k ω)|` falls, a step is never longer than
+//!   half the predicted time to rest `s/|ṡ|`; once `s` is below
+//!   [`SimulationSettings::closing_speed_ratio`]` · V`, the rest of the motion is closed
+//!   analytically with the direction frozen and the deceleration constant (as the slide
+//!   simulator closes its slides), and the part is at rest.
+//! - **Stick.** At rest, the part stays at rest as long as the external wrench `w` lies in
+//!   the support's friction limit: `w · ξ ≤ P(ξ)` for every twist `ξ`, with `P` the power
+//!   the support dissipates (maximum dissipation; for a force through the centre of mass of
+//!   a part on its weight this is `|F| ≤ μ m g`). The test maximises the concave
+//!   `w · ξ − P(ξ)` over the unit ball of scaled twists by projected gradient ascent (its
+//!   gradient is the net wrench `w + F_support(ξ)`); a positive maximum means break-away,
+//!   and its maximiser is the direction the part starts moving in, with the speed
+//!   `closing_speed_ratio · V`. A wrench that changes while the part rests is checked at
+//!   steps of one time unit `L/V` (or to the end of the interval), and a break-away inside
+//!   a step is located by bisection on time.
+//!
+//! Wrenches are world-frame forces and torques about the centre of mass; the state's twist
+//! is the world-frame velocity of the centre of mass and the spin.
+//!
+//! ```
+//! use graspless_core_types::{Pose2, Twist2, Wrench2};
+//! use graspless_geometry::{Part, SupportModel};
+//! use graspless_sliding_dynamics::plant::{PlantState, PushedPlant};
+//! use graspless_sliding_dynamics::SimulationSettings;
+//!
+//! let part = Part::polygon(&[[0.0, 0.0], [0.1, 0.0], [0.1, 0.05], [0.0, 0.05]], 20.0).unwrap();
+//! let support = SupportModel::new(0.3, 9.8).unwrap();
+//! let plant = PushedPlant::new(part, support, SimulationSettings::default()).unwrap();
+//! let m = plant.part().mass();
+//! let rest = PlantState { pose: Pose2::IDENTITY, twist: Twist2::ZERO };
+//! // A push of 2 μ m g along x through the COM: constant acceleration μ g.
+//! let push = Wrench2::new(2.0 * 0.3 * m * 9.8, 0.0, 0.0);
+//! let s = plant.advance(&rest, 0.0, 0.5, |_, _| push).unwrap();
+//! assert!((s.pose.x - 0.5 * 0.3 * 9.8 * 0.25).abs() < 1e-9);
+//! // Half of μ m g does not move it (stick).
+//! let half = Wrench2::new(0.5 * 0.3 * m * 9.8, 0.0, 0.0);
+//! assert_eq!(plant.advance(&rest, 0.0, 0.5, |_, _| half).unwrap(), rest);
+//! ```
+
+mod dynamics;
+
+use crate::body::{finite_twist, MassProperties};
+use crate::{IntegrationStats, SimulationSettings, SlidingError};
+use graspless_core_types::{Pose2, Twist2, Wrench2};
+use graspless_geometry::{Part, SupportModel};
+use serde::{Deserialize, Serialize};
+
+/// The plant's state: pose of the centre of mass and orientation, and the world-frame
+/// velocity of the centre of mass with the spin.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlantState {
+    /// Pose (world frame).
+    pub pose: Pose2,
+    /// COM velocity (world frame, m/s) and spin (rad/s).
+    pub twist: Twist2,
+}
+
+impl Default for PlantState {
+    /// At rest at the origin.
+    fn default() -> Self {
+        Self::at_rest(Pose2::IDENTITY)
+    }
+}
+
+impl PlantState {
+    /// At rest at `pose`.
+    pub fn at_rest(pose: Pose2) -> Self {
+        Self {
+            pose,
+            twist: Twist2::ZERO,
+        }
+    }
+}
+
+/// One sample of a plant trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlantSample {
+    /// Time (s).
+    pub time: f64,
+    /// The state at that time.
+    pub state: PlantState,
+}
+
+/// A simulated plant trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlantTrajectory {
+    /// Samples from the start (first) to the end (last): one per integration step, or per
+    /// [`SimulationSettings::sample_interval`], plus both ends.
+    pub samples: Vec<PlantSample>,
+    /// The state at the end.
+    pub final_state: PlantState,
+    /// Work done by the external wrench (J).
+    pub external_work: f64,
+    /// Energy dissipated by the support friction (J, ≥ 0).
+    pub dissipated_energy: f64,
+    /// Work counters.
+    pub stats: IntegrationStats,
+}
+
+/// The part on its support under an external wrench.
+#[derive(Debug, Clone)]
+pub struct PushedPlant {
+    part: Part,
+    support: SupportModel,
+    settings: SimulationSettings,
+    props: MassProperties,
+    scales: dynamics::Scales,
+}
+
+impl PushedPlant {
+    /// Validates the settings and the part's mass properties.
+    pub fn new(
+        part: Part,
+        support: SupportModel,
+        settings: SimulationSettings,
+    ) -> Result<Self, SlidingError> {
+        let settings = settings.validate()?;
+        let support = support.validate()?;
+        let props = MassProperties::of(&part)?;
+        let scales = dynamics::Scales::new(&part, &support, &props);
+        Ok(Self {
+            part,
+            support,
+            settings,
+            props,
+            scales,
+        })
+    }
+
+    /// The part.
+    pub fn part(&self) -> &Part {
+        &self.part
+    }
+
+    /// The support.
+    pub fn support(&self) -> &SupportModel {
+        &self.support
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &SimulationSettings {
+        &self.settings
+    }
+
+    /// The part's mass properties.
+    pub fn mass_properties(&self) -> &MassProperties {
+        &self.props
+    }
+
+    /// Kinetic energy ½ m v² + ½ I₀ ω² of a state (J).
+    pub fn kinetic_energy(&self, state: &PlantState) -> f64 {
+        let v = state.twist;
+        0.5 * self.props.mass * (v.vx * v.vx + v.vy * v.vy)
+            + 0.5 * self.props.inertia * v.omega * v.omega
+    }
+
+    /// The state at `t0 + dt` from `state` at `t0`, under the external world-frame wrench
+    /// `wrench(t, state)` about the centre of mass (see the module docs for the stop and
+    /// stick rules).
+    pub fn advance(
+        &self,
+        state: &PlantState,
+        t0: f64,
+        dt: f64,
+        wrench: impl FnMut(f64, &PlantState) -> Wrench2,
+    ) -> Result<PlantState, SlidingError> {
+        let run = self.integrate(state, t0, dt, wrench, |_, _| {})?;
+        Ok(run.state)
+    }
+
+    /// The trajectory over `[0, duration]` from `state` under `wrench(t, state)`.
+    pub fn simulate(
+        &self,
+        state: &PlantState,
+        duration: f64,
+        mut wrench: impl FnMut(f64, &PlantState) -> Wrench2,
+    ) -> Result<PlantTrajectory, SlidingError> {
+        let mut samples = vec![PlantSample {
+            time: 0.0,
+            state: *state,
+        }];
+        let run = match self.settings.sample_interval {
+            None => self.integrate(state, 0.0, duration, &mut wrench, |time, s| {
+                samples.push(PlantSample { time, state: *s })
+            })?,
+            Some(h) => {
+                let mut total = dynamics::Run {
+                    state: *state,
+                    ..dynamics::Run::default()
+                };
+                let n = (duration / h).ceil().max(1.0) as usize;
+                for k in 0..n {
+                    let (a, b) = (k as f64 * h, ((k + 1) as f64 * h).min(duration));
+                    let r = self.integrate(&total.state, a, b - a, &mut wrench, |_, _| {})?;
+                    total.add(&r);
+                    samples.push(PlantSample {
+                        time: b,
+                        state: r.state,
+                    });
+                }
+                total
+            }
+        };
+        if samples.last().is_none_or(|s| s.time < duration) {
+            samples.push(PlantSample {
+                time: duration,
+                state: run.state,
+            });
+        }
+        Ok(PlantTrajectory {
+            samples,
+            final_state: run.state,
+            external_work: run.external_work,
+            dissipated_energy: run.dissipated_energy,
+            stats: run.stats,
+        })
+    }
+
+    fn integrate(
+        &self,
+        state: &PlantState,
+        t0: f64,
+        dt: f64,
+        wrench: impl FnMut(f64, &PlantState) -> Wrench2,
+        observe: impl FnMut(f64, &PlantState),
+    ) -> Result<dynamics::Run, SlidingError> {
+        state.pose.validate()?;
+        finite_twist("plant twist", &state.twist)?;
+        graspless_core_types::ensure_finite("t0", t0)?;
+        if !(dt.is_finite() && dt >= 0.0) {
+            return Err(SlidingError::setting(
+                "dt",
+                format!("must be finite and non-negative, got {dt}"),
+            ));
+        }
+        dynamics::Integration::new(self, wrench).run(state, t0, dt, observe)
+    }
+}
