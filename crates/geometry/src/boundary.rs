@@ -258,7 +258,13 @@ impl Piece {
                         best = (u, d);
                     }
                 }
-                let (lo, hi) = ((best.0 - h).max(u0), (best.0 + h).min(u1));
+                // A closed ellipse wraps: its bracket may straddle u0 (≡ u1).
+                let full = u1 - u0 >= std::f64::consts::TAU - 1e-12;
+                let (lo, hi) = if full {
+                    (best.0 - h, best.0 + h)
+                } else {
+                    ((best.0 - h).max(u0), (best.0 + h).min(u1))
+                };
                 let mut u = best.0;
                 for _ in 0..30 {
                     let g = self.point(u);
@@ -274,6 +280,9 @@ impl Piece {
                     if done {
                         break;
                     }
+                }
+                if full {
+                    u = u0 + (u - u0).rem_euclid(u1 - u0);
                 }
                 let d = (self.point(u) - p).norm();
                 if d <= best.1 {

@@ -18,6 +18,8 @@
 //! - [`support`]: the one support model ([`SupportModel`]: μ, g, the part's weight or a
 //!   given pressure) and its Coulomb friction force and torque on a part moving with a
 //!   twist (eqs. (4.13)–(4.17)), accurate when the centre of rotation is inside the part.
+//! - [`query`]: the part as a parry2d support map, and finger distance and first-contact
+//!   (shape cast) queries by parry's GJK/EPA.
 //! - [`math`]: the planar cross product and quarter turn every module shares.
 //!
 //! A [`Part`]'s body frame has the file's axes and its origin at the centre of mass.
@@ -55,6 +57,7 @@ pub mod math;
 mod parry_bridge;
 mod part;
 pub mod quadrature;
+pub mod query;
 pub mod shape;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
