@@ -1,7 +1,50 @@
 //! The geometry crate's error type.
 
 use graspless_core_types::QuantityError;
+use std::sync::Arc;
 use thiserror::Error;
+
+/// A shared, comparable [`serde_json::Error`] (so that [`GeometryError`] stays `Clone` and
+/// `PartialEq`; two JSON errors are equal when their messages are).
+#[derive(Debug, Clone, Error)]
+#[error(transparent)]
+pub struct JsonError(#[from] Arc<serde_json::Error>);
+
+impl From<serde_json::Error> for JsonError {
+    fn from(e: serde_json::Error) -> Self {
+        Self(Arc::new(e))
+    }
+}
+
+impl PartialEq for JsonError {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.to_string() == other.0.to_string()
+    }
+}
+
+/// A shared, comparable [`std::io::Error`] (equal when kind and message are).
+#[derive(Debug, Clone, Error)]
+#[error(transparent)]
+pub struct IoError(#[from] Arc<std::io::Error>);
+
+impl From<std::io::Error> for IoError {
+    fn from(e: std::io::Error) -> Self {
+        Self(Arc::new(e))
+    }
+}
+
+impl IoError {
+    /// The kind of the underlying I/O error.
+    pub fn kind(&self) -> std::io::ErrorKind {
+        self.0.kind()
+    }
+}
+
+impl PartialEq for IoError {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.kind() == other.0.kind() && self.0.to_string() == other.0.to_string()
+    }
+}
 
 /// Why a part, boundary or contact query was refused.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -41,9 +84,20 @@ pub enum GeometryError {
         /// The smallest value found on the part.
         min: f64,
     },
-    /// The part file is not valid JSON or not of a known form.
+    /// The part description is not of a known form (valid JSON, wrong content).
     #[error("malformed part description: {0}")]
     Format(String),
+    /// The part file is not valid JSON (or not of the file format's shape).
+    #[error("malformed part file: {0}")]
+    Json(#[from] JsonError),
+    /// The part file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The path given.
+        path: String,
+        /// The I/O error.
+        source: IoError,
+    },
     /// A boundary point query for a point that is not on the boundary.
     #[error("point ({x}, {y}) is not on the boundary (distance {distance})")]
     NotOnBoundary {

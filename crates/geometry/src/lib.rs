@@ -66,7 +66,7 @@ pub mod support;
 pub use boundary::{Boundary, BoundaryPoint, Piece};
 pub use contact::{Equilibrium, FingerSpacing, PointContact, TwoPointContact};
 pub use density::{Region, ScalarField};
-pub use error::GeometryError;
+pub use error::{GeometryError, IoError, JsonError};
 pub use mass::MassProperties;
 pub use part::{DiskSpec, EllipseSpec, Part, PartSpec, Thickness};
 pub use shape::{ArcEdge, Shape};

@@ -3,6 +3,7 @@
 
 use crate::boundary::Boundary;
 use crate::density::{Region, ScalarField};
+use crate::error::JsonError;
 use crate::mass::{integrate_regions, mass_properties, MassProperties};
 use crate::shape::{ArcEdge, Shape};
 use crate::GeometryError;
@@ -285,16 +286,17 @@ impl Part {
 
     /// Parses a part file (JSON).
     pub fn from_json_str(text: &str) -> Result<Self, GeometryError> {
-        let spec: PartSpec =
-            serde_json::from_str(text).map_err(|e| GeometryError::Format(e.to_string()))?;
+        let spec: PartSpec = serde_json::from_str(text).map_err(JsonError::from)?;
         Self::from_spec(&spec)
     }
 
     /// Reads a part file.
     pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Self, GeometryError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| GeometryError::Format(format!("{}: {e}", path.display())))?;
+        let text = std::fs::read_to_string(path).map_err(|e| GeometryError::Io {
+            path: path.display().to_string(),
+            source: e.into(),
+        })?;
         Self::from_json_str(&text)
     }
 

@@ -1,6 +1,7 @@
 //! The stable-push module's error type: refused inputs, never outcomes.
 
 use graspless_core_types::QuantityError;
+use graspless_geometry::GeometryError;
 use thiserror::Error;
 
 /// Why a stable-push planning or stability query was refused.
@@ -30,11 +31,29 @@ pub enum StablePushError {
     /// small that a duration is infinite).
     #[error("the plan is not representable in f64: {0}")]
     Overflow(&'static str),
-    /// The pusher contact is not a valid edge of the part (non-finite points, no inward
-    /// normal, or a friction coefficient that is not finite and non-negative).
-    #[error("invalid pusher contact: {0}")]
-    Contact(String),
+    /// A pusher contact point that is not finite or not on the part's boundary.
+    #[error("pusher contact: {name}: {source}")]
+    ContactPoint {
+        /// Which point (`"contact end a"`, `"contact midpoint"`, ...).
+        name: &'static str,
+        /// Why it was refused.
+        source: GeometryError,
+    },
+    /// The pusher–part friction coefficient is not finite and non-negative.
+    #[error("pusher friction must be finite and non-negative, got {0}")]
+    PusherFriction(f64),
+    /// The contact line passes through the centre of mass: no inward normal.
+    #[error("the pusher contact line passes through the centre of mass")]
+    ContactThroughCentre,
     /// A radius range for the stability scan that is empty or not finite and positive.
-    #[error("invalid radius range: {0}")]
-    RadiusRange(String),
+    #[error("invalid radius range: need 0 < r_min < r_max, finite; got [{r_min}, {r_max}]")]
+    RadiusRange {
+        /// Smallest radius asked for (m).
+        r_min: f64,
+        /// Largest radius asked for (m).
+        r_max: f64,
+    },
+    /// The support model or another geometric input was refused.
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
 }

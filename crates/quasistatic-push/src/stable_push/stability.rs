@@ -23,9 +23,9 @@
 //! It does depend on the support pressure distribution, the contact edge and `μ_c`.
 
 use super::{Motion, PushPrimitives, StablePushError};
-use graspless_core_types::{Twist2, Wrench2};
+use graspless_core_types::{ensure_finite, Twist2, Wrench2};
 use graspless_geometry::contact::{cone_margin, PointContact};
-use graspless_geometry::{Part, SupportModel};
+use graspless_geometry::{GeometryError, Part, SupportModel};
 use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -47,24 +47,19 @@ pub struct PusherEdge {
     pub friction: f64,
 }
 
-fn check_point(part: &Part, name: &str, p: Vector2<f64>) -> Result<f64, StablePushError> {
-    if !(p.x.is_finite() && p.y.is_finite()) {
-        return Err(StablePushError::Contact(format!(
-            "{name} is not finite: {p:?}"
-        )));
-    }
-    part.boundary()
-        .param_of(p)
-        .map_err(|e| StablePushError::Contact(format!("{name}: {e}")))
+fn check_point(part: &Part, name: &'static str, p: Vector2<f64>) -> Result<f64, StablePushError> {
+    let located = ensure_finite("contact point", p.x)
+        .and_then(|_| ensure_finite("contact point", p.y))
+        .map_err(GeometryError::from)
+        .and_then(|_| part.boundary().param_of(p));
+    located.map_err(|source| StablePushError::ContactPoint { name, source })
 }
 
 fn check_friction(mu: f64) -> Result<(), StablePushError> {
     if mu.is_finite() && mu >= 0.0 {
         Ok(())
     } else {
-        Err(StablePushError::Contact(format!(
-            "pusher friction must be finite and non-negative, got {mu}"
-        )))
+        Err(StablePushError::PusherFriction(mu))
     }
 }
 
@@ -91,9 +86,7 @@ impl PusherEdge {
             n = -n;
         }
         if n.dot(&(-a)) <= 0.0 {
-            return Err(StablePushError::Contact(
-                "the contact line passes through the centre of mass".into(),
-            ));
+            return Err(StablePushError::ContactThroughCentre);
         }
         Ok(Self {
             a,
@@ -289,9 +282,7 @@ impl<'a> StabilityCheck<'a> {
         samples: usize,
     ) -> Result<StableRadii, StablePushError> {
         if !(r_min.is_finite() && r_max.is_finite() && r_min > 0.0 && r_max > r_min) {
-            return Err(StablePushError::RadiusRange(format!(
-                "need 0 < r_min < r_max, finite; got [{r_min}, {r_max}]"
-            )));
+            return Err(StablePushError::RadiusRange { r_min, r_max });
         }
         let n = samples.clamp(2, 100_000);
         let (l0, l1) = (r_min.ln(), r_max.ln());
@@ -417,7 +408,7 @@ mod tests {
     fn refuses_bad_contacts() {
         let part = square();
         let off = PusherEdge::new(&part, Vector2::new(0.0, 0.0), Vector2::new(0.5, -0.5), 0.5);
-        assert!(matches!(off, Err(StablePushError::Contact(_))));
+        assert!(matches!(off, Err(StablePushError::ContactPoint { .. })));
         let diag = PusherEdge::new(&part, Vector2::new(-0.5, -0.5), Vector2::new(0.5, 0.5), 0.5);
         assert!(diag.is_err());
         let nan = PusherEdge::point(&part, Vector2::new(f64::NAN, 0.0), 0.5);
