@@ -73,9 +73,7 @@ impl MassProperties {
         let m = body.mass();
         let i = body.inertia();
         let r = body.radial_moment();
-        let bad = |what: &str, v: f64| {
-            SlidingError::InvalidBody(format!("{what} must be finite and positive, got {v}"))
-        };
+        let bad = |what: &'static str, value: f64| SlidingError::InvalidBody { what, value };
         if !(m.is_finite() && m > 0.0) {
             return Err(bad("mass", m));
         }
@@ -88,9 +86,7 @@ impl MassProperties {
         let j = body.second_moments();
         if !(j[0].is_finite() && j[1].is_finite() && j[2].is_finite() && j[0] >= 0.0 && j[2] >= 0.0)
         {
-            return Err(SlidingError::InvalidBody(format!(
-                "second moments must be finite, got {j:?}"
-            )));
+            return Err(SlidingError::SecondMoments(j));
         }
         Ok(Self {
             mass: m,

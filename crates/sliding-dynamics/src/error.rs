@@ -5,22 +5,57 @@
 
 use graspless_core_types::QuantityError;
 use graspless_geometry::GeometryError;
-use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// Why a simulation or plan was refused.
-#[derive(Debug, Clone, PartialEq, Error, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Error)]
 pub enum SlidingError {
     /// A pose, velocity or physical constant is NaN, infinite, or not positive.
-    #[error("{0}")]
-    Quantity(String),
+    #[error(transparent)]
+    Quantity(#[from] QuantityError),
     /// A part, support model or contact refused by geometry.
     #[error(transparent)]
-    #[serde(skip)]
     Geometry(#[from] GeometryError),
-    /// The body's mass or inertia is not finite and positive.
-    #[error("invalid sliding body: {0}")]
-    InvalidBody(String),
+    /// The body's mass, inertia or radial moment is not finite and positive.
+    #[error("invalid sliding body: {what} must be finite and positive, got {value}")]
+    InvalidBody {
+        /// Which property (`"mass"`, `"inertia"`, `"radial moment"`).
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The body's second moments of area are not finite (or negative on the diagonal).
+    #[error("invalid sliding body: second moments must be finite, got {0:?}")]
+    SecondMoments([f64; 3]),
+    /// A release speed beyond what the scaled integration can represent.
+    #[error("release speed must be at most {max} m/s, got {speed}")]
+    SpeedTooLarge {
+        /// The scaled release speed |(Ẋ, Ẏ, kθ̇)| (m/s).
+        speed: f64,
+        /// The largest accepted.
+        max: f64,
+    },
+    /// A sensitivity was asked of a slide released at rest.
+    #[error("the sensitivity of a slide needs a nonzero release velocity")]
+    ZeroRelease,
+    /// The finite-difference Jacobian of a slide is not finite.
+    #[error("the slide's Jacobian is not finite")]
+    NonFiniteJacobian,
+    /// The simulated final pose is not finite.
+    #[error("the final pose is not finite: {0}")]
+    NonFinitePose(QuantityError),
+    /// An external (agents') wrench that is not finite.
+    #[error("the external wrench is not finite at t = {t}: ({fx}, {fy}, {torque})")]
+    NonFiniteWrench {
+        /// Time (s).
+        t: f64,
+        /// Force x (N).
+        fx: f64,
+        /// Force y (N).
+        fy: f64,
+        /// Torque (N·m).
+        torque: f64,
+    },
     /// A setting is out of its documented range.
     #[error("invalid setting `{name}`: {reason}")]
     InvalidSetting {
@@ -49,12 +84,6 @@ pub enum SlidingError {
     /// An unknown planning-method name.
     #[error("unknown planning method {0:?} (expected one of: trust-region, basic-shooting, broyden, line-search)")]
     UnknownMethod(String),
-}
-
-impl From<QuantityError> for SlidingError {
-    fn from(e: QuantityError) -> Self {
-        SlidingError::Quantity(e.to_string())
-    }
 }
 
 impl SlidingError {

@@ -481,11 +481,11 @@ fn bad_input_is_a_typed_error() {
     ));
     assert!(matches!(
         SlideSimulator::new(&Broken(0.0), support()),
-        Err(SlidingError::InvalidBody(_))
+        Err(SlidingError::InvalidBody { .. })
     ));
     assert!(matches!(
         SlideSimulator::new(&Broken(f64::NAN), support()),
-        Err(SlidingError::InvalidBody(_))
+        Err(SlidingError::InvalidBody { .. })
     ));
     let nan = SlideSimulator::new(&Broken(1.0), support()).unwrap();
     assert!(matches!(

@@ -195,7 +195,7 @@ fn bad_input_is_a_typed_error() {
     let nan = |_: f64, _: &PlantState| Wrench2::new(f64::NAN, 0.0, 0.0);
     assert!(matches!(
         p.advance(&rest(), 0.0, 0.1, nan),
-        Err(SlidingError::Quantity(_))
+        Err(SlidingError::NonFiniteWrench { .. })
     ));
     let moving = PlantState {
         pose: Pose2::IDENTITY,

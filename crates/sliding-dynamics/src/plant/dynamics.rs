@@ -123,13 +123,12 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2> Integration<'a, W> {
     fn external(&mut self, tau: f64, s: &PlantState) -> Wrench2 {
         let w = (self.wrench)(tau * self.sc.time, s);
         if !(w.fx.is_finite() && w.fy.is_finite() && w.torque.is_finite()) && self.bad.is_none() {
-            self.bad = Some(SlidingError::Quantity(format!(
-                "the external wrench is not finite at t = {}: ({}, {}, {})",
-                tau * self.sc.time,
-                w.fx,
-                w.fy,
-                w.torque
-            )));
+            self.bad = Some(SlidingError::NonFiniteWrench {
+                t: tau * self.sc.time,
+                fx: w.fx,
+                fy: w.fy,
+                torque: w.torque,
+            });
         }
         w
     }

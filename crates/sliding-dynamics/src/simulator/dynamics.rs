@@ -43,9 +43,10 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
         let q = [velocity.vx, velocity.vy, k * velocity.omega];
         let s0 = norm3(&q);
         if !(s0.is_finite() && s0 <= MAX_SPEED) {
-            return Err(SlidingError::Quantity(format!(
-                "release speed must be at most {MAX_SPEED} m/s, got {s0}"
-            )));
+            return Err(SlidingError::SpeedTooLarge {
+                speed: s0,
+                max: MAX_SPEED,
+            });
         }
         let mut y0 = [0.0; M];
         if s0 == 0.0 || s0 * s0 / self.support.deceleration() == 0.0 {

@@ -212,5 +212,5 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
 fn check_finite_pose(p: &Pose2) -> Result<(), SlidingError> {
     p.validate()
         .map(|_| ())
-        .map_err(|e| SlidingError::Quantity(format!("final pose: {e}")))
+        .map_err(SlidingError::NonFinitePose)
 }

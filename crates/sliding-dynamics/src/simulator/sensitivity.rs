@@ -28,9 +28,7 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
         }
         let (sc, y0) = self.prepare(start, velocity)?;
         let Some(sc) = sc else {
-            return Err(SlidingError::Quantity(
-                "the sensitivity of a slide needs a nonzero release velocity".into(),
-            ));
+            return Err(SlidingError::ZeroRelease);
         };
         let k = self.props.gyration_radius;
         let q = [velocity.vx, velocity.vy, k * velocity.omega];
@@ -64,9 +62,7 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
         let cols = [column(0), column(1), column(2)];
         let jac: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| cols[j][i]));
         if jac.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(SlidingError::Quantity(
-                "the slide's Jacobian is not finite".into(),
-            ));
+            return Err(SlidingError::NonFiniteJacobian);
         }
         Ok(SlideSensitivity {
             final_pose: p0,
