@@ -61,7 +61,7 @@ fn integrate(p: &StablePushPlan) -> Vec<[f64; 3]> {
     p.segments()
         .iter()
         .map(|s| {
-            q = rk4(s.motion, &p.primitives(), q, s.duration);
+            q = rk4(s.motion, p.primitives(), q, s.duration);
             q
         })
         .collect()
