@@ -64,7 +64,7 @@ pub fn run(goals: usize, out: &Path) -> DynResult<()> {
     let mut rows = Vec::new();
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     for name in thesis::PART_NAMES {
-        let part = Part::from_file(graspless_thesis_data::data_path(&format!(
+        let part = Part::from_file(graspless_thesis_data::data_path(format!(
             "parts/{name}.json"
         )))?;
         let row41 = thesis::table_4_1_row(name).ok_or("no Table 4.1 row")?;

@@ -16,9 +16,9 @@ use std::path::Path;
 
 /// One of the six parts, read from the shared data folder (the files the CLI reads).
 pub fn ch4_part(name: &str) -> DynResult<Part> {
-    Ok(Part::from_file(graspless_thesis_data::data_path(
-        &format!("parts/{name}.json"),
-    ))?)
+    Ok(Part::from_file(graspless_thesis_data::data_path(format!(
+        "parts/{name}.json"
+    )))?)
 }
 
 fn support() -> DynResult<SupportModel> {
