@@ -24,6 +24,28 @@ pub enum GeometryError {
         /// Number of turns of the boundary.
         turns: i64,
     },
+    /// A boundary arc whose parameter range is empty, reversed or more than one turn.
+    #[error("boundary piece {piece}: arc parameter range [{u0}, {u1}] is not within one turn")]
+    ArcRange {
+        /// Index of the piece.
+        piece: usize,
+        /// Start parameter.
+        u0: f64,
+        /// End parameter.
+        u1: f64,
+    },
+    /// A boundary that runs clockwise.
+    #[error("the boundary runs clockwise (signed area {signed_area})")]
+    Clockwise {
+        /// Its signed area (negative).
+        signed_area: f64,
+    },
+    /// Two arcs given for the same polygon edge.
+    #[error("two arcs on polygon edge {edge}")]
+    DuplicateArc {
+        /// The edge index (input order).
+        edge: usize,
+    },
     /// Zero or vanishing area.
     #[error("the part has zero area")]
     Degenerate,

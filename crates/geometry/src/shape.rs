@@ -1,6 +1,6 @@
 //! Convex part outlines: validated polygons and curved convex boundaries.
 
-use crate::boundary::{Boundary, Piece};
+use crate::boundary::{reflex_joint, Boundary, Piece};
 use crate::math::cross;
 use crate::parry_bridge;
 use crate::GeometryError;
@@ -187,7 +187,10 @@ impl Shape {
                 // Map arc edges given in input indices onto the validated polygon.
                 let n_in = vertices.len();
                 let mut mapped = Vec::with_capacity(arcs.len());
-                for arc in arcs {
+                for (i, arc) in arcs.iter().enumerate() {
+                    if arcs[..i].iter().any(|a| a.edge == arc.edge) {
+                        return Err(GeometryError::DuplicateArc { edge: arc.edge });
+                    }
                     if arc.edge >= n_in {
                         return Err(GeometryError::InvalidArc {
                             edge: arc.edge,
@@ -260,22 +263,15 @@ fn polygon_boundary(
         }
     }
     // Convexity at the joints between pieces (arcs change the tangents there).
-    for i in 0..n {
-        let p = &pieces[i];
-        let q = &pieces[(i + 1) % n];
-        let t_out = p.derivative(p.range().1);
-        let t_in = q.derivative(q.range().0);
-        let cr = cross(t_out, t_in);
-        if cr < -1e-12 * t_out.norm() * t_in.norm() {
-            let edge = arcs
-                .iter()
-                .find(|(k, _, _)| *k == i || *k == (i + 1) % n)
-                .map_or(i, |a| a.1);
-            return Err(GeometryError::InvalidArc {
-                edge,
-                reason: "the arc makes the outline non-convex at a vertex".into(),
-            });
-        }
+    if let Some(i) = reflex_joint(&pieces, 0.0) {
+        let edge = arcs
+            .iter()
+            .find(|(k, _, _)| *k == i || *k == (i + 1) % n)
+            .map_or(i, |a| a.1);
+        return Err(GeometryError::InvalidArc {
+            edge,
+            reason: "the arc makes the outline non-convex at a vertex".into(),
+        });
     }
     Boundary::new(pieces)
 }

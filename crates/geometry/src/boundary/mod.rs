@@ -13,6 +13,9 @@
 
 mod clip;
 pub mod piece;
+mod validate;
+
+pub(crate) use validate::reflex_joint;
 
 pub use piece::Piece;
 
@@ -63,11 +66,15 @@ pub struct BoundaryPoint {
 
 impl Boundary {
     /// Builds a boundary from pieces that join end to start (checked within `1e-9` of the
-    /// boundary's size).
+    /// boundary's size): finite pieces, arcs with positive semi-axes and a parameter range
+    /// in `(0, 2π]`, counter-clockwise ([`GeometryError::Clockwise`]), convex at every joint
+    /// ([`GeometryError::NonConvex`] names the piece starting at the reflex joint) and
+    /// winding once ([`GeometryError::SelfIntersecting`]).
     pub fn new(pieces: Vec<Piece>) -> Result<Self, GeometryError> {
         if pieces.is_empty() {
             return Err(GeometryError::Degenerate);
         }
+        validate::check_pieces(&pieces)?;
         let scale = pieces
             .iter()
             .map(|p| p.start().norm().max(p.length()))
@@ -93,7 +100,28 @@ impl Boundary {
         if acc.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) || !acc.is_finite() {
             return Err(GeometryError::Degenerate);
         }
-        Ok(Self { pieces, cumulative })
+        let b = Self { pieces, cumulative };
+        let area = b.signed_area();
+        if !(area > 0.0) {
+            return Err(if area < 0.0 {
+                GeometryError::Clockwise { signed_area: area }
+            } else {
+                GeometryError::Degenerate
+            });
+        }
+        let min_length = 1e-12 * acc;
+        if let Some(i) = reflex_joint(&b.pieces, min_length) {
+            return Err(GeometryError::NonConvex {
+                vertex: (i + 1) % b.pieces.len(),
+            });
+        }
+        let turns = validate::windings(&b.pieces, min_length);
+        if (turns - 1.0).abs() > 1e-6 {
+            return Err(GeometryError::SelfIntersecting {
+                turns: turns.round() as i64,
+            });
+        }
+        Ok(b)
     }
 
     /// The pieces, counter-clockwise.

@@ -1,0 +1,158 @@
+//! Input hardening: boundaries, shapes and support pressures are refused with a typed error
+//! when they are not convex, counter-clockwise, single-wound, or have arcs out of range.
+
+use graspless_geometry::boundary::{Boundary, Piece};
+use graspless_geometry::{GeometryError, Part, ScalarField, SupportPressure};
+use nalgebra::Vector2;
+use std::f64::consts::TAU;
+
+fn square(ccw: bool) -> Vec<Piece> {
+    let mut v = [
+        Vector2::new(0.0, 0.0),
+        Vector2::new(1.0, 0.0),
+        Vector2::new(1.0, 1.0),
+        Vector2::new(0.0, 1.0),
+    ];
+    if !ccw {
+        v.reverse();
+    }
+    (0..4)
+        .map(|i| Piece::Segment {
+            a: v[i],
+            b: v[(i + 1) % 4],
+        })
+        .collect()
+}
+
+fn arc(u0: f64, u1: f64) -> Piece {
+    Piece::Arc {
+        centre: Vector2::zeros(),
+        semi_a: 1.0,
+        semi_b: 0.5,
+        rotation: 0.0,
+        u0,
+        u1,
+    }
+}
+
+#[test]
+fn boundaries_must_be_convex_counter_clockwise_and_wound_once() {
+    assert!(Boundary::new(square(true)).is_ok());
+    assert!(matches!(
+        Boundary::new(square(false)),
+        Err(GeometryError::Clockwise { .. })
+    ));
+    // A reflex vertex: the square with its corner (1, 1) pushed in to (0.4, 0.4).
+    let v = [
+        Vector2::new(0.0, 0.0),
+        Vector2::new(1.0, 0.0),
+        Vector2::new(0.4, 0.4),
+        Vector2::new(0.0, 1.0),
+    ];
+    let dart: Vec<Piece> = (0..4)
+        .map(|i| Piece::Segment {
+            a: v[i],
+            b: v[(i + 1) % 4],
+        })
+        .collect();
+    assert!(matches!(
+        Boundary::new(dart),
+        Err(GeometryError::NonConvex { vertex: 2 })
+    ));
+    // The square traversed twice.
+    let twice: Vec<Piece> = square(true).into_iter().chain(square(true)).collect();
+    assert!(matches!(
+        Boundary::new(twice),
+        Err(GeometryError::SelfIntersecting { turns: 2 })
+    ));
+    // A full ellipse is fine; an ellipse arc back to its start is too.
+    assert!(Boundary::new(vec![arc(0.0, TAU)]).is_ok());
+    assert!(Boundary::new(vec![arc(1.0, 1.0 + TAU)]).is_ok());
+    // Half an ellipse closed by its chord.
+    let half = vec![
+        arc(0.0, TAU / 2.0),
+        Piece::Segment {
+            a: Vector2::new(-1.0, 0.0),
+            b: Vector2::new(1.0, 0.0),
+        },
+    ];
+    assert!(Boundary::new(half).is_ok());
+}
+
+/// An arc with a huge parameter range is refused at once (it used to make every quadrature
+/// loop over its range); so are reversed, empty and non-finite ranges and bad semi-axes.
+#[test]
+fn arcs_out_of_range_are_typed_errors() {
+    for (u0, u1) in [(0.0, 1e12), (0.0, 2.0 * TAU), (1.0, 1.0), (2.0, 1.0)] {
+        assert!(
+            matches!(
+                Boundary::new(vec![arc(u0, u1)]),
+                Err(GeometryError::ArcRange { piece: 0, .. })
+            ),
+            "{u0}..{u1}"
+        );
+    }
+    assert!(matches!(
+        Boundary::new(vec![arc(0.0, f64::INFINITY)]),
+        Err(GeometryError::Quantity(_))
+    ));
+    let mut bad = arc(0.0, TAU);
+    if let Piece::Arc { semi_b, .. } = &mut bad {
+        *semi_b = -0.5;
+    }
+    assert!(matches!(
+        Boundary::new(vec![bad]),
+        Err(GeometryError::Quantity(_))
+    ));
+    // The same through deserialisation.
+    let text = serde_json::to_string(&vec![arc(0.0, 1e12)]).unwrap();
+    assert!(serde_json::from_str::<Boundary>(&text).is_err());
+    let text = serde_json::to_string(&square(false)).unwrap();
+    assert!(serde_json::from_str::<Boundary>(&text).is_err());
+    let ok = serde_json::to_string(&Boundary::new(square(true)).unwrap()).unwrap();
+    assert!(serde_json::from_str::<Boundary>(&ok).is_ok());
+}
+
+#[test]
+fn arcs_on_missing_or_repeated_edges_are_typed_errors() {
+    let base = r#"{"polygon": [[0,0],[0.08,0],[0.08,0.05],[0,0.05]], "areal_density": 1, "arcs": "#;
+    let part = |arcs: &str| Part::from_json_str(&format!("{base}{arcs}}}"));
+    assert!(part(r#"[{"edge": 1, "radius": 0.03}]"#).is_ok());
+    assert!(matches!(
+        part(r#"[{"edge": 4, "radius": 0.03}]"#),
+        Err(GeometryError::InvalidArc { edge: 4, .. })
+    ));
+    assert!(matches!(
+        part(r#"[{"edge": 1, "radius": 0.03}, {"edge": 1, "radius": 0.05}]"#),
+        Err(GeometryError::DuplicateArc { edge: 1 })
+    ));
+    assert!(part(r#"[{"edge": 1, "radius": 0.03}, {"edge": 3, "radius": 0.03}]"#).is_ok());
+}
+
+/// A support pressure deserialises only through validation.
+#[test]
+fn support_pressure_deserialises_through_validation() {
+    let part = Part::disk(0.05, 10.0).unwrap();
+    let field = ScalarField::Linear {
+        at_origin: 2.0,
+        gradient: [10.0, 0.0],
+    };
+    let p = SupportPressure::new(&part, &field).unwrap();
+    let text = serde_json::to_string(&p).unwrap();
+    let back: SupportPressure = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, p);
+    let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+    // Negative pressure somewhere, a wrong total, or no regions at all.
+    let mut neg = value.clone();
+    neg["regions"][0]["a"] = serde_json::json!(-5.0);
+    assert!(serde_json::from_value::<SupportPressure>(neg).is_err());
+    let mut total = value.clone();
+    total["total"] = serde_json::json!(1e6);
+    assert!(serde_json::from_value::<SupportPressure>(total).is_err());
+    let mut empty = value.clone();
+    empty["regions"] = serde_json::json!([]);
+    assert!(serde_json::from_value::<SupportPressure>(empty).is_err());
+    let mut bad_boundary = value;
+    bad_boundary["regions"][0]["boundary"][0]["Arc"]["u1"] = serde_json::json!(1e12);
+    assert!(serde_json::from_value::<SupportPressure>(bad_boundary).is_err());
+}
