@@ -1,1 +1,4 @@
-//! Cross-crate tests live in `tests/tests/`; this library is empty.
+//! Shared helpers of the cross-crate tests in `tests/tests/`: an independent reference
+//! slider for chapter 4 ([`reference`]).
+
+pub mod reference;
