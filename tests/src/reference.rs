@@ -79,6 +79,28 @@ impl CellCloud {
         }
     }
 
+    /// A cloud that resolves the part: starting at 100 × 100 cells refined 5 times, the top
+    /// grid is doubled (refining once less) until the cloud's own mass and centre of mass
+    /// change by less than 1e-4 (of the mass and of the radius) — thin slivers, whose tips
+    /// slip between the corners of coarse cells, need a finer top grid. At most 1600 × 1600.
+    pub fn resolved(part: &Part) -> Self {
+        let mut n = 100;
+        let mut depth = 5;
+        let mut cloud = Self::new(part, n, depth);
+        while n < 1600 {
+            n *= 2;
+            depth = depth.saturating_sub(1).max(2);
+            let finer = Self::new(part, n, depth);
+            let dm = (finer.mass - cloud.mass).abs() / finer.mass;
+            let dc = (finer.com - cloud.com).norm() / part.radius();
+            cloud = finer;
+            if dm < 1e-4 && dc < 1e-4 {
+                break;
+            }
+        }
+        cloud
+    }
+
     /// Support friction per unit μg on the cloud moving with `v` (COM velocity) and spin `w`,
     /// all in the cloud's axes: `(F, T, Σ m_i |v_i|)`.
     pub fn friction(&self, v: Vector2<f64>, w: f64) -> (Vector2<f64>, f64, f64) {
@@ -170,9 +192,13 @@ pub struct ReferenceSlide {
 type State = [f64; 6];
 
 impl ReferenceSlider {
-    /// The default accuracy: 100 × 100 cells refined 5 times at the boundary, `dt = 1 ms`.
+    /// The default accuracy: a [`CellCloud::resolved`] cloud, `dt = 2 ms`.
     pub fn new(part: &Part, mu: f64, g: f64) -> Self {
-        Self::with_resolution(part, mu, g, 100, 5, 1e-3)
+        Self {
+            cloud: CellCloud::resolved(part),
+            mu_g: mu * g,
+            dt: 2e-3,
+        }
     }
 
     /// A chosen resolution: `n × n` cells refined `depth` times, time step `dt` (s).

@@ -187,19 +187,150 @@ fn brute_force_converges_to_ours() {
     assert!(e2 < 1e-3 * part.mass(), "{e2}");
 }
 
-/// With the centre of rotation inside, a refined (more Gauss points) evaluation agrees with
-/// the default to near machine precision: the default is converged.
+/// Closed forms for a uniform rectangle `[x0, x1] × [y0, y1]` spinning with `ω` about a
+/// centre of rotation `c` anywhere: per unit μ ρ g, the torque about `c` is
+/// `−sign ω ∫ |r − c| dA` and the force `−sign ω ∫ perp((r − c)/|r − c|) dA`, each integral
+/// a signed sum over the four corner rectangles with a corner at `c`, where
+/// `∫₀^A∫₀^B √(x² + y²) = [2ABd + A³ ln((B + d)/A) + B³ ln((A + d)/B)]/6` and
+/// `∫₀^A∫₀^B x/√(x² + y²) = A² asinh(B/A)/2 + B(d − B)/2`, `d = √(A² + B²)`.
+/// Returns the wrench about the point `o` (the centre of mass).
+fn rectangle_spin_closed_form(
+    lo: Vector2<f64>,
+    hi: Vector2<f64>,
+    c: Vector2<f64>,
+    omega: f64,
+    o: Vector2<f64>,
+) -> Wrench2 {
+    let dist = |a: f64, b: f64| {
+        if a == 0.0 || b == 0.0 {
+            return 0.0;
+        }
+        let d = a.hypot(b);
+        (2.0 * a * b * d + a.powi(3) * ((b + d) / a).ln() + b.powi(3) * ((a + d) / b).ln()) / 6.0
+    };
+    let along = |a: f64, b: f64| {
+        if a == 0.0 || b == 0.0 {
+            return 0.0;
+        }
+        let d = a.hypot(b);
+        a * a * (b / a).asinh() / 2.0 + b * (d - b) / 2.0
+    };
+    // Signed corner integrals F(X, Y) = ∫₀^X∫₀^Y f.
+    let f_dist = |x: f64, y: f64| x.signum() * y.signum() * dist(x.abs(), y.abs());
+    let f_dx = |x: f64, y: f64| y.signum() * along(x.abs(), y.abs());
+    let f_dy = |x: f64, y: f64| x.signum() * along(y.abs(), x.abs());
+    let box_sum = |f: &dyn Fn(f64, f64) -> f64| {
+        let (x0, x1, y0, y1) = (lo.x - c.x, hi.x - c.x, lo.y - c.y, hi.y - c.y);
+        f(x1, y1) - f(x0, y1) - f(x1, y0) + f(x0, y0)
+    };
+    let s = omega.signum();
+    let torque_c = -s * box_sum(&f_dist);
+    let (ix, iy) = (box_sum(&f_dx), box_sum(&f_dy));
+    let force = Vector2::new(s * iy, -s * ix);
+    // About o: T_o = T_c + (c − o) × F.
+    let r = c - o;
+    Wrench2::new(force.x, force.y, torque_c + r.x * force.y - r.y * force.x)
+}
+
+/// The closed forms: a square of side a spinning about its centre meets the torque
+/// μρg a³[√2 + ln(1 + √2)]/6 and no force; about a corner, twice that torque about the
+/// corner.
+#[test]
+fn square_spinning_about_its_centre_and_a_corner() {
+    let (a, rho, mu, g) = (0.08, 12.0, 0.3, 9.8);
+    let square = Part::polygon(&[[0.0, 0.0], [a, 0.0], [a, a], [0.0, a]], rho).unwrap();
+    let k = (2f64.sqrt() + (1.0 + 2f64.sqrt()).ln()) / 6.0;
+    let t_centre = mu * rho * g * a.powi(3) * k;
+    let w = square.support_load(&Twist2::new(0.0, 0.0, 2.0), mu, g);
+    assert!(
+        (w.torque + t_centre).abs() < 1e-10 * t_centre,
+        "{} vs {t_centre}",
+        w.torque
+    );
+    // (Not zero to rounding: the graded rule leaves ~5e-10 of μmg, as below.)
+    assert!(w.force().norm() < 2e-9 * mu * square.mass() * g, "{w:?}");
+    // About the corner (−a/2, −a/2) in the body frame: v = −ω × c.
+    let c = Vector2::new(-a / 2.0, -a / 2.0);
+    for omega in [1.5, -4.0] {
+        let w = square.support_load(&Twist2::new(omega * c.y, -omega * c.x, omega), mu, g);
+        let t_corner = w.torque - (c.x * w.fy - c.y * w.fx);
+        assert!(
+            (t_corner + omega.signum() * 2.0 * t_centre).abs() < 1e-10 * t_centre,
+            "{t_corner} vs {}",
+            2.0 * t_centre
+        );
+        let closed = rectangle_spin_closed_form(
+            Vector2::new(-a / 2.0, -a / 2.0),
+            Vector2::new(a / 2.0, a / 2.0),
+            c,
+            omega,
+            Vector2::zeros(),
+        ) * (mu * rho * g);
+        assert_close(w, closed, mu * square.mass() * g, t_centre, 1e-10, "corner");
+    }
+}
+
+/// With the centre of rotation inside the part, away from its centre and corners, the
+/// load is converged: it matches the closed form of a spinning rectangle to 2e-9 of μmg
+/// and μmg·R (not machine precision: the graded rule's error grows as the centre of
+/// rotation nears an edge) at 400 positions sweeping the part, and it moves smoothly with
+/// the centre of rotation.
 #[test]
 fn converged_with_cor_inside() {
-    let (_, part) = &test_parts()[0];
-    // Sweep COR positions across the part: smooth dependence, no jumps.
+    let (w, h) = (0.1, 0.05);
+    let part = Part::polygon(&[[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]], 1.0).unwrap();
+    let (lo, hi) = (
+        Vector2::new(-w / 2.0, -h / 2.0),
+        Vector2::new(w / 2.0, h / 2.0),
+    );
+    let (sf, st) = (part.mass(), part.mass() * part.radius());
+    let mut worst: f64 = 0.0;
+    for i in 0..20 {
+        for j in 0..20 {
+            // Strictly inside, off the centre and the corners.
+            let c = Vector2::new(
+                lo.x + w * (0.013 + 0.049 * i as f64),
+                lo.y + h * (0.021 + 0.048 * j as f64),
+            );
+            for omega in [1.0, -3.0] {
+                let tw = Twist2::new(omega * c.y, -omega * c.x, omega);
+                let ours = part.support_load(&tw, 1.0, 1.0);
+                let closed = rectangle_spin_closed_form(lo, hi, c, omega, Vector2::zeros());
+                let e = ((ours.force() - closed.force()).norm() / sf)
+                    .max((ours.torque - closed.torque).abs() / st);
+                if e > worst {
+                    worst = e;
+                    eprintln!("COR {c:?} ω {omega}: {e:.1e}");
+                }
+            }
+        }
+    }
+    eprintln!("COR inside a rectangle: worst relative error {worst:.1e}");
+    // Reached: 1.0e-9 with the centre of rotation 1 mm (2 % of the height) from an edge,
+    // where the direction field turns fastest; 3e-11 at the centre.
+    assert!(worst < 2e-9, "worst relative error {worst:.1e}");
+    // The closed form and a fine grid sum agree too (the closed form is not mistyped).
+    let c = Vector2::new(0.011, -0.007);
+    let tw = Twist2::new(c.y, -c.x, 1.0);
+    let closed = rectangle_spin_closed_form(lo, hi, c, 1.0, Vector2::zeros());
+    assert_close(
+        closed,
+        brute_force(&part, &tw, 1.0, 1.0, 1000),
+        sf,
+        st,
+        2e-3,
+        "grid",
+    );
+    // On a triangle (no closed form), sweeping the centre of rotation across the part:
+    // smooth dependence, no jumps.
+    let (_, tri) = &test_parts()[0];
     let mut prev: Option<Wrench2> = None;
     for k in 0..200 {
         let c = Vector2::new(-0.03 + 0.0003 * k as f64, 0.004);
         let tw = Twist2::new(c.y, -c.x, 1.0); // v = −ω × c
-        let w = part.support_load(&tw, 1.0, 1.0);
+        let w = tri.support_load(&tw, 1.0, 1.0);
         if let Some(p) = prev {
-            let jump = (w.force() - p.force()).norm() / part.mass();
+            let jump = (w.force() - p.force()).norm() / tri.mass();
             assert!(jump < 0.05, "jump {jump} at k = {k}");
         }
         prev = Some(w);

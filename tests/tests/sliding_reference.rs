@@ -1,0 +1,281 @@
+//! Chapter 4 judged by the independent reference slider (`graspless_tests::reference`): the
+//! simulator's final poses on asymmetric parts, and every sliding-planner test's plan
+//! re-simulated there, with goals the simulator did not make.
+//!
+//! Agreement required: 0.1 mm and 1 mrad per metre of slide (and per radian of turn), at
+//! least 0.1 mm and 1 mrad — the issue's bar for a 1 m-scale slide. Reached on the thesis's
+//! parts (slides of 0.2–1 m): ≤ 1e-5 m and ≤ 1e-4 rad (printed by the tests, `--nocapture`).
+//! `GRASPLESS_HEAVY=1` (`cargo xtask proptest`) re-simulates every method's plans too.
+
+use graspless_core_types::strategies::cases;
+use graspless_core_types::{Pose2, Twist2};
+use graspless_geometry::Part;
+use graspless_sliding_dynamics::{
+    thesis, GoalOrientation, Method, PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner,
+    SlideSimulator, Support,
+};
+use graspless_tests::reference::ReferenceSlider;
+use proptest::prelude::*;
+
+fn support() -> Support {
+    Support::new(thesis::MU, thesis::G).unwrap()
+}
+
+fn heavy() -> bool {
+    std::env::var_os("GRASPLESS_HEAVY").is_some()
+}
+
+fn part(name: &str) -> Part {
+    thesis::part(name).unwrap().unwrap()
+}
+
+/// The tolerance on a slide of a part of radius `radius` from `start` to `end`: 0.1 mm per
+/// metre travelled (at least 0.1 mm) plus, in position, 3e-4 of the part's radius per
+/// radian turned (the cloud's centre of mass is off by ~1e-5 R, and a part spinning about a
+/// slightly wrong centre drifts), and 1 mrad per radian turned (at least 1 mrad).
+fn tolerance(radius: f64, start: &Pose2, end: &Pose2) -> (f64, f64) {
+    let travel = (end.position() - start.position()).norm();
+    let turn = (end.theta - start.theta).abs();
+    (
+        1e-4 * travel.max(1.0) + 3e-4 * radius * turn,
+        1e-3 * turn.max(1.0),
+    )
+}
+
+/// Where the reference slider brings `part` from `start` with `v`, and its distance from
+/// `expected` (position, angle).
+fn reference_error(
+    reference: &ReferenceSlider,
+    start: &Pose2,
+    v: &Twist2,
+    expected: &Pose2,
+) -> (f64, f64) {
+    let r = reference.simulate(start, v).final_pose;
+    (
+        (r.position() - expected.position()).norm(),
+        (r.theta - expected.theta).abs(),
+    )
+}
+
+fn assert_within(part: &Part, start: &Pose2, expected: &Pose2, err: (f64, f64), what: &str) {
+    let (tp, ta) = tolerance(part.radius(), start, expected);
+    eprintln!(
+        "{what}: reference differs by {:.2e} m, {:.2e} rad",
+        err.0, err.1
+    );
+    assert!(
+        err.0 <= tp && err.1 <= ta,
+        "{what}: reference differs by {:.3e} m (tol {tp:.1e}), {:.3e} rad (tol {ta:.1e})",
+        err.0,
+        err.1
+    );
+}
+
+/// The simulator's final poses on the six thesis parts (asymmetric ones included: the step
+/// and slope densities, the arc-edged curved part), from Table 4.1's planned velocities and
+/// from a 1 m-scale release, agree with the reference.
+#[test]
+fn simulator_final_poses_match_the_reference_on_the_thesis_parts() {
+    for row in &thesis::TABLE_4_1 {
+        let p = part(row.part);
+        let sim = SlideSimulator::new(&p, support()).unwrap();
+        let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
+        let start = Pose2::new(0.3, -0.2, 0.9);
+        for (v, label) in [
+            (
+                Twist2::new(row.planned[0], row.planned[1], row.planned[2]),
+                "Table 4.1 P",
+            ),
+            (Twist2::new(-1.2, 0.8, -9.0), "1 m-scale"),
+        ] {
+            let ours = sim.simulate(&start, &v).unwrap().final_pose;
+            let err = reference_error(&reference, &start, &v, &ours);
+            assert_within(&p, &start, &ours, err, &format!("{} {label}", row.part));
+        }
+    }
+}
+
+/// An ellipse and an arc-edged part with a step across it, thin and turned.
+#[test]
+fn simulator_final_poses_match_the_reference_on_ellipses_and_arcs() {
+    let parts = [
+        r#"{"ellipse": {"a": 0.06, "b": 0.015, "center": [0.01, 0.02], "rotation": 0.4},
+            "areal_density": {"linear": {"at_origin": 20, "gradient": [150, -60]}}}"#,
+        r#"{"polygon": [[0,0],[0.09,0.01],[0.07,0.05],[0.0,0.03]], "arcs": [{"edge": 1, "radius": 0.05}],
+            "areal_density": {"step": {"normal": [1, 0.5], "offset": 0.04, "below": 10, "above": 40}}}"#,
+    ];
+    for (i, json) in parts.iter().enumerate() {
+        let p = Part::from_json_str(json).unwrap();
+        let sim = SlideSimulator::new(&p, support()).unwrap();
+        let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
+        for v in [Twist2::new(0.6, 0.3, 6.0), Twist2::new(-0.3, 0.9, -15.0)] {
+            let ours = sim.simulate(&Pose2::IDENTITY, &v).unwrap().final_pose;
+            let err = reference_error(&reference, &Pose2::IDENTITY, &v, &ours);
+            assert_within(&p, &Pose2::IDENTITY, &ours, err, &format!("part {i} {v:?}"));
+        }
+    }
+}
+
+/// Re-simulates a converged plan in the reference and requires the goal.
+fn plan_reaches_goal_in_reference(
+    part: &Part,
+    reference: &ReferenceSlider,
+    start: &Pose2,
+    plan: &graspless_sliding_dynamics::ReleasePlan,
+    goal: &Pose2,
+    what: &str,
+) {
+    assert_eq!(plan.status, PlanStatus::Converged, "{what}");
+    let err = reference_error(reference, start, &plan.release_velocity, goal);
+    assert_within(part, start, goal, err, what);
+}
+
+/// Table 4.1 (planner.rs's `table_4_1_every_method_reaches_the_goal`): the default method
+/// from the default guess and Algorithm 3 from the thesis's guess (every method from both
+/// guesses when heavy); the goals are the thesis's, not made by the simulator.
+#[test]
+fn table_4_1_plans_reach_the_goal_in_the_reference() {
+    for row in &thesis::TABLE_4_1 {
+        let p = part(row.part);
+        let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
+        let goal = Pose2::from(row.goal);
+        let thesis_guess = Twist2::new(row.guess[0], row.guess[1], row.guess[2]);
+        let runs: Vec<(Method, Option<Twist2>)> = if heavy() {
+            Method::ALL
+                .iter()
+                .flat_map(|m| [(*m, None), (*m, Some(thesis_guess))])
+                .collect()
+        } else {
+            vec![
+                (Method::TrustRegion, None),
+                (Method::LineSearch, Some(thesis_guess)),
+            ]
+        };
+        for (method, guess) in runs {
+            let planner =
+                ReleasePlanner::new(&p, support(), PlannerSettings::with_method(method)).unwrap();
+            let plan = planner
+                .plan(&PlanRequest {
+                    start: Pose2::IDENTITY,
+                    goal,
+                    initial_guess: guess,
+                })
+                .unwrap();
+            let what = format!("{} {method} guess {guess:?}", row.part);
+            plan_reaches_goal_in_reference(&p, &reference, &Pose2::IDENTITY, &plan, &goal, &what);
+        }
+    }
+}
+
+/// Table 4.2 (`table_4_2_eight_guesses_for_the_curved_part`): the default method from all
+/// eight guesses.
+#[test]
+fn table_4_2_plans_reach_the_goal_in_the_reference() {
+    let p = part("curved");
+    let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
+    let goal = Pose2::from(thesis::TABLE_4_2_GOAL);
+    let planner = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
+    for row in &thesis::TABLE_4_2 {
+        let guess = Twist2::new(row.guess[0], row.guess[1], row.guess[2]);
+        let plan = planner
+            .plan(&PlanRequest::from_origin(goal).with_guess(guess))
+            .unwrap();
+        let what = format!("Table 4.2 case {}", row.case);
+        plan_reaches_goal_in_reference(&p, &reference, &Pose2::IDENTITY, &plan, &goal, &what);
+    }
+}
+
+/// `general_start_poses_and_exact_turns` and `modulo_two_pi_picks_the_cheapest_branch`.
+#[test]
+fn start_poses_turns_and_branches_reach_the_goal_in_the_reference() {
+    let p = part("step");
+    let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
+    let planner = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
+    let start = Pose2::new(0.5, -0.2, 2.0);
+    for goal in [
+        Pose2::new(0.3, 0.0, 3.5),
+        Pose2::new(0.7, -0.1, 2.0 + 2.0 * std::f64::consts::PI),
+        Pose2::new(0.45, -0.25, 1.0),
+    ] {
+        let plan = planner
+            .plan(&PlanRequest {
+                start,
+                goal,
+                initial_guess: None,
+            })
+            .unwrap();
+        plan_reaches_goal_in_reference(&p, &reference, &start, &plan, &goal, &format!("{goal:?}"));
+    }
+    let p = part("rectangle");
+    let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
+    let goal = Pose2::new(0.228, 0.131, 1.786 - 2.0 * std::f64::consts::PI);
+    let exact = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
+    let wrapped = ReleasePlanner::new(
+        &p,
+        support(),
+        PlannerSettings {
+            orientation: GoalOrientation::Modulo2Pi,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let a = exact.plan(&PlanRequest::from_origin(goal)).unwrap();
+    plan_reaches_goal_in_reference(&p, &reference, &Pose2::IDENTITY, &a, &goal, "exact turn");
+    let b = wrapped.plan(&PlanRequest::from_origin(goal)).unwrap();
+    let branch = Pose2::new(goal.x, goal.y, 1.786);
+    plan_reaches_goal_in_reference(&p, &reference, &Pose2::IDENTITY, &b, &branch, "modulo 2π");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(16), ..ProptestConfig::default() })]
+
+    /// The simulator's final pose on random parts (polygons, slivers, ellipses, arcs; step
+    /// and slope densities; 1 cm to 30 cm) agrees with the reference.
+    #[test]
+    fn random_parts_slide_like_the_reference(
+        p in graspless_geometry::strategies::part_of_size(0.01, 0.3),
+        mu in 0.2f64..1.0,
+        v in graspless_core_types::strategies::twist(1.0, 30.0),
+        start in graspless_core_types::strategies::pose(1.0),
+    ) {
+        let support = Support::new(mu, 9.8).unwrap();
+        let ours = SlideSimulator::new(&p, support).unwrap().simulate(&start, &v).unwrap().final_pose;
+        let reference = ReferenceSlider::new(&p, mu, 9.8);
+        let err = reference_error(&reference, &start, &v, &ours);
+        let (tp, ta) = tolerance(p.radius(), &start, &ours);
+        prop_assert!(err.0 <= tp && err.1 <= ta,
+            "reference differs by {:.3e} m (tol {tp:.1e}), {:.3e} rad (tol {ta:.1e})", err.0, err.1);
+    }
+
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(10), ..ProptestConfig::default() })]
+
+    /// `random_reachable_goals_are_planned` with goals the simulator did not make: the
+    /// reference slides a random release velocity, the planner plans back to where it
+    /// rested, and the plan, slid in the reference, rests there too.
+    #[test]
+    fn goals_made_by_the_reference_are_planned(
+        part_index in 0usize..6,
+        fx in 0.5f64..1.5, fy in 0.5f64..1.5, fw in 0.5f64..1.5,
+        heading in -0.5f64..0.5,
+    ) {
+        let row = &thesis::TABLE_4_1[part_index];
+        let p = part(row.part);
+        let (c, s) = heading.sin_cos();
+        let v = Twist2::new(row.planned[0] * fx * s - row.planned[1] * fy * c,
+                            row.planned[0] * fx * c + row.planned[1] * fy * s,
+                            row.planned[2] * fw);
+        let start = Pose2::new(0.1, 0.2, heading);
+        let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
+        let goal = reference.simulate(&start, &v).final_pose;
+        let planner = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
+        let plan = planner.plan(&PlanRequest { start, goal, initial_guess: None }).unwrap();
+        prop_assert_eq!(plan.status, PlanStatus::Converged);
+        let err = reference_error(&reference, &start, &plan.release_velocity, &goal);
+        let (tp, ta) = tolerance(p.radius(), &start, &goal);
+        prop_assert!(err.0 <= tp && err.1 <= ta,
+            "{}: plan rests {:.3e} m, {:.3e} rad from the reference's goal", row.part, err.0, err.1);
+    }
+}
