@@ -65,21 +65,87 @@ fn main() {
 
 #[cfg(test)]
 mod tests {
-    /// `cargo xtask figures` works end to end (into a temporary folder) and every report
-    /// row names a thesis value and ours.
+    use serde_json::Value;
+
+    fn num(r: &Value, k: &str) -> f64 {
+        r[k].as_str()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("{k} of {r} is not a number"))
+    }
+
+    fn find<'a>(rows: &'a [Value], item: &str, quantity: &str) -> &'a Value {
+        rows.iter()
+            .find(|r| r["item"] == item && r["quantity"].as_str().unwrap().starts_with(quantity))
+            .unwrap_or_else(|| panic!("no row {item} / {quantity}"))
+    }
+
+    /// `cargo xtask figures` works end to end (into a temporary folder); every report row
+    /// has a verdict, every `match` row is within its tolerance, `differs` rows say why, and
+    /// the rows the thesis's key numbers live in are there with the values we reproduce.
     #[test]
     fn figures_regenerate() {
         let out = std::env::temp_dir().join(format!("graspless-figures-{}", std::process::id()));
         crate::figures::run(&out).expect("figures");
-        let rows: Vec<serde_json::Value> =
+        let rows: Vec<Value> =
             serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap())
                 .unwrap();
-        assert!(!rows.is_empty());
+        assert!(rows.len() > 50, "{} rows", rows.len());
         for r in &rows {
-            for k in ["item", "quantity", "thesis", "ours", "unit", "note"] {
-                assert!(r.get(k).is_some(), "row without {k}: {r}");
+            let verdict = r["verdict"]
+                .as_str()
+                .unwrap_or_else(|| panic!("no verdict: {r}"));
+            match verdict {
+                "match" => {
+                    if let Some(tol) = r["tolerance"].as_f64() {
+                        let (t, o) = (num(r, "thesis"), num(r, "ours"));
+                        assert!((t - o).abs() <= tol * (1.0 + 1e-9) + 1e-12 * t.abs(), "{r}");
+                    } else {
+                        assert_eq!(r["thesis"], r["ours"], "exact match row: {r}");
+                    }
+                }
+                "differs" => assert!(!r["note"].as_str().unwrap().trim().is_empty(), "{r}"),
+                "fitted" | "input" => {}
+                other => panic!("unknown verdict {other}: {r}"),
             }
-            assert!(!r["ours"].as_str().unwrap().is_empty(), "{r}");
+        }
+        // Known rows and values.
+        let r = find(&rows, "§2.4 / Fig. 2.7", "PRP total time");
+        assert_eq!(r["verdict"], "match");
+        assert!((num(r, "ours") - (1.0 + 1.5 * std::f64::consts::PI + 6.0)).abs() < 1e-4);
+        let r = find(&rows, "§2.4 / Fig. 2.6", "RPR candidate total time");
+        assert_eq!(r["verdict"], "differs");
+        assert!((num(r, "ours") - 17.078).abs() < 5e-4, "{r}");
+        let r = find(&rows, "Fig. 3.14", "equilibrium orientation");
+        assert!((num(r, "ours") - 53.04).abs() < 0.01, "{r}");
+        let r = find(&rows, "Fig. 3.14", "y_e");
+        assert_eq!(r["verdict"], "differs");
+        assert!((num(r, "ours") - 0.0045).abs() < 5e-5, "{r}");
+        let r = find(&rows, "Eq. (4.66)", "curved part: bound on θ̇");
+        assert_eq!(r["verdict"], "fitted");
+        assert!((num(r, "ours") - 10.885).abs() < 0.05, "{r}");
+        let r = find(&rows, "Eq. (4.66)", "curved part: bound on Ẋ");
+        assert_eq!(
+            (r["verdict"].as_str(), r["tolerance"].as_f64()),
+            (Some("match"), Some(5e-5))
+        );
+        let r = find(&rows, "ERRATA 14", "sliding and spinning disk");
+        assert!((num(r, "ours") - 0.653).abs() < 0.005, "{r}");
+        for part in [
+            "triangle",
+            "rectangle",
+            "pentagon",
+            "curved",
+            "step",
+            "slope",
+        ] {
+            let r = find(&rows, &format!("Table 4.1 {part}"), "planned θ̇, ours");
+            assert_eq!(r["verdict"], "fitted", "{r}");
+            let r = find(
+                &rows,
+                &format!("Table 4.1 {part}"),
+                "achieved displacement A, ours",
+            );
+            assert_eq!(r["verdict"], "differs", "{r}");
         }
         assert!(out.join("fig3_14_depth_function.svg").exists());
         let _ = std::fs::remove_dir_all(&out);

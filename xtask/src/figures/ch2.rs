@@ -7,7 +7,7 @@
 //! - Report rows for every number the chapter prints (with ERRATA 1–5), and the stable
 //!   radius range of R for a triangle on a sand-papered pusher edge (the §2.4 assumption).
 
-use super::{outline_at, Report};
+use super::{outline_at, Report, Verdict};
 use crate::DynResult;
 use graspless_core_types::Pose2;
 use graspless_geometry::Part;
@@ -210,22 +210,16 @@ fn fig_2_2(out: &Path, report: &mut Report) -> DynResult<()> {
         BLACK.stroke_width(2),
     ))?;
     root.present()?;
-    let f = traj.final_pose();
-    report.add(
+    // The pose at t = 10 s is only plotted in the thesis (no number to compare): it is in
+    // the figure, not the report.
+    report.row(
+        Verdict::Input,
         "Fig. 2.2",
         "switching times of the RPRP example",
         "2, 5, 8",
         fmt_list(&traj.switching_times()),
         "s",
-        "forward integration of eq. (2.7); the thesis does not give the end time, we stop at 10 s",
-    );
-    report.add(
-        "Fig. 2.2",
-        "pose at t = 10 s (x, y, θ)",
-        "(plot only)",
-        format!("({:.4}, {:.4}, {:.4})", f.x, f.y, f.theta),
-        "unit, unit, rad",
-        "closed-form flow of eq. (2.52) with r = ω = v = 1",
+        "the example's given; forward integration of eq. (2.7), stopped at 10 s (the thesis gives no end time)",
     );
     Ok(())
 }
@@ -276,53 +270,54 @@ fn trajectories(out: &Path, report: &mut Report) -> DynResult<()> {
         &prp1,
         18,
     )?;
-    report.add(
+    report.matches_text(
         "§2.4 / Fig. 2.7",
         "optimal sequence to (5, 0, 3π/2)",
         "PRP",
-        p1.sequence,
-        "",
+        &p1.sequence.to_string(),
         "both candidates exist (Theorem 2.5 case (b))",
     );
-    report.add(
+    report.matches(
         "§2.4 / Fig. 2.7",
         "PRP total time t₃",
-        "11.71",
-        format!("{:.3}", prp1.total_time),
+        11.71,
+        prp1.total_time,
+        0.005,
         "s",
-        "P 1.0, R 3π/2, P 6.0 (ERRATA 2, 3)",
+        &format!(
+            "printed to 2 decimals; ours P 1.0, R 3π/2, P 6.0 ({}) (ERRATA 2, 3)",
+            durations(&prp1)
+        ),
     );
-    report.add(
+    report.row(
+        Verdict::Differs,
         "§2.4 / Fig. 2.7",
         "PRP rotation (length of the R motion)",
         "π/2",
         format!("{:.4} (= 3π/2)", prp1.segments[1].rotation),
         "rad",
-        "ERRATA 3: the printed π/2 cannot reach θ_f = 3π/2",
+        "ERRATA 3: a turn of π/2 cannot reach θ_f = 3π/2 from θ = 0; the thesis's own total 11.71 s needs 3π/2",
     );
-    report.add(
+    report.matches(
         "§2.4 / Fig. 2.7",
-        "PRP segment durations",
-        "t₁ = y_cu = 1 (eq. 2.45)",
-        durations(&prp1),
+        "PRP first push t₁ = y_cu (eq. 2.45)",
+        1.0,
+        prp1.segments[0].duration,
+        1e-9,
         "s",
         "ERRATA 4: y_cu = y_D + tan(π − θ_f/2) = 1",
     );
-    report.add(
+    report.row(
+        Verdict::Differs,
         "§2.4 / Fig. 2.6",
         "RPR candidate total time t₃",
         "17.05",
         format!("{:.3}", rpr1.total_time),
         "s",
-        "ERRATA 1: push length |COR₂ − COR₁| = √37 with the +1 the print drops",
-    );
-    report.add(
-        "§2.4 / Fig. 2.6",
-        "RPR candidate segment durations",
-        "(plot only)",
-        durations(&rpr1),
-        "s",
-        "ᾱ = atan2(−6, 1) mod 2π, last turn (3π/2 − ᾱ) mod 2π",
+        &format!(
+            "ERRATA 1: eq. (2.43) as printed drops the +1 in the push length |COR₂ − COR₁| = √37; corrected, {} (ᾱ = atan2(−6, 1) mod 2π, last turn (3π/2 − ᾱ) mod 2π)",
+            durations(&rpr1)
+        ),
     );
 
     // Second example: q_f = (5, 5, π/2).
@@ -338,29 +333,23 @@ fn trajectories(out: &Path, report: &mut Report) -> DynResult<()> {
         &p2,
         24,
     )?;
-    report.add(
+    report.matches_text(
         "§2.4 / Fig. 2.8",
         "PRP exists for (5, 5, π/2)",
         "no",
         yes_no(p2.candidate(Family::Prp).is_some()),
-        "",
         "Theorem 2.5 (a) fails: ℓ₂ = −D_x / sin θ_f < 0",
     );
-    report.add(
+    report.matches_text(
         "§2.4 / Fig. 2.8",
         "optimal sequence to (5, 5, π/2)",
         "RPR",
-        p2.sequence,
-        "",
-        "",
-    );
-    report.add(
-        "§2.4 / Fig. 2.8",
-        "RPR total time and segment durations",
-        "(plot only)",
-        format!("{:.3} ({})", p2.total_time, durations(&p2)),
-        "s",
-        "",
+        &p2.sequence.to_string(),
+        &format!(
+            "ours {:.3} s ({}); the thesis only plots it",
+            p2.total_time,
+            durations(&p2)
+        ),
     );
 
     // Experiment: q_f = (−2.3, −2.7, 7π/4), executed at r = 15 cm.
@@ -376,29 +365,23 @@ fn trajectories(out: &Path, report: &mut Report) -> DynResult<()> {
         &p3,
         20,
     )?;
-    report.add(
+    report.matches_text(
         "§2.4 / Fig. 2.10",
         "PRP exists for (−2.3, −2.7, 7π/4)",
         "no",
         yes_no(p3.candidate(Family::Prp).is_some()),
         "",
-        "",
     );
-    report.add(
+    report.matches_text(
         "§2.4 / Fig. 2.10",
         "optimal sequence (experiment)",
         "RPR",
-        p3.sequence,
-        "",
-        "",
-    );
-    report.add(
-        "§2.4 / Fig. 2.10",
-        "RPR total time and segment durations",
-        "(plot only)",
-        format!("{:.3} ({})", p3.total_time, durations(&p3)),
-        "s",
-        "in units of r = 15 cm at ω = 1 rad/s, v = 0.15 m/s the times are the same",
+        &p3.sequence.to_string(),
+        &format!(
+            "ours {:.3} s ({}), only plotted in the thesis; in units of r = 15 cm at ω = 1 rad/s, v = 0.15 m/s the times are the same",
+            p3.total_time,
+            durations(&p3)
+        ),
     );
     Ok(())
 }
@@ -443,7 +426,12 @@ fn stability(report: &mut Report) -> DynResult<()> {
             PusherEdge::point(&part, at(com.x), 0.8)?,
         ),
     ];
-    for (what, edge) in contacts {
+    // The thesis assumes (STABLE [65]) that its robot's R motion (r = 0.15 m) and P motion
+    // are stable pushes on the sand-papered edge: that is the row. The other contacts are
+    // for contrast, in its note.
+    let mut contrast = Vec::new();
+    let mut claim = None;
+    for (i, (what, edge)) in contacts.into_iter().enumerate() {
         let check = StabilityCheck::new(&part, edge, support)?;
         let radii = check.stable_radii(1e-3, 10.0, 80)?;
         let range = match radii.intervals.as_slice() {
@@ -461,23 +449,30 @@ fn stability(report: &mut Report) -> DynResult<()> {
                 .join("; "),
         };
         let robot = check.rotation(0.15);
-        report.add(
-            "§2.1 / §2.4",
-            &format!("radii for which R is a stable push ({what})"),
-            "assumed (STABLE [65])",
-            format!(
-                "{range} (scanned 0.001–10 m); r = 0.15 m: {}; P: {}",
-                if robot.stable { "stable" } else { "not stable" },
-                if radii.push.stable {
-                    "stable"
-                } else {
-                    "not stable"
-                }
-            ),
-            "m",
-            "ch. 3 triangle (AB 0.1 m, BC 0.05 m) pushed on BC, uniform support; wrench-cone check",
-        );
+        let word = |b: bool| if b { "stable" } else { "not stable" };
+        if i == 0 {
+            claim = Some((
+                format!("R {}, P {}", word(robot.stable), word(radii.push.stable)),
+                range,
+            ));
+        } else {
+            contrast.push(format!(
+                "{what}: stable R for {range}, P {}",
+                word(radii.push.stable)
+            ));
+        }
     }
+    let (ours, range) = claim.ok_or("no contact")?;
+    report.matches_text(
+        "§2.1 / §2.4",
+        "R (r = 0.15 m) and P are stable pushes on edge BC, μ_c = 0.8 (sand paper)",
+        "R stable, P stable",
+        &ours,
+        &format!(
+            "assumed in the thesis (STABLE [65]); ours by the wrench-cone check, ch. 3 triangle (AB 0.1 m, BC 0.05 m) pushed on BC, uniform support; stable R for {range} (scanned 0.001–10 m). For contrast: {}",
+            contrast.join("; ")
+        ),
+    );
     Ok(())
 }
 

@@ -2,7 +2,7 @@
 //! function of the §3.6 triangle and its virtual edge) and the shared-geometry numbers
 //! (the chapter 5 triangle's mass properties).
 
-use super::Report;
+use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_geometry::contact::{depth_function, equilibria};
 use graspless_geometry::{FingerSpacing, Part};
@@ -130,30 +130,6 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     }
 
     let c = &main.contact;
-    report.add(
-        "Fig. 3.14",
-        "equilibrium orientation θ_o",
-        "53 (text), 57 (caption)",
-        format!("{:.2}", c.pose.theta.to_degrees()),
-        "deg",
-        "ERRATA 6; part frame at B with x along BC; our depth minimum, golden-section refined",
-    );
-    report.add(
-        "Fig. 3.14",
-        "x_e (width at equilibrium)",
-        "0.021",
-        format!("{:.4}", c.width),
-        "m",
-        "",
-    );
-    report.add(
-        "Fig. 3.14",
-        "y_e (depth at equilibrium)",
-        "0.003",
-        format!("{:.4}", c.depth),
-        "m",
-        "ours is the exact COM-to-chord distance (checked by direct minimisation in tests); the thesis's value is likely read off its plot",
-    );
     let others: Vec<String> = eq
         .iter()
         .filter(|e| !std::ptr::eq(*e, main))
@@ -165,13 +141,35 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             )
         })
         .collect();
-    report.add(
+    report.matches(
         "Fig. 3.14",
-        "other equilibria for x_a2 = 0.06 m",
-        "not discussed",
-        if others.is_empty() { "none".to_string() } else { others.join("; ") },
-        "",
-        "local minima of r_d(t_p) at complete pushes (3.11); the complete-push window with corner C between the fingers ends where the depth still falls, so it holds no equilibrium",
+        "equilibrium orientation θ_o",
+        53.0,
+        c.pose.theta.to_degrees(),
+        0.5,
+        "deg",
+        &format!(
+            "the text's 53° (printed to the degree); the caption's 57° is a misprint (ERRATA 6); part frame at B with x along BC; our depth minimum, golden-section refined. Other equilibria at x_a2 = 0.06 m (not discussed in the thesis): {}",
+            if others.is_empty() { "none".to_string() } else { others.join("; ") }
+        ),
+    );
+    report.matches(
+        "Fig. 3.14",
+        "x_e (width at equilibrium)",
+        0.021,
+        c.width,
+        0.001,
+        "m",
+        "the thesis's 0.021 is ours (0.0217) truncated, not rounded: 1 mm tolerance",
+    );
+    report.row(
+        Verdict::Differs,
+        "Fig. 3.14",
+        "y_e (depth at equilibrium)",
+        "0.003",
+        format!("{:.4}", c.depth),
+        "m",
+        "ours is the exact COM-to-chord distance, confirmed by a brute-force minimisation independent of the contact code (crates/geometry/tests/contact.rs); the thesis's value is likely read off its plot (docs/errata.md)",
     );
 
     // The chapter 5 triangle (a = 0.2 m, b = 0.17 m, ∠A = π/6, ρ = 200 kg/m²).
@@ -180,21 +178,23 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
         &[[0.0, 0.0], [0.17, 0.0], [0.2 * a.cos(), 0.2 * a.sin()]],
         200.0,
     )?;
-    report.add(
+    report.matches(
         "§5.3",
         "triangle mass m",
-        "1.7",
-        format!("{:.6}", tri.mass()),
+        1.7,
+        tri.mass(),
+        1e-9,
         "kg",
-        "",
+        "from the triangle a = 0.2 m, b = 0.17 m, ∠A = π/6, ρ = 200 kg/m² (ERRATA 15)",
     );
-    report.add(
+    report.matches(
         "§5.3",
         "triangle inertia I₀",
-        "0.00373",
-        format!("{:.6}", tri.inertia()),
+        0.00373,
+        tri.inertia(),
+        5e-6,
         "kg·m²",
-        "about the centre of mass, closed form m(a²+b²+c²)/36 matches to 1e-12",
+        "about the centre of mass, printed to 3 digits; closed form m(a²+b²+c²)/36 matches ours to 1e-12",
     );
     Ok(())
 }

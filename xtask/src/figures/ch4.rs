@@ -3,7 +3,7 @@
 //! rectangle's iterates and velocity components per iteration), a trajectory plot of one
 //! slide, and the known-physics checks of ERRATA 14.
 
-use super::{outline_at, Report};
+use super::{outline_at, Report, Verdict};
 use crate::DynResult;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::Part;
@@ -108,35 +108,37 @@ fn fig_4_2(out: &Path, parts: &[(&str, Part)]) -> DynResult<()> {
 
 fn parts_rows(report: &mut Report, parts: &[(&str, Part)], support: Support) -> DynResult<()> {
     for (name, part) in parts {
-        let (thesis_m, thesis_i, note) = if *name == "curved" {
-            (
-                thesis::CURVED_MASS.to_string(),
-                thesis::CURVED_INERTIA.to_string(),
-                "ERRATA 12: fitted to the thesis's m, I₀ and the mean radius implied by its bound 10.885 rad/s; the thesis computed them on a pentagon approximation",
-            )
+        if *name == "curved" {
+            let note = "ERRATA 12: the outline's size fitted to the thesis's m, I₀ and the mean radius its bound 10.885 rad/s implies (the thesis computed them on a pentagon approximation)";
+            report.row(
+                Verdict::Fitted,
+                "Fig. 4.2",
+                "curved: mass m",
+                thesis::CURVED_MASS,
+                format!("{:.5}", part.mass()),
+                "kg",
+                note,
+            );
+            report.row(
+                Verdict::Fitted,
+                "Fig. 4.2",
+                "curved: inertia I₀ about the COM",
+                thesis::CURVED_INERTIA,
+                format!("{:.4e}", part.inertia()),
+                "kg·m²",
+                note,
+            );
         } else {
-            (
-                "not given".to_string(),
-                "not given".to_string(),
-                "ERRATA 12: geometry only in the missing Fig. 4.2; ours in docs/sliding.md",
-            )
-        };
-        report.add(
-            "Fig. 4.2",
-            &format!("{name}: mass m"),
-            thesis_m,
-            format!("{:.5}", part.mass()),
-            "kg",
-            note,
-        );
-        report.add(
-            "Fig. 4.2",
-            &format!("{name}: inertia I₀ about the COM"),
-            thesis_i,
-            format!("{:.4e}", part.inertia()),
-            "kg·m²",
-            "",
-        );
+            report.row(
+                Verdict::Fitted,
+                "Fig. 4.2",
+                &format!("{name}: mass m, inertia I₀ about the COM"),
+                "not given",
+                format!("{:.5} kg, {:.4e} kg·m²", part.mass(), part.inertia()),
+                "",
+                "ERRATA 12: geometry only in the missing Fig. 4.2; our reconstruction's proportions were fitted so that the planned spin to the Table 4.1 goal matches the thesis's (docs/sliding.md)",
+            );
+        }
     }
     let curved = &parts
         .iter()
@@ -145,13 +147,33 @@ fn parts_rows(report: &mut Report, parts: &[(&str, Part)], support: Support) -> 
         .1;
     let planner = ReleasePlanner::new(curved, support, PlannerSettings::default())?;
     let b = planner.bounds(&Pose2::IDENTITY, &Pose2::from(thesis::TABLE_4_2_GOAL));
-    report.add(
+    let [bx, by, bw] = thesis::CURVED_BOUNDS;
+    report.matches(
         "Eq. (4.66)",
-        "curved part: bounds on Ẋ, Ẏ, θ̇",
-        v3(thesis::CURVED_BOUNDS),
-        format!("{:.4}, {:.4}, {:.3}", b.vx, b.vy, b.omega),
-        "m/s, m/s, rad/s",
-        "(4.63) per axis (ERRATA 10); (4.64) with the integral inside the root (ERRATA 9)",
+        "curved part: bound on Ẋ",
+        bx,
+        b.vx,
+        5e-5,
+        "m/s",
+        "(4.63) per axis (ERRATA 10), printed to 4 digits",
+    );
+    report.matches(
+        "Eq. (4.66)",
+        "curved part: bound on Ẏ",
+        by,
+        b.vy,
+        5e-5,
+        "m/s",
+        "(4.63) per axis (ERRATA 10), printed to 4 digits",
+    );
+    report.row(
+        Verdict::Fitted,
+        "Eq. (4.66)",
+        "curved part: bound on θ̇",
+        bw,
+        format!("{:.3}", b.omega),
+        "rad/s",
+        "(4.64) with the integral inside the root (ERRATA 9); our curved part's mean contact radius was fitted to this bound",
     );
     Ok(())
 }
@@ -179,7 +201,8 @@ fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: Support) -> D
         let goal = Pose2::from(row.goal);
         let guess = Twist2::new(row.guess[0], row.guess[1], row.guess[2]);
         let item = format!("Table 4.1 {}", row.part);
-        report.add(
+        report.row(
+            Verdict::Input,
             &item,
             "goal displacement Go",
             v3(row.goal),
@@ -187,7 +210,8 @@ fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: Support) -> D
             "m, m, rad",
             "from (0, 0, 0)",
         );
-        report.add(
+        report.row(
+            Verdict::Input,
             &item,
             "initial guess G",
             v3(row.guess),
@@ -203,23 +227,43 @@ fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: Support) -> D
                 Some(k) => format!("Alg. {k} ({method})"),
                 None => format!("ours ({method})"),
             };
+            if !plan.converged() {
+                report.fail(format!("{item} {name}: {:?}", plan.status));
+            }
             if method == Method::LineSearch || method == Method::TrustRegion {
-                report.add(
+                let v = plan.release_velocity;
+                for (k, (comp, ours, tol)) in [("Ẋ", v.vx, 0.02), ("Ẏ", v.vy, 0.02)]
+                    .into_iter()
+                    .enumerate()
+                {
+                    report.matches(
+                        &item,
+                        &format!("planned {comp}, {name}"),
+                        row.planned[k],
+                        ours,
+                        tol,
+                        "m/s",
+                        "translation set by the goal and μg; 2 cm/s for the thesis's 8 mm misses and our reconstructed parts",
+                    );
+                }
+                report.row(
+                    Verdict::Fitted,
                     &item,
-                    &format!("planned velocity P, {name}"),
-                    v3(row.planned),
-                    t3(&plan.release_velocity),
-                    "m/s, m/s, rad/s",
-                    "the thesis used Alg. 3",
+                    &format!("planned θ̇, {name}"),
+                    row.planned[2],
+                    format!("{:.4}", v.omega),
+                    "rad/s",
+                    "our reconstructed part's proportions were fitted to this spin (ERRATA 12)",
                 );
-                report.add(
+                report.row(
+                    Verdict::Differs,
                     &item,
                     &format!("achieved displacement A, {name}"),
                     v3(row.achieved),
                     p3(&plan.final_pose),
                     "m, m, rad",
                     &format!(
-                        "ours simulated to rest; misses the goal by {:.1e} m, {:.1e} rad (thesis: up to 8 mm, ERRATA 12)",
+                        "ours is the pose at rest (event stop, ERRATA 13) and misses the goal by {:.1e} m, {:.1e} rad; the thesis's A misses it by up to 8 mm (its residual, ERRATA 12)",
                         plan.position_error(),
                         plan.angle_error()
                     ),
@@ -238,13 +282,14 @@ fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: Support) -> D
             t3(&ours_default.initial_guess),
             ours_default.iterations
         ));
-        report.add(
+        report.row(
+            Verdict::Differs,
             &item,
             "iterations per algorithm",
             format!("{} (Alg. 3)", row.iterations),
             iterations.join("; "),
             "",
-            "tolerance 1e-9 m / 1e-9 rad on the pose at rest",
+            "ours meet 1e-9 m / 1e-9 rad on the pose at rest on reconstructed parts; the thesis stops at v_f ≤ ε with an unstated step rule (docs/errata.md), so counts are not comparable",
         );
     }
     Ok(())
@@ -273,24 +318,32 @@ fn table_4_2(report: &mut Report, parts: &[(&str, Part)], support: Support) -> D
             ));
             if method == Method::TrustRegion {
                 ours_velocity = t3(&plan.release_velocity);
+                if !ok {
+                    report.fail(format!(
+                        "Table 4.2 case {}: ours did not converge",
+                        row.case
+                    ));
+                }
             }
         }
         let item = format!("Table 4.2 case {}", row.case);
-        report.add(
+        report.row(
+            Verdict::Differs,
             &item,
             &format!("iterations and success from guess ({})", v3(row.guess)),
             format!("{} (Alg. 3), converged", row.iterations),
             cells.join("; "),
             "",
-            "curved part, goal (0.16, 0.057, 1.6572)",
+            "curved part, goal (0.16, 0.057, 1.6572); iteration counts differ with the stop rule and the reconstructed part (docs/errata.md)",
         );
-        report.add(
+        report.row(
+            Verdict::Fitted,
             &item,
             "planned velocity",
             v3(row.planned),
             ours_velocity,
             "m/s, m/s, rad/s",
-            "ours: every method converges to the same velocity (unique solution near these guesses)",
+            "ours: every method converges to the same velocity; the curved part was fitted to Table 4.1's planned spin (ERRATA 12)",
         );
     }
     Ok(())
@@ -430,13 +483,14 @@ fn fig_4_3(
         root.present()?;
     }
     for (method, plan, _) in &runs {
-        report.add(
+        report.row(
+            Verdict::Differs,
             "Fig. 4.3",
             &format!("rectangle: iterations to the goal, {method}"),
             "7 (Alg. 3)",
             plan.iterations.to_string(),
             "",
-            "from the thesis's Table 4.1 guess",
+            "from the thesis's Table 4.1 guess; counts differ with the stop rule (v_f ≤ ε vs our 1e-9 on the pose at rest) and the reconstructed part",
         );
     }
     Ok(())
@@ -548,44 +602,45 @@ fn physics_rows(report: &mut Report, support: Support) -> DynResult<()> {
     let mug = support.deceleration();
     let v = 0.6;
     let s = sim.simulate(&Pose2::IDENTITY, &Twist2::new(v, 0.0, 0.0))?;
-    report.add(
+    report.matches(
         "ERRATA 14",
         "pure translation: distance v²/(2μg), v = 0.6 m/s",
-        format!("{:.9}", v * v / (2.0 * mug)),
-        format!("{:.9}", s.final_pose.x),
+        v * v / (2.0 * mug),
+        s.final_pose.x,
+        1e-9,
         "m",
-        "stop detected as an event (ERRATA 13)",
+        "closed form; stop detected as an event (ERRATA 13)",
     );
-    report.add(
+    report.matches(
         "ERRATA 14",
         "pure translation: time v/(μg)",
-        format!("{:.9}", v / mug),
-        format!("{:.9}", s.travel_time),
+        v / mug,
+        s.travel_time,
+        1e-9,
         "s",
-        "",
+        "closed form",
     );
     let w = 10.0;
     let s = sim.simulate(&Pose2::IDENTITY, &Twist2::new(0.0, 0.0, w))?;
-    report.add(
+    report.matches(
         "ERRATA 14",
         "disk (R = 5 cm) spun in place at 10 rad/s: turn 3ω²R/(8μg)",
-        format!("{:.9}", 3.0 * w * w * r / (8.0 * mug)),
-        format!("{:.9}", s.final_pose.theta),
+        3.0 * w * w * r / (8.0 * mug),
+        s.final_pose.theta,
+        1e-6,
         "rad",
-        "",
+        "closed form",
     );
     let s = sim.simulate(&Pose2::IDENTITY, &Twist2::new(0.3, 0.0, 10.0))?;
     let k = r / 2f64.sqrt();
-    report.add(
+    report.matches(
         "ERRATA 14",
         "sliding and spinning disk: v/(Rω) just before the stop",
-        "0.653 (Farkas et al. 2003)",
-        format!(
-            "{:.4}",
-            s.final_motion.speed_ratio.unwrap_or(f64::NAN) * k / r
-        ),
+        0.653,
+        s.final_motion.speed_ratio.unwrap_or(f64::NAN) * k / r,
+        0.005,
         "",
-        "both motions stop at the same instant",
+        "Farkas et al. 2003 (printed to 3 digits); both motions stop at the same instant",
     );
     Ok(())
 }
