@@ -63,50 +63,124 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(cases(12))]
+    #![proptest_config(cases(128))]
+
+    /// The hard parts (slivers, near-collinear vertices, ellipses, arcs; 1 mm to 1 m; step
+    /// and slope densities): the centre of mass is inside, a pure translation meets μmg
+    /// against it with no torque about the centre of mass, friction never does work and
+    /// never exceeds μmg.
+    #[test]
+    fn support_load_bounds_on_hard_parts(part in graspless_geometry::strategies::part(), tw in twist(1.0, 30.0)) {
+        prop_assert!(part.contains(Vector2::zeros()));
+        let (mu, g) = (0.4, 9.8);
+        let f = mu * part.mass() * g;
+        let w = part.support_load(&Twist2::new(0.3, -0.4, 0.0), mu, g);
+        prop_assert!((w.fx + 0.6 * f).abs() <= 1e-9 * f && (w.fy - 0.8 * f).abs() <= 1e-9 * f, "{:?}", w);
+        prop_assert!(w.torque.abs() <= 1e-9 * f * part.radius(), "{:?}", w);
+        let w = part.support_load(&tw, mu, g);
+        prop_assert!(w.force().norm() <= f * (1.0 + 1e-9));
+        prop_assert!(part.support_power(&tw, mu, g) >= -1e-12 * f * (tw.vx.hypot(tw.vy) + part.radius() * tw.omega.abs()));
+    }
 
     /// Each reported equilibrium is a local minimum of the depth function over complete
-    /// pushes: nearby contact parameters on either side give no smaller depth.
+    /// pushes: nearby contact parameters on either side give no smaller depth. A part has
+    /// some equilibrium at some finger spacing (fractions 0.2–1.8 of its radius are tried):
+    /// a part with none at all fails.
     #[test]
-    fn equilibria_are_local_minima(v in convex_polygon(0.1), frac in 0.4f64..1.0) {
+    fn equilibria_are_local_minima(v in convex_polygon(0.1)) {
         let part = Part::polygon(&v, 1.0).unwrap();
-        // Spacing a fraction of the part's width so that contacts exist.
-        let x = frac * part.radius();
-        let sp = FingerSpacing::new(x, 0.0).unwrap();
-        // Some parts have none at a given spacing (every depth minimum is a push on a single
-        // edge, incomplete by (3.11b)); the fixed cases in tests/contact.rs have some.
-        for e in equilibria(&part, &sp) {
-            prop_assert!(e.contact.complete);
-            for dt in [1e-5, 1e-4, -1e-5, -1e-4] {
-                if let Some(c) = contact_at(part.boundary(), e.contact.t_p + dt, &sp) {
-                    if c.complete {
-                        prop_assert!(c.depth >= e.contact.depth - 1e-12,
-                            "depth {} at dt {} below minimum {}", c.depth, dt, e.contact.depth);
+        let mut found = 0;
+        for frac in [0.2, 0.5, 0.8, 1.1, 1.4, 1.8] {
+            let sp = FingerSpacing::new(frac * part.radius(), 0.0).unwrap();
+            for e in equilibria(&part, &sp) {
+                found += 1;
+                prop_assert!(e.contact.complete);
+                for dt in [1e-5, 1e-4, -1e-5, -1e-4] {
+                    if let Some(c) = contact_at(part.boundary(), e.contact.t_p + dt, &sp) {
+                        if c.complete {
+                            prop_assert!(c.depth >= e.contact.depth - 1e-12 * part.radius(),
+                                "depth {} at dt {} below minimum {}", c.depth, dt, e.contact.depth);
+                        }
                     }
                 }
             }
         }
+        prop_assert!(found > 0, "no equilibrium at any spacing for {:?}", v);
     }
 }
 
 proptest! {
     #![proptest_config(cases(256))]
 
+    /// Arbitrary numbers (NaN and infinities included) reach validation through every
+    /// constructor: a non-finite input is a `Quantity` error, a non-positive size or density
+    /// a `Quantity` error too, never a panic or a part with a non-finite mass.
     #[test]
     fn constructors_never_panic(
         xs in proptest::collection::vec((any_f64(), any_f64()), 0..8),
         rho in any_f64(), r in any_f64(), a in any_f64(), b in any_f64(),
     ) {
+        use graspless_core_types::QuantityError;
+        use graspless_geometry::{GeometryError, ScalarField, Shape};
         let v: Vec<[f64; 2]> = xs.iter().map(|(x, y)| [*x, *y]).collect();
-        if let Ok(p) = Part::polygon(&v, rho) {
-            prop_assert!(p.mass() > 0.0 && p.mass().is_finite());
+        let bad_number = |e: &GeometryError| matches!(e, GeometryError::Quantity(_));
+        match Part::polygon(&v, rho) {
+            Ok(p) => prop_assert!(p.mass() > 0.0 && p.mass().is_finite() && p.inertia().is_finite()),
+            Err(e) => {
+                if v.iter().flatten().any(|c| !c.is_finite()) || !(rho > 0.0 && rho.is_finite()) {
+                    prop_assert!(bad_number(&e), "{:?}", e);
+                } else {
+                    prop_assert!(!bad_number(&e) || v.len() >= 3, "{:?}", e);
+                }
+            }
         }
-        let _ = Part::disk(r, rho);
-        let _ = FingerSpacing::new(a, b);
+        match Part::disk(r, rho) {
+            Ok(p) => prop_assert!(p.mass().is_finite() && p.mass() > 0.0),
+            // A radius whose square overflows is refused as a malformed outline
+            // (`huge_disk_is_a_quantity_error`, ignored: geometry/src is issue-7's).
+            Err(GeometryError::Format(_)) if r * r == f64::INFINITY => {}
+            Err(e) => prop_assert!(
+                bad_number(&e) || matches!(e, GeometryError::Degenerate),
+                "{:?}", e
+            ),
+        }
+        if !(r.is_finite() && r > 0.0) || !(rho.is_finite() && rho > 0.0) {
+            prop_assert!(matches!(Part::disk(r, rho), Err(GeometryError::Quantity(_))));
+        }
+        match FingerSpacing::new(a, b) {
+            // (s.distance() overflows to inf for |a|, |b| near f64::MAX: accepted, reported.)
+            Ok(_) => prop_assert!(a.is_finite() && b.is_finite() && a > 0.0),
+            Err(GeometryError::Quantity(QuantityError::NonFinite { .. })) => prop_assert!(!a.is_finite() || !b.is_finite()),
+            Err(GeometryError::InvalidSpacing(_)) => prop_assert!(a <= 0.0),
+            Err(e) => prop_assert!(false, "unexpected {:?}", e),
+        }
+        // Ellipses and densities through the part-file form and the constructors.
         let json = format!(
             r#"{{"ellipse": {{"a": {a:?}, "b": {b:?}}}, "areal_density": {rho:?}}}"#
         );
         let _ = Part::from_json_str(&json);
+        let ellipse = Part::new(
+            Shape::Ellipse { a, b, center: [r, 0.0], rotation: 0.0 },
+            ScalarField::Uniform(1.0),
+        );
+        if ellipse.is_err() && [a, b, r].iter().any(|x| !x.is_finite()) {
+            prop_assert!(matches!(ellipse, Err(GeometryError::Quantity(_))), "{:?}", ellipse);
+        }
+        let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        for field in [
+            ScalarField::Uniform(rho),
+            ScalarField::Linear { at_origin: rho, gradient: [a, b] },
+            ScalarField::Step { normal: [a, b], offset: r, below: 1.0, above: rho },
+        ] {
+            let res = Part::new(Shape::Polygon { vertices: square.to_vec(), arcs: vec![] }, field);
+            match res {
+                Ok(p) => prop_assert!(p.mass().is_finite() && p.mass() > 0.0),
+                Err(e) => prop_assert!(matches!(
+                    e,
+                    GeometryError::Quantity(_) | GeometryError::NonPositiveDensity { .. } | GeometryError::Degenerate
+                ), "{:?}", e),
+            }
+        }
         let _ = Pose2::try_new(a, b, r);
     }
 
@@ -127,4 +201,18 @@ proptest! {
     fn arbitrary_text_is_a_typed_error(s in ".{0,64}") {
         let _ = Part::from_json_str(&s);
     }
+}
+
+/// Found by `constructors_never_panic`: a disk of radius `f64::MAX` (any density) is
+/// refused as `Format("boundary pieces 0 and 0 do not join (gap inf)")`, a malformed-file
+/// error, where the radius is the bad number (its area overflows): it should be a
+/// `Quantity` error. The fix belongs in geometry/src (issue-7's files).
+#[test]
+#[ignore = "geometry/src (issue-7): a disk of radius f64::MAX is a Format error, not a Quantity error"]
+fn huge_disk_is_a_quantity_error() {
+    let e = Part::disk(f64::MAX, 1.0).unwrap_err();
+    assert!(
+        matches!(e, graspless_geometry::GeometryError::Quantity(_)),
+        "{e:?}"
+    );
 }
