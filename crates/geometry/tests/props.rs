@@ -144,7 +144,7 @@ proptest! {
                 "{:?}", e
             ),
         }
-        if !(r.is_finite() && r > 0.0) || !(rho.is_finite() && rho > 0.0) {
+        if !(r.is_finite() && r > 0.0 && rho.is_finite() && rho > 0.0) {
             prop_assert!(matches!(Part::disk(r, rho), Err(GeometryError::Quantity(_))));
         }
         match FingerSpacing::new(a, b) {
