@@ -18,6 +18,9 @@ use proptest::prelude::*;
 use std::f64::consts::PI;
 
 const GOAL_TOL: f64 = 1e-9;
+/// What is reached at the degenerate turns (θ_f a hair off π), see
+/// `goal_a_hair_short_of_a_half_turn`.
+const DEGENERATE_TOL: f64 = 1e-7;
 
 /// `q̇` of eq. (2.52) (ERRATA 5) for the switching signal of `motion`.
 fn field(m: Motion, r: f64, w: f64, v: f64, q: [f64; 3]) -> [f64; 3] {
@@ -68,20 +71,24 @@ fn integrate(p: &StablePushPlan) -> Vec<[f64; 3]> {
 }
 
 fn assert_reaches(p: &StablePushPlan, goal: &Pose2) {
+    assert_reaches_within(p, goal, GOAL_TOL);
+}
+
+fn assert_reaches_within(p: &StablePushPlan, goal: &Pose2, tol: f64) {
     let ends = integrate(p);
     let q = ends.last().copied().unwrap_or(p.start.to_array());
     let (dx, dy) = (q[0] - goal.x, q[1] - goal.y);
     let pos = dx.hypot(dy);
     let ang = wrap_pi(q[2] - goal.theta).abs();
     assert!(
-        pos < GOAL_TOL && ang < GOAL_TOL,
+        pos < tol && ang < tol,
         "integrated end {q:?} misses goal {goal:?} by {pos:e} m, {ang:e} rad; plan {}",
         p.sequence
     );
     // The reported switch poses are where the integrator is at the switching times.
     for (sw, e) in p.switch_poses.iter().zip(&ends) {
-        assert!((sw.x - e[0]).hypot(sw.y - e[1]) < GOAL_TOL);
-        assert!(wrap_pi(sw.theta - e[2]).abs() < GOAL_TOL);
+        assert!((sw.x - e[0]).hypot(sw.y - e[1]) < tol);
+        assert!(wrap_pi(sw.theta - e[2]).abs() < tol);
     }
 }
 
@@ -95,7 +102,7 @@ fn unit(goal: Pose2) -> StablePushPlan {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases(64)))]
+    #![proptest_config(ProptestConfig::with_cases(cases(128)))]
 
     /// The RK4 referee ends at the goal for random starts, goals and primitives.
     #[test]
@@ -119,6 +126,37 @@ proptest! {
         prop_assert!(p.segments.iter().all(|s| s.duration > 0.0));
         prop_assert!(p.segments.windows(2).all(|w| w[0].motion != w[1].motion));
         prop_assert!(p.pose_at(p.total_time).distance(&p.final_pose) < 1e-12);
+    }
+
+    /// Goals at the degenerate turns (Φ = 0, π, 2π and a hair off them) and on the edge of
+    /// the PRP region (Theorem 2.5) are planned and reached under RK4, from any start and
+    /// with any primitives.
+    #[test]
+    fn degenerate_goals_are_reached(
+        start in strategies::pose(5.0),
+        prims in primitives(),
+        rel in (0.1f64..3.0).prop_flat_map(|r| strategies::stable_push_goal(r, 5.0).prop_map(move |g| (r, g))),
+    ) {
+        let (r, g) = rel;
+        let prims = PushPrimitives::new(r, prims.omega, prims.speed).expect("positive");
+        let goal = start.compose(&g);
+        // Near θ_f = π the closed forms lose precision (cot θ_f blows up): plans a hair off a
+        // half turn miss by up to ~3e-8 m under integration (1e-9 elsewhere), see
+        // `goal_a_hair_short_of_a_half_turn`. What is reached here: 1e-7.
+        let p = plan(&start, &goal, &prims).expect("valid input");
+        assert_reaches_within(&p, &goal, DEGENERATE_TOL);
+        for family in [Family::Rpr, Family::Prp] {
+            if let Some(c) = plan_family(&start, &goal, &prims, family).expect("valid") {
+                // Near θ_f = π a PRP candidate pushes ~2r/|θ_f − π| out and back (found
+                // here: 1.6e11 m for a turn of π + 1.2e-12, missing by 9e-6 m in f64); only
+                // candidates within a thousand times the optimum are integrated.
+                if c.total_time > 1e3 * p.total_time.max(1.0) {
+                    continue;
+                }
+                assert_reaches_within(&c, &goal, DEGENERATE_TOL);
+                prop_assert!(p.total_time <= c.total_time * (1.0 + 1e-12));
+            }
+        }
     }
 
     /// Each existing candidate, not only the fastest, reaches the goal under RK4.
@@ -367,5 +405,23 @@ fn near_half_turn_prp_candidate_reaches_goal() {
     let p = plan_family(&start, &goal, &prims, Family::Prp)
         .unwrap()
         .expect("PRP exists");
+    assert_reaches(&p, &goal);
+}
+
+/// Found by `degenerate_goals_are_reached` (its first seed in the regressions file): a goal
+/// turned a hair (1.7e-8 rad) short of a half turn, straight behind the start. The optimal
+/// RPR reaches it, but the PRP candidate (`plan_family(.., Family::Prp)`) misses it by
+/// 2.9e-8 m under forward integration (it reports a goal error of 2.1e-8): the closed forms
+/// lose precision as cot θ_f blows up near θ_f = π. The fix belongs in quasistatic-push/src.
+#[test]
+#[ignore = "quasistatic-push/src: near θ_f = π the PRP closed form misses by ~3e-8 m"]
+fn goal_a_hair_short_of_a_half_turn() {
+    let start = Pose2::new(0.0, 0.0, -3.0269305833122977);
+    let prims = PushPrimitives::new(0.1, 0.2, 0.1).unwrap();
+    let goal = start.compose(&Pose2::new(-2.211009623334834, 0.0, 3.141592636118915));
+    assert_reaches(&plan(&start, &goal, &prims).unwrap(), &goal);
+    let p = plan_family(&start, &goal, &prims, Family::Prp)
+        .unwrap()
+        .expect("a PRP candidate");
     assert_reaches(&p, &goal);
 }

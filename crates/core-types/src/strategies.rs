@@ -39,6 +39,78 @@ pub fn any_f64() -> impl Strategy<Value = f64> {
     ]
 }
 
+/// A goal for a two-mode stable-push planner with R radius `radius`, in the start's frame,
+/// at the degenerate turns and on the edge of the PRP region (Theorem 2.5, with the
+/// start at the origin): the turn is exactly or within a hair of 0, π or 2π (or anything),
+/// and the position is anywhere within `extent`, or on one of the two lines that bound the
+/// PRP region — `x = r(cos θ − 1)` (the last push heading straight back to COR₁) and the
+/// first push of length zero, `y = r tan(θ/2) − x cot θ` for θ < π,
+/// `y = −r tan(π − θ/2) − x cot θ` for θ > π — give or take 1e-12 … 1e-6 of r.
+pub fn stable_push_goal(radius: f64, extent: f64) -> impl Strategy<Value = Pose2> {
+    use std::f64::consts::{PI, TAU};
+    let turn = prop_oneof![
+        Just(0.0),
+        Just(PI),
+        Just(TAU),
+        Just(-PI),
+        (-12.0f64..-6.0, any::<bool>()).prop_map(|(e, s)| if s {
+            10f64.powf(e)
+        } else {
+            -10f64.powf(e)
+        }),
+        (-12.0f64..-6.0, any::<bool>())
+            .prop_map(|(e, s)| PI + if s { 10f64.powf(e) } else { -10f64.powf(e) }),
+        (-12.0f64..-6.0).prop_map(|e| TAU - 10f64.powf(e)),
+        -PI..=PI,
+    ];
+    (
+        turn,
+        -extent..=extent,
+        -extent..=extent,
+        0u8..3,
+        -12.0f64..-6.0,
+        any::<bool>(),
+    )
+        .prop_map(move |(th, x, y, line, e, s)| {
+            let nudge = radius * if s { 10f64.powf(e) } else { -10f64.powf(e) };
+            let t = th.rem_euclid(TAU);
+            match line {
+                0 => Pose2::new(x, y, th),
+                1 => Pose2::new(radius * (t.cos() - 1.0) + nudge, y, th),
+                _ => {
+                    let (sn, c) = t.sin_cos();
+                    if sn.abs() < 1e-9 {
+                        return Pose2::new(x, y + nudge, th);
+                    }
+                    let y0 = if t < PI {
+                        radius * (t / 2.0).tan()
+                    } else {
+                        -radius * (PI - t / 2.0).tan()
+                    };
+                    // Keep the goal within reach when cot θ is huge (θ a hair off 0 or π).
+                    // (Near θ = π the line itself runs off to infinity: then any position.)
+                    let x = x * sn.abs();
+                    let on_line = y0 - x * c / sn + nudge;
+                    if on_line.abs() > 2.0 * extent {
+                        return Pose2::new(x, y, th);
+                    }
+                    Pose2::new(x, on_line, th)
+                }
+            }
+        })
+}
+
+/// A speed (m/s or rad/s) log-uniform from `max`·1e-6 to `max`, either sign, or exactly 0.
+pub fn signed_speed(max: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        1 => Just(0.0),
+        9 => (-6.0f64..=0.0, any::<bool>()).prop_map(move |(e, s)| {
+            let v = max * 10f64.powf(e);
+            if s { v } else { -v }
+        }),
+    ]
+}
+
 /// The number of cases a property test runs: `PROPTEST_CASES` if set (as
 /// `cargo xtask proptest` does), else `default`.
 pub fn cases(default: u32) -> u32 {
