@@ -1,21 +1,24 @@
-//! Sliding on random convex parts from geometry's strategies: the slide stops in finite time
-//! with monotone energy, translation obeys v²/(2μg), and plans are confirmed by simulation.
+//! Sliding on random parts from geometry's strategies (polygons with slivers and
+//! near-collinear vertices, ellipses, arc edges, step and slope densities, 1 mm to 1 m): the
+//! slide stops in finite time with monotone energy, translation obeys v²/(2μg), and plans
+//! are confirmed by simulation (and by the reference slider in `sliding_reference.rs`).
 //! `PROPTEST_CASES` raises the case count (`cargo xtask proptest`).
 
 use graspless_core_types::strategies::cases;
 use graspless_core_types::{strategies, Pose2, Twist2};
-use graspless_geometry::strategies::polygon_part;
+use graspless_geometry::strategies::{part, part_of_size};
+use graspless_geometry::{Part, ScalarField, Shape};
 use graspless_sliding_dynamics::{
     PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, SlideSimulator, Support,
 };
 use proptest::prelude::*;
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(12), ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(32), ..ProptestConfig::default() })]
 
     #[test]
     fn random_parts_slide_and_stop(
-        part in polygon_part(0.05),
+        part in part(),
         mu in strategies::friction(),
         v in strategies::twist(1.0, 30.0),
         start in strategies::pose(1.0),
@@ -45,7 +48,7 @@ proptest! {
 
     #[test]
     fn random_parts_plans_are_confirmed(
-        part in polygon_part(0.05),
+        part in graspless_geometry::strategies::polygon_part(0.05),
         v in strategies::twist(0.8, 8.0),
     ) {
         let support = Support::new(0.2, 9.8).unwrap();
@@ -59,4 +62,54 @@ proptest! {
         prop_assert!(check.final_pose.distance(&goal) < 1e-6);
         prop_assert!((check.final_pose.theta - goal.theta).abs() < 1e-6);
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(24), ..ProptestConfig::default() })]
+
+    /// Hard parts (ellipses, arcs, densities, slivers; 1 cm to 30 cm): whatever the planner
+    /// reports as converged is confirmed by simulation, and a goal made by a simulation is
+    /// never declared infeasible by a typed error.
+    #[test]
+    fn hard_parts_plans_are_confirmed_when_converged(
+        part in part_of_size(0.01, 0.3),
+        v in strategies::twist(0.8, 8.0),
+    ) {
+        let support = Support::new(0.2, 9.8).unwrap();
+        let sim = SlideSimulator::new(&part, support).unwrap();
+        let goal = sim.simulate(&Pose2::IDENTITY, &v).unwrap().final_pose;
+        let planner = ReleasePlanner::new(&part, support, PlannerSettings::default()).unwrap();
+        let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
+        if plan.status == PlanStatus::Converged {
+            let check = sim.simulate(&Pose2::IDENTITY, &plan.release_velocity).unwrap();
+            prop_assert!(check.final_pose.distance(&goal) < 1e-6);
+            prop_assert!((check.final_pose.theta - goal.theta).abs() < 1e-6);
+        }
+    }
+}
+
+/// Found by the hard-part strategies: a thin ellipse (a = 12.1 cm, b = 4.8 mm, turned
+/// 3.94 rad) slid with (−0.564, −0.413, 5.56) at μ = 0.2 rests at a goal the default
+/// planner, from its default guess, declares `GoalUnreachable`. The goal is reachable by
+/// construction. The fix belongs in sliding-dynamics/src (planner robustness).
+#[test]
+#[ignore = "sliding-dynamics/src: GoalUnreachable on a reachable goal of a thin ellipse"]
+fn thin_ellipse_goal_is_planned() {
+    let part = Part::new(
+        Shape::Ellipse {
+            a: 0.1213865217131675,
+            b: 0.0047682343686106425,
+            center: [-0.000550498572171822, -0.003885735858436969],
+            rotation: 3.936862645666814,
+        },
+        ScalarField::Uniform(1.0),
+    )
+    .unwrap();
+    let support = Support::new(0.2, 9.8).unwrap();
+    let sim = SlideSimulator::new(&part, support).unwrap();
+    let v = Twist2::new(-0.5640792897610121, -0.4131062120679567, 5.562411031971602);
+    let goal = sim.simulate(&Pose2::IDENTITY, &v).unwrap().final_pose;
+    let planner = ReleasePlanner::new(&part, support, PlannerSettings::default()).unwrap();
+    let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
+    assert_eq!(plan.status, PlanStatus::Converged, "{plan:?}");
 }

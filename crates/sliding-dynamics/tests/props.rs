@@ -1,0 +1,111 @@
+//! Property tests of the sliding crate's inputs: arbitrary numbers (NaN, infinities, zero,
+//! huge) reach validation through every constructor and entry point and come back as the
+//! right error kind, never a panic; hard parts (slivers, arcs, ellipses, step and slope
+//! densities, 1 mm to 1 m) slide to rest with falling energy. `PROPTEST_CASES` raises the
+//! counts (`cargo xtask proptest`).
+
+use graspless_core_types::strategies::{any_f64, cases, signed_speed};
+use graspless_core_types::{Pose2, Twist2};
+use graspless_geometry::strategies::part;
+use graspless_sliding_dynamics::{
+    thesis, PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, SimulationSettings,
+    SlideSimulator, SlidingError, Support,
+};
+use proptest::prelude::*;
+
+fn finite(xs: &[f64]) -> bool {
+    xs.iter().all(|x| x.is_finite())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
+
+    /// `Support::new`: a non-finite or non-positive μ or g is a quantity error.
+    #[test]
+    fn support_validates(mu in any_f64(), g in any_f64()) {
+        match Support::new(mu, g) {
+            Ok(s) => prop_assert!(s.mu > 0.0 && s.g > 0.0 && finite(&[s.mu, s.g])),
+            Err(e) => {
+                prop_assert!(matches!(e, SlidingError::Quantity(_)), "{:?}", e);
+                prop_assert!(!(finite(&[mu, g]) && mu > 0.0 && g > 0.0), "{} {}", mu, g);
+            }
+        }
+    }
+
+    /// Simulation settings out of their documented ranges are `InvalidSetting`.
+    #[test]
+    fn settings_validate(tol in any_f64(), step in any_f64(), closing in any_f64()) {
+        let s = SimulationSettings { tolerance: tol, fixed_step: Some(step), closing_speed_ratio: closing, ..Default::default() };
+        let ok = |v: f64, hi: f64| v.is_finite() && v > 0.0 && v <= hi;
+        match s.validate() {
+            Ok(_) => prop_assert!(ok(tol, 1e-2) && ok(step, 10.0) && ok(closing, 1e-3)),
+            Err(e) => prop_assert!(matches!(e, SlidingError::InvalidSetting { .. }), "{:?}", e),
+        }
+    }
+
+    /// A non-finite release pose or velocity is a quantity error; a finite one slides to
+    /// rest or is refused as too fast, never a panic.
+    #[test]
+    fn simulate_validates(x in any_f64(), th in any_f64(), vx in any_f64(), w in any_f64()) {
+        let p = thesis::part("triangle").unwrap().unwrap();
+        let sim = SlideSimulator::new(&p, Support::new(thesis::MU, thesis::G).unwrap()).unwrap();
+        match sim.simulate(&Pose2::new(x, 0.0, th), &Twist2::new(vx, 0.1, w)) {
+            Ok(s) => {
+                prop_assert!(finite(&[x, th, vx, w]));
+                prop_assert!(s.final_pose.validate().is_ok() && s.travel_time.is_finite());
+            }
+            Err(e) => {
+                if !finite(&[x, th, vx, w]) {
+                    prop_assert!(matches!(e, SlidingError::Quantity(_)), "{:?}", e);
+                }
+            }
+        }
+    }
+
+    /// A non-finite goal, start or guess is a quantity error; anything else is a plan with
+    /// a status.
+    #[test]
+    fn plan_validates(x in any_f64(), y in any_f64(), th in any_f64(), w in any_f64()) {
+        let p = thesis::part("rectangle").unwrap().unwrap();
+        let planner = ReleasePlanner::new(&p, Support::new(thesis::MU, thesis::G).unwrap(),
+            PlannerSettings { max_iterations: 4, ..Default::default() }).unwrap();
+        let r = PlanRequest { start: Pose2::IDENTITY, goal: Pose2::new(x, y, th), initial_guess: Some(Twist2::new(0.3, 0.1, w)) };
+        match planner.plan(&r) {
+            Ok(plan) => {
+                prop_assert!(finite(&[x, y, th, w]));
+                prop_assert!(plan.residual.iter().all(|r| r.is_finite()) || plan.status != PlanStatus::Converged);
+            }
+            Err(e) => {
+                if !finite(&[x, y, th, w]) {
+                    prop_assert!(matches!(e, SlidingError::Quantity(_)), "{:?}", e);
+                }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(64)))]
+
+    /// Hard parts released at speeds up to 2 m/s and spins up to 50 rad/s (either sign,
+    /// down to a millionth of that) stop in finite time with the kinetic energy falling.
+    #[test]
+    fn hard_parts_slide_to_rest(
+        p in part(),
+        vx in signed_speed(2.0), vy in signed_speed(2.0), w in signed_speed(50.0),
+        mu in 0.05f64..1.0,
+    ) {
+        let sim = SlideSimulator::new(&p, Support::new(mu, 9.8).unwrap()).unwrap();
+        let s = sim.simulate(&Pose2::IDENTITY, &Twist2::new(vx, vy, w)).unwrap();
+        prop_assert!(s.travel_time.is_finite() && s.travel_time >= 0.0);
+        prop_assert_eq!(s.trajectory.last().unwrap().kinetic_energy, 0.0);
+        for pair in s.trajectory.windows(2) {
+            prop_assert!(pair[1].kinetic_energy <= pair[0].kinetic_energy * (1.0 + 1e-12));
+        }
+        // Friction is at most μ m g: the part cannot travel farther than v²/(2μg) would
+        // allow a translation with all the kinetic energy.
+        let e0 = 0.5 * p.mass() * (vx * vx + vy * vy) + 0.5 * p.inertia() * w * w;
+        let travel = s.final_pose.position().norm();
+        prop_assert!(travel <= e0 / (mu * p.mass() * 9.8) * (1.0 + 1e-6) + 1e-12, "{} vs {}", travel, e0);
+    }
+}
