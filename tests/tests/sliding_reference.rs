@@ -3,8 +3,11 @@
 //! re-simulated there, with goals the simulator did not make.
 //!
 //! Agreement required: 0.1 mm and 1 mrad per metre of slide (and per radian of turn), at
-//! least 0.1 mm and 1 mrad — the bar for a 1 m-scale slide. Reached on the thesis's
-//! parts (slides of 0.2–1 m): ≤ 1e-5 m and ≤ 1e-4 rad (printed by the tests, `--nocapture`).
+//! least 0.1 mm and 1 mrad — the bar for a 1 m-scale slide — plus 3e-4 of the
+//! part's radius per radian turned in position. Reached over the 41 fixed comparisons (the
+//! six thesis parts from Table 4.1's velocities and from 1 m-scale releases, an ellipse and
+//! an arc-edged step part, every planner test's plan): ≤ 6.9e-5 m and ≤ 3.8e-4 rad (printed
+//! with `--nocapture`).
 //! `GRASPLESS_HEAVY=1` (`cargo xtask proptest`) re-simulates every method's plans too.
 
 use graspless_core_types::strategies::cases;
