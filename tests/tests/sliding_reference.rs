@@ -230,7 +230,8 @@ fn start_poses_turns_and_branches_reach_the_goal_in_the_reference() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(16), ..ProptestConfig::default() })]
+    // Each case slides the reference (~1 s): `PROPTEST_CASES` is capped at 200 here.
+    #![proptest_config(ProptestConfig { cases: cases(16).min(200), ..ProptestConfig::default() })]
 
     /// The simulator's final pose on random parts (polygons, slivers, ellipses, arcs; step
     /// and slope densities; 1 cm to 30 cm) agrees with the reference.
@@ -253,7 +254,8 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(10), ..ProptestConfig::default() })]
+    // Each case slides the reference twice and plans (~2 s): capped at 100.
+    #![proptest_config(ProptestConfig { cases: cases(10).min(100), ..ProptestConfig::default() })]
 
     /// `random_reachable_goals_are_planned` with goals the simulator did not make: the
     /// reference slides a random release velocity, the planner plans back to where it
