@@ -74,3 +74,4 @@
 //! ```
 
 pub mod stable_push;
+pub mod virtual_fence;

@@ -1,0 +1,237 @@
+//! Push primitives of one virtual edge (§3.2–3.3): the equilibrium and its virtual edge, the
+//! basin (θ₋, θ₊) of non-equilibrium pushes it captures (bounded by the complete-push
+//! conditions (3.11)), the first-contact placement and push direction for a chosen
+//! reorientation, the minimum push distance M_n, and the net motions (3.12)–(3.26).
+//!
+//! The *branch* of an equilibrium is the stretch of two-point contacts around it, found with
+//! geometry's `contact_at` by stepping the contact parameter `t_p` away from the minimum while
+//! the push is complete, the depth keeps rising and the second contact moves continuously.
+//! Its orientations span `[θ_o − θ₊, θ_o − θ₋]`: a part set between the fingers in two-point
+//! contact at orientation `φ` of the branch slides down the depth function to `θ_o`, turning
+//! by `θ_n = θ_o − φ` (CCW when `φ < θ_o`).
+
+use super::plan::{FencePush, PushKind, Turn};
+use graspless_core_types::Pose2;
+use graspless_geometry::contact::contact_at;
+use graspless_geometry::{Equilibrium, FingerSpacing, Part};
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+/// One two-point contact of a branch: the part's pose in the agent frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BranchPoint {
+    /// Contact parameter of finger A₁.
+    pub t_p: f64,
+    /// The part's pose `(x_o, y_o, φ)` in the agent frame (eqs. (3.9)–(3.10)).
+    pub pose: Pose2,
+}
+
+/// Minimum push distance M_n against the reorientation θ_n, on one side of the basin.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MinPushTable {
+    /// `(|θ_n|, M_n)` pairs with increasing |θ_n|, M_n non-decreasing (rad, m).
+    pub points: Vec<(f64, f64)>,
+}
+
+impl MinPushTable {
+    /// M_n(|θ_n|) by linear interpolation (clamped to the table).
+    pub fn eval(&self, abs_theta: f64) -> f64 {
+        interp(&self.points, abs_theta)
+    }
+    /// The largest |θ_n| the table covers.
+    pub fn max_angle(&self) -> f64 {
+        self.points.last().map_or(0.0, |p| p.0)
+    }
+}
+
+fn interp(pts: &[(f64, f64)], x: f64) -> f64 {
+    match pts.len() {
+        0 => f64::NAN,
+        1 => pts[0].1,
+        _ => {
+            let k = pts.partition_point(|p| p.0 < x).clamp(1, pts.len() - 1);
+            let (a, b) = (pts[k - 1], pts[k]);
+            if b.0 == a.0 {
+                return b.1;
+            }
+            let f = ((x - a.0) / (b.0 - a.0)).clamp(0.0, 1.0);
+            a.1 + f * (b.1 - a.1)
+        }
+    }
+}
+
+/// A virtual edge with its push primitives.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VirtualEdge {
+    /// Geometry's equilibrium (contact, virtual edge PQ).
+    pub equilibrium: Equilibrium,
+    /// The equilibrium pose `(x_e, y_e, θ_o)` of the part in the agent frame.
+    pub pose: Pose2,
+    /// Largest CCW reorientation θ₊ of a complete non-equilibrium push (rad, ≥ 0).
+    pub theta_plus: f64,
+    /// Largest CW reorientation θ₋ (rad, ≤ 0).
+    pub theta_minus: f64,
+    /// The branch, sorted by orientation.
+    pub branch: Vec<BranchPoint>,
+    /// M_n for CCW pushes (`θ_n ∈ [0, θ₊ − margin]`).
+    pub min_push_ccw: MinPushTable,
+    /// M_n for CW pushes (`|θ_n| ∈ [0, |θ₋| − margin]`).
+    pub min_push_cw: MinPushTable,
+}
+
+/// Walks the branch of `eq` (see the module doc) with step `h` in `t_p`.
+pub fn branch_of(part: &Part, spacing: &FingerSpacing, eq: &Equilibrium) -> Vec<BranchPoint> {
+    let b = part.boundary();
+    let t0 = eq.contact.t_p;
+    let mut pts = vec![BranchPoint {
+        t_p: t0,
+        pose: eq.contact.pose,
+    }];
+    let h = 1.0 / 8192.0;
+    for sign in [-1.0, 1.0] {
+        let mut prev = eq.contact;
+        let mut k = 1;
+        loop {
+            let t = t0 + sign * h * k as f64;
+            let Some(c) = contact_at(b, t, spacing) else {
+                break;
+            };
+            let dtq = (c.t_q - prev.t_q + 0.5).rem_euclid(1.0) - 0.5;
+            let dphi = graspless_core_types::angle::wrap_pi(c.pose.theta - prev.pose.theta);
+            if !c.complete || c.depth < prev.depth - 1e-15 || dtq.abs() > 0.05 || dphi.abs() > 0.1 {
+                break;
+            }
+            pts.push(BranchPoint {
+                t_p: t,
+                pose: c.pose,
+            });
+            prev = c;
+            k += 1;
+            if k > 8192 {
+                break;
+            }
+        }
+    }
+    // Unwrap orientations around θ_o and sort.
+    let th0 = eq.contact.pose.theta;
+    for p in &mut pts {
+        p.pose.theta = th0 + graspless_core_types::angle::wrap_pi(p.pose.theta - th0);
+    }
+    pts.sort_by(|a, b| a.pose.theta.total_cmp(&b.pose.theta));
+    pts.dedup_by(|a, b| (a.pose.theta - b.pose.theta).abs() < 1e-15);
+    pts
+}
+
+impl VirtualEdge {
+    /// The equilibrium orientation θ_o in the agent frame.
+    pub fn theta_o(&self) -> f64 {
+        self.pose.theta
+    }
+
+    /// The usable range of θ_n: `[θ₋ + margin, θ₊ − margin]` as covered by the M_n tables.
+    pub fn usable(&self) -> (f64, f64) {
+        (-self.min_push_cw.max_angle(), self.min_push_ccw.max_angle())
+    }
+
+    /// The part's pose in the agent frame in two-point contact at orientation `phi` on the
+    /// branch (linear interpolation of the branch samples, `phi` clamped to the branch).
+    pub fn contact_pose(&self, phi: f64) -> Pose2 {
+        let b = &self.branch;
+        let k = b
+            .partition_point(|p| p.pose.theta < phi)
+            .clamp(1, b.len().max(2) - 1);
+        if b.len() < 2 {
+            return self.pose;
+        }
+        let (p, q) = (b[k - 1].pose, b[k].pose);
+        let f = if q.theta > p.theta {
+            ((phi - p.theta) / (q.theta - p.theta)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        Pose2::new(
+            p.x + f * (q.x - p.x),
+            p.y + f * (q.y - p.y),
+            p.theta + f * (q.theta - p.theta),
+        )
+    }
+
+    /// M_n(θ_n) (m), from the table of its side.
+    pub fn min_push(&self, theta_n: f64) -> f64 {
+        if theta_n >= 0.0 {
+            self.min_push_ccw.eval(theta_n)
+        } else {
+            self.min_push_cw.eval(-theta_n)
+        }
+    }
+
+    /// The part's pose in the agent frame at the start of a non-equilibrium push of
+    /// reorientation `theta_n`: two-point contact at `θ_o − θ_n`, moved `clearance` ahead
+    /// of the fingers (+Y). `theta_n = 0` is the equilibrium push's start.
+    pub fn start_pose(&self, theta_n: f64, clearance: f64) -> Pose2 {
+        let c = if theta_n == 0.0 {
+            self.pose
+        } else {
+            self.contact_pose(self.theta_o() - theta_n)
+        };
+        Pose2::new(c.x, c.y + clearance, c.theta)
+    }
+
+    /// First-contact point of finger A₁ on the part (body frame) for `theta_n`
+    /// (`(x_p1, y_p1)` of eq. (3.18)), and the push direction in the part's body frame.
+    pub fn first_contact(&self, theta_n: f64) -> (Vector2<f64>, Vector2<f64>) {
+        let s = self.start_pose(theta_n, 0.0);
+        let p1 = s.inverse_transform_point(Vector2::zeros());
+        let dir = s.inverse_rotate(Vector2::new(0.0, 1.0));
+        (p1, dir)
+    }
+
+    /// The net motion of a non-equilibrium push (`theta_n ≠ 0`, eqs. (3.17)–(3.26)) or an
+    /// equilibrium push of `m_e` (eqs. (3.12)–(3.15)) of a part at `pose` (world): the push
+    /// with its agent frame, distance and the part's pose after it.
+    ///
+    /// `travel` is the finger travel beyond the clearance: `factor · M_n(θ_n)` for a
+    /// non-equilibrium push, `m_e` for an equilibrium one.
+    pub fn push_from(&self, pose: &Pose2, theta_n: f64, travel: f64, clearance: f64) -> FencePush {
+        let start = self.start_pose(theta_n, clearance);
+        // Agent frame: pose = A ∘ start  ⇒  A = pose ∘ start⁻¹; θ_a = θ − θ_o + θ_n (3.17).
+        let agent = pose.compose(&start.inverse());
+        let distance = clearance + travel;
+        let end_local = Pose2::new(self.pose.x, self.pose.y + distance, self.pose.theta);
+        let mut after = agent.compose(&end_local);
+        // Keep θ unwrapped: the part turns by exactly θ_n.
+        after.theta = pose.theta + theta_n;
+        FencePush {
+            kind: if theta_n == 0.0 {
+                PushKind::Equilibrium
+            } else {
+                PushKind::NonEquilibrium
+            },
+            direction: if theta_n > 0.0 {
+                Turn::Ccw
+            } else if theta_n < 0.0 {
+                Turn::Cw
+            } else {
+                Turn::None
+            },
+            distance,
+            reorientation: theta_n,
+            agent_pose: agent,
+            part_pose_after: after,
+        }
+    }
+
+    /// The position change of a non-equilibrium push in the agent frame,
+    /// `(Δx_o, Δy_o + M)` of eq. (3.25) with `M` the travel including the clearance.
+    pub fn local_displacement(&self, theta_n: f64, travel: f64, clearance: f64) -> Vector2<f64> {
+        let s = self.start_pose(theta_n, clearance);
+        Vector2::new(self.pose.x - s.x, self.pose.y + clearance + travel - s.y)
+    }
+}
+
+/// The unit direction of an equilibrium push of a part at world orientation `theta`, eq.
+/// (3.16) with θ_a = θ − θ_o (3.13).
+pub fn equilibrium_direction(theta: f64, theta_o: f64) -> Vector2<f64> {
+    let a = theta - theta_o;
+    Vector2::new(-a.sin(), a.cos())
+}

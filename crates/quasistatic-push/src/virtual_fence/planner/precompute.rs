@@ -1,0 +1,196 @@
+//! Per-part precomputation: the spacing (given or the library's choice), the equilibria, the
+//! basins and the minimum push distances M_n by the referee (ERRATA 8).
+
+use crate::virtual_fence::model::{branch_of, MinPushTable, VirtualEdge};
+use crate::virtual_fence::{FenceError, FenceReferee, FenceSettings};
+use graspless_core_types::Pose2;
+use graspless_geometry::contact::equilibria;
+use graspless_geometry::{Equilibrium, FingerSpacing, Part};
+use nalgebra::Vector2;
+
+/// The part's smallest width over 360 directions (m): `h(d) + h(−d)` of its support function.
+pub fn min_width(part: &Part) -> f64 {
+    let b = part.boundary();
+    (0..180)
+        .map(|k| {
+            let a = std::f64::consts::PI * k as f64 / 180.0;
+            let d = Vector2::new(a.cos(), a.sin());
+            b.support(d).1.dot(&d) - b.support(-d).1.dot(&d)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The basin-only edge (no M_n yet): equilibrium, branch, θ₊, θ₋.
+fn basin_edge(part: &Part, spacing: &FingerSpacing, eq: &Equilibrium) -> VirtualEdge {
+    let branch = branch_of(part, spacing, eq);
+    let th = eq.contact.pose.theta;
+    let lo = branch.first().map_or(th, |p| p.pose.theta);
+    let hi = branch.last().map_or(th, |p| p.pose.theta);
+    VirtualEdge {
+        equilibrium: *eq,
+        pose: eq.contact.pose,
+        theta_plus: (th - lo).max(0.0),
+        theta_minus: (th - hi).min(0.0),
+        branch,
+        min_push_ccw: MinPushTable { points: Vec::new() },
+        min_push_cw: MinPushTable { points: Vec::new() },
+    }
+}
+
+/// Every equilibrium of the part at the spacing with its basin (M_n tables empty), sorted
+/// best first: largest `min(θ₊, −θ₋)`, then largest `θ₊ − θ₋`.
+pub fn basins(part: &Part, spacing: &FingerSpacing) -> Vec<VirtualEdge> {
+    let mut edges: Vec<VirtualEdge> = equilibria(part, spacing)
+        .iter()
+        .map(|e| basin_edge(part, spacing, e))
+        .collect();
+    let key = |e: &VirtualEdge| {
+        (
+            e.theta_plus.min(-e.theta_minus),
+            e.theta_plus - e.theta_minus,
+        )
+    };
+    edges.sort_by(|a, b| {
+        let (ka, kb) = (key(a), key(b));
+        kb.0.total_cmp(&ka.0).then(kb.1.total_cmp(&ka.1))
+    });
+    edges
+}
+
+/// The library's spacing when none is given: `y_a2 = 0` and `x_a2 = k · w_min` for
+/// `k ∈ {0.30, 0.35, …, 0.95}` (`w_min` the part's smallest width), choosing the spacing
+/// whose best equilibrium has the largest `min(θ₊, −θ₋)` (fewest non-equilibrium pushes in
+/// either direction), ties by the larger basin.
+pub fn choose_spacing(part: &Part) -> Result<FingerSpacing, FenceError> {
+    let w = min_width(part);
+    let mut best: Option<(f64, f64, FingerSpacing)> = None;
+    for k in 0..14 {
+        let s = FingerSpacing::new((0.30 + 0.05 * k as f64) * w, 0.0)?;
+        if let Some(e) = basins(part, &s).first() {
+            let key = (
+                e.theta_plus.min(-e.theta_minus),
+                e.theta_plus - e.theta_minus,
+            );
+            if best.is_none_or(|b| key.0 > b.0 + 1e-9 || (key.0 > b.0 - 1e-9 && key.1 > b.1)) {
+                best = Some((key.0, key.1, s));
+            }
+        }
+    }
+    best.map(|b| b.2).ok_or(FenceError::NoEquilibrium {
+        x_a2: 0.3 * w,
+        y_a2: 0.0,
+    })
+}
+
+/// Fills the M_n tables of `edge` with the referee: one push per side from the edge of the
+/// usable basin (`basin_margin` inside it) to within `settle_tolerance` of θ_o; M_n(θ_n) for
+/// every smaller reorientation is read off the same trajectory (the two-contact motion is
+/// autonomous in the orientation). If that push is not complete or settles elsewhere, the
+/// margin is doubled (up to five times) and the usable basin shrinks accordingly.
+pub fn fill_min_push(
+    edge: &mut VirtualEdge,
+    referee: &FenceReferee,
+    spacing: &FingerSpacing,
+    settings: &FenceSettings,
+) -> Result<(), FenceError> {
+    let th_o = edge.theta_o();
+    for side in [1.0, -1.0] {
+        let full = if side > 0.0 {
+            edge.theta_plus
+        } else {
+            -edge.theta_minus
+        };
+        let mut margin = settings.basin_margin.max(1e-3);
+        let mut table = None;
+        for _ in 0..6 {
+            let amax = full - margin;
+            if amax <= 1e-3 {
+                break;
+            }
+            if let Some(t) = side_table(edge, referee, spacing, settings, side * amax, th_o)? {
+                table = Some(t);
+                break;
+            }
+            margin *= 2.0;
+        }
+        let t = table.unwrap_or(MinPushTable { points: Vec::new() });
+        if side > 0.0 {
+            edge.min_push_ccw = t;
+        } else {
+            edge.min_push_cw = t;
+        }
+    }
+    Ok(())
+}
+
+/// One side's table from a referee push of reorientation `theta_n`, or `None` if that push
+/// does not settle at θ_o.
+fn side_table(
+    edge: &VirtualEdge,
+    referee: &FenceReferee,
+    spacing: &FingerSpacing,
+    settings: &FenceSettings,
+    theta_n: f64,
+    th_o: f64,
+) -> Result<Option<MinPushTable>, FenceError> {
+    let c = settings.approach_clearance;
+    let tol = settings.settle_tolerance;
+    let start_local = edge.start_pose(theta_n, c);
+    // The agent frame is the world frame here: the part starts at `start_local`.
+    let scale = referee.part().radius();
+    let mut travel = 8.0 * scale;
+    for _ in 0..5 {
+        let run = referee.push(start_local, &Pose2::IDENTITY, spacing, c + travel)?;
+        let settled = run
+            .samples
+            .iter()
+            .position(|s| (s.pose.theta - th_o).abs() <= tol && s.touching[0] && s.touching[1]);
+        let Some(end) = settled else {
+            if run.both_touching_at_end && (run.final_pose.theta - th_o).abs() > 10.0 * tol {
+                // It settled but not at the equilibrium.
+                let still = run.settled_at.is_some();
+                if still {
+                    return Ok(None);
+                }
+            }
+            if !run.both_touching_at_end {
+                return Ok(None);
+            }
+            travel *= 2.0;
+            continue;
+        };
+        if run.events.iter().any(|e| !e.made) {
+            return Ok(None);
+        }
+        let s_end = run.samples[end].travel;
+        // Orientation along the trajectory must move monotonically towards θ_o.
+        let pts: Vec<(f64, f64)> = run.samples[..=end]
+            .iter()
+            .filter(|s| s.touching[0] && s.touching[1])
+            .map(|s| ((th_o - s.pose.theta).abs(), s_end - s.travel))
+            .collect();
+        if pts.len() < 2 {
+            return Ok(None);
+        }
+        let mut table: Vec<(f64, f64)> = Vec::new();
+        let n = 48;
+        let amax = theta_n.abs();
+        for k in 0..=n {
+            let a = amax * k as f64 / n as f64;
+            // Travel from orientation offset a to the settle point: the first sample at or
+            // below offset a (samples go from large offset to small).
+            let m = pts.iter().find(|p| p.0 <= a + 1e-15).map_or(0.0, |p| p.1);
+            table.push((a, m));
+        }
+        // Monotone envelope.
+        let mut run_max: f64 = 0.0;
+        for p in &mut table {
+            run_max = run_max.max(p.1);
+            p.1 = run_max;
+        }
+        return Ok(Some(MinPushTable { points: table }));
+    }
+    Err(FenceError::MinimumPush {
+        reason: "the push from the basin edge did not settle at the equilibrium",
+    })
+}

@@ -1,0 +1,219 @@
+//! Settings of the referee and the planner, with documented defaults (`Default` +
+//! `validate`).
+
+use super::FenceError;
+use graspless_geometry::FingerSpacing;
+use serde::{Deserialize, Serialize};
+
+/// Settings of the quasi-static referee ([`super::FenceReferee`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RefereeSettings {
+    /// Coulomb friction between fingers and part, μ_f ≥ 0 (default 0: the thesis's
+    /// frictionless fingers, assumption 4 of §3.1.1).
+    pub finger_friction: f64,
+    /// Finger radius (m, ≥ 0; default 0, the thesis's point fingers). A point finger is
+    /// modelled as a disk of radius [`RefereeSettings::POINT_RADIUS`] so that its contact
+    /// normal is defined at the part's corners.
+    pub finger_radius: f64,
+    /// Largest finger travel per integration step (m, > 0; default 2.5e-3).
+    pub max_step: f64,
+    /// Largest part turn per integration step (rad, > 0; default 5e-3).
+    pub max_turn_step: f64,
+    /// A finger touches the part when its gap is below this (m, > 0; default 1e-9).
+    pub contact_tolerance: f64,
+    /// Newton stops when the quasi-static residual (force balance relative to the support's
+    /// friction limit μ N, velocity constraints relative to the finger speed) is below this
+    /// (> 0; default 1e-10).
+    pub newton_tolerance: f64,
+    /// Newton iteration budget per solve (default 40).
+    pub max_newton_iterations: usize,
+    /// Integration step budget per push (default 200 000).
+    pub max_steps: usize,
+    /// Spin below which a part touched by both fingers counts as translating with them
+    /// (rad per metre of finger travel, > 0; default 1e-5); the rest of the push is then
+    /// one rigid translation.
+    pub settled_spin: f64,
+}
+
+impl RefereeSettings {
+    /// The radius (m) a point finger is given internally.
+    pub const POINT_RADIUS: f64 = 1e-7;
+
+    /// Checks every field against its documented range.
+    pub fn validate(&self) -> Result<Self, FenceError> {
+        let nonneg = |name, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(FenceError::setting(
+                    name,
+                    format!("must be finite and ≥ 0, got {v}"),
+                ))
+            }
+        };
+        let pos = |name, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(FenceError::setting(
+                    name,
+                    format!("must be finite and > 0, got {v}"),
+                ))
+            }
+        };
+        nonneg("finger_friction", self.finger_friction)?;
+        nonneg("finger_radius", self.finger_radius)?;
+        pos("max_step", self.max_step)?;
+        pos("max_turn_step", self.max_turn_step)?;
+        pos("contact_tolerance", self.contact_tolerance)?;
+        pos("newton_tolerance", self.newton_tolerance)?;
+        pos("settled_spin", self.settled_spin)?;
+        if self.max_newton_iterations == 0 || self.max_steps == 0 {
+            return Err(FenceError::setting(
+                "max_newton_iterations / max_steps",
+                "must be at least 1",
+            ));
+        }
+        Ok(*self)
+    }
+
+    /// The radius used for contact geometry (m).
+    pub fn effective_radius(&self) -> f64 {
+        self.finger_radius.max(Self::POINT_RADIUS)
+    }
+}
+
+impl Default for RefereeSettings {
+    fn default() -> Self {
+        Self {
+            finger_friction: 0.0,
+            finger_radius: 0.0,
+            max_step: 2.5e-3,
+            max_turn_step: 5e-3,
+            contact_tolerance: 1e-9,
+            newton_tolerance: 1e-10,
+            max_newton_iterations: 40,
+            max_steps: 200_000,
+            settled_spin: 1e-5,
+        }
+    }
+}
+
+/// Settings of the planner ([`super::FencePlanner`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FenceSettings {
+    /// Finger spacing `(x_a2, y_a2)`; `None` (default) lets the library choose it
+    /// ([`super::choose_spacing`]).
+    pub spacing: Option<FingerSpacing>,
+    /// The referee used to compute the minimum push distances M_n (ERRATA 8).
+    pub referee: RefereeSettings,
+    /// Gap (m, ≥ 0) between the fingers and the part when the fingers are set up for a
+    /// push; it is part of every push distance (default 1e-3).
+    pub approach_clearance: f64,
+    /// Reorientations of non-equilibrium pushes are kept this far (rad, ≥ 0) inside the
+    /// basin (θ₋, θ₊) (default 0.02 ≈ 1.1°).
+    pub basin_margin: f64,
+    /// A non-equilibrium push has arrived when the part is within this of its equilibrium
+    /// orientation (rad, > 0; default 1e-4); M_n is the travel to get there.
+    pub settle_tolerance: f64,
+    /// Factor (≥ 1) applied to the referee's M_n for a push distance (default 1.1).
+    pub min_push_factor: f64,
+    /// Cost of setting up one push, in metres of push distance (≥ 0; default 0.05). The
+    /// plan cost is the total push distance plus this per push.
+    pub setup_cost: f64,
+    /// Bounds of the sequence search ([`SearchSettings`]).
+    pub search: SearchSettings,
+}
+
+impl FenceSettings {
+    /// Checks every field against its documented range.
+    pub fn validate(&self) -> Result<Self, FenceError> {
+        let check = |name, v: f64, lo: f64, strict: bool| {
+            let ok = v.is_finite() && if strict { v > lo } else { v >= lo };
+            if ok {
+                Ok(())
+            } else {
+                Err(FenceError::setting(
+                    name,
+                    format!(
+                        "must be finite and {} {lo}, got {v}",
+                        if strict { ">" } else { "≥" }
+                    ),
+                ))
+            }
+        };
+        self.referee.validate()?;
+        check("approach_clearance", self.approach_clearance, 0.0, false)?;
+        check("basin_margin", self.basin_margin, 0.0, false)?;
+        check("settle_tolerance", self.settle_tolerance, 0.0, true)?;
+        check("min_push_factor", self.min_push_factor, 1.0, false)?;
+        check("setup_cost", self.setup_cost, 0.0, false)?;
+        if let Some(s) = self.spacing {
+            FingerSpacing::new(s.x_a2, s.y_a2)?;
+        }
+        self.search.validate()?;
+        Ok(*self)
+    }
+}
+
+impl Default for FenceSettings {
+    fn default() -> Self {
+        Self {
+            spacing: None,
+            referee: RefereeSettings::default(),
+            approach_clearance: 1e-3,
+            basin_margin: 0.02,
+            settle_tolerance: 1e-4,
+            min_push_factor: 1.1,
+            setup_cost: 0.05,
+            search: SearchSettings::default(),
+        }
+    }
+}
+
+/// Bounds of the planner's search over push sequences (the plan is optimal for the cost
+/// within them; see [`super::planner`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SearchSettings {
+    /// Non-equilibrium pushes beyond the fewest a direction needs (default 2).
+    pub extra_pushes: usize,
+    /// Most opposite-direction (reversal) pushes before the main sequence (default 2).
+    pub max_reversals: usize,
+    /// Reorientation grid per push over the usable basin (default 12 values per side).
+    pub angle_grid: usize,
+    /// Coordinate-descent sweeps refining the angles of the best sequences (default 3).
+    pub refine_sweeps: usize,
+}
+
+impl SearchSettings {
+    /// Checks the bounds.
+    pub fn validate(&self) -> Result<Self, FenceError> {
+        if self.angle_grid < 2 {
+            return Err(FenceError::setting(
+                "search.angle_grid",
+                "must be at least 2",
+            ));
+        }
+        if self.extra_pushes > 6 || self.max_reversals > 4 {
+            return Err(FenceError::setting(
+                "search",
+                "extra_pushes ≤ 6 and max_reversals ≤ 4 keep the search bounded",
+            ));
+        }
+        Ok(*self)
+    }
+}
+
+impl Default for SearchSettings {
+    fn default() -> Self {
+        Self {
+            extra_pushes: 2,
+            max_reversals: 2,
+            angle_grid: 12,
+            refine_sweeps: 3,
+        }
+    }
+}
