@@ -165,22 +165,81 @@ impl VirtualEdge {
         }
     }
 
+    /// The part's pose in the agent frame in two-point contact at orientation `phi`, exact:
+    /// bisection on `t_p` between the branch samples around `phi` with geometry's
+    /// `contact_at` (the orientation is monotone between adjacent samples).
+    pub fn contact_pose_exact(&self, part: &Part, spacing: &FingerSpacing, phi: f64) -> Pose2 {
+        let b = &self.branch;
+        if b.len() < 2 {
+            return self.pose;
+        }
+        let k = b
+            .partition_point(|p| p.pose.theta < phi)
+            .clamp(1, b.len() - 1);
+        let (lo, hi) = (b[k - 1], b[k]);
+        if phi <= lo.pose.theta {
+            return lo.pose;
+        }
+        if phi >= hi.pose.theta {
+            return hi.pose;
+        }
+        let th0 = self.pose.theta;
+        let orient = |t: f64| {
+            contact_at(part.boundary(), t, spacing).map(|c| {
+                (
+                    th0 + graspless_core_types::angle::wrap_pi(c.pose.theta - th0),
+                    c.pose,
+                )
+            })
+        };
+        let (mut ta, mut tb) = (lo.t_p, hi.t_p);
+        let mut best = lo.pose;
+        for _ in 0..60 {
+            let tm = 0.5 * (ta + tb);
+            let Some((th, pose)) = orient(tm) else { break };
+            best = Pose2::new(pose.x, pose.y, th);
+            if th < phi {
+                ta = tm;
+            } else {
+                tb = tm;
+            }
+            if (th - phi).abs() < 1e-14 {
+                break;
+            }
+        }
+        best
+    }
+
     /// The part's pose in the agent frame at the start of a non-equilibrium push of
-    /// reorientation `theta_n`: two-point contact at `θ_o − θ_n`, moved `clearance` ahead
-    /// of the fingers (+Y). `theta_n = 0` is the equilibrium push's start.
-    pub fn start_pose(&self, theta_n: f64, clearance: f64) -> Pose2 {
+    /// reorientation `theta_n`: two-point contact at `θ_o − θ_n` (interpolated between branch
+    /// samples, or exact with `exact = Some((part, spacing))`), moved `clearance` ahead of the
+    /// fingers (+Y). `theta_n = 0` is the equilibrium push's start.
+    pub fn start_pose(
+        &self,
+        theta_n: f64,
+        clearance: f64,
+        exact: Option<(&Part, &FingerSpacing)>,
+    ) -> Pose2 {
+        let phi = self.theta_o() - theta_n;
         let c = if theta_n == 0.0 {
             self.pose
+        } else if let Some((part, sp)) = exact {
+            self.contact_pose_exact(part, sp, phi)
         } else {
-            self.contact_pose(self.theta_o() - theta_n)
+            self.contact_pose(phi)
         };
         Pose2::new(c.x, c.y + clearance, c.theta)
     }
 
     /// First-contact point of finger A₁ on the part (body frame) for `theta_n`
     /// (`(x_p1, y_p1)` of eq. (3.18)), and the push direction in the part's body frame.
-    pub fn first_contact(&self, theta_n: f64) -> (Vector2<f64>, Vector2<f64>) {
-        let s = self.start_pose(theta_n, 0.0);
+    pub fn first_contact(
+        &self,
+        part: &Part,
+        spacing: &FingerSpacing,
+        theta_n: f64,
+    ) -> (Vector2<f64>, Vector2<f64>) {
+        let s = self.start_pose(theta_n, 0.0, Some((part, spacing)));
         let p1 = s.inverse_transform_point(Vector2::zeros());
         let dir = s.inverse_rotate(Vector2::new(0.0, 1.0));
         (p1, dir)
@@ -192,8 +251,15 @@ impl VirtualEdge {
     ///
     /// `travel` is the finger travel beyond the clearance: `factor · M_n(θ_n)` for a
     /// non-equilibrium push, `m_e` for an equilibrium one.
-    pub fn push_from(&self, pose: &Pose2, theta_n: f64, travel: f64, clearance: f64) -> FencePush {
-        let start = self.start_pose(theta_n, clearance);
+    pub fn push_from(
+        &self,
+        pose: &Pose2,
+        theta_n: f64,
+        travel: f64,
+        clearance: f64,
+        exact: Option<(&Part, &FingerSpacing)>,
+    ) -> FencePush {
+        let start = self.start_pose(theta_n, clearance, exact);
         // Agent frame: pose = A ∘ start  ⇒  A = pose ∘ start⁻¹; θ_a = θ − θ_o + θ_n (3.17).
         let agent = pose.compose(&start.inverse());
         let distance = clearance + travel;
@@ -223,8 +289,14 @@ impl VirtualEdge {
 
     /// The position change of a non-equilibrium push in the agent frame,
     /// `(Δx_o, Δy_o + M)` of eq. (3.25) with `M` the travel including the clearance.
-    pub fn local_displacement(&self, theta_n: f64, travel: f64, clearance: f64) -> Vector2<f64> {
-        let s = self.start_pose(theta_n, clearance);
+    pub fn local_displacement(
+        &self,
+        theta_n: f64,
+        travel: f64,
+        clearance: f64,
+        exact: Option<(&Part, &FingerSpacing)>,
+    ) -> Vector2<f64> {
+        let s = self.start_pose(theta_n, clearance, exact);
         Vector2::new(self.pose.x - s.x, self.pose.y + clearance + travel - s.y)
     }
 }

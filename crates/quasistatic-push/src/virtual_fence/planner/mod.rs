@@ -137,6 +137,18 @@ impl FencePlanner {
 
     /// Evaluates a list of reorientations: Theorem 3.4's equilibrium pushes and the cost.
     fn evaluate(&self, start: &Pose2, goal: &Pose2, angles: &[f64]) -> Option<Evaluated> {
+        self.evaluate_with(start, goal, angles, false)
+    }
+
+    /// [`Self::evaluate`] with interpolated (fast) or exact start placements.
+    fn evaluate_with(
+        &self,
+        start: &Pose2,
+        goal: &Pose2,
+        angles: &[f64],
+        exact: bool,
+    ) -> Option<Evaluated> {
+        let ex = exact.then_some((&self.part, &self.spacing));
         let e = self.edge();
         let th_o = e.theta_o();
         let c = self.settings.approach_clearance;
@@ -148,7 +160,7 @@ impl FencePlanner {
         for &a in angles {
             dirs.push(equilibrium_direction(th, th_o));
             let travel = self.travel(a);
-            let d = e.local_displacement(a, travel, c);
+            let d = e.local_displacement(a, travel, c, ex);
             let tha = th - th_o + a; // (3.17)
             let (s, co) = tha.sin_cos();
             pos += Vector2::new(co * d.x - s * d.y, s * d.x + co * d.y); // (3.25)
@@ -266,7 +278,15 @@ impl FencePlanner {
         let mut dirs = Vec::new();
         for &a in angles {
             dirs.push(equilibrium_direction(pose.theta, th_o));
-            pose = e.push_from(&pose, a, self.travel(a), c).part_pose_after;
+            pose = e
+                .push_from(
+                    &pose,
+                    a,
+                    self.travel(a),
+                    c,
+                    Some((&self.part, &self.spacing)),
+                )
+                .part_pose_after;
         }
         dirs.push(equilibrium_direction(pose.theta, th_o));
         (dirs, pose.position())
@@ -275,6 +295,10 @@ impl FencePlanner {
     fn build(&self, start: Pose2, goal: Pose2, ev: Option<Evaluated>) -> FencePlan {
         let e = self.edge();
         let c = self.settings.approach_clearance;
+        // The search used interpolated placements: redo the equilibrium pushes with the exact
+        // ones (same reorientations).
+        let ev = ev.and_then(|ev| self.evaluate_with(&start, &goal, &ev.angles, true));
+        let ex = Some((&self.part, &self.spacing));
         let Some(ev) = ev else {
             return FencePlan {
                 status: FenceStatus::Infeasible,
@@ -294,13 +318,13 @@ impl FencePlanner {
         for slot in 0..=ev.angles.len() {
             for &(k, m) in &ev.eq {
                 if k == slot {
-                    let p = e.push_from(&pose, 0.0, m, c);
+                    let p = e.push_from(&pose, 0.0, m, c, ex);
                     pose = p.part_pose_after;
                     pushes.push(p);
                 }
             }
             if let Some(&a) = ev.angles.get(slot) {
-                let p = e.push_from(&pose, a, self.travel(a), c);
+                let p = e.push_from(&pose, a, self.travel(a), c, ex);
                 pose = p.part_pose_after;
                 pushes.push(p);
             }

@@ -135,7 +135,7 @@ fn side_table(
 ) -> Result<Option<MinPushTable>, FenceError> {
     let c = settings.approach_clearance;
     let tol = settings.settle_tolerance;
-    let start_local = edge.start_pose(theta_n, c);
+    let start_local = edge.start_pose(theta_n, c, Some((referee.part(), spacing)));
     // The agent frame is the world frame here: the part starts at `start_local`.
     let scale = referee.part().radius();
     let mut travel = 8.0 * scale;
