@@ -43,6 +43,15 @@ pub fn basins(part: &Part, spacing: &FingerSpacing) -> Vec<VirtualEdge> {
     let mut edges: Vec<VirtualEdge> = equilibria(part, spacing)
         .iter()
         .map(|e| basin_edge(part, spacing, e))
+        // A flat depth function (a disk) has no orienting minimum.
+        .filter(|e| {
+            let rise = e
+                .branch
+                .iter()
+                .map(|b| b.pose.y - e.pose.y)
+                .fold(0.0, f64::max);
+            rise > 1e-9 * part.radius()
+        })
         .collect();
     let key = |e: &VirtualEdge| {
         (
