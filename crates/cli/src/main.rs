@@ -28,6 +28,8 @@ enum Command {
     SupportLoad(commands::part::SupportLoadArgs),
     /// Time-optimal two-mode (R/P) stable-push plan (thesis ch. 2).
     StablePush(commands::stable_push::Args),
+    /// Two-finger virtual-fence push plan, replayed in the quasi-static referee (thesis ch. 3).
+    FencePush(commands::fence_push::Args),
     /// Simulate a free slide from a release velocity (thesis ch. 4).
     SimulateSlide(commands::slide::SimulateArgs),
     /// Plan the release velocity that slides a part to a goal pose (thesis ch. 4).
@@ -39,6 +41,7 @@ fn run(cli: &Cli) -> Result<serde_json::Value, CliError> {
         Command::Part(a) => commands::part::run_part(a),
         Command::SupportLoad(a) => commands::part::run_support_load(a),
         Command::StablePush(a) => commands::stable_push::run(a),
+        Command::FencePush(a) => commands::fence_push::run(a),
         Command::SimulateSlide(a) => commands::slide::run_simulate(a),
         Command::Slide(a) => commands::slide::run_slide(a),
     }

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod fence_push;
 pub mod part;
 pub mod slide;
 pub mod stable_push;

@@ -1,0 +1,170 @@
+//! `graspless fence-push`: a virtual-fence two-finger push plan (thesis ch. 3), replayed in
+//! the quasi-static referee.
+
+use crate::args::{load_part, parse_number, parse_pose, parse_pose_or_identity, parse_vec};
+use crate::error::CliError;
+use graspless_core_types::angle::wrap_pi;
+use graspless_geometry::{FingerSpacing, SupportModel};
+use graspless_quasistatic_push::virtual_fence::{
+    FencePlanner, FenceSettings, FenceStatus, RefereeSettings,
+};
+use serde_json::json;
+
+/// Arguments of `graspless fence-push`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Part file (JSON).
+    #[arg(long)]
+    pub part: String,
+    /// Goal pose X,Y,TH (m, m, rad).
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal: String,
+    /// Start pose X,Y,TH (default 0,0,0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: Option<String>,
+    /// Finger spacing XA2,YA2 (m); default: the library's choice.
+    #[arg(long, allow_hyphen_values = true)]
+    pub spacing: Option<String>,
+    /// Support friction μ (overrides the part's `friction`; default 0.5 — the quasi-static
+    /// motion does not depend on it).
+    #[arg(long, allow_hyphen_values = true)]
+    pub mu: Option<String>,
+    /// Finger friction μ_f (default 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub finger_friction: Option<String>,
+    /// Finger radius (m, default 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub finger_radius: Option<String>,
+}
+
+fn method(e: impl std::fmt::Display) -> CliError {
+    CliError::Method(e.to_string())
+}
+
+/// Runs the command: `status`, `spacing`, `sequence`, `pushes` (each `{kind, direction,
+/// distance, reorientation, agent_pose, part_pose_after}`), `total_push_distance`, `cost`,
+/// `planned_final_pose`, `final_pose` (the referee's), `goal_error`, `equilibrium`,
+/// `min_push_source`. A plan whose referee run misses the goal by more than 1 mm or
+/// 0.01 rad, or an infeasible plan, exits 1 with the answer printed.
+pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
+    let part = load_part(&args.part)?;
+    let goal = parse_pose("--goal", &args.goal)?;
+    let start = parse_pose_or_identity("--start", args.start.as_deref())?;
+    let spacing = match &args.spacing {
+        Some(s) => {
+            let [x, y] = parse_vec::<2>("--spacing", s)?;
+            Some(FingerSpacing::new(x, y)?)
+        }
+        None => None,
+    };
+    let mu = match &args.mu {
+        Some(s) => parse_number("--mu", s)?,
+        None => part.friction().unwrap_or(0.5),
+    };
+    let number = |what: &str, s: &Option<String>| -> Result<f64, CliError> {
+        s.as_deref().map_or(Ok(0.0), |s| parse_number(what, s))
+    };
+    let settings = FenceSettings {
+        spacing,
+        referee: RefereeSettings {
+            finger_friction: number("--finger-friction", &args.finger_friction)?,
+            finger_radius: number("--finger-radius", &args.finger_radius)?,
+            ..RefereeSettings::default()
+        },
+        ..FenceSettings::default()
+    };
+    let support = SupportModel::new(mu, 9.8)?;
+    let planner = FencePlanner::new(part, support, settings).map_err(method)?;
+    let plan = planner.plan(start, goal).map_err(method)?;
+    let run = planner
+        .referee()
+        .execute(start, &plan.spacing, &plan.pushes)
+        .map_err(method)?;
+    let f = run.final_pose;
+    let position_error = (f.position() - goal.position()).norm();
+    let orientation_error = wrap_pi(f.theta - goal.theta).abs();
+    let e = planner.edge();
+    let out = json!({
+        "status": plan.status,
+        "spacing": plan.spacing,
+        "sequence": plan.sequence,
+        "pushes": plan.pushes,
+        "total_push_distance": plan.total_push_distance,
+        "cost": plan.cost,
+        "planned_final_pose": plan.planned_final_pose,
+        "final_pose": f,
+        "goal_error": {"position": position_error, "orientation": orientation_error},
+        "equilibrium": {
+            "theta_o": e.theta_o(), "x_e": e.pose.x, "y_e": e.pose.y,
+            "theta_plus": e.theta_plus, "theta_minus": e.theta_minus,
+            "usable": e.usable(),
+        },
+        "min_push_source": plan.min_push_source,
+        "all_pushes_complete": run.pushes.iter().all(|p| p.complete),
+    });
+    if plan.status == FenceStatus::Infeasible {
+        return Err(CliError::NotReached {
+            output: out,
+            message: "no push sequence within the search bounds reaches the goal".into(),
+        });
+    }
+    if position_error > 1e-3 || orientation_error > 1e-2 {
+        return Err(CliError::NotReached {
+            output: out,
+            message: format!(
+                "the referee ends {position_error:.2e} m, {orientation_error:.2e} rad from the goal"
+            ),
+        });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(goal: &str) -> Args {
+        Args {
+            part: concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../docs/data/parts/ch3_triangle.json"
+            )
+            .into(),
+            goal: goal.into(),
+            start: None,
+            spacing: Some("0.06,0".into()),
+            mu: None,
+            finger_friction: None,
+            finger_radius: None,
+        }
+    }
+
+    #[test]
+    fn thesis_goal_one() {
+        let v = run(&args("-0.2,0.25,2.9845130209103035")).unwrap();
+        assert_eq!(v["status"], "planned");
+        let p = &v["pushes"][0];
+        for k in [
+            "kind",
+            "direction",
+            "distance",
+            "reorientation",
+            "agent_pose",
+            "part_pose_after",
+        ] {
+            assert!(!p[k].is_null(), "{k}");
+        }
+        assert!(p["agent_pose"]["theta"].as_f64().is_some());
+        assert!(v["final_pose"]["x"].as_f64().is_some());
+        assert!(v["goal_error"]["position"].as_f64().unwrap() < 1e-3);
+    }
+
+    #[test]
+    fn refuses_bad_input() {
+        let mut a = args("1,1,nan");
+        assert!(run(&a).is_err());
+        a.goal = "0,0,0".into();
+        a.spacing = Some("-1,0".into());
+        assert!(matches!(run(&a), Err(CliError::Part(_))));
+    }
+}
