@@ -73,6 +73,37 @@
 //! assert!(!check.rotation(0.05).stable); // turning about a point inside the part
 //! # Ok::<(), graspless_quasistatic_push::stable_push::StablePushError>(())
 //! ```
+//!
+//! ## Two-finger virtual-fence pushing ([`virtual_fence`], ch. 3)
+//!
+//! Two fingers at a fixed spacing push a part into an equilibrium orientation between them
+//! (the virtual fence); equilibrium pushes translate it (3.15), non-equilibrium pushes turn it
+//! by up to θ₊ / θ₋ (3.26). The planner solves the switched system (3.27)–(3.30) with a
+//! documented cost; every plan can be replayed in the quasi-static referee, which never uses
+//! the planner's formulas. See `docs/virtual-fence.md`.
+//!
+//! ```
+//! use graspless_core_types::Pose2;
+//! use graspless_geometry::{FingerSpacing, Part, SupportModel};
+//! use graspless_quasistatic_push::virtual_fence::{FencePlanner, FenceSettings, FenceStatus};
+//!
+//! // The §3.6 triangle, x_a2 = 0.06 m, y_a2 = 0.
+//! let part = Part::polygon(&[[0.0, 0.0], [0.05, 0.0], [0.0, 0.1]], 1.0).unwrap();
+//! let settings = FenceSettings {
+//!     spacing: Some(FingerSpacing::new(0.06, 0.0).unwrap()),
+//!     ..FenceSettings::default()
+//! };
+//! let planner = FencePlanner::new(part, SupportModel::new(0.3, 9.8).unwrap(), settings)?;
+//! assert!((planner.edge().theta_o().to_degrees() - 53.04).abs() < 0.01);
+//! let goal = Pose2::new(-0.2, 0.25, 171f64.to_radians());
+//! let plan = planner.plan(Pose2::IDENTITY, goal)?;
+//! assert_eq!(plan.status, FenceStatus::Planned);
+//! // The referee executes the pushes from their agent poses and distances alone.
+//! let run = planner.referee().execute(plan.start, &plan.spacing, &plan.pushes)?;
+//! assert!((run.final_pose.position() - goal.position()).norm() < 1e-3);
+//! assert!((run.final_pose.theta - goal.theta).abs() < 1e-2);
+//! # Ok::<(), graspless_quasistatic_push::virtual_fence::FenceError>(())
+//! ```
 
 pub mod stable_push;
 pub mod virtual_fence;

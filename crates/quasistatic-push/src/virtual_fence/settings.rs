@@ -182,9 +182,9 @@ pub struct SearchSettings {
     pub extra_pushes: usize,
     /// Most opposite-direction (reversal) pushes before the main sequence (default 2).
     pub max_reversals: usize,
-    /// Reorientation grid per push over the usable basin (default 12 values per side).
+    /// Reorientation grid per push over the usable basin (default 6 values per side).
     pub angle_grid: usize,
-    /// Coordinate-descent sweeps refining the angles of the best sequences (default 3).
+    /// Coordinate-descent sweeps refining the angles of the best sequence (default 2).
     pub refine_sweeps: usize,
 }
 
@@ -212,8 +212,8 @@ impl Default for SearchSettings {
         Self {
             extra_pushes: 2,
             max_reversals: 2,
-            angle_grid: 12,
-            refine_sweeps: 3,
+            angle_grid: 6,
+            refine_sweeps: 2,
         }
     }
 }
