@@ -34,7 +34,11 @@ fn draw(file: &Path, title: &str, d: &Drawing) -> DynResult<()> {
         .flat_map(|o| o.0.iter().copied())
         .chain(d.fingers.iter().copied())
         .chain(d.goals.iter().copied())
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
         .collect();
+    if all.is_empty() {
+        return Err(format!("{title}: nothing to draw").into());
+    }
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for p in &all {
         x0 = x0.min(p.0);
@@ -165,18 +169,19 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
 
     // Figs. 3.15 / 3.16: one CCW and one CW non-equilibrium push from the origin.
     for (fig, theta_n, name) in [("3.15", hi, "ccw"), ("3.16", lo, "cw")] {
-        let plan = planner.plan_with_angles(Pose2::IDENTITY, Pose2::IDENTITY, &[theta_n])?;
-        // Draw just the non-equilibrium push (drop the equilibrium ones that return to goal).
+        let push = e.push_from(
+            &Pose2::IDENTITY,
+            theta_n,
+            settings.min_push_factor * e.min_push(theta_n),
+            settings.approach_clearance,
+            Some((&part, &spacing)),
+        );
         let mut d = Drawing::default();
-        if let Some(p) = plan
-            .pushes
-            .iter()
-            .find(|p| p.kind == PushKind::NonEquilibrium)
-        {
-            let before = plan.start;
+        if let Some(p) = Some(&push).filter(|p| p.kind == PushKind::NonEquilibrium) {
+            let before = Pose2::IDENTITY;
             let run = planner
                 .referee()
-                .push(before, &p.agent_pose, &plan.spacing, p.distance)?;
+                .push(before, &p.agent_pose, &spacing, p.distance)?;
             d.outlines
                 .push((super::outline_at(&part, &before, 3), false));
             d.outlines
