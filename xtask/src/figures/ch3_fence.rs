@@ -262,6 +262,32 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             "every push executed in the quasi-static referee (minimum power, active-set Newton); tolerance 1 mm, 0.01 rad");
     }
 
+    // The thesis's own arithmetic: three CCW pushes of θ₊ with the net motion (3.62),
+    // Δ = R(θ_a)(−0.014, 0.12) with θ_a = θ(k) (3.59), θ_o = 53°, then Theorem 3.4.
+    {
+        let rot = |a: f64, v: Vector2<f64>| {
+            Vector2::new(a.cos() * v.x - a.sin() * v.y, a.sin() * v.x + a.cos() * v.y)
+        };
+        let (thp, tho) = (57f64.to_radians(), 53f64.to_radians());
+        let (mut th, mut pos, mut dirs) = (0.0f64, Vector2::zeros(), Vec::new());
+        for _ in 0..3 {
+            dirs.push(Vector2::new(-(th - tho).sin(), (th - tho).cos()));
+            pos += rot(th, Vector2::new(-0.014, 0.12));
+            th += thp;
+        }
+        dirs.push(Vector2::new(-(th - tho).sin(), (th - tho).cos()));
+        let b = Vector2::new(-0.2, 0.25) - pos;
+        let sol = graspless_quasistatic_push::virtual_fence::planner::position::optimal_equilibrium_pushes(&dirs, b);
+        let txt = sol.map_or("outside the cone".to_string(), |v| {
+            v.iter()
+                .map(|(k, m)| format!("v{k}: {m:.4}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        });
+        report.row(Verdict::Differs, "§3.6", "C_g1 m_e from the thesis's own (3.59)–(3.62), θ₊ = 57°", "v0: 0.0371, v1: 0.094", txt, "m",
+            "the thesis's net motion and Theorem 3.4 give the same pair of directions (v₀, v₁) but other distances; with θ₊ = 53° the three pushes of §3.6 do not reach 171°, so 57° (the Fig. 3.14 caption) is what its example must have used");
+    }
+
     // Figs. 3.17–3.23: sequences with their reachable cones and plans.
     let u = (hi, -lo);
     let seqs = |kind: SequenceKind| -> Vec<f64> {

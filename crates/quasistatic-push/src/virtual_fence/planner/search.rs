@@ -151,8 +151,9 @@ pub(crate) fn search_candidates(
     out
 }
 
-/// Coordinate descent on a candidate's angles: moves turn between two pushes of the same
-/// sense (keeping the total), or changes a reversal and the last main push together, while
+/// Coordinate descent on a candidate's angles: moves turn between neighbouring pushes and
+/// between each push and the last one (same sense: keeping the total; a reversal and a main
+/// push: growing both), while
 /// every angle stays in its usable range; accepts strict improvements of `cost`.
 pub(crate) fn refine(
     seq: &[f64],
@@ -175,7 +176,10 @@ pub(crate) fn refine(
     for _ in 0..sweeps {
         let n = best.len();
         for i in 0..n {
-            for j in 0..n {
+            // Neighbours and the last push: O(n) pairs per sweep.
+            let mut js = vec![(i + 1) % n, n - 1];
+            js.dedup();
+            for j in js {
                 if i == j {
                     continue;
                 }
