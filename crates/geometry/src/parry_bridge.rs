@@ -45,6 +45,121 @@ impl parry2d_f64::shape::SupportMap for crate::query::PartShape {
     }
 }
 
+mod shape_impl {
+    //! parry's `Shape` (with `PointQuery` and `RayCast`) for [`PartShape`], so that the
+    //! generic `parry2d_f64::query::{distance, contact, cast_shapes, closest_points}`
+    //! dispatch to the support-map algorithms on the exact outline.
+
+    use super::{from_parry, to_parry, PVector};
+    use crate::density::Region;
+    use crate::query::PartShape;
+    use parry2d_f64::bounding_volume::{Aabb, BoundingSphere};
+    use parry2d_f64::mass_properties::MassProperties;
+    use parry2d_f64::query::details::local_ray_intersection_with_support_map_with_params;
+    use parry2d_f64::query::gjk::VoronoiSimplex;
+    use parry2d_f64::query::{PointProjection, PointQuery, Ray, RayCast, RayIntersection};
+    use parry2d_f64::shape::{FeatureId, Shape, ShapeType, SupportMap, TypedShape};
+
+    impl PointQuery for PartShape {
+        /// The exact nearest boundary point (`Boundary::nearest`), or the point itself when
+        /// it is inside and `solid`.
+        fn project_local_point(&self, pt: PVector, solid: bool) -> PointProjection {
+            let p = from_parry(pt);
+            let b = self.boundary();
+            let inside = b.contains(p, 0.0);
+            if inside && solid {
+                return PointProjection::new(true, pt);
+            }
+            let (t, _) = b.nearest(p);
+            PointProjection::new(inside, to_parry(b.point(t)))
+        }
+
+        fn project_local_point_and_get_feature(&self, pt: PVector) -> (PointProjection, FeatureId) {
+            (self.project_local_point(pt, false), FeatureId::Unknown)
+        }
+    }
+
+    impl RayCast for PartShape {
+        fn cast_local_ray_and_get_normal(
+            &self,
+            ray: &Ray,
+            max_time_of_impact: f64,
+            solid: bool,
+        ) -> Option<RayIntersection> {
+            local_ray_intersection_with_support_map_with_params(
+                self,
+                &mut VoronoiSimplex::new(),
+                ray,
+                max_time_of_impact,
+                solid,
+            )
+        }
+    }
+
+    impl Shape for PartShape {
+        fn compute_local_aabb(&self) -> Aabb {
+            let s = |x: f64, y: f64| self.local_support_point(PVector::new(x, y));
+            Aabb::new(
+                PVector::new(s(-1.0, 0.0).x, s(0.0, -1.0).y),
+                PVector::new(s(1.0, 0.0).x, s(0.0, 1.0).y),
+            )
+        }
+
+        fn compute_local_bounding_sphere(&self) -> BoundingSphere {
+            let aabb = self.compute_local_aabb();
+            BoundingSphere::new(aabb.center(), aabb.half_extents().length())
+        }
+
+        fn clone_dyn(&self) -> Box<dyn Shape> {
+            Box::new(self.clone())
+        }
+
+        /// Not supported (a scaled part is a different part): `None`.
+        fn scale_dyn(&self, _scale: PVector, _num_subdivisions: u32) -> Option<Box<dyn Shape>> {
+            None
+        }
+
+        /// Uniform areal density `density` over the outline (appendix A quadrature).
+        fn mass_properties(&self, density: f64) -> MassProperties {
+            let region = Region::new(self.boundary().clone(), density, nalgebra::Vector2::zeros());
+            let m = crate::mass::mass_properties(&[region]);
+            MassProperties::new(to_parry(m.com), m.mass, m.inertia)
+        }
+
+        fn shape_type(&self) -> ShapeType {
+            ShapeType::Custom
+        }
+
+        fn as_typed_shape(&self) -> TypedShape<'_> {
+            TypedShape::Custom(self)
+        }
+
+        /// Half the smallest width over 32 directions.
+        fn ccd_thickness(&self) -> f64 {
+            (0..32)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::PI / 32.0;
+                    let d = PVector::new(a.cos(), a.sin());
+                    0.5 * (self.local_support_point(d).dot(d)
+                        + self.local_support_point(-d).dot(-d))
+                })
+                .fold(f64::INFINITY, f64::min)
+        }
+
+        fn ccd_angular_thickness(&self) -> f64 {
+            std::f64::consts::FRAC_PI_2
+        }
+
+        fn is_convex(&self) -> bool {
+            true
+        }
+
+        fn as_support_map(&self) -> Option<&dyn SupportMap> {
+            Some(self)
+        }
+    }
+}
+
 /// A ball of radius `radius` at body-frame point `centre` against a part's shape: the
 /// signed distance (negative: penetration depth) by GJK and, when they overlap, EPA.
 pub fn ball_distance(

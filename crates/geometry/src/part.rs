@@ -369,28 +369,7 @@ impl Part {
     /// of every straight piece, and for every arc inside its ellipse or on the inner side of
     /// its chord.
     pub fn contains(&self, p: Vector2<f64>) -> bool {
-        use crate::boundary::Piece;
-        use crate::math::cross;
-        let tol = 1e-12 * self.radius * self.radius;
-        self.boundary.pieces().iter().all(|piece| match *piece {
-            Piece::Segment { a, b } => cross(b - a, p - a) >= -tol,
-            Piece::Arc {
-                semi_a,
-                semi_b,
-                u0,
-                u1,
-                ..
-            } => {
-                let (centre, ea, eb) = piece.ellipse_axes().expect("an arc");
-                let d = p - centre;
-                let (x, y) = (d.dot(&ea) / semi_a, d.dot(&eb) / semi_b);
-                let in_ellipse = (x / semi_a).powi(2) + (y / semi_b).powi(2) <= 1.0 + 1e-12;
-                let full = u1 - u0 >= std::f64::consts::TAU - 1e-12;
-                in_ellipse
-                    || (!full
-                        && cross(piece.point(u1) - piece.point(u0), p - piece.point(u0)) >= -tol)
-            }
-        })
+        self.boundary.contains(p, 1e-12 * self.radius * self.radius)
     }
 
     /// The areal density at a body-frame point (kg/m²).

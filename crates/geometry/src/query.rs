@@ -2,10 +2,10 @@
 //!
 //! [`PartShape`] implements parry's `SupportMap` for a part's convex boundary (polygons,
 //! circular and elliptic arcs, disks, ellipses) with the exact support point of
-//! [`crate::Boundary::support`], so parry's support-map queries
-//! (`query::details::{distance,contact,cast_shapes}_support_map_support_map`, the ones its
-//! dispatcher uses for convex shapes) run on the true outline. A finger is a parry `Ball`
-//! of its radius (radius 0: a point).
+//! [`crate::Boundary::support`], and parry's `Shape` (with `PointQuery` by the exact
+//! nearest point and `RayCast` by GJK), so parry's generic `query::{distance, contact,
+//! cast_shapes, closest_points}` dispatch to its support-map GJK/EPA on the true outline.
+//! A finger is a parry `Ball` of its radius (radius 0: a point).
 //!
 //! ```
 //! use graspless_core_types::Pose2;

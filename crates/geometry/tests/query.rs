@@ -184,3 +184,75 @@ fn nearest_point_on_a_closed_ellipse_wraps_around_its_origin() {
     let (_, d) = part.boundary().nearest(p);
     assert!(d <= brute + 1e-15 && brute - d < 1e-9, "{d} vs {brute}");
 }
+
+/// parry's generic (dispatched) queries accept the part's shape: `distance`, `contact` and
+/// `cast_shapes` against a ball agree with the finger queries, and point projection is the
+/// exact nearest point.
+#[test]
+fn parry_generic_queries_dispatch_to_the_part_shape() {
+    use parry2d_f64::math::{Pose, Vector as PV};
+    use parry2d_f64::query::{self, PointQuery, ShapeCastOptions};
+    use parry2d_f64::shape::{Ball, Shape};
+    for (name, part) in parts() {
+        let shape = PartShape::new(&part);
+        let r0 = part.radius();
+        let pose = Pose2::new(0.2, 0.1, 0.5);
+        let pos1 = Pose::new(PV::new(pose.x, pose.y), pose.theta);
+        let ball = Ball::new(0.003);
+        for k in 0..24 {
+            let a = k as f64 * std::f64::consts::TAU / 24.0;
+            let finger = pose.position() + Vector2::new(a.cos(), a.sin()) * (1.7 * r0);
+            let pos2 = Pose::new(PV::new(finger.x, finger.y), 0.0);
+            let d = query::distance(&pos1, &shape, &pos2, &ball)
+                .unwrap()
+                .distance;
+            let ours = finger_distance(&part, &pose, finger, 0.003);
+            assert!((d - ours).abs() < 1e-6 * r0, "{name} {k}: {d} vs {ours}");
+            let c = query::contact(&pos1, &shape, &pos2, &ball, 1.0)
+                .unwrap()
+                .unwrap();
+            assert!((c.dist - ours).abs() < 1e-6 * r0, "{name} {k}");
+            let toward = -Vector2::new(a.cos(), a.sin());
+            let hit = query::cast_shapes(
+                &pos1,
+                PV::ZERO,
+                &shape,
+                &pos2,
+                PV::new(toward.x, toward.y),
+                &ball,
+                ShapeCastOptions::with_max_time_of_impact(10.0),
+            )
+            .unwrap()
+            .unwrap();
+            let ours = cast_finger(&part, &pose, finger, toward, 0.003, 10.0).unwrap();
+            assert!(
+                (hit.time_of_impact - ours.distance).abs() < 1e-6 * r0,
+                "{name} {k}: {} vs {}",
+                hit.time_of_impact,
+                ours.distance
+            );
+        }
+        // Point projection: the exact nearest point, inside or out.
+        for p in [
+            Vector2::new(0.3 * r0, 0.0),
+            Vector2::new(2.0 * r0, 0.4 * r0),
+        ] {
+            let proj = shape.project_local_point(PV::new(p.x, p.y), false);
+            let (t, _) = part.boundary().nearest(p);
+            let q = part.boundary().point(t);
+            assert!(
+                (Vector2::new(proj.point.x, proj.point.y) - q).norm() < 1e-15,
+                "{name}"
+            );
+            assert_eq!(proj.is_inside, part.contains(p), "{name}");
+        }
+        let aabb = shape.compute_local_aabb();
+        assert!(aabb.maxs.x > 0.0 && aabb.mins.x < 0.0);
+        let mp = shape.mass_properties(1.0);
+        assert!(
+            (mp.mass() - part.integrate_area(|_| 1.0)).abs() < 1e-12,
+            "{name}"
+        );
+        assert!(shape.ccd_thickness() > 0.0 && shape.ccd_thickness() <= r0);
+    }
+}

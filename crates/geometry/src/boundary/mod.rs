@@ -303,6 +303,31 @@ impl Boundary {
         (best.0, best.1)
     }
 
+    /// Whether `p` lies in the region the boundary encloses (boundary included, with the
+    /// area tolerance `tol` in m²): on the inner side of every straight piece, and for every
+    /// arc inside its ellipse or on the inner side of its chord.
+    pub fn contains(&self, p: Vector2<f64>, tol: f64) -> bool {
+        self.pieces.iter().all(|piece| match *piece {
+            Piece::Segment { a, b } => cross(b - a, p - a) >= -tol,
+            Piece::Arc {
+                semi_a,
+                semi_b,
+                u0,
+                u1,
+                ..
+            } => {
+                let (centre, ea, eb) = piece.ellipse_axes().expect("an arc");
+                let d = p - centre;
+                let (x, y) = (d.dot(&ea) / semi_a, d.dot(&eb) / semi_b);
+                let in_ellipse = (x / semi_a).powi(2) + (y / semi_b).powi(2) <= 1.0 + 1e-12;
+                let full = u1 - u0 >= std::f64::consts::TAU - 1e-12;
+                in_ellipse
+                    || (!full
+                        && cross(piece.point(u1) - piece.point(u0), p - piece.point(u0)) >= -tol)
+            }
+        })
+    }
+
     /// Signed area `½ ∮ γ × γ' du` (positive for counter-clockwise): exact on segments,
     /// Gauss–Legendre on arcs cut to at most π/8.
     pub fn signed_area(&self) -> f64 {
