@@ -3,7 +3,8 @@
 //! Fingers `A₁` (at the agent frame's origin) and `A₂` (at `(x_a2, y_a2)` in it) translate
 //! together along the agent frame's +Y at unit speed. While no finger touches, the part rests;
 //! the first contact is found by casting the fingers along +Y against the part
-//! (conservative advancement on geometry's exact `Boundary::nearest`). While fingers touch,
+//! (geometry's `query::cast_finger`, finished by conservative advancement on the exact
+//! `Boundary::nearest`). While fingers touch,
 //! the part moves with the minimum-power twist of [`quasi_static`] (frictionless fingers, or
 //! the Coulomb modes of fingers with friction μ_f), integrated with Heun's method on SE(2)
 //! (exact constant-twist steps) and projected back onto the touching contacts after each step.
@@ -434,14 +435,19 @@ impl FenceReferee {
     }
 
     /// Travel (≤ `max`) until a finger centred at `a` moving along `dir` touches the part
-    /// at rest, by conservative advancement on the exact distance.
+    /// at rest: geometry's `query::cast_finger` (parry shape cast on the exact boundary),
+    /// finished by conservative advancement on the exact distance so that the finger ends
+    /// within the contact tolerance.
     fn cast(&self, pose: &Pose2, a: Vector2<f64>, dir: Vector2<f64>, max: f64) -> Option<f64> {
         let tol = self.settings.contact_tolerance;
-        let mut s = 0.0;
-        for _ in 0..100_000 {
+        let r = self.settings.effective_radius();
+        let hit = graspless_geometry::query::cast_finger(&self.part, pose, a, dir, r, max + 1e-9)?;
+        // Back off a little and close the gap exactly.
+        let mut s = (hit.distance - 1e-6 * self.part.radius()).max(0.0);
+        for _ in 0..10_000 {
             let g = self.finger_state(pose, a + dir * s, dir).gap;
             if g <= 0.5 * tol {
-                return Some(s);
+                return (s <= max).then_some(s);
             }
             s += g;
             if s > max {
