@@ -39,6 +39,9 @@ pub enum CliError {
     /// The stable-push planner refused the task.
     #[error("stable push: {0}")]
     StablePush(#[from] StablePushError),
+    /// The virtual-fence planner or referee refused the task.
+    #[error("virtual fence: {0}")]
+    Fence(#[from] graspless_quasistatic_push::virtual_fence::FenceError),
     /// The sliding simulator or planner refused the task.
     #[error("sliding: {0}")]
     Sliding(#[from] SlidingError),

@@ -52,6 +52,8 @@ enum Command {
     SimulateSlide(commands::slide::SimulateArgs),
     /// Plan the release velocity that slides a part to a goal pose (thesis ch. 4).
     Slide(commands::slide::SlideArgs),
+    /// Two-finger virtual-fence push plan, replayed in the quasi-static referee (thesis ch. 3).
+    FencePush(commands::fence_push::Args),
 }
 
 fn dispatch(cli: &Cli) -> Result<serde_json::Value, CliError> {
@@ -61,6 +63,7 @@ fn dispatch(cli: &Cli) -> Result<serde_json::Value, CliError> {
         Command::StablePush(a) => commands::stable_push::run(a),
         Command::SimulateSlide(a) => commands::slide::run_simulate(a),
         Command::Slide(a) => commands::slide::run_slide(a),
+        Command::FencePush(a) => commands::fence_push::run(a),
     }
 }
 
