@@ -1,18 +1,42 @@
 //! # graspless-cooperative-control
 //!
-//! Cooperative dynamic pushing (thesis ch. 5 and 6). **Not yet implemented**: this crate is a
-//! placeholder that compiles so the workspace layout is complete. It will hold:
-//!
-//! - the pushed plant: the part's rigid-body dynamics under agent contact forces and the
-//!   support friction from `graspless-geometry` (eqs. (5.1)–(5.2));
-//! - wrench matrices built from contact points and normals (eqs. (5.23)–(5.25), see ERRATA 15);
-//! - the backstepping controller with QP force distribution (ch. 5, clarabel);
-//! - the H-infinity controller with min-max LP force distribution (ch. 6);
-//! - a closed-loop simulator that checks both.
-//!
-//! ```
-//! assert_eq!(graspless_cooperative_control::IMPLEMENTED, false);
-//! ```
+//! Cooperative dynamic pushing (thesis ch. 5 and 6): N agents in point contact push a part
+//! along a desired trajectory. Work in progress.
 
-/// Whether the chapter 5–6 methods are implemented yet.
-pub const IMPLEMENTED: bool = false;
+#![warn(missing_docs)]
+
+pub mod closed_loop;
+pub mod distribution;
+mod error;
+pub mod law;
+pub mod placement;
+pub mod riccati;
+mod rng;
+pub mod sampling;
+pub mod scenario;
+mod shim;
+pub mod thesis;
+pub mod trajectory;
+
+pub use closed_loop::{
+    ClosedLoop, ClosedLoopRun, ClosedLoopSample, ClosedLoopSettings, ClosedLoopStatus, Tick,
+};
+pub use distribution::{
+    ContactForces, DistributionSettings, ForceDistributor, InfeasiblePolicy, Objective,
+};
+pub use error::{ControlError, SolverOutcome};
+pub use law::{Controller, DesignedLaw, HInfinityDesign};
+pub use scenario::{BuiltScenario, Scenario, SCENARIOS};
+pub use trajectory::{DesiredState, Harmonic, Polynomial, Trajectory, TrajectorySpec};
+
+// TEMPORARY: issue-7's contact layer and plant, through a private shim until merged.
+pub use shim::{wrench_matrix, PlantState, PointContact, PushedPlant, SupportModel};
+
+/// A contact at a body-frame point on the part's boundary, inward normal from the boundary.
+pub fn contact_on_boundary(
+    part: &graspless_geometry::Part,
+    point: nalgebra::Vector2<f64>,
+    mu: f64,
+) -> Result<PointContact, ControlError> {
+    Ok(shim::at_point(part, point, mu)?)
+}

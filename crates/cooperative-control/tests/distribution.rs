@@ -1,0 +1,242 @@
+//! Force distribution by clarabel: random feasible wrenches give forces that produce them
+//! within the cones (checked here from the contacts' geometry, not the distributor's report);
+//! wrenches no cone force can produce give the typed infeasibility, or the least-violation
+//! forces on request.
+
+use graspless_cooperative_control::{
+    ContactForces, ControlError, DistributionSettings, ForceDistributor, InfeasiblePolicy,
+    Objective,
+};
+use graspless_core_types::strategies::cases;
+use nalgebra::DMatrix;
+use proptest::prelude::*;
+
+/// (points, inward normals, μ) of N contacts on a unit-ish part.
+fn contacts(min: usize, max: usize) -> impl Strategy<Value = Vec<([f64; 2], [f64; 2], f64)>> {
+    proptest::collection::vec(
+        (
+            (-0.1..0.1f64, -0.1..0.1f64),
+            0.0..std::f64::consts::TAU,
+            0.0..1.0f64,
+        )
+            .prop_map(|((x, y), a, mu)| ([x, y], [a.cos(), a.sin()], mu)),
+        min..=max,
+    )
+}
+
+/// Eq. (5.2) written out: columns (n, p × n) and (t, p × t), t = n turned +90°.
+fn wrench_matrix(cs: &[([f64; 2], [f64; 2], f64)]) -> DMatrix<f64> {
+    let mut w = DMatrix::zeros(3, 2 * cs.len());
+    for (i, (p, n, _)) in cs.iter().enumerate() {
+        let t = [-n[1], n[0]];
+        for (k, d) in [n, &t].iter().enumerate() {
+            w[(0, 2 * i + k)] = d[0];
+            w[(1, 2 * i + k)] = d[1];
+            w[(2, 2 * i + k)] = p[0] * d[1] - p[1] * d[0];
+        }
+    }
+    w
+}
+
+fn check_forces(
+    cs: &[([f64; 2], [f64; 2], f64)],
+    f: &ContactForces,
+    target: [f64; 3],
+    scale: f64,
+) -> Result<(), TestCaseError> {
+    let w = wrench_matrix(cs);
+    let got = &w * nalgebra::DVector::from_column_slice(&f.forces);
+    for k in 0..3 {
+        prop_assert!(
+            (got[k] - target[k]).abs() <= 1e-6 * scale,
+            "row {k}: {} vs {}",
+            got[k],
+            target[k]
+        );
+    }
+    for (i, (_, _, mu)) in cs.iter().enumerate() {
+        let (fnn, ft) = (f.forces[2 * i], f.forces[2 * i + 1]);
+        prop_assert!(fnn >= -1e-7 * scale, "normal {fnn}");
+        prop_assert!(
+            ft.abs() <= mu * fnn + 1e-7 * scale,
+            "cone |{ft}| > {mu} {fnn}"
+        );
+    }
+    Ok(())
+}
+
+fn settings(minmax: bool, policy: InfeasiblePolicy) -> DistributionSettings {
+    DistributionSettings {
+        objective: if minmax {
+            Objective::MinMax
+        } else {
+            Objective::Quadratic {
+                weights: Vec::new(),
+            }
+        },
+        infeasible: policy,
+        ..DistributionSettings::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
+
+    #[test]
+    fn feasible_wrenches_are_produced(
+        cs in contacts(1, 4),
+        raw in proptest::collection::vec((0.0..10.0f64, -1.0..1.0f64), 4),
+        minmax in any::<bool>(),
+    ) {
+        // A wrench made by cone forces is feasible by construction.
+        let u: Vec<f64> = cs.iter().zip(&raw).flat_map(|((_, _, mu), (fnn, s))| [*fnn, s * mu * fnn]).collect();
+        let w = wrench_matrix(&cs) * nalgebra::DVector::from_column_slice(&u);
+        let target = [w[0], w[1], w[2]];
+        let d = ForceDistributor::new(
+            wrench_matrix(&cs), cs.iter().map(|c| c.2).collect(), 0.1, settings(minmax, InfeasiblePolicy::Error),
+        ).unwrap();
+        let f = d.distribute(target, None).unwrap();
+        let scale = 1.0 + u.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        check_forces(&cs, &f, target, scale)?;
+        prop_assert!(!f.least_violation);
+        // Optimality against the constructing forces.
+        if minmax {
+            let gen_max = u.iter().step_by(2).cloned().fold(0.0, f64::max);
+            prop_assert!(f.max_normal <= gen_max + 1e-6 * scale);
+        } else {
+            let gen: f64 = u.iter().map(|v| v * v).sum();
+            let got: f64 = f.forces.iter().map(|v| v * v).sum();
+            prop_assert!(got <= gen * (1.0 + 1e-6) + 1e-9);
+        }
+    }
+
+    #[test]
+    fn pulling_is_infeasible(
+        cs in contacts(1, 1),
+        fnn in 0.5..10.0f64,
+        s in -1.0..1.0f64,
+        minmax in any::<bool>(),
+    ) {
+        // One contact: −W u for a cone force u with Fⁿ > 0 needs Fⁿ < 0.
+        let mu = cs[0].2;
+        let w = wrench_matrix(&cs) * nalgebra::DVector::from_vec(vec![fnn, s * mu * fnn]);
+        let target = [-w[0], -w[1], -w[2]];
+        let d = ForceDistributor::new(wrench_matrix(&cs), vec![mu], 0.1, settings(minmax, InfeasiblePolicy::Error)).unwrap();
+        let infeasible = matches!(d.distribute(target, None), Err(ControlError::Infeasible { .. }));
+        prop_assert!(infeasible);
+        // On request: least violation, within the cone, and no better than doing nothing
+        // (the zero force leaves the whole wrench as violation).
+        let d = ForceDistributor::new(wrench_matrix(&cs), vec![mu], 0.1, settings(minmax, InfeasiblePolicy::LeastViolation)).unwrap();
+        let f = d.distribute(target, None).unwrap();
+        prop_assert!(f.least_violation);
+        prop_assert!(f.cone_violation <= 1e-6 * fnn);
+        let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] / 0.01).sqrt();
+        prop_assert!(norm(f.violation) <= norm(target) * (1.0 + 1e-6));
+    }
+
+    #[test]
+    fn upward_pushers_cannot_pull_down(
+        n in 2usize..4,
+        angles in proptest::collection::vec(-0.3..0.3f64, 4),
+        fy in -10.0..-0.1f64,
+    ) {
+        // Normals within 0.3 rad of +y, μ = 0.2: every cone edge points up, Fy < 0 is out.
+        let cs: Vec<_> = (0..n).map(|i| ([0.02 * i as f64, -0.05], [-angles[i].sin(), angles[i].cos()], 0.2)).collect();
+        let d = ForceDistributor::new(wrench_matrix(&cs), vec![0.2; n], 0.1, settings(true, InfeasiblePolicy::Error)).unwrap();
+        let infeasible = matches!(d.distribute([0.0, fy, 0.0], None), Err(ControlError::Infeasible { .. }));
+        prop_assert!(infeasible);
+    }
+
+    #[test]
+    fn bad_input_is_typed(v in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(-1.0)]) {
+        let w = DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+        prop_assert!(ForceDistributor::new(w.clone(), vec![v], 0.1, DistributionSettings::default()).is_err());
+        let s = DistributionSettings { force_limit: Some(v), ..DistributionSettings::default() };
+        let refused = matches!(ForceDistributor::new(w.clone(), vec![0.5], 0.1, s), Err(ControlError::InvalidSetting { .. }));
+        prop_assert!(refused);
+        let d = ForceDistributor::new(w, vec![0.5], 0.1, DistributionSettings::default()).unwrap();
+        if !v.is_finite() {
+            let refused = matches!(d.distribute([v, 0.0, 0.0], None), Err(ControlError::InvalidSetting { .. }));
+            prop_assert!(refused);
+        }
+    }
+}
+
+#[test]
+fn force_limit_is_respected_or_reported() {
+    // Two opposed pushers along x: fx = 5 needs Fⁿ₁ − Fⁿ₂ = 5.
+    let cs = vec![
+        ([-0.05, 0.0], [1.0, 0.0], 0.5),
+        ([0.05, 0.0], [-1.0, 0.0], 0.5),
+    ];
+    let limited = |limit: f64, policy| {
+        ForceDistributor::new(
+            wrench_matrix(&cs),
+            vec![0.5, 0.5],
+            0.1,
+            DistributionSettings {
+                force_limit: Some(limit),
+                infeasible: policy,
+                ..DistributionSettings::default()
+            },
+        )
+        .unwrap()
+    };
+    let f = limited(10.0, InfeasiblePolicy::Error)
+        .distribute([5.0, 0.0, 0.0], None)
+        .unwrap();
+    assert!((f.forces[0] - 5.0).abs() < 1e-6 && f.forces[2].abs() < 1e-6);
+    assert!(matches!(
+        limited(3.0, InfeasiblePolicy::Error).distribute([5.0, 0.0, 0.0], None),
+        Err(ControlError::Infeasible { .. })
+    ));
+    let f = limited(3.0, InfeasiblePolicy::LeastViolation)
+        .distribute([5.0, 0.0, 0.0], None)
+        .unwrap();
+    assert!(f.least_violation && f.at_limit);
+    assert!((f.achieved[0] - 3.0).abs() < 1e-5 && (f.violation[0] - 2.0).abs() < 1e-5);
+}
+
+#[test]
+fn smoothing_pulls_towards_the_previous_forces() {
+    // Three pushers with a redundant direction: the smoothing term picks the solution nearest
+    // the previous forces.
+    let s3 = 3f64.sqrt() / 2.0;
+    let cs = vec![
+        ([0.0, -0.05], [0.0, 1.0], 0.3),
+        ([0.043, 0.025], [-s3, -0.5], 0.3),
+        ([-0.043, 0.025], [s3, -0.5], 0.3),
+    ];
+    let make = |smoothing| {
+        ForceDistributor::new(
+            wrench_matrix(&cs),
+            vec![0.3; 3],
+            0.1,
+            DistributionSettings {
+                objective: Objective::Quadratic {
+                    weights: Vec::new(),
+                },
+                smoothing,
+                ..DistributionSettings::default()
+            },
+        )
+        .unwrap()
+    };
+    let prev = vec![20.0, 0.0, 20.0, 0.0, 20.0, 0.0];
+    let plain = make(0.0).distribute([0.0, 1.0, 0.0], Some(&prev)).unwrap();
+    let smooth = make(10.0).distribute([0.0, 1.0, 0.0], Some(&prev)).unwrap();
+    let dist = |f: &ContactForces| {
+        f.forces
+            .iter()
+            .zip(&prev)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+    };
+    assert!(
+        dist(&smooth) < 0.5 * dist(&plain),
+        "{} vs {}",
+        dist(&smooth),
+        dist(&plain)
+    );
+    check_forces(&cs, &smooth, [0.0, 1.0, 0.0], 20.0).unwrap();
+}
