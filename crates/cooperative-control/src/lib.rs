@@ -14,7 +14,6 @@ pub mod riccati;
 mod rng;
 pub mod sampling;
 pub mod scenario;
-mod shim;
 pub mod thesis;
 pub mod trajectory;
 
@@ -29,8 +28,9 @@ pub use law::{Controller, DesignedLaw, HInfinityDesign};
 pub use scenario::{BuiltScenario, Scenario, SCENARIOS};
 pub use trajectory::{DesiredState, Harmonic, Polynomial, Trajectory, TrajectorySpec};
 
-// TEMPORARY: issue-7's contact layer and plant, through a private shim until merged.
-pub use shim::{wrench_matrix, PlantState, PointContact, PushedPlant, SupportModel};
+pub use graspless_geometry::contact::{wrench_matrix, PointContact};
+pub use graspless_geometry::SupportModel;
+pub use graspless_sliding_dynamics::plant::{PlantState, PushedPlant};
 
 /// A contact at a body-frame point on the part's boundary, inward normal from the boundary.
 pub fn contact_on_boundary(
@@ -38,5 +38,5 @@ pub fn contact_on_boundary(
     point: nalgebra::Vector2<f64>,
     mu: f64,
 ) -> Result<PointContact, ControlError> {
-    Ok(shim::at_point(part, point, mu)?)
+    Ok(PointContact::at_point(part, point, mu)?)
 }
