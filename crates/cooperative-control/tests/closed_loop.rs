@@ -1,0 +1,277 @@
+//! The closed loop judged by an independent referee: a fixed-step RK4 of
+//! `m q̈ = R W u + F_friction` written here, with its own friction sum over a fine subdivision
+//! of the triangle and its own contact wrenches. Each recorded tick is replayed from the
+//! recorded state with the recorded contact forces; the referee must land on the next recorded
+//! state, and the recorded states must reach the desired trajectory.
+
+use graspless_cooperative_control::{
+    ClosedLoopRun, ClosedLoopStatus, ControlError, Controller, Scenario, Trajectory,
+};
+
+const MU: f64 = 0.5;
+const G: f64 = 9.8;
+const RHO: f64 = 200.0;
+
+/// Cells (centroid relative to the COM, area) of the triangle A(0,0), B(0.2,0), C(0.17 cos30°, 0.17 sin30°).
+fn cells(n: usize) -> (Vec<([f64; 2], f64)>, f64, f64) {
+    let c30 = (std::f64::consts::PI / 6.0).cos();
+    let (a, b, c) = ([0.0, 0.0], [0.2, 0.0], [0.17 * c30, 0.085]);
+    let mut out = Vec::new();
+    let p = |i: usize, j: usize| {
+        let (u, v) = (i as f64 / n as f64, j as f64 / n as f64);
+        [
+            a[0] + u * (b[0] - a[0]) + v * (c[0] - a[0]),
+            a[1] + u * (b[1] - a[1]) + v * (c[1] - a[1]),
+        ]
+    };
+    let area = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
+        0.5 * ((q[0] - p[0]) * (r[1] - p[1]) - (r[0] - p[0]) * (q[1] - p[1])).abs()
+    };
+    for i in 0..n {
+        for j in 0..n - i {
+            let (p0, p1, p2) = (p(i, j), p(i + 1, j), p(i, j + 1));
+            out.push((
+                [(p0[0] + p1[0] + p2[0]) / 3.0, (p0[1] + p1[1] + p2[1]) / 3.0],
+                area(p0, p1, p2),
+            ));
+            if i + j + 1 < n {
+                let p3 = p(i + 1, j + 1);
+                out.push((
+                    [(p1[0] + p2[0] + p3[0]) / 3.0, (p1[1] + p2[1] + p3[1]) / 3.0],
+                    area(p1, p2, p3),
+                ));
+            }
+        }
+    }
+    let total: f64 = out.iter().map(|c| c.1).sum();
+    let com = [
+        out.iter().map(|c| c.0[0] * c.1).sum::<f64>() / total,
+        out.iter().map(|c| c.0[1] * c.1).sum::<f64>() / total,
+    ];
+    for c in &mut out {
+        c.0 = [c.0[0] - com[0], c.0[1] - com[1]];
+    }
+    let inertia = RHO
+        * out
+            .iter()
+            .map(|c| (c.0[0].powi(2) + c.0[1].powi(2)) * c.1)
+            .sum::<f64>();
+    (out, RHO * total, inertia)
+}
+
+struct Referee {
+    cells: Vec<([f64; 2], f64)>,
+    mass: f64,
+    inertia: f64,
+    contacts: Vec<([f64; 2], [f64; 2])>,
+}
+
+impl Referee {
+    /// State derivative; s = (x, y, θ, ẋ, ẏ, θ̇), u held in the contact frames.
+    fn rhs(&self, s: &[f64; 6], u: &[f64]) -> [f64; 6] {
+        let (sn, cs) = s[2].sin_cos();
+        let (mut fx, mut fy, mut tau) = (0.0, 0.0, 0.0);
+        // Friction: −μ g ρ dA v̂ at each cell, world frame.
+        for (r, a) in &self.cells {
+            let rw = [cs * r[0] - sn * r[1], sn * r[0] + cs * r[1]];
+            let v = [s[3] - s[5] * rw[1], s[4] + s[5] * rw[0]];
+            let speed = v[0].hypot(v[1]);
+            if speed > 0.0 {
+                let f = [
+                    -MU * G * RHO * a * v[0] / speed,
+                    -MU * G * RHO * a * v[1] / speed,
+                ];
+                fx += f[0];
+                fy += f[1];
+                tau += rw[0] * f[1] - rw[1] * f[0];
+            }
+        }
+        for (i, (p, n)) in self.contacts.iter().enumerate() {
+            let t = [-n[1], n[0]];
+            let fb = [
+                u[2 * i] * n[0] + u[2 * i + 1] * t[0],
+                u[2 * i] * n[1] + u[2 * i + 1] * t[1],
+            ];
+            tau += p[0] * fb[1] - p[1] * fb[0];
+            fx += cs * fb[0] - sn * fb[1];
+            fy += sn * fb[0] + cs * fb[1];
+        }
+        [
+            s[3],
+            s[4],
+            s[5],
+            fx / self.mass,
+            fy / self.mass,
+            tau / self.inertia,
+        ]
+    }
+
+    fn step(&self, s: [f64; 6], u: &[f64], h: f64, substeps: usize) -> [f64; 6] {
+        let dt = h / substeps as f64;
+        let mut s = s;
+        for _ in 0..substeps {
+            let add = |a: &[f64; 6], b: &[f64; 6], c: f64| -> [f64; 6] {
+                std::array::from_fn(|j| a[j] + c * b[j])
+            };
+            let k1 = self.rhs(&s, u);
+            let k2 = self.rhs(&add(&s, &k1, dt / 2.0), u);
+            let k3 = self.rhs(&add(&s, &k2, dt / 2.0), u);
+            let k4 = self.rhs(&add(&s, &k3, dt), u);
+            s = std::array::from_fn(|j| {
+                s[j] + dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+            });
+        }
+        s
+    }
+}
+
+/// Replays every tick; returns (largest position mismatch, largest velocity mismatch, ticks skipped at rest).
+fn referee(run: &ClosedLoopRun, contacts: Vec<([f64; 2], [f64; 2])>) -> (f64, f64, usize) {
+    let (cells, mass, inertia) = cells(60);
+    let r = Referee {
+        cells,
+        mass,
+        inertia,
+        contacts,
+    };
+    let h = 1.0 / run.rate;
+    let (mut dp, mut dv, mut skipped) = (0.0f64, 0.0f64, 0);
+    for w in run.samples.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let s0 = [
+            a.pose[0],
+            a.pose[1],
+            a.pose[2],
+            a.velocity[0],
+            a.velocity[1],
+            a.velocity[2],
+        ];
+        let resting =
+            a.velocity.iter().all(|v| v.abs() < 1e-6) || b.velocity.iter().all(|v| v.abs() < 1e-6);
+        if resting {
+            // Stick (static friction) is not modelled by the referee's kinetic sum.
+            skipped += 1;
+            continue;
+        }
+        let s1 = r.step(s0, &a.forces.forces, h, 8);
+        dp = dp
+            .max((s1[0] - b.pose[0]).hypot(s1[1] - b.pose[1]))
+            .max((s1[2] - b.pose[2]).abs() * 0.1);
+        dv = dv
+            .max((s1[3] - b.velocity[0]).hypot(s1[4] - b.velocity[1]))
+            .max((s1[5] - b.velocity[2]).abs() * 0.1);
+    }
+    (dp, dv, skipped)
+}
+
+fn run_scenario(
+    name: &str,
+    gamma: Option<f64>,
+    duration: f64,
+    rate: Option<f64>,
+) -> (ClosedLoopRun, Vec<([f64; 2], [f64; 2])>, Scenario) {
+    let mut s = Scenario::thesis(name, gamma).unwrap();
+    s.settings.duration = duration;
+    s.settings.rate = rate;
+    let built = s.build().unwrap();
+    let contacts = built
+        .closed_loop
+        .contacts()
+        .iter()
+        .map(|c| ([c.point.x, c.point.y], [c.normal.x, c.normal.y]))
+        .collect();
+    (built.run().unwrap(), contacts, s)
+}
+
+#[test]
+fn ch5_three_agent_tracks_under_the_referee() {
+    let (run, contacts, s) = run_scenario("ch5-three-agent", None, 4.0, Some(1000.0));
+    let (dp, dv, skipped) = referee(&run, contacts);
+    assert!(
+        dp < 1e-7 && dv < 1e-4,
+        "referee mismatch {dp:e} m, {dv:e} m/s"
+    );
+    // Stiction: the law models kinetic friction only (f = 0 at rest), so the part waits until
+    // the feedback exceeds μ m g (about 0.7 s here).
+    assert!(skipped < 1000, "{skipped} ticks at rest");
+    // The recorded (referee-checked) states reach the desired trajectory.
+    let last = run.samples.last().unwrap();
+    let d = s.trajectory.desired(last.t);
+    assert!((last.pose[0] - d.pose[0]).hypot(last.pose[1] - d.pose[1]) < 1e-3);
+    assert!((last.pose[2] - d.pose[2]).abs() < 1e-3);
+    assert_eq!(run.status, ClosedLoopStatus::Tracked);
+    assert!(run.max_cone_violation < 1e-6);
+}
+
+#[test]
+fn ch6_three_agent_tracks_with_disturbance_under_the_referee() {
+    // γ = 0.1 at 5 kHz, 10 % disturbance: the referee replays without the disturbance, so it
+    // judges the agents' forces plus the friction; the disturbance shows as a bounded mismatch.
+    let (run, contacts, s) = run_scenario("ch6-three-agent", Some(0.1), 3.0, None);
+    assert!(run.rate >= 2000.0);
+    let mut clean = s.clone();
+    clean.settings.disturbance = 0.0;
+    clean.settings.duration = 3.0;
+    let clean_run = clean.build().unwrap().run().unwrap();
+    let (dp, dv, _) = referee(&clean_run, contacts);
+    assert!(
+        dp < 1e-6 && dv < 1e-3,
+        "referee mismatch {dp:e} m, {dv:e} m/s"
+    );
+    for r in [&run, &clean_run] {
+        let last = r.samples.last().unwrap();
+        let d = s.trajectory.desired(last.t);
+        assert!(
+            (last.pose[0] - d.pose[0]).hypot(last.pose[1] - d.pose[1]) < 0.01,
+            "{:?}",
+            r.status
+        );
+        // The initial error (1, −0.5, 0.2) at rest asks for kilonewtons.
+        assert!(r.max_normal_force > 500.0);
+    }
+}
+
+#[test]
+fn too_low_a_rate_is_refused() {
+    let mut s = Scenario::thesis("ch6-three-agent", Some(0.05)).unwrap();
+    s.settings.rate = Some(1000.0);
+    match s.build() {
+        Err(ControlError::RateTooLow {
+            lowest_stable_rate, ..
+        }) => {
+            assert!(
+                lowest_stable_rate > 1000.0 && lowest_stable_rate < 5000.0,
+                "{lowest_stable_rate}"
+            );
+        }
+        other => panic!("expected RateTooLow, got {other:?}"),
+    }
+}
+
+#[test]
+fn unknown_scenario_and_bad_gains_are_typed() {
+    assert!(matches!(
+        Scenario::thesis("ch7", None),
+        Err(ControlError::Scenario(_))
+    ));
+    let mut s = Scenario::thesis("ch5-two-agent", None).unwrap();
+    s.controller = Controller::Backstepping {
+        lambda1: -1.0,
+        lambda2: 1.0,
+    };
+    assert!(matches!(
+        s.build(),
+        Err(ControlError::InvalidSetting { .. })
+    ));
+    s.controller = Controller::Backstepping {
+        lambda1: 1.0,
+        lambda2: f64::NAN,
+    };
+    assert!(matches!(
+        s.build(),
+        Err(ControlError::InvalidSetting { .. })
+    ));
+    let mut s = Scenario::thesis("ch5-two-agent", None).unwrap();
+    s.contacts[0].point = [1.0, 1.0];
+    assert!(matches!(s.build(), Err(ControlError::Geometry(_))));
+}
