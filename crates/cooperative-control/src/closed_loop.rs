@@ -36,7 +36,7 @@ pub struct ClosedLoopSettings {
     pub disturbance: f64,
     /// Seed of the disturbance. Default 0.
     pub seed: u64,
-    /// Record every this many ticks (the last tick is always recorded). Default 1.
+    /// Record every this many ticks (tick 0 always). Default 1.
     pub record_every: usize,
     /// Final position error (m) under which the run counts as tracked. Default 0.01.
     pub tracking_tolerance: f64,
