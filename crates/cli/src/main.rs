@@ -32,6 +32,8 @@ enum Command {
     SimulateSlide(commands::slide::SimulateArgs),
     /// Plan the release velocity that slides a part to a goal pose (thesis ch. 4).
     Slide(commands::slide::SlideArgs),
+    /// Cooperative-pushing closed loop on a thesis scenario or a scenario file (thesis ch. 5–6).
+    PushControl(commands::push_control::Args),
 }
 
 fn run(cli: &Cli) -> Result<serde_json::Value, CliError> {
@@ -41,6 +43,7 @@ fn run(cli: &Cli) -> Result<serde_json::Value, CliError> {
         Command::StablePush(a) => commands::stable_push::run(a),
         Command::SimulateSlide(a) => commands::slide::run_simulate(a),
         Command::Slide(a) => commands::slide::run_slide(a),
+        Command::PushControl(a) => commands::push_control::run(a),
     }
 }
 

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
 pub mod part;
+pub mod push_control;
 pub mod slide;
 pub mod stable_push;
