@@ -1,10 +1,337 @@
-//! Chapter 6 H-infinity cooperative pushing: Figs. 6.3-6.13 (to come).
+//! Chapter 6 H∞ cooperative pushing: Figs. 6.3–6.13, P of (6.22) against the printed P, the
+//! eigenvalues (ERRATA 17), the lowest stable sampling rate per γ, tracking and peak forces, and
+//! the where-to-push search against the thesis's edge choice.
 
-use super::Report;
+use super::ch5::{force_series, plot_series, run_rows, run_scenario};
+use super::{Report, Verdict};
 use crate::DynResult;
+use graspless_cooperative_control::placement::{
+    choose_contacts, feedforward_wrenches, peak_normal_force, PlacementSettings,
+};
+use graspless_cooperative_control::thesis::{self, Edge};
+use graspless_cooperative_control::{
+    sampling, ClosedLoopRun, Controller, PointContact, SupportModel,
+};
 use std::path::Path;
 
-/// Draws this module's figures into `out` and appends its report rows (to come).
-pub fn run(_out: &Path, _report: &mut Report) -> DynResult<()> {
+fn tolerance_4_sig(v: f64) -> f64 {
+    0.5 * 10f64.powi(v.abs().log10().floor() as i32 - 3)
+}
+
+#[allow(clippy::needless_range_loop)]
+fn tracking_figures(
+    out: &Path,
+    run: &ClosedLoopRun,
+    figs: [&str; 3],
+    label: &str,
+) -> DynResult<()> {
+    let t: Vec<f64> = run.samples.iter().map(|s| s.t).collect();
+    let names = ["X", "Y", "θ"];
+    let mut pos = Vec::new();
+    let mut vel = Vec::new();
+    for k in 0..3 {
+        pos.push((
+            names[k].to_string(),
+            run.samples.iter().map(|s| s.pose[k]).collect(),
+        ));
+        pos.push((
+            format!("{} desired", names[k]),
+            run.samples.iter().map(|s| s.desired.pose[k]).collect(),
+        ));
+        vel.push((
+            format!("d{}/dt", names[k]),
+            run.samples.iter().map(|s| s.velocity[k]).collect(),
+        ));
+        vel.push((
+            format!("d{}/dt desired", names[k]),
+            run.samples.iter().map(|s| s.desired.velocity[k]).collect(),
+        ));
+    }
+    plot_series(
+        &out.join(format!("{}.svg", figs[0])),
+        &format!("{}: H∞ tracking of positions ({label})", figs[0]),
+        "m, rad",
+        &t,
+        &pos,
+    )?;
+    plot_series(
+        &out.join(format!("{}.svg", figs[1])),
+        &format!("{}: H∞ tracking of velocities ({label})", figs[1]),
+        "m/s, rad/s",
+        &t,
+        &vel,
+    )?;
+    if !figs[2].is_empty() {
+        let gen: Vec<(String, Vec<f64>)> = (0..3)
+            .map(|k| {
+                (
+                    ["ū₁ (N)", "ū₂ (N)", "ū₃ (N·m)"][k].to_string(),
+                    run.samples.iter().map(|s| s.generalized_force[k]).collect(),
+                )
+            })
+            .collect();
+        plot_series(
+            &out.join(format!("{}.svg", figs[2])),
+            &format!("{}: generalized forces ({label})", figs[2]),
+            "ū",
+            &t,
+            &gen,
+        )?;
+    }
+    Ok(())
+}
+
+/// Draws Figs. 6.3–6.13 and adds the chapter's rows.
+pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
+    let part = thesis::triangle()?;
+    // P against the printed P (ERRATA 18: R_c = γ² I reduces (6.22) to Lyapunov).
+    let law = Controller::thesis_h_infinity(0.1).design(part.mass(), part.inertia())?;
+    let d = law.h_infinity().ok_or("not an H-infinity law")?;
+    let printed = [
+        (0, 0, 172.2222),
+        (1, 1, 196.4286),
+        (2, 2, 121.25),
+        (0, 3, 16.6667),
+        (1, 4, 25.0),
+        (2, 5, 6.25),
+        (3, 3, 7.4074),
+        (4, 4, 10.7143),
+        (5, 5, 11.25),
+    ];
+    for (i, j, v) in printed {
+        report.matches(
+            "§6.3.1 P",
+            &format!("P[{},{}]", i + 1, j + 1),
+            v,
+            d.p[(i, j)],
+            tolerance_4_sig(v),
+            "",
+            "R_c = γ² I: Lyapunov PA + AᵀP + Q = 0 (ERRATA 18), 4 significant digits",
+        );
+    }
+    let off: f64 = (0..6)
+        .flat_map(|i| (0..6).map(move |j| (i, j)))
+        .filter(|(i, j)| {
+            !printed
+                .iter()
+                .any(|p| (p.0 == *i && p.1 == *j) || (p.0 == *j && p.1 == *i))
+        })
+        .map(|(i, j)| d.p[(i, j)].abs())
+        .fold(0.0, f64::max);
+    report.matches(
+        "§6.3.1 P",
+        "largest off-pattern entry",
+        0.0,
+        off,
+        1e-9,
+        "",
+        "printed zeros",
+    );
+    // Nominal eigenvalues: real ones as printed, the θ pair differs (ERRATA 17).
+    for v in [-0.3467, -8.6533, -6.7016, -0.2984] {
+        let ours = d
+            .nominal_eigenvalues
+            .iter()
+            .filter(|e| e[1] == 0.0)
+            .map(|e| e[0])
+            .min_by(|a, b| (a - v).abs().total_cmp(&(b - v).abs()))
+            .unwrap_or(f64::NAN);
+        report.matches(
+            "§6.3.1",
+            "eigenvalue of A",
+            v,
+            ours,
+            1e-4,
+            "1/s",
+            "K₁ = diag(3, 2, 8), K₂ = diag(9, 7, 5)",
+        );
+    }
+    let pair = d
+        .nominal_eigenvalues
+        .iter()
+        .find(|e| e[1] > 0.0)
+        .ok_or("no complex pair")?;
+    report.matches(
+        "§6.3.1",
+        "θ-channel eigenvalue, real part",
+        -2.5,
+        pair[0],
+        1e-9,
+        "1/s",
+        "",
+    );
+    report.row(Verdict::Differs, "§6.3.1", "θ-channel eigenvalue, imaginary part", "±2.7839", format!("±{:.4}", pair[1]), "1/s", "ERRATA 17: s² + 5s + 8 gives ±1.3229; ±2.7839 would need K₁θ = 14, but the printed P matches K₁θ = 8");
+
+    for gamma in [0.1, 0.05] {
+        let law = Controller::thesis_h_infinity(gamma).design(part.mass(), part.inertia())?;
+        let d = law.h_infinity().ok_or("not an H-infinity law")?;
+        let fastest = d
+            .closed_loop_eigenvalues
+            .iter()
+            .map(|e| e[0])
+            .fold(0.0, f64::min);
+        report.row(
+            Verdict::Differs,
+            "§6.3.1",
+            &format!("fastest closed-loop pole under (6.21), γ = {gamma}"),
+            "not printed",
+            format!("{fastest:.1}"),
+            "1/s",
+            "eig(A − B R_c⁻¹ BᵀP): the auxiliary gain is γ⁻² P's lower rows",
+        );
+        let (kp, kd) = law.error_gains();
+        let lowest = sampling::lowest_stable_rate(&kp, &kd)?;
+        report.row(
+            Verdict::Differs,
+            "§6.3.1",
+            &format!("lowest stable ZOH rate, γ = {gamma}"),
+            "continuous time",
+            format!("{lowest:.0}"),
+            "Hz",
+            "spectral radius of the sampled error map < 1",
+        );
+    }
+
+    // Figs. 6.3-6.10: three agents, γ = 0.1 and 0.05.
+    let (_, g1) = run_scenario("ch6-three-agent", Some(0.1))?;
+    tracking_figures(out, &g1, ["fig6_3", "fig6_4", "fig6_5"], "γ = 0.1")?;
+    let t: Vec<f64> = g1.samples.iter().map(|s| s.t).collect();
+    plot_series(
+        &out.join("fig6_9.svg"),
+        "Fig. 6.9: normal forces, three agents (γ = 0.1)",
+        "F_n (N)",
+        &t,
+        &force_series(&g1, true),
+    )?;
+    run_rows(
+        report,
+        "Figs. 6.3-6.5, 6.9 (γ = 0.1)",
+        &g1,
+        "initial (1, 0.5, 0.2) at rest, 10 % disturbance seed 0",
+    );
+    let (_, g2) = run_scenario("ch6-three-agent", Some(0.05))?;
+    tracking_figures(out, &g2, ["fig6_6", "fig6_7", "fig6_8"], "γ = 0.05")?;
+    let t: Vec<f64> = g2.samples.iter().map(|s| s.t).collect();
+    plot_series(
+        &out.join("fig6_10.svg"),
+        "Fig. 6.10: normal forces, three agents (γ = 0.05)",
+        "F_n (N)",
+        &t,
+        &force_series(&g2, true),
+    )?;
+    run_rows(
+        report,
+        "Figs. 6.6-6.8, 6.10 (γ = 0.05)",
+        &g2,
+        "initial (1, 0.5, 0.2) at rest, 10 % disturbance seed 0",
+    );
+    if g2.tracking_cost >= g1.tracking_cost {
+        report.fail("§6.3.1: γ = 0.05 should track better than γ = 0.1");
+    }
+    report.row(
+        Verdict::Differs,
+        "§6.3.1",
+        "tracking cost ∫|e|² dt, γ = 0.1 / 0.05",
+        "smaller γ tracks better",
+        format!("{:.4} / {:.4}", g1.tracking_cost, g2.tracking_cost),
+        "m²·s",
+        "the thesis states the ordering only",
+    );
+
+    // Figs. 6.11-6.13: two agents, γ = 0.05.
+    let (_, two) = run_scenario("ch6-two-agent", Some(0.05))?;
+    tracking_figures(
+        out,
+        &two,
+        ["fig6_11", "fig6_12", ""],
+        "two agents, γ = 0.05",
+    )?;
+    let t: Vec<f64> = two.samples.iter().map(|s| s.t).collect();
+    let mut series = force_series(&two, true);
+    series.extend(force_series(&two, false));
+    plot_series(
+        &out.join("fig6_13.svg"),
+        "Fig. 6.13: force coordination, two agents (LP 6.32)",
+        "force (N)",
+        &t,
+        &series,
+    )?;
+    run_rows(
+        report,
+        "Figs. 6.11-6.13",
+        &two,
+        "start on the trajectory at rest, 10 % disturbance seed 0",
+    );
+
+    where_to_push(report)?;
+    Ok(())
+}
+
+/// The where-to-push search (beyond the thesis) against the thesis's edge contacts.
+fn where_to_push(report: &mut Report) -> DynResult<()> {
+    let part = thesis::triangle()?;
+    let support = SupportModel::new(thesis::SUPPORT_MU, thesis::GRAVITY)?;
+    let k = 15;
+    let candidates: Vec<PointContact> = (0..k)
+        .map(|i| PointContact::at_parameter(&part, (i as f64 + 0.5) / k as f64, thesis::CONTACT_MU))
+        .collect::<Result<_, _>>()?;
+    for (item, traj, edges, agents) in [
+        (
+            "where to push, (6.38) three agents",
+            thesis::trajectory_circle(),
+            vec![Edge::Ac, Edge::Bc, Edge::Ab],
+            3,
+        ),
+        (
+            "where to push, (5.26) two agents",
+            thesis::trajectory_translation(),
+            vec![Edge::Ac, Edge::Bc],
+            2,
+        ),
+    ] {
+        let settings = PlacementSettings {
+            agents,
+            ..PlacementSettings::default()
+        };
+        let wrenches = feedforward_wrenches(&part, &support, &traj, &settings)?;
+        let edge = thesis::edge_contacts(&part, &edges)?;
+        let thesis_peak = peak_normal_force(&edge, &wrenches, part.radius(), None)?;
+        let best = choose_contacts(&part, &support, &candidates, &traj, &settings)?;
+        match (thesis_peak, best) {
+            (Some(tp), Some(b)) => {
+                report.row(
+                    Verdict::Differs,
+                    item,
+                    "peak normal force, thesis edges vs chosen",
+                    format!("{tp:.3}"),
+                    format!("{:.3}", b.peak_normal_force),
+                    "N",
+                    &format!(
+                        "feed-forward wrench, {} boundary candidates, {} subsets; saving {:.1} %",
+                        k,
+                        b.subsets,
+                        100.0 * (1.0 - b.peak_normal_force / tp)
+                    ),
+                );
+                if b.peak_normal_force > tp * (1.0 + 1e-6) && edge.len() == agents {
+                    // The thesis's points are not among the candidates, so a loss is possible; report it.
+                    report.row(
+                        Verdict::Differs,
+                        item,
+                        "chosen is worse than the edges",
+                        "",
+                        format!("{:.3}", b.peak_normal_force - tp),
+                        "N",
+                        "the candidate grid does not contain the thesis's points",
+                    );
+                }
+            }
+            (tp, b) => report.fail(format!(
+                "{item}: thesis edges feasible {}, search found {}",
+                tp.is_some(),
+                b.is_some()
+            )),
+        }
+    }
     Ok(())
 }
