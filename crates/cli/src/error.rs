@@ -42,6 +42,17 @@ pub enum CliError {
     /// The virtual-fence planner or referee refused the task.
     #[error("virtual fence: {0}")]
     Fence(#[from] graspless_quasistatic_push::virtual_fence::FenceError),
+    /// The cooperative-control scenario, design or closed loop was refused.
+    #[error("cooperative control: {0}")]
+    Control(#[from] graspless_cooperative_control::ControlError),
+    /// A scenario file that does not describe a valid scenario.
+    #[error("invalid scenario file {path}: {source}")]
+    ScenarioFile {
+        /// The path given.
+        path: String,
+        /// What is wrong with it.
+        source: graspless_cooperative_control::ControlError,
+    },
     /// The sliding simulator or planner refused the task.
     #[error("sliding: {0}")]
     Sliding(#[from] SlidingError),

@@ -54,6 +54,9 @@ enum Command {
     Slide(commands::slide::SlideArgs),
     /// Two-finger virtual-fence push plan, replayed in the quasi-static referee (thesis ch. 3).
     FencePush(commands::fence_push::Args),
+    /// Cooperative dynamic pushing: tracking control and force distribution, simulated in
+    /// closed loop on the plant (thesis ch. 5-6).
+    PushControl(commands::push_control::Args),
 }
 
 fn dispatch(cli: &Cli) -> Result<serde_json::Value, CliError> {
@@ -64,6 +67,7 @@ fn dispatch(cli: &Cli) -> Result<serde_json::Value, CliError> {
         Command::SimulateSlide(a) => commands::slide::run_simulate(a),
         Command::Slide(a) => commands::slide::run_slide(a),
         Command::FencePush(a) => commands::fence_push::run(a),
+        Command::PushControl(a) => commands::push_control::run(a),
     }
 }
 

@@ -2,5 +2,6 @@
 
 pub mod fence_push;
 pub mod part;
+pub mod push_control;
 pub mod slide;
 pub mod stable_push;
