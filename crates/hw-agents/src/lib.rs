@@ -46,5 +46,6 @@ pub mod backend;
 mod error;
 pub mod mobile_robot;
 pub mod noise;
+pub mod thrower;
 
 pub use error::AgentError;
