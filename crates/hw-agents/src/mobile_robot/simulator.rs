@@ -197,12 +197,12 @@ impl Backend<WheelCommand> for RobotSimulator {
             t = t.max(stream.commands[k].t);
             while t < t_end {
                 if let Some((cfg, rng)) = noise.as_mut() {
-                    if t >= next_draw {
+                    if t >= next_draw - 1e-12 {
                         factors = (
                             1.0 + cfg.relative_std * rng.standard(),
                             1.0 + cfg.relative_std * rng.standard(),
                         );
-                        next_draw = ((t / cfg.interval).floor() + 1.0) * cfg.interval;
+                        next_draw = (((t + 1e-12) / cfg.interval).floor() + 1.0) * cfg.interval;
                     }
                 }
                 if s.sample_interval > 0.0 && t >= next_sample {
@@ -211,7 +211,7 @@ impl Backend<WheelCommand> for RobotSimulator {
                 }
                 let mut h = s.step.min(t_end - t);
                 if noise.is_some() {
-                    h = h.min((next_draw - t).max(f64::EPSILON));
+                    h = h.min(next_draw - t);
                 }
                 let (vl, vr) = (cmd.left * rho * factors.0, cmd.right * rho * factors.1);
                 q = rk4(q, h, vl, vr, b);
