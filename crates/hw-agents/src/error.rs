@@ -145,6 +145,13 @@ pub enum AgentError {
     /// did not converge).
     #[error("the part's seat on the fence did not converge")]
     SeatNotConverged,
+    /// No release pose within reach gives a slide to the goal and an acceleration the
+    /// pushers can produce.
+    #[error("transfer infeasible: {reason}")]
+    TransferInfeasible {
+        /// Why every candidate failed.
+        reason: String,
+    },
     /// The release-velocity plan did not converge, so there is nothing to throw.
     #[error("the release-velocity plan did not converge ({status})")]
     ReleasePlan {

@@ -47,5 +47,6 @@ mod error;
 pub mod mobile_robot;
 pub mod noise;
 pub mod thrower;
+pub mod transfer;
 
 pub use error::AgentError;

@@ -1,0 +1,197 @@
+//! The whole parts transfer of Fig. 1.2: accelerate the part from rest with the pushers,
+//! release it within their reach, let it slide to the goal.
+//!
+//! - [`trajectory`]: the rest-to-release acceleration trajectory (quintic) and the wrench
+//!   it needs;
+//! - [`planner`]: release candidates within reach, the ch. 4 release velocity of each, the
+//!   trajectory and its force pre-check;
+//! - [`monte_carlo`]: executing a candidate (an [`AccelerationStage`] delivers the part,
+//!   the ch. 4 simulator slides it on the true support) and the seeded, parallel Monte Carlo
+//!   under support-friction error.
+//!
+//! [`plan_transfer`] chooses the release that makes the Monte Carlo spread small (a shorter
+//! slide forgives more) and reports it beside the thesis's choice: the earliest release at
+//! the start's orientation, the slide doing the whole turn, as in Tables 4.1–4.3.
+
+pub mod monte_carlo;
+pub mod planner;
+pub mod trajectory;
+
+pub use monte_carlo::{
+    execute, monte_carlo, AccelerationStage, Delivered, IdealRelease, MonteCarlo, Spread,
+    TransferRun,
+};
+pub use planner::{
+    Pushers, ReleaseOrientation, TransferCandidate, TransferPlanner, TransferSettings,
+};
+pub use trajectory::{AccelerationTrajectory, Desired};
+
+use crate::AgentError;
+use graspless_core_types::Pose2;
+use serde::{Deserialize, Serialize};
+
+/// Position tolerance of a nominal transfer (m).
+pub const POSITION_TOLERANCE: f64 = 1e-3;
+/// Orientation tolerance of a nominal transfer (rad).
+pub const ORIENTATION_TOLERANCE: f64 = 1e-2;
+
+/// Whether the nominal transfer reached the goal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TransferStatus {
+    /// Within [`POSITION_TOLERANCE`] and [`ORIENTATION_TOLERANCE`].
+    Reached,
+    /// The plan ran and stopped outside the tolerances.
+    Missed,
+}
+
+/// A candidate's summary for the report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CandidateSummary {
+    /// Release distance from the start (m).
+    pub distance: f64,
+    /// Release orientation rule.
+    pub orientation: ReleaseOrientation,
+    /// Feasible, with its slide length (m), or why not.
+    pub slide_length: Option<f64>,
+    /// Why it was refused (`None` when feasible).
+    pub refused: Option<String>,
+    /// Its Monte Carlo position-error spread, when one was run.
+    pub position_spread: Option<Spread>,
+}
+
+/// The planned and executed transfer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TransferOutcome {
+    /// Whether the nominal run reached the goal.
+    pub status: TransferStatus,
+    /// The chosen candidate.
+    pub chosen: TransferCandidate,
+    /// The thesis's choice (earliest release, start orientation), if feasible.
+    pub thesis: Option<TransferCandidate>,
+    /// The nominal run of the chosen candidate.
+    pub nominal: TransferRun,
+    /// Monte Carlo of the chosen candidate.
+    pub monte_carlo: Option<MonteCarlo>,
+    /// Monte Carlo of the thesis's choice.
+    pub thesis_monte_carlo: Option<MonteCarlo>,
+    /// Every candidate considered.
+    pub candidates: Vec<CandidateSummary>,
+}
+
+/// Monte Carlo request: `runs` seeded runs with friction off by up to ±`friction_error`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MonteCarloRequest {
+    /// Largest relative friction error (e.g. 0.1).
+    pub friction_error: f64,
+    /// Number of runs.
+    pub runs: usize,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// Plans the transfer from `start` to `goal`, runs it nominally and, with `mc`, under
+/// friction error; chooses the candidate with the smallest 95th-percentile position error
+/// (without `mc`: the shortest slide).
+pub fn plan_transfer(
+    planner: &TransferPlanner<'_>,
+    start: &Pose2,
+    goal: &Pose2,
+    stage: &dyn AccelerationStage,
+    mc: Option<MonteCarloRequest>,
+) -> Result<TransferOutcome, AgentError> {
+    let part = planner.part();
+    let nominal_support = planner.support();
+    let all = planner.candidates(start, goal);
+    let mut summaries = Vec::new();
+    let mut feasible = Vec::new();
+    let mut reasons = Vec::new();
+    for (distance, orientation, c) in all {
+        match c {
+            Ok(c) => {
+                summaries.push(CandidateSummary {
+                    distance: c.distance,
+                    orientation: c.orientation,
+                    slide_length: Some(c.slide_length),
+                    refused: None,
+                    position_spread: None,
+                });
+                feasible.push(c);
+            }
+            Err(e) => {
+                reasons.push(e.to_string());
+                summaries.push(CandidateSummary {
+                    distance,
+                    orientation,
+                    slide_length: None,
+                    refused: Some(e.to_string()),
+                    position_spread: None,
+                });
+            }
+        }
+    }
+    if feasible.is_empty() {
+        return Err(AgentError::TransferInfeasible {
+            reason: format!("no release candidate is feasible: {}", reasons.join("; ")),
+        });
+    }
+    let mut mcs: Vec<Option<MonteCarlo>> = Vec::with_capacity(feasible.len());
+    for c in &feasible {
+        mcs.push(match mc {
+            Some(r) if r.runs > 0 => Some(monte_carlo(
+                part,
+                c,
+                stage,
+                &nominal_support,
+                r.friction_error,
+                r.runs,
+                r.seed,
+            )?),
+            _ => None,
+        });
+    }
+    let mut k = 0;
+    for (i, s) in summaries
+        .iter_mut()
+        .filter(|s| s.refused.is_none())
+        .enumerate()
+    {
+        s.position_spread = mcs[i].as_ref().map(|m| m.position_error);
+        k += 1;
+    }
+    debug_assert_eq!(k, feasible.len());
+    let score = |i: usize| -> (f64, f64) {
+        match &mcs[i] {
+            Some(m) => (m.position_error.p95, m.orientation_error.p95),
+            None => (feasible[i].slide_length, 0.0),
+        }
+    };
+    let best = (0..feasible.len())
+        .min_by(|&a, &b| {
+            score(a)
+                .partial_cmp(&score(b))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .unwrap_or(0);
+    let thesis = (0..feasible.len())
+        .filter(|&i| feasible[i].orientation == ReleaseOrientation::Start)
+        .min_by(|&a, &b| feasible[a].distance.total_cmp(&feasible[b].distance));
+    let chosen = feasible[best].clone();
+    let nominal = execute(part, &chosen, stage, &nominal_support, nominal_support.mu)?;
+    let status = if nominal.position_error <= POSITION_TOLERANCE
+        && nominal.orientation_error <= ORIENTATION_TOLERANCE
+    {
+        TransferStatus::Reached
+    } else {
+        TransferStatus::Missed
+    };
+    Ok(TransferOutcome {
+        status,
+        monte_carlo: mcs[best].clone(),
+        thesis_monte_carlo: thesis.and_then(|i| mcs[i].clone()),
+        thesis: thesis.map(|i| feasible[i].clone()),
+        chosen,
+        nominal,
+        candidates: summaries,
+    })
+}
