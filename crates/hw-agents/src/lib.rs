@@ -46,6 +46,7 @@ pub mod backend;
 mod error;
 pub mod mobile_robot;
 pub mod noise;
+pub mod pushers;
 pub mod thrower;
 pub mod transfer;
 
