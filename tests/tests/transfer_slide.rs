@@ -93,3 +93,53 @@ fn refusals() {
     )
     .is_err());
 }
+
+/// The example task of `docs/data/tasks/` loads (part path relative to the task file) and
+/// transfers; bad task files are refused with a typed error.
+#[test]
+fn example_task_file() {
+    use graspless_hw_agents::transfer::{ControllerChoice, TransferTask};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../docs/data/tasks/rectangle_transfer.json"
+    );
+    let loaded = TransferTask::load(path).unwrap();
+    assert_eq!(loaded.task.controller, ControllerChoice::Backstepping);
+    assert_eq!(loaded.support.mu, 0.11);
+    let planner = TransferPlanner::new(
+        &loaded.part,
+        loaded.support,
+        loaded.task.pushers,
+        loaded.task.reach,
+        TransferSettings::default(),
+    )
+    .unwrap();
+    let out = plan_transfer(
+        &planner,
+        &loaded.task.start_pose().unwrap(),
+        &loaded.task.goal_pose().unwrap(),
+        &IdealRelease,
+        None,
+    )
+    .unwrap();
+    assert_eq!(out.status, TransferStatus::Reached);
+    let dir = std::path::Path::new(path).parent().unwrap();
+    let bad: TransferTask = serde_json::from_str(
+        r#"{"part": {"polygon": [[0,0],[0.1,0],[0,0.1]], "areal_density": 10.0},
+            "start": [0,0,0], "goal": [1,0,0], "reach": 0.3,
+            "pushers": {"count": 2, "friction": 0.3, "max_force": 2.0}, "controller": "h-infinity"}"#,
+    )
+    .unwrap();
+    // No friction in the task nor in the inline part.
+    assert!(matches!(
+        bad.resolve(dir),
+        Err(AgentError::Setting {
+            name: "friction",
+            ..
+        })
+    ));
+    let unknown = serde_json::from_str::<TransferTask>(
+        r#"{"part": "x.json", "start": [0,0,0], "goal": [1,0,0], "reach": 0.3, "pushers": {"count": 2, "friction": 0.3, "max_force": 2.0}, "controller": "pid"}"#,
+    );
+    assert!(unknown.is_err());
+}

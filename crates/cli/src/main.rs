@@ -32,6 +32,8 @@ enum Command {
     SimulateSlide(commands::slide::SimulateArgs),
     /// Plan the release velocity that slides a part to a goal pose (thesis ch. 4).
     Slide(commands::slide::SlideArgs),
+    /// Run a whole transfer (accelerate, release, slide; Fig. 1.2) from a task file.
+    Run(commands::run::Args),
 }
 
 fn run(cli: &Cli) -> Result<serde_json::Value, CliError> {
@@ -41,6 +43,7 @@ fn run(cli: &Cli) -> Result<serde_json::Value, CliError> {
         Command::StablePush(a) => commands::stable_push::run(a),
         Command::SimulateSlide(a) => commands::slide::run_simulate(a),
         Command::Slide(a) => commands::slide::run_slide(a),
+        Command::Run(a) => commands::run::run(a),
     }
 }
 

@@ -55,7 +55,7 @@ impl<C> Timed<C> {
 
 /// A timed command stream for one agent, with the part's start pose and the goal the plan
 /// expects it to reach (world frame). Serialises to JSON as
-/// `{"agent": .., "start": [x, y, θ], "goal": [x, y, θ], "commands": [{"t": .., "command": ..}]}`.
+/// `{"agent": .., "start": {"x", "y", "theta"}, "goal": {..}, "commands": [{"t": .., "command": ..}]}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(bound(deserialize = "C: Deserialize<'de>"))]
 pub struct CommandStream<C> {

@@ -26,6 +26,17 @@ pub enum AgentError {
     /// The stable-push planner or stability check refused its input.
     #[error("stable push: {0}")]
     StablePush(#[from] StablePushError),
+    /// A part could not be built or read.
+    #[error("part: {0}")]
+    Part(#[from] graspless_geometry::GeometryError),
+    /// A task file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
     /// The sliding simulator or planner refused its input.
     #[error("sliding: {0}")]
     Sliding(#[from] SlidingError),

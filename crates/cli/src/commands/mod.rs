@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
 pub mod part;
+pub mod run;
 pub mod slide;
 pub mod stable_push;

@@ -15,6 +15,7 @@
 
 pub mod monte_carlo;
 pub mod planner;
+pub mod task;
 pub mod trajectory;
 
 pub use monte_carlo::{
@@ -24,6 +25,7 @@ pub use monte_carlo::{
 pub use planner::{
     Pushers, ReleaseOrientation, TransferCandidate, TransferPlanner, TransferSettings,
 };
+pub use task::{ControllerChoice, LoadedTask, PartSource, TransferTask};
 pub use trajectory::{AccelerationTrajectory, Desired};
 
 use crate::AgentError;

@@ -1,0 +1,105 @@
+//! `graspless run TASK.json`: the whole transfer of Fig. 1.2 from a task file (see
+//! `docs/data-formats.md`, "Transfer task files", and `docs/agents.md`).
+//!
+//! Prints the chosen release, its velocity, the final pose of the nominal run and its errors,
+//! the planned peak pushing force, and with `runs` the Monte Carlo spread for our release
+//! choice and for the thesis's. A task no release within reach can serve exits 2; a nominal
+//! run that misses the goal (1 mm, 0.01 rad) prints its answer and exits 1.
+
+use crate::error::CliError;
+use graspless_core_types::{Pose2, Twist2};
+use graspless_hw_agents::transfer::{
+    plan_transfer, IdealRelease, MonteCarlo, MonteCarloRequest, TransferPlanner, TransferStatus,
+    TransferTask,
+};
+use serde_json::json;
+
+/// Arguments of `graspless run`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Task file (JSON).
+    pub task: String,
+}
+
+fn pose(p: &Pose2) -> [f64; 3] {
+    [p.x, p.y, p.theta]
+}
+
+fn twist(t: &Twist2) -> [f64; 3] {
+    [t.vx, t.vy, t.omega]
+}
+
+fn spread(m: &MonteCarlo) -> serde_json::Value {
+    json!({
+        "runs": m.runs,
+        "friction_error": m.friction_error,
+        "seed": m.seed,
+        "position_error": m.position_error,
+        "orientation_error": m.orientation_error,
+    })
+}
+
+/// Runs `run`.
+pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
+    let method = |e: graspless_hw_agents::AgentError| CliError::Method(e.to_string());
+    let loaded = TransferTask::load(&args.task).map_err(method)?;
+    let task = &loaded.task;
+    let start = task.start_pose().map_err(method)?;
+    let goal = task.goal_pose().map_err(method)?;
+    let planner = TransferPlanner::new(
+        &loaded.part,
+        loaded.support,
+        task.pushers,
+        task.reach,
+        task.settings.clone().unwrap_or_default(),
+    )
+    .map_err(method)?;
+    let mc = match task.runs {
+        Some(runs) if runs > 0 => Some(MonteCarloRequest {
+            friction_error: task.friction_error.unwrap_or(0.1),
+            runs,
+            seed: task.seed.unwrap_or(0),
+        }),
+        _ => None,
+    };
+    let out = plan_transfer(&planner, &start, &goal, &IdealRelease, mc).map_err(method)?;
+    let mut v = json!({
+        "status": out.status,
+        "controller": task.controller,
+        "acceleration_stage": "ideal-release",
+        "release_pose": pose(&out.chosen.release_pose),
+        "release_velocity": twist(&out.chosen.release_velocity()),
+        "release_distance": out.chosen.distance,
+        "release_orientation": out.chosen.orientation,
+        "acceleration_time": out.chosen.trajectory.duration,
+        "final_pose": pose(&out.nominal.final_pose),
+        "goal": pose(&goal),
+        "position_error": out.nominal.position_error,
+        "orientation_error": out.nominal.orientation_error,
+        "peak_force": out.chosen.peak_force,
+        "peak_torque": out.chosen.peak_torque,
+        "slide_length": out.chosen.slide_length,
+        "thesis_choice": out.thesis.as_ref().map(|t| json!({
+            "release_pose": pose(&t.release_pose),
+            "release_velocity": twist(&t.release_velocity()),
+            "release_distance": t.distance,
+        })),
+        "candidates": out.candidates,
+    });
+    if let Some(m) = &out.monte_carlo {
+        v["monte_carlo"] = spread(m);
+    }
+    if let Some(m) = &out.thesis_monte_carlo {
+        v["thesis_monte_carlo"] = spread(m);
+    }
+    if out.status == TransferStatus::Missed {
+        return Err(CliError::NotReached {
+            message: format!(
+                "the nominal transfer stopped {:.3e} m and {:.3e} rad from the goal",
+                out.nominal.position_error, out.nominal.orientation_error
+            ),
+            output: v,
+        });
+    }
+    Ok(v)
+}
