@@ -4,7 +4,7 @@
 //! seeded wheel noise; refusals; record and replay.
 
 use graspless_core_types::{strategies::cases, Pose2};
-use graspless_geometry::Part;
+use graspless_geometry::{Part, SupportModel};
 use graspless_hw_agents::backend::{Backend, CommandStream, Recorder, ReplayBackend, Timed};
 use graspless_hw_agents::mobile_robot::{
     MobileRobotAgent, Mounting, RobotRun, RobotSimSettings, RobotSimulator, ScheduleStatus,
@@ -28,7 +28,13 @@ fn agent_with(robot: TwoModeRobot, contact_mu: f64) -> Result<MobileRobotAgent, 
     let a = Vector2::new(0.0, 0.0) - c;
     let b = Vector2::new(0.116, 0.0) - c;
     let edge = PusherEdge::new(&part, a, b, contact_mu)?;
-    MobileRobotAgent::new(robot, part, edge, Mounting::default(), 0.3, 9.8)
+    MobileRobotAgent::new(
+        robot,
+        part,
+        edge,
+        Mounting::default(),
+        SupportModel::new(0.3, 9.8)?,
+    )
 }
 
 fn agent() -> MobileRobotAgent {

@@ -3,17 +3,18 @@
 //! encoder, released and slid to rest on the true support; random releases; refusals.
 
 use graspless_core_types::{strategies::cases, Pose2, Twist2};
+use graspless_geometry::SupportModel;
 use graspless_hw_agents::backend::{Backend, CommandStream, Timed};
 use graspless_hw_agents::thrower::{
     FenceThrower, FenceThrowerAgent, PdLoop, ThrowStatus, ThrowerCommand, ThrowerSimulator,
 };
 use graspless_hw_agents::AgentError;
-use graspless_sliding_dynamics::{thesis, Support};
+use graspless_sliding_dynamics::thesis;
 use proptest::prelude::*;
 use std::f64::consts::FRAC_PI_2;
 
-fn support() -> Support {
-    Support::new(thesis::MU, thesis::G).unwrap()
+fn support() -> SupportModel {
+    SupportModel::new(thesis::MU, thesis::G).unwrap()
 }
 
 fn agent(name: &str) -> FenceThrowerAgent {

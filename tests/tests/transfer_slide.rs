@@ -4,12 +4,13 @@
 //! choice against ours.
 
 use graspless_core_types::Pose2;
+use graspless_geometry::SupportModel;
 use graspless_hw_agents::transfer::{
     plan_transfer, IdealRelease, MonteCarloRequest, Pushers, ReleaseOrientation, TransferPlanner,
     TransferSettings, TransferStatus,
 };
 use graspless_hw_agents::AgentError;
-use graspless_sliding_dynamics::{thesis, Support};
+use graspless_sliding_dynamics::thesis;
 
 fn pushers() -> Pushers {
     Pushers {
@@ -22,7 +23,7 @@ fn pushers() -> Pushers {
 #[test]
 fn nominal_and_monte_carlo() {
     let part = thesis::part("rectangle").unwrap().unwrap();
-    let support = Support::new(thesis::MU, thesis::G).unwrap();
+    let support = SupportModel::new(thesis::MU, thesis::G).unwrap();
     let planner =
         TransferPlanner::new(&part, support, pushers(), 0.3, TransferSettings::default()).unwrap();
     let start = Pose2::new(0.0, 0.0, 0.0);
@@ -60,13 +61,19 @@ fn nominal_and_monte_carlo() {
 #[test]
 fn refusals() {
     let part = thesis::part("rectangle").unwrap().unwrap();
-    let support = Support::new(thesis::MU, thesis::G).unwrap();
+    let support = SupportModel::new(thesis::MU, thesis::G).unwrap();
     let weak = Pushers {
         max_force: 0.01,
         ..pushers()
     };
-    let planner =
-        TransferPlanner::new(&part, support, weak, 0.3, TransferSettings::default()).unwrap();
+    let planner = TransferPlanner::new(
+        &part,
+        support.clone(),
+        weak,
+        0.3,
+        TransferSettings::default(),
+    )
+    .unwrap();
     let r = plan_transfer(
         &planner,
         &Pose2::IDENTITY,
@@ -78,9 +85,14 @@ fn refusals() {
         matches!(r, Err(AgentError::TransferInfeasible { .. })),
         "{r:?}"
     );
-    assert!(
-        TransferPlanner::new(&part, support, pushers(), 0.0, TransferSettings::default()).is_err()
-    );
+    assert!(TransferPlanner::new(
+        &part,
+        support.clone(),
+        pushers(),
+        0.0,
+        TransferSettings::default()
+    )
+    .is_err());
     assert!(TransferPlanner::new(
         &part,
         support,
@@ -105,10 +117,10 @@ fn example_task_file() {
     );
     let loaded = TransferTask::load(path).unwrap();
     assert_eq!(loaded.task.controller, ControllerChoice::Backstepping);
-    assert_eq!(loaded.support.mu, 0.11);
+    assert_eq!(loaded.support.mu(), 0.11);
     let planner = TransferPlanner::new(
         &loaded.part,
-        loaded.support,
+        loaded.support.clone(),
         loaded.task.pushers,
         loaded.task.reach,
         TransferSettings::default(),

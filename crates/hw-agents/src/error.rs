@@ -26,9 +26,9 @@ pub enum AgentError {
     /// The stable-push planner or stability check refused its input.
     #[error("stable push: {0}")]
     StablePush(#[from] StablePushError),
-    /// A part could not be built or read.
-    #[error("part: {0}")]
-    Part(#[from] graspless_geometry::GeometryError),
+    /// A part or support model could not be built or read.
+    #[error("geometry: {0}")]
+    Geometry(#[from] graspless_geometry::GeometryError),
     /// A task file could not be read.
     #[error("cannot read {path}: {source}")]
     Io {

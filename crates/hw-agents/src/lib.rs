@@ -16,7 +16,7 @@
 //!
 //! ```
 //! use graspless_core_types::Pose2;
-//! use graspless_geometry::Part;
+//! use graspless_geometry::{Part, SupportModel};
 //! use graspless_hw_agents::backend::Backend;
 //! use graspless_hw_agents::mobile_robot::{
 //!     MobileRobotAgent, Mounting, RobotSimSettings, RobotSimulator, TwoModeRobot,
@@ -27,7 +27,8 @@
 //! // A 6 cm square block pushed on its whole −y side by the thesis's robot (R = 15 cm).
 //! let part = Part::polygon(&[[-0.03, -0.03], [0.03, -0.03], [0.03, 0.03], [-0.03, 0.03]], 2.0)?;
 //! let edge = PusherEdge::new(&part, Vector2::new(-0.03, -0.03), Vector2::new(0.03, -0.03), 0.8)?;
-//! let agent = MobileRobotAgent::new(TwoModeRobot::default(), part, edge, Mounting::default(), 0.3, 9.8)?;
+//! let support = SupportModel::new(0.3, 9.8)?;
+//! let agent = MobileRobotAgent::new(TwoModeRobot::default(), part, edge, Mounting::default(), support)?;
 //! let robot = agent.robot();
 //! assert!((robot.r_radius() - 0.15).abs() < 1e-12 && (robot.angular_speed() - 0.5).abs() < 1e-12);
 //!

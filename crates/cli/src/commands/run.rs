@@ -48,7 +48,7 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
     let goal = task.goal_pose().map_err(method)?;
     let planner = TransferPlanner::new(
         &loaded.part,
-        loaded.support,
+        loaded.support.clone(),
         task.pushers,
         task.reach,
         task.settings.clone().unwrap_or_default(),

@@ -6,10 +6,9 @@ use crate::backend::{CommandStream, Timed};
 use crate::error::positive;
 use crate::AgentError;
 use graspless_core_types::{angle::wrap_pi, Pose2, Twist2};
-use graspless_geometry::Part;
+use graspless_geometry::{Part, SupportModel};
 use graspless_quasistatic_push::stable_push::{
-    plan, Motion, PusherEdge, StabilityCheck, StabilityReport, StablePushPlan, Support,
-    SwitchedTrajectory,
+    plan, Motion, PusherEdge, StabilityCheck, StabilityReport, StablePushPlan, SwitchedTrajectory,
 };
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -93,16 +92,14 @@ pub struct MobileRobotAgent {
     robot: TwoModeRobot,
     part: Part,
     contact: PusherEdge,
-    support_friction: f64,
-    gravity: f64,
+    support: SupportModel,
     part_in_robot: Pose2,
     stability: ModeStability,
 }
 
 impl MobileRobotAgent {
     /// The agent for `part` pushed on `contact` (a flat edge of the part, see
-    /// [`PusherEdge::new`]) mounted as `mounting`, on a support of friction
-    /// `support_friction` under `gravity`.
+    /// [`PusherEdge::new`]) mounted as `mounting`, on `support`.
     ///
     /// Refuses invalid settings and, with [`AgentError::UnstablePrimitive`], a part for
     /// which either mode is not a stable push (the check of
@@ -113,18 +110,13 @@ impl MobileRobotAgent {
         part: Part,
         contact: PusherEdge,
         mounting: Mounting,
-        support_friction: f64,
-        gravity: f64,
+        support: SupportModel,
     ) -> Result<Self, AgentError> {
         let robot = robot.validate()?;
         positive("plate_offset", mounting.plate_offset)?;
         crate::error::finite("lateral", mounting.lateral)?;
         let part_in_robot = mount(&contact, &mounting)?;
-        let support = Support::Weight {
-            friction: support_friction,
-            gravity,
-        };
-        let check = StabilityCheck::new(&part, contact, support)?;
+        let check = StabilityCheck::new(&part, contact, &support)?;
         let mode = |m: Motion| {
             let (l, r) = robot.wheel_speeds(m);
             part_twist(&robot.body_twist(l, r), &part_in_robot)
@@ -148,8 +140,7 @@ impl MobileRobotAgent {
             robot,
             part,
             contact,
-            support_friction,
-            gravity,
+            support,
             part_in_robot,
             stability,
         })
@@ -170,9 +161,9 @@ impl MobileRobotAgent {
         &self.contact
     }
 
-    /// Support friction μ and gravity g.
-    pub fn support(&self) -> (f64, f64) {
-        (self.support_friction, self.gravity)
+    /// The support the part slides on.
+    pub fn support(&self) -> &SupportModel {
+        &self.support
     }
 
     /// The part's pose in the robot frame.

@@ -24,10 +24,8 @@ use super::{FenceThrower, PdLoop};
 use crate::backend::{CommandStream, Timed};
 use crate::AgentError;
 use graspless_core_types::{Pose2, Twist2};
-use graspless_geometry::Part;
-use graspless_sliding_dynamics::{
-    PlanRequest, PlannerSettings, ReleasePlan, ReleasePlanner, Support,
-};
+use graspless_geometry::{Part, SupportModel};
+use graspless_sliding_dynamics::{PlanRequest, PlannerSettings, ReleasePlan, ReleasePlanner};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -117,7 +115,7 @@ pub struct FenceThrowerAgent {
     thrower: FenceThrower,
     pd: PdLoop,
     part: Part,
-    support: Support,
+    support: SupportModel,
 }
 
 /// Largest fixed-point iterations for the fence angle.
@@ -129,7 +127,7 @@ impl FenceThrowerAgent {
         thrower: FenceThrower,
         pd: PdLoop,
         part: Part,
-        support: Support,
+        support: SupportModel,
     ) -> Result<Self, AgentError> {
         Ok(Self {
             thrower: thrower.validate()?,
@@ -157,7 +155,8 @@ impl FenceThrowerAgent {
         goal: &Pose2,
         swing: f64,
     ) -> Result<ThrowPlan, AgentError> {
-        let planner = ReleasePlanner::new(&self.part, self.support, PlannerSettings::default())?;
+        let planner =
+            ReleasePlanner::new(&self.part, self.support.clone(), PlannerSettings::default())?;
         let release = planner.plan(&PlanRequest {
             start: *release_pose,
             goal: *goal,
@@ -266,7 +265,8 @@ impl FenceThrowerAgent {
         }
         let m = self.part.mass();
         let inertia = th.inertia + self.part.inertia() + m * lever * lever;
-        let friction = self.support.mu * self.support.g * m * (lever + self.part.radius());
+        let friction =
+            self.support.mu() * self.support.gravity() * m * (lever + self.part.radius());
         let ramp_torque = inertia * self.pd.ramp_acceleration + th.viscous * omega.abs() + friction;
         if ramp_torque > th.max_torque {
             return Err(AgentError::TorqueLimit {

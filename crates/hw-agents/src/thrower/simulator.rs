@@ -25,8 +25,8 @@ use super::{FenceThrower, PdLoop};
 use crate::backend::{Backend, CommandStream};
 use crate::AgentError;
 use graspless_core_types::{angle::wrap_pi, Pose2, Twist2};
-use graspless_geometry::Part;
-use graspless_sliding_dynamics::{SlideSimulator, Support};
+use graspless_geometry::{Part, SupportModel};
+use graspless_sliding_dynamics::SlideSimulator;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -104,7 +104,7 @@ pub struct ThrowerSimulator {
     thrower: FenceThrower,
     pd: PdLoop,
     part: Part,
-    support: Support,
+    support: SupportModel,
 }
 
 impl ThrowerSimulator {
@@ -113,7 +113,7 @@ impl ThrowerSimulator {
         thrower: FenceThrower,
         pd: PdLoop,
         part: Part,
-        support: Support,
+        support: SupportModel,
     ) -> Result<Self, AgentError> {
         Ok(Self {
             thrower: thrower.validate()?,
@@ -254,7 +254,7 @@ impl Backend<ThrowerCommand> for ThrowerSimulator {
         let r_b = Pose2::new(0.0, 0.0, seat.theta).inverse_rotate(r_f); // in the body frame
         let load = |s: f64| {
             let tw = Twist2::new(-s * r_b.y, s * r_b.x, s);
-            let w = self.part.support_load(&tw, self.support.mu, self.support.g);
+            let w = self.support.load(&self.part, &tw);
             let f_fence = Pose2::new(0.0, 0.0, seat.theta).rotate(w.force());
             let torque_o = w.torque + r_f.x * f_fence.y - r_f.y * f_fence.x;
             (f_fence, torque_o)
@@ -376,7 +376,7 @@ impl Backend<ThrowerCommand> for ThrowerSimulator {
         let release_pose = fence_pose(release_angle).compose(&seat);
         let r_world = release_pose.position() - base;
         let release_velocity = Twist2::new(-w_rel * r_world.y, w_rel * r_world.x, w_rel);
-        let slide = SlideSimulator::new(&self.part, self.support)?
+        let slide = SlideSimulator::new(&self.part, self.support.clone())?
             .simulate(&release_pose, &release_velocity)?;
         let final_pose = slide.final_pose;
         Ok(ThrowRun {

@@ -179,7 +179,7 @@ pub fn plan_transfer(
         .filter(|&i| feasible[i].orientation == ReleaseOrientation::Start)
         .min_by(|&a, &b| feasible[a].distance.total_cmp(&feasible[b].distance));
     let chosen = feasible[best].clone();
-    let nominal = execute(part, &chosen, stage, &nominal_support, nominal_support.mu)?;
+    let nominal = execute(part, &chosen, stage, &nominal_support, nominal_support.mu())?;
     let status = if nominal.position_error <= POSITION_TOLERANCE
         && nominal.orientation_error <= ORIENTATION_TOLERANCE
     {

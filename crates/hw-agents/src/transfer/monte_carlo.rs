@@ -10,8 +10,8 @@ use super::planner::TransferCandidate;
 use crate::noise::GaussianNoise;
 use crate::AgentError;
 use graspless_core_types::{angle::wrap_pi, Pose2, Twist2};
-use graspless_geometry::Part;
-use graspless_sliding_dynamics::{SlideSimulator, Support};
+use graspless_geometry::{Part, SupportModel};
+use graspless_sliding_dynamics::SlideSimulator;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -33,7 +33,7 @@ pub trait AccelerationStage: Sync {
         &self,
         part: &Part,
         candidate: &TransferCandidate,
-        support: &Support,
+        support: &SupportModel,
     ) -> Result<Delivered, AgentError>;
 }
 
@@ -46,7 +46,7 @@ impl AccelerationStage for IdealRelease {
         &self,
         _part: &Part,
         candidate: &TransferCandidate,
-        _support: &Support,
+        _support: &SupportModel,
     ) -> Result<Delivered, AgentError> {
         Ok(Delivered {
             pose: candidate.release_pose,
@@ -76,10 +76,13 @@ pub fn execute(
     part: &Part,
     candidate: &TransferCandidate,
     stage: &dyn AccelerationStage,
-    nominal: &Support,
+    nominal: &SupportModel,
     mu: f64,
 ) -> Result<TransferRun, AgentError> {
-    let support = Support::new(mu, nominal.g)?;
+    let support = match nominal.pressure() {
+        Some(p) => SupportModel::with_pressure(mu, p.clone())?,
+        None => SupportModel::new(mu, nominal.gravity())?,
+    };
     let delivered = stage.deliver(part, candidate, &support)?;
     let (slide, _) =
         SlideSimulator::new(part, support)?.final_pose(&delivered.pose, &delivered.velocity)?;
@@ -154,7 +157,7 @@ pub fn monte_carlo(
     part: &Part,
     candidate: &TransferCandidate,
     stage: &dyn AccelerationStage,
-    nominal: &Support,
+    nominal: &SupportModel,
     friction_error: f64,
     runs: usize,
     seed: u64,
@@ -168,7 +171,7 @@ pub fn monte_carlo(
     let samples: Vec<TransferRun> = (0..runs)
         .into_par_iter()
         .map(|k| {
-            let mu = friction_of_run(nominal.mu, friction_error, seed, k);
+            let mu = friction_of_run(nominal.mu(), friction_error, seed, k);
             execute(part, candidate, stage, nominal, mu)
         })
         .collect::<Result<_, _>>()?;

@@ -14,10 +14,8 @@ use super::trajectory::AccelerationTrajectory;
 use crate::error::positive;
 use crate::AgentError;
 use graspless_core_types::{Pose2, Twist2};
-use graspless_geometry::Part;
-use graspless_sliding_dynamics::{
-    PlanRequest, PlannerSettings, ReleasePlan, ReleasePlanner, Support,
-};
+use graspless_geometry::{Part, SupportModel};
+use graspless_sliding_dynamics::{PlanRequest, PlannerSettings, ReleasePlan, ReleasePlanner};
 use serde::{Deserialize, Serialize};
 
 /// The pushing agents: how many, their contact friction and their force limit.
@@ -143,7 +141,7 @@ impl TransferCandidate {
 #[derive(Debug, Clone)]
 pub struct TransferPlanner<'a> {
     part: &'a Part,
-    support: Support,
+    support: SupportModel,
     pushers: Pushers,
     reach: f64,
     settings: TransferSettings,
@@ -153,7 +151,7 @@ impl<'a> TransferPlanner<'a> {
     /// The planner (inputs validated).
     pub fn new(
         part: &'a Part,
-        support: Support,
+        support: SupportModel,
         pushers: Pushers,
         reach: f64,
         settings: TransferSettings,
@@ -168,8 +166,8 @@ impl<'a> TransferPlanner<'a> {
     }
 
     /// The nominal support.
-    pub fn support(&self) -> Support {
-        self.support
+    pub fn support(&self) -> SupportModel {
+        self.support.clone()
     }
 
     /// The part.
@@ -215,7 +213,7 @@ impl<'a> TransferPlanner<'a> {
             ReleaseOrientation::Goal => goal.theta,
         };
         let release_pose = Pose2::new(p.x, p.y, theta);
-        let planner = ReleasePlanner::new(self.part, self.support, self.settings.planner)?;
+        let planner = ReleasePlanner::new(self.part, self.support.clone(), self.settings.planner)?;
         let release_plan = planner.plan(&PlanRequest {
             start: release_pose,
             goal: *goal,

@@ -4,7 +4,7 @@ use super::{Pushers, TransferSettings};
 use crate::AgentError;
 use graspless_core_types::Pose2;
 use graspless_geometry::{Part, PartSpec};
-use graspless_sliding_dynamics::{Support, DEFAULT_GRAVITY};
+use graspless_geometry::{SupportModel, DEFAULT_GRAVITY};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -40,7 +40,7 @@ pub struct TransferTask {
     pub goal: [f64; 3],
     /// How far from its start the pushers may carry the part (m).
     pub reach: f64,
-    /// Support friction μ (optional when the part file has `friction`).
+    /// SupportModel friction μ (optional when the part file has `friction`).
     #[serde(default)]
     pub friction: Option<f64>,
     /// Gravity (m/s², default 9.8).
@@ -72,7 +72,7 @@ pub struct LoadedTask {
     /// The part.
     pub part: Part,
     /// The nominal support.
-    pub support: Support,
+    pub support: SupportModel,
 }
 
 impl TransferTask {
@@ -109,7 +109,7 @@ impl TransferTask {
                 ))
             }
         };
-        let support = Support::new(mu, self.gravity.unwrap_or(DEFAULT_GRAVITY))?;
+        let support = SupportModel::new(mu, self.gravity.unwrap_or(DEFAULT_GRAVITY))?;
         self.start_pose()?;
         self.goal_pose()?;
         Ok(LoadedTask {

@@ -12,8 +12,7 @@
 
 use crate::AgentError;
 use graspless_core_types::{Pose2, Twist2, Wrench2};
-use graspless_geometry::Part;
-use graspless_sliding_dynamics::Support;
+use graspless_geometry::{Part, SupportModel};
 use serde::{Deserialize, Serialize};
 
 /// The desired state at one time (world frame).
@@ -103,14 +102,13 @@ impl AccelerationTrajectory {
     /// The wrench (world frame, about the COM) the pushers must apply at `t` for the part to
     /// follow the trajectory on `support`: `m a − F_s`, `I₀ α − T_s` with the support
     /// friction `(F_s, T_s)` of the desired velocity (none at rest).
-    pub fn required_wrench(&self, part: &Part, support: &Support, t: f64) -> Wrench2 {
+    pub fn required_wrench(&self, part: &Part, support: &SupportModel, t: f64) -> Wrench2 {
         let d = self.desired(t);
         let body = d.velocity.world_to_body(&d.pose);
         let friction = if body.norm() == 0.0 {
             Wrench2::ZERO
         } else {
-            part.support_load(&body, support.mu, support.g)
-                .body_to_world(&d.pose)
+            support.load(part, &body).body_to_world(&d.pose)
         };
         Wrench2::new(
             part.mass() * d.acceleration.vx - friction.fx,
