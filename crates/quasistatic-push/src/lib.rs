@@ -75,3 +75,4 @@
 //! ```
 
 pub mod stable_push;
+pub mod virtual_fence;
