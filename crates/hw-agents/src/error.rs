@@ -163,6 +163,33 @@ pub enum AgentError {
         /// Why every candidate failed.
         reason: String,
     },
+    /// The finger spacing is outside the gripper's travel.
+    #[error("finger spacing {spacing} m outside the gripper's travel [{min}, {max}] m")]
+    FingerTravel {
+        /// |A₁A₂| asked for (m).
+        spacing: f64,
+        /// Smallest (m).
+        min: f64,
+        /// Largest (m).
+        max: f64,
+    },
+    /// A waypoint puts a finger out of the arm's reach.
+    #[error("a finger would be {distance} m from the arm base, beyond its {reach} m reach")]
+    OutOfReach {
+        /// Distance (m).
+        distance: f64,
+        /// Reach (m).
+        reach: f64,
+    },
+    /// No approach to a push keeps the fingers off the part.
+    #[error("every approach to push {push} sweeps a finger through the part")]
+    ApproachBlocked {
+        /// Index of the push.
+        push: usize,
+    },
+    /// The virtual-fence planner or referee refused its input.
+    #[error("virtual fence: {0}")]
+    Fence(#[from] graspless_quasistatic_push::virtual_fence::FenceError),
     /// The release-velocity plan did not converge, so there is nothing to throw.
     #[error("the release-velocity plan did not converge ({status})")]
     ReleasePlan {

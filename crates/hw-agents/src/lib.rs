@@ -45,6 +45,7 @@
 
 pub mod backend;
 mod error;
+pub mod gripper;
 pub mod mobile_robot;
 pub mod noise;
 pub mod pushers;
