@@ -57,6 +57,8 @@ enum Command {
     /// Cooperative dynamic pushing: tracking control and force distribution, simulated in
     /// closed loop on the plant (thesis ch. 5-6).
     PushControl(commands::push_control::Args),
+    /// Run a whole transfer (accelerate, release, slide; Fig. 1.2) from a task file.
+    Run(commands::run::Args),
 }
 
 fn dispatch(cli: &Cli) -> Result<serde_json::Value, CliError> {
@@ -68,6 +70,7 @@ fn dispatch(cli: &Cli) -> Result<serde_json::Value, CliError> {
         Command::Slide(a) => commands::slide::run_slide(a),
         Command::FencePush(a) => commands::fence_push::run(a),
         Command::PushControl(a) => commands::push_control::run(a),
+        Command::Run(a) => commands::run::run(a),
     }
 }
 

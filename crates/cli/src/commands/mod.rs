@@ -3,5 +3,6 @@
 pub mod fence_push;
 pub mod part;
 pub mod push_control;
+pub mod run;
 pub mod slide;
 pub mod stable_push;
