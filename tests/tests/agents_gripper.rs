@@ -155,7 +155,7 @@ fn refusals() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases(6)))]
+    #![proptest_config(ProptestConfig::with_cases(cases(16)))]
 
     /// Random goals: planned, turned into waypoints, reached in the referee without sweeps.
     #[test]

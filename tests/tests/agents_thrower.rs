@@ -220,7 +220,7 @@ fn simulator_refuses_bad_streams() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases(12)))]
+    #![proptest_config(ProptestConfig::with_cases(cases(24)))]
 
     /// Random throws the thrower accepts land where an ideal throw would: the release the
     /// simulator produced is close to the planned one.

@@ -262,7 +262,7 @@ proptest! {
 
 proptest! {
     // Each case slides the reference twice and plans (~2 s): capped at 100.
-    #![proptest_config(ProptestConfig { cases: cases(10).min(100), ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(16).min(100), ..ProptestConfig::default() })]
 
     /// `random_reachable_goals_are_planned` with goals the simulator did not make: the
     /// reference slides a random release velocity, the planner plans back to where it

@@ -2,6 +2,8 @@
 //!
 //! Cooperative dynamic pushing (thesis ch. 5 and 6): N agents in point contact push a part
 //! along a desired trajectory. Work in progress.
+//!
+//! Example program: `cargo run -p graspless-cooperative-control --example thesis_scenarios` (the thesis's closed-loop scenarios).
 
 #![warn(missing_docs)]
 

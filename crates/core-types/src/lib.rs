@@ -32,6 +32,8 @@
 //! assert!(matches!(Mass::new(-1.0), Err(QuantityError::NonPositive { .. })));
 //! assert!(matches!(Mass::new(f64::NAN), Err(QuantityError::NonFinite { .. })));
 //! ```
+//!
+//! Example program: `cargo run -p graspless-core-types --example poses` (poses, frames and validated quantities).
 
 pub mod angle;
 mod error;

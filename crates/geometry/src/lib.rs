@@ -45,6 +45,8 @@
 //! assert!(Part::from_json_str(r#"{"disk": {"radius": -1}, "areal_density": 1}"#).is_err());
 //! assert!(SupportModel::new(-0.2, 9.8).is_err());
 //! ```
+//!
+//! Example program: `cargo run -p graspless-geometry --example part_properties` (a part file's mass properties, equilibria and support load).
 
 #![warn(missing_docs)]
 

@@ -40,6 +40,8 @@
 //! assert!(run.position_error < 1e-9 && run.orientation_error < 1e-9);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! Example program: `cargo run -p graspless-hw-agents --example thrower` (a fence throw of the Table 4.1 parts).
 
 #![warn(missing_docs)]
 

@@ -105,6 +105,8 @@
 //! assert!((run.final_pose.theta - goal.theta).abs() < 1e-2);
 //! # Ok::<(), graspless_quasistatic_push::virtual_fence::FenceError>(())
 //! ```
+//!
+//! Example program: `cargo run -p graspless-quasistatic-push --example stable_push` (the §2.4 time-optimal stable-push plan).
 
 pub mod stable_push;
 pub mod virtual_fence;

@@ -202,7 +202,7 @@ fn random_part() -> impl Strategy<Value = Part> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases(6)))]
+    #![proptest_config(ProptestConfig::with_cases(cases(16)))]
 
     /// Theorem 3.1: with the library's spacing, a plan to a random goal is found and the
     /// referee, executing it push by push, ends within 1 mm and 0.01 rad of the goal.

@@ -57,6 +57,8 @@
 //! assert!(check.final_pose.distance(&slide.final_pose) < 1e-6);
 //! assert!((plan.release_velocity.omega - 4.0).abs() < 1e-4);
 //! ```
+//!
+//! Example program: `cargo run -p graspless-sliding-dynamics --example slide_and_plan` (a slide to rest and a planned release velocity).
 
 #![warn(missing_docs)]
 

@@ -339,7 +339,7 @@ fn bounds_reproduce_the_thesis_curved_part_numbers() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(6), ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(24), ..ProptestConfig::default() })]
 
     /// Goals made by simulating random release velocities are planned back from the default
     /// guess, and the plan is confirmed by simulation.
