@@ -164,12 +164,15 @@ fn referee(run: &ClosedLoopRun, contacts: Vec<([f64; 2], [f64; 2])>) -> (f64, f6
     (dp, dv, skipped)
 }
 
+/// A contact's point and inward normal (body frame).
+type ContactPair = ([f64; 2], [f64; 2]);
+
 fn run_scenario(
     name: &str,
     gamma: Option<f64>,
     duration: f64,
     rate: Option<f64>,
-) -> (ClosedLoopRun, Vec<([f64; 2], [f64; 2])>, Scenario) {
+) -> (ClosedLoopRun, Vec<ContactPair>, Scenario) {
     let mut s = Scenario::thesis(name, gamma).unwrap();
     s.settings.duration = duration;
     s.settings.rate = rate;
