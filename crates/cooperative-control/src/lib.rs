@@ -1,7 +1,21 @@
 //! # graspless-cooperative-control
 //!
 //! Cooperative dynamic pushing (thesis ch. 5 and 6): N agents in point contact push a part
-//! along a desired trajectory. Work in progress.
+//! along a desired trajectory: the backstepping law with the coordination QP (5.20) (ch. 5),
+//! the H∞ law (6.21) with the min-max LP (6.32) (ch. 6), a Riccati solver, and the sampled
+//! closed loop on `sliding_dynamics::plant::PushedPlant`. See `docs/cooperative-control.md`.
+//!
+//! ```
+//! use graspless_cooperative_control::riccati::solve_care;
+//! use nalgebra::DMatrix;
+//! // A published case: A = [[-3, 2], [1, 1]], B = [0, 1]ᵀ, Q = CᵀC with C = [1, -1], R = 3.
+//! let a = DMatrix::from_row_slice(2, 2, &[-3.0, 2.0, 1.0, 1.0]);
+//! let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+//! let c = DMatrix::from_row_slice(1, 2, &[1.0, -1.0]);
+//! let r = DMatrix::from_element(1, 1, 3.0);
+//! let x = solve_care(&a, &b, &(c.transpose() * &c), &r).unwrap().x;
+//! assert!((x[(0, 0)] - 0.5895).abs() < 1e-4 && (x[(1, 1)] - 8.8188).abs() < 1e-4);
+//! ```
 //!
 //! Example program: `cargo run -p graspless-cooperative-control --example thesis_scenarios` (the thesis's closed-loop scenarios).
 
