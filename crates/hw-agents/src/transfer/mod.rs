@@ -5,7 +5,7 @@
 //!   it needs;
 //! - [`planner`]: release candidates within reach, the ch. 4 release velocity of each, the
 //!   trajectory and its force pre-check;
-//! - [`monte_carlo`]: executing a candidate (an [`AccelerationStage`] delivers the part,
+//! - [`monte_carlo()`]: executing a candidate (an [`AccelerationStage`] delivers the part,
 //!   the ch. 4 simulator slides it on the true support) and the seeded, parallel Monte Carlo
 //!   under support-friction error.
 //!

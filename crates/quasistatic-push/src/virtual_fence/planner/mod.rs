@@ -7,7 +7,7 @@
 //! **Cost.** The total finger travel (approach clearance included) plus
 //! [`FenceSettings::setup_cost`] per push. For a fixed list of reorientations the optimal
 //! equilibrium pushes follow from Theorem 3.4 ([`position::optimal_equilibrium_pushes`]); the
-//! list is chosen by the bounded search of [`search`] (see there for the bounds).
+//! list is chosen by the bounded search of `search` (see there for the bounds).
 //! [`FencePlanner::thesis_plan`] runs the thesis's procedure (orientation first with the
 //! fewest pushes, (3.35)–(3.37), then Theorem 3.4) for comparison.
 

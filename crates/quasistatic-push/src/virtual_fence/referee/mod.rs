@@ -5,7 +5,7 @@
 //! the first contact is found by casting the fingers along +Y against the part
 //! (geometry's `query::cast_finger`, finished by conservative advancement on the exact
 //! `Boundary::nearest`). While fingers touch,
-//! the part moves with the minimum-power twist of [`quasi_static`] (frictionless fingers, or
+//! the part moves with the minimum-power twist of `quasi_static` (frictionless fingers, or
 //! the Coulomb modes of fingers with friction μ_f), integrated with Heun's method on SE(2)
 //! (exact constant-twist steps) and projected back onto the touching contacts after each step.
 //! A finger that starts to penetrate ends the step at its contact (bisection on the step);
