@@ -142,3 +142,53 @@ fn curved_boundaries_round_trip() {
         }
     }
 }
+
+/// The contact by orientation agrees with eq. (3.8)'s contact by `t_p` wherever the latter
+/// is a lower-envelope contact, and fills the orientations the first-crossing rule skips.
+#[test]
+fn contact_by_orientation_agrees_and_fills_the_jump() {
+    use graspless_geometry::contact::contact_at_orientation;
+    // A hexagon whose first circle crossing jumps across a vertex near t_p = 0.1535.
+    let v = [
+        [0.04756835730303526, 0.0342572272380078],
+        [0.01185055642165975, 0.03533927244467237],
+        [0.0, 0.028661483144908354],
+        [-0.03676760089030051, -0.00022708189486463033],
+        [0.0014282244486743506, -0.04723078348955717],
+        [0.04120479294068492, -0.003591824600705585],
+    ];
+    let part = Part::polygon(&v, 1.0).unwrap();
+    let sp = FingerSpacing::new(0.05699155036988064, 0.0).unwrap();
+    for t in [0.1, 0.15, 0.1535, 0.2, 0.25, 0.3] {
+        let c = contact_at(part.boundary(), t, &sp).unwrap();
+        let o = contact_at_orientation(&part, &sp, c.pose.theta).unwrap();
+        assert!(
+            (o.position() - c.pose.position()).norm() < 1e-9,
+            "{o:?} vs {c:?}"
+        );
+    }
+    // Just before and after the jump, the t_p family gives θ ≈ 2.5032 and 2.4150; between
+    // them the orientation construction still finds contacts where both fingers touch.
+    let before = contact_at(part.boundary(), 0.15350746, &sp)
+        .unwrap()
+        .pose
+        .theta;
+    let after = contact_at(part.boundary(), 0.15351254, &sp)
+        .unwrap()
+        .pose
+        .theta;
+    assert!(before - after > 0.08, "{before} {after}");
+    let mid = contact_at_orientation(&part, &sp, 2.44).unwrap();
+    // Both fingers touch: A₁ at the agent origin, A₂ at (x_a2, 0).
+    let pose = graspless_core_types::Pose2::new(mid.x, mid.y, mid.theta);
+    for a in [
+        nalgebra::Vector2::zeros(),
+        nalgebra::Vector2::new(sp.x_a2, 0.0),
+    ] {
+        let (_, d) = part.boundary().nearest(pose.inverse_transform_point(a));
+        assert!(d < 1e-7, "gap {d}");
+    }
+    // Far past the basin, A₂ reaches the part's right end first: no two-point contact.
+    assert!(contact_at_orientation(&part, &sp, 2.48).is_none());
+    assert!(contact_at_orientation(&part, &sp, f64::NAN).is_none());
+}

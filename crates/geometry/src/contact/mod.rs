@@ -15,6 +15,6 @@ pub mod two_point;
 pub use cone::{cone_margin, ConeMargin};
 pub use point::{wrench_matrix, PointContact};
 pub use two_point::{
-    contact_at, depth_function, equilibria, inside_straight_pieces, second_contact, Equilibrium,
-    FingerSpacing, TwoPointContact,
+    contact_at, contact_at_orientation, depth_function, equilibria, inside_straight_pieces,
+    second_contact, Equilibrium, FingerSpacing, TwoPointContact,
 };

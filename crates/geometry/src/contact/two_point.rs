@@ -217,6 +217,80 @@ pub fn contact_at(
     })
 }
 
+/// The two-point contact at a given orientation: the part's pose `(x_o, y_o, theta)` in the
+/// agent frame when it is turned by `theta` and both fingers, moving along `+Y`, touch it.
+///
+/// [`contact_at`] parametrises the contacts by `t_p` and takes for `Q` the first crossing of
+/// the circle (3.8) after `P`; where that circle crosses the boundary four times the chosen
+/// `Q` jumps and a range of orientations has no `t_p`. This construction is by orientation
+/// instead: with the part turned by `theta`, its lower envelope `f(x)` (the first contact of
+/// a finger moving up at `x`, geometry's [`crate::query::cast_finger`]) is convex, so
+/// `f(u) − f(u + x_a2) + y_a2` falls monotonically in `u` and its root (bisection) puts
+/// `A₁` at `u` and `A₂` at `u + x_a2` in contact at the same travel. `None` when the part
+/// is narrower than the spacing at this orientation or no root exists (one finger always
+/// touches first). Accuracy: that of the cast, about 1e-6 of the part's radius.
+pub fn contact_at_orientation(part: &Part, spacing: &FingerSpacing, theta: f64) -> Option<Pose2> {
+    if !theta.is_finite() {
+        return None;
+    }
+    let r = part.radius();
+    let body = Pose2::new(0.0, 0.0, theta);
+    let b = part.boundary();
+    let (mut xmin, mut xmax) = (f64::INFINITY, f64::NEG_INFINITY);
+    for k in 0..512 {
+        let x = body.transform_point(b.point(k as f64 / 512.0)).x;
+        xmin = xmin.min(x);
+        xmax = xmax.max(x);
+    }
+    let d = spacing.x_a2;
+    if xmax - xmin <= d {
+        return None;
+    }
+    let depth = 4.0 * r + spacing.y_a2.abs();
+    let up = Vector2::new(0.0, 1.0);
+    let hit = |x: f64, y0: f64| {
+        crate::query::cast_finger(part, &body, Vector2::new(x, y0), up, 0.0, 4.0 * depth)
+            .map(|h| h.distance)
+    };
+    // g(u) = h₁(u) − h₂(u): > 0 where A₂ touches first (move right), < 0 where A₁ does.
+    let g = |u: f64| -> Option<(f64, f64)> {
+        let h1 = hit(u, -depth);
+        let h2 = hit(u + d, -depth + spacing.y_a2);
+        match (h1, h2) {
+            (Some(a), Some(c)) => Some((a - c, a)),
+            (None, Some(_)) => Some((f64::INFINITY, 0.0)),
+            (Some(_), None) => Some((f64::NEG_INFINITY, 0.0)),
+            (None, None) => None,
+        }
+    };
+    let margin = 1e-3 * r;
+    let (mut lo, mut hi) = (xmin - margin, xmax - d + margin);
+    let (glo, _) = g(lo)?;
+    let (ghi, _) = g(hi)?;
+    if !(glo > 0.0 && ghi < 0.0) {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        let (gm, _) = g(mid)?;
+        if gm > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo < 1e-13 * r {
+            break;
+        }
+    }
+    let u = 0.5 * (lo + hi);
+    let (gu, h1) = g(u)?;
+    if !gu.is_finite() || gu.abs() > 1e-6 * r {
+        return None;
+    }
+    // A₁ touches at (u, −depth + h₁); the agent frame has its origin there.
+    Some(Pose2::new(-u, depth - h1, theta))
+}
+
 /// The depth function sampled at `n` contact parameters (`None` where no contact exists).
 pub fn depth_function(
     boundary: &Boundary,

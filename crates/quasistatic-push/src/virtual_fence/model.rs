@@ -12,7 +12,7 @@
 
 use super::plan::{FencePush, PushKind, Turn};
 use graspless_core_types::Pose2;
-use graspless_geometry::contact::contact_at;
+use graspless_geometry::contact::{contact_at, contact_at_orientation};
 use graspless_geometry::{Equilibrium, FingerSpacing, Part};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -98,7 +98,16 @@ pub fn branch_of(part: &Part, spacing: &FingerSpacing, eq: &Equilibrium) -> Vec<
             };
             let dtq = (c.t_q - prev.t_q + 0.5).rem_euclid(1.0) - 0.5;
             let dphi = graspless_core_types::angle::wrap_pi(c.pose.theta - prev.pose.theta);
-            if !c.complete || c.depth < prev.depth - 1e-15 || dtq.abs() > 0.05 || dphi.abs() > 0.1 {
+            // The family ends where the push stops being complete, where the depth falls
+            // (another basin), or where it jumps: past a fold of eq. (3.8) the first circle
+            // crossing Q leaves for another edge (the circle meets the boundary four times)
+            // and the orientations in between have no two-point contact with this t_p. A
+            // step of h moves Q by about h and turns the part by about 1e-3 elsewhere.
+            if !c.complete
+                || c.depth < prev.depth - 1e-15
+                || dtq.abs() > 40.0 * h
+                || dphi.abs() > 0.02
+            {
                 break;
             }
             pts.push(BranchPoint {
@@ -205,6 +214,12 @@ impl VirtualEdge {
             }
             if (th - phi).abs() < 1e-14 {
                 break;
+            }
+        }
+        if (best.theta - phi).abs() > 1e-9 {
+            // A jump between the samples: construct the contact by orientation instead.
+            if let Some(p) = contact_at_orientation(part, spacing, phi) {
+                return Pose2::new(p.x, p.y, phi);
             }
         }
         best

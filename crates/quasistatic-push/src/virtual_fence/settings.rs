@@ -120,6 +120,11 @@ pub struct FenceSettings {
     pub settle_tolerance: f64,
     /// Factor (≥ 1) applied to the referee's M_n for a push distance (default 1.1).
     pub min_push_factor: f64,
+    /// Smallest usable reorientation of one non-equilibrium push (rad, > 0; default 0.05):
+    /// a spacing whose usable basin is narrower on both sides would need hundreds of pushes
+    /// for a large turn, so the planner refuses it (and, choosing the spacing itself, tries
+    /// the next candidate).
+    pub min_usable_turn: f64,
     /// Cost of setting up one push, in metres of push distance (≥ 0; default 0.05). The
     /// plan cost is the total push distance plus this per push.
     pub setup_cost: f64,
@@ -149,6 +154,7 @@ impl FenceSettings {
         check("basin_margin", self.basin_margin, 0.0, false)?;
         check("settle_tolerance", self.settle_tolerance, 0.0, true)?;
         check("min_push_factor", self.min_push_factor, 1.0, false)?;
+        check("min_usable_turn", self.min_usable_turn, 0.0, true)?;
         check("setup_cost", self.setup_cost, 0.0, false)?;
         if let Some(s) = self.spacing {
             FingerSpacing::new(s.x_a2, s.y_a2)?;
@@ -167,6 +173,7 @@ impl Default for FenceSettings {
             basin_margin: 0.02,
             settle_tolerance: 1e-4,
             min_push_factor: 1.1,
+            min_usable_turn: 0.05,
             setup_cost: 0.05,
             search: SearchSettings::default(),
         }

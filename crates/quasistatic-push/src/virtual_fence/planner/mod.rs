@@ -42,20 +42,61 @@ struct Evaluated {
 
 impl FencePlanner {
     /// Precomputes the equilibria, basins θ± and M_n (by the referee) for the settings'
-    /// spacing or the library's choice ([`precompute::choose_spacing`]). The planner uses the
-    /// equilibrium with the largest `min(θ₊, −θ₋)`.
+    /// spacing or the library's choice ([`precompute::spacing_candidates`], best first, the
+    /// next tried while the referee leaves less than [`FenceSettings::min_usable_turn`] of
+    /// usable reorientation). The planner uses the equilibrium with the largest
+    /// `min(θ₊, −θ₋)`.
     pub fn new(
         part: Part,
         support: SupportModel,
         settings: FenceSettings,
     ) -> Result<Self, FenceError> {
         let settings = settings.validate()?;
-        let spacing = match settings.spacing {
-            Some(s) => s,
-            None => precompute::choose_spacing(&part)?,
-        };
         let referee = FenceReferee::new(part.clone(), support, settings.referee)?;
-        let mut edges = precompute::basins(&part, &spacing);
+        let candidates = match settings.spacing {
+            Some(s) => vec![s],
+            None => precompute::spacing_candidates(&part)?,
+        };
+        let mut first_error = None;
+        for spacing in candidates {
+            match Self::precompute(&part, &referee, &spacing, &settings) {
+                Ok(edges) => {
+                    return Ok(Self {
+                        part,
+                        settings,
+                        spacing,
+                        edges,
+                        referee,
+                    })
+                }
+                // This spacing cannot serve: the next candidate may.
+                Err(
+                    e @ (FenceError::NoEquilibrium { .. }
+                    | FenceError::CannotCapture { .. }
+                    | FenceError::MinimumPush { .. }),
+                ) => {
+                    first_error.get_or_insert(e);
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        // The best candidate's reason is the one to report.
+        Err(first_error.unwrap_or(FenceError::NoEquilibrium {
+            x_a2: 0.0,
+            y_a2: 0.0,
+        }))
+    }
+
+    /// Basins and M_n for one spacing; an error if the referee leaves less than
+    /// [`FenceSettings::min_usable_turn`] of usable reorientation on both sides.
+    fn precompute(
+        part: &Part,
+        referee: &FenceReferee,
+        spacing: &FingerSpacing,
+        settings: &FenceSettings,
+    ) -> Result<Vec<VirtualEdge>, FenceError> {
+        let spacing = *spacing;
+        let mut edges = precompute::basins(part, &spacing);
         if edges.is_empty() {
             // Tell apart "no two-point contact at all" from "no minimum".
             let any_contact = (0..64).any(|k| {
@@ -77,22 +118,24 @@ impl FencePlanner {
             });
         }
         // M_n for the best edge (the planner's); others keep their basins only.
-        precompute::fill_min_push(&mut edges[0], &referee, &spacing, &settings)?;
+        precompute::fill_min_push(&mut edges[0], referee, &spacing, settings)?;
         let e = &edges[0];
-        if e.min_push_ccw.max_angle() <= 0.0 && e.min_push_cw.max_angle() <= 0.0 {
+        let turn = e.min_push_ccw.max_angle().max(e.min_push_cw.max_angle());
+        if turn <= 0.0 {
             return Err(FenceError::CannotCapture {
                 x_a2: spacing.x_a2,
                 y_a2: spacing.y_a2,
                 reason: "no non-equilibrium push settles at the equilibrium in the referee",
             });
         }
-        Ok(Self {
-            part,
-            settings,
-            spacing,
-            edges,
-            referee,
-        })
+        if turn < settings.min_usable_turn {
+            return Err(FenceError::CannotCapture {
+                x_a2: spacing.x_a2,
+                y_a2: spacing.y_a2,
+                reason: "the usable basin is narrower than min_usable_turn on both sides",
+            });
+        }
+        Ok(edges)
     }
 
     /// The spacing used.

@@ -66,13 +66,13 @@ pub fn basins(part: &Part, spacing: &FingerSpacing) -> Vec<VirtualEdge> {
     edges
 }
 
-/// The library's spacing when none is given: `y_a2 = 0` and `x_a2 = k · w_min` for
-/// `k ∈ {0.30, 0.35, …, 0.95}` (`w_min` the part's smallest width), choosing the spacing
-/// whose best equilibrium has the largest `min(θ₊, −θ₋)` (fewest non-equilibrium pushes in
-/// either direction), ties by the larger basin.
-pub fn choose_spacing(part: &Part) -> Result<FingerSpacing, FenceError> {
+/// The library's spacings when none is given, best first: `y_a2 = 0` and `x_a2 = k · w_min`
+/// for `k ∈ {0.30, 0.35, …, 0.95}` (`w_min` the part's smallest width) that have an
+/// equilibrium, ordered by their best equilibrium's `min(θ₊, −θ₋)` (fewest non-equilibrium
+/// pushes in either direction), ties by the larger basin.
+pub fn spacing_candidates(part: &Part) -> Result<Vec<FingerSpacing>, FenceError> {
     let w = min_width(part);
-    let mut best: Option<(f64, f64, FingerSpacing)> = None;
+    let mut found: Vec<((f64, f64), FingerSpacing)> = Vec::new();
     for k in 0..14 {
         let s = FingerSpacing::new((0.30 + 0.05 * k as f64) * w, 0.0)?;
         if let Some(e) = basins(part, &s).first() {
@@ -80,15 +80,31 @@ pub fn choose_spacing(part: &Part) -> Result<FingerSpacing, FenceError> {
                 e.theta_plus.min(-e.theta_minus),
                 e.theta_plus - e.theta_minus,
             );
-            if best.is_none_or(|b| key.0 > b.0 + 1e-9 || (key.0 > b.0 - 1e-9 && key.1 > b.1)) {
-                best = Some((key.0, key.1, s));
-            }
+            found.push((key, s));
         }
     }
-    best.map(|b| b.2).ok_or(FenceError::NoEquilibrium {
-        x_a2: 0.3 * w,
-        y_a2: 0.0,
-    })
+    // Stable sort: among equal keys the smaller spacing stays first.
+    found.sort_by(|(a, _), (b, _)| {
+        let first = if (a.0 - b.0).abs() <= 1e-9 {
+            std::cmp::Ordering::Equal
+        } else {
+            b.0.total_cmp(&a.0)
+        };
+        first.then(b.1.total_cmp(&a.1))
+    });
+    if found.is_empty() {
+        return Err(FenceError::NoEquilibrium {
+            x_a2: 0.3 * w,
+            y_a2: 0.0,
+        });
+    }
+    Ok(found.into_iter().map(|(_, s)| s).collect())
+}
+
+/// The library's first choice of spacing ([`spacing_candidates`]); the planner falls back to
+/// the next candidates when the referee leaves this one too small a usable basin.
+pub fn choose_spacing(part: &Part) -> Result<FingerSpacing, FenceError> {
+    Ok(spacing_candidates(part)?[0])
 }
 
 /// Fills the M_n tables of `edge` with the referee: one push per side from the edge of the
@@ -172,23 +188,33 @@ fn side_table(
             return Ok(None);
         }
         let s_end = run.samples[end].travel;
-        // Orientation along the trajectory must move monotonically towards θ_o.
-        let pts: Vec<(f64, f64)> = run.samples[..=end]
+        // Offsets reached with both fingers touching read their travel off the trajectory
+        // (the two-contact motion is autonomous in the orientation). Offsets the part passes
+        // on one finger only (it turns about A₁ until A₂ touches) are charged the whole
+        // travel from the first contact: a push from such an offset starts on one finger too,
+        // and reading its travel off the later two-contact samples would stop it early.
+        let s_first = run.first_contact.unwrap_or(0.0);
+        let both: Vec<(f64, f64)> = run.samples[..=end]
             .iter()
             .filter(|s| s.touching[0] && s.touching[1])
             .map(|s| ((th_o - s.pose.theta).abs(), s_end - s.travel))
             .collect();
-        if pts.len() < 2 {
+        if both.len() < 2 {
             return Ok(None);
         }
+        let both_from = both[0].0;
         let mut table: Vec<(f64, f64)> = Vec::new();
         let n = 48;
         let amax = theta_n.abs();
         for k in 0..=n {
             let a = amax * k as f64 / n as f64;
-            // Travel from orientation offset a to the settle point: the first sample at or
-            // below offset a (samples go from large offset to small).
-            let m = pts.iter().find(|p| p.0 <= a + 1e-15).map_or(0.0, |p| p.1);
+            // Travel from orientation offset a to the settle point: the first two-contact
+            // sample at or below offset a (samples go from large offset to small).
+            let m = if a > both_from + 1e-15 {
+                s_end - s_first
+            } else {
+                both.iter().find(|p| p.0 <= a + 1e-15).map_or(0.0, |p| p.1)
+            };
             table.push((a, m));
         }
         // Monotone envelope.

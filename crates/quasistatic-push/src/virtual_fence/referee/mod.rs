@@ -317,14 +317,19 @@ impl FenceReferee {
             let xi2 = problem2
                 .solve(&pc, &active, Some(&sol.modes), &xi)
                 .map_or(xi, |s2| s2.twist);
-            let avg = Twist2::new(
-                0.5 * (xi.vx + xi2.vx),
-                0.5 * (xi.vy + xi2.vy),
-                0.5 * (xi.omega + xi2.omega),
-            );
+            // A fraction `f` of the step moves with Heun's twist for the shorter step to
+            // first order, `ξ + (f/2)(ξ₂ − ξ)` (it is `avg` at `f = 1`), so that a shortened
+            // step does not carry the curvature of the full one.
+            let twist_for = |f: f64| {
+                Twist2::new(
+                    xi.vx + 0.5 * f * (xi2.vx - xi.vx),
+                    xi.vy + 0.5 * f * (xi2.vy - xi.vy),
+                    xi.omega + 0.5 * f * (xi2.omega - xi.omega),
+                )
+            };
             let step_to = |f: f64| {
                 self.project(
-                    integrate(&pose, &avg, ds * f),
+                    integrate(&pose, &twist_for(f), ds * f),
                     &active,
                     |i| finger_at(i, s + ds * f),
                     dir,
@@ -332,14 +337,17 @@ impl FenceReferee {
             };
             let mut next = step_to(1.0);
             let mut frac = 1.0;
-            // A finger not carrying the part that penetrates ends the step at its contact.
+            // A finger not carrying the part may not penetrate more than the contact
+            // tolerance, nor more than it already does: a step that would ends where it
+            // reaches that depth (bisection on the step).
+            let floor: [f64; 2] = [(-tol).min(states[0].gap), (-tol).min(states[1].gap)];
             let pen = |p: &Pose2, f: f64| {
                 (0..2)
                     .filter(|i| !active.contains(i))
-                    .map(|i| self.finger_state(p, finger_at(i, s + ds * f), dir).gap)
+                    .map(|i| self.finger_state(p, finger_at(i, s + ds * f), dir).gap - floor[i])
                     .fold(f64::INFINITY, f64::min)
             };
-            if pen(&next, 1.0) < -tol {
+            if pen(&next, 1.0) < 0.0 {
                 let (mut lo, mut hi) = (0.0, 1.0);
                 for _ in 0..60 {
                     let mid = 0.5 * (lo + hi);
@@ -358,7 +366,7 @@ impl FenceReferee {
             pose = next;
             s += ds * frac;
             modes = Some(sol.modes);
-            guess = avg;
+            guess = twist_for(frac);
             record(&mut run, s, pose, touching);
         }
         let end = [
