@@ -93,7 +93,6 @@ proptest! {
 /// planner, from its default guess, declares `GoalUnreachable`. The goal is reachable by
 /// construction. The fix belongs in sliding-dynamics/src (planner robustness).
 #[test]
-#[ignore = "sliding-dynamics/src: GoalUnreachable on a reachable goal of a thin ellipse"]
 fn thin_ellipse_goal_is_planned() {
     let part = Part::new(
         Shape::Ellipse {

@@ -13,14 +13,12 @@ use graspless_core_types::strategies::cases;
 use graspless_core_types::{angle::wrap_pi, strategies, Pose2};
 use graspless_quasistatic_push::stable_push::{
     plan, plan_family, Family, Motion, PushPrimitives, StablePushError, StablePushPlan,
+    StablePushStatus,
 };
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
 const GOAL_TOL: f64 = 1e-9;
-/// What is reached at the degenerate turns (θ_f a hair off π), see
-/// `goal_a_hair_short_of_a_half_turn`.
-const DEGENERATE_TOL: f64 = 1e-7;
 
 /// `q̇` of eq. (2.52) (ERRATA 5) for the switching signal of `motion`.
 fn field(m: Motion, r: f64, w: f64, v: f64, q: [f64; 3]) -> [f64; 3] {
@@ -72,6 +70,25 @@ fn integrate(p: &StablePushPlan) -> Vec<[f64; 3]> {
 
 fn assert_reaches(p: &StablePushPlan, goal: &Pose2) {
     assert_reaches_within(p, goal, GOAL_TOL);
+}
+
+/// The distance the pusher travels along the plan (m).
+fn path_length(p: &StablePushPlan) -> f64 {
+    let prims = p.primitives();
+    p.segments()
+        .iter()
+        .map(|s| match s.motion {
+            Motion::P => s.duration * prims.speed,
+            Motion::R => s.duration * prims.omega * prims.radius,
+        })
+        .sum()
+}
+
+/// Position miss of the integrated plan (m).
+fn integrated_miss(p: &StablePushPlan, goal: &Pose2) -> f64 {
+    let ends = integrate(p);
+    let q = ends.last().copied().unwrap_or(p.start().to_array());
+    (q[0] - goal.x).hypot(q[1] - goal.y)
 }
 
 fn assert_reaches_within(p: &StablePushPlan, goal: &Pose2, tol: f64) {
@@ -140,20 +157,26 @@ proptest! {
         let (r, g) = rel;
         let prims = PushPrimitives::new(r, prims.omega, prims.speed).expect("positive");
         let goal = start.compose(&g);
-        // Near θ_f = π the closed forms lose precision (cot θ_f blows up): plans a hair off a
-        // half turn miss by up to ~3e-8 m under integration (1e-9 elsewhere), see
-        // `goal_a_hair_short_of_a_half_turn`. What is reached here: 1e-7.
+        // The optimum reaches the goal to 1e-9 of the task's scale, a hair off a half turn
+        // too. A candidate's pushes can be absurdly long there (a PRP near θ_f = π pushes
+        // ~2r/|θ_f − π| out and back: 1.6e11 m for a turn of π + 1.2e-12), which f64 lands
+        // only to rounding of that length: each candidate is checked to its own path, and
+        // must report the miss it has.
+        let scale = (r + start.distance(&goal)).max(1.0);
         let p = plan(&start, &goal, &prims).expect("valid input");
-        assert_reaches_within(&p, &goal, DEGENERATE_TOL);
+        prop_assert_eq!(p.status, StablePushStatus::Optimal);
+        assert_reaches_within(&p, &goal, GOAL_TOL * scale);
         for family in [Family::Rpr, Family::Prp] {
             if let Some(c) = plan_family(&start, &goal, &prims, family).expect("valid") {
-                // Near θ_f = π a PRP candidate pushes ~2r/|θ_f − π| out and back (found
-                // here: 1.6e11 m for a turn of π + 1.2e-12, missing by 9e-6 m in f64); only
-                // candidates within a thousand times the optimum are integrated.
-                if c.total_time > 1e3 * p.total_time.max(1.0) {
-                    continue;
-                }
-                assert_reaches_within(&c, &goal, DEGENERATE_TOL);
+                let path = path_length(&c);
+                assert_reaches_within(&c, &goal, GOAL_TOL * scale + 1e-15 * path);
+                // The candidate's own account of its miss agrees with the integration (to the
+                // integration's rounding over the path).
+                let miss = integrated_miss(&c, &goal);
+                prop_assert!(
+                    (miss - c.goal_error.position).abs() <= GOAL_TOL * scale + 1e-15 * path,
+                    "integrated miss {miss:e}, reported {:e}", c.goal_error.position
+                );
                 prop_assert!(p.total_time <= c.total_time * (1.0 + 1e-12));
             }
         }
@@ -411,18 +434,25 @@ fn near_half_turn_prp_candidate_reaches_goal() {
 
 /// Found by `degenerate_goals_are_reached` (its first seed in the regressions file): a goal
 /// turned a hair (1.7e-8 rad) short of a half turn, straight behind the start. The optimal
-/// RPR reaches it, but the PRP candidate (`plan_family(.., Family::Prp)`) misses it by
-/// 2.9e-8 m under forward integration (it reports a goal error of 2.1e-8): the closed forms
-/// lose precision as cot θ_f blows up near θ_f = π. The fix belongs in quasistatic-push/src.
+/// RPR reaches it to 1e-9. The PRP candidate exists but is absurd: its pushes are
+/// `l₂ = −D_x / sin Φ ≈ 1.2e8 m` long, so f64 cannot land it within 1e-9 m of a goal 2 m
+/// away (it misses by 2.9e-8 m, 1e-16 of its path). The planner must say so: the candidate
+/// is `Approximate`, reports its own miss, and the integrated miss is within rounding of its
+/// path length.
 #[test]
-#[ignore = "quasistatic-push/src: near θ_f = π the PRP closed form misses by ~3e-8 m"]
 fn goal_a_hair_short_of_a_half_turn() {
     let start = Pose2::new(0.0, 0.0, -3.0269305833122977);
     let prims = PushPrimitives::new(0.1, 0.2, 0.1).unwrap();
     let goal = start.compose(&Pose2::new(-2.211009623334834, 0.0, 3.141592636118915));
-    assert_reaches(&plan(&start, &goal, &prims).unwrap(), &goal);
+    let best = plan(&start, &goal, &prims).unwrap();
+    assert_eq!(best.status, StablePushStatus::Optimal);
+    assert_reaches(&best, &goal);
     let p = plan_family(&start, &goal, &prims, Family::Prp)
         .unwrap()
         .expect("a PRP candidate");
-    assert_reaches(&p, &goal);
+    let path = path_length(&p);
+    assert!(path > 1e7, "path {path}");
+    assert_reaches_within(&p, &goal, 1e-15 * path);
+    assert_eq!(p.status, StablePushStatus::Approximate);
+    assert!(p.goal_error.position > GOAL_TOL * (prims.radius + start.distance(&goal)));
 }

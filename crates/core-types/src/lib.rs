@@ -48,7 +48,9 @@ mod wrench;
 pub use error::QuantityError;
 pub use goal::GoalError;
 pub use pose::Pose2;
-pub use quantity::{ensure_finite, FrictionCoefficient, Length, Mass, Positive, Speed};
+pub use quantity::{
+    ensure_finite, ensure_length, FrictionCoefficient, Length, Mass, Positive, Speed, MAX_LENGTH,
+};
 pub use twist::Twist2;
 pub use wrench::Wrench2;
 

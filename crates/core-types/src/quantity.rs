@@ -6,6 +6,24 @@
 use crate::QuantityError;
 use serde::{Deserialize, Serialize};
 
+/// The largest length (m) a part, a spacing or a pose coordinate may have: 1000 km. Squares
+/// and products of lengths (areas, second moments, casts) stay far inside f64's range.
+pub const MAX_LENGTH: f64 = 1.0e6;
+
+/// Checks that `value` is finite and `|value| ≤ MAX_LENGTH`; `name` labels the error.
+pub fn ensure_length(name: &'static str, value: f64) -> Result<f64, QuantityError> {
+    let v = ensure_finite(name, value)?;
+    if v.abs() <= MAX_LENGTH {
+        Ok(v)
+    } else {
+        Err(QuantityError::TooLarge {
+            name,
+            value,
+            max: MAX_LENGTH,
+        })
+    }
+}
+
 /// Checks that `value` is finite; `name` labels the error.
 pub fn ensure_finite(name: &'static str, value: f64) -> Result<f64, QuantityError> {
     if value.is_finite() {

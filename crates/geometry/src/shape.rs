@@ -4,7 +4,7 @@ use crate::boundary::{reflex_joint, Boundary, Piece};
 use crate::math::cross;
 use crate::parry_bridge;
 use crate::GeometryError;
-use graspless_core_types::{ensure_finite, Positive};
+use graspless_core_types::{ensure_finite, ensure_length, Positive};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -70,8 +70,8 @@ pub fn validate_polygon(
     input: &[[f64; 2]],
 ) -> Result<(Vec<Vector2<f64>>, Vec<usize>), GeometryError> {
     for p in input {
-        ensure_finite("polygon vertex x", p[0])?;
-        ensure_finite("polygon vertex y", p[1])?;
+        ensure_length("polygon vertex x", p[0])?;
+        ensure_length("polygon vertex y", p[1])?;
     }
     let scale = input
         .iter()
@@ -160,9 +160,12 @@ impl Shape {
     pub fn boundary(&self) -> Result<Boundary, GeometryError> {
         match self {
             Shape::Disk { radius, center } => {
-                let r = Positive::named("disk radius", *radius)?.get();
-                ensure_finite("disk center x", center[0])?;
-                ensure_finite("disk center y", center[1])?;
+                let r = ensure_length(
+                    "disk radius",
+                    Positive::named("disk radius", *radius)?.get(),
+                )?;
+                ensure_length("disk center x", center[0])?;
+                ensure_length("disk center y", center[1])?;
                 full_ellipse(v2(*center), r, r, 0.0)
             }
             Shape::Ellipse {
@@ -171,10 +174,10 @@ impl Shape {
                 center,
                 rotation,
             } => {
-                let a = Positive::named("ellipse a", *a)?.get();
-                let b = Positive::named("ellipse b", *b)?.get();
-                ensure_finite("ellipse center x", center[0])?;
-                ensure_finite("ellipse center y", center[1])?;
+                let a = ensure_length("ellipse a", Positive::named("ellipse a", *a)?.get())?;
+                let b = ensure_length("ellipse b", Positive::named("ellipse b", *b)?.get())?;
+                ensure_length("ellipse center x", center[0])?;
+                ensure_length("ellipse center y", center[1])?;
                 ensure_finite("ellipse rotation", *rotation)?;
                 full_ellipse(v2(*center), a, b, *rotation)
             }
@@ -236,7 +239,7 @@ fn polygon_boundary(
     for i in 0..n {
         let (a, b) = (v[i], v[(i + 1) % n]);
         if let Some(&(_, input_edge, radius)) = arcs.iter().find(|(k, _, _)| *k == i) {
-            let r = Positive::named("arc radius", radius)?.get();
+            let r = ensure_length("arc radius", Positive::named("arc radius", radius)?.get())?;
             let e = b - a;
             let half = 0.5 * e.norm();
             if r < half * (1.0 - 1e-12) {

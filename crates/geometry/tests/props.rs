@@ -128,7 +128,8 @@ proptest! {
         match Part::polygon(&v, rho) {
             Ok(p) => prop_assert!(p.mass() > 0.0 && p.mass().is_finite() && p.inertia().is_finite()),
             Err(e) => {
-                if v.iter().flatten().any(|c| !c.is_finite()) || !(rho > 0.0 && rho.is_finite()) {
+                let huge = v.iter().flatten().any(|c| c.abs() > graspless_core_types::MAX_LENGTH);
+                if v.iter().flatten().any(|c| !c.is_finite()) || !(rho > 0.0 && rho.is_finite()) || huge {
                     prop_assert!(bad_number(&e), "{:?}", e);
                 } else {
                     prop_assert!(!bad_number(&e) || v.len() >= 3, "{:?}", e);
@@ -137,9 +138,7 @@ proptest! {
         }
         match Part::disk(r, rho) {
             Ok(p) => prop_assert!(p.mass().is_finite() && p.mass() > 0.0),
-            // A radius whose square overflows is refused as a malformed outline
-            // (`huge_disk_is_a_quantity_error`, ignored: geometry/src is issue-7's).
-            Err(GeometryError::Format(_)) if r * r == f64::INFINITY => {}
+            // A radius beyond MAX_LENGTH is a Quantity(TooLarge) error.
             Err(e) => prop_assert!(
                 bad_number(&e) || matches!(e, GeometryError::Degenerate),
                 "{:?}", e
@@ -148,10 +147,11 @@ proptest! {
         if !(r.is_finite() && r > 0.0 && rho.is_finite() && rho > 0.0) {
             prop_assert!(matches!(Part::disk(r, rho), Err(GeometryError::Quantity(_))));
         }
+        let max = graspless_core_types::MAX_LENGTH;
         match FingerSpacing::new(a, b) {
-            // (s.distance() overflows to inf for |a|, |b| near f64::MAX: accepted, reported.)
-            Ok(_) => prop_assert!(a.is_finite() && b.is_finite() && a > 0.0),
+            Ok(s) => prop_assert!(a > 0.0 && a <= max && b.abs() <= max && s.distance().is_finite()),
             Err(GeometryError::Quantity(QuantityError::NonFinite { .. })) => prop_assert!(!a.is_finite() || !b.is_finite()),
+            Err(GeometryError::Quantity(QuantityError::TooLarge { .. })) => prop_assert!(a.abs() > max || b.abs() > max),
             Err(GeometryError::InvalidSpacing(_)) => prop_assert!(a <= 0.0),
             Err(e) => prop_assert!(false, "unexpected {:?}", e),
         }
@@ -204,16 +204,20 @@ proptest! {
     }
 }
 
-/// Found by `constructors_never_panic`: a disk of radius `f64::MAX` (any density) is
+/// Found by `constructors_never_panic`: a disk of radius `f64::MAX` (any density) was
 /// refused as `Format("boundary pieces 0 and 0 do not join (gap inf)")`, a malformed-file
-/// error, where the radius is the bad number (its area overflows): it should be a
-/// `Quantity` error. The fix belongs in geometry/src (issue-7's files).
+/// error, where the radius is the bad number (its area overflows). Lengths beyond
+/// `MAX_LENGTH` are now a `Quantity(TooLarge)` error in every constructor.
 #[test]
-#[ignore = "geometry/src (issue-7): a disk of radius f64::MAX is a Format error, not a Quantity error"]
-fn huge_disk_is_a_quantity_error() {
+fn huge_lengths_are_quantity_errors() {
+    use graspless_core_types::QuantityError::TooLarge;
+    use graspless_geometry::GeometryError::Quantity;
     let e = Part::disk(f64::MAX, 1.0).unwrap_err();
-    assert!(
-        matches!(e, graspless_geometry::GeometryError::Quantity(_)),
-        "{e:?}"
-    );
+    assert!(matches!(e, Quantity(TooLarge { .. })), "{e:?}");
+    let e = Part::polygon(&[[0.0, 0.0], [1e300, 0.0], [0.0, 1.0]], 1.0).unwrap_err();
+    assert!(matches!(e, Quantity(TooLarge { .. })), "{e:?}");
+    let e = graspless_geometry::FingerSpacing::new(1.7e308, 1.7e308).unwrap_err();
+    assert!(matches!(e, Quantity(TooLarge { .. })), "{e:?}");
+    // A 1 km part is fine.
+    assert!(Part::disk(1e3, 1.0).is_ok());
 }

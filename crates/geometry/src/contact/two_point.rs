@@ -12,7 +12,7 @@ use crate::boundary::{Boundary, Piece};
 use crate::math::cross;
 use crate::part::Part;
 use crate::GeometryError;
-use graspless_core_types::{angle::wrap_pi, ensure_finite, Pose2};
+use graspless_core_types::{angle::wrap_pi, ensure_length, Pose2};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -26,10 +26,11 @@ pub struct FingerSpacing {
 }
 
 impl FingerSpacing {
-    /// Validates `x_a2 > 0` and finite values.
+    /// Validates `x_a2 > 0` and finite values of at most
+    /// [`graspless_core_types::MAX_LENGTH`].
     pub fn new(x_a2: f64, y_a2: f64) -> Result<Self, GeometryError> {
-        ensure_finite("x_a2", x_a2)?;
-        ensure_finite("y_a2", y_a2)?;
+        ensure_length("x_a2", x_a2)?;
+        ensure_length("y_a2", y_a2)?;
         if x_a2 <= 0.0 {
             return Err(GeometryError::InvalidSpacing(format!(
                 "x_a2 must be positive (A2 right of A1), got {x_a2}"

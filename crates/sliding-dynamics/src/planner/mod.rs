@@ -440,23 +440,56 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
         goal: &Pose2,
         guess: Option<Twist2>,
     ) -> Result<ReleasePlan, SlidingError> {
-        let initial_guess = guess.unwrap_or_else(|| self.default_guess(start, goal));
-        let outcome = if start.x == goal.x && start.y == goal.y && start.theta == goal.theta {
-            SolverOutcome {
+        if start.x == goal.x && start.y == goal.y && start.theta == goal.theta {
+            let outcome = SolverOutcome {
                 status: PlanStatus::Converged,
                 velocity: Twist2::ZERO,
                 iterations: 0,
                 simulations: 0,
                 shooting_residual: None,
                 history: Vec::new(),
-            }
-        } else {
-            match self.settings.method {
-                Method::TrustRegion => trust_region::solve(self, start, goal, initial_guess),
-                m => shooting::solve(self, m, start, goal, initial_guess),
-            }
+            };
+            return self.verify(start, goal, guess.unwrap_or(Twist2::ZERO), outcome);
+        }
+        let solve = |g: Twist2| match self.settings.method {
+            Method::TrustRegion => trust_region::solve(self, start, goal, g),
+            m => shooting::solve(self, m, start, goal, g),
         };
-        self.verify(start, goal, initial_guess, outcome)
+        if let Some(g) = guess {
+            return self.verify(start, goal, g, solve(g));
+        }
+        // Without a caller's guess, the default guess first; if the solver stalls there (a
+        // stationary point of ½|G|² away from the goal, e.g. for slender parts whose spin and
+        // slide couple strongly), the energy-balance guess and half the bound box's corner.
+        let mut plan: Option<ReleasePlan> = None;
+        let mut simulations = 0;
+        for g in self.restart_guesses(start, goal) {
+            let p = self.verify(start, goal, g, solve(g))?;
+            simulations += p.simulations;
+            let done = p.converged();
+            if plan
+                .as_ref()
+                .is_none_or(|b| p.goal_error.max_component() < b.goal_error.max_component())
+            {
+                plan = Some(p);
+            }
+            if done || self.settings.method != Method::TrustRegion {
+                break;
+            }
+        }
+        let mut plan = plan.ok_or_else(|| SlidingError::setting("initial_guess", "no guess"))?;
+        plan.simulations = simulations;
+        Ok(plan)
+    }
+
+    /// The guesses tried in order when the caller gives none: the default, the energy
+    /// balance, half the corner of the box (4.65).
+    fn restart_guesses(&self, start: &Pose2, goal: &Pose2) -> [Twist2; 3] {
+        [
+            self.default_guess(start, goal),
+            self.energy_guess(start, goal),
+            self.bounds(start, goal).corner(start, goal, 0.5),
+        ]
     }
 
     /// Simulates the solver's velocity to rest and assembles the plan (the referee's word).
