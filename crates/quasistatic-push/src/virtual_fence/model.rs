@@ -201,18 +201,44 @@ impl VirtualEdge {
                 )
             })
         };
+        // Regula falsi (Illinois) on θ(t_p) − φ between the samples: the bracket is one
+        // branch step wide, so a handful of evaluations reach 1e-14 rad.
         let (mut ta, mut tb) = (lo.t_p, hi.t_p);
+        let (mut fa, mut fb) = (lo.pose.theta - phi, hi.pose.theta - phi);
         let mut best = lo.pose;
+        let mut side = 0i8;
         for _ in 0..60 {
-            let tm = 0.5 * (ta + tb);
+            let tm = if (fb - fa).abs() > 0.0 {
+                let t = tb - fb * (tb - ta) / (fb - fa);
+                // Keep strictly inside the bracket.
+                if (t - ta) * (t - tb) < 0.0 {
+                    t
+                } else {
+                    0.5 * (ta + tb)
+                }
+            } else {
+                0.5 * (ta + tb)
+            };
             let Some((th, pose)) = orient(tm) else { break };
             best = Pose2::new(pose.x, pose.y, th);
-            if th < phi {
-                ta = tm;
-            } else {
-                tb = tm;
+            let fm = th - phi;
+            if fm.abs() < 1e-14 {
+                break;
             }
-            if (th - phi).abs() < 1e-14 {
+            if (fm < 0.0) == (fa < 0.0) {
+                (ta, fa) = (tm, fm);
+                if side == -1 {
+                    fb *= 0.5;
+                }
+                side = -1;
+            } else {
+                (tb, fb) = (tm, fm);
+                if side == 1 {
+                    fa *= 0.5;
+                }
+                side = 1;
+            }
+            if (tb - ta).abs() < 1e-16 {
                 break;
             }
         }

@@ -200,10 +200,20 @@ impl FencePlanner {
         let mut pos = start.position();
         let mut dirs = Vec::with_capacity(angles.len() + 1);
         let mut cost = 0.0;
+        // Candidates repeat a few angles many times: each angle's travel and local
+        // displacement once (the exact placement is the costly part of a plan).
+        let mut seen: Vec<(f64, f64, Vector2<f64>)> = Vec::with_capacity(4);
         for &a in angles {
             dirs.push(equilibrium_direction(th, th_o));
-            let travel = self.travel(a);
-            let d = e.local_displacement(a, travel, c, ex);
+            let (travel, d) = match seen.iter().find(|s| s.0 == a) {
+                Some(&(_, t, d)) => (t, d),
+                None => {
+                    let t = self.travel(a);
+                    let d = e.local_displacement(a, t, c, ex);
+                    seen.push((a, t, d));
+                    (t, d)
+                }
+            };
             let tha = th - th_o + a; // (3.17)
             let (s, co) = tha.sin_cos();
             pos += Vector2::new(co * d.x - s * d.y, s * d.x + co * d.y); // (3.25)
