@@ -1,5 +1,6 @@
-//! Criterion benchmarks: a nominal transfer (target < 100 ms), 100 Monte Carlo runs (target
-//! < 5 s on two cores), one simulated throw, one scheduled and simulated robot plan.
+//! Criterion benchmarks: a nominal transfer through the tracking stage (target < 100 ms), 100
+//! Monte Carlo runs through it (target < 5 s on two cores), the same with the ideal release
+//! for comparison, one simulated throw.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use graspless_core_types::Pose2;
@@ -7,8 +8,8 @@ use graspless_geometry::SupportModel;
 use graspless_hw_agents::backend::Backend;
 use graspless_hw_agents::thrower::{FenceThrower, FenceThrowerAgent, PdLoop, ThrowerSimulator};
 use graspless_hw_agents::transfer::{
-    execute, monte_carlo, plan_transfer, IdealRelease, Pushers, ReleaseOrientation,
-    TransferPlanner, TransferSettings,
+    execute, monte_carlo, plan_transfer, ControllerChoice, IdealRelease, Pushers,
+    ReleaseOrientation, TrackedRelease, TransferPlanner, TransferSettings,
 };
 use graspless_thesis_data::ch4 as thesis;
 use std::hint::black_box;
@@ -31,30 +32,50 @@ fn benches(c: &mut Criterion) {
     .unwrap();
     let start = Pose2::IDENTITY;
     let goal = Pose2::new(0.55, 0.12, 1.2);
-    c.bench_function("transfer: nominal (one candidate planned and run)", |b| {
+    let tracking = TrackedRelease::new(
+        ControllerChoice::Backstepping,
+        pushers,
+        support.clone(),
+        Default::default(),
+    )
+    .unwrap();
+    let mut group = c.benchmark_group("transfer");
+    group.sample_size(10);
+    group.bench_function("nominal: one candidate planned, tracked and slid", |b| {
         b.iter(|| {
             let cand = planner
                 .candidate(&start, &goal, 0.3, ReleaseOrientation::Goal)
                 .unwrap();
-            black_box(execute(&part, &cand, &IdealRelease, &support, support.mu()).unwrap())
+            black_box(execute(&part, &cand, &tracking, &support, support.mu()).unwrap())
         })
     });
-    c.bench_function(
-        "transfer: release choice over all candidates, no Monte Carlo",
+    group.bench_function(
+        "nominal, ideal release: one candidate planned and slid",
         |b| {
             b.iter(|| {
-                black_box(plan_transfer(&planner, &start, &goal, &IdealRelease, None).unwrap())
+                let cand = planner
+                    .candidate(&start, &goal, 0.3, ReleaseOrientation::Goal)
+                    .unwrap();
+                black_box(execute(&part, &cand, &IdealRelease, &support, support.mu()).unwrap())
             })
         },
     );
+    group.bench_function(
+        "release choice over all candidates, tracked, no Monte Carlo",
+        |b| b.iter(|| black_box(plan_transfer(&planner, &start, &goal, &tracking, None).unwrap())),
+    );
     let cand = planner
-        .candidate(&start, &goal, 0.3, ReleaseOrientation::Start)
+        .candidate(&start, &goal, 0.3, ReleaseOrientation::Goal)
         .unwrap();
-    c.bench_function("transfer: 100 Monte Carlo runs", |b| {
+    group.bench_function("100 Monte Carlo runs, tracked", |b| {
+        b.iter(|| black_box(monte_carlo(&part, &cand, &tracking, &support, 0.1, 100, 1).unwrap()))
+    });
+    group.bench_function("100 Monte Carlo runs, ideal release", |b| {
         b.iter(|| {
             black_box(monte_carlo(&part, &cand, &IdealRelease, &support, 0.1, 100, 1).unwrap())
         })
     });
+    group.finish();
     let tri = thesis::part("triangle").unwrap().unwrap();
     let agent = FenceThrowerAgent::new(
         FenceThrower::default(),

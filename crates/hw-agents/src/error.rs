@@ -190,6 +190,9 @@ pub enum AgentError {
     /// The virtual-fence planner or referee refused its input.
     #[error("virtual fence: {0}")]
     Fence(#[from] graspless_quasistatic_push::virtual_fence::FenceError),
+    /// The cooperative-control law, force distribution or closed loop refused its input.
+    #[error("cooperative control: {0}")]
+    Control(#[from] graspless_cooperative_control::ControlError),
     /// The release-velocity plan did not converge, so there is nothing to throw.
     #[error("the release-velocity plan did not converge ({status})")]
     ReleasePlan {

@@ -5,6 +5,9 @@
 //!   it needs;
 //! - [`planner`]: release candidates within reach, the ch. 4 release velocity of each, the
 //!   trajectory and its force pre-check;
+//! - [`tracking`]: the default acceleration stage, [`TrackedRelease`]: contacts chosen for
+//!   the pushers, the trajectory tracked by cooperative pushing (ch. 5 backstepping or ch. 6
+//!   H∞) on the true pushed-body plant within the pushers' force limit, then release;
 //! - [`monte_carlo()`]: executing a candidate (an [`AccelerationStage`] delivers the part,
 //!   the ch. 4 simulator slides it on the true support) and the seeded, parallel Monte Carlo
 //!   under support-friction error.
@@ -16,16 +19,20 @@
 pub mod monte_carlo;
 pub mod planner;
 pub mod task;
+pub mod tracking;
 pub mod trajectory;
 
 pub use monte_carlo::{
-    execute, monte_carlo, AccelerationStage, Delivered, IdealRelease, MonteCarlo, Spread,
-    TransferRun,
+    execute, execute_prepared, monte_carlo, monte_carlo_prepared, AccelerationStage, Delivered,
+    IdealRelease, MonteCarlo, PreparedStage, Spread, TransferRun,
 };
 pub use planner::{
     Pushers, ReleaseOrientation, TransferCandidate, TransferPlanner, TransferSettings,
 };
-pub use task::{ControllerChoice, LoadedTask, PartSource, TransferTask};
+pub use task::{ControllerChoice, LoadedTask, PartSource, StageChoice, TransferTask};
+pub use tracking::{
+    PreparedTracking, ReleaseMiss, TrackSample, TrackedRelease, TrackedRun, TrackingSettings,
+};
 pub use trajectory::{AccelerationTrajectory, Desired};
 
 use crate::AgentError;
@@ -106,30 +113,42 @@ pub fn plan_transfer(
     let nominal_support = planner.support();
     let all = planner.candidates(start, goal);
     let mut summaries = Vec::new();
-    let mut feasible = Vec::new();
+    let mut planned = Vec::new();
     let mut reasons = Vec::new();
+    let refuse = |summaries: &mut Vec<CandidateSummary>,
+                  reasons: &mut Vec<String>,
+                  distance: f64,
+                  orientation: ReleaseOrientation,
+                  e: &AgentError| {
+        reasons.push(e.to_string());
+        summaries.push(CandidateSummary {
+            distance,
+            orientation,
+            slide_length: None,
+            refused: Some(e.to_string()),
+            position_spread: None,
+        });
+    };
     for (distance, orientation, c) in all {
         match c {
-            Ok(c) => {
-                summaries.push(CandidateSummary {
-                    distance: c.distance,
-                    orientation: c.orientation,
-                    slide_length: Some(c.slide_length),
-                    refused: None,
-                    position_spread: None,
-                });
+            Ok(c) => planned.push(c),
+            Err(e) => refuse(&mut summaries, &mut reasons, distance, orientation, &e),
+        }
+    }
+    // The stage's own refusals (contacts that cannot produce the acceleration within the
+    // force limit) drop a candidate; other errors are the caller's.
+    let mut feasible = Vec::new();
+    let mut prepared = Vec::new();
+    for c in &planned {
+        match stage.prepare(part, c) {
+            Ok(p) => {
                 feasible.push(c);
+                prepared.push(p);
             }
-            Err(e) => {
-                reasons.push(e.to_string());
-                summaries.push(CandidateSummary {
-                    distance,
-                    orientation,
-                    slide_length: None,
-                    refused: Some(e.to_string()),
-                    position_spread: None,
-                });
+            Err(e @ AgentError::TransferInfeasible { .. }) => {
+                refuse(&mut summaries, &mut reasons, c.distance, c.orientation, &e)
             }
+            Err(e) => return Err(e),
         }
     }
     if feasible.is_empty() {
@@ -138,12 +157,12 @@ pub fn plan_transfer(
         });
     }
     let mut mcs: Vec<Option<MonteCarlo>> = Vec::with_capacity(feasible.len());
-    for c in &feasible {
+    for (c, p) in feasible.iter().zip(&prepared) {
         mcs.push(match mc {
-            Some(r) if r.runs > 0 => Some(monte_carlo(
+            Some(r) if r.runs > 0 => Some(monte_carlo_prepared(
                 part,
                 c,
-                stage,
+                p.as_ref(),
                 &nominal_support,
                 r.friction_error,
                 r.runs,
@@ -152,16 +171,20 @@ pub fn plan_transfer(
             _ => None,
         });
     }
-    let mut k = 0;
-    for (i, s) in summaries
-        .iter_mut()
-        .filter(|s| s.refused.is_none())
-        .enumerate()
-    {
-        s.position_spread = mcs[i].as_ref().map(|m| m.position_error);
-        k += 1;
+    for (c, m) in feasible.iter().zip(&mcs) {
+        summaries.push(CandidateSummary {
+            distance: c.distance,
+            orientation: c.orientation,
+            slide_length: Some(c.slide_length),
+            refused: None,
+            position_spread: m.as_ref().map(|m| m.position_error),
+        });
     }
-    debug_assert_eq!(k, feasible.len());
+    summaries.sort_by(|a, b| {
+        (a.distance, a.orientation == ReleaseOrientation::Goal)
+            .partial_cmp(&(b.distance, b.orientation == ReleaseOrientation::Goal))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
     let score = |i: usize| -> (f64, f64) {
         match &mcs[i] {
             Some(m) => (m.position_error.p95, m.orientation_error.p95),
@@ -179,7 +202,13 @@ pub fn plan_transfer(
         .filter(|&i| feasible[i].orientation == ReleaseOrientation::Start)
         .min_by(|&a, &b| feasible[a].distance.total_cmp(&feasible[b].distance));
     let chosen = feasible[best].clone();
-    let nominal = execute(part, &chosen, stage, &nominal_support, nominal_support.mu())?;
+    let nominal = execute_prepared(
+        part,
+        &chosen,
+        prepared[best].as_ref(),
+        &nominal_support,
+        nominal_support.mu(),
+    )?;
     let status = if nominal.position_error <= POSITION_TOLERANCE
         && nominal.orientation_error <= ORIENTATION_TOLERANCE
     {

@@ -2,8 +2,9 @@
 //!
 //! The acceleration stage is an [`AccelerationStage`]: what delivers the part to the
 //! release. [`IdealRelease`] hands over exactly the planned release state (the slide stage
-//! alone); a tracking stage (cooperative pushing on the pushed-body plant, ch. 5–6)
-//! implements the same trait. The slide always runs on the *true* support with the ch. 4
+//! alone); [`super::tracking::TrackedRelease`] (the default) tracks the trajectory with
+//! cooperative pushing on the pushed-body plant (ch. 5–6) and releases the part wherever the
+//! tracking left it. The slide always runs on the *true* support with the ch. 4
 //! simulator.
 
 use super::planner::TransferCandidate;
@@ -16,48 +17,75 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// What the acceleration stage delivered.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Delivered {
     /// The part's pose at release.
     pub pose: Pose2,
     /// Its velocity at release (world).
     pub velocity: Twist2,
-    /// Largest force one pusher applied (N).
-    pub peak_force: f64,
+    /// Largest normal force any one pusher applied (N); `None` when no pusher was simulated
+    /// ([`IdealRelease`]).
+    pub peak_force: Option<f64>,
+    /// Each pusher's largest normal force (N), in contact order (empty for [`IdealRelease`]).
+    pub pusher_peak_forces: Vec<f64>,
 }
 
 /// The first stage of the transfer: bring the part from rest at the start to the release.
+///
+/// [`AccelerationStage::prepare`] does what depends on the plan only (choosing contacts,
+/// designing the law) once per candidate; [`PreparedStage::deliver`] runs the stage on one
+/// true support, so a Monte Carlo prepares once and delivers many times.
 pub trait AccelerationStage: Sync {
-    /// Runs the stage for `candidate` with the part on the true `support`.
-    fn deliver(
-        &self,
-        part: &Part,
-        candidate: &TransferCandidate,
-        support: &SupportModel,
-    ) -> Result<Delivered, AgentError>;
+    /// A short name for reports (`"tracking"`, `"ideal-release"`).
+    fn name(&self) -> &'static str;
+
+    /// Prepares the stage for `candidate`, planned on the nominal model.
+    fn prepare<'a>(
+        &'a self,
+        part: &'a Part,
+        candidate: &'a TransferCandidate,
+    ) -> Result<Box<dyn PreparedStage + 'a>, AgentError>;
+}
+
+/// An acceleration stage prepared for one candidate.
+pub trait PreparedStage: Sync {
+    /// Runs the stage with the part on the true `support`.
+    fn deliver(&self, support: &SupportModel) -> Result<Delivered, AgentError>;
 }
 
 /// Delivers exactly the planned release state: isolates the slide stage.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct IdealRelease;
 
-impl AccelerationStage for IdealRelease {
-    fn deliver(
-        &self,
-        _part: &Part,
-        candidate: &TransferCandidate,
-        _support: &SupportModel,
-    ) -> Result<Delivered, AgentError> {
+struct IdealPrepared<'a>(&'a TransferCandidate);
+
+impl PreparedStage for IdealPrepared<'_> {
+    fn deliver(&self, _support: &SupportModel) -> Result<Delivered, AgentError> {
         Ok(Delivered {
-            pose: candidate.release_pose,
-            velocity: candidate.release_velocity(),
-            peak_force: f64::NAN,
+            pose: self.0.release_pose,
+            velocity: self.0.release_velocity(),
+            peak_force: None,
+            pusher_peak_forces: Vec::new(),
         })
     }
 }
 
+impl AccelerationStage for IdealRelease {
+    fn name(&self) -> &'static str {
+        "ideal-release"
+    }
+
+    fn prepare<'a>(
+        &'a self,
+        _part: &'a Part,
+        candidate: &'a TransferCandidate,
+    ) -> Result<Box<dyn PreparedStage + 'a>, AgentError> {
+        Ok(Box::new(IdealPrepared(candidate)))
+    }
+}
+
 /// One executed transfer.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TransferRun {
     /// The true support friction used.
     pub friction: f64,
@@ -79,11 +107,29 @@ pub fn execute(
     nominal: &SupportModel,
     mu: f64,
 ) -> Result<TransferRun, AgentError> {
-    let support = match nominal.pressure() {
+    let prepared = stage.prepare(part, candidate)?;
+    execute_prepared(part, candidate, prepared.as_ref(), nominal, mu)
+}
+
+/// The support `nominal` with its friction replaced by `mu`.
+pub fn support_with_friction(nominal: &SupportModel, mu: f64) -> Result<SupportModel, AgentError> {
+    Ok(match nominal.pressure() {
         Some(p) => SupportModel::with_pressure(mu, p.clone())?,
         None => SupportModel::new(mu, nominal.gravity())?,
-    };
-    let delivered = stage.deliver(part, candidate, &support)?;
+    })
+}
+
+/// Runs one transfer with a prepared stage: deliver on the true support of friction `mu`,
+/// then slide there with the ch. 4 simulator (forward simulation, not a planner formula).
+pub fn execute_prepared(
+    part: &Part,
+    candidate: &TransferCandidate,
+    prepared: &dyn PreparedStage,
+    nominal: &SupportModel,
+    mu: f64,
+) -> Result<TransferRun, AgentError> {
+    let support = support_with_friction(nominal, mu)?;
+    let delivered = prepared.deliver(&support)?;
     let (slide, _) =
         SlideSimulator::new(part, support)?.final_pose(&delivered.pose, &delivered.velocity)?;
     let goal = candidate.release_plan.goal;
@@ -162,6 +208,28 @@ pub fn monte_carlo(
     runs: usize,
     seed: u64,
 ) -> Result<MonteCarlo, AgentError> {
+    let prepared = stage.prepare(part, candidate)?;
+    monte_carlo_prepared(
+        part,
+        candidate,
+        prepared.as_ref(),
+        nominal,
+        friction_error,
+        runs,
+        seed,
+    )
+}
+
+/// [`monte_carlo()`] with the stage already prepared for `candidate`.
+pub fn monte_carlo_prepared(
+    part: &Part,
+    candidate: &TransferCandidate,
+    prepared: &dyn PreparedStage,
+    nominal: &SupportModel,
+    friction_error: f64,
+    runs: usize,
+    seed: u64,
+) -> Result<MonteCarlo, AgentError> {
     if !(friction_error.is_finite() && (0.0..1.0).contains(&friction_error)) {
         return Err(AgentError::setting("friction_error", "must be in [0, 1)"));
     }
@@ -172,7 +240,7 @@ pub fn monte_carlo(
         .into_par_iter()
         .map(|k| {
             let mu = friction_of_run(nominal.mu(), friction_error, seed, k);
-            execute(part, candidate, stage, nominal, mu)
+            execute_prepared(part, candidate, prepared, nominal, mu)
         })
         .collect::<Result<_, _>>()?;
     let pos: Vec<f64> = samples.iter().map(|s| s.position_error).collect();

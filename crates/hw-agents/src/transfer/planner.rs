@@ -10,6 +10,7 @@
 //! wrench (a share of `count × max_force`, pushing only forward); the force distribution of
 //! ch. 5–6 checks the individual contact forces when the trajectory is tracked.
 
+use super::tracking::TrackingSettings;
 use super::trajectory::AccelerationTrajectory;
 use crate::error::positive;
 use crate::AgentError;
@@ -59,6 +60,8 @@ pub struct TransferSettings {
     pub check_samples: usize,
     /// The ch. 4 release planner's settings (default).
     pub planner: PlannerSettings,
+    /// The tracking stage's settings (default).
+    pub tracking: TrackingSettings,
 }
 
 impl Default for TransferSettings {
@@ -68,6 +71,7 @@ impl Default for TransferSettings {
             release_fractions: vec![0.25, 0.5, 0.75, 1.0],
             check_samples: 200,
             planner: PlannerSettings::default(),
+            tracking: TrackingSettings::default(),
         }
     }
 }
@@ -93,6 +97,7 @@ impl TransferSettings {
             return Err(AgentError::setting("check_samples", "must be ≥ 10"));
         }
         self.planner.validate()?;
+        self.tracking.validate()?;
         Ok(self.clone())
     }
 }

@@ -1,6 +1,6 @@
 //! The transfer task file (`graspless run TASK.json`, documented in `docs/data-formats.md`).
 
-use super::{Pushers, TransferSettings};
+use super::{AccelerationStage, IdealRelease, Pushers, TrackedRelease, TransferSettings};
 use crate::AgentError;
 use graspless_core_types::Pose2;
 use graspless_geometry::{Part, PartSpec};
@@ -26,6 +26,17 @@ pub enum ControllerChoice {
     Backstepping,
     /// H-infinity with min-max LP force distribution (ch. 6).
     HInfinity,
+}
+
+/// What delivers the part to the release.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StageChoice {
+    /// Cooperative pushers track the trajectory on the plant (default).
+    #[default]
+    Tracking,
+    /// The planned release state is handed over exactly (the slide stage alone).
+    IdealRelease,
 }
 
 /// A transfer task.
@@ -62,6 +73,9 @@ pub struct TransferTask {
     /// Planner settings (default).
     #[serde(default)]
     pub settings: Option<TransferSettings>,
+    /// `"tracking"` (default) or `"ideal-release"`.
+    #[serde(default)]
+    pub acceleration_stage: StageChoice,
 }
 
 /// A task with its part loaded and its support resolved.
@@ -73,6 +87,23 @@ pub struct LoadedTask {
     pub part: Part,
     /// The nominal support.
     pub support: SupportModel,
+}
+
+impl LoadedTask {
+    /// The task's acceleration stage ([`StageChoice::Tracking`] designed on the nominal
+    /// support with the task's pushers, controller and tracking settings, or
+    /// [`IdealRelease`]).
+    pub fn acceleration_stage(&self) -> Result<Box<dyn AccelerationStage>, AgentError> {
+        Ok(match self.task.acceleration_stage {
+            StageChoice::Tracking => Box::new(TrackedRelease::new(
+                self.task.controller,
+                self.task.pushers,
+                self.support.clone(),
+                self.task.settings.clone().unwrap_or_default().tracking,
+            )?),
+            StageChoice::IdealRelease => Box::new(IdealRelease),
+        })
+    }
 }
 
 impl TransferTask {

@@ -11,6 +11,7 @@
 //! motion never backs up nor overshoots the release while `VT/Δ ≤ 5/2`.
 
 use crate::AgentError;
+use graspless_cooperative_control::{DesiredState, Trajectory};
 use graspless_core_types::{Pose2, Twist2, Wrench2};
 use graspless_geometry::{Part, SupportModel};
 use serde::{Deserialize, Serialize};
@@ -126,6 +127,19 @@ impl AccelerationTrajectory {
                 (t, self.desired(t))
             })
             .collect()
+    }
+}
+
+/// The cooperative-control view of the trajectory (ch. 5–6 laws read it): `(x, y, θ)` of the
+/// COM, world frame, clamped to `[0, T]` like [`AccelerationTrajectory::desired`].
+impl Trajectory for AccelerationTrajectory {
+    fn desired(&self, t: f64) -> DesiredState {
+        let d = AccelerationTrajectory::desired(self, t);
+        DesiredState {
+            pose: [d.pose.x, d.pose.y, d.pose.theta],
+            velocity: [d.velocity.vx, d.velocity.vy, d.velocity.omega],
+            acceleration: [d.acceleration.vx, d.acceleration.vy, d.acceleration.omega],
+        }
     }
 }
 

@@ -1,0 +1,180 @@
+//! The whole transfer of Fig. 1.2 through the tracking stage (issue 11): pushers track the
+//! acceleration trajectory on the pushed-body plant, release, the part slides on the true
+//! support. Nominally it stops within 1 mm and 0.01 rad of the goal — checked again by the
+//! independent reference slider of `graspless_tests::reference` from the state the tracking
+//! delivered — and under ±10 % support-friction error the Monte Carlo runs through the same
+//! stage.
+
+use graspless_core_types::Pose2;
+use graspless_hw_agents::transfer::{
+    execute, monte_carlo, plan_transfer, LoadedTask, MonteCarloRequest, ReleaseOrientation,
+    TrackedRelease, TransferPlanner, TransferStatus, TransferTask, ORIENTATION_TOLERANCE,
+    POSITION_TOLERANCE,
+};
+use graspless_hw_agents::AgentError;
+use graspless_tests::reference::ReferenceSlider;
+
+fn example() -> LoadedTask {
+    TransferTask::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../docs/data/tasks/rectangle_transfer.json"
+    ))
+    .unwrap()
+}
+
+fn planner(l: &LoadedTask) -> TransferPlanner<'_> {
+    TransferPlanner::new(
+        &l.part,
+        l.support.clone(),
+        l.task.pushers,
+        l.task.reach,
+        l.task.settings.clone().unwrap_or_default(),
+    )
+    .unwrap()
+}
+
+fn stage(l: &LoadedTask) -> TrackedRelease {
+    TrackedRelease::new(
+        l.task.controller,
+        l.task.pushers,
+        l.support.clone(),
+        Default::default(),
+    )
+    .unwrap()
+}
+
+/// The reference slider's tolerance against ours (see `sliding_reference.rs`): 0.1 mm per
+/// metre travelled (at least 0.1 mm) plus 3e-4 R per radian turned; 1 mrad per radian.
+fn reference_tolerance(radius: f64, start: &Pose2, end: &Pose2) -> (f64, f64) {
+    let travel = (end.position() - start.position()).norm();
+    let turn = (end.theta - start.theta).abs();
+    (
+        1e-4 * travel.max(1.0) + 3e-4 * radius * turn,
+        1e-3 * turn.max(1.0),
+    )
+}
+
+#[test]
+fn nominal_transfer_reaches_the_goal_checked_by_the_reference_slider() {
+    let l = example();
+    let p = planner(&l);
+    let st = stage(&l);
+    let (start, goal) = (l.task.start_pose().unwrap(), l.task.goal_pose().unwrap());
+    let out = plan_transfer(&p, &start, &goal, &st, None).unwrap();
+    assert_eq!(out.status, TransferStatus::Reached, "{:?}", out.nominal);
+    assert!(out.nominal.position_error <= POSITION_TOLERANCE);
+    assert!(out.nominal.orientation_error <= ORIENTATION_TOLERANCE);
+    let d = &out.nominal.delivered;
+    // The pushers really pushed, within their limit, and did not hand over the plan exactly.
+    let peak = d.peak_force.unwrap();
+    assert!(peak > 0.0 && peak <= l.task.pushers.max_force * (1.0 + 1e-9));
+    assert!(d.pose != out.chosen.release_pose);
+    // Independent slide from the delivered state: the reference slider shares no code with
+    // the ch. 4 simulator.
+    let reference = ReferenceSlider::new(&l.part, l.support.mu(), l.support.gravity());
+    assert!(reference.cloud().converged);
+    let r = reference.simulate(&d.pose, &d.velocity).final_pose;
+    let (tp, ta) = reference_tolerance(l.part.radius(), &d.pose, &r);
+    let pe = (r.position() - goal.position()).norm();
+    let oe = (r.theta - goal.theta).abs();
+    eprintln!(
+        "nominal: ours {:.3e} m {:.3e} rad; reference {pe:.3e} m {oe:.3e} rad; peak {peak:.3} N",
+        out.nominal.position_error, out.nominal.orientation_error
+    );
+    assert!(pe <= POSITION_TOLERANCE + tp, "reference: {pe} m");
+    assert!(oe <= ORIENTATION_TOLERANCE + ta, "reference: {oe} rad");
+}
+
+#[test]
+fn h_infinity_tracks_the_thesis_release_too() {
+    let mut l = example();
+    l.task.controller = graspless_hw_agents::transfer::ControllerChoice::HInfinity;
+    let p = planner(&l);
+    let st = stage(&l);
+    let (start, goal) = (l.task.start_pose().unwrap(), l.task.goal_pose().unwrap());
+    let c = p
+        .candidate(&start, &goal, 0.3, ReleaseOrientation::Goal)
+        .unwrap();
+    let run = execute(&l.part, &c, &st, &l.support, l.support.mu()).unwrap();
+    eprintln!(
+        "h-infinity: {:.3e} m {:.3e} rad",
+        run.position_error, run.orientation_error
+    );
+    assert!(run.position_error <= POSITION_TOLERANCE);
+    assert!(run.orientation_error <= ORIENTATION_TOLERANCE);
+}
+
+#[test]
+fn monte_carlo_under_friction_error_runs_through_the_tracking_stage() {
+    let l = example();
+    let p = planner(&l);
+    let st = stage(&l);
+    let (start, goal) = (l.task.start_pose().unwrap(), l.task.goal_pose().unwrap());
+    let mc = MonteCarloRequest {
+        friction_error: 0.1,
+        runs: 40,
+        seed: 3,
+    };
+    let out = plan_transfer(&p, &start, &goal, &st, Some(mc)).unwrap();
+    let ours = out.monte_carlo.as_ref().unwrap();
+    let th = out.thesis_monte_carlo.as_ref().unwrap();
+    eprintln!(
+        "ours ({:.3} m, {:?}): {:?} | thesis ({:.3} m): {:?}",
+        out.chosen.distance,
+        out.chosen.orientation,
+        ours.position_error,
+        out.thesis.as_ref().unwrap().distance,
+        th.position_error
+    );
+    // Every run was tracked (a peak force recorded) on its own friction.
+    assert!(ours
+        .samples
+        .iter()
+        .all(|s| s.delivered.peak_force.is_some()));
+    let mus: Vec<f64> = ours.samples.iter().map(|s| s.friction).collect();
+    assert!(mus
+        .iter()
+        .all(|m| (m / l.support.mu() - 1.0).abs() <= 0.1 + 1e-12));
+    assert!(mus.windows(2).any(|w| w[0] != w[1]));
+    // Friction error spreads the final poses; the spread is ordered and ours is not worse.
+    let s = ours.position_error;
+    assert!(s.median <= s.p95 && s.p95 <= s.max && s.max > POSITION_TOLERANCE);
+    assert!(ours.position_error.p95 <= th.position_error.p95);
+    // Reproducible: the same seed gives the same runs.
+    let again = monte_carlo(&l.part, &out.chosen, &st, &l.support, 0.1, 40, 3).unwrap();
+    assert_eq!(again.samples, ours.samples);
+}
+
+#[test]
+fn refusals_are_typed() {
+    let mut l = example();
+    l.task.pushers.max_force = 0.05;
+    let p = TransferPlanner::new(
+        &l.part,
+        l.support.clone(),
+        l.task.pushers,
+        l.task.reach,
+        Default::default(),
+    )
+    .unwrap();
+    let st = stage(&l);
+    let (start, goal) = (l.task.start_pose().unwrap(), l.task.goal_pose().unwrap());
+    let r = plan_transfer(&p, &start, &goal, &st, None);
+    assert!(
+        matches!(r, Err(AgentError::TransferInfeasible { .. })),
+        "{r:?}"
+    );
+    let one = graspless_hw_agents::transfer::Pushers {
+        count: 1,
+        ..l.task.pushers
+    };
+    assert!(matches!(
+        TrackedRelease::new(
+            l.task.controller,
+            one,
+            l.support.clone(),
+            Default::default()
+        ),
+        Err(AgentError::Setting { .. })
+    ));
+}
