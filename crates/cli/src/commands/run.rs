@@ -1,15 +1,16 @@
 //! `graspless run TASK.json`: the whole transfer of Fig. 1.2 from a task file (see
 //! `docs/data-formats.md`, "Transfer task files", and `docs/agents.md`).
 //!
-//! Prints the chosen release, its velocity, the final pose of the nominal run and its errors,
-//! the planned peak pushing force, and with `runs` the Monte Carlo spread for our release
-//! choice and for the thesis's. A task no release within reach can serve exits 2; a nominal
+//! Prints the chosen release, its velocity, the state the acceleration stage delivered (by
+//! default the pushers tracking the trajectory on the plant), the final pose of the nominal
+//! run and its errors, the largest normal force of one pusher in the tracked run, and with
+//! `runs` the Monte Carlo spread (through the same stage) for our release choice and for the
+//! thesis's. A task no release within reach can serve exits 2; a nominal
 //! run that misses the goal (1 mm, 0.01 rad) prints its answer and exits 1.
 
 use crate::error::CliError;
 use graspless_hw_agents::transfer::{
-    plan_transfer, IdealRelease, MonteCarlo, MonteCarloRequest, TransferPlanner, TransferStatus,
-    TransferTask,
+    plan_transfer, MonteCarlo, MonteCarloRequest, TransferPlanner, TransferStatus, TransferTask,
 };
 use serde_json::json;
 
@@ -51,15 +52,18 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         }),
         _ => None,
     };
-    let out = plan_transfer(&planner, &start, &goal, &IdealRelease, mc)?;
+    let stage = loaded.acceleration_stage()?;
+    let out = plan_transfer(&planner, &start, &goal, stage.as_ref(), mc)?;
     // Every number printed below comes from `out`: refuse a non-finite one up front.
     crate::answer::answer(&out)?;
     let mut v = json!({
         "status": out.status,
         "controller": task.controller,
-        "acceleration_stage": "ideal-release",
+        "acceleration_stage": stage.name(),
         "release_pose": &out.chosen.release_pose,
         "release_velocity": &out.chosen.release_velocity(),
+        "delivered_pose": &out.nominal.delivered.pose,
+        "delivered_velocity": &out.nominal.delivered.velocity,
         "release_distance": out.chosen.distance,
         "release_orientation": out.chosen.orientation,
         "acceleration_time": out.chosen.trajectory.duration,
@@ -67,8 +71,11 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         "goal": &goal,
         "position_error": out.nominal.position_error,
         "orientation_error": out.nominal.orientation_error,
-        "peak_force": out.chosen.peak_force,
-        "peak_torque": out.chosen.peak_torque,
+        "peak_force": out.nominal.delivered.peak_force,
+        "pusher_peak_forces": &out.nominal.delivered.pusher_peak_forces,
+        "max_force": task.pushers.max_force,
+        "planned_net_force": out.chosen.peak_force,
+        "planned_net_torque": out.chosen.peak_torque,
         "slide_length": out.chosen.slide_length,
         "thesis_choice": out.thesis.as_ref().map(|t| json!({
             "release_pose": &t.release_pose,
