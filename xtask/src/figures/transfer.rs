@@ -1,10 +1,348 @@
-//! The whole parts transfer of Fig. 1.2: acceleration, release, slide, and its Monte Carlo spread (to come).
+//! The whole parts transfer of Fig. 1.2 on the example task (`docs/data/tasks/`): the
+//! pushers track the acceleration trajectory on the plant, release, the part slides; and the
+//! Monte Carlo of the final poses under ±10 % support-friction error, our release choice
+//! against the thesis's.
 
-use super::Report;
+use super::{outline_at, Report, Verdict};
 use crate::DynResult;
+use graspless_hw_agents::transfer::{
+    plan_transfer, MonteCarlo, MonteCarloRequest, TrackedRelease, TransferOutcome, TransferPlanner,
+    TransferTask, ORIENTATION_TOLERANCE, POSITION_TOLERANCE,
+};
+use graspless_sliding_dynamics::{SimulationSettings, SlideSimulator};
+use plotters::prelude::*;
 use std::path::Path;
 
-/// Draws this module's figures into `out` and appends its report rows (to come).
-pub fn run(_out: &Path, _report: &mut Report) -> DynResult<()> {
+const TASK: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../docs/data/tasks/rectangle_transfer.json"
+);
+
+/// Draws the transfer figures into `out` and appends the rows.
+pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
+    let loaded = TransferTask::load(TASK)?;
+    let task = &loaded.task;
+    let settings = task.settings.clone().unwrap_or_default();
+    let planner = TransferPlanner::new(
+        &loaded.part,
+        loaded.support.clone(),
+        task.pushers,
+        task.reach,
+        settings.clone(),
+    )?;
+    let (start, goal) = (task.start_pose()?, task.goal_pose()?);
+    let stage = TrackedRelease::new(
+        task.controller,
+        task.pushers,
+        loaded.support.clone(),
+        settings.tracking,
+    )?;
+    let mc = MonteCarloRequest {
+        friction_error: task.friction_error.unwrap_or(0.1),
+        runs: task.runs.unwrap_or(100),
+        seed: task.seed.unwrap_or(0),
+    };
+    let outcome = plan_transfer(&planner, &start, &goal, &stage, Some(mc))?;
+    whole_transfer(out, &loaded, &stage, &outcome)?;
+    scatter(out, &outcome)?;
+    rows(report, task.pushers.max_force, &outcome);
+    Ok(())
+}
+
+fn rows(report: &mut Report, max_force: f64, o: &TransferOutcome) {
+    let note = "issue 11 acceptance (the thesis describes Fig. 1.2 but never closes it): tracked by the pushers on the plant, slid by the ch. 4 simulator";
+    report.matches(
+        "Fig. 1.2",
+        "nominal transfer: final position error",
+        0.0,
+        o.nominal.position_error,
+        POSITION_TOLERANCE,
+        "m",
+        note,
+    );
+    report.matches(
+        "Fig. 1.2",
+        "nominal transfer: final orientation error",
+        0.0,
+        o.nominal.orientation_error,
+        ORIENTATION_TOLERANCE,
+        "rad",
+        note,
+    );
+    let peak = o.nominal.delivered.peak_force.unwrap_or(f64::NAN);
+    report.row(
+        Verdict::Differs,
+        "Fig. 1.2",
+        "largest normal force of one pusher (tracked)",
+        "not given",
+        format!("{peak:.3}"),
+        "N",
+        &format!("the thesis prints no transfer forces; our limit max_force = {max_force} N"),
+    );
+    if !(peak <= max_force * (1.0 + 1e-9)) {
+        report.fail(format!(
+            "transfer: a pusher applied {peak} N beyond max_force {max_force} N"
+        ));
+    }
+    let spread = |m: &MonteCarlo| {
+        format!(
+            "median {:.2}, p95 {:.2}, max {:.2} mm; θ p95 {:.3} rad",
+            1e3 * m.position_error.median,
+            1e3 * m.position_error.p95,
+            1e3 * m.position_error.max,
+            m.orientation_error.p95
+        )
+    };
+    match (&o.monte_carlo, &o.thesis_monte_carlo, &o.thesis) {
+        (Some(ours), Some(th), Some(tc)) => {
+            report.row(
+                Verdict::Differs,
+                "Fig. 1.2",
+                "Monte Carlo final position spread, ±10 % support μ",
+                spread(th),
+                spread(ours),
+                "",
+                &format!(
+                    "thesis column: the thesis's release choice (earliest, {:.3} m, start orientation) run through our tracking stage; ours: release at {:.3} m, {:?} orientation, {} runs",
+                    tc.distance, o.chosen.distance, o.chosen.orientation, ours.runs
+                ),
+            );
+            if ours.position_error.p95 > th.position_error.p95 {
+                report.fail("transfer: our release choice spreads more than the thesis's");
+            }
+        }
+        _ => report.fail("transfer: the Monte Carlo of ours or of the thesis's choice is missing"),
+    }
+}
+
+fn whole_transfer(
+    out: &Path,
+    loaded: &graspless_hw_agents::transfer::LoadedTask,
+    stage: &TrackedRelease,
+    o: &TransferOutcome,
+) -> DynResult<()> {
+    let part = &loaded.part;
+    let tracked = stage
+        .prepare_tracking(part, &o.chosen)?
+        .track(&loaded.support, true)?;
+    let slide = SlideSimulator::new(part, loaded.support.clone())?
+        .with_settings(SimulationSettings {
+            sample_interval: Some(0.01),
+            ..Default::default()
+        })?
+        .simulate(&tracked.delivered.pose, &tracked.delivered.velocity)?;
+    let t_release = tracked.samples.last().map_or(0.0, |s| s.t);
+    let path = out.join("transfer_whole.svg");
+    let root = SVGBackend::new(&path, (1100, 460)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (left, right) = root.split_horizontally(560);
+    let goal = o.chosen.release_plan.goal;
+    {
+        let pts: Vec<(f64, f64)> = tracked
+            .samples
+            .iter()
+            .map(|s| (s.pose.x, s.pose.y))
+            .chain(slide.trajectory.iter().map(|s| (s.pose.x, s.pose.y)))
+            .chain(std::iter::once((goal.x, goal.y)))
+            .collect();
+        let pad = 2.0 * part.radius();
+        let (x0, x1) = bounds(pts.iter().map(|p| p.0), pad);
+        let (y0, y1) = bounds(pts.iter().map(|p| p.1), pad);
+        let mut chart = ChartBuilder::on(&left)
+            .caption(
+                format!(
+                    "Transfer: tracked {:.2} s, released at {:.3} m, slide {:.2} s; stops {:.2} mm, {:.1} mrad off",
+                    t_release,
+                    o.chosen.distance,
+                    slide.travel_time,
+                    1e3 * o.nominal.position_error,
+                    1e3 * o.nominal.orientation_error
+                ),
+                ("sans-serif", 13),
+            )
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(45)
+            .build_cartesian_2d(x0..x1, y0..y1)?;
+        chart
+            .configure_mesh()
+            .x_desc("X (m)")
+            .y_desc("Y (m)")
+            .draw()?;
+        let grey = RGBColor(150, 150, 150);
+        for pose in [
+            o.chosen.trajectory.start,
+            tracked.delivered.pose,
+            slide.final_pose,
+        ] {
+            chart.draw_series(LineSeries::new(outline_at(part, &pose, 96), grey))?;
+        }
+        chart.draw_series(LineSeries::new(
+            outline_at(part, &goal, 96),
+            GREEN.stroke_width(1),
+        ))?;
+        chart
+            .draw_series(LineSeries::new(
+                tracked.samples.iter().map(|s| (s.desired.x, s.desired.y)),
+                BLACK.stroke_width(1),
+            ))?
+            .label("desired (acceleration)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK));
+        chart
+            .draw_series(LineSeries::new(
+                tracked.samples.iter().map(|s| (s.pose.x, s.pose.y)),
+                BLUE.stroke_width(2),
+            ))?
+            .label("pushed (tracked on the plant)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLUE));
+        chart
+            .draw_series(LineSeries::new(
+                slide.trajectory.iter().map(|s| (s.pose.x, s.pose.y)),
+                RED.stroke_width(2),
+            ))?
+            .label("free slide after release")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    {
+        let t_end = t_release + slide.travel_time;
+        let fmax = tracked
+            .samples
+            .iter()
+            .flat_map(|s| s.normal.iter().chain(&s.tangential))
+            .fold(stage_max_force(loaded), |a, b| a.max(b.abs()));
+        let mut chart = ChartBuilder::on(&right)
+            .caption(
+                "pusher forces (normal solid, tangential thin); release at the dashed line",
+                ("sans-serif", 13),
+            )
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(45)
+            .build_cartesian_2d(0.0..t_end.max(1e-3), (-0.2 * fmax)..(1.1 * fmax))?;
+        chart
+            .configure_mesh()
+            .x_desc("t (s)")
+            .y_desc("force (N)")
+            .draw()?;
+        let n = tracked.contacts.len();
+        for i in 0..n {
+            let colour = Palette99::pick(i).to_rgba();
+            chart
+                .draw_series(LineSeries::new(
+                    tracked.samples.iter().map(|s| (s.t, s.normal[i])),
+                    colour.stroke_width(2),
+                ))?
+                .label(format!("pusher {} F_n", i + 1))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
+                });
+            chart.draw_series(LineSeries::new(
+                tracked.samples.iter().map(|s| (s.t, s.tangential[i])),
+                colour.stroke_width(1),
+            ))?;
+        }
+        let limit = stage_max_force(loaded);
+        chart
+            .draw_series(LineSeries::new(
+                [(0.0, limit), (t_end, limit)],
+                BLACK.stroke_width(1),
+            ))?
+            .label("max_force")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK));
+        chart.draw_series(DashedLineSeries::new(
+            [(t_release, -0.2 * fmax), (t_release, 1.1 * fmax)],
+            4,
+            4,
+            BLACK.stroke_width(1),
+        ))?;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+fn stage_max_force(loaded: &graspless_hw_agents::transfer::LoadedTask) -> f64 {
+    loaded.task.pushers.max_force
+}
+
+fn bounds(v: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
+    let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    if lo.is_finite() && hi.is_finite() {
+        (lo - pad, hi + pad)
+    } else {
+        (-1.0, 1.0)
+    }
+}
+
+fn scatter(out: &Path, o: &TransferOutcome) -> DynResult<()> {
+    let goal = o.chosen.release_plan.goal;
+    let sets: Vec<(&str, &MonteCarlo, RGBColor)> = [
+        ("ours", o.monte_carlo.as_ref(), BLUE),
+        ("thesis's choice", o.thesis_monte_carlo.as_ref(), RED),
+    ]
+    .into_iter()
+    .filter_map(|(l, m, c)| m.map(|m| (l, m, c)))
+    .collect();
+    let mm = |v: f64| 1e3 * v;
+    let pts: Vec<Vec<(f64, f64)>> = sets
+        .iter()
+        .map(|(_, m, _)| {
+            m.samples
+                .iter()
+                .map(|s| (mm(s.final_pose.x - goal.x), mm(s.final_pose.y - goal.y)))
+                .collect()
+        })
+        .collect();
+    let r = pts
+        .iter()
+        .flatten()
+        .fold(1.0f64, |a, p| a.max(p.0.abs()).max(p.1.abs()))
+        * 1.1;
+    let path = out.join("transfer_monte_carlo.svg");
+    let root = SVGBackend::new(&path, (620, 560)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let runs = sets.first().map_or(0, |s| s.1.runs);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!("Final poses of {runs} transfers, support μ ±10 % (goal at 0)"),
+            ("sans-serif", 14),
+        )
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(45)
+        .build_cartesian_2d(-r..r, -r..r)?;
+    chart
+        .configure_mesh()
+        .x_desc("X − X_goal (mm)")
+        .y_desc("Y − Y_goal (mm)")
+        .draw()?;
+    for ((label, m, colour), p) in sets.iter().zip(&pts) {
+        let colour = *colour;
+        chart
+            .draw_series(
+                p.iter()
+                    .map(|q| Circle::new(*q, 3, colour.mix(0.6).filled())),
+            )?
+            .label(format!("{label}: p95 {:.1} mm", 1e3 * m.position_error.p95))
+            .legend(move |(x, y)| Circle::new((x + 8, y), 3, colour.filled()));
+    }
+    chart.draw_series(std::iter::once(Cross::new((0.0, 0.0), 6, BLACK)))?;
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
     Ok(())
 }

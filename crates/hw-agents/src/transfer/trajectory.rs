@@ -178,5 +178,14 @@ mod tests {
         assert!(
             AccelerationTrajectory::new(tr.start, tr.release, tr.release_velocity, 0.0).is_err()
         );
+        // The cooperative-control view is the same trajectory.
+        let c = Trajectory::desired(&tr, 0.8);
+        let d = tr.desired(0.8);
+        assert_eq!(c.pose, [d.pose.x, d.pose.y, d.pose.theta]);
+        assert_eq!(c.velocity, [d.velocity.vx, d.velocity.vy, d.velocity.omega]);
+        assert_eq!(
+            c.acceleration,
+            [d.acceleration.vx, d.acceleration.vy, d.acceleration.omega]
+        );
     }
 }
