@@ -11,6 +11,7 @@
 //! motion never backs up nor overshoots the release while `VT/Δ ≤ 5/2`.
 
 use crate::AgentError;
+use graspless_cooperative_control::{DesiredState, Trajectory};
 use graspless_core_types::{Pose2, Twist2, Wrench2};
 use graspless_geometry::{Part, SupportModel};
 use serde::{Deserialize, Serialize};
@@ -129,6 +130,19 @@ impl AccelerationTrajectory {
     }
 }
 
+/// The cooperative-control view of the trajectory (ch. 5–6 laws read it): `(x, y, θ)` of the
+/// COM, world frame, clamped to `[0, T]` like [`AccelerationTrajectory::desired`].
+impl Trajectory for AccelerationTrajectory {
+    fn desired(&self, t: f64) -> DesiredState {
+        let d = AccelerationTrajectory::desired(self, t);
+        DesiredState {
+            pose: [d.pose.x, d.pose.y, d.pose.theta],
+            velocity: [d.velocity.vx, d.velocity.vy, d.velocity.omega],
+            acceleration: [d.acceleration.vx, d.acceleration.vy, d.acceleration.omega],
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -163,6 +177,15 @@ mod tests {
         );
         assert!(
             AccelerationTrajectory::new(tr.start, tr.release, tr.release_velocity, 0.0).is_err()
+        );
+        // The cooperative-control view is the same trajectory.
+        let c = Trajectory::desired(&tr, 0.8);
+        let d = tr.desired(0.8);
+        assert_eq!(c.pose, [d.pose.x, d.pose.y, d.pose.theta]);
+        assert_eq!(c.velocity, [d.velocity.vx, d.velocity.vy, d.velocity.omega]);
+        assert_eq!(
+            c.acceleration,
+            [d.acceleration.vx, d.acceleration.vy, d.acceleration.omega]
         );
     }
 }
