@@ -148,16 +148,8 @@ fn curved_boundaries_round_trip() {
 #[test]
 fn contact_by_orientation_agrees_and_fills_the_jump() {
     use graspless_geometry::contact::contact_at_orientation;
-    // A hexagon whose first circle crossing jumps across a vertex near t_p = 0.1535.
-    let v = [
-        [0.04756835730303526, 0.0342572272380078],
-        [0.01185055642165975, 0.03533927244467237],
-        [0.0, 0.028661483144908354],
-        [-0.03676760089030051, -0.00022708189486463033],
-        [0.0014282244486743506, -0.04723078348955717],
-        [0.04120479294068492, -0.003591824600705585],
-    ];
-    let part = Part::polygon(&v, 1.0).unwrap();
+    // docs/data/parts/grazing_hexagon.json: its first circle crossing jumps near t_p = 0.1535.
+    let part = graspless_thesis_data::part_file("grazing_hexagon").unwrap();
     let sp = FingerSpacing::new(0.05699155036988064, 0.0).unwrap();
     for t in [0.1, 0.15, 0.1535, 0.2, 0.25, 0.3] {
         let c = contact_at(part.boundary(), t, &sp).unwrap();

@@ -234,15 +234,7 @@ proptest! {
 /// to nothing there and ran out of its step budget; it must plan and execute a plan.
 #[test]
 fn grazing_contact_hexagon_plans_and_executes() {
-    let v = [
-        [0.04756835730303526, 0.0342572272380078],
-        [0.01185055642165975, 0.03533927244467237],
-        [0.0, 0.028661483144908354],
-        [-0.03676760089030051, -0.00022708189486463033],
-        [0.0014282244486743506, -0.04723078348955717],
-        [0.04120479294068492, -0.003591824600705585],
-    ];
-    let part = Part::polygon(&v, 1.0).unwrap();
+    let part = graspless_thesis_data::part_file("grazing_hexagon").unwrap();
     let p = FencePlanner::new(part, support(), FenceSettings::default()).unwrap();
     for goal in [Pose2::IDENTITY, Pose2::new(0.2, -0.1, 2.0)] {
         let plan = p.plan(Pose2::IDENTITY, goal).unwrap();
