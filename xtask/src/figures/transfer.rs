@@ -214,7 +214,7 @@ fn whole_transfer(
             .samples
             .iter()
             .flat_map(|s| s.normal.iter().chain(&s.tangential))
-            .fold(stage_max_force(loaded), |a, b| a.max(b.abs()));
+            .fold(loaded.task.pushers.max_force, |a, b| a.max(b.abs()));
         let mut chart = ChartBuilder::on(&right)
             .caption(
                 "pusher forces (normal solid, tangential thin); release at the dashed line",
@@ -246,7 +246,7 @@ fn whole_transfer(
                 colour.stroke_width(1),
             ))?;
         }
-        let limit = stage_max_force(loaded);
+        let limit = loaded.task.pushers.max_force;
         chart
             .draw_series(LineSeries::new(
                 [(0.0, limit), (t_end, limit)],
@@ -268,10 +268,6 @@ fn whole_transfer(
     }
     root.present()?;
     Ok(())
-}
-
-fn stage_max_force(loaded: &graspless_hw_agents::transfer::LoadedTask) -> f64 {
-    loaded.task.pushers.max_force
 }
 
 fn bounds(v: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
