@@ -25,106 +25,29 @@
 //! whose wrench is nearest the required one (in the metric `(F_x, F_y, τ / r)`, r the part's
 //! radius), found by a first QP on the violation; a second problem then applies the objective
 //! among the forces producing that nearest wrench. The violation is reported, never hidden.
+//!
+//! # One solver per distributor
+//!
+//! The problem (5.20)/(6.32) has the same sparsity on every tick, so a [`ForceDistributor`]
+//! builds its clarabel solver on the first call and afterwards only updates the wrench, the
+//! smoothing terms and P's diagonal (clarabel's data-update API), without iterative refinement
+//! of the KKT solves; a tick that does not reach clarabel's full tolerances is solved again by a
+//! fresh solver with clarabel's defaults, as are the two least-violation problems. `distribute`
+//! keeps `&self`: the solver sits behind a mutex, and a call that finds it busy (another
+//! thread) solves on a fresh one. A clone builds its own solver on first use.
+
+mod program;
+mod settings;
+
+pub use settings::{DistributionSettings, InfeasiblePolicy, Objective};
 
 use crate::error::{ControlError, SolverOutcome};
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::SupportedConeT;
 use nalgebra::DMatrix;
+use program::{csc, run_once, ProgramCache, Solve, TickProgram};
 use serde::{Deserialize, Serialize};
-
-/// What the distribution minimises.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Objective {
-    /// (5.20): `½ uᵀ Q u` with `Q = diag(weights)`; empty weights = identity.
-    Quadratic {
-        /// Diagonal of Q (2N positive entries) or empty for I.
-        #[serde(default)]
-        weights: Vec<f64>,
-    },
-    /// (6.32): the largest normal force.
-    MinMax,
-}
-
-/// What to do when the wrench cannot be produced.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum InfeasiblePolicy {
-    /// Return [`ControlError::Infeasible`].
-    Error,
-    /// Return the least-violation forces with the violation reported.
-    LeastViolation,
-}
-
-/// Settings of the force distribution. Every field has a documented default.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct DistributionSettings {
-    /// The objective. Default [`Objective::MinMax`].
-    pub objective: Objective,
-    /// Per-agent normal-force limit F_max (N), or none. Default `None`.
-    pub force_limit: Option<f64>,
-    /// Weight w (1/N for the LP's objective in N; dimensionless for the QP) of the force-change
-    /// penalty `½ w ‖u − u_prev‖²`. Default 0 (none).
-    pub smoothing: f64,
-    /// Behaviour on an infeasible wrench. Default [`InfeasiblePolicy::Error`].
-    pub infeasible: InfeasiblePolicy,
-    /// Relative tolerance of the wrench equality and of the cone check. Default `1e-7`.
-    pub tolerance: f64,
-}
-
-impl Default for DistributionSettings {
-    fn default() -> Self {
-        Self {
-            objective: Objective::MinMax,
-            force_limit: None,
-            smoothing: 0.0,
-            infeasible: InfeasiblePolicy::Error,
-            tolerance: 1e-7,
-        }
-    }
-}
-
-impl DistributionSettings {
-    /// The settings if every field is in range, else the first offending field.
-    pub fn validate(&self, agents: usize) -> Result<(), ControlError> {
-        if let Objective::Quadratic { weights } = &self.objective {
-            if !weights.is_empty() && weights.len() != 2 * agents {
-                return Err(ControlError::setting(
-                    "objective.weights",
-                    format!("needs {} entries, got {}", 2 * agents, weights.len()),
-                ));
-            }
-            if weights.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
-                return Err(ControlError::setting(
-                    "objective.weights",
-                    "must be finite and positive",
-                ));
-            }
-        }
-        if let Some(l) = self.force_limit {
-            if !(l.is_finite() && l > 0.0) {
-                return Err(ControlError::setting(
-                    "force_limit",
-                    format!("must be finite and positive, got {l}"),
-                ));
-            }
-        }
-        if !(self.smoothing.is_finite() && self.smoothing >= 0.0) {
-            return Err(ControlError::setting(
-                "smoothing",
-                format!("must be finite and >= 0, got {}", self.smoothing),
-            ));
-        }
-        if !(self.tolerance > 0.0 && self.tolerance <= 1e-2) {
-            return Err(ControlError::setting(
-                "tolerance",
-                format!("must be in (0, 1e-2], got {}", self.tolerance),
-            ));
-        }
-        Ok(())
-    }
-}
+use std::sync::TryLockError;
 
 /// The contact forces of one tick.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -152,46 +75,8 @@ pub struct ForceDistributor {
     mu: Vec<f64>,
     torque_scale: f64,
     settings: DistributionSettings,
-}
-
-fn status_outcome(s: SolverStatus) -> SolverOutcome {
-    match s {
-        SolverStatus::MaxIterations => SolverOutcome::MaxIterations,
-        SolverStatus::MaxTime => SolverOutcome::MaxTime,
-        SolverStatus::NumericalError | SolverStatus::InsufficientProgress => {
-            SolverOutcome::Numerical
-        }
-        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
-            SolverOutcome::DualInfeasible
-        }
-        _ => SolverOutcome::Other,
-    }
-}
-
-/// Dense → CSC; `upper` keeps only the upper triangle (clarabel's P).
-fn csc(rows: usize, cols: usize, at: impl Fn(usize, usize) -> f64, upper: bool) -> CscMatrix<f64> {
-    let mut colptr = vec![0];
-    let (mut rowval, mut nzval) = (Vec::new(), Vec::new());
-    for c in 0..cols {
-        for r in 0..rows {
-            if upper && r > c {
-                continue;
-            }
-            let v = at(r, c);
-            if v != 0.0 {
-                rowval.push(r);
-                nzval.push(v);
-            }
-        }
-        colptr.push(nzval.len());
-    }
-    CscMatrix::new(rows, cols, colptr, rowval, nzval)
-}
-
-/// Outcome of one clarabel solve.
-enum Solve {
-    Solved(Vec<f64>),
-    Infeasible,
+    /// The tick problem's solver, built on first use and then updated (the `program` module).
+    program: ProgramCache,
 }
 
 impl ForceDistributor {
@@ -240,6 +125,7 @@ impl ForceDistributor {
             mu,
             torque_scale,
             settings,
+            program: ProgramCache::default(),
         })
     }
 
@@ -300,8 +186,7 @@ impl ForceDistributor {
 
     fn report(&self, wrench: [f64; 3], u: Vec<f64>, least_violation: bool) -> ContactForces {
         let n = self.agents();
-        let wu = &self.w * nalgebra::DVector::from_column_slice(&u);
-        let achieved = [wu[0], wu[1], wu[2]];
+        let achieved = self.wrench_of(&u);
         let mut max_normal = f64::NEG_INFINITY;
         let mut cone_violation = 0.0f64;
         let mut at_limit = false;
@@ -352,15 +237,15 @@ impl ForceDistributor {
                     1.0
                 }
             },
+            |_, _| false,
             true,
         );
         let q = vec![0.0; nx];
         let (a, b, cones) = self.constraints(wrench, nx, Some(nu), None);
-        match run(&p, &q, &a, &b, &cones, nx)? {
-            Solve::Solved(x) => {
-                let u = x[..nu].to_vec();
-                let wu = &self.w * nalgebra::DVector::from_column_slice(&u);
-                Ok(([wu[0], wu[1], wu[2]], u))
+        match run_once(&p, &q, &a, &b, &cones, nx)? {
+            Solve::Solved(mut x) => {
+                x.truncate(nu);
+                Ok((self.wrench_of(&x), x))
             }
             // With the violation free the problem is always feasible.
             Solve::Infeasible => Err(ControlError::Solver(SolverOutcome::Other)),
@@ -432,83 +317,144 @@ impl ForceDistributor {
                 dense[r * nx + c] += v;
             }
         }
-        (csc(m, nx, |r, c| dense[r * nx + c], false), b, cones)
+        (
+            csc(m, nx, |r, c| dense[r * nx + c], |_, _| false, false),
+            b,
+            cones,
+        )
     }
 
+    /// P's diagonal over u (Q of (5.20) plus the smoothing weight when `previous` is given)
+    /// and q (the smoothing pull −w u_prev, and 1 on g for (6.32)).
+    fn objective(&self, previous: Option<&[f64]>) -> (Vec<f64>, Vec<f64>) {
+        let nu = 2 * self.agents();
+        let minmax = matches!(self.settings.objective, Objective::MinMax);
+        let w_s = if previous.is_some() {
+            self.settings.smoothing
+        } else {
+            0.0
+        };
+        let p: Vec<f64> = match &self.settings.objective {
+            Objective::Quadratic { weights } if !weights.is_empty() => {
+                weights.iter().map(|w| w + w_s).collect()
+            }
+            Objective::Quadratic { .. } => vec![1.0 + w_s; nu],
+            Objective::MinMax => vec![w_s; nu],
+        };
+        let mut q = vec![0.0; nu + usize::from(minmax)];
+        if let Some(prev) = previous {
+            for (qj, pj) in q.iter_mut().zip(prev) {
+                *qj = -w_s * pj;
+            }
+        }
+        if minmax {
+            q[nu] = 1.0;
+        }
+        (p, q)
+    }
+
+    /// Whether P has structural entries (its diagonal over u): always for (5.20), for (6.32)
+    /// only with a smoothing weight.
+    fn has_quadratic(&self) -> bool {
+        !matches!(self.settings.objective, Objective::MinMax) || self.settings.smoothing > 0.0
+    }
+
+    /// P (upper triangle) with the diagonal `p_diag` over u when [`Self::has_quadratic`].
+    fn p_matrix(&self, p_diag: &[f64], nx: usize) -> CscMatrix<f64> {
+        let nu = p_diag.len();
+        let quadratic = self.has_quadratic();
+        csc(
+            nx,
+            nx,
+            |r, c| if r == c && r < nu { p_diag[r] } else { 0.0 },
+            |r, c| quadratic && r == c && r < nu,
+            true,
+        )
+    }
+
+    /// Solves the problem (5.20)/(6.32) for `wrench`; with `nearest`, the least-violation
+    /// fallback's second problem (the equality relaxed to a box around the nearest wrench).
     fn solve(
         &self,
         wrench: [f64; 3],
         previous: Option<&[f64]>,
         nearest: Option<&([f64; 3], Vec<f64>)>,
     ) -> Result<Solve, ControlError> {
-        let n = self.agents();
-        let nu = 2 * n;
-        let minmax = matches!(self.settings.objective, Objective::MinMax);
-        let nx = nu + usize::from(minmax);
-        let w_s = self.settings.smoothing;
-        let weights: Vec<f64> = match &self.settings.objective {
-            Objective::Quadratic { weights } if !weights.is_empty() => weights.clone(),
-            Objective::Quadratic { .. } => vec![1.0; nu],
-            Objective::MinMax => vec![0.0; nu],
-        };
-        let p = csc(
-            nx,
-            nx,
-            |r, c| {
-                if r == c && r < nu {
-                    weights[r] + if previous.is_some() { w_s } else { 0.0 }
-                } else {
-                    0.0
-                }
-            },
-            true,
-        );
-        let mut q = vec![0.0; nx];
-        if let Some(prev) = previous {
-            for j in 0..nu {
-                q[j] = -w_s * prev[j];
+        let nu = 2 * self.agents();
+        let (p_diag, q) = self.objective(previous);
+        let nx = q.len();
+        let solved = match nearest {
+            None => self.solve_tick(wrench, &p_diag, q)?,
+            Some(t) => {
+                let p = self.p_matrix(&p_diag, nx);
+                let (a, b, cones) = self.constraints(wrench, nx, None, Some(&t.0));
+                run_once(&p, &q, &a, &b, &cones, nx)?
             }
-        }
-        if minmax {
-            q[nu] = 1.0;
-        }
-        let (a, b, cones) = self.constraints(wrench, nx, None, nearest.map(|t| &t.0));
-        Ok(match run(&p, &q, &a, &b, &cones, nx)? {
-            Solve::Solved(x) => Solve::Solved(x[..nu].to_vec()),
+        };
+        Ok(match solved {
+            Solve::Solved(mut x) => {
+                x.truncate(nu);
+                Solve::Solved(x)
+            }
             Solve::Infeasible => Solve::Infeasible,
         })
     }
-}
 
-fn run(
-    p: &CscMatrix<f64>,
-    q: &[f64],
-    a: &CscMatrix<f64>,
-    b: &[f64],
-    cones: &[SupportedConeT<f64>],
-    nx: usize,
-) -> Result<Solve, ControlError> {
-    let settings = DefaultSettings {
-        verbose: false,
-        presolve_enable: false,
-        ..DefaultSettings::default()
-    };
-    let mut solver = DefaultSolver::new(p, q, a, b, cones, settings)
-        .map_err(|_| ControlError::Solver(SolverOutcome::Other))?;
-    solver.solve();
-    let sol = &solver.solution;
-    match sol.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            let x = sol.x[..nx].to_vec();
-            if x.iter().all(|v| v.is_finite()) {
-                Ok(Solve::Solved(x))
-            } else {
-                Err(ControlError::Solver(SolverOutcome::Numerical))
+    /// The tick problem on the kept solver: built on first use, afterwards only its data
+    /// (wrench, q, P's diagonal) are updated. A concurrent caller holding the solver makes this
+    /// call solve on a fresh one instead of waiting.
+    fn solve_tick(
+        &self,
+        wrench: [f64; 3],
+        p_diag: &[f64],
+        q: Vec<f64>,
+    ) -> Result<Solve, ControlError> {
+        let nx = q.len();
+        let mut guard = match self.program.0.try_lock() {
+            Ok(g) => g,
+            Err(TryLockError::WouldBlock) => {
+                let p = self.p_matrix(p_diag, nx);
+                let (a, b, cones) = self.constraints(wrench, nx, None, None);
+                return run_once(&p, &q, &a, &b, &cones, nx);
+            }
+            // A panic mid-solve may have left the solver half-updated: rebuild it.
+            Err(TryLockError::Poisoned(p)) => {
+                let mut g = p.into_inner();
+                *g = None;
+                g
+            }
+        };
+        if let Some(program) = guard.as_mut() {
+            let p_vals: &[f64] = if self.has_quadratic() { p_diag } else { &[] };
+            if let Err(e) = program.update(p_vals, &q, &wrench) {
+                *guard = None;
+                return Err(e);
+            }
+        } else {
+            let p = self.p_matrix(p_diag, nx);
+            let (a, b, cones) = self.constraints(wrench, nx, None, None);
+            *guard = Some(TickProgram::new(&p, q.clone(), &a, b, &cones)?);
+        }
+        let program = guard
+            .as_mut()
+            .ok_or(ControlError::Solver(SolverOutcome::Other))?;
+        match program.solve() {
+            Some(result) => result,
+            None => {
+                drop(guard);
+                let p = self.p_matrix(p_diag, nx);
+                let (a, b, cones) = self.constraints(wrench, nx, None, None);
+                run_once(&p, &q, &a, &b, &cones, nx)
             }
         }
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-            Ok(Solve::Infeasible)
+    }
+
+    /// The body wrench `W u` (5.2).
+    fn wrench_of(&self, u: &[f64]) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = u.iter().enumerate().map(|(j, v)| self.w[(k, j)] * v).sum();
         }
-        s => Err(ControlError::Solver(status_outcome(s))),
+        out
     }
 }

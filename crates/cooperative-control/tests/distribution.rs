@@ -110,6 +110,56 @@ proptest! {
         }
     }
 
+    /// The distributor keeps one solver and only updates its data between calls; a clone
+    /// builds its own on first use. Tick after tick — feasible and (likely) infeasible wrenches,
+    /// with and without the previous forces, both objectives, with smoothing and a force
+    /// limit — the kept solver must answer what the fresh one answers: the same
+    /// infeasibility, forces that produce the wrench within the cones, and the same optimum
+    /// (the forces where the objective is strictly convex, else the largest normal force).
+    #[test]
+    fn kept_solver_matches_a_fresh_one(
+        cs in contacts(2, 4),
+        ticks in proptest::collection::vec(
+            (proptest::collection::vec((0.0..10.0f64, -1.0..1.0f64), 4), any::<bool>(), any::<bool>()),
+            6,
+        ),
+        minmax in any::<bool>(),
+        smoothing in prop_oneof![Just(0.0), 0.1..1.0f64],
+        limit in prop_oneof![Just(None), (20.0..40.0f64).prop_map(Some)],
+    ) {
+        let mut s = settings(minmax, InfeasiblePolicy::Error);
+        s.smoothing = smoothing;
+        s.force_limit = limit;
+        let d = ForceDistributor::new(wrench_matrix(&cs), cs.iter().map(|c| c.2).collect(), 0.1, s).unwrap();
+        let mut prev: Option<Vec<f64>> = None;
+        for (raw, pull, use_prev) in &ticks {
+            let u: Vec<f64> = cs.iter().zip(raw).flat_map(|((_, _, mu), (fnn, s))| [*fnn, s * mu * fnn]).collect();
+            let w = wrench_matrix(&cs) * nalgebra::DVector::from_column_slice(&u);
+            let sign = if *pull { -1.0 } else { 1.0 };
+            let target = [sign * w[0], sign * w[1], sign * w[2]];
+            let p = if *use_prev { prev.as_deref() } else { None };
+            let kept = d.distribute(target, p);
+            let fresh = d.clone().distribute(target, p);
+            match (&kept, &fresh) {
+                (Ok(k), Ok(f)) => {
+                    let scale = 1.0 + u.iter().chain(&k.forces).map(|v| v.abs()).fold(0.0, f64::max);
+                    check_forces(&cs, k, target, scale)?;
+                    let strictly_convex = !minmax || (smoothing > 0.0 && p.is_some());
+                    if strictly_convex {
+                        for (a, b) in k.forces.iter().zip(&f.forces) {
+                            prop_assert!((a - b).abs() <= 1e-6 * scale, "kept {:?} fresh {:?}", k.forces, f.forces);
+                        }
+                    } else {
+                        prop_assert!((k.max_normal - f.max_normal).abs() <= 1e-6 * scale, "{} vs {}", k.max_normal, f.max_normal);
+                    }
+                    prev = Some(k.forces.clone());
+                }
+                (Err(ControlError::Infeasible { .. }), Err(ControlError::Infeasible { .. })) => {}
+                _ => prop_assert!(false, "kept {kept:?} vs fresh {fresh:?}"),
+            }
+        }
+    }
+
     #[test]
     fn pulling_is_infeasible(
         cs in contacts(1, 1),
