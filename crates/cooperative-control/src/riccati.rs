@@ -18,8 +18,9 @@
 //! [`solve_care_g`] uses the eigenvector method on the Hamiltonian
 //! `H = [[A, −G], [−Q, −Aᵀ]]` (faer's real eigendecomposition): the n eigenvectors of the
 //! stable eigenvalues, a complex pair taken as its real and imaginary parts, span the stable
-//! invariant subspace `[U₁; U₂]`, and `X = U₂ U₁⁻¹` (symmetrised). One Newton–Kleinman step
-//! (a Lyapunov solve on the closed loop `A − G X`) then polishes X, and the relative residual
+//! invariant subspace `[U₁; U₂]`, and `X = U₂ U₁⁻¹` (symmetrised). When its relative residual
+//! is above 1e-13 (X not yet at the rounding level), one Newton–Kleinman step (a Lyapunov solve
+//! on the closed loop `A − G X`) polishes X, kept if it lowers the residual. The residual
 //! `‖AᵀX + XA − XGX + Q‖_F / (‖Q‖_F + 2‖A‖_F‖X‖_F + ‖G‖_F‖X‖_F²)` is checked against the
 //! tolerance: a solution that does not satisfy the equation is an error, never a result.
 //! [`solve_lyapunov`] solves the n² × n² Kronecker system `(I ⊗ Aᵀ + Aᵀ ⊗ I) vec X = −vec Q`
@@ -35,6 +36,11 @@ use thiserror::Error;
 pub const MAX_LYAPUNOV_ORDER: usize = 40;
 /// Default relative residual a Riccati or Lyapunov solution must reach.
 pub const DEFAULT_RESIDUAL_TOLERANCE: f64 = 1e-9;
+/// Relative residual above which the eigenvector solution of the CARE is polished by a
+/// Newton–Kleinman step. Below it X is at the rounding level of the residual's own evaluation
+/// (on random stabilisable systems of order ≤ 6 the eigenvector method alone reaches ≤ 1e-14),
+/// and the step, a Kronecker Lyapunov solve, would cost as much as the eigendecomposition.
+const POLISH_THRESHOLD: f64 = 1e-13;
 
 /// Why a Riccati or Lyapunov equation was not solved.
 #[derive(Debug, Clone, PartialEq, Error, Serialize, Deserialize)]
@@ -310,8 +316,9 @@ pub fn solve_care_g(
     let x0 = hamiltonian_solution(a, g, q)?;
     let mut x = x0;
     let mut residual = care_residual(a, g, q, &x);
-    // One Newton–Kleinman step: (A − GX)ᵀ X⁺ + X⁺ (A − GX) + Q + XGX = 0.
-    if n <= MAX_LYAPUNOV_ORDER {
+    // One Newton–Kleinman step: (A − GX)ᵀ X⁺ + X⁺ (A − GX) + Q + XGX = 0, when X is not
+    // already at the rounding level (the step costs as much as the eigendecomposition).
+    if residual > POLISH_THRESHOLD && n <= MAX_LYAPUNOV_ORDER {
         let acl = a - g * &x;
         let rhs = q + &x * g * &x;
         if let Ok(x1) = lyapunov_unchecked(&acl, &((&rhs + rhs.transpose()) * 0.5)) {
