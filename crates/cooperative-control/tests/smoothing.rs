@@ -14,9 +14,9 @@ fn run(name: &str, smoothing: f64, duration: f64) -> ClosedLoopRun {
 /// 1.1 m off the circle), 3 s, smoothing w = 0 against w = 0.01 N⁻¹. Measured:
 ///
 /// - largest tick-to-tick change |u_k − u_{k−1}|: 727.0 N → 301.7 N (−58 %); both in the first
-///   ticks, where the law's wrench itself drops by 506 N per tick; after 0.5 s it is 0.24 N
-///   either way. The mean change rises, 0.334 → 0.389 N per tick: the jump is spread over more
-///   ticks;
+///   ticks, where the required wrench itself changes by up to 506 (N, N·m) per tick; after 0.5 s
+///   it is 0.24 N either way. The mean change rises, 0.334 → 0.389 N per tick: the jump is
+///   spread over more ticks;
 /// - tracking: unchanged (∫|e|²dt = 0.27863 m²·s, final error 1.318 mm, poses equal to 1e-15 m):
 ///   the wrench equality (5.7) is hard, so the plant receives the same wrench either way;
 /// - the price is internal force: the agents keep squeezing the part while the penalty lets
