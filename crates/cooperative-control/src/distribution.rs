@@ -29,9 +29,10 @@
 //! # One solver per distributor
 //!
 //! The problem (5.20)/(6.32) has the same sparsity on every tick, so a [`ForceDistributor`]
-//! builds its clarabel solver on the first call and afterwards only updates the wrench, the
-//! smoothing terms and P's diagonal (clarabel's data-update API), without iterative refinement
-//! of the KKT solves; a tick that does not reach clarabel's full tolerances is solved again by a
+//! builds its clarabel solver on the first call and afterwards only updates the wrench and the
+//! smoothing pull (clarabel's data-update API); a change of P (the smoothing weight comes or
+//! goes with the previous forces) or of the smoothing pull's scale rebuilds it. The tick solver skips iterative refinement of
+//! the KKT solves; a tick that does not reach clarabel's full tolerances is solved again by a
 //! fresh solver with clarabel's defaults, as are the two least-violation problems. `distribute`
 //! keeps `&self`: the solver sits behind a mutex, and a call that finds it busy (another
 //! thread) solves on a fresh one. A clone builds its own solver on first use.
@@ -424,9 +425,9 @@ impl ForceDistributor {
                 g
             }
         };
-        if let Some(program) = guard.as_mut() {
-            let p_vals: &[f64] = if self.has_quadratic() { p_diag } else { &[] };
-            if let Err(e) = program.update(p_vals, &q, &wrench) {
+        let p_vals: &[f64] = if self.has_quadratic() { p_diag } else { &[] };
+        if let Some(program) = guard.as_mut().filter(|g| g.fits(p_vals, &q)) {
+            if let Err(e) = program.update(&q, &wrench) {
                 *guard = None;
                 return Err(e);
             }

@@ -3,12 +3,13 @@
 //!
 //! Between ticks the sparsity of P and A never changes: A holds the wrench rows W (5.7) and the
 //! cone, sign, limit and min-max rows (5.3), (5.4), (6.31), all fixed by the contacts; only b's
-//! first three entries (the wrench), q (the smoothing pull −w u_prev and the min-max cost) and
-//! P's diagonal (the smoothing weight, present or not) move. [`TickProgram`] keeps one
-//! `DefaultSolver` and feeds it those values through clarabel's data-update API (presolve off,
-//! structural zeros kept), which skips the symbolic factorisation and the equilibration that a
-//! fresh solver costs every tick. The equilibration computed on the first tick's data is kept;
-//! it is a diagonal scaling, so any scaling gives the same problem.
+//! first three entries (the wrench) and q (the smoothing pull −w u_prev and the min-max cost)
+//! move, and P's diagonal when the smoothing weight comes or goes with the previous forces.
+//! [`TickProgram`] keeps one `DefaultSolver` and feeds it b and q through clarabel's
+//! data-update API (presolve off, structural zeros kept), which skips the symbolic
+//! factorisation and the equilibration that a fresh solver costs every tick. A change of P, or of
+//! q's scale by more than a factor 2, rebuilds it, so that the equilibration fits the data (see
+//! [`TickProgram::fits`]); in a closed loop that is a handful of rebuilds per run.
 
 use crate::error::{ControlError, SolverOutcome};
 use clarabel::algebra::CscMatrix;
@@ -130,6 +131,19 @@ pub(super) struct TickProgram {
     q: Vec<f64>,
     b: Vec<f64>,
     nx: usize,
+    /// [`cost_scale`] of the data the solver was built with.
+    cost_scale: f64,
+}
+
+/// Largest change of the cost's scale a kept solver accepts.
+const RESCALE: f64 = 2.0;
+
+/// The scale of the cost `½xᵀPx + qᵀx`: `max(‖q‖∞, largest P value)`, at least the smallest
+/// normal f64 (P and q both zero).
+fn cost_scale(p: &[f64], q: &[f64]) -> f64 {
+    p.iter()
+        .chain(q)
+        .fold(f64::MIN_POSITIVE, |m, v| m.max(v.abs()))
 }
 
 impl TickProgram {
@@ -148,6 +162,7 @@ impl TickProgram {
             return Err(ControlError::Solver(SolverOutcome::Other));
         }
         Ok(Self {
+            cost_scale: cost_scale(&p.nzval, &q),
             solver,
             p: p.nzval.clone(),
             q,
@@ -156,21 +171,23 @@ impl TickProgram {
         })
     }
 
-    /// Sets P's structural values, q and the first entries of b (the rest keep their values),
-    /// telling the solver only what changed.
-    pub(super) fn update(
-        &mut self,
-        p: &[f64],
-        q: &[f64],
-        b_head: &[f64],
-    ) -> Result<(), ControlError> {
+    /// Whether the kept solver fits P's structural values `p` and q: the same P, and q of the
+    /// same scale (within a factor [`RESCALE`]) as when it was built. Otherwise the program is
+    /// rebuilt rather than updated: clarabel's equilibration, computed once, scales the cost by
+    /// about `1 / max(‖q‖∞, ‖P‖)`, and a stale cost scale (the smoothing pull −w u_prev when the
+    /// forces move from kilonewtons to newtons) costs accuracy — 3e-5 of the optimal value on
+    /// a random case where q had grown 7000-fold.
+    pub(super) fn fits(&self, p: &[f64], q: &[f64]) -> bool {
+        let ratio = cost_scale(p, q) / self.cost_scale;
+        self.p.as_slice() == p && (1.0 / RESCALE..=RESCALE).contains(&ratio)
+    }
+
+    /// Sets q and the first entries of b (the rest keep their values), telling the solver only
+    /// what changed.
+    pub(super) fn update(&mut self, q: &[f64], b_head: &[f64]) -> Result<(), ControlError> {
         let bad = |_| ControlError::Solver(SolverOutcome::Other);
-        if p.len() != self.p.len() || q.len() != self.q.len() || b_head.len() > self.b.len() {
+        if q.len() != self.q.len() || b_head.len() > self.b.len() {
             return Err(ControlError::Solver(SolverOutcome::Other));
-        }
-        if p != self.p.as_slice() {
-            self.p.copy_from_slice(p);
-            self.solver.update_P(&self.p).map_err(bad)?;
         }
         if q != self.q.as_slice() {
             self.q.copy_from_slice(q);
