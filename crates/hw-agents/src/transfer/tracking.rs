@@ -388,7 +388,12 @@ impl PreparedTracking {
             support.clone(),
             SimulationSettings::default(),
         )?;
-        let h = 1.0 / self.closed_loop.rate();
+        // A run of its own: the clone's force distributor builds its solver afresh at the
+        // first tick, so a run's forces do not depend on earlier or concurrent runs (clarabel's
+        // kept solver carries state between ticks; a shared one made seeded Monte Carlo runs
+        // differ at 1e-12 between repetitions).
+        let closed_loop = self.closed_loop.clone();
+        let h = 1.0 / closed_loop.rate();
         let ticks = ((tr.duration / h).ceil() as usize).max(1);
         let n = self.contacts.len();
         let mut state = PlantState::at_rest(tr.start);
@@ -399,7 +404,7 @@ impl PreparedTracking {
         for k in 0..ticks {
             let t = k as f64 * h;
             let dt = h.min(tr.duration - t);
-            let tick = self.closed_loop.tick(tr, t, &state, previous.as_deref())?;
+            let tick = closed_loop.tick(tr, t, &state, previous.as_deref())?;
             let d = tick.desired;
             max_err = max_err.max((state.pose.x - d.pose[0]).hypot(state.pose.y - d.pose[1]));
             let f = &tick.forces;
