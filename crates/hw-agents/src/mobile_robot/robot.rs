@@ -59,6 +59,19 @@ impl TwoModeRobot {
                 format!("must be in (0, 1), got {}", self.slow_ratio),
             ));
         }
+        // Valid inputs can still derive an unusable robot: 1e-308 m wheels turn at 0 rad/s.
+        for (name, value) in [
+            ("push speed (motor_speed × wheel_radius)", self.push_speed()),
+            ("angular speed (1 − k) v / b", self.angular_speed()),
+            ("R radius b (1 + k) / (2 (1 − k))", self.r_radius()),
+        ] {
+            if !(value > 0.0 && value.is_finite()) {
+                return Err(AgentError::setting(
+                    "wheel_base, wheel_radius, motor_speed",
+                    format!("give a {name} of {value}, not a positive finite number"),
+                ));
+            }
+        }
         Ok(*self)
     }
 
