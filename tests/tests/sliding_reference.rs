@@ -261,8 +261,9 @@ proptest! {
 }
 
 proptest! {
-    // Each case slides the reference twice and plans (~2 s): capped at 100.
-    #![proptest_config(ProptestConfig { cases: cases(16).min(100), ..ProptestConfig::default() })]
+    // Each case slides the reference twice and plans (0.3 s to 16 s: the slope part's cloud
+    // has a million points): 8 in CI, `cargo xtask proptest` runs up to 100.
+    #![proptest_config(ProptestConfig { cases: cases(8).min(100), ..ProptestConfig::default() })]
 
     /// `random_reachable_goals_are_planned` with goals the simulator did not make: the
     /// reference slides a random release velocity, the planner plans back to where it

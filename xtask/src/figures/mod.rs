@@ -235,8 +235,31 @@ pub fn run(out: &Path) -> DynResult<()> {
         ("ch6", ch6::run),
         ("transfer", transfer::run),
     ];
-    for &(name, f) in chapters {
-        if let Err(e) = f(out, &mut report) {
+    // The chapters are independent (own files, own rows): one thread each, the rows merged
+    // in the order above.
+    let results: Vec<(Report, Result<(), String>)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = chapters
+            .iter()
+            .map(|&(_, f)| {
+                scope.spawn(move || {
+                    let mut part = Report::default();
+                    let result = f(out, &mut part).map_err(|e| e.to_string());
+                    (part, result)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| (Report::default(), Err("panicked".to_string())))
+            })
+            .collect()
+    });
+    for (&(name, _), (part, result)) in chapters.iter().zip(results) {
+        report.rows.extend(part.rows);
+        report.failures.extend(part.failures);
+        if let Err(e) = result {
             eprintln!("figures {name}: {e}");
             failures.push(name);
         }

@@ -1,0 +1,17 @@
+//! The crate's integration tests, one module per file, linked into one test binary
+//! (one link and one copy of the dependencies' generic code instead of one per file:
+//! CI minutes). Run one file's tests with `cargo test --test integration FILE::`.
+
+mod agents_gripper;
+mod agents_mobile_robot;
+mod agents_thrower;
+mod reference_slider;
+mod sliding_errata;
+mod sliding_random_parts;
+mod sliding_reference;
+mod stable_push_integration;
+mod stable_push_optimality;
+mod stable_push_stability;
+mod tidy;
+mod transfer_slide;
+mod transfer_tracked;
