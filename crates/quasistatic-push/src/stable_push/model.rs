@@ -90,18 +90,35 @@ impl PushPrimitives {
     ///
     /// θ is not wrapped, so a plan's final θ is the start's plus the total R rotation.
     pub fn advance(&self, motion: Motion, pose: &Pose2, duration: f64) -> Pose2 {
-        let (s0, c0) = pose.theta.sin_cos();
+        self.flow(motion, pose, pose.theta.sin_cos(), duration).0
+    }
+
+    /// [`PushPrimitives::advance`] given `(sin θ, cos θ)` of the pose, also returning those of
+    /// the end pose (a trajectory's segments chain them: one `sin_cos` per R motion).
+    fn flow(
+        &self,
+        motion: Motion,
+        pose: &Pose2,
+        (s0, c0): (f64, f64),
+        duration: f64,
+    ) -> (Pose2, (f64, f64)) {
         match motion {
             Motion::P => {
                 let l = self.speed * duration;
-                Pose2::new(pose.x - l * s0, pose.y + l * c0, pose.theta)
+                (
+                    Pose2::new(pose.x - l * s0, pose.y + l * c0, pose.theta),
+                    (s0, c0),
+                )
             }
             Motion::R => {
                 let turn = self.omega * duration;
                 let theta = pose.theta + turn;
                 let (s1, c1) = theta.sin_cos();
                 let r = self.radius;
-                Pose2::new(pose.x + r * (c1 - c0), pose.y + r * (s1 - s0), theta)
+                (
+                    Pose2::new(pose.x + r * (c1 - c0), pose.y + r * (s1 - s0), theta),
+                    (s1, c1),
+                )
             }
         }
     }
@@ -177,7 +194,28 @@ impl Segment {
         start_time: f64,
         duration: f64,
     ) -> Self {
-        let end = primitives.advance(motion, &start, duration);
+        Self::chained(
+            primitives,
+            motion,
+            start,
+            start.theta.sin_cos(),
+            start_time,
+            duration,
+        )
+        .0
+    }
+
+    /// [`Segment::new`] given `(sin θ, cos θ)` of the start pose; also returns those of the
+    /// end pose.
+    fn chained(
+        primitives: &PushPrimitives,
+        motion: Motion,
+        start: Pose2,
+        heading: (f64, f64),
+        start_time: f64,
+        duration: f64,
+    ) -> (Self, (f64, f64)) {
+        let (end, end_heading) = primitives.flow(motion, &start, heading, duration);
         let (rotation, travel) = match motion {
             Motion::R => {
                 let turn = primitives.omega * duration;
@@ -185,7 +223,7 @@ impl Segment {
             }
             Motion::P => (0.0, primitives.speed * duration),
         };
-        Self {
+        let segment = Self {
             motion,
             duration,
             start_time,
@@ -193,7 +231,8 @@ impl Segment {
             end,
             rotation,
             travel,
-        }
+        };
+        (segment, end_heading)
     }
 
     /// When it ends (s).
@@ -238,15 +277,27 @@ impl SwitchedTrajectory {
     ) -> Result<Self, StablePushError> {
         start.validate().map_err(StablePushError::Start)?;
         primitives.validate()?;
+        Self::from_valid(start, primitives, motions)
+    }
+
+    /// [`SwitchedTrajectory::new`] for a start pose and primitives already validated (the
+    /// planner's): checks only the durations.
+    pub(crate) fn from_valid(
+        start: Pose2,
+        primitives: PushPrimitives,
+        motions: &[(Motion, f64)],
+    ) -> Result<Self, StablePushError> {
         let mut segments = Vec::with_capacity(motions.len());
         let mut pose = start;
+        let mut heading = start.theta.sin_cos();
         let mut t = 0.0;
         for (index, &(motion, duration)) in motions.iter().enumerate() {
             if !(duration.is_finite() && duration >= 0.0) {
                 return Err(StablePushError::Duration { index, duration });
             }
-            let seg = Segment::new(&primitives, motion, pose, t, duration);
+            let (seg, next) = Segment::chained(&primitives, motion, pose, heading, t, duration);
             pose = seg.end;
+            heading = next;
             t += duration;
             segments.push(seg);
         }

@@ -380,20 +380,23 @@ fn build(
     chosen: Option<&Candidate>,
     candidates: Vec<Candidate>,
 ) -> Result<StablePushPlan, StablePushError> {
-    let motions: Vec<(Motion, f64)> = chosen
-        .map(|c| {
-            c.family
-                .motions()
-                .into_iter()
-                .zip(c.durations)
-                .filter(|&(_, d)| d > 0.0)
-                .collect()
-        })
-        .unwrap_or_default();
+    // The chosen family's segments of non-zero duration (at most three: no allocation).
+    let mut motions = [(Motion::P, 0.0); 3];
+    let mut count = 0;
+    if let Some(c) = chosen {
+        for (motion, duration) in c.family.motions().into_iter().zip(c.durations) {
+            if duration > 0.0 {
+                motions[count] = (motion, duration);
+                count += 1;
+            }
+        }
+    }
+    let motions = &motions[..count];
     if motions.iter().any(|(_, d)| !d.is_finite()) {
         return Err(StablePushError::Overflow("total time"));
     }
-    let trajectory = SwitchedTrajectory::new(*start, *p, &motions)?;
+    // `plan` and `plan_family` validated the start and the primitives.
+    let trajectory = SwitchedTrajectory::from_valid(*start, *p, motions)?;
     let final_pose = trajectory.final_pose();
     let total_time = trajectory.total_time();
     if !total_time.is_finite() {
