@@ -63,7 +63,9 @@ pub struct CandidateSummary {
     pub orientation: ReleaseOrientation,
     /// Feasible, with its slide length (m), or why not.
     pub slide_length: Option<f64>,
-    /// Why it was refused (`None` when feasible).
+    /// Why it was refused (`None` when feasible). Without Monte Carlo only the shortest
+    /// feasible slide is prepared by the acceleration stage; the longer ones are listed
+    /// planned (`None`) but unchecked by it.
     pub refused: Option<String>,
     /// Its Monte Carlo position-error spread, when one was run.
     pub position_spread: Option<Spread>,
@@ -136,10 +138,21 @@ pub fn plan_transfer(
         }
     }
     // The stage's own refusals (contacts that cannot produce the acceleration within the
-    // force limit) drop a candidate; other errors are the caller's.
+    // force limit) drop a candidate; other errors are the caller's. Without Monte Carlo the
+    // choice is the shortest slide: candidates are prepared in that order until one is
+    // feasible, and the longer ones are listed with their slide but not prepared.
+    let monte_carlo_runs = mc.is_some_and(|r| r.runs > 0);
+    if !monte_carlo_runs {
+        planned.sort_by(|a, b| a.slide_length.total_cmp(&b.slide_length));
+    }
     let mut feasible = Vec::new();
     let mut prepared = Vec::new();
+    let mut unprepared = Vec::new();
     for c in &planned {
+        if !monte_carlo_runs && !feasible.is_empty() {
+            unprepared.push(c);
+            continue;
+        }
         match stage.prepare(part, c) {
             Ok(p) => {
                 feasible.push(c);
@@ -150,6 +163,15 @@ pub fn plan_transfer(
             }
             Err(e) => return Err(e),
         }
+    }
+    for c in unprepared {
+        summaries.push(CandidateSummary {
+            distance: c.distance,
+            orientation: c.orientation,
+            slide_length: Some(c.slide_length),
+            refused: None,
+            position_spread: None,
+        });
     }
     if feasible.is_empty() {
         return Err(AgentError::TransferInfeasible {
@@ -201,6 +223,17 @@ pub fn plan_transfer(
     let thesis = (0..feasible.len())
         .filter(|&i| feasible[i].orientation == ReleaseOrientation::Start)
         .min_by(|&a, &b| feasible[a].distance.total_cmp(&feasible[b].distance));
+    // Without Monte Carlo the thesis's choice is named from the planned candidates (the
+    // stage prepared only the chosen one).
+    let thesis_candidate = if monte_carlo_runs {
+        thesis.map(|i| feasible[i].clone())
+    } else {
+        planned
+            .iter()
+            .filter(|c| c.orientation == ReleaseOrientation::Start)
+            .min_by(|a, b| a.distance.total_cmp(&b.distance))
+            .cloned()
+    };
     let chosen = feasible[best].clone();
     let nominal = execute_prepared(
         part,
@@ -220,7 +253,7 @@ pub fn plan_transfer(
         status,
         monte_carlo: mcs[best].clone(),
         thesis_monte_carlo: thesis.and_then(|i| mcs[i].clone()),
-        thesis: thesis.map(|i| feasible[i].clone()),
+        thesis: thesis_candidate,
         chosen,
         nominal,
         candidates: summaries,

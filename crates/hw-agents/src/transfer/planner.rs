@@ -17,6 +17,7 @@ use crate::AgentError;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::{Part, SupportModel};
 use graspless_sliding_dynamics::{PlanRequest, PlannerSettings, ReleasePlan, ReleasePlanner};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The pushing agents: how many, their contact friction and their force limit.
@@ -297,14 +298,20 @@ impl<'a> TransferPlanner<'a> {
         Result<TransferCandidate, AgentError>,
     )> {
         let total = (goal.position() - start.position()).norm();
-        let mut out = Vec::new();
-        for &f in &self.settings.release_fractions {
-            let d = (f * self.reach).min(total * (1.0 - 1e-3));
-            for o in [ReleaseOrientation::Start, ReleaseOrientation::Goal] {
-                out.push((d, o, self.candidate(start, goal, d, o)));
-            }
-        }
-        out
+        let tasks: Vec<(f64, ReleaseOrientation)> = self
+            .settings
+            .release_fractions
+            .iter()
+            .flat_map(|&f| {
+                let d = (f * self.reach).min(total * (1.0 - 1e-3));
+                [ReleaseOrientation::Start, ReleaseOrientation::Goal].map(|o| (d, o))
+            })
+            .collect();
+        // Independent release plans: in parallel (rayon), returned in the order above.
+        tasks
+            .into_par_iter()
+            .map(|(d, o)| (d, o, self.candidate(start, goal, d, o)))
+            .collect()
     }
 
     /// (peak |F|, peak |τ|, min forward push, largest distance from the start).
