@@ -62,6 +62,23 @@ fn nominal_transfer_reaches_the_goal_checked_by_the_reference_slider() {
     let (start, goal) = (l.task.start_pose().unwrap(), l.task.goal_pose().unwrap());
     let out = plan_transfer(&p, &start, &goal, &st, None).unwrap();
     assert_eq!(out.status, TransferStatus::Reached, "{:?}", out.nominal);
+    // Without Monte Carlo: the shortest slide no option before it refused, every option
+    // listed once, the thesis's choice (earliest release, start orientation) named.
+    let options = p.release_options(&start, &goal);
+    assert_eq!(out.candidates.len(), options.len());
+    let farthest = options.iter().map(|o| o.0).fold(0.0, f64::max);
+    let refused_farther = out
+        .candidates
+        .iter()
+        .filter(|c| c.refused.is_some() && c.distance > out.chosen.distance)
+        .count();
+    assert!(out.chosen.distance == farthest || refused_farther > 0);
+    let thesis = out.thesis.as_ref().expect("the thesis's choice is planned");
+    assert_eq!(thesis.orientation, ReleaseOrientation::Start);
+    assert_eq!(
+        thesis.distance,
+        options.iter().map(|o| o.0).fold(f64::INFINITY, f64::min)
+    );
     assert!(out.nominal.position_error <= POSITION_TOLERANCE);
     assert!(out.nominal.orientation_error <= ORIENTATION_TOLERANCE);
     let d = &out.nominal.delivered;

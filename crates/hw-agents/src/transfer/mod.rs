@@ -113,9 +113,8 @@ pub fn plan_transfer(
 ) -> Result<TransferOutcome, AgentError> {
     let part = planner.part();
     let nominal_support = planner.support();
-    let all = planner.candidates(start, goal);
+    let monte_carlo_runs = mc.is_some_and(|r| r.runs > 0);
     let mut summaries = Vec::new();
-    let mut planned = Vec::new();
     let mut reasons = Vec::new();
     let refuse = |summaries: &mut Vec<CandidateSummary>,
                   reasons: &mut Vec<String>,
@@ -131,46 +130,86 @@ pub fn plan_transfer(
             position_spread: None,
         });
     };
-    for (distance, orientation, c) in all {
-        match c {
-            Ok(c) => planned.push(c),
-            Err(e) => refuse(&mut summaries, &mut reasons, distance, orientation, &e),
-        }
-    }
     // The stage's own refusals (contacts that cannot produce the acceleration within the
-    // force limit) drop a candidate; other errors are the caller's. Without Monte Carlo the
-    // choice is the shortest slide: candidates are prepared in that order until one is
-    // feasible, and the longer ones are listed with their slide but not prepared.
-    let monte_carlo_runs = mc.is_some_and(|r| r.runs > 0);
-    if !monte_carlo_runs {
-        planned.sort_by(|a, b| a.slide_length.total_cmp(&b.slide_length));
-    }
-    let mut feasible = Vec::new();
+    // force limit) drop a candidate; other errors are the caller's.
+    let mut feasible: Vec<TransferCandidate> = Vec::new();
     let mut prepared = Vec::new();
-    let mut unprepared = Vec::new();
-    for c in &planned {
-        if !monte_carlo_runs && !feasible.is_empty() {
-            unprepared.push(c);
-            continue;
-        }
-        match stage.prepare(part, c) {
-            Ok(p) => {
-                feasible.push(c);
-                prepared.push(p);
+    let mut thesis_unchecked = None;
+    let mut thesis_option = None;
+    if monte_carlo_runs {
+        // Every candidate planned (in parallel), prepared and, below, run under friction error.
+        for (distance, orientation, c) in planner.candidates(start, goal) {
+            let c = match c {
+                Ok(c) => c,
+                Err(e) => {
+                    refuse(&mut summaries, &mut reasons, distance, orientation, &e);
+                    continue;
+                }
+            };
+            match stage.prepare(part, &c) {
+                Ok(p) => {
+                    feasible.push(c);
+                    prepared.push(p);
+                }
+                Err(e @ AgentError::TransferInfeasible { .. }) => {
+                    refuse(&mut summaries, &mut reasons, distance, orientation, &e)
+                }
+                Err(e) => return Err(e),
             }
-            Err(e @ AgentError::TransferInfeasible { .. }) => {
-                refuse(&mut summaries, &mut reasons, c.distance, c.orientation, &e)
-            }
-            Err(e) => return Err(e),
         }
-    }
-    for c in unprepared {
-        summaries.push(CandidateSummary {
-            distance: c.distance,
-            orientation: c.orientation,
-            slide_length: Some(c.slide_length),
-            refused: None,
-            position_spread: None,
+    } else {
+        // The choice is the shortest slide, known before planning: plan and prepare in that
+        // order until one is feasible; the rest are listed unplanned (no slide length, not
+        // refused). The thesis's choice is planned for the report, on a second thread.
+        let options = planner.release_options(start, goal);
+        thesis_option = options
+            .iter()
+            .filter(|o| o.1 == ReleaseOrientation::Start)
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .copied();
+        let mut by_slide = options;
+        by_slide.sort_by(|a, b| b.0.total_cmp(&a.0)); // farther release, shorter slide
+        let thesis_plan = std::thread::scope(|scope| {
+            let thesis = scope.spawn(|| {
+                thesis_option.and_then(|(d, o)| planner.candidate(start, goal, d, o).ok())
+            });
+            let mut rest = by_slide.into_iter();
+            for (distance, orientation) in rest.by_ref() {
+                let c = match planner.candidate(start, goal, distance, orientation) {
+                    Ok(c) => c,
+                    Err(e) => {
+                        refuse(&mut summaries, &mut reasons, distance, orientation, &e);
+                        continue;
+                    }
+                };
+                match stage.prepare(part, &c) {
+                    Ok(p) => {
+                        feasible.push(c);
+                        prepared.push(p);
+                        break;
+                    }
+                    Err(e @ AgentError::TransferInfeasible { .. }) => {
+                        refuse(&mut summaries, &mut reasons, distance, orientation, &e)
+                    }
+                    Err(e) => return Err(e),
+                }
+            }
+            for (distance, orientation) in rest {
+                summaries.push(CandidateSummary {
+                    distance,
+                    orientation,
+                    slide_length: None,
+                    refused: None,
+                    position_spread: None,
+                });
+            }
+            Ok(thesis.join().ok().flatten())
+        })?;
+        // The thesis's candidate, unless it is the chosen one (reported from `feasible`).
+        thesis_unchecked = thesis_plan.filter(|t| {
+            !feasible
+                .iter()
+                .any(|c| c.distance == t.distance && c.orientation == t.orientation)
         });
     }
     if feasible.is_empty() {
@@ -220,20 +259,16 @@ pub fn plan_transfer(
                 .unwrap_or(std::cmp::Ordering::Equal)
         })
         .unwrap_or(0);
-    let thesis = (0..feasible.len())
-        .filter(|&i| feasible[i].orientation == ReleaseOrientation::Start)
-        .min_by(|&a, &b| feasible[a].distance.total_cmp(&feasible[b].distance));
-    // Without Monte Carlo the thesis's choice is named from the planned candidates (the
-    // stage prepared only the chosen one).
-    let thesis_candidate = if monte_carlo_runs {
-        thesis.map(|i| feasible[i].clone())
+    let thesis = if monte_carlo_runs {
+        (0..feasible.len())
+            .filter(|&i| feasible[i].orientation == ReleaseOrientation::Start)
+            .min_by(|&a, &b| feasible[a].distance.total_cmp(&feasible[b].distance))
     } else {
-        planned
-            .iter()
-            .filter(|c| c.orientation == ReleaseOrientation::Start)
-            .min_by(|a, b| a.distance.total_cmp(&b.distance))
-            .cloned()
+        (0..feasible.len())
+            .find(|&i| Some((feasible[i].distance, feasible[i].orientation)) == thesis_option)
     };
+    // Without Monte Carlo the thesis's choice is planned but not prepared, unless chosen.
+    let thesis_candidate = thesis.map(|i| feasible[i].clone()).or(thesis_unchecked);
     let chosen = feasible[best].clone();
     let nominal = execute_prepared(
         part,

@@ -43,7 +43,7 @@ pub trait AccelerationStage: Sync {
     fn prepare<'a>(
         &'a self,
         part: &'a Part,
-        candidate: &'a TransferCandidate,
+        candidate: &TransferCandidate,
     ) -> Result<Box<dyn PreparedStage + 'a>, AgentError>;
 }
 
@@ -57,9 +57,9 @@ pub trait PreparedStage: Sync {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct IdealRelease;
 
-struct IdealPrepared<'a>(&'a TransferCandidate);
+struct IdealPrepared(TransferCandidate);
 
-impl PreparedStage for IdealPrepared<'_> {
+impl PreparedStage for IdealPrepared {
     fn deliver(&self, _support: &SupportModel) -> Result<Delivered, AgentError> {
         Ok(Delivered {
             pose: self.0.release_pose,
@@ -78,9 +78,9 @@ impl AccelerationStage for IdealRelease {
     fn prepare<'a>(
         &'a self,
         _part: &'a Part,
-        candidate: &'a TransferCandidate,
+        candidate: &TransferCandidate,
     ) -> Result<Box<dyn PreparedStage + 'a>, AgentError> {
-        Ok(Box::new(IdealPrepared(candidate)))
+        Ok(Box::new(IdealPrepared(candidate.clone())))
     }
 }
 

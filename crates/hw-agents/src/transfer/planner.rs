@@ -287,6 +287,21 @@ impl<'a> TransferPlanner<'a> {
         })
     }
 
+    /// The release options `(distance from the start, orientation)`: each of
+    /// `release_fractions` of `reach` (short of the goal), at the start's and at the goal's
+    /// orientation.
+    pub fn release_options(&self, start: &Pose2, goal: &Pose2) -> Vec<(f64, ReleaseOrientation)> {
+        let total = (goal.position() - start.position()).norm();
+        self.settings
+            .release_fractions
+            .iter()
+            .flat_map(|&f| {
+                let d = (f * self.reach).min(total * (1.0 - 1e-3));
+                [ReleaseOrientation::Start, ReleaseOrientation::Goal].map(|o| (d, o))
+            })
+            .collect()
+    }
+
     /// Every candidate (distance fractions × both orientations), feasible or with its error.
     pub fn candidates(
         &self,
@@ -297,18 +312,8 @@ impl<'a> TransferPlanner<'a> {
         ReleaseOrientation,
         Result<TransferCandidate, AgentError>,
     )> {
-        let total = (goal.position() - start.position()).norm();
-        let tasks: Vec<(f64, ReleaseOrientation)> = self
-            .settings
-            .release_fractions
-            .iter()
-            .flat_map(|&f| {
-                let d = (f * self.reach).min(total * (1.0 - 1e-3));
-                [ReleaseOrientation::Start, ReleaseOrientation::Goal].map(|o| (d, o))
-            })
-            .collect();
-        // Independent release plans: in parallel (rayon), returned in the order above.
-        tasks
+        // Independent release plans: in parallel (rayon), in `release_options`' order.
+        self.release_options(start, goal)
             .into_par_iter()
             .map(|(d, o)| (d, o, self.candidate(start, goal, d, o)))
             .collect()

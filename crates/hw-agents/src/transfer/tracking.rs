@@ -230,6 +230,7 @@ impl TrackedRelease {
             planned_peak_force: placement.peak_normal_force,
             closed_loop,
             corrections: Vec::new(),
+            nominal_delivery: None,
         };
         prepared.correct(&self.nominal, self.settings.corrections)?;
         Ok(prepared)
@@ -244,7 +245,7 @@ impl AccelerationStage for TrackedRelease {
     fn prepare<'a>(
         &'a self,
         part: &'a Part,
-        candidate: &'a TransferCandidate,
+        candidate: &TransferCandidate,
     ) -> Result<Box<dyn PreparedStage + 'a>, AgentError> {
         Ok(Box::new(self.prepare_tracking(part, candidate)?))
     }
@@ -260,6 +261,9 @@ pub struct PreparedTracking {
     contacts: Vec<PointContact>,
     planned_peak_force: f64,
     closed_loop: ClosedLoop,
+    /// The last correction round's run on the nominal support (tracking is deterministic:
+    /// a nominal delivery is this run, not a fifth one).
+    nominal_delivery: Option<(SupportModel, Delivered)>,
 }
 
 /// How far the tracked release missed the planned one on the nominal model, before one
@@ -359,6 +363,7 @@ impl PreparedTracking {
                 spin: run.release_spin_error,
             });
             if round == rounds {
+                self.nominal_delivery = Some((nominal.clone(), run.delivered));
                 break;
             }
             let (p, v) = (run.delivered.pose, run.delivered.velocity);
@@ -472,6 +477,9 @@ impl PreparedTracking {
 
 impl PreparedStage for PreparedTracking {
     fn deliver(&self, support: &SupportModel) -> Result<Delivered, AgentError> {
-        Ok(self.track(support, false)?.delivered)
+        match &self.nominal_delivery {
+            Some((nominal, delivered)) if nominal == support => Ok(delivered.clone()),
+            _ => Ok(self.track(support, false)?.delivered),
+        }
     }
 }
