@@ -194,18 +194,32 @@ fn arc_part() -> impl Strategy<Value = Part> {
     })
 }
 
+/// An ellipse of 2–5 cm, aspect 0.3 to 0.9, turned (thinner ones have no spacing that
+/// captures them: their virtual edges' basins shrink to nothing).
+fn ellipse_part() -> impl Strategy<Value = Part> {
+    (0.02f64..0.05, 0.3f64..0.9, -3.0f64..3.0).prop_map(|(a, aspect, rotation)| {
+        let text = format!(
+            r#"{{"ellipse": {{"a": {a}, "b": {}, "rotation": {rotation}}}, "areal_density": 1}}"#,
+            a * aspect
+        );
+        Part::from_json_str(&text).unwrap()
+    })
+}
+
 fn random_part() -> impl Strategy<Value = Part> {
     prop_oneof![
         3 => graspless_geometry::strategies::polygon_part(0.05),
         1 => arc_part(),
+        1 => ellipse_part(),
     ]
 }
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(cases(16)))]
 
-    /// Theorem 3.1: with the library's spacing, a plan to a random goal is found and the
-    /// referee, executing it push by push, ends within 1 mm and 0.01 rad of the goal.
+    /// Theorem 3.1: for random convex polygons, arc-edged parts and ellipses, with the
+    /// library's spacing, a plan to a random goal is found and the referee, executing it push
+    /// by push, ends within 1 mm and 0.01 rad of the goal.
     #[test]
     fn controllability_theorem_3_1(
         part in random_part(),

@@ -11,6 +11,7 @@
 //! - this module: the closed boundary, its arc-length parameter, support points and area.
 //! - `clip`: the boundary clipped to a half-plane (for step density fields).
 
+mod arc_length;
 mod clip;
 pub mod piece;
 mod validate;
@@ -22,6 +23,7 @@ pub use piece::Piece;
 use crate::math::cross;
 use crate::quadrature::gauss16;
 use crate::GeometryError;
+use arc_length::ArcLengthTable;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -34,6 +36,8 @@ pub struct Boundary {
     pieces: Vec<Piece>,
     /// Cumulative length at the start of each piece, plus the total at the end.
     cumulative: Vec<f64>,
+    /// Arc-length tables of the elliptic arcs (`None` for the other pieces).
+    tables: Vec<Option<ArcLengthTable>>,
 }
 
 impl TryFrom<Vec<Piece>> for Boundary {
@@ -100,7 +104,12 @@ impl Boundary {
         if acc.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) || !acc.is_finite() {
             return Err(GeometryError::Degenerate);
         }
-        let b = Self { pieces, cumulative };
+        let tables = pieces.iter().map(ArcLengthTable::new).collect();
+        let b = Self {
+            pieces,
+            cumulative,
+            tables,
+        };
         let area = b.signed_area();
         if !(area > 0.0) {
             return Err(if area < 0.0 {
@@ -150,8 +159,27 @@ impl Boundary {
             Some(i) => i,
             None => self.pieces.len() - 1,
         };
-        let u = self.pieces[i].param_at_length(s - self.cumulative[i]);
+        let piece = &self.pieces[i];
+        let s = s - self.cumulative[i];
+        let u = match &self.tables[i] {
+            Some(table) => table.param_at_length(piece, s),
+            None => piece.param_at_length(s),
+        };
         (i, u)
+    }
+
+    /// Arc length from the start of piece `i` to its local parameter `u`.
+    fn length_in_piece(&self, i: usize, u: f64) -> f64 {
+        let piece = &self.pieces[i];
+        match &self.tables[i] {
+            Some(table) => table.length_to(piece, u),
+            None => piece.length_to(u),
+        }
+    }
+
+    /// The boundary parameter t of piece `i`'s local parameter `u`.
+    pub fn param_of_piece(&self, i: usize, u: f64) -> f64 {
+        ((self.cumulative[i] + self.length_in_piece(i, u)) / self.perimeter()).rem_euclid(1.0)
     }
 
     /// Point at parameter `t` (taken modulo 1). Eq. (3.6) for polygons.
@@ -204,8 +232,7 @@ impl Boundary {
         for (i, piece) in self.pieces.iter().enumerate() {
             let (u, d) = piece.nearest(p);
             if d < best.1 {
-                let s = self.cumulative[i] + piece.length_to(u);
-                best = ((s / self.perimeter()).rem_euclid(1.0), d);
+                best = (self.param_of_piece(i, u), d);
             }
         }
         best
@@ -264,6 +291,7 @@ impl Boundary {
         Self {
             pieces,
             cumulative: self.cumulative.clone(),
+            tables: self.tables.clone(),
         }
     }
 
@@ -294,7 +322,7 @@ impl Boundary {
                     let q = p.point(u);
                     let v = q.dot(&dir);
                     if v > best.2 {
-                        let t = (self.cumulative[i] + p.length_to(u)) / self.perimeter();
+                        let t = self.param_of_piece(i, u);
                         best = (t, q, v);
                     }
                 }

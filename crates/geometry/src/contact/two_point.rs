@@ -80,19 +80,18 @@ pub struct Equilibrium {
 /// small for the spacing.
 ///
 /// The crossings of the circle of radius `|A₁A₂|` about `P` with segments and circular arcs
-/// are found in closed form; elliptic arcs fall back to a scan with bisection.
+/// are found in closed form; with elliptic arcs by a scan of the arc's own parameter with
+/// bisection.
 pub fn second_contact(boundary: &Boundary, t_p: f64, spacing: &FingerSpacing) -> Option<f64> {
     let p = boundary.point(t_p);
     let target = spacing.distance();
-    let starts = boundary.piece_starts();
-    let perimeter = boundary.perimeter();
     let mut best: Option<f64> = None; // smallest Δt = (t − t_p) mod 1
     for (i, piece) in boundary.pieces().iter().enumerate() {
         let Some(us) = circle_crossings(piece, p, target) else {
             return second_contact_scan(boundary, t_p, target);
         };
         for u in us {
-            let t = starts[i] + piece.length_to(u) / perimeter;
+            let t = boundary.param_of_piece(i, u);
             let dt = (t - t_p).rem_euclid(1.0);
             if dt > 1e-12 && dt < 1.0 - 1e-12 && best.is_none_or(|b| dt < b) {
                 best = Some(dt);
@@ -102,8 +101,9 @@ pub fn second_contact(boundary: &Boundary, t_p: f64, spacing: &FingerSpacing) ->
     best.map(|dt| (t_p + dt).rem_euclid(1.0))
 }
 
-/// Local parameters where `piece` meets the circle of radius `r` about `p`, or `None` for an
-/// elliptic arc (no closed form used).
+/// Local parameters where `piece` meets the circle of radius `r` about `p`: in closed form for
+/// segments and circular arcs, by a scan of the arc's parameter for elliptic arcs (`None`
+/// never; the `Option` keeps the scan of the whole boundary as a fallback).
 fn circle_crossings(piece: &Piece, p: Vector2<f64>, r: f64) -> Option<Vec<f64>> {
     match *piece {
         Piece::Segment { a, b } => {
@@ -148,11 +148,52 @@ fn circle_crossings(piece: &Piece, p: Vector2<f64>, r: f64) -> Option<Vec<f64>> 
                     .collect(),
             )
         }
-        Piece::Arc { .. } => None,
+        Piece::Arc { u0, u1, .. } => {
+            // An elliptic arc: the sign changes of |γ(u) − p|² − r² over 1024 samples of the
+            // arc's own parameter (γ(u) = c + e_a cos u + e_b sin u, the samples' cos and
+            // sin by rotation, against an arc-length inversion per point in t), each
+            // bisected on the exact γ to the last bit.
+            let (c, ea, eb) = piece.ellipse_axes()?;
+            let g = |u: f64| (piece.point(u) - p).norm_squared() - r * r;
+            let n = 1024;
+            let (sh, ch) = ((u1 - u0) / n as f64).sin_cos();
+            let (mut sk, mut ck) = u0.sin_cos();
+            let mut out = Vec::new();
+            let (mut ua, mut ga) = (u0, g(u0));
+            if ga == 0.0 {
+                out.push(u0);
+            }
+            for k in 1..=n {
+                let ub = u0 + (u1 - u0) * k as f64 / n as f64;
+                (sk, ck) = (sk * ch + ck * sh, ck * ch - sk * sh);
+                let gb = if k == n {
+                    g(ub)
+                } else {
+                    (c + ea * ck + eb * sk - p).norm_squared() - r * r
+                };
+                if gb == 0.0 {
+                    out.push(ub);
+                } else if ga != 0.0 && (ga < 0.0) != (gb < 0.0) {
+                    let (mut lo, mut hi) = (ua, ub);
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        if (g(mid) < 0.0) == (ga < 0.0) {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    out.push(0.5 * (lo + hi));
+                }
+                (ua, ga) = (ub, gb);
+            }
+            Some(out)
+        }
     }
 }
 
 /// The scan-and-bisect form of [`second_contact`], for any boundary.
+#[cfg_attr(not(test), allow(dead_code))]
 fn second_contact_scan(boundary: &Boundary, t_p: f64, target: f64) -> Option<f64> {
     let p = boundary.point(t_p);
     let dist = |dt: f64| (boundary.point(t_p + dt) - p).norm() - target;
@@ -381,6 +422,7 @@ mod tests {
             r#"{"polygon": [[0,0],[0.05,0],[0,0.1]], "areal_density": 1}"#,
             r#"{"polygon": [[0,0],[0.08,0],[0.08,0.05],[0,0.05]], "arcs": [{"edge": 1, "radius": 0.03}], "areal_density": 1}"#,
             r#"{"disk": {"radius": 0.04}, "areal_density": 1}"#,
+            r#"{"ellipse": {"a": 0.05, "b": 0.03, "rotation": 0.4}, "areal_density": 1}"#,
         ] {
             let part = Part::from_json_str(text).unwrap();
             let b = part.boundary();
