@@ -116,46 +116,44 @@ pub fn plan_transfer(
     let monte_carlo_runs = mc.is_some_and(|r| r.runs > 0);
     let mut summaries = Vec::new();
     let mut reasons = Vec::new();
-    let refuse = |summaries: &mut Vec<CandidateSummary>,
-                  reasons: &mut Vec<String>,
-                  distance: f64,
-                  orientation: ReleaseOrientation,
-                  e: &AgentError| {
-        reasons.push(e.to_string());
-        summaries.push(CandidateSummary {
-            distance,
-            orientation,
-            slide_length: None,
-            refused: Some(e.to_string()),
-            position_spread: None,
-        });
-    };
     // The stage's own refusals (contacts that cannot produce the acceleration within the
     // force limit) drop a candidate; other errors are the caller's.
     let mut feasible: Vec<TransferCandidate> = Vec::new();
     let mut prepared = Vec::new();
+    // Prepares a planned candidate: `Ok(true)` when feasible, `Ok(false)` when it (or its
+    // plan) is refused, with the refusal listed.
+    let mut admit = |distance: f64,
+                     orientation: ReleaseOrientation,
+                     planned: Result<TransferCandidate, AgentError>|
+     -> Result<bool, AgentError> {
+        let refused = match planned {
+            Ok(c) => match stage.prepare(part, &c) {
+                Ok(p) => {
+                    feasible.push(c);
+                    prepared.push(p);
+                    return Ok(true);
+                }
+                Err(e @ AgentError::TransferInfeasible { .. }) => e,
+                Err(e) => return Err(e),
+            },
+            Err(e) => e,
+        };
+        reasons.push(refused.to_string());
+        summaries.push(CandidateSummary {
+            distance,
+            orientation,
+            slide_length: None,
+            refused: Some(refused.to_string()),
+            position_spread: None,
+        });
+        Ok(false)
+    };
     let mut thesis_unchecked = None;
     let mut thesis_option = None;
     if monte_carlo_runs {
         // Every candidate planned (in parallel), prepared and, below, run under friction error.
         for (distance, orientation, c) in planner.candidates(start, goal) {
-            let c = match c {
-                Ok(c) => c,
-                Err(e) => {
-                    refuse(&mut summaries, &mut reasons, distance, orientation, &e);
-                    continue;
-                }
-            };
-            match stage.prepare(part, &c) {
-                Ok(p) => {
-                    feasible.push(c);
-                    prepared.push(p);
-                }
-                Err(e @ AgentError::TransferInfeasible { .. }) => {
-                    refuse(&mut summaries, &mut reasons, distance, orientation, &e)
-                }
-                Err(e) => return Err(e),
-            }
+            admit(distance, orientation, c)?;
         }
     } else {
         // The choice is the shortest slide, known before planning: plan and prepare in that
@@ -169,42 +167,28 @@ pub fn plan_transfer(
             .copied();
         let mut by_slide = options;
         by_slide.sort_by(|a, b| b.0.total_cmp(&a.0)); // farther release, shorter slide
-        let thesis_plan = std::thread::scope(|scope| {
+        let (thesis_plan, unplanned) = std::thread::scope(|scope| {
             let thesis = scope.spawn(|| {
                 thesis_option.and_then(|(d, o)| planner.candidate(start, goal, d, o).ok())
             });
             let mut rest = by_slide.into_iter();
             for (distance, orientation) in rest.by_ref() {
-                let c = match planner.candidate(start, goal, distance, orientation) {
-                    Ok(c) => c,
-                    Err(e) => {
-                        refuse(&mut summaries, &mut reasons, distance, orientation, &e);
-                        continue;
-                    }
-                };
-                match stage.prepare(part, &c) {
-                    Ok(p) => {
-                        feasible.push(c);
-                        prepared.push(p);
-                        break;
-                    }
-                    Err(e @ AgentError::TransferInfeasible { .. }) => {
-                        refuse(&mut summaries, &mut reasons, distance, orientation, &e)
-                    }
-                    Err(e) => return Err(e),
+                let planned = planner.candidate(start, goal, distance, orientation);
+                if admit(distance, orientation, planned)? {
+                    break;
                 }
             }
-            for (distance, orientation) in rest {
-                summaries.push(CandidateSummary {
-                    distance,
-                    orientation,
-                    slide_length: None,
-                    refused: None,
-                    position_spread: None,
-                });
-            }
-            Ok(thesis.join().ok().flatten())
+            Ok::<_, AgentError>((thesis.join().ok().flatten(), rest.collect::<Vec<_>>()))
         })?;
+        for (distance, orientation) in unplanned {
+            summaries.push(CandidateSummary {
+                distance,
+                orientation,
+                slide_length: None,
+                refused: None,
+                position_spread: None,
+            });
+        }
         // The thesis's candidate, unless it is the chosen one (reported from `feasible`).
         thesis_unchecked = thesis_plan.filter(|t| {
             !feasible
