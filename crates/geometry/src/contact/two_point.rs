@@ -87,10 +87,7 @@ pub fn second_contact(boundary: &Boundary, t_p: f64, spacing: &FingerSpacing) ->
     let target = spacing.distance();
     let mut best: Option<f64> = None; // smallest Δt = (t − t_p) mod 1
     for (i, piece) in boundary.pieces().iter().enumerate() {
-        let Some(us) = circle_crossings(piece, p, target) else {
-            return second_contact_scan(boundary, t_p, target);
-        };
-        for u in us {
+        for u in circle_crossings(piece, p, target) {
             let t = boundary.param_of_piece(i, u);
             let dt = (t - t_p).rem_euclid(1.0);
             if dt > 1e-12 && dt < 1.0 - 1e-12 && best.is_none_or(|b| dt < b) {
@@ -102,9 +99,8 @@ pub fn second_contact(boundary: &Boundary, t_p: f64, spacing: &FingerSpacing) ->
 }
 
 /// Local parameters where `piece` meets the circle of radius `r` about `p`: in closed form for
-/// segments and circular arcs, by a scan of the arc's parameter for elliptic arcs (`None`
-/// never; the `Option` keeps the scan of the whole boundary as a fallback).
-fn circle_crossings(piece: &Piece, p: Vector2<f64>, r: f64) -> Option<Vec<f64>> {
+/// segments and circular arcs, by a scan of the arc's own parameter for elliptic arcs.
+fn circle_crossings(piece: &Piece, p: Vector2<f64>, r: f64) -> Vec<f64> {
     match *piece {
         Piece::Segment { a, b } => {
             // |a + u e − p|² = r²
@@ -113,15 +109,13 @@ fn circle_crossings(piece: &Piece, p: Vector2<f64>, r: f64) -> Option<Vec<f64>> 
             let (qa, qb, qc) = (e.norm_squared(), 2.0 * e.dot(&w), w.norm_squared() - r * r);
             let disc = qb * qb - 4.0 * qa * qc;
             if qa == 0.0 || disc < 0.0 {
-                return Some(Vec::new());
+                return Vec::new();
             }
             let sq = disc.sqrt();
-            Some(
-                [(-qb - sq) / (2.0 * qa), (-qb + sq) / (2.0 * qa)]
-                    .into_iter()
-                    .filter(|u| (0.0..=1.0).contains(u))
-                    .collect(),
-            )
+            [(-qb - sq) / (2.0 * qa), (-qb + sq) / (2.0 * qa)]
+                .into_iter()
+                .filter(|u| (0.0..=1.0).contains(u))
+                .collect()
         }
         Piece::Arc {
             centre,
@@ -135,25 +129,25 @@ fn circle_crossings(piece: &Piece, p: Vector2<f64>, r: f64) -> Option<Vec<f64>> 
             let dist = d.norm();
             let big = semi_a;
             if dist == 0.0 || dist > big + r || dist < (big - r).abs() {
-                return Some(Vec::new());
+                return Vec::new();
             }
             let cos_half =
                 ((big * big + dist * dist - r * r) / (2.0 * big * dist)).clamp(-1.0, 1.0);
             let half = cos_half.acos();
             let base = d.y.atan2(d.x) - rotation;
-            Some(
-                [base - half, base + half]
-                    .into_iter()
-                    .filter_map(|ang| piece.arc_param(ang))
-                    .collect(),
-            )
+            [base - half, base + half]
+                .into_iter()
+                .filter_map(|ang| piece.arc_param(ang))
+                .collect()
         }
         Piece::Arc { u0, u1, .. } => {
             // An elliptic arc: the sign changes of |γ(u) − p|² − r² over 1024 samples of the
             // arc's own parameter (γ(u) = c + e_a cos u + e_b sin u, the samples' cos and
             // sin by rotation, against an arc-length inversion per point in t), each
             // bisected on the exact γ to the last bit.
-            let (c, ea, eb) = piece.ellipse_axes()?;
+            let Some((c, ea, eb)) = piece.ellipse_axes() else {
+                return Vec::new();
+            };
             let g = |u: f64| (piece.point(u) - p).norm_squared() - r * r;
             let n = 1024;
             let (sh, ch) = ((u1 - u0) / n as f64).sin_cos();
@@ -187,35 +181,9 @@ fn circle_crossings(piece: &Piece, p: Vector2<f64>, r: f64) -> Option<Vec<f64>> 
                 }
                 (ua, ga) = (ub, gb);
             }
-            Some(out)
+            out
         }
     }
-}
-
-/// The scan-and-bisect form of [`second_contact`], for any boundary.
-#[cfg_attr(not(test), allow(dead_code))]
-fn second_contact_scan(boundary: &Boundary, t_p: f64, target: f64) -> Option<f64> {
-    let p = boundary.point(t_p);
-    let dist = |dt: f64| (boundary.point(t_p + dt) - p).norm() - target;
-    let n = 1024;
-    let mut prev = 0.0;
-    for k in 1..n {
-        let dt = k as f64 / n as f64;
-        if dist(dt) >= 0.0 {
-            let (mut lo, mut hi) = (prev, dt);
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                if dist(mid) >= 0.0 {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            return Some((t_p + 0.5 * (lo + hi)).rem_euclid(1.0));
-        }
-        prev = dt;
-    }
-    None
 }
 
 /// The contact configuration for finger `A₁` at `t_p` (eqs. (3.7)–(3.11)).
@@ -412,6 +380,31 @@ pub fn inside_straight_pieces(boundary: &Boundary, p: Vector2<f64>) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The scan-and-bisect form of [`second_contact`] for any boundary: the test oracle.
+    fn second_contact_scan(boundary: &Boundary, t_p: f64, target: f64) -> Option<f64> {
+        let p = boundary.point(t_p);
+        let dist = |dt: f64| (boundary.point(t_p + dt) - p).norm() - target;
+        let n = 1024;
+        let mut prev = 0.0;
+        for k in 1..n {
+            let dt = k as f64 / n as f64;
+            if dist(dt) >= 0.0 {
+                let (mut lo, mut hi) = (prev, dt);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if dist(mid) >= 0.0 {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                return Some((t_p + 0.5 * (lo + hi)).rem_euclid(1.0));
+            }
+            prev = dt;
+        }
+        None
+    }
 
     /// The closed-form crossing is at distance |A₁A₂|, nothing before it along the boundary
     /// reaches that distance (fine scan), and it is never later than the coarse scan's
