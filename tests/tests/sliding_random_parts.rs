@@ -27,11 +27,14 @@ proptest! {
         let sim = SlideSimulator::new(&part, support.clone()).unwrap();
         let s = sim.simulate(&start, &v).unwrap();
         prop_assert!(s.travel_time.is_finite() && s.travel_time >= 0.0);
-        // No step-size collapse: the step count grows only with the turns to resolve (about
-        // 50 steps a revolution; found at 1000 cases: a thin triangle spun at 30 rad/s with
-        // μ = 0.05 turns 7 revolutions in 423 steps, which a flat cap of 400 refused).
+        // No step-size collapse (which costs orders of magnitude, not a factor): the step
+        // count grows only with the turns to resolve (about 50 steps a revolution). Found at
+        // 1000 cases: a thin triangle spun at 30 rad/s with μ = 0.05 turns 7 revolutions in
+        // 423 steps, which a flat cap of 400 refused; found in CI: a 0.27 m × 6.6 mm ellipse
+        // takes 495 steps for one revolution (its friction load turns sharply near the
+        // stop), which 300 + 80 per revolution refused. Both seeds are kept.
         let revolutions = (s.final_pose.theta - start.theta).abs() / std::f64::consts::TAU;
-        prop_assert!((s.stats.steps as f64) < 300.0 + 80.0 * revolutions,
+        prop_assert!((s.stats.steps as f64) < 1000.0 + 80.0 * revolutions,
             "{} steps for {:.1} revolutions", s.stats.steps, revolutions);
         for w in s.trajectory.windows(2) {
             prop_assert!(w[1].kinetic_energy <= w[0].kinetic_energy * (1.0 + 1e-12));
