@@ -123,6 +123,23 @@ impl SupportModel {
         })
     }
 
+    /// The same support (gravity and pressure shape) with the friction coefficient `mu`:
+    /// what a friction error or an identified μ changes.
+    pub fn with_mu(&self, mu: f64) -> Result<Self, GeometryError> {
+        Ok(Self {
+            mu: FrictionCoefficient::new(mu)?,
+            ..self.clone()
+        })
+    }
+
+    /// The same support under gravity `gravity` (finite, > 0).
+    pub fn with_gravity(&self, gravity: f64) -> Result<Self, GeometryError> {
+        Ok(Self {
+            gravity: Positive::named("gravity", gravity)?.get(),
+            ..self.clone()
+        })
+    }
+
     /// Re-checks a model built by hand or deserialised.
     pub fn validate(&self) -> Result<Self, GeometryError> {
         let model = Self::new(self.mu.get(), self.gravity)?;
