@@ -18,6 +18,8 @@
 //! - [`support`]: the one support model ([`SupportModel`]: μ, g, the part's weight or a
 //!   given pressure) and its Coulomb friction force and torque on a part moving with a
 //!   twist (eqs. (4.13)–(4.17)), accurate when the centre of rotation is inside the part.
+//! - [`limit_surface`]: the support's friction load as a limit surface behind one trait —
+//!   exact, tabulated (interpolated with a measured error) or ellipsoidal.
 //! - [`query`]: the part as a parry2d support map, and finger distance and first-contact
 //!   (shape cast) queries by parry's GJK/EPA.
 //! - [`math`]: the planar cross product and quarter turn every module shares.
@@ -54,6 +56,7 @@ pub mod boundary;
 pub mod contact;
 pub mod density;
 mod error;
+pub mod limit_surface;
 pub mod mass;
 pub mod math;
 mod parry_bridge;

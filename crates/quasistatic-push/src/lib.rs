@@ -108,5 +108,6 @@
 //!
 //! Example program: `cargo run -p graspless-quasistatic-push --example stable_push` (the §2.4 time-optimal stable-push plan).
 
+pub mod pusher;
 pub mod stable_push;
 pub mod virtual_fence;

@@ -66,6 +66,9 @@ pub enum FenceError {
         /// What failed.
         reason: &'static str,
     },
+    /// The pusher simulator refused the push (a ceiling or a limit surface).
+    #[error(transparent)]
+    Push(crate::pusher::PushError),
     /// The referee ran out of integration steps.
     #[error("the referee push did not finish within {max_steps} steps")]
     StepBudget {

@@ -38,7 +38,7 @@ pub struct RefereeSettings {
 
 impl RefereeSettings {
     /// The radius (m) a point finger is given internally.
-    pub const POINT_RADIUS: f64 = 1e-7;
+    pub const POINT_RADIUS: f64 = crate::pusher::Finger::POINT_RADIUS;
 
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<Self, FenceError> {
@@ -80,7 +80,29 @@ impl RefereeSettings {
 
     /// The radius used for contact geometry (m).
     pub fn effective_radius(&self) -> f64 {
-        self.finger_radius.max(Self::POINT_RADIUS)
+        self.finger().effective_radius()
+    }
+
+    /// Each finger of the fence.
+    pub fn finger(&self) -> crate::pusher::Finger {
+        crate::pusher::Finger {
+            radius: self.finger_radius,
+            friction: self.finger_friction,
+        }
+    }
+
+    /// The pusher simulator's settings.
+    pub fn push_settings(&self) -> crate::pusher::PushSettings {
+        crate::pusher::PushSettings {
+            max_step: self.max_step,
+            max_turn_step: self.max_turn_step,
+            contact_tolerance: self.contact_tolerance,
+            newton_tolerance: self.newton_tolerance,
+            max_newton_iterations: self.max_newton_iterations,
+            max_steps: self.max_steps,
+            settled_spin: self.settled_spin,
+            record_samples: true,
+        }
     }
 }
 

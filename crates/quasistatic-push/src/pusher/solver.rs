@@ -1,64 +1,78 @@
 //! The quasi-static twist of a part pushed by fingers: Mason's minimum-power principle,
-//! solved exactly by an active-set Newton method on geometry's support load.
+//! solved exactly by an active-set Newton method on a limit surface's support load.
 //!
 //! With the part's twist `ξ = (v, ω)` (world frame, COM) and the support's friction wrench
 //! `F(ξ)` (eqs. (4.13)–(4.17), homogeneous of degree 0 in ξ, `F = −∇P` with `P` the friction
-//! power), a finger `i` touching at `c_i` with inward normal `n_i` and moving with `u`
-//! must not penetrate: `w(n_i) · ξ ≥ n_i · u` with `w(f) = (f, r_i × f)`, `r_i = c_i − COM`.
-//! For frictionless fingers the twist minimises `P(ξ)` over these constraints, whose KKT
-//! conditions are `F(ξ) + Σ λ_i w(n_i) = 0`, `λ_i ≥ 0`, complementary with the gaps.
+//! power), a finger `i` touching at `c_i` with inward normal `n_i` and moving with `u_i`
+//! must not penetrate: `w(n_i) · ξ ≥ n_i · u_i` with `w(f) = (f, r_i × f)`, `r_i = c_i − COM`
+//! (the contact's wrench, geometry's [`PointContact::wrench`]). For frictionless fingers the
+//! twist minimises `P(ξ)` over these constraints, whose KKT conditions are
+//! `F(ξ) + Σ λ_i w(n_i) = 0`, `λ_i ≥ 0`, complementary with the gaps.
 //!
-//! A *mode* fixes which contacts are active and, with finger friction μ_f, whether each
-//! sticks (velocity of `c_i` equal to the finger's; force `λ_n w(n) + λ_t w(t)` with
-//! `|λ_t| ≤ μ_f λ_n`) or slides (normal velocity constraint; force `λ w(n ± μ_f t)` on the cone
-//! edge that opposes the slip). For a mode the conditions are square: 3 + m equations
+//! A *mode* fixes which contacts are active and, for a finger with friction μ_i, whether it
+//! sticks (velocity of `c_i` equal to the finger's; force `λ_n w(n) + λ_t w(t)` — the
+//! columns of the wrench matrix (5.2) — with `|λ_t| ≤ μ_i λ_n`) or slides (normal velocity
+//! constraint; force `λ w(n ± μ_i t)` on the friction-cone edge that opposes the slip,
+//! [`PointContact::cone_edges`]). For a mode the conditions are square: 3 + m equations
 //! `F(ξ) + G λ = 0`, `V ξ = b` in 3 + m unknowns, solved by damped Newton with a
-//! forward-difference Jacobian of `F` (3 support loads). The modes are tried in order until
-//! one satisfies every sign condition; for frictionless fingers that one is the unique
-//! minimum-power twist.
+//! forward-difference Jacobian of `F` (3 support loads). The modes are tried in order (the
+//! previous step's first, then every contact set from the largest down, each contact
+//! sliding one way, the other, or sticking) until one satisfies every sign condition: the
+//! force in the cone, the slip opposite the friction, and no inactive touching finger
+//! penetrating. For frictionless fingers that one is the unique minimum-power twist.
 //!
 //! Variables are scaled: twists as `(v_x, v_y, ω L)` with `L` the part radius, wrenches as
 //! `(F_x, F_y, τ / L) / (μ N)`. Newton stops below the residual tolerance of
-//! [`super::RefereeSettings::newton_tolerance`] in these units.
+//! [`super::PushSettings::newton_tolerance`] in these units.
 
 use graspless_core_types::{Pose2, Twist2, Wrench2};
+use graspless_geometry::PointContact;
 use nalgebra::{DMatrix, DVector, Vector2, Vector3};
 
 /// Force generators and velocity rows `(row, rhs)` of a mode.
 type ModeMatrices = (Vec<Vector3<f64>>, Vec<(Vector3<f64>, f64)>);
 
-/// One contact's geometry (world frame).
+/// One contact's geometry (world axes, contact point relative to the COM) and the finger's
+/// velocity there.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ContactGeom {
-    /// Inward unit normal (from the finger into the part).
-    pub n: Vector2<f64>,
-    /// Contact point relative to the COM.
-    pub r: Vector2<f64>,
+    /// The contact: point relative to the COM, inward normal (from the finger into the
+    /// part), the finger's friction coefficient.
+    pub contact: PointContact,
     /// Finger velocity.
     pub u: Vector2<f64>,
 }
 
+/// A wrench in scaled units (torque divided by `l`).
+fn scaled(w: Wrench2, l: f64) -> Vector3<f64> {
+    Vector3::new(w.fx, w.fy, w.torque / l)
+}
+
 impl ContactGeom {
-    fn tangent(&self) -> Vector2<f64> {
-        Vector2::new(-self.n.y, self.n.x)
+    pub fn n(&self) -> Vector2<f64> {
+        self.contact.normal
     }
+    pub fn tangent(&self) -> Vector2<f64> {
+        self.contact.tangent()
+    }
+    /// Scaled wrench of a unit force `f` at the contact.
     fn w(&self, f: Vector2<f64>, l: f64) -> Vector3<f64> {
-        Vector3::new(f.x, f.y, (self.r.x * f.y - self.r.y * f.x) / l)
+        scaled(Wrench2::from_force_at(f, self.contact.point), l)
     }
     /// Velocity of the part's contact point relative to the finger.
     pub fn slip(&self, xi: &Twist2) -> Vector2<f64> {
-        xi.point_velocity(self.r) - self.u
+        xi.point_velocity(self.contact.point) - self.u
     }
 }
 
 /// How an active contact transmits force.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Mode {
-    /// Normal force only (μ_f = 0).
+    /// Normal force only (μ_i = 0).
     Frictionless,
     /// No slip; normal and tangential force inside the cone.
     Stick,
-    /// Slipping; force on the cone edge `n + s μ_f t` (`s = ±1`).
+    /// Slipping; force on the cone edge `n + s μ_i t` (`s = ±1`).
     Slide(i8),
 }
 
@@ -83,8 +97,6 @@ pub(crate) struct Problem<'a> {
     pub scale: f64,
     /// μ N, the support's friction limit (N).
     pub limit: f64,
-    /// Finger friction μ_f.
-    pub mu_f: f64,
     /// Residual tolerance.
     pub tol: f64,
     /// Newton iteration budget.
@@ -104,16 +116,23 @@ impl Problem<'_> {
         let mut v = Vec::new();
         for &(i, m) in modes {
             let c = &contacts[i];
-            let (n, t) = (c.n, c.tangent());
+            let (n, t) = (c.n(), c.tangent());
             v.push((c.w(n, l), n.dot(&c.u)));
             match m {
                 Mode::Frictionless => g.push(c.w(n, l)),
                 Mode::Stick => {
-                    g.push(c.w(n, l));
-                    g.push(c.w(t, l));
+                    // The wrench matrix (5.2): columns w(n), w(t).
+                    let wm = c.contact.wrench_matrix();
+                    let (wn, wt) = (wm.column(0), wm.column(1));
+                    g.push(Vector3::new(wn[0], wn[1], wn[2] / l));
+                    g.push(Vector3::new(wt[0], wt[1], wt[2] / l));
                     v.push((c.w(t, l), t.dot(&c.u)));
                 }
-                Mode::Slide(s) => g.push(c.w(n + t * (f64::from(s) * self.mu_f), l)),
+                Mode::Slide(s) => {
+                    // The cone edge n + s μ t that opposes the slip.
+                    let [plus, minus] = c.contact.cone_edges();
+                    g.push(c.w(if s > 0 { plus } else { minus }, l));
+                }
             }
         }
         (g, v)
@@ -230,7 +249,7 @@ impl Problem<'_> {
                 }
                 Mode::Stick => {
                     let (ln, lt) = (lam[k], lam[k + 1]);
-                    if ln < -eps || lt.abs() > self.mu_f * ln + eps {
+                    if ln < -eps || lt.abs() > c.contact.mu * ln + eps {
                         return None;
                     }
                     normal_force.push(ln * self.limit);
@@ -251,7 +270,7 @@ impl Problem<'_> {
                 continue;
             }
             let c = &contacts[i];
-            if c.n.dot(&c.slip(&twist)) < -eps {
+            if c.n().dot(&c.slip(&twist)) < -eps {
                 return None; // would penetrate
             }
         }
@@ -286,18 +305,28 @@ impl Problem<'_> {
                 candidates.push(p.to_vec());
             }
         }
-        let per_contact: Vec<Mode> = if self.mu_f == 0.0 {
-            vec![Mode::Frictionless]
-        } else {
-            vec![Mode::Slide(1), Mode::Slide(-1), Mode::Stick]
+        let per_contact = |i: usize| -> &'static [Mode] {
+            if contacts[i].contact.mu == 0.0 {
+                &[Mode::Frictionless]
+            } else {
+                &[Mode::Slide(1), Mode::Slide(-1), Mode::Stick]
+            }
         };
-        // Larger active sets first (a trapped part), then single contacts.
+        // Larger active sets first (a trapped part), then smaller ones, each set's members
+        // in `touching` order.
+        let k = touching.len();
         let mut sets: Vec<Vec<usize>> = Vec::new();
-        if touching.len() == 2 {
-            sets.push(touching.to_vec());
-        }
-        for &i in touching {
-            sets.push(vec![i]);
+        for size in (1..=k).rev() {
+            for mask in 0u32..(1 << k) {
+                if mask.count_ones() as usize == size {
+                    sets.push(
+                        (0..k)
+                            .filter(|b| mask & (1 << b) != 0)
+                            .map(|b| touching[b])
+                            .collect(),
+                    );
+                }
+            }
         }
         for set in &sets {
             let mut combos: Vec<Vec<(usize, Mode)>> = vec![Vec::new()];
@@ -305,7 +334,7 @@ impl Problem<'_> {
                 combos = combos
                     .into_iter()
                     .flat_map(|c| {
-                        per_contact.iter().map(move |&m| {
+                        per_contact(i).iter().map(move |&m| {
                             let mut c2 = c.clone();
                             c2.push((i, m));
                             c2
