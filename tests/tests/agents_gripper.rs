@@ -10,7 +10,9 @@ use graspless_hw_agents::gripper::{
     GripperAgent, GripperArm, GripperCommand, GripperSimulator, Phase,
 };
 use graspless_hw_agents::AgentError;
-use graspless_quasistatic_push::virtual_fence::{FencePlanner, FenceSettings, FenceStatus};
+use graspless_quasistatic_push::virtual_fence::{
+    FencePlanner, FenceRequest, FenceSettings, FenceStatus,
+};
 use proptest::prelude::*;
 
 fn triangle() -> Part {
@@ -34,7 +36,7 @@ fn run(
     goal: Pose2,
     arm: GripperArm,
 ) -> Result<graspless_hw_agents::gripper::GripperRun, AgentError> {
-    let plan = p.plan(Pose2::IDENTITY, goal)?;
+    let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal))?;
     assert_eq!(plan.status, FenceStatus::Planned);
     let agent = GripperAgent::new(arm, triangle())?;
     let stream = agent.commands(&plan, &home())?;
@@ -103,7 +105,7 @@ fn refusals() {
     .validate()
     .is_err());
     // The back end refuses a push that is not along the gripper's +Y.
-    let plan = p.plan(Pose2::IDENTITY, goal).unwrap();
+    let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
     let agent = GripperAgent::new(GripperArm::default(), triangle()).unwrap();
     let mut stream = agent.commands(&plan, &home()).unwrap();
     for c in &mut stream.commands {

@@ -4,8 +4,11 @@
 //!   `report.md` / `report.json` (thesis value beside ours), default `target/figures`.
 //! - `cargo xtask proptest [--cases N]` runs the property suites with more cases.
 //! - `cargo xtask sliding-bench [--goals N]` runs the chapter 4 robustness benchmark.
+//! - `cargo xtask measured-pushes [--data DIR] [--out DIR] [--subset N] [--check FILE]`
+//!   predicts the measured pushes of `../shared/data/mit-push` (docs/measured-pushes.md).
 
 mod figures;
+mod measured_pushes;
 mod proptest;
 mod sliding_bench;
 
@@ -15,7 +18,7 @@ type DynResult<T> = Result<T, Box<dyn std::error::Error>>;
 
 fn usage() -> ! {
     eprintln!(
-        "usage: cargo xtask <figures [--out DIR] | proptest [--cases N] | sliding-bench [--goals N] [--out DIR]>"
+        "usage: cargo xtask <figures [--out DIR] | proptest [--cases N] | sliding-bench [--goals N] [--out DIR] | measured-pushes [--data DIR] [--out DIR] [--subset N] [--check FILE]>"
     );
     std::process::exit(2);
 }
@@ -55,6 +58,18 @@ fn main() {
                 PathBuf::from(flag_value(rest, "--out").unwrap_or_else(|| "target/figures".into()));
             sliding_bench::run(goals, &out)
         }
+        "measured-pushes" => measured_pushes::run(&measured_pushes::Options {
+            data: flag_value(rest, "--data")
+                .map_or_else(measured_pushes::default_data_dir, PathBuf::from),
+            out: PathBuf::from(
+                flag_value(rest, "--out").unwrap_or_else(|| "target/measured-pushes".into()),
+            ),
+            subset: flag_value(rest, "--subset")
+                .map(|g| g.parse::<usize>())
+                .transpose()
+                .unwrap_or_else(|_| usage()),
+            check: flag_value(rest, "--check").map(PathBuf::from),
+        }),
         _ => usage(),
     };
     if let Err(e) = result {

@@ -42,6 +42,9 @@ pub enum CliError {
     /// The virtual-fence planner or referee refused the task.
     #[error("virtual fence: {0}")]
     Fence(#[from] graspless_quasistatic_push::virtual_fence::FenceError),
+    /// The quasi-static pusher refused the push.
+    #[error("push: {0}")]
+    Push(#[from] graspless_quasistatic_push::pusher::PushError),
     /// The cooperative-control scenario, design or closed loop was refused.
     #[error("cooperative control: {0}")]
     Control(#[from] graspless_cooperative_control::ControlError),

@@ -52,7 +52,10 @@ enum Command {
     SimulateSlide(commands::slide::SimulateArgs),
     /// Plan the release velocity that slides a part to a goal pose (thesis ch. 4).
     Slide(commands::slide::SlideArgs),
+    /// A part pushed by a round finger along a polyline (quasi-static simulation).
+    Push(commands::push::Args),
     /// Two-finger virtual-fence push plan, replayed in the quasi-static referee (thesis ch. 3).
+    /// Takes no support μ: the quasi-static motion does not depend on it.
     FencePush(commands::fence_push::Args),
     /// Cooperative dynamic pushing: tracking control and force distribution, simulated in
     /// closed loop on the plant (thesis ch. 5-6).
@@ -68,6 +71,7 @@ fn dispatch(cli: &Cli) -> Result<serde_json::Value, CliError> {
         Command::StablePush(a) => commands::stable_push::run(a),
         Command::SimulateSlide(a) => commands::slide::run_simulate(a),
         Command::Slide(a) => commands::slide::run_slide(a),
+        Command::Push(a) => commands::push::run(a),
         Command::FencePush(a) => commands::fence_push::run(a),
         Command::PushControl(a) => commands::push_control::run(a),
         Command::Run(a) => commands::run::run(a),

@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use graspless_core_types::Pose2;
 use graspless_geometry::{FingerSpacing, Part, SupportModel};
-use graspless_quasistatic_push::virtual_fence::{FencePlanner, FenceSettings};
+use graspless_quasistatic_push::virtual_fence::{FencePlanner, FenceRequest, FenceSettings};
 use std::hint::black_box;
 
 fn parts() -> Vec<(&'static str, Part)> {
@@ -45,10 +45,13 @@ fn bench(c: &mut Criterion) {
         c.bench_function(&format!("virtual_fence/plan/{name}"), |b| {
             b.iter(|| {
                 k = (k + 1) % goals.len();
-                p.plan(Pose2::IDENTITY, black_box(goals[k])).unwrap()
+                p.plan(&FenceRequest::new(Pose2::IDENTITY, black_box(goals[k])))
+                    .unwrap()
             })
         });
-        let plan = p.plan(Pose2::IDENTITY, goals[0]).unwrap();
+        let plan = p
+            .plan(&FenceRequest::new(Pose2::IDENTITY, goals[0]))
+            .unwrap();
         let push = plan
             .pushes
             .iter()

@@ -86,7 +86,7 @@
 //! ```
 //! use graspless_core_types::Pose2;
 //! use graspless_geometry::{FingerSpacing, Part, SupportModel};
-//! use graspless_quasistatic_push::virtual_fence::{FencePlanner, FenceSettings, FenceStatus};
+//! use graspless_quasistatic_push::virtual_fence::{FencePlanner, FenceRequest, FenceSettings, FenceStatus};
 //!
 //! // The §3.6 triangle, x_a2 = 0.06 m, y_a2 = 0.
 //! let part = Part::polygon(&[[0.0, 0.0], [0.05, 0.0], [0.0, 0.1]], 1.0).unwrap();
@@ -97,7 +97,7 @@
 //! let planner = FencePlanner::new(part, SupportModel::new(0.3, 9.8).unwrap(), settings)?;
 //! assert!((planner.edge().theta_o().to_degrees() - 53.04).abs() < 0.01);
 //! let goal = Pose2::new(-0.2, 0.25, 171f64.to_radians());
-//! let plan = planner.plan(Pose2::IDENTITY, goal)?;
+//! let plan = planner.plan(&FenceRequest::new(Pose2::IDENTITY, goal))?;
 //! assert_eq!(plan.status, FenceStatus::Planned);
 //! // The referee executes the pushes from their agent poses and distances alone.
 //! let run = planner.referee().execute(plan.start, &plan.spacing, &plan.pushes)?;

@@ -3,7 +3,7 @@
 use graspless_core_types::{angle::wrap_pi, Pose2};
 use graspless_geometry::{FingerSpacing, Part};
 use graspless_quasistatic_push::virtual_fence::{
-    FencePlan, FencePlanner, FenceSettings, FenceStatus, SequenceKind, SupportModel,
+    FencePlan, FencePlanner, FenceRequest, FenceSettings, FenceStatus, SequenceKind, SupportModel,
 };
 
 fn triangle() -> Part {
@@ -59,8 +59,15 @@ fn thesis_triangle_goals_are_reached_in_the_referee() {
     let th = 171f64.to_radians();
     for goal in [Pose2::new(-0.2, 0.25, th), Pose2::new(-0.15, 0.0, th)] {
         for (name, plan) in [
-            ("search", p.plan(Pose2::IDENTITY, goal).unwrap()),
-            ("thesis", p.thesis_plan(Pose2::IDENTITY, goal).unwrap()),
+            (
+                "search",
+                p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap(),
+            ),
+            (
+                "thesis",
+                p.thesis_plan(&FenceRequest::new(Pose2::IDENTITY, goal))
+                    .unwrap(),
+            ),
         ] {
             let (pe, oe) = verify(&p, &plan);
             eprintln!(

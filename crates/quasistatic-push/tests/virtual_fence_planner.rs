@@ -8,7 +8,8 @@ use graspless_quasistatic_push::virtual_fence::planner::position::{
     equilibrium_lp, in_reachable_cone, optimal_equilibrium_pushes,
 };
 use graspless_quasistatic_push::virtual_fence::{
-    FenceError, FencePlanner, FenceSettings, FenceStatus, SearchSettings, SupportModel,
+    FenceError, FencePlanner, FenceRequest, FenceSettings, FenceStatus, SearchSettings,
+    SupportModel,
 };
 use nalgebra::Vector2;
 use proptest::prelude::*;
@@ -94,8 +95,8 @@ fn dead_zone_needs_reversal_pushes() {
     for k in 0..36 {
         let a = k as f64 * PI / 18.0;
         let goal = Pose2::new(0.3 * a.cos(), 0.3 * a.sin(), PI);
-        let plain = p0.plan(Pose2::IDENTITY, goal).unwrap();
-        let full = p.plan(Pose2::IDENTITY, goal).unwrap();
+        let plain = p0.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
+        let full = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
         assert_eq!(full.status, FenceStatus::Planned);
         if plain.status == FenceStatus::Infeasible {
             dead += 1;
@@ -115,11 +116,17 @@ fn typed_errors() {
     };
     let p = FencePlanner::new(triangle(), support(), s).unwrap();
     assert!(matches!(
-        p.plan(Pose2::IDENTITY, Pose2::new(f64::NAN, 0.0, 0.0)),
+        p.plan(&FenceRequest::new(
+            Pose2::IDENTITY,
+            Pose2::new(f64::NAN, 0.0, 0.0)
+        )),
         Err(FenceError::NonFinitePose { which: "goal", .. })
     ));
     assert!(matches!(
-        p.plan(Pose2::new(0.0, f64::INFINITY, 0.0), Pose2::IDENTITY),
+        p.plan(&FenceRequest::new(
+            Pose2::new(0.0, f64::INFINITY, 0.0),
+            Pose2::IDENTITY
+        )),
         Err(FenceError::NonFinitePose { which: "start", .. })
     ));
     // A disk has no equilibrium orientation.
@@ -175,8 +182,10 @@ fn search_is_never_worse_than_the_thesis_procedure() {
     for _ in 0..100 {
         let (x, y, t) = goal_s.new_tree(&mut rng).unwrap().current();
         let g = Pose2::new(x, y, t);
-        let ours = p.plan(Pose2::IDENTITY, g).unwrap();
-        let thesis = p.thesis_plan(Pose2::IDENTITY, g).unwrap();
+        let ours = p.plan(&FenceRequest::new(Pose2::IDENTITY, g)).unwrap();
+        let thesis = p
+            .thesis_plan(&FenceRequest::new(Pose2::IDENTITY, g))
+            .unwrap();
         assert_eq!(ours.status, FenceStatus::Planned);
         if thesis.status == FenceStatus::Planned {
             assert!(ours.cost <= thesis.cost + 1e-9);
@@ -234,7 +243,7 @@ proptest! {
             Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
         };
         let goal = Pose2::new(x, y, th);
-        let plan = p.plan(Pose2::IDENTITY, goal).unwrap();
+        let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
         prop_assert_eq!(plan.status, FenceStatus::Planned);
         let run = p.referee().execute(plan.start, &plan.spacing, &plan.pushes).unwrap();
         let f = run.final_pose;
@@ -251,7 +260,7 @@ fn grazing_contact_hexagon_plans_and_executes() {
     let part = graspless_thesis_data::part_file("grazing_hexagon").unwrap();
     let p = FencePlanner::new(part, support(), FenceSettings::default()).unwrap();
     for goal in [Pose2::IDENTITY, Pose2::new(0.2, -0.1, 2.0)] {
-        let plan = p.plan(Pose2::IDENTITY, goal).unwrap();
+        let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
         assert_eq!(plan.status, FenceStatus::Planned);
         let run = p
             .referee()

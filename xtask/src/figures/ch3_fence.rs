@@ -7,7 +7,8 @@ use crate::DynResult;
 use graspless_core_types::{angle::wrap_pi, Pose2};
 use graspless_geometry::{FingerSpacing, Part, SupportModel};
 use graspless_quasistatic_push::virtual_fence::{
-    FencePlan, FencePlanner, FenceSettings, FenceStatus, PushKind, RefereeSettings, SequenceKind,
+    FencePlan, FencePlanner, FenceRequest, FenceSettings, FenceStatus, PushKind, RefereeSettings,
+    SequenceKind,
 };
 use nalgebra::Vector2;
 use plotters::prelude::*;
@@ -221,8 +222,8 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     ];
     let mut verified = Vec::new();
     for (gname, goal) in goals {
-        let thesis = planner.thesis_plan(Pose2::IDENTITY, goal)?;
-        let ours = planner.plan(Pose2::IDENTITY, goal)?;
+        let thesis = planner.thesis_plan(&FenceRequest::new(Pose2::IDENTITY, goal))?;
+        let ours = planner.plan(&FenceRequest::new(Pose2::IDENTITY, goal))?;
         for (label, plan) in [("thesis procedure", &thesis), ("search", &ours)] {
             let run = planner
                 .referee()
@@ -340,7 +341,8 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             if fig.is_empty() {
                 continue;
             }
-            let plan = planner.plan_with_angles(Pose2::IDENTITY, goals[k].1, &angles)?;
+            let plan = planner
+                .plan_with_angles(&FenceRequest::new(Pose2::IDENTITY, goals[k].1), &angles)?;
             if plan.status == FenceStatus::Planned {
                 draw(
                     &out.join(format!("fig3_{}_plan_{}.svg", &fig[2..], goals[k].0).to_lowercase()),
@@ -399,8 +401,8 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             uni(-0.5, 0.5),
             uni(-std::f64::consts::PI, std::f64::consts::PI),
         );
-        let o = planner.plan(Pose2::IDENTITY, g)?;
-        let t = planner.thesis_plan(Pose2::IDENTITY, g)?;
+        let o = planner.plan(&FenceRequest::new(Pose2::IDENTITY, g))?;
+        let t = planner.thesis_plan(&FenceRequest::new(Pose2::IDENTITY, g))?;
         if o.status != FenceStatus::Planned {
             ours_infeasible += 1;
             continue;

@@ -7,11 +7,12 @@ use crate::error::CliError;
 use graspless_core_types::{GoalError, Pose2};
 use graspless_geometry::{FingerSpacing, SupportModel};
 use graspless_quasistatic_push::virtual_fence::{
-    FencePlan, FencePlanner, FenceSettings, FenceStatus, RefereeSettings,
+    FencePlan, FencePlanner, FenceRequest, FenceSettings, FenceStatus, RefereeSettings,
 };
 use serde::Serialize;
 
-/// Arguments of `graspless fence-push`.
+/// Arguments of `graspless fence-push`. No support μ: the quasi-static motion (and so the
+/// plan and the referee's replay) does not depend on it.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Part file (JSON).
@@ -26,10 +27,6 @@ pub struct Args {
     /// Finger spacing XA2,YA2 (m); default: the library's choice.
     #[arg(long, allow_hyphen_values = true)]
     pub spacing: Option<String>,
-    /// Support friction μ (overrides the part's `friction`; default 0.5 — the quasi-static
-    /// motion does not depend on it).
-    #[arg(long, allow_hyphen_values = true)]
-    pub mu: Option<String>,
     /// Finger friction μ_f (default 0).
     #[arg(long, allow_hyphen_values = true)]
     pub finger_friction: Option<String>,
@@ -83,10 +80,6 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         }
         None => None,
     };
-    let mu = match &args.mu {
-        Some(s) => parse_number("--mu", s)?,
-        None => part.friction().unwrap_or(0.5),
-    };
     let number = |what: &str, s: &Option<String>| -> Result<f64, CliError> {
         s.as_deref().map_or(Ok(0.0), |s| parse_number(what, s))
     };
@@ -99,12 +92,14 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         },
         ..FenceSettings::default()
     };
-    let support = SupportModel::new(mu, 9.8).map_err(|source| CliError::Argument {
-        flag: "--mu",
+    // Quasi-static motion does not depend on the support's μ (it scales every force alike,
+    // and the answer holds no force): the unit one, not a flag.
+    let support = SupportModel::with_friction(1.0).map_err(|source| CliError::Argument {
+        flag: "--part",
         source,
     })?;
     let planner = FencePlanner::new(part, support, settings)?;
-    let plan = planner.plan(start, goal)?;
+    let plan = planner.plan(&FenceRequest::new(start, goal))?;
     let run = planner
         .referee()
         .execute(start, &plan.spacing, &plan.pushes)?;
@@ -158,7 +153,6 @@ mod tests {
             goal: goal.into(),
             start: None,
             spacing: Some("0.06,0".into()),
-            mu: None,
             finger_friction: None,
             finger_radius: None,
         }

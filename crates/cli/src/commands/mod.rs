@@ -2,6 +2,7 @@
 
 pub mod fence_push;
 pub mod part;
+pub mod push;
 pub mod push_control;
 pub mod run;
 pub mod slide;

@@ -80,6 +80,21 @@ pub trait LimitSurface: std::fmt::Debug + Send + Sync {
     }
 }
 
+impl<T: LimitSurface + ?Sized> LimitSurface for &T {
+    fn load(&self, body_twist: &Twist2) -> Wrench2 {
+        (**self).load(body_twist)
+    }
+    fn length_scale(&self) -> f64 {
+        (**self).length_scale()
+    }
+    fn force_limit(&self) -> f64 {
+        (**self).force_limit()
+    }
+    fn scaled_load(&self, x: &Vector3<f64>) -> Vector3<f64> {
+        (**self).scaled_load(x)
+    }
+}
+
 /// The limit-surface errors.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LimitSurfaceError {

@@ -283,7 +283,8 @@ impl Problem<'_> {
     }
 
     /// The quasi-static twist with the fingers `touching` (indices into `contacts`), trying
-    /// `preferred` modes first. `None` when no mode is consistent.
+    /// `preferred` modes first, the part at rest (every touching finger separating) last.
+    /// `None` when no mode is consistent.
     pub fn solve(
         &self,
         contacts: &[ContactGeom],
@@ -361,7 +362,18 @@ impl Problem<'_> {
                 }
             }
         }
-        None
+        // Every touching finger separating: the part rests, which is consistent when none
+        // of them moves into it (a finger grazing a corner or leaving tangentially).
+        let separating = touching.iter().all(|&i| {
+            let c = &contacts[i];
+            c.n().dot(&c.slip(&Twist2::ZERO)) >= -1e-8
+        });
+        separating.then(|| Solution {
+            twist: Twist2::ZERO,
+            modes: Vec::new(),
+            normal_force: Vec::new(),
+            residual: 0.0,
+        })
     }
 }
 

@@ -51,16 +51,15 @@ impl PushPrimitives {
             omega,
             speed,
         };
-        p.validate()?;
-        Ok(p)
+        p.validate()
     }
 
-    /// Checks that r, ω and v are finite and positive.
-    pub fn validate(&self) -> Result<(), StablePushError> {
+    /// Checks that r, ω and v are finite and positive; returns the checked copy.
+    pub fn validate(&self) -> Result<Self, StablePushError> {
         Positive::named("radius", self.radius).map_err(StablePushError::Primitives)?;
         Positive::named("omega", self.omega).map_err(StablePushError::Primitives)?;
         Positive::named("speed", self.speed).map_err(StablePushError::Primitives)?;
-        Ok(())
+        Ok(*self)
     }
 
     /// The part's twist in its own frame under `motion`: `c₁ = (0, rω, ω)` for R,

@@ -24,10 +24,12 @@
 //! thesis claims for general r, ω, v without proof) is checked numerically by the
 //! brute-force search in `tests/tests/stable_push_optimality.rs`.
 
-use super::{Motion, PushPrimitives, Segment, StablePushError, SwitchedTrajectory};
+use super::{
+    Motion, PushPrimitives, Segment, Sequence, StablePushError, StablePushRequest,
+    StablePushSettings, SwitchedTrajectory,
+};
 use graspless_core_types::{angle::wrap_two_pi, GoalError, Pose2};
-use serde::de::{self, Deserializer};
-use serde::{Deserialize, Serialize, Serializer};
+use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 use std::fmt;
 
@@ -70,91 +72,6 @@ impl Family {
 impl fmt::Display for Family {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
-    }
-}
-
-/// A sequence of at most three motions, written and (de)serialised as letters (`"PRP"`,
-/// `"RP"`, `""` for the empty plan).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub struct Sequence {
-    motions: [Option<Motion>; 3],
-}
-
-impl Sequence {
-    /// The empty sequence.
-    pub const EMPTY: Sequence = Sequence { motions: [None; 3] };
-
-    fn push(&mut self, m: Motion) {
-        if let Some(slot) = self.motions.iter_mut().find(|s| s.is_none()) {
-            *slot = Some(m);
-        }
-    }
-
-    /// The motions in order.
-    pub fn motions(&self) -> impl Iterator<Item = Motion> + '_ {
-        self.motions.iter().flatten().copied()
-    }
-
-    /// Number of segments.
-    pub fn len(&self) -> usize {
-        self.motions().count()
-    }
-
-    /// Whether there is no motion at all (goal equal to start).
-    pub fn is_empty(&self) -> bool {
-        self.motions[0].is_none()
-    }
-}
-
-impl fmt::Display for Sequence {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for m in self.motions() {
-            write!(f, "{m}")?;
-        }
-        Ok(())
-    }
-}
-
-impl std::str::FromStr for Sequence {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        if s.chars().count() > 3 {
-            return Err(format!("a plan has at most 3 segments, got {s:?}"));
-        }
-        let mut seq = Sequence::EMPTY;
-        for c in s.chars() {
-            seq.push(match c {
-                'R' => Motion::R,
-                'P' => Motion::P,
-                _ => return Err(format!("unknown motion {c:?} in {s:?}")),
-            });
-        }
-        Ok(seq)
-    }
-}
-
-impl PartialEq<&str> for Sequence {
-    fn eq(&self, other: &&str) -> bool {
-        self.motions().map(Motion::letter).eq(other.chars())
-    }
-}
-
-impl Serialize for Sequence {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut buf = [0u8; 3];
-        let mut n = 0;
-        for m in self.motions() {
-            buf[n] = m.letter() as u8;
-            n += 1;
-        }
-        s.serialize_str(std::str::from_utf8(&buf[..n]).unwrap_or(""))
-    }
-}
-
-impl<'de> Deserialize<'de> for Sequence {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let s = String::deserialize(d)?;
-        s.parse().map_err(de::Error::custom)
     }
 }
 
@@ -428,27 +345,104 @@ fn build(
     })
 }
 
-fn validate(start: &Pose2, goal: &Pose2, p: &PushPrimitives) -> Result<(), StablePushError> {
+fn validate(start: &Pose2, goal: &Pose2) -> Result<(), StablePushError> {
     start.validate().map_err(StablePushError::Start)?;
     goal.validate().map_err(StablePushError::Goal)?;
-    p.validate()
+    Ok(())
 }
 
-/// The time-optimal plan from `start` to `goal` with `primitives` (§2.3.3): computes the RPR
-/// and PRP candidates in closed form and returns the faster.
+/// The time-optimal stable-push planner (§2.3.3): `StablePushPlanner::new(settings)?`
+/// then [`StablePushPlanner::plan`] for each request.
 ///
-/// A goal equal to the start (θ modulo 2π) gives the empty plan. Errors only for non-finite
-/// poses, non-positive r, ω, v, or a plan that overflows `f64`.
+/// ```
+/// use graspless_quasistatic_push::stable_push::{
+///     PushPrimitives, StablePushPlanner, StablePushRequest, StablePushSettings,
+/// };
+/// use graspless_core_types::Pose2;
+/// use std::f64::consts::PI;
+/// let planner = StablePushPlanner::new(StablePushSettings::default())?;
+/// // §2.4, first example (with ERRATA 3).
+/// let p = planner.plan(&StablePushRequest::new(Pose2::IDENTITY, Pose2::new(5.0, 0.0, 1.5 * PI)))?;
+/// assert_eq!(p.sequence.to_string(), "PRP");
+/// assert!((p.total_time - (7.0 + 1.5 * PI)).abs() < 1e-12);
+/// assert!(p.goal_error.position < 1e-12);
+/// assert!(StablePushPlanner::new(StablePushSettings {
+///     primitives: PushPrimitives { radius: -1.0, ..PushPrimitives::UNIT },
+/// })
+/// .is_err());
+/// # Ok::<(), graspless_quasistatic_push::stable_push::StablePushError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StablePushPlanner {
+    settings: StablePushSettings,
+}
+
+impl StablePushPlanner {
+    /// A planner with validated settings.
+    pub fn new(settings: StablePushSettings) -> Result<Self, StablePushError> {
+        Ok(Self {
+            settings: settings.validate()?,
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &StablePushSettings {
+        &self.settings
+    }
+
+    /// The time-optimal plan for `request`: computes the RPR and PRP candidates in closed
+    /// form and returns the faster.
+    ///
+    /// A goal equal to the start (θ modulo 2π) gives the empty plan. Errors only for
+    /// non-finite poses or a plan that overflows `f64`.
+    pub fn plan(&self, request: &StablePushRequest) -> Result<StablePushPlan, StablePushError> {
+        let (start, goal, primitives) = (&request.start, &request.goal, &self.settings.primitives);
+        validate(start, goal)?;
+        let rel = relative(start, goal, primitives)?;
+        let r = rpr(&rel, primitives);
+        let mut candidates = Vec::with_capacity(2);
+        candidates.push(r);
+        let mut best = 0;
+        if let Some(q) = prp(&rel, primitives) {
+            if q.total_time < r.total_time {
+                best = 1;
+            }
+            candidates.push(q);
+        }
+        let chosen = candidates[best];
+        if chosen.sequence.is_empty() {
+            // Goal equal to the start: the empty plan, and no candidates to compare.
+            return build(start, goal, primitives, None, Vec::new());
+        }
+        build(start, goal, primitives, Some(&chosen), candidates)
+    }
+
+    /// The best plan within one `family` (for drawing a non-optimal candidate, as Fig. 2.6
+    /// does), or `None` when that family cannot reach the goal.
+    pub fn plan_family(
+        &self,
+        request: &StablePushRequest,
+        family: Family,
+    ) -> Result<Option<StablePushPlan>, StablePushError> {
+        let (start, goal, primitives) = (&request.start, &request.goal, &self.settings.primitives);
+        validate(start, goal)?;
+        let rel = relative(start, goal, primitives)?;
+        let c = match family {
+            Family::Rpr => Some(rpr(&rel, primitives)),
+            Family::Prp => prp(&rel, primitives),
+        };
+        c.map(|c| build(start, goal, primitives, Some(&c), vec![c]))
+            .transpose()
+    }
+}
+
+/// [`StablePushPlanner::plan`] from `start` to `goal` with `primitives` (a thin wrapper).
 ///
 /// ```
 /// use graspless_quasistatic_push::stable_push::{plan, PushPrimitives};
 /// use graspless_core_types::Pose2;
-/// use std::f64::consts::PI;
-/// // §2.4, first example (with ERRATA 3).
-/// let p = plan(&Pose2::IDENTITY, &Pose2::new(5.0, 0.0, 1.5 * PI), &PushPrimitives::UNIT)?;
-/// assert_eq!(p.sequence.to_string(), "PRP");
-/// assert!((p.total_time - (7.0 + 1.5 * PI)).abs() < 1e-12);
-/// assert!(p.goal_error.position < 1e-12);
+/// let p = plan(&Pose2::IDENTITY, &Pose2::new(0.0, 3.0, 0.0), &PushPrimitives::UNIT)?;
+/// assert_eq!(p.sequence.to_string(), "P");
 /// # Ok::<(), graspless_quasistatic_push::stable_push::StablePushError>(())
 /// ```
 pub fn plan(
@@ -456,42 +450,19 @@ pub fn plan(
     goal: &Pose2,
     primitives: &PushPrimitives,
 ) -> Result<StablePushPlan, StablePushError> {
-    validate(start, goal, primitives)?;
-    let rel = relative(start, goal, primitives)?;
-    let r = rpr(&rel, primitives);
-    let mut candidates = Vec::with_capacity(2);
-    candidates.push(r);
-    let mut best = 0;
-    if let Some(q) = prp(&rel, primitives) {
-        if q.total_time < r.total_time {
-            best = 1;
-        }
-        candidates.push(q);
-    }
-    let chosen = candidates[best];
-    if chosen.sequence.is_empty() {
-        // Goal equal to the start: the empty plan, and no candidates to compare.
-        return build(start, goal, primitives, None, Vec::new());
-    }
-    build(start, goal, primitives, Some(&chosen), candidates)
+    StablePushPlanner::new(StablePushSettings::new(*primitives))?
+        .plan(&StablePushRequest::new(*start, *goal))
 }
 
-/// The best plan within one `family` (for drawing a non-optimal candidate, as Fig. 2.6
-/// does), or `None` when that family cannot reach the goal.
+/// [`StablePushPlanner::plan_family`] (a thin wrapper).
 pub fn plan_family(
     start: &Pose2,
     goal: &Pose2,
     primitives: &PushPrimitives,
     family: Family,
 ) -> Result<Option<StablePushPlan>, StablePushError> {
-    validate(start, goal, primitives)?;
-    let rel = relative(start, goal, primitives)?;
-    let c = match family {
-        Family::Rpr => Some(rpr(&rel, primitives)),
-        Family::Prp => prp(&rel, primitives),
-    };
-    c.map(|c| build(start, goal, primitives, Some(&c), vec![c]))
-        .transpose()
+    StablePushPlanner::new(StablePushSettings::new(*primitives))?
+        .plan_family(&StablePushRequest::new(*start, *goal), family)
 }
 
 #[cfg(test)]

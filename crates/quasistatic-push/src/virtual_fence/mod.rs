@@ -22,7 +22,9 @@ pub mod settings;
 pub use error::FenceError;
 pub use graspless_geometry::support::{SupportModel, DEFAULT_GRAVITY};
 pub use model::{MinPushTable, VirtualEdge};
-pub use plan::{FencePlan, FencePush, FenceStatus, MinPushSource, PushKind, SequenceKind, Turn};
+pub use plan::{
+    FencePlan, FencePush, FenceRequest, FenceStatus, MinPushSource, PushKind, SequenceKind, Turn,
+};
 pub use planner::precompute::{choose_spacing, spacing_candidates};
 pub use planner::FencePlanner;
 pub use referee::{ContactEvent, FenceReferee, Finger, PushRun, RefereeRun, RefereeSample};

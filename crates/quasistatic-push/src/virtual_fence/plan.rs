@@ -125,3 +125,20 @@ impl FencePlan {
             .collect()
     }
 }
+
+/// A planning request: move the part from `start` to `goal` (world poses of its centre of
+/// mass).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FenceRequest {
+    /// Start pose.
+    pub start: Pose2,
+    /// Goal pose.
+    pub goal: Pose2,
+}
+
+impl FenceRequest {
+    /// From `start` to `goal`.
+    pub fn new(start: Pose2, goal: Pose2) -> Self {
+        Self { start, goal }
+    }
+}

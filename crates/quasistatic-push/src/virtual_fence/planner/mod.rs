@@ -16,7 +16,7 @@ pub mod precompute;
 pub(crate) mod search;
 
 use super::model::{equilibrium_direction, VirtualEdge};
-use super::plan::{FencePlan, FencePush, FenceStatus, MinPushSource, SequenceKind};
+use super::plan::{FencePlan, FencePush, FenceRequest, FenceStatus, MinPushSource, SequenceKind};
 use super::{error::finite_pose, FenceError, FenceReferee, FenceSettings, SupportModel};
 use graspless_core_types::{angle::wrap_two_pi, Pose2};
 use graspless_geometry::{FingerSpacing, Part};
@@ -242,7 +242,8 @@ impl FencePlanner {
     }
 
     /// The optimal plan for the cost within the search bounds.
-    pub fn plan(&self, start: Pose2, goal: Pose2) -> Result<FencePlan, FenceError> {
+    pub fn plan(&self, request: &FenceRequest) -> Result<FencePlan, FenceError> {
+        let (start, goal) = (request.start, request.goal);
         finite_pose("start", &start)?;
         finite_pose("goal", &goal)?;
         let s = &self.settings.search;
@@ -278,7 +279,8 @@ impl FencePlanner {
     /// The thesis's procedure (§3.5.4, Fig. 3.12): the cheapest feasible of the CCW, CW,
     /// CW-CCW and CCW-CW sequences with the fewest pushes (3.35)–(3.37), the reversal push at
     /// its largest angle, and Theorem 3.4's equilibrium pushes.
-    pub fn thesis_plan(&self, start: Pose2, goal: Pose2) -> Result<FencePlan, FenceError> {
+    pub fn thesis_plan(&self, request: &FenceRequest) -> Result<FencePlan, FenceError> {
+        let (start, goal) = (request.start, request.goal);
         finite_pose("start", &start)?;
         finite_pose("goal", &goal)?;
         let cands = search::thesis_candidates(Self::delta(&start, &goal), self.usable());
@@ -293,10 +295,10 @@ impl FencePlanner {
     /// equilibrium pushes; `Infeasible` if the goal is outside their reachable cone.
     pub fn plan_with_angles(
         &self,
-        start: Pose2,
-        goal: Pose2,
+        request: &FenceRequest,
         angles: &[f64],
     ) -> Result<FencePlan, FenceError> {
+        let (start, goal) = (request.start, request.goal);
         finite_pose("start", &start)?;
         finite_pose("goal", &goal)?;
         let u = self.usable();

@@ -3,11 +3,8 @@
 //! `b` on either side), and the LP (3.46)–(3.50) by clarabel to cross-check it.
 
 use crate::virtual_fence::FenceError;
+use graspless_geometry::math::cross;
 use nalgebra::Vector2;
-
-fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
-    a.x * b.y - a.y * b.x
-}
 
 /// Eq. (3.45): `b` lies in the cone spanned by `v_0` and `v_J` (for a sequence whose
 /// directions sweep less than π from `v_0` to `v_J`).

@@ -1,0 +1,178 @@
+//! `cargo xtask measured-pushes [--data DIR] [--out DIR] [--subset N] [--check FILE]`:
+//! quasi-static pushing against 10 665 measured pushes (the MIT pushing data set as reduced
+//! by Zhou; `docs/measured-pushes.md`).
+//!
+//! Every push is predicted from its measured start pose and pusher path by the workspace's
+//! quasi-static pusher simulator, with: the exact limit surface of a uniform pressure
+//! (`ours`, nothing fitted; tabulated, the table's measured error stated), its fitted
+//! ellipsoid (`ours_ellipsoid`), and the identified model (`ours_identified`: a pressure
+//! field and the pusher friction fitted per part and surface on the calibration split).
+//! Beside them: Zhou's ellipsoid and poly4 predictions (CSV columns) and "the part does not
+//! move" (`static`). Errors are in the data's pose convention (shape origin).
+//!
+//! Glitches: a push whose pusher starts more than 2 mm from touching (centre-to-outline
+//! distance minus the radius) is left out of every column's statistics (10 215 clean of
+//! 10 665), but predicted like all others (and timed).
+
+mod data;
+mod identify;
+mod predict;
+mod report;
+mod stats;
+
+use crate::DynResult;
+use data::{read_pushes, read_shapes, start_gap, Push, Shape, GLITCH_GAP, PUSHER_FRICTION};
+use graspless_core_types::Pose2;
+use graspless_geometry::SupportModel;
+use graspless_quasistatic_push::pusher::{
+    EllipsoidLimitSurface, ExactLimitSurface, PushSettings, TabulatedLimitSurface,
+};
+use predict::Predictor;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Cells per cube face of the limit-surface tables.
+pub const TABLE_RESOLUTION: usize = 96;
+/// Largest finger travel per integration step (m).
+pub const MAX_STEP: f64 = 1e-3;
+
+/// The options of a run.
+pub struct Options {
+    /// The data folder.
+    pub data: PathBuf,
+    /// Where to write the report, figure and summary.
+    pub out: PathBuf,
+    /// Only every `k`-th push of the data (with `k` chosen to give about this many), for CI.
+    pub subset: Option<usize>,
+    /// A summary to compare against: fail when an error grows by more than 10 %.
+    pub check: Option<PathBuf>,
+}
+
+/// The simulator settings of the benchmark.
+pub fn settings() -> PushSettings {
+    PushSettings {
+        max_step: MAX_STEP,
+        record_samples: false,
+        ..PushSettings::default()
+    }
+}
+
+/// The prediction columns, in report order.
+pub const COLUMNS: [&str; 6] = [
+    "ours",
+    "ours_ellipsoid",
+    "ours_identified",
+    "ellipsoid",
+    "poly4",
+    "static",
+];
+
+/// One push with its predictions (data convention).
+pub struct Predicted {
+    /// The push.
+    pub push: Push,
+    /// Whether it is clean (start gap within [`GLITCH_GAP`]).
+    pub clean: bool,
+    /// Predictions in [`COLUMNS`] order.
+    pub poses: [Pose2; 6],
+}
+
+/// Per-shape models.
+pub struct ShapeModels {
+    /// The uniform-pressure table.
+    pub uniform: TabulatedLimitSurface,
+    /// Its ellipsoid.
+    pub ellipsoid: EllipsoidLimitSurface,
+}
+
+/// Runs the benchmark.
+pub fn run(opts: &Options) -> DynResult<()> {
+    let dir = &opts.data;
+    if !dir.join("pushes.csv").exists() || !dir.join("shapes.json").exists() {
+        return Err(format!(
+            "no measured-push data at {} (expected pushes.csv and shapes.json; pass --data DIR)",
+            dir.display()
+        )
+        .into());
+    }
+    std::fs::create_dir_all(&opts.out)?;
+    let shapes = read_shapes(dir)?;
+    let mut pushes = read_pushes(dir)?;
+    if let Some(n) = opts.subset {
+        let k = (pushes.len() / n.max(1)).max(1);
+        pushes = pushes
+            .into_iter()
+            .enumerate()
+            .filter(|(i, _)| i % k == 0)
+            .map(|(_, p)| p)
+            .collect();
+    }
+    let t0 = Instant::now();
+    let support = SupportModel::new(1.0, 9.8)?;
+    let models: BTreeMap<String, ShapeModels> = shapes
+        .par_iter()
+        .map(|(name, s)| -> Result<_, String> {
+            let exact = ExactLimitSurface::new(&s.part, &support).map_err(|e| e.to_string())?;
+            let uniform =
+                TabulatedLimitSurface::new(&exact, TABLE_RESOLUTION).map_err(|e| e.to_string())?;
+            let ellipsoid = EllipsoidLimitSurface::fit(&exact, 24).map_err(|e| e.to_string())?;
+            Ok((name.clone(), ShapeModels { uniform, ellipsoid }))
+        })
+        .collect::<Result<_, String>>()?;
+    let t_tables = t0.elapsed().as_secs_f64();
+    let shape_of = |p: &Push| -> DynResult<&Shape> {
+        shapes
+            .get(&p.shape)
+            .ok_or_else(|| format!("unknown shape {}", p.shape).into())
+    };
+    // Identification on the calibration split.
+    let t1 = Instant::now();
+    let identified = identify::identify_all(&shapes, &models, &pushes)?;
+    let t_identify = t1.elapsed().as_secs_f64();
+    // Predict every push with every model.
+    let t2 = Instant::now();
+    let predicted: Vec<Predicted> = pushes
+        .par_iter()
+        .map(|p| -> Result<Predicted, String> {
+            let s = shape_of(p).map_err(|e| e.to_string())?;
+            let m = &models[&p.shape];
+            let id = identified
+                .get(&(p.shape.clone(), p.surface.clone()))
+                .ok_or("no identified model")?;
+            let run = |surface: &dyn graspless_quasistatic_push::pusher::LimitSurface, mu: f64| {
+                Predictor::new(s, surface, mu, settings())
+                    .and_then(|pr| pr.predict(s, p))
+                    .map_err(|e| format!("{} {} #{}: {e}", p.surface, p.shape, p.index))
+            };
+            Ok(Predicted {
+                push: p.clone(),
+                clean: start_gap(s, p).abs() <= GLITCH_GAP,
+                poses: [
+                    run(&m.uniform, PUSHER_FRICTION)?,
+                    run(&m.ellipsoid, PUSHER_FRICTION)?,
+                    run(&id.surface, id.params.mu_f)?,
+                    p.ellipsoid,
+                    p.poly4,
+                    p.start,
+                ],
+            })
+        })
+        .collect::<Result<_, String>>()?;
+    let t_predict = t2.elapsed().as_secs_f64();
+    let timing = report::Timing {
+        tables_s: t_tables,
+        identify_s: t_identify,
+        predict_all_models_s: t_predict,
+        pushes: pushes.len(),
+        threads: rayon::current_num_threads(),
+    };
+    report::write(opts, &shapes, &models, &identified, &predicted, &timing)
+}
+
+/// The default data folder: `../shared/data/mit-push` beside the repository root.
+pub fn default_data_dir() -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    root.join("../shared/data/mit-push")
+}
