@@ -18,7 +18,7 @@ type DynResult<T> = Result<T, Box<dyn std::error::Error>>;
 
 fn usage() -> ! {
     eprintln!(
-        "usage: cargo xtask <figures [--out DIR] | proptest [--cases N] | sliding-bench [--goals N] [--out DIR] | measured-pushes [--data DIR] [--out DIR] [--subset N] [--check FILE]>"
+        "usage: cargo xtask <figures [--out DIR] | proptest [--cases N] | sliding-bench [--goals N] [--out DIR] | measured-pushes [--data DIR] [--out DIR] [--subset N] [--check FILE] [--step-mm S] [--exact]>"
     );
     std::process::exit(2);
 }
@@ -69,6 +69,12 @@ fn main() {
                 .transpose()
                 .unwrap_or_else(|_| usage()),
             check: flag_value(rest, "--check").map(PathBuf::from),
+            step: flag_value(rest, "--step-mm")
+                .map(|g| g.parse::<f64>())
+                .transpose()
+                .unwrap_or_else(|_| usage())
+                .map_or(measured_pushes::MAX_STEP, |mm| mm * 1e-3),
+            exact: rest.iter().any(|a| a == "--exact"),
         }),
         _ => usage(),
     };

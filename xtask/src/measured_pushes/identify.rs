@@ -19,7 +19,7 @@
 
 use super::data::{start_gap, Push, Shape, GLITCH_GAP, PUSHER_FRICTION};
 use super::predict::Predictor;
-use super::{settings, ShapeModels, TABLE_RESOLUTION};
+use super::{settings, TABLE_RESOLUTION};
 use crate::DynResult;
 use graspless_core_types::angle::wrap_pi;
 use graspless_geometry::density::Region;
@@ -146,9 +146,15 @@ impl Basis {
 
 /// Residuals `(Δx, Δy)` mm and `Δθ` deg of `pushes` under `p` (`None` if `p` is infeasible or
 /// a simulation fails).
-fn residuals(basis: &Basis, shape: &Shape, pushes: &[&Push], p: &Params) -> Option<Vec<f64>> {
+fn residuals(
+    basis: &Basis,
+    shape: &Shape,
+    pushes: &[&Push],
+    p: &Params,
+    step: f64,
+) -> Option<Vec<f64>> {
     let surface = basis.surface(p)?;
-    let pred = Predictor::new(shape, &surface, p.mu_f, settings()).ok()?;
+    let pred = Predictor::new(shape, &surface, p.mu_f, settings(step)).ok()?;
     let r: Option<Vec<[f64; 3]>> = pushes
         .par_iter()
         .map(|push| {
@@ -168,11 +174,11 @@ fn rms(r: &[f64]) -> f64 {
 }
 
 /// Fits one part on one surface.
-fn identify(shape: &Shape, pushes: &[&Push]) -> DynResult<Identified> {
+fn identify(shape: &Shape, pushes: &[&Push], step: f64) -> DynResult<Identified> {
     let basis = Basis::new(shape)?;
     let start = Params::START;
     let mut x = start.to_vec();
-    let mut r = residuals(&basis, shape, pushes, &start).ok_or("the uniform model failed")?;
+    let mut r = residuals(&basis, shape, pushes, &start, step).ok_or("the uniform model failed")?;
     let rms0 = rms(&r);
     let mut lambda = 1e-2;
     let steps = [0.02, 0.02, 0.02, 0.02];
@@ -182,9 +188,9 @@ fn identify(shape: &Shape, pushes: &[&Push]) -> DynResult<Identified> {
         for c in 0..4 {
             let mut xp = x;
             xp[c] += steps[c];
-            let rp = residuals(&basis, shape, pushes, &Params::from_vec(&xp)).or_else(|| {
+            let rp = residuals(&basis, shape, pushes, &Params::from_vec(&xp), step).or_else(|| {
                 xp[c] = x[c] - steps[c];
-                residuals(&basis, shape, pushes, &Params::from_vec(&xp)).map(|rm| {
+                residuals(&basis, shape, pushes, &Params::from_vec(&xp), step).map(|rm| {
                     // Backward difference: flip the sign through the difference below.
                     rm.iter().zip(&r).map(|(a, b)| 2.0 * b - a).collect()
                 })
@@ -213,7 +219,7 @@ fn identify(shape: &Shape, pushes: &[&Push]) -> DynResult<Identified> {
             for d in 0..4 {
                 xn[d] += dx[d];
             }
-            if let Some(rn) = residuals(&basis, shape, pushes, &Params::from_vec(&xn)) {
+            if let Some(rn) = residuals(&basis, shape, pushes, &Params::from_vec(&xn), step) {
                 if DVector::from_column_slice(&rn).norm_squared() < cost {
                     x = xn;
                     r = rn;
@@ -243,8 +249,8 @@ fn identify(shape: &Shape, pushes: &[&Push]) -> DynResult<Identified> {
 /// Fits every (shape, surface) on its clean calibration pushes.
 pub fn identify_all(
     shapes: &BTreeMap<String, Shape>,
-    _models: &BTreeMap<String, ShapeModels>,
     pushes: &[Push],
+    step: f64,
 ) -> DynResult<BTreeMap<(String, String), Identified>> {
     let mut groups: BTreeMap<(String, String), Vec<&Push>> = BTreeMap::new();
     for p in pushes {
@@ -264,7 +270,7 @@ pub fn identify_all(
         .map(|(key, group)| {
             let shape = &shapes[&key.0];
             let id = if group.len() >= 8 {
-                identify(shape, &group)
+                identify(shape, &group, step)
             } else {
                 // Too few calibration pushes (a small subset): the uniform model.
                 identify_none(shape)

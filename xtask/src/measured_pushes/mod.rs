@@ -25,7 +25,7 @@ use data::{read_pushes, read_shapes, start_gap, Push, Shape, GLITCH_GAP, PUSHER_
 use graspless_core_types::Pose2;
 use graspless_geometry::SupportModel;
 use graspless_quasistatic_push::pusher::{
-    EllipsoidLimitSurface, ExactLimitSurface, PushSettings, TabulatedLimitSurface,
+    EllipsoidLimitSurface, ExactLimitSurface, LimitSurface, PushSettings, TabulatedLimitSurface,
 };
 use predict::Predictor;
 use rayon::prelude::*;
@@ -48,12 +48,17 @@ pub struct Options {
     pub subset: Option<usize>,
     /// A summary to compare against: fail when an error grows by more than 10 %.
     pub check: Option<PathBuf>,
+    /// Largest finger travel per step (m; default [`MAX_STEP`]).
+    pub step: f64,
+    /// Whether `ours` uses the exact limit surface itself instead of its table (slower; for
+    /// measuring what the table changes).
+    pub exact: bool,
 }
 
-/// The simulator settings of the benchmark.
-pub fn settings() -> PushSettings {
+/// The simulator settings of the benchmark with steps of at most `step` (m).
+pub fn settings(step: f64) -> PushSettings {
     PushSettings {
-        max_step: MAX_STEP,
+        max_step: step,
         record_samples: false,
         ..PushSettings::default()
     }
@@ -81,6 +86,8 @@ pub struct Predicted {
 
 /// Per-shape models.
 pub struct ShapeModels {
+    /// The exact uniform-pressure limit surface.
+    pub exact: ExactLimitSurface,
     /// The uniform-pressure table.
     pub uniform: TabulatedLimitSurface,
     /// Its ellipsoid.
@@ -118,7 +125,14 @@ pub fn run(opts: &Options) -> DynResult<()> {
             let uniform =
                 TabulatedLimitSurface::new(&exact, TABLE_RESOLUTION).map_err(|e| e.to_string())?;
             let ellipsoid = EllipsoidLimitSurface::fit(&exact, 24).map_err(|e| e.to_string())?;
-            Ok((name.clone(), ShapeModels { uniform, ellipsoid }))
+            Ok((
+                name.clone(),
+                ShapeModels {
+                    exact,
+                    uniform,
+                    ellipsoid,
+                },
+            ))
         })
         .collect::<Result<_, String>>()?;
     let t_tables = t0.elapsed().as_secs_f64();
@@ -129,30 +143,45 @@ pub fn run(opts: &Options) -> DynResult<()> {
     };
     // Identification on the calibration split.
     let t1 = Instant::now();
-    let identified = identify::identify_all(&shapes, &models, &pushes)?;
+    let identified = identify::identify_all(&shapes, &pushes, opts.step)?;
     let t_identify = t1.elapsed().as_secs_f64();
-    // Predict every push with every model.
+    // Predict every push with every model; `ours` alone first, timed.
+    let run_one = |p: &Push, surface: &dyn LimitSurface, mu: f64| -> Result<Pose2, String> {
+        let s = shape_of(p).map_err(|e| e.to_string())?;
+        Predictor::new(s, surface, mu, settings(opts.step))
+            .and_then(|pr| pr.predict(s, p))
+            .map_err(|e| format!("{} {} #{}: {e}", p.surface, p.shape, p.index))
+    };
+    let t_ours = Instant::now();
+    let ours: Vec<Pose2> = pushes
+        .par_iter()
+        .map(|p| {
+            let m = &models[&p.shape];
+            if opts.exact {
+                run_one(p, &m.exact, PUSHER_FRICTION)
+            } else {
+                run_one(p, &m.uniform, PUSHER_FRICTION)
+            }
+        })
+        .collect::<Result<_, String>>()?;
+    let t_ours = t_ours.elapsed().as_secs_f64();
     let t2 = Instant::now();
     let predicted: Vec<Predicted> = pushes
         .par_iter()
-        .map(|p| -> Result<Predicted, String> {
+        .zip(&ours)
+        .map(|(p, ours)| -> Result<Predicted, String> {
             let s = shape_of(p).map_err(|e| e.to_string())?;
             let m = &models[&p.shape];
             let id = identified
                 .get(&(p.shape.clone(), p.surface.clone()))
                 .ok_or("no identified model")?;
-            let run = |surface: &dyn graspless_quasistatic_push::pusher::LimitSurface, mu: f64| {
-                Predictor::new(s, surface, mu, settings())
-                    .and_then(|pr| pr.predict(s, p))
-                    .map_err(|e| format!("{} {} #{}: {e}", p.surface, p.shape, p.index))
-            };
             Ok(Predicted {
                 push: p.clone(),
                 clean: start_gap(s, p).abs() <= GLITCH_GAP,
                 poses: [
-                    run(&m.uniform, PUSHER_FRICTION)?,
-                    run(&m.ellipsoid, PUSHER_FRICTION)?,
-                    run(&id.surface, id.params.mu_f)?,
+                    *ours,
+                    run_one(p, &m.ellipsoid, PUSHER_FRICTION)?,
+                    run_one(p, &id.surface, id.params.mu_f)?,
                     p.ellipsoid,
                     p.poly4,
                     p.start,
@@ -164,7 +193,8 @@ pub fn run(opts: &Options) -> DynResult<()> {
     let timing = report::Timing {
         tables_s: t_tables,
         identify_s: t_identify,
-        predict_all_models_s: t_predict,
+        predict_ours_s: t_ours,
+        predict_other_models_s: t_predict,
         pushes: pushes.len(),
         threads: rayon::current_num_threads(),
     };

@@ -4,7 +4,7 @@
 use super::data::{Shape, GLITCH_GAP, PUSHER_FRICTION, PUSHER_RADIUS};
 use super::identify::Identified;
 use super::stats::{error, Summary};
-use super::{Options, Predicted, ShapeModels, COLUMNS, MAX_STEP, TABLE_RESOLUTION};
+use super::{Options, Predicted, ShapeModels, COLUMNS, TABLE_RESOLUTION};
 use crate::figures::{Report, Verdict};
 use crate::DynResult;
 use plotters::prelude::*;
@@ -19,8 +19,10 @@ pub struct Timing {
     pub tables_s: f64,
     /// Identification (s).
     pub identify_s: f64,
-    /// Predicting every push with the three simulated models (s).
-    pub predict_all_models_s: f64,
+    /// Predicting every push with `ours` (the tabulated exact limit surface) (s).
+    pub predict_ours_s: f64,
+    /// Predicting every push with the two other simulated models (s).
+    pub predict_other_models_s: f64,
     /// Pushes predicted.
     pub pushes: usize,
     /// Threads.
@@ -80,8 +82,8 @@ pub fn write(
     );
     let _ = writeln!(
         text,
-        "timing: tables {:.2} s, identification {:.2} s, prediction with 3 simulated models {:.2} s ({} threads)",
-        timing.tables_s, timing.identify_s, timing.predict_all_models_s, timing.threads
+        "timing ({} threads): tables {:.2} s, identification {:.2} s, every push predicted by ours {:.2} s, by ours_ellipsoid and ours_identified {:.2} s",
+        timing.threads, timing.tables_s, timing.identify_s, timing.predict_ours_s, timing.predict_other_models_s
     );
     let header = |t: &mut String, title: &str| {
         let _ = writeln!(t, "\n{title}\n| group | pushes | {} |", COLUMNS.join(" | "));
@@ -148,8 +150,9 @@ pub fn write(
         .fold(0.0, f64::max);
     let _ = writeln!(
         text,
-        "\nlimit-surface tables: {TABLE_RESOLUTION} cells per cube face, largest interpolation error {table_err:.1e} μN; step {} mm",
-        MAX_STEP * 1e3
+        "\nlimit-surface tables: {TABLE_RESOLUTION} cells per cube face, largest interpolation error {table_err:.1e} μN; ours {}; step {} mm",
+        if opts.exact { "exact (not tabulated)" } else { "tabulated" },
+        opts.step * 1e3
     );
     print!("{text}");
 

@@ -6,7 +6,7 @@ use super::{
     error::finite_pose, ContactEvent, ContactMode, PushError, PushSample, PushSettings,
     PushTrajectory, Pusher,
 };
-use graspless_core_types::{Pose2, Twist2};
+use graspless_core_types::{Pose2, Twist2, Wrench2};
 use graspless_geometry::limit_surface::LimitSurface;
 use graspless_geometry::{Part, PointContact};
 use nalgebra::Vector2;
@@ -19,6 +19,12 @@ pub struct PushSimulator<L: LimitSurface> {
     surface: L,
     settings: PushSettings,
 }
+
+/// Each finger's mode and contact force during a step.
+type Reported = (Vec<ContactMode>, Vec<Vector2<f64>>);
+
+/// No contact during a step (an approach).
+const NONE: Reported = (Vec::new(), Vec::new());
 
 /// A finger's gap to the part and the contact geometry there.
 struct FingerState {
@@ -117,7 +123,7 @@ impl<L: LimitSurface> PushSimulator<L> {
             guess: Twist2::new(first_dir.x, first_dir.y, 0.0),
             steps: 0,
         };
-        self.record(&mut run, &st, &[]);
+        self.record(&mut run, &st, &NONE);
         let mut s0 = 0.0;
         let mut last: Option<Segment> = None;
         for w in path.windows(2) {
@@ -156,7 +162,7 @@ impl<L: LimitSurface> PushSimulator<L> {
         run.touching_at_end = end;
         run.steps = st.steps;
         if run.samples.last().is_none_or(|l| l.travel < s0) {
-            self.record(&mut run, &st, &[]);
+            self.record(&mut run, &st, &NONE);
         }
         Ok(run)
     }
@@ -176,10 +182,15 @@ impl<L: LimitSurface> PushSimulator<L> {
         let end = seg.s0 + seg.len;
         let tol = set.contact_tolerance;
         let l = self.part.radius();
-        let load = |xi: &Twist2, pose: &Pose2| {
-            self.surface
-                .load(&xi.world_to_body(pose))
-                .body_to_world(pose)
+        // The support load at a pose, world axes (`Pose2::inverse_rotate` / `rotate` with
+        // the pose's sine and cosine computed once).
+        let load_at = |pose: &Pose2| {
+            let (sn, cs) = pose.theta.sin_cos();
+            move |xi: &Twist2| {
+                let body = Twist2::new(cs * xi.vx + sn * xi.vy, -sn * xi.vx + cs * xi.vy, xi.omega);
+                let w = self.surface.load(&body);
+                Wrench2::new(cs * w.fx - sn * w.fy, sn * w.fx + cs * w.fy, w.torque)
+            }
         };
         let states_at = |pose: &Pose2, s: f64| -> Vec<FingerState> {
             (0..k)
@@ -209,7 +220,7 @@ impl<L: LimitSurface> PushSimulator<L> {
                 match hit {
                     Some(h) => {
                         st.s += h;
-                        self.record(run, st, &[]);
+                        self.record(run, st, &NONE);
                         continue;
                     }
                     None => {
@@ -220,8 +231,9 @@ impl<L: LimitSurface> PushSimulator<L> {
             }
             let idx: Vec<usize> = (0..k).filter(|&i| now[i]).collect();
             let contacts: Vec<ContactGeom> = states.iter().map(|f| f.geom).collect();
+            let load_here = load_at(&pose);
             let problem = Problem {
-                load: &|xi| load(xi, &pose),
+                load: &load_here,
                 scale: l,
                 limit: self.surface.force_limit(),
                 tol: set.newton_tolerance,
@@ -262,8 +274,9 @@ impl<L: LimitSurface> PushSimulator<L> {
             // Heun step with projection onto the active contacts.
             let pred = self.project(integrate(&pose, &xi, ds), &active, |i| finger(i, s + ds));
             let pc: Vec<ContactGeom> = states_at(&pred, s + ds).iter().map(|f| f.geom).collect();
+            let load_pred = load_at(&pred);
             let problem2 = Problem {
-                load: &|x| load(x, &pred),
+                load: &load_pred,
                 ..problem
             };
             let xi2 = problem2
@@ -324,9 +337,13 @@ impl<L: LimitSurface> PushSimulator<L> {
         Ok(())
     }
 
-    /// The reported mode of each finger for a solution.
-    fn report_modes(&self, contacts: &[ContactGeom], sol: &Solution) -> Vec<ContactMode> {
+    /// The reported mode and force of each finger for a solution.
+    fn report_modes(&self, contacts: &[ContactGeom], sol: &Solution) -> Reported {
         let mut out = vec![ContactMode::Separate; contacts.len()];
+        let mut forces = vec![Vector2::zeros(); contacts.len()];
+        for (&i, f) in sol.modes.iter().map(|(i, _)| i).zip(&sol.forces) {
+            forces[i] = *f;
+        }
         for &(i, m) in &sol.modes {
             let slip = contacts[i].slip(&sol.twist).dot(&contacts[i].tangent());
             out[i] = match m {
@@ -338,23 +355,26 @@ impl<L: LimitSurface> PushSimulator<L> {
                 Mode::Frictionless => ContactMode::SlideRight,
             };
         }
-        out
+        (out, forces)
     }
 
-    fn record(&self, run: &mut PushTrajectory, st: &State, modes: &[ContactMode]) {
+    fn record(&self, run: &mut PushTrajectory, st: &State, reported: &Reported) {
         let first = run.samples.is_empty();
         if !(self.settings.record_samples || first) {
             return;
         }
+        let k = st.touching.len();
+        let (modes, forces) = if reported.0.is_empty() {
+            (vec![ContactMode::Separate; k], vec![Vector2::zeros(); k])
+        } else {
+            reported.clone()
+        };
         run.samples.push(PushSample {
             travel: st.s,
             pose: st.pose,
             touching: st.touching.clone(),
-            modes: if modes.is_empty() {
-                vec![ContactMode::Separate; st.touching.len()]
-            } else {
-                modes.to_vec()
-            },
+            modes,
+            forces,
         });
     }
 

@@ -85,6 +85,8 @@ pub(crate) struct Solution {
     pub modes: Vec<(usize, Mode)>,
     /// Normal force of each active contact (N).
     pub normal_force: Vec<f64>,
+    /// Contact force of each active contact on the part (world axes, N).
+    pub forces: Vec<Vector2<f64>>,
     /// Final scaled residual.
     pub residual: f64,
 }
@@ -236,6 +238,7 @@ impl Problem<'_> {
         let twist = Twist2::new(x.x, x.y, x.z / self.scale);
         let mut k = 0;
         let mut normal_force = Vec::new();
+        let mut forces = Vec::new();
         for &(i, m) in modes {
             let c = &contacts[i];
             let slip_t = c.slip(&twist).dot(&c.tangent());
@@ -245,6 +248,7 @@ impl Problem<'_> {
                         return None;
                     }
                     normal_force.push(lam[k] * self.limit);
+                    forces.push(c.n() * (lam[k] * self.limit));
                     k += 1;
                 }
                 Mode::Stick => {
@@ -253,6 +257,7 @@ impl Problem<'_> {
                         return None;
                     }
                     normal_force.push(ln * self.limit);
+                    forces.push((c.n() * ln + c.tangent() * lt) * self.limit);
                     k += 2;
                 }
                 Mode::Slide(s) => {
@@ -261,6 +266,8 @@ impl Problem<'_> {
                         return None;
                     }
                     normal_force.push(lam[k] * self.limit);
+                    let [plus, minus] = c.contact.cone_edges();
+                    forces.push(if s > 0 { plus } else { minus } * (lam[k] * self.limit));
                     k += 1;
                 }
             }
@@ -278,6 +285,7 @@ impl Problem<'_> {
             twist,
             modes: modes.to_vec(),
             normal_force,
+            forces,
             residual,
         })
     }
@@ -297,15 +305,34 @@ impl Problem<'_> {
                 twist: Twist2::ZERO,
                 modes: Vec::new(),
                 normal_force: Vec::new(),
+                forces: Vec::new(),
                 residual: 0.0,
             });
         }
+        let try_mode = |modes: &[(usize, Mode)]| -> Option<Option<Solution>> {
+            for start in [
+                *guess,
+                Twist2::new(contacts[modes[0].0].u.x, contacts[modes[0].0].u.y, 0.0),
+            ] {
+                if let Some((x, lam, res)) = self.solve_mode(contacts, modes, &start) {
+                    // Converged: consistent, or not (then the next mode).
+                    return Some(self.accept(contacts, touching, modes, x, &lam, res));
+                }
+            }
+            None
+        };
         let mut candidates: Vec<Vec<(usize, Mode)>> = Vec::new();
         if let Some(p) = preferred {
             if p.iter().all(|(i, _)| touching.contains(i)) && !p.is_empty() {
+                // The previous step's mode usually still holds: try it before building the
+                // others.
+                if let Some(Some(s)) = try_mode(p) {
+                    return Some(s);
+                }
                 candidates.push(p.to_vec());
             }
         }
+        let tried = candidates.len();
         let per_contact = |i: usize| -> &'static [Mode] {
             if contacts[i].contact.mu == 0.0 {
                 &[Mode::Frictionless]
@@ -349,17 +376,9 @@ impl Problem<'_> {
                 }
             }
         }
-        for modes in &candidates {
-            for start in [
-                *guess,
-                Twist2::new(contacts[modes[0].0].u.x, contacts[modes[0].0].u.y, 0.0),
-            ] {
-                if let Some((x, lam, res)) = self.solve_mode(contacts, modes, &start) {
-                    if let Some(s) = self.accept(contacts, touching, modes, x, &lam, res) {
-                        return Some(s);
-                    }
-                    break; // converged but inconsistent: the next mode
-                }
+        for modes in &candidates[tried..] {
+            if let Some(Some(s)) = try_mode(modes) {
+                return Some(s);
             }
         }
         // Every touching finger separating: the part rests, which is consistent when none
@@ -372,6 +391,7 @@ impl Problem<'_> {
             twist: Twist2::ZERO,
             modes: Vec::new(),
             normal_force: Vec::new(),
+            forces: Vec::new(),
             residual: 0.0,
         })
     }

@@ -1,6 +1,7 @@
 //! What a simulated push reports: the trajectory, contact modes over time and events.
 
 use graspless_core_types::Pose2;
+use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
 /// How a finger meets the part.
@@ -30,6 +31,9 @@ pub struct PushSample {
     pub touching: Vec<bool>,
     /// Each finger's mode during that step.
     pub modes: Vec<ContactMode>,
+    /// Each finger's contact force on the part during that step (world axes, N; zero when
+    /// separate). It scales with the support's μ N; its direction does not.
+    pub forces: Vec<Vector2<f64>>,
 }
 
 /// A contact made or broken during a push.
