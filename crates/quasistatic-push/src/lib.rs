@@ -1,6 +1,40 @@
 //! # graspless-quasistatic-push
 //!
-//! Quasi-static pushing (thesis ch. 2 and 3).
+//! Quasi-static pushing (thesis ch. 2 and 3) and the workspace's one quasi-static pusher
+//! simulator.
+//!
+//! ## The quasi-static pusher ([`pusher`])
+//!
+//! A part on its support pushed by round fingers (radius, friction μ_f) moving along
+//! polylines in a rigid frame: approach to the first contact, contacts made and broken, each
+//! contact sticking, sliding left or right, or separating, solved exactly at each step from
+//! the support's friction load behind one trait
+//! ([`pusher::LimitSurface`]: the exact integral, its table, or a fitted ellipsoid). Mason's
+//! minimum-power principle: the twist `ξ` balances the support load `F(ξ)` against the
+//! contact forces, `F(ξ) + Σ_i λ_i w_i = 0`, `λ_i` in the friction cones, complementary with
+//! the contacts' velocity constraints. The fence referee below is a use of it, and so is the
+//! measured-push benchmark (`cargo xtask measured-pushes`, `docs/measured-pushes.md`).
+//!
+//! ```
+//! use graspless_core_types::Pose2;
+//! use graspless_geometry::{Part, SupportModel};
+//! use graspless_quasistatic_push::pusher::{
+//!     ExactLimitSurface, Finger, PushSettings, PushSimulator, Pusher,
+//! };
+//! use nalgebra::Vector2;
+//!
+//! // A 90 × 60 mm plate pushed 5 cm at the middle of its long side: it translates.
+//! let part = Part::polygon(&[[-0.045, -0.03], [0.045, -0.03], [0.045, 0.03], [-0.045, 0.03]], 10.0)
+//!     .unwrap();
+//! let surface = ExactLimitSurface::new(&part, &SupportModel::with_friction(0.3).unwrap()).unwrap();
+//! let sim = PushSimulator::new(part, surface, PushSettings::default())?;
+//! let finger = Finger::new(0.00475, 0.25)?;
+//! let path = vec![Vector2::new(0.0, -0.05), Vector2::new(0.0, 0.0)];
+//! let run = sim.simulate(Pose2::IDENTITY, &Pusher::single(finger, path)?)?;
+//! let moved = 0.05 - (0.05 - 0.03 - 0.00475);
+//! assert!((run.final_pose.y - moved).abs() < 1e-8 && run.final_pose.theta.abs() < 1e-9);
+//! # Ok::<(), graspless_quasistatic_push::pusher::PushError>(())
+//! ```
 //!
 //! ## Time-optimal stable pushing ([`stable_push`], ch. 2)
 //!
@@ -20,11 +54,14 @@
 //!
 //! ```
 //! use graspless_core_types::Pose2;
-//! use graspless_quasistatic_push::stable_push::{plan, Family, Motion, PushPrimitives};
+//! use graspless_quasistatic_push::stable_push::{
+//!     Family, Motion, PushPrimitives, StablePushPlanner, StablePushRequest, StablePushSettings,
+//! };
 //! use std::f64::consts::PI;
 //!
 //! // §2.4, first example: from the origin to (5, 0, 3π/2) with r = ω = v = 1.
-//! let p = plan(&Pose2::IDENTITY, &Pose2::new(5.0, 0.0, 1.5 * PI), &PushPrimitives::UNIT)?;
+//! let planner = StablePushPlanner::new(StablePushSettings::default())?;
+//! let p = planner.plan(&StablePushRequest::new(Pose2::IDENTITY, Pose2::new(5.0, 0.0, 1.5 * PI)))?;
 //! assert_eq!(p.sequence.to_string(), "PRP");
 //! let motions: Vec<Motion> = p.segments().iter().map(|s| s.motion).collect();
 //! assert_eq!(motions, [Motion::P, Motion::R, Motion::P]);
@@ -39,7 +76,8 @@
 //! let prims = PushPrimitives::new(0.15, 2.0, 0.1)?;
 //! let start = Pose2::new(1.0, -0.5, 0.3);
 //! let goal = Pose2::new(0.2, 0.4, -2.0);
-//! let q = plan(&start, &goal, &prims)?;
+//! let q = StablePushPlanner::new(StablePushSettings::new(prims))?
+//!     .plan(&StablePushRequest::new(start, goal))?;
 //! assert!(q.goal_error.position < 1e-12 && q.goal_error.orientation < 1e-12);
 //! assert_eq!(q.status, graspless_quasistatic_push::stable_push::StablePushStatus::Optimal);
 //! assert!(q.candidates.iter().all(|c| c.total_time >= q.total_time));

@@ -5,17 +5,20 @@
 //! The pressure is a low-order field over the part's face,
 //!
 //! ```text
-//! p(r) = (1 − k) + 4 k · 1[r ∈ ½ part] + g_x x / R + g_y y / R
+//! p(r) = 1 − k_c − k_r + 4 k_c · 1[r ∈ ½ part] + (k_r / 0.64) · 1[r ∈ 0.8 part]
+//!        + g_x x / R + g_y y / R
 //! ```
 //!
-//! (body frame at the centre of mass, `R` the part's radius, `½ part` the outline scaled by
-//! ½ about the centre of mass): `k > 0` concentrates the load on the middle of the face
-//! (less torsional friction: the part turns more easily), `k < 0` on its rim, and the
-//! gradient tilts it. Its limit surface is the weighted sum of the exact tables of the
-//! four basis fields (the friction integral is linear in the pressure). With the pusher
-//! friction μ_f that makes four parameters, fitted by Levenberg–Marquardt (forward
-//! differences, nalgebra's Cholesky for the normal equations) on the residuals
-//! `(Δx, Δy)` in mm and `Δθ` in degrees of the predicted against the measured final poses.
+//! (body frame at the centre of mass, `R` the part's radius, `s part` the outline scaled by
+//! `s` about the centre of mass; the mean stays 1): `k_c > 0` concentrates the load on the
+//! middle of the face (less torsional friction: the part turns more easily), `k_r < 0`
+//! moves it to the rim (more torsional friction), and the gradient tilts it. Its limit
+//! surface is the weighted sum of the exact tables of the five basis fields (the friction
+//! integral is linear in the pressure). With the pusher friction μ_f that makes five
+//! parameters, fitted by Levenberg–Marquardt (forward differences, nalgebra's Cholesky for
+//! the normal equations) on the residuals `sqrt(0.05 + e)` of each push's position error
+//! `e` (mm) and orientation error (deg): their sum of squares is the sum of the errors,
+//! what the benchmark reports means of.
 
 use super::data::{start_gap, Push, Shape, GLITCH_GAP, PUSHER_FRICTION};
 use super::predict::Predictor;
@@ -32,11 +35,16 @@ use std::collections::BTreeMap;
 /// Levenberg–Marquardt iterations per part and surface.
 const ITERATIONS: usize = 8;
 
+/// Number of fitted parameters.
+const N: usize = 5;
+
 /// The fitted parameters of one part on one surface.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Params {
-    /// Centre concentration k (0: uniform).
+    /// Centre concentration k_c (0: uniform).
     pub k: f64,
+    /// Rim concentration k_r (negative: toward the rim).
+    pub kr: f64,
     /// Pressure gradient along the body x axis (per part radius, relative to the mean).
     pub gx: f64,
     /// Pressure gradient along the body y axis.
@@ -48,19 +56,21 @@ pub struct Params {
 impl Params {
     const START: Params = Params {
         k: 0.0,
+        kr: 0.0,
         gx: 0.0,
         gy: 0.0,
         mu_f: PUSHER_FRICTION,
     };
-    fn to_vec(self) -> [f64; 4] {
-        [self.k, self.gx, self.gy, self.mu_f]
+    fn to_vec(self) -> [f64; N] {
+        [self.k, self.kr, self.gx, self.gy, self.mu_f]
     }
     fn from_vec(v: &[f64]) -> Self {
         Params {
             k: v[0],
-            gx: v[1],
-            gy: v[2],
-            mu_f: v[3],
+            kr: v[1],
+            gx: v[2],
+            gy: v[3],
+            mu_f: v[4],
         }
     }
 }
@@ -73,7 +83,8 @@ pub struct Identified {
     pub surface: TabulatedLimitSurface,
     /// Calibration pushes used.
     pub calibration_pushes: usize,
-    /// RMS residual before and after the fit (mm / deg mixed).
+    /// Mean position + orientation error (mm + deg) on the calibration pushes before and
+    /// after the fit.
     pub rms: (f64, f64),
 }
 
@@ -81,11 +92,13 @@ pub struct Identified {
 struct Basis {
     one: TabulatedLimitSurface,
     inner: TabulatedLimitSurface,
+    rim: TabulatedLimitSurface,
     gx: TabulatedLimitSurface,
     gy: TabulatedLimitSurface,
     /// Outline points of the part and of its inner half (body frame, / R).
     outline: Vec<Vector2<f64>>,
     inner_outline: Vec<Vector2<f64>>,
+    rim_outline: Vec<Vector2<f64>>,
 }
 
 impl Basis {
@@ -93,6 +106,7 @@ impl Basis {
         let part = &shape.part;
         let r = part.radius();
         let inner_part = shape.scaled(0.5)?;
+        let rim_part = shape.scaled(0.8)?;
         let table = |regions: Vec<Region>| -> DynResult<TabulatedLimitSurface> {
             let exact = ExactLimitSurface::from_regions(part, regions, 1.0)?;
             Ok(TabulatedLimitSurface::new(&exact, TABLE_RESOLUTION)?)
@@ -106,27 +120,32 @@ impl Basis {
                 1.0,
                 Vector2::zeros(),
             )])?,
+            rim: table(vec![Region::new(
+                rim_part.boundary().clone(),
+                1.0,
+                Vector2::zeros(),
+            )])?,
             gx: table(vec![unit(Vector2::x())])?,
             gy: table(vec![unit(Vector2::y())])?,
             outline: part.outline(128).iter().map(|p| p / r).collect(),
             inner_outline: inner_part.outline(128).iter().map(|p| p / r).collect(),
+            rim_outline: rim_part.outline(128).iter().map(|p| p / r).collect(),
         })
     }
 
     /// The smallest pressure of `p` over the part (relative to the mean of a uniform one).
     fn min_pressure(&self, p: &Params) -> f64 {
         let lin = |q: &Vector2<f64>| p.gx * q.x + p.gy * q.y;
-        let outer = self
-            .outline
-            .iter()
-            .map(|q| 1.0 - p.k + lin(q))
-            .fold(f64::INFINITY, f64::min);
-        let inner = self
-            .inner_outline
-            .iter()
-            .map(|q| 1.0 + 3.0 * p.k + lin(q))
-            .fold(f64::INFINITY, f64::min);
-        outer.min(inner)
+        let base = 1.0 - p.k - p.kr;
+        let min_over = |pts: &[Vector2<f64>], v: f64| {
+            pts.iter().map(|q| v + lin(q)).fold(f64::INFINITY, f64::min)
+        };
+        // The field is linear on each ring: its minimum is on a ring's outline.
+        let rim = p.kr / 0.64;
+        min_over(&self.outline, base)
+            .min(min_over(&self.rim_outline, base + rim))
+            .min(min_over(&self.inner_outline, base + rim))
+            .min(min_over(&self.inner_outline, base + rim + 4.0 * p.k))
     }
 
     /// The limit surface of the pressure `p` (`None` when it is not positive).
@@ -135,8 +154,9 @@ impl Basis {
             return None;
         }
         TabulatedLimitSurface::combine(&[
-            (1.0 - p.k - 2.0 * p.gx - 2.0 * p.gy, &self.one),
+            (1.0 - p.k - p.kr - 2.0 * p.gx - 2.0 * p.gy, &self.one),
             (4.0 * p.k, &self.inner),
+            (p.kr / 0.64, &self.rim),
             (2.0 * p.gx, &self.gx),
             (2.0 * p.gy, &self.gy),
         ])
@@ -155,22 +175,21 @@ fn residuals(
 ) -> Option<Vec<f64>> {
     let surface = basis.surface(p)?;
     let pred = Predictor::new(shape, &surface, p.mu_f, settings(step)).ok()?;
-    let r: Option<Vec<[f64; 3]>> = pushes
+    let r: Option<Vec<[f64; 2]>> = pushes
         .par_iter()
         .map(|push| {
             let q = pred.predict(shape, push).ok()?;
-            Some([
-                (q.x - push.end.x) * 1e3,
-                (q.y - push.end.y) * 1e3,
-                wrap_pi(q.theta - push.end.theta).to_degrees(),
-            ])
+            let e_pos = (q.position() - push.end.position()).norm() * 1e3;
+            let e_rot = wrap_pi(q.theta - push.end.theta).abs().to_degrees();
+            Some([(0.05 + e_pos).sqrt(), (0.05 + e_rot).sqrt()])
         })
         .collect();
     Some(r?.into_iter().flatten().collect())
 }
 
+/// Mean position + orientation error (mm + deg) from the residuals.
 fn rms(r: &[f64]) -> f64 {
-    (r.iter().map(|v| v * v).sum::<f64>() / r.len().max(1) as f64).sqrt()
+    r.iter().map(|v| v * v - 0.05).sum::<f64>() / (r.len() / 2).max(1) as f64
 }
 
 /// Fits one part on one surface.
@@ -181,11 +200,11 @@ fn identify(shape: &Shape, pushes: &[&Push], step: f64) -> DynResult<Identified>
     let mut r = residuals(&basis, shape, pushes, &start, step).ok_or("the uniform model failed")?;
     let rms0 = rms(&r);
     let mut lambda = 1e-2;
-    let steps = [0.02, 0.02, 0.02, 0.02];
+    let steps = [0.02; N];
     for _ in 0..ITERATIONS {
         // Forward-difference Jacobian.
-        let mut jac = DMatrix::zeros(r.len(), 4);
-        for c in 0..4 {
+        let mut jac = DMatrix::zeros(r.len(), N);
+        for c in 0..N {
             let mut xp = x;
             xp[c] += steps[c];
             let rp = residuals(&basis, shape, pushes, &Params::from_vec(&xp), step).or_else(|| {
@@ -207,7 +226,7 @@ fn identify(shape: &Shape, pushes: &[&Push], step: f64) -> DynResult<Identified>
         let mut improved = false;
         for _ in 0..6 {
             let mut a = jtj.clone();
-            for d in 0..4 {
+            for d in 0..N {
                 a[(d, d)] += lambda * jtj[(d, d)].max(1e-9);
             }
             let Some(ch) = a.cholesky() else {
@@ -216,7 +235,7 @@ fn identify(shape: &Shape, pushes: &[&Push], step: f64) -> DynResult<Identified>
             };
             let dx = ch.solve(&(-&jtr));
             let mut xn = x;
-            for d in 0..4 {
+            for d in 0..N {
                 xn[d] += dx[d];
             }
             if let Some(rn) = residuals(&basis, shape, pushes, &Params::from_vec(&xn), step) {
@@ -246,23 +265,25 @@ fn identify(shape: &Shape, pushes: &[&Push], step: f64) -> DynResult<Identified>
     })
 }
 
-/// Fits every (shape, surface) on its clean calibration pushes.
+/// Fits every (shape, surface) on its clean calibration pushes (the first `cap` of them,
+/// if given).
 pub fn identify_all(
     shapes: &BTreeMap<String, Shape>,
     pushes: &[Push],
+    cap: Option<usize>,
     step: f64,
 ) -> DynResult<BTreeMap<(String, String), Identified>> {
     let mut groups: BTreeMap<(String, String), Vec<&Push>> = BTreeMap::new();
     for p in pushes {
-        groups
+        let shape = &shapes[&p.shape];
+        let group = groups
             .entry((p.shape.clone(), p.surface.clone()))
             .or_default();
-        let shape = &shapes[&p.shape];
-        if p.calibration() && start_gap(shape, p).abs() <= GLITCH_GAP {
-            groups
-                .get_mut(&(p.shape.clone(), p.surface.clone()))
-                .unwrap()
-                .push(p);
+        if p.calibration()
+            && start_gap(shape, p).abs() <= GLITCH_GAP
+            && cap.is_none_or(|c| group.len() < c)
+        {
+            group.push(p);
         }
     }
     let fitted: Vec<_> = groups

@@ -37,6 +37,8 @@ use std::time::Instant;
 pub const TABLE_RESOLUTION: usize = 96;
 /// Largest finger travel per integration step (m).
 pub const MAX_STEP: f64 = 1e-3;
+/// Calibration pushes per part and surface in a `--subset` run.
+pub const SUBSET_CALIBRATION: usize = 16;
 
 /// The options of a run.
 pub struct Options {
@@ -106,18 +108,19 @@ pub fn run(opts: &Options) -> DynResult<()> {
     }
     std::fs::create_dir_all(&opts.out)?;
     let shapes = read_shapes(dir)?;
-    let mut pushes = read_pushes(dir)?;
-    if let Some(n) = opts.subset {
-        let k = (pushes.len() / n.max(1)).max(1);
-        pushes = pushes
-            .into_iter()
-            .enumerate()
-            .filter(|(i, _)| i % k == 0)
-            .map(|(_, p)| p)
-            .collect();
-    }
+    let all = read_pushes(dir)?;
+    // A subset predicts every k-th push; its identification still uses the calibration
+    // split of the whole data, at most `SUBSET_CALIBRATION` pushes per part and surface.
+    let (pushes, cap) = match opts.subset {
+        Some(n) => {
+            let k = (all.len() / n.max(1)).max(1);
+            let sub: Vec<Push> = all.iter().step_by(k).cloned().collect();
+            (sub, Some(SUBSET_CALIBRATION))
+        }
+        None => (all.clone(), None),
+    };
     let t0 = Instant::now();
-    let support = SupportModel::new(1.0, 9.8)?;
+    let support = SupportModel::with_friction(1.0)?;
     let models: BTreeMap<String, ShapeModels> = shapes
         .par_iter()
         .map(|(name, s)| -> Result<_, String> {
@@ -143,7 +146,7 @@ pub fn run(opts: &Options) -> DynResult<()> {
     };
     // Identification on the calibration split.
     let t1 = Instant::now();
-    let identified = identify::identify_all(&shapes, &pushes, opts.step)?;
+    let identified = identify::identify_all(&shapes, &all, cap, opts.step)?;
     let t_identify = t1.elapsed().as_secs_f64();
     // Predict every push with every model; `ours` alone first, timed.
     let run_one = |p: &Push, surface: &dyn LimitSurface, mu: f64| -> Result<Pose2, String> {

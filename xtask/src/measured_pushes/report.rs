@@ -133,15 +133,15 @@ pub fn write(
     line(&mut text, "overall", &all_clean);
     let _ = writeln!(
         text,
-        "\nidentified (calibration: every fourth push of each log, clean only):\n| group | pushes | k | g_x | g_y | μ_f | rms before → after |\n|---|---|---|---|---|---|---|"
+        "\nidentified (calibration: every fourth push of each log, clean only):\n| group | pushes | k_c | k_r | g_x | g_y | μ_f | mean error mm + deg, before → after |\n|---|---|---|---|---|---|---|---|"
     );
     for g in &groups {
         let id = &identified[g];
         let p = id.params;
         let _ = writeln!(
             text,
-            "| {} {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} → {:.2} |",
-            g.1, g.0, id.calibration_pushes, p.k, p.gx, p.gy, p.mu_f, id.rms.0, id.rms.1
+            "| {} {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} → {:.2} |",
+            g.1, g.0, id.calibration_pushes, p.k, p.kr, p.gx, p.gy, p.mu_f, id.rms.0, id.rms.1
         );
     }
     let table_err = models
@@ -254,9 +254,12 @@ pub fn write(
         report.row(
             Verdict::Fitted,
             item,
-            &format!("identified {} {}: k, g_x, g_y, μ_f", key.1, key.0),
+            &format!("identified {} {}: k_c, k_r, g_x, g_y, μ_f", key.1, key.0),
             "",
-            format!("{:.3}, {:.3}, {:.3}, {:.3}", p.k, p.gx, p.gy, p.mu_f),
+            format!(
+                "{:.3}, {:.3}, {:.3}, {:.3}, {:.3}",
+                p.k, p.kr, p.gx, p.gy, p.mu_f
+            ),
             "",
             &format!(
                 "Levenberg–Marquardt on {} clean calibration pushes",
