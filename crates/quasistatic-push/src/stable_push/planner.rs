@@ -450,6 +450,8 @@ pub fn plan(
     goal: &Pose2,
     primitives: &PushPrimitives,
 ) -> Result<StablePushPlan, StablePushError> {
+    // The poses are checked first, as before the planner had settings.
+    validate(start, goal)?;
     StablePushPlanner::new(StablePushSettings::new(*primitives))?
         .plan(&StablePushRequest::new(*start, *goal))
 }
@@ -461,6 +463,7 @@ pub fn plan_family(
     primitives: &PushPrimitives,
     family: Family,
 ) -> Result<Option<StablePushPlan>, StablePushError> {
+    validate(start, goal)?;
     StablePushPlanner::new(StablePushSettings::new(*primitives))?
         .plan_family(&StablePushRequest::new(*start, *goal), family)
 }
