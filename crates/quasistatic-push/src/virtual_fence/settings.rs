@@ -16,24 +16,11 @@ pub struct RefereeSettings {
     /// modelled as a disk of radius [`RefereeSettings::POINT_RADIUS`] so that its contact
     /// normal is defined at the part's corners.
     pub finger_radius: f64,
-    /// Largest finger travel per integration step (m, > 0; default 2.5e-3).
-    pub max_step: f64,
-    /// Largest part turn per integration step (rad, > 0; default 5e-3).
-    pub max_turn_step: f64,
-    /// A finger touches the part when its gap is below this (m, > 0; default 1e-9).
-    pub contact_tolerance: f64,
-    /// Newton stops when the quasi-static residual (force balance relative to the support's
-    /// friction limit μ N, velocity constraints relative to the finger speed) is below this
-    /// (> 0; default 1e-10).
-    pub newton_tolerance: f64,
-    /// Newton iteration budget per solve (default 40).
-    pub max_newton_iterations: usize,
-    /// Integration step budget per push (default 200 000).
-    pub max_steps: usize,
-    /// Spin below which a part touched by both fingers counts as translating with them
-    /// (rad per metre of finger travel, > 0; default 1e-5); the rest of the push is then
-    /// one rigid translation.
-    pub settled_spin: f64,
+    /// The pusher simulator's steps, tolerances and budgets
+    /// ([`crate::pusher::PushSettings`], its defaults; serialised flat beside the fields
+    /// above).
+    #[serde(flatten)]
+    pub simulation: crate::pusher::PushSettings,
 }
 
 impl RefereeSettings {
@@ -42,39 +29,8 @@ impl RefereeSettings {
 
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<Self, FenceError> {
-        let nonneg = |name, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(FenceError::setting(
-                    name,
-                    format!("must be finite and ≥ 0, got {v}"),
-                ))
-            }
-        };
-        let pos = |name, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(FenceError::setting(
-                    name,
-                    format!("must be finite and > 0, got {v}"),
-                ))
-            }
-        };
-        nonneg("finger_friction", self.finger_friction)?;
-        nonneg("finger_radius", self.finger_radius)?;
-        pos("max_step", self.max_step)?;
-        pos("max_turn_step", self.max_turn_step)?;
-        pos("contact_tolerance", self.contact_tolerance)?;
-        pos("newton_tolerance", self.newton_tolerance)?;
-        pos("settled_spin", self.settled_spin)?;
-        if self.max_newton_iterations == 0 || self.max_steps == 0 {
-            return Err(FenceError::setting(
-                "max_newton_iterations / max_steps",
-                "must be at least 1",
-            ));
-        }
+        self.finger().validate()?;
+        self.simulation.validate()?;
         Ok(*self)
     }
 
@@ -93,16 +49,7 @@ impl RefereeSettings {
 
     /// The pusher simulator's settings.
     pub fn push_settings(&self) -> crate::pusher::PushSettings {
-        crate::pusher::PushSettings {
-            max_step: self.max_step,
-            max_turn_step: self.max_turn_step,
-            contact_tolerance: self.contact_tolerance,
-            newton_tolerance: self.newton_tolerance,
-            max_newton_iterations: self.max_newton_iterations,
-            max_steps: self.max_steps,
-            settled_spin: self.settled_spin,
-            record_samples: true,
-        }
+        self.simulation
     }
 }
 
@@ -111,13 +58,7 @@ impl Default for RefereeSettings {
         Self {
             finger_friction: 0.0,
             finger_radius: 0.0,
-            max_step: 2.5e-3,
-            max_turn_step: 5e-3,
-            contact_tolerance: 1e-9,
-            newton_tolerance: 1e-10,
-            max_newton_iterations: 40,
-            max_steps: 200_000,
-            settled_spin: 1e-5,
+            simulation: crate::pusher::PushSettings::default(),
         }
     }
 }
