@@ -288,3 +288,52 @@ fn a_closed_stdout_pipe_is_not_a_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(out.status.success(), "{err}");
 }
+
+/// `push`: a rectangle pushed at the middle of a side translates with the finger; the
+/// answer has the final pose, the trajectory with modes and the events; a part file
+/// without friction is fine; bad paths exit 2 with one line.
+#[test]
+fn push_translates_a_rectangle_pushed_at_the_middle_of_a_side() {
+    let part = temp_file(
+        "push_rect.json",
+        r#"{"polygon": [[-0.04, -0.025], [0.04, -0.025], [0.04, 0.025], [-0.04, 0.025]], "areal_density": 27}"#,
+    );
+    let (code, out, err) = graspless(&[
+        "push",
+        "--part",
+        &part,
+        "--pusher",
+        "0,-0.06:0,0",
+        "--finger-radius",
+        "0.005",
+        "--finger-friction",
+        "0.25",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let f = &v["final_pose"];
+    // Contact after 6 − 2.5 − 0.5 = 3 cm; then 3 cm with the finger.
+    assert!(f["x"].as_f64().unwrap().abs() < 1e-9, "{f}");
+    assert!((f["y"].as_f64().unwrap() - 0.03).abs() < 1e-8, "{f}");
+    assert!(f["theta"].as_f64().unwrap().abs() < 1e-9, "{f}");
+    assert!((v["first_contact"].as_f64().unwrap() - 0.03).abs() < 1e-8);
+    let traj = v["trajectory"].as_array().unwrap();
+    assert!(traj.len() > 5);
+    assert_eq!(traj.last().unwrap()["modes"][0], "stick");
+    assert_eq!(v["events"][0]["made"], true);
+    for bad in ["0,0", "0,0:1", "0,0:nan,1", "0,0:1,1:x"] {
+        let (code, out, err) = graspless(&["push", "--part", &part, "--pusher", bad]);
+        assert_eq!(code, 2, "{bad}: {out}");
+        assert_eq!(err.lines().count(), 1, "{bad}: {err}");
+    }
+    let (code, _, err) = graspless(&[
+        "push",
+        "--part",
+        &part,
+        "--pusher",
+        "0,-0.06:0,0",
+        "--finger-radius",
+        "-1",
+    ]);
+    assert_eq!((code, err.lines().count()), (2, 1), "{err}");
+}
