@@ -209,3 +209,66 @@ pub fn default_data_dir() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     root.join("../shared/data/mit-push")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Without the data the command says where it looked (a fresh clone has no `../shared`).
+    #[test]
+    fn absent_data_is_a_clear_error() {
+        let opts = Options {
+            data: PathBuf::from("/nonexistent/mit-push"),
+            out: std::env::temp_dir().join("graspless-measured-pushes-none"),
+            subset: None,
+            check: None,
+            step: MAX_STEP,
+            exact: false,
+        };
+        let e = run(&opts).unwrap_err().to_string();
+        assert!(
+            e.contains("no measured-push data at /nonexistent/mit-push"),
+            "{e}"
+        );
+    }
+
+    /// The data's pose (shape origin) and ours (centre of mass) convert both ways; for a
+    /// triangle they differ by the centroid's offset.
+    #[test]
+    fn pose_conventions_round_trip() {
+        let v = vec![[0.045, 0.045], [-0.1315, 0.045], [0.045, -0.08061]];
+        let part = graspless_geometry::Part::polygon(&v, 1.0).unwrap();
+        let shape = Shape {
+            com: part.com(),
+            part,
+            ellipse: None,
+            polygon: Some(v),
+        };
+        let p = Pose2::new(0.3, -0.02, 1.1);
+        let com = shape.to_com(&p);
+        assert!(((com.position() - p.position()).norm() - shape.com.norm()).abs() < 1e-15);
+        assert!(shape.to_data(&com).distance(&p) < 1e-15);
+        let centroid = [
+            (0.045 - 0.1315 + 0.045) / 3.0,
+            (0.045 + 0.045 - 0.08061) / 3.0,
+        ];
+        assert!((shape.com.x - centroid[0]).abs() < 1e-12);
+        assert!((shape.com.y - centroid[1]).abs() < 1e-12);
+    }
+
+    #[test]
+    fn summaries() {
+        let s = stats::Summary::of(&[(1.0, 4.0), (3.0, 1.0), (2.0, 2.0), (10.0, 3.0)]);
+        assert_eq!(s.pushes, 4);
+        assert_eq!((s.position_mean_mm, s.position_median_mm), (4.0, 2.5));
+        assert_eq!(
+            (s.orientation_mean_deg, s.orientation_median_deg),
+            (2.5, 2.5)
+        );
+        let (p, o) = stats::error(&Pose2::new(0.001, 0.0, 3.1), &Pose2::new(0.0, 0.0, -3.1));
+        assert!(
+            (p - 1.0).abs() < 1e-12
+                && (o - (std::f64::consts::TAU - 6.2).to_degrees()).abs() < 1e-9
+        );
+    }
+}
