@@ -1,6 +1,6 @@
 //! Quasi-static pusher speed: one single-finger push of 50 mm (the measured-push benchmark's
 //! kind: a 90 × 112 mm rectangle, a 4.75 mm finger with μ_f = 0.25 hitting it off-centre,
-//! 1 mm steps) with the exact limit surface, its table (96 cells per cube face) and the
+//! 2 mm / 20 mrad steps, as the benchmark) with the exact limit surface, its table (96 cells per cube face) and the
 //! ellipsoid, and the table's construction. The measured-push benchmark predicts 10 665 such
 //! pushes; its target is < 10 s on 2 cores, i.e. < ~1.9 ms per push.
 
@@ -27,7 +27,8 @@ fn bench(c: &mut Criterion) {
     .unwrap();
     let exact = ExactLimitSurface::new(&part, &SupportModel::new(0.3, 9.8).unwrap()).unwrap();
     let settings = PushSettings {
-        max_step: 1e-3,
+        max_step: 2e-3,
+        max_turn_step: 2e-2,
         record_samples: false,
         ..PushSettings::default()
     };

@@ -36,7 +36,10 @@ use std::time::Instant;
 /// Cells per cube face of the limit-surface tables.
 pub const TABLE_RESOLUTION: usize = 96;
 /// Largest finger travel per integration step (m).
-pub const MAX_STEP: f64 = 1e-3;
+pub const MAX_STEP: f64 = 2e-3;
+/// Largest part turn per integration step, per metre of the step's travel bound (rad/m):
+/// 20 mrad at 2 mm steps.
+pub const TURN_PER_STEP: f64 = 10.0;
 /// Calibration pushes per part and surface in a `--subset` run.
 pub const SUBSET_CALIBRATION: usize = 16;
 
@@ -57,10 +60,12 @@ pub struct Options {
     pub exact: bool,
 }
 
-/// The simulator settings of the benchmark with steps of at most `step` (m).
+/// The simulator settings of the benchmark with steps of at most `step` (m) of travel and
+/// `TURN_PER_STEP · step` of turn.
 pub fn settings(step: f64) -> PushSettings {
     PushSettings {
         max_step: step,
+        max_turn_step: TURN_PER_STEP * step,
         record_samples: false,
         ..PushSettings::default()
     }

@@ -424,9 +424,12 @@ fn figure(
                 .collect();
             e.sort_by(f64::total_cmp);
             let n = e.len().max(1) as f64;
+            // The empirical distribution, at most ~400 points drawn.
+            let stride = (e.len() / 400).max(1);
             let pts: Vec<(f64, f64)> = e
                 .iter()
                 .enumerate()
+                .filter(|(i, _)| i % stride == 0 || i + 1 == e.len())
                 .map(|(i, v)| (v.min(xmax), (i + 1) as f64 / n))
                 .collect();
             let colour = colours[c];
