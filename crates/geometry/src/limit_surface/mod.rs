@@ -139,3 +139,6 @@ pub(crate) fn half_sphere_directions(n: usize) -> Vec<Vector3<f64>> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests;
