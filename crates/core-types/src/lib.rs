@@ -13,6 +13,9 @@
 //! - A [`Twist2`] `(vx, vy, ω)` is the velocity of a body's origin and its spin; whether it is
 //!   expressed in the body or the world frame is stated by each API that takes one.
 //! - A [`Wrench2`] `(fx, fy, τ)` is a force and a torque about the body origin.
+//! - In JSON the three are objects with named fields (`{"x", "y", "theta"}`, `{"vx", "vy",
+//!   "omega"}`, `{"fx", "fy", "torque"}`); a data file may also write them as arrays
+//!   `[x, y, θ]` in that order.
 //!
 //! ```
 //! use graspless_core_types::{Pose2, angle};
@@ -40,6 +43,7 @@ mod error;
 mod goal;
 mod pose;
 mod quantity;
+mod triple;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
 mod twist;

@@ -2,14 +2,13 @@
 
 use crate::{angle::wrap_pi, ensure_finite, QuantityError};
 use nalgebra::{Isometry2, Point2, Vector2, Vector3};
-use serde::{Deserialize, Serialize};
 
 /// A planar pose `(x, y, θ)`: a body frame placed in a parent frame.
 ///
 /// `(x, y)` is the body origin in the parent frame and `θ` the CCW turn of the body's axes
 /// from the parent's. `θ` is kept as given (not wrapped) so that plans can express multi-turn
 /// motions; use [`Pose2::wrapped`] to normalise.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Pose2 {
     /// Origin x (m).
     pub x: f64,
@@ -18,6 +17,8 @@ pub struct Pose2 {
     /// Orientation (rad, CCW).
     pub theta: f64,
 }
+
+crate::triple::triple_serde!(Pose2, "Pose2", x, y, theta);
 
 impl Pose2 {
     /// The identity pose (0, 0, 0).

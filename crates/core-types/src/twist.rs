@@ -2,12 +2,11 @@
 
 use crate::{ensure_finite, Pose2, QuantityError};
 use nalgebra::{Vector2, Vector3};
-use serde::{Deserialize, Serialize};
 
 /// A planar twist `(vx, vy, ω)`: the velocity of a body's origin and its spin (rad/s, CCW).
 ///
 /// The frame in which `(vx, vy)` is expressed is given by the API that uses it.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Twist2 {
     /// Velocity x (m/s).
     pub vx: f64,
@@ -16,6 +15,8 @@ pub struct Twist2 {
     /// Spin (rad/s, CCW).
     pub omega: f64,
 }
+
+crate::triple::triple_serde!(Twist2, "Twist2", vx, vy, omega);
 
 impl Twist2 {
     /// The zero twist.

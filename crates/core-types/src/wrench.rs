@@ -2,11 +2,10 @@
 
 use crate::Pose2;
 use nalgebra::{Vector2, Vector3};
-use serde::{Deserialize, Serialize};
 use std::ops::{Add, AddAssign, Mul, Neg, Sub};
 
 /// A planar wrench `(fx, fy, τ)`: a force and a torque about the body origin.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Wrench2 {
     /// Force x (N).
     pub fx: f64,
@@ -15,6 +14,8 @@ pub struct Wrench2 {
     /// Torque about the origin (N·m, CCW).
     pub torque: f64,
 }
+
+crate::triple::triple_serde!(Wrench2, "Wrench2", fx, fy, torque);
 
 impl Wrench2 {
     /// The zero wrench.

@@ -3,7 +3,7 @@
 
 use crate::SlidingError;
 use graspless_core_types::{ensure_finite, Twist2, Wrench2};
-use graspless_geometry::{Part, SupportModel};
+use graspless_geometry::{MassProperties, Part, SupportModel};
 use serde::{Deserialize, Serialize};
 
 /// A rigid part sliding flat on a horizontal support: its mass properties and the Coulomb
@@ -12,10 +12,9 @@ use serde::{Deserialize, Serialize};
 /// Implemented for [`graspless_geometry::Part`], which computes the load once for the whole
 /// workspace; the simulator only calls these methods.
 pub trait SlidingBody {
-    /// Mass m (kg), eq. (A.1).
-    fn mass(&self) -> f64;
-    /// Moment of inertia I₀ about the centre of mass (kg·m²), eq. (A.6).
-    fn inertia(&self) -> f64;
+    /// Mass m (kg, eq. (A.1)), centre of mass and moment of inertia I₀ about it (kg·m²,
+    /// eq. (A.6)): geometry's one mass-properties type.
+    fn mass_properties(&self) -> MassProperties;
     /// The support friction force (body axes) and torque about the centre of mass for the
     /// part moving with `body_twist` (velocity of the COM in body axes, spin) on `support`,
     /// eqs. (4.13)–(4.17).
@@ -30,11 +29,8 @@ pub trait SlidingBody {
 }
 
 impl SlidingBody for Part {
-    fn mass(&self) -> f64 {
-        Part::mass(self)
-    }
-    fn inertia(&self) -> f64 {
-        Part::inertia(self)
+    fn mass_properties(&self) -> MassProperties {
+        Part::mass_properties(self)
     }
     fn support_load(&self, body_twist: &Twist2, support: &SupportModel) -> Wrench2 {
         support.load(self, body_twist)
@@ -51,14 +47,13 @@ impl SlidingBody for Part {
     }
 }
 
-/// The validated mass properties the dynamics (4.18) need, with the radius of gyration
-/// k = sqrt(I₀/m) that makes translation and spin commensurate.
+/// The validated mass properties the dynamics (4.18) need (geometry's [`MassProperties`]),
+/// with the scales derived from them: the radius of gyration k = sqrt(I₀/m) that makes
+/// translation and spin commensurate, the mean contact radius and the second moments.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct MassProperties {
-    /// Mass m (kg).
-    pub mass: f64,
-    /// Inertia I₀ about the COM (kg·m²).
-    pub inertia: f64,
+pub struct BodyScales {
+    /// Mass, centre of mass and inertia I₀ about it.
+    pub mass_properties: MassProperties,
     /// Radius of gyration k = sqrt(I₀/m) (m).
     pub gyration_radius: f64,
     /// Mean contact radius r̄ = ∫∫ r ρ dA / m (m).
@@ -67,11 +62,12 @@ pub struct MassProperties {
     pub second_moments: [f64; 3],
 }
 
-impl MassProperties {
+impl BodyScales {
     /// Reads and checks the body's mass properties.
     pub fn of<B: SlidingBody + ?Sized>(body: &B) -> Result<Self, SlidingError> {
-        let m = body.mass();
-        let i = body.inertia();
+        let mass_properties = body.mass_properties();
+        let m = mass_properties.mass;
+        let i = mass_properties.inertia;
         let r = body.radial_moment();
         let bad = |what: &'static str, value: f64| SlidingError::InvalidBody { what, value };
         if !(m.is_finite() && m > 0.0) {
@@ -89,12 +85,21 @@ impl MassProperties {
             return Err(SlidingError::SecondMoments(j));
         }
         Ok(Self {
-            mass: m,
-            inertia: i,
+            mass_properties,
             gyration_radius: (i / m).sqrt(),
             mean_radius: r / m,
             second_moments: j,
         })
+    }
+
+    /// Mass m (kg).
+    pub fn mass(&self) -> f64 {
+        self.mass_properties.mass
+    }
+
+    /// Inertia I₀ about the centre of mass (kg·m²).
+    pub fn inertia(&self) -> f64 {
+        self.mass_properties.inertia
     }
 }
 

@@ -69,7 +69,7 @@ pub mod planner;
 pub mod plant;
 pub mod simulator;
 
-pub use body::{MassProperties, SlidingBody};
+pub use body::{BodyScales, SlidingBody};
 pub use error::SlidingError;
 pub use graspless_geometry::support::{SupportModel, DEFAULT_GRAVITY};
 pub use planner::{

@@ -2,7 +2,8 @@
 //! energy, symmetry, event-based stopping, convergence in step size, and bad input.
 
 use graspless_core_types::{GoalError, Pose2, Twist2, Wrench2};
-use graspless_geometry::Part;
+use graspless_geometry::{MassProperties, Part};
+use nalgebra::Vector2;
 use graspless_sliding_dynamics::{
     FinalMotionKind, SimulationSettings, SlideSimulator, SlidingBody, SlidingError, SupportModel,
 };
@@ -373,12 +374,18 @@ fn sensitivity_matches_central_differences() {
 
 /// A body with no friction at all never stops: a typed error, not a hang or a panic.
 struct Frictionless;
-impl SlidingBody for Frictionless {
-    fn mass(&self) -> f64 {
-        1.0
+/// Unit mass and inertia, COM at the origin.
+fn unit_props(mass: f64) -> MassProperties {
+    MassProperties {
+        mass,
+        com: Vector2::zeros(),
+        inertia: 1.0,
     }
-    fn inertia(&self) -> f64 {
-        1.0
+}
+
+impl SlidingBody for Frictionless {
+    fn mass_properties(&self) -> MassProperties {
+        unit_props(1.0)
     }
     fn support_load(&self, _: &Twist2, _: &SupportModel) -> Wrench2 {
         Wrench2::ZERO
@@ -394,11 +401,8 @@ impl SlidingBody for Frictionless {
 /// A body whose load is NaN, and one with zero mass.
 struct Broken(f64);
 impl SlidingBody for Broken {
-    fn mass(&self) -> f64 {
-        self.0
-    }
-    fn inertia(&self) -> f64 {
-        1.0
+    fn mass_properties(&self) -> MassProperties {
+        unit_props(self.0)
     }
     fn support_load(&self, _: &Twist2, _: &SupportModel) -> Wrench2 {
         Wrench2::new(f64::NAN, 0.0, 0.0)

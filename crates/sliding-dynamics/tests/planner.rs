@@ -323,8 +323,8 @@ fn bounds_reproduce_the_thesis_curved_part_numbers() {
     // The printed (4.64), integral outside the root, is far off.
     let props = planner.simulator().mass_properties();
     let printed = (2.0 * thesis::MU * thesis::G * thesis::table_4_2_goal()[2]).sqrt()
-        * (props.mean_radius * props.mass)
-        / props.inertia;
+        * (props.mean_radius * props.mass())
+        / props.inertia();
     assert!(printed > 5.0 * w, "printed form gives {printed}");
     // The default guess lies inside the box (4.65).
     let g = planner.default_guess(&Pose2::IDENTITY, &Pose2::from(thesis::table_4_2_goal()));

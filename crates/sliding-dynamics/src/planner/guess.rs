@@ -1,6 +1,6 @@
 //! Initial guesses: the bounds (4.63)–(4.65) and the default energy-balance guess.
 
-use crate::body::MassProperties;
+use crate::body::BodyScales;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::SupportModel;
 use serde::{Deserialize, Serialize};
@@ -23,7 +23,7 @@ pub struct VelocityBounds {
 impl VelocityBounds {
     /// The bounds for the displacement from `start` to `goal` (world frame).
     pub fn new(
-        props: &MassProperties,
+        props: &BodyScales,
         support: &SupportModel,
         start: &Pose2,
         goal: &Pose2,
@@ -33,7 +33,7 @@ impl VelocityBounds {
         Self {
             vx: (two_mug * (goal.x - start.x).abs()).sqrt(),
             vy: (two_mug * (goal.y - start.y).abs()).sqrt(),
-            omega: (two_mug * dth.abs() * props.mean_radius * props.mass / props.inertia).sqrt(),
+            omega: (two_mug * dth.abs() * props.mean_radius * props.mass() / props.inertia()).sqrt(),
         }
     }
 
@@ -54,7 +54,7 @@ impl VelocityBounds {
 /// needs `k²θ̇² = 2μg r̄ Δθ`; the guess combines the two work budgets in quadrature, which lies
 /// between the largest one and their sum (the friction work of the composite motion).
 pub(crate) fn energy_guess(
-    props: &MassProperties,
+    props: &BodyScales,
     support: &SupportModel,
     start: &Pose2,
     goal: &Pose2,
@@ -80,7 +80,7 @@ pub(crate) fn energy_guess(
 /// The spin ω₀ that turns the part by Δθ is found by a secant search on this
 /// one-dimensional model (no support-load evaluations).
 pub(crate) fn default_guess(
-    props: &MassProperties,
+    props: &BodyScales,
     support: &SupportModel,
     start: &Pose2,
     goal: &Pose2,
@@ -108,7 +108,7 @@ pub(crate) fn default_guess(
 
 /// The turn of the fast-translation model (see [`default_guess`]) for a spin `omega0`.
 fn fast_translation_turn(
-    props: &MassProperties,
+    props: &BodyScales,
     psi: f64,
     theta0: f64,
     omega0: f64,
@@ -117,7 +117,7 @@ fn fast_translation_turn(
     let [jxx, jxy, jyy] = props.second_moments;
     let a = |theta: f64| {
         let (s, c) = (psi - theta).sin_cos();
-        (jxx * c * c + 2.0 * jxy * c * s + jyy * s * s) / props.inertia
+        (jxx * c * c + 2.0 * jxy * c * s + jyy * s * s) / props.inertia()
     };
     // y = (θ − θ₀, ln(ω/ω₀)); RK4 in s on [0, 12], then the tail at a frozen ratio.
     let f = |s: f64, y: [f64; 2]| [omega0 * y[1].exp() * t_f * (-s).exp(), -a(theta0 + y[0])];
@@ -145,7 +145,7 @@ fn fast_translation_turn(
 
 /// The spin that turns the part by `dth` in the fast-translation model (secant search).
 fn fast_translation_spin(
-    props: &MassProperties,
+    props: &BodyScales,
     psi: f64,
     theta0: f64,
     dth: f64,
@@ -194,11 +194,14 @@ pub(crate) fn to_w(q: &[f64; 3]) -> [f64; 3] {
 mod tests {
     use super::*;
 
-    fn disk_props(r: f64) -> MassProperties {
+    fn disk_props(r: f64) -> BodyScales {
         // Uniform disk of unit mass: I = r²/2, r̄ = 2r/3, J_xx = J_yy = r²/4.
-        MassProperties {
-            mass: 1.0,
-            inertia: 0.5 * r * r,
+        BodyScales {
+            mass_properties: graspless_geometry::MassProperties {
+                mass: 1.0,
+                com: nalgebra::Vector2::zeros(),
+                inertia: 0.5 * r * r,
+            },
             gyration_radius: r / 2f64.sqrt(),
             mean_radius: 2.0 * r / 3.0,
             second_moments: [0.25 * r * r, 0.0, 0.25 * r * r],

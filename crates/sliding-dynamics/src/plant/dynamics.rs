@@ -38,7 +38,7 @@ impl Scales {
     pub(super) fn new(
         part: &graspless_geometry::Part,
         support: &graspless_geometry::SupportModel,
-        props: &crate::MassProperties,
+        props: &crate::BodyScales,
     ) -> Self {
         let length = part.radius();
         let speed = (support.deceleration() * length).sqrt();
@@ -156,7 +156,7 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2> Integration<'a, W> {
     }
 
     fn scale_wrench(&self, w: &Wrench2) -> [f64; 3] {
-        let unit = self.plant.props.mass * self.sc.speed * self.sc.speed / self.sc.length;
+        let unit = self.plant.props.mass() * self.sc.speed * self.sc.speed / self.sc.length;
         [w.fx / unit, w.fy / unit, w.torque / (self.sc.k * unit)]
     }
 
@@ -389,7 +389,7 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2> Integration<'a, W> {
             return Err(e);
         }
         stats.load_evaluations = self.loads;
-        let energy = self.plant.props.mass * self.sc.speed * self.sc.speed;
+        let energy = self.plant.props.mass() * self.sc.speed * self.sc.speed;
         Ok(Run {
             state: self.state_of(&z),
             external_work: z[6] * energy,

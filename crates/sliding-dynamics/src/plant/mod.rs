@@ -52,7 +52,7 @@
 
 mod dynamics;
 
-use crate::body::{finite_twist, MassProperties};
+use crate::body::{finite_twist, BodyScales};
 use crate::{IntegrationStats, SimulationSettings, SlidingError};
 use graspless_core_types::{Pose2, Twist2, Wrench2};
 use graspless_geometry::{Part, SupportModel};
@@ -116,7 +116,7 @@ pub struct PushedPlant {
     part: Part,
     support: SupportModel,
     settings: SimulationSettings,
-    props: MassProperties,
+    props: BodyScales,
     scales: dynamics::Scales,
 }
 
@@ -129,7 +129,7 @@ impl PushedPlant {
     ) -> Result<Self, SlidingError> {
         let settings = settings.validate()?;
         let support = support.validate()?;
-        let props = MassProperties::of(&part)?;
+        let props = BodyScales::of(&part)?;
         let scales = dynamics::Scales::new(&part, &support, &props);
         Ok(Self {
             part,
@@ -156,15 +156,42 @@ impl PushedPlant {
     }
 
     /// The part's mass properties.
-    pub fn mass_properties(&self) -> &MassProperties {
+    pub fn mass_properties(&self) -> &BodyScales {
         &self.props
+    }
+
+    /// The support friction on the part in `state`: world-frame force and torque about the
+    /// centre of mass, eqs. (4.13)–(4.17) of the state's twist. Zero at rest (static friction
+    /// is not a function of the twist; see the stick rule in the module docs).
+    pub fn support_wrench(&self, state: &PlantState) -> Wrench2 {
+        let body = state.twist.world_to_body(&state.pose);
+        if body.vx == 0.0 && body.vy == 0.0 && body.omega == 0.0 {
+            return Wrench2::ZERO;
+        }
+        self.support.load(&self.part, &body).body_to_world(&state.pose)
+    }
+
+    /// Inverse dynamics, eq. (5.1) solved for the input: the external world-frame wrench
+    /// about the centre of mass that gives the part in `state` the world-frame
+    /// `acceleration` (COM acceleration, angular acceleration) on this support,
+    /// `(m a − F_s, I₀ α − T_s)` with `(F_s, T_s)` = [`PushedPlant::support_wrench`]. The one
+    /// inverse dynamics of the workspace: the feed-forward of the control laws, the contact
+    /// placement, the transfer's trajectory check and the fence thrower's push all call it.
+    pub fn required_wrench(&self, state: &PlantState, acceleration: &Twist2) -> Wrench2 {
+        let f = self.support_wrench(state);
+        let (m, i0) = (self.props.mass(), self.props.inertia());
+        Wrench2::new(
+            m * acceleration.vx - f.fx,
+            m * acceleration.vy - f.fy,
+            i0 * acceleration.omega - f.torque,
+        )
     }
 
     /// Kinetic energy ½ m v² + ½ I₀ ω² of a state (J).
     pub fn kinetic_energy(&self, state: &PlantState) -> f64 {
         let v = state.twist;
-        0.5 * self.props.mass * (v.vx * v.vx + v.vy * v.vy)
-            + 0.5 * self.props.inertia * v.omega * v.omega
+        0.5 * self.props.mass() * (v.vx * v.vx + v.vy * v.vy)
+            + 0.5 * self.props.inertia() * v.omega * v.omega
     }
 
     /// The state at `t0 + dt` from `state` at `t0`, under the external world-frame wrench

@@ -80,9 +80,9 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
             .body_to_world(&pose);
         let mug = self.support.deceleration();
         let a = [
-            w.fx / (self.props.mass * mug),
-            w.fy / (self.props.mass * mug),
-            k * w.torque / (self.props.inertia * mug),
+            w.fx / (self.props.mass() * mug),
+            w.fy / (self.props.mass() * mug),
+            k * w.torque / (self.props.inertia() * mug),
         ];
         if !(a[0].is_finite() && a[1].is_finite() && a[2].is_finite()) {
             bad.set(Some(body));
@@ -241,7 +241,7 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
             time: z[TIME] * sc.time,
             pose: self.pose_of(sc, z),
             velocity,
-            kinetic_energy: 0.5 * self.props.mass * s * s,
+            kinetic_energy: 0.5 * self.props.mass() * s * s,
         }
     }
 

@@ -52,7 +52,7 @@ pub use output::{
 };
 pub use settings::SimulationSettings;
 
-use crate::body::MassProperties;
+use crate::body::BodyScales;
 use crate::{SlidingBody, SlidingError};
 use events::solve_dense;
 use graspless_core_types::{Pose2, Twist2};
@@ -84,7 +84,7 @@ const MAX_SPEED: f64 = 1e6;
 pub struct SlideSimulator<'a, B: SlidingBody + ?Sized> {
     body: &'a B,
     support: SupportModel,
-    props: MassProperties,
+    props: BodyScales,
     settings: SimulationSettings,
 }
 
@@ -94,7 +94,7 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
         Ok(Self {
             body,
             support: support.validate()?,
-            props: MassProperties::of(body)?,
+            props: BodyScales::of(body)?,
             settings: SimulationSettings::default(),
         })
     }
@@ -106,7 +106,7 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
     }
 
     /// The body's mass properties.
-    pub fn mass_properties(&self) -> &MassProperties {
+    pub fn mass_properties(&self) -> &BodyScales {
         &self.props
     }
 
@@ -127,8 +127,8 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
 
     /// Kinetic energy ½ m v² + ½ I₀ ω² of a twist (J).
     pub fn kinetic_energy(&self, v: &Twist2) -> f64 {
-        0.5 * self.props.mass * (v.vx * v.vx + v.vy * v.vy)
-            + 0.5 * self.props.inertia * v.omega * v.omega
+        0.5 * self.props.mass() * (v.vx * v.vx + v.vy * v.vy)
+            + 0.5 * self.props.inertia() * v.omega * v.omega
     }
 
     /// Simulates the slide released at `start` with `velocity` until it stops, with a
