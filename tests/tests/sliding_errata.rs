@@ -34,7 +34,7 @@ fn erratum_12_curved_part_mass_properties() {
     assert!((part.inertia() - thesis::CURVED_INERTIA).abs() / thesis::CURVED_INERTIA < 0.01);
     for name in thesis::PART_NAMES {
         let p = thesis::part(name).unwrap().unwrap();
-        assert_eq!(p.friction(), Some(thesis::MU), "{name}");
+        assert_eq!(p.support().map(|s| s.mu()), Some(thesis::MU), "{name}");
         assert!(p.mass() > 0.09 && p.mass() < 0.13, "{name}: {}", p.mass());
     }
 }

@@ -5,12 +5,12 @@
 
 use graspless_core_types::Pose2;
 use graspless_geometry::SupportModel;
-use graspless_hw_agents::transfer::{
-    plan_transfer, IdealRelease, MonteCarloRequest, Pushers, ReleaseOrientation, TransferPlanner,
-    TransferSettings, TransferStatus,
-};
-use graspless_hw_agents::AgentError;
 use graspless_thesis_data::ch4 as thesis;
+use graspless_transfer::{
+    ControllerChoice, MonteCarloRequest, Pushers, Refusal, ReleaseOrientation, StageChoice,
+    TransferError, TransferPlanner, TransferRequest, TransferSettings, TransferStatus,
+    TransferTask,
+};
 
 fn pushers() -> Pushers {
     Pushers {
@@ -20,20 +20,34 @@ fn pushers() -> Pushers {
     }
 }
 
+/// The rectangle from rest at the origin to `goal`, slide stage alone (ideal release).
+fn request(goal: Pose2, pushers: Pushers, reach: f64) -> TransferRequest {
+    TransferRequest {
+        part: thesis::part("rectangle").unwrap().unwrap(),
+        support: SupportModel::new(thesis::MU, thesis::G).unwrap(),
+        start: Pose2::IDENTITY,
+        goal,
+        reach,
+        pushers,
+        controller: ControllerChoice::Backstepping,
+        stage: StageChoice::IdealRelease,
+        monte_carlo: None,
+    }
+}
+
+fn planner() -> TransferPlanner {
+    TransferPlanner::new(TransferSettings::default()).unwrap()
+}
+
 #[test]
 fn nominal_and_monte_carlo() {
-    let part = thesis::part("rectangle").unwrap().unwrap();
-    let support = SupportModel::new(thesis::MU, thesis::G).unwrap();
-    let planner =
-        TransferPlanner::new(&part, support, pushers(), 0.3, TransferSettings::default()).unwrap();
-    let start = Pose2::new(0.0, 0.0, 0.0);
-    let goal = Pose2::new(0.55, 0.12, 1.2);
-    let mc = MonteCarloRequest {
+    let mut req = request(Pose2::new(0.55, 0.12, 1.2), pushers(), 0.3);
+    req.monte_carlo = Some(MonteCarloRequest {
         friction_error: 0.1,
         runs: 100,
         seed: 7,
-    };
-    let out = plan_transfer(&planner, &start, &goal, &IdealRelease, Some(mc)).unwrap();
+    });
+    let out = planner().plan(&req).unwrap();
     assert_eq!(out.status, TransferStatus::Reached);
     assert!(out.nominal.position_error < 1e-3 && out.nominal.orientation_error < 1e-2);
     for c in &out.candidates {
@@ -60,80 +74,52 @@ fn nominal_and_monte_carlo() {
 
 #[test]
 fn refusals() {
-    let part = thesis::part("rectangle").unwrap().unwrap();
-    let support = SupportModel::new(thesis::MU, thesis::G).unwrap();
     let weak = Pushers {
         max_force: 0.01,
         ..pushers()
     };
-    let planner = TransferPlanner::new(
-        &part,
-        support.clone(),
-        weak,
-        0.3,
-        TransferSettings::default(),
-    )
-    .unwrap();
-    let r = plan_transfer(
-        &planner,
-        &Pose2::IDENTITY,
-        &Pose2::new(0.6, 0.0, 0.0),
-        &IdealRelease,
-        None,
-    );
-    assert!(
-        matches!(r, Err(AgentError::TransferInfeasible { .. })),
-        "{r:?}"
-    );
-    assert!(TransferPlanner::new(
-        &part,
-        support.clone(),
-        pushers(),
-        0.0,
-        TransferSettings::default()
-    )
-    .is_err());
-    assert!(TransferPlanner::new(
-        &part,
-        support,
-        Pushers {
-            count: 0,
-            ..pushers()
-        },
-        0.3,
-        TransferSettings::default()
-    )
-    .is_err());
+    let r = planner().plan(&request(Pose2::new(0.6, 0.0, 0.0), weak, 0.3));
+    match r {
+        Err(TransferError::NoFeasibleRelease { refusals }) => {
+            assert!(!refusals.is_empty());
+            assert!(refusals.iter().all(|r| matches!(
+                r,
+                Refusal::NetForce { .. } | Refusal::NoReleaseVelocity { .. }
+            )));
+        }
+        other => panic!("expected NoFeasibleRelease, got {other:?}"),
+    }
+    assert!(matches!(
+        planner().plan(&request(Pose2::new(0.6, 0.0, 0.0), pushers(), 0.0)),
+        Err(TransferError::Setting { name: "reach", .. })
+    ));
+    let none = Pushers {
+        count: 0,
+        ..pushers()
+    };
+    assert!(matches!(
+        planner().plan(&request(Pose2::new(0.6, 0.0, 0.0), none, 0.3)),
+        Err(TransferError::Setting {
+            name: "pushers.count",
+            ..
+        })
+    ));
 }
 
 /// The example task of `docs/data/tasks/` loads (part path relative to the task file) and
 /// transfers; bad task files are refused with a typed error.
 #[test]
 fn example_task_file() {
-    use graspless_hw_agents::transfer::{ControllerChoice, TransferTask};
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../docs/data/tasks/rectangle_transfer.json"
     );
-    let loaded = TransferTask::load(path).unwrap();
-    assert_eq!(loaded.task.controller, ControllerChoice::Backstepping);
-    assert_eq!(loaded.support.mu(), 0.11);
-    let planner = TransferPlanner::new(
-        &loaded.part,
-        loaded.support.clone(),
-        loaded.task.pushers,
-        loaded.task.reach,
-        TransferSettings::default(),
-    )
-    .unwrap();
-    let out = plan_transfer(
-        &planner,
-        &loaded.task.start_pose().unwrap(),
-        &loaded.task.goal_pose().unwrap(),
-        &IdealRelease,
-        None,
-    )
-    .unwrap();
+    let mut loaded = TransferTask::load(path).unwrap();
+    assert_eq!(loaded.request.controller, ControllerChoice::Backstepping);
+    assert_eq!(loaded.request.support.mu(), 0.11);
+    loaded.request.stage = StageChoice::IdealRelease;
+    loaded.request.monte_carlo = None;
+    let out = planner().plan(&loaded.request).unwrap();
     assert_eq!(out.status, TransferStatus::Reached);
     let dir = std::path::Path::new(path).parent().unwrap();
     let bad: TransferTask = serde_json::from_str(
@@ -142,11 +128,11 @@ fn example_task_file() {
             "pushers": {"count": 2, "friction": 0.3, "max_force": 2.0}, "controller": "h-infinity"}"#,
     )
     .unwrap();
-    // No friction in the task nor in the inline part.
+    // No support in the task nor in the inline part.
     assert!(matches!(
         bad.resolve(dir),
-        Err(AgentError::Setting {
-            name: "friction",
+        Err(TransferError::Setting {
+            name: "support",
             ..
         })
     ));

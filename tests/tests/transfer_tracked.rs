@@ -6,38 +6,33 @@
 //! stage.
 
 use graspless_core_types::Pose2;
-use graspless_hw_agents::transfer::{
-    execute, monte_carlo, plan_transfer, LoadedTask, MonteCarloRequest, ReleaseOrientation,
-    TrackedRelease, TransferPlanner, TransferStatus, TransferTask, ORIENTATION_TOLERANCE,
-    POSITION_TOLERANCE,
-};
-use graspless_hw_agents::AgentError;
 use graspless_tests::reference::ReferenceSlider;
+use graspless_transfer::{
+    execute, monte_carlo, CandidateStatus, ControllerChoice, LoadedTask, MonteCarloRequest,
+    Pushers, Refusal, ReleaseOrientation, TrackedRelease, TransferError, TransferPlanner,
+    TransferStatus, TransferTask, ORIENTATION_TOLERANCE, POSITION_TOLERANCE,
+};
 
+/// The example task, nominal (its Monte Carlo dropped; the tests that want one set it).
 fn example() -> LoadedTask {
-    TransferTask::load(concat!(
+    let mut l = TransferTask::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../docs/data/tasks/rectangle_transfer.json"
     ))
-    .unwrap()
+    .unwrap();
+    l.request.monte_carlo = None;
+    l
 }
 
-fn planner(l: &LoadedTask) -> TransferPlanner<'_> {
-    TransferPlanner::new(
-        &l.part,
-        l.support.clone(),
-        l.task.pushers,
-        l.task.reach,
-        l.task.settings.clone().unwrap_or_default(),
-    )
-    .unwrap()
+fn planner(l: &LoadedTask) -> TransferPlanner {
+    TransferPlanner::new(l.settings.clone()).unwrap()
 }
 
 fn stage(l: &LoadedTask) -> TrackedRelease {
     TrackedRelease::new(
-        l.task.controller,
-        l.task.pushers,
-        l.support.clone(),
+        l.request.controller,
+        l.request.pushers,
+        l.request.support.clone(),
         Default::default(),
     )
     .unwrap()
@@ -58,40 +53,49 @@ fn reference_tolerance(radius: f64, start: &Pose2, end: &Pose2) -> (f64, f64) {
 fn nominal_transfer_reaches_the_goal_checked_by_the_reference_slider() {
     let l = example();
     let p = planner(&l);
-    let st = stage(&l);
-    let (start, goal) = (l.task.start_pose().unwrap(), l.task.goal_pose().unwrap());
-    let out = plan_transfer(&p, &start, &goal, &st, None).unwrap();
+    let (start, goal) = (l.request.start, l.request.goal);
+    let out = p.plan(&l.request).unwrap();
     assert_eq!(out.status, TransferStatus::Reached, "{:?}", out.nominal);
     // Without Monte Carlo: the shortest slide no option before it refused, every option
-    // listed once, the thesis's choice (earliest release, start orientation) named.
-    let options = p.release_options(&start, &goal);
-    assert_eq!(out.candidates.len(), options.len());
-    let farthest = options.iter().map(|o| o.0).fold(0.0, f64::max);
+    // (four fractions of the reach, two orientations) listed once, the thesis's choice
+    // (earliest release, start orientation) named.
+    assert_eq!(out.candidates.len(), 2 * l.settings.release_fractions.len());
+    let distances: Vec<f64> = out.candidates.iter().map(|c| c.distance).collect();
+    let farthest = distances.iter().copied().fold(0.0, f64::max);
     let refused_farther = out
         .candidates
         .iter()
-        .filter(|c| c.refused.is_some() && c.distance > out.chosen.distance)
+        .filter(|c| c.status == CandidateStatus::Refused && c.distance > out.chosen.distance)
         .count();
     assert!(out.chosen.distance == farthest || refused_farther > 0);
+    assert!(out
+        .candidates
+        .iter()
+        .all(|c| (c.status == CandidateStatus::Refused) == c.refused.is_some()));
     let thesis = out.thesis.as_ref().expect("the thesis's choice is planned");
     assert_eq!(thesis.orientation, ReleaseOrientation::Start);
     assert_eq!(
         thesis.distance,
-        options.iter().map(|o| o.0).fold(f64::INFINITY, f64::min)
+        distances.iter().copied().fold(f64::INFINITY, f64::min)
     );
+    let _ = start;
     assert!(out.nominal.position_error <= POSITION_TOLERANCE);
     assert!(out.nominal.orientation_error <= ORIENTATION_TOLERANCE);
     let d = &out.nominal.delivered;
     // The pushers really pushed, within their limit, and did not hand over the plan exactly.
     let peak = d.peak_force.unwrap();
-    assert!(peak > 0.0 && peak <= l.task.pushers.max_force * (1.0 + 1e-9));
+    assert!(peak > 0.0 && peak <= l.request.pushers.max_force * (1.0 + 1e-9));
     assert!(d.pose != out.chosen.release_pose);
     // Independent slide from the delivered state: the reference slider shares no code with
     // the ch. 4 simulator.
-    let reference = ReferenceSlider::new(&l.part, l.support.mu(), l.support.gravity());
+    let reference = ReferenceSlider::new(
+        &l.request.part,
+        l.request.support.mu(),
+        l.request.support.gravity(),
+    );
     assert!(reference.cloud().converged);
     let r = reference.simulate(&d.pose, &d.velocity).final_pose;
-    let (tp, ta) = reference_tolerance(l.part.radius(), &d.pose, &r);
+    let (tp, ta) = reference_tolerance(l.request.part.radius(), &d.pose, &r);
     let pe = (r.position() - goal.position()).norm();
     let oe = (r.theta - goal.theta).abs();
     eprintln!(
@@ -105,14 +109,15 @@ fn nominal_transfer_reaches_the_goal_checked_by_the_reference_slider() {
 #[test]
 fn h_infinity_tracks_the_thesis_release_too() {
     let mut l = example();
-    l.task.controller = graspless_hw_agents::transfer::ControllerChoice::HInfinity;
+    l.request.controller = ControllerChoice::HInfinity;
     let p = planner(&l);
     let st = stage(&l);
-    let (start, goal) = (l.task.start_pose().unwrap(), l.task.goal_pose().unwrap());
     let c = p
-        .candidate(&start, &goal, 0.3, ReleaseOrientation::Goal)
+        .candidate(&l.request, 0.3, ReleaseOrientation::Goal)
+        .unwrap()
         .unwrap();
-    let run = execute(&l.part, &c, &st, &l.support, l.support.mu()).unwrap();
+    let r = &l.request;
+    let run = execute(&r.part, &c, &st, &r.support, r.support.mu()).unwrap();
     eprintln!(
         "h-infinity: {:.3e} m {:.3e} rad",
         run.position_error, run.orientation_error
@@ -123,16 +128,15 @@ fn h_infinity_tracks_the_thesis_release_too() {
 
 #[test]
 fn monte_carlo_under_friction_error_runs_through_the_tracking_stage() {
-    let l = example();
-    let p = planner(&l);
-    let st = stage(&l);
-    let (start, goal) = (l.task.start_pose().unwrap(), l.task.goal_pose().unwrap());
-    let mc = MonteCarloRequest {
+    let mut l = example();
+    l.request.monte_carlo = Some(MonteCarloRequest {
         friction_error: 0.1,
         runs: 40,
         seed: 3,
-    };
-    let out = plan_transfer(&p, &start, &goal, &st, Some(mc)).unwrap();
+    });
+    let p = planner(&l);
+    let st = stage(&l);
+    let out = p.plan(&l.request).unwrap();
     let ours = out.monte_carlo.as_ref().unwrap();
     let th = out.thesis_monte_carlo.as_ref().unwrap();
     eprintln!(
@@ -151,47 +155,43 @@ fn monte_carlo_under_friction_error_runs_through_the_tracking_stage() {
     let mus: Vec<f64> = ours.samples.iter().map(|s| s.friction).collect();
     assert!(mus
         .iter()
-        .all(|m| (m / l.support.mu() - 1.0).abs() <= 0.1 + 1e-12));
+        .all(|m| (m / l.request.support.mu() - 1.0).abs() <= 0.1 + 1e-12));
     assert!(mus.windows(2).any(|w| w[0] != w[1]));
     // Friction error spreads the final poses; the spread is ordered and ours is not worse.
     let s = ours.position_error;
     assert!(s.median <= s.p95 && s.p95 <= s.max && s.max > POSITION_TOLERANCE);
     assert!(ours.position_error.p95 <= th.position_error.p95);
     // Reproducible: the same seed gives the same runs.
-    let again = monte_carlo(&l.part, &out.chosen, &st, &l.support, 0.1, 40, 3).unwrap();
+    let r = &l.request;
+    let again = monte_carlo(&r.part, &out.chosen, &st, &r.support, 0.1, 40, 3).unwrap();
     assert_eq!(again.samples, ours.samples);
 }
 
 #[test]
 fn refusals_are_typed() {
     let mut l = example();
-    l.task.pushers.max_force = 0.05;
-    let p = TransferPlanner::new(
-        &l.part,
-        l.support.clone(),
-        l.task.pushers,
-        l.task.reach,
-        Default::default(),
-    )
-    .unwrap();
-    let st = stage(&l);
-    let (start, goal) = (l.task.start_pose().unwrap(), l.task.goal_pose().unwrap());
-    let r = plan_transfer(&p, &start, &goal, &st, None);
-    assert!(
-        matches!(r, Err(AgentError::TransferInfeasible { .. })),
-        "{r:?}"
-    );
-    let one = graspless_hw_agents::transfer::Pushers {
+    l.request.pushers.max_force = 0.05;
+    match planner(&l).plan(&l.request) {
+        Err(TransferError::NoFeasibleRelease { refusals }) => {
+            assert_eq!(refusals.len(), 2 * l.settings.release_fractions.len());
+            assert!(refusals.iter().all(|r| matches!(
+                r,
+                Refusal::NetForce { .. } | Refusal::NetTorque { .. } | Refusal::PusherForce { .. }
+            )));
+        }
+        other => panic!("expected NoFeasibleRelease, got {other:?}"),
+    }
+    let one = Pushers {
         count: 1,
-        ..l.task.pushers
+        ..l.request.pushers
     };
     assert!(matches!(
         TrackedRelease::new(
-            l.task.controller,
+            l.request.controller,
             one,
-            l.support.clone(),
+            l.request.support.clone(),
             Default::default()
         ),
-        Err(AgentError::Setting { .. })
+        Err(TransferError::Setting { .. })
     ));
 }

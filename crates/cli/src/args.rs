@@ -1,4 +1,6 @@
-//! Argument helpers shared by the subcommands: comma-separated vectors and part files.
+//! Arguments shared by the subcommands — the part file, the support flags, the start and
+//! goal poses, each one clap `Args` struct that the commands flatten — and the parsers of
+//! comma-separated vectors.
 
 use crate::error::CliError;
 use graspless_core_types::{Pose2, Twist2};
@@ -64,24 +66,99 @@ pub fn load_part(path: &str) -> Result<Part, CliError> {
     })
 }
 
-/// The support model of a command: `--mu` overrides the part file's `friction`; `--g`
-/// defaults to [`DEFAULT_GRAVITY`]. Validated by [`SupportModel::new`].
-pub fn support_model(
-    part: &Part,
-    mu: Option<&str>,
-    g: Option<&str>,
-) -> Result<SupportModel, CliError> {
-    let mu = match mu {
-        Some(s) => parse_number("--mu", s)?,
-        None => part
-            .friction()
-            .ok_or_else(|| CliError::Usage("the part file gives no friction: pass --mu".into()))?,
-    };
-    let g = g.map_or(Ok(DEFAULT_GRAVITY), |s| parse_number("--g", s))?;
-    SupportModel::new(mu, g).map_err(|source| CliError::Argument {
-        flag: "--mu/--g",
-        source,
-    })
+/// `--part PART.json`: the part file.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PartFlag {
+    /// Part file (JSON).
+    #[arg(long)]
+    pub part: String,
+}
+
+impl PartFlag {
+    /// Reads and validates the part file.
+    pub fn load(&self) -> Result<Part, CliError> {
+        load_part(&self.part)
+    }
+}
+
+/// `--start X,Y,TH`: the part's start pose (default the origin).
+#[derive(Debug, Clone, clap::Args)]
+pub struct StartFlag {
+    /// Start pose X,Y,TH of the centre of mass (m, m, rad; default 0,0,0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: Option<String>,
+}
+
+impl StartFlag {
+    /// The start pose.
+    pub fn pose(&self) -> Result<Pose2, CliError> {
+        parse_pose_or_identity("--start", self.start.as_deref())
+    }
+}
+
+/// `--goal X,Y,TH`: the goal pose.
+#[derive(Debug, Clone, clap::Args)]
+pub struct GoalFlag {
+    /// Goal pose X,Y,TH of the centre of mass (m, m, rad).
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal: String,
+}
+
+impl GoalFlag {
+    /// The goal pose.
+    pub fn pose(&self) -> Result<Pose2, CliError> {
+        parse_pose("--goal", &self.goal)
+    }
+}
+
+/// `--mu MU --g G`: the support the part rests on, over the part file's `support`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SupportFlags {
+    /// Support friction coefficient μ (overrides the part file's `support.mu`).
+    #[arg(long, allow_hyphen_values = true)]
+    pub mu: Option<String>,
+    /// Gravity (m/s²; overrides the part file's `support.gravity`, default 9.8).
+    #[arg(long, allow_hyphen_values = true)]
+    pub g: Option<String>,
+}
+
+impl SupportFlags {
+    /// The support model: the part file's `support` with `--mu` and `--g` replacing its
+    /// friction and gravity; without a `support` in the file, `--mu` is needed and `--g`
+    /// defaults to [`DEFAULT_GRAVITY`].
+    pub fn model(&self, part: &Part) -> Result<SupportModel, CliError> {
+        let flag = |source| CliError::Argument {
+            flag: "--mu/--g",
+            source,
+        };
+        let mu = self
+            .mu
+            .as_deref()
+            .map(|s| parse_number("--mu", s))
+            .transpose()?;
+        let g = self
+            .g
+            .as_deref()
+            .map(|s| parse_number("--g", s))
+            .transpose()?;
+        let base = match (part.support(), mu) {
+            (Some(s), _) => s.clone(),
+            (None, Some(mu)) => SupportModel::new(mu, DEFAULT_GRAVITY).map_err(flag)?,
+            (None, None) => {
+                return Err(CliError::Usage(
+                    "the part file gives no support: pass --mu".into(),
+                ))
+            }
+        };
+        let with_mu = match mu {
+            Some(mu) => base.with_mu(mu).map_err(flag)?,
+            None => base,
+        };
+        match g {
+            Some(g) => with_mu.with_gravity(g).map_err(flag),
+            None => Ok(with_mu),
+        }
+    }
 }
 
 #[cfg(test)]

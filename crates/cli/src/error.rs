@@ -53,9 +53,9 @@ pub enum CliError {
         /// What is wrong with it.
         source: graspless_cooperative_control::ControlError,
     },
-    /// An agent or the transfer refused the task.
+    /// The transfer planner refused the task (the message names the task file).
     #[error("transfer: {0}")]
-    Agent(#[from] graspless_hw_agents::AgentError),
+    Transfer(#[from] graspless_transfer::TransferError),
     /// The sliding simulator or planner refused the task.
     #[error("sliding: {0}")]
     Sliding(#[from] SlidingError),

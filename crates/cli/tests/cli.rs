@@ -44,7 +44,7 @@ fn part_prints_mass_properties_and_equilibria() {
 fn disk_part_file_form() {
     let f = temp_file(
         "disk.json",
-        r#"{"disk": {"radius": 0.1}, "areal_density": 2.0, "friction": 0.3}"#,
+        r#"{"disk": {"radius": 0.1}, "areal_density": 2.0, "support": {"mu": 0.3}}"#,
     );
     let (code, out, _) = graspless(&["part", &f]);
     assert_eq!(code, 0);
@@ -58,7 +58,7 @@ fn disk_part_file_form() {
 fn support_load_with_negative_components() {
     let f = temp_file(
         "disk2.json",
-        r#"{"disk": {"radius": 0.1}, "areal_density": 2.0, "friction": 0.3}"#,
+        r#"{"disk": {"radius": 0.1}, "areal_density": 2.0, "support": {"mu": 0.3}}"#,
     );
     // Pure spin, clockwise: torque = +2/3 μ m g R.
     let (code, out, err) = graspless(&["support-load", &f, "--twist", "0,0,-2"]);
@@ -179,7 +179,7 @@ fn stable_push_thesis_case_with_negative_goal() {
 fn simulate_slide_pure_translation_stops_at_v2_over_2_mu_g() {
     let f = temp_file(
         "slide-disk.json",
-        r#"{"disk": {"radius": 0.03}, "areal_density": 8.1, "friction": 0.2}"#,
+        r#"{"disk": {"radius": 0.03}, "areal_density": 8.1, "support": {"mu": 0.2}}"#,
     );
     let (code, out, err) = graspless(&[
         "simulate-slide",

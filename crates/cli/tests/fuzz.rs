@@ -61,14 +61,14 @@ fn part_file() -> impl Strategy<Value = String> {
     )
         .prop_map(|(pts, rho, mu)| {
             let pts: Vec<String> = pts.iter().map(|(x, y)| format!("[{x},{y}]")).collect();
-            let mu = mu.map_or(String::new(), |m| format!(", \"friction\": {m}"));
+            let mu = mu.map_or(String::new(), |m| format!(", \"support\": {{\"mu\": {m}}}"));
             format!(
                 "{{\"polygon\": [{}], \"areal_density\": {rho}{mu}}}",
                 pts.join(",")
             )
         });
     let disk = (number(), number()).prop_map(|(r, rho)| {
-        format!("{{\"disk\": {{\"radius\": {r}}}, \"areal_density\": {rho}, \"friction\": 0.3}}")
+        format!("{{\"disk\": {{\"radius\": {r}}}, \"areal_density\": {rho}, \"support\": {{\"mu\": 0.3}}}}")
     });
     let junk = "[ -~]{0,40}";
     prop_oneof![
@@ -143,7 +143,7 @@ fn nulls(v: &serde_json::Value, path: &str, out: &mut Vec<String>) {
 
 /// Fields that are `Option`s in the answer types (a `null` there means "none").
 const OPTIONAL: [&str; 6] = [
-    "friction",
+    "support",
     "centre_of_rotation",
     "speed_ratio",
     "shooting_residual",

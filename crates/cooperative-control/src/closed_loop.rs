@@ -1,15 +1,21 @@
-//! The closed loop: the law and the force distribution sampled at a rate (zero-order hold) on
-//! the true pushed-body plant, with a seeded disturbance.
+//! The closed loop — the one tick loop of the workspace: the law and the force distribution
+//! sampled at a rate (zero-order hold) on a true pushed-body plant, with an optional seeded
+//! disturbance.
 //!
-//! Every tick k (t_k = k/rate) measures the plant state, evaluates the generalized force ū
-//! (5.18)/(6.20) with the modelled friction f(q), turns it into the body wrench Rᵀū (5.7),
-//! distributes it over the contacts (5.20)/(6.32) and holds the contact forces (in the contact
-//! frames, as agents pushing on the part do) until the next tick. The plant integrates
-//! `m v̇ = F_support + F_agents + δF`, `I₀ ω̇ = T_support + T_agents + δT` (6.1), where the
-//! disturbance δ = ε ξ ∘ (F_X, F_Y, T) is the friction scaled componentwise by a seeded uniform
-//! ξ ∈ [−1, 1)³ drawn once per tick and a fraction ε (10 % in §6.3): the uncertain pressure
-//! distribution of §6.1.1. The loop refuses a rate at which the sampled design is unstable
-//! (see [`crate::sampling`]).
+//! Two plants take part: the controller's **model** (the part and support the law's
+//! feed-forward cancels) and the simulated **truth** (the same, or another support under
+//! friction error: [`ClosedLoop::run_on`]). Every tick k (the [`TickRule`]: t_k = k/rate, the
+//! last tick shortened to end at the duration) measures the truth's state, evaluates the
+//! generalized force ū (5.18)/(6.20) as the model's inverse dynamics of the law's commanded
+//! acceleration ([`crate::PushedPlant::required_wrench`]), turns it into the body wrench Rᵀū
+//! (5.7), distributes it over the contacts (5.20)/(6.32) within each agent's force limit and
+//! holds the contact forces (in the contact frames, as agents pushing on the part do) until
+//! the next tick. The truth integrates `m v̇ = F_support + F_agents + δF`,
+//! `I₀ ω̇ = T_support + T_agents + δT` (6.1), where the disturbance δ = ε ξ ∘ (F_X, F_Y, T) is
+//! the truth's friction scaled componentwise by a seeded uniform ξ ∈ [−1, 1)³ drawn once per
+//! tick and a fraction ε (10 % in §6.3; 0: none): the uncertain pressure distribution of
+//! §6.1.1. The loop refuses a rate at which the sampled design is unstable (see
+//! [`crate::sampling`]) and more than [`MAX_TICKS`] ticks.
 
 use crate::distribution::{ContactForces, DistributionSettings, ForceDistributor};
 use crate::error::ControlError;
@@ -17,12 +23,75 @@ use crate::law::{Controller, DesignedLaw};
 use crate::rng::SplitMix64;
 use crate::sampling;
 use crate::trajectory::{DesiredState, Trajectory};
-use crate::{wrench_matrix, PlantState, PointContact, PushedPlant, SupportModel};
+use crate::{PlantState, PointContact, PushedPlant};
 use graspless_core_types::{Pose2, Twist2, Wrench2};
-use graspless_geometry::Part;
-use graspless_sliding_dynamics::SimulationSettings;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Vector3};
 use serde::{Deserialize, Serialize};
+
+/// The most ticks one run may take (`duration × rate`): a documented ceiling on the work a
+/// run's settings ask for (about a minute of computing), refused with
+/// [`ControlError::TooMuchWork`] above it.
+pub const MAX_TICKS: usize = 1_000_000;
+
+/// The one tick rule of the workspace: a run of `duration` seconds at `rate` Hz takes
+/// `⌈duration · rate⌉` ticks (at least one) at `t_k = k / rate`, every one `1 / rate` long
+/// except the last, which ends the run at `duration` exactly.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TickRule {
+    /// Number of ticks.
+    pub ticks: usize,
+    /// The tick period 1/rate (s).
+    pub period: f64,
+    /// The run's duration (s): the last tick ends here.
+    pub duration: f64,
+}
+
+impl TickRule {
+    /// The rule for `duration` (s, > 0) at `rate` (Hz, > 0); refused above [`MAX_TICKS`].
+    pub fn new(duration: f64, rate: f64) -> Result<Self, ControlError> {
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(ControlError::setting(
+                "duration",
+                format!("must be finite and positive, got {duration}"),
+            ));
+        }
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(ControlError::setting(
+                "rate",
+                format!("must be finite and positive, got {rate}"),
+            ));
+        }
+        // A product a rounding above an integer is that integer (no sliver of a last tick).
+        let exact = duration * rate;
+        if !(exact <= MAX_TICKS as f64) {
+            return Err(ControlError::TooMuchWork {
+                what: "closed-loop ticks (duration × rate)",
+                asked: exact,
+                limit: MAX_TICKS,
+            });
+        }
+        let ticks = ((exact * (1.0 - 1e-12)).ceil() as usize).max(1);
+        Ok(Self {
+            ticks,
+            period: 1.0 / rate,
+            duration,
+        })
+    }
+
+    /// The start time of tick `k` (s).
+    pub fn time(&self, k: usize) -> f64 {
+        k as f64 * self.period
+    }
+
+    /// The length of tick `k` (s): the period, the last tick up to `duration`.
+    pub fn step(&self, k: usize) -> f64 {
+        if k + 1 >= self.ticks {
+            (self.duration - self.time(k)).max(0.0)
+        } else {
+            self.period
+        }
+    }
+}
 
 /// Settings of a closed-loop run. Every field has a documented default.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -36,14 +105,12 @@ pub struct ClosedLoopSettings {
     pub disturbance: f64,
     /// Seed of the disturbance. Default 0.
     pub seed: u64,
-    /// Record every this many ticks (tick 0 always). Default 1.
+    /// Record every this many ticks (tick 0 always); 0 records none. Default 1.
     pub record_every: usize,
     /// Final position error (m) under which the run counts as tracked. Default 0.01.
     pub tracking_tolerance: f64,
     /// Position error (m) beyond which the run stops as diverged. Default 100.
     pub divergence_limit: f64,
-    /// Settings of the plant's integrator. Default `SimulationSettings::default()`.
-    pub plant: SimulationSettings,
 }
 
 impl Default for ClosedLoopSettings {
@@ -56,14 +123,13 @@ impl Default for ClosedLoopSettings {
             record_every: 1,
             tracking_tolerance: 0.01,
             divergence_limit: 100.0,
-            plant: SimulationSettings::default(),
         }
     }
 }
 
 impl ClosedLoopSettings {
     /// Checks every field's range.
-    pub fn validate(&self) -> Result<(), ControlError> {
+    pub fn validate(&self) -> Result<Self, ControlError> {
         if let Some(r) = self.rate {
             if !(r.is_finite() && r > 0.0) {
                 return Err(ControlError::setting(
@@ -84,9 +150,6 @@ impl ClosedLoopSettings {
                 format!("must be in [0, 1], got {}", self.disturbance),
             ));
         }
-        if self.record_every == 0 {
-            return Err(ControlError::setting("record_every", "must be at least 1"));
-        }
         if !(self.tracking_tolerance.is_finite() && self.tracking_tolerance > 0.0) {
             return Err(ControlError::setting(
                 "tracking_tolerance",
@@ -99,7 +162,7 @@ impl ClosedLoopSettings {
                 "must be finite and positive",
             ));
         }
-        Ok(())
+        Ok(self.clone())
     }
 }
 
@@ -122,18 +185,19 @@ pub enum ClosedLoopStatus {
 pub struct ClosedLoopSample {
     /// Time (s).
     pub t: f64,
-    /// Measured pose (x, y, θ), world frame.
-    pub pose: [f64; 3],
+    /// Measured pose, world frame.
+    pub pose: Pose2,
     /// Measured velocity (ẋ, ẏ, θ̇), world frame.
-    pub velocity: [f64; 3],
+    pub velocity: Twist2,
     /// The desired state.
     pub desired: DesiredState,
-    /// The generalized force ū (world frame, N, N, N·m).
-    pub generalized_force: [f64; 3],
+    /// The generalized force ū (world frame, about the COM).
+    pub generalized_force: Wrench2,
     /// The contact forces held over the tick.
     pub forces: ContactForces,
-    /// The disturbance wrench factor ε ξ of the tick.
-    pub disturbance: [f64; 3],
+    /// The disturbance factors ε ξ of the tick, per component of the true friction
+    /// (dimensionless; zero without a disturbance).
+    pub disturbance: Vector3<f64>,
 }
 
 /// The result of a closed-loop run.
@@ -145,16 +209,18 @@ pub struct ClosedLoopRun {
     pub rate: f64,
     /// Ticks simulated.
     pub ticks: usize,
+    /// Time simulated (s): the settings' duration unless the run diverged earlier.
+    pub duration: f64,
     /// Spectral radius of the sampled nominal error map at this rate (< 1).
     pub spectral_radius: f64,
     /// The lowest rate (Hz) holding the design.
     pub lowest_stable_rate: f64,
     /// Recorded ticks.
     pub samples: Vec<ClosedLoopSample>,
-    /// The state after the last tick.
-    pub final_pose: [f64; 3],
+    /// The pose after the last tick (the delivered state).
+    pub final_pose: Pose2,
     /// The velocity after the last tick.
-    pub final_velocity: [f64; 3],
+    pub final_velocity: Twist2,
     /// Largest position error |(x, y) − (x_d, y_d)| (m) over the ticks.
     pub max_position_error: f64,
     /// Position error at the end (m).
@@ -165,6 +231,8 @@ pub struct ClosedLoopRun {
     pub final_orientation_error: f64,
     /// Largest normal force of any agent (N).
     pub max_normal_force: f64,
+    /// Each agent's largest normal force (N), in contact order.
+    pub peak_normal_force: Vec<f64>,
     /// Largest cone, sign or limit violation of the distributed forces (N).
     pub max_cone_violation: f64,
     /// Largest |required − achieved| body wrench (N / N·m, Euclidean).
@@ -175,6 +243,8 @@ pub struct ClosedLoopRun {
     pub saturated_ticks: usize,
     /// Ticks that needed the least-violation fallback.
     pub least_violation_ticks: usize,
+    /// Ticks that were limited either way (force limit or least violation).
+    pub limited_ticks: usize,
     /// Whether each agent's normal force stayed positive on every tick.
     pub kept_pushing: Vec<bool>,
     /// Each agent's smallest normal force (N).
@@ -192,51 +262,40 @@ pub struct ClosedLoopRun {
 pub struct Tick {
     /// The desired state.
     pub desired: DesiredState,
-    /// ū (world frame).
-    pub generalized_force: [f64; 3],
+    /// ū (world frame, about the COM).
+    pub generalized_force: Wrench2,
     /// The distributed contact forces.
     pub forces: ContactForces,
 }
 
-/// A designed closed loop on a part, its support and its contacts.
+/// A designed closed loop: the law designed for the controller's model plant, the force
+/// distribution over the contacts, and the control rate. The one tick loop of the
+/// workspace: scenarios, the transfer's acceleration stage and its Monte Carlo run on it.
 #[derive(Debug, Clone)]
 pub struct ClosedLoop {
-    plant: PushedPlant,
-    contacts: Vec<PointContact>,
+    model: PushedPlant,
     law: DesignedLaw,
     distributor: ForceDistributor,
     settings: ClosedLoopSettings,
     rate: f64,
+    rule: TickRule,
     spectral_radius: f64,
     lowest_stable_rate: f64,
 }
 
-fn pose3(p: &Pose2) -> [f64; 3] {
-    [p.x, p.y, p.theta]
-}
-
-fn twist3(v: &Twist2) -> [f64; 3] {
-    [v.vx, v.vy, v.omega]
-}
-
 impl ClosedLoop {
-    /// Designs the law for the part, checks the rate, and builds the distributor.
+    /// Designs the law, checks the rate and builds the distributor for `contacts` on the
+    /// controller's `model` plant (its part and support are what the law's feed-forward
+    /// cancels; the per-agent force limit is `distribution.force_limit`).
     pub fn new(
-        part: Part,
-        support: SupportModel,
+        model: PushedPlant,
         contacts: Vec<PointContact>,
         controller: &Controller,
         distribution: DistributionSettings,
         settings: ClosedLoopSettings,
     ) -> Result<Self, ControlError> {
-        settings.validate()?;
-        if contacts.is_empty() {
-            return Err(ControlError::setting(
-                "contacts",
-                "at least one contact is needed",
-            ));
-        }
-        let law = controller.design(part.mass(), part.inertia())?;
+        let settings = settings.validate()?;
+        let law = controller.design()?;
         let (kp, kd) = law.error_gains();
         let rate = match settings.rate {
             Some(r) => r,
@@ -244,17 +303,15 @@ impl ClosedLoop {
         };
         let spectral_radius = sampling::check_rate(&kp, &kd, rate)?;
         let lowest_stable_rate = sampling::lowest_stable_rate(&kp, &kd)?;
-        let w = wrench_matrix(&contacts);
-        let mu = contacts.iter().map(|c| c.mu).collect();
-        let distributor = ForceDistributor::new(w, mu, part.radius(), distribution)?;
-        let plant = PushedPlant::new(part, support, settings.plant)?;
+        let rule = TickRule::new(settings.duration, rate)?;
+        let distributor = ForceDistributor::new(&contacts, model.part().radius(), distribution)?;
         Ok(Self {
-            plant,
-            contacts,
+            model,
             law,
             distributor,
             settings,
             rate,
+            rule,
             spectral_radius,
             lowest_stable_rate,
         })
@@ -265,6 +322,22 @@ impl ClosedLoop {
         self.rate
     }
 
+    /// The settings.
+    pub fn settings(&self) -> &ClosedLoopSettings {
+        &self.settings
+    }
+
+    /// Records every `every` ticks in later runs (0: none; see
+    /// [`ClosedLoopSettings::record_every`]).
+    pub fn set_record_every(&mut self, every: usize) {
+        self.settings.record_every = every;
+    }
+
+    /// The tick rule of a run (the settings' duration at the loop's rate).
+    pub fn tick_rule(&self) -> TickRule {
+        self.rule
+    }
+
     /// The designed law.
     pub fn law(&self) -> &DesignedLaw {
         &self.law
@@ -272,7 +345,7 @@ impl ClosedLoop {
 
     /// The contacts.
     pub fn contacts(&self) -> &[PointContact] {
-        &self.contacts
+        self.distributor.contacts()
     }
 
     /// The body-frame wrench matrix W.
@@ -280,20 +353,13 @@ impl ClosedLoop {
         self.distributor.wrench_matrix()
     }
 
-    /// The plant.
-    pub fn plant(&self) -> &PushedPlant {
-        &self.plant
+    /// The controller's model plant.
+    pub fn model(&self) -> &PushedPlant {
+        &self.model
     }
 
-    /// The modelled support friction on the part in `state`, world frame about the COM.
-    pub fn friction(&self, state: &PlantState) -> Wrench2 {
-        let bt = state.twist.world_to_body(&state.pose);
-        let load = self.plant.support().load(self.plant.part(), &bt);
-        let f = state.pose.rotate(load.force());
-        Wrench2::new(f.x, f.y, load.torque)
-    }
-
-    /// One control tick at time `t` in `state`: law (5.18)/(6.20), then distribution.
+    /// One control tick at time `t` in `state`: the law (5.18)/(6.20) on the model plant,
+    /// then the distribution (5.20)/(6.32) of `Rᵀ ū` (5.7).
     pub fn tick(
         &self,
         trajectory: &dyn Trajectory,
@@ -301,23 +367,20 @@ impl ClosedLoop {
         state: &PlantState,
         previous: Option<&[f64]>,
     ) -> Result<Tick, ControlError> {
+        self.tick_with(&self.distributor, trajectory, t, state, previous)
+    }
+
+    fn tick_with(
+        &self,
+        distributor: &ForceDistributor,
+        trajectory: &dyn Trajectory,
+        t: f64,
+        state: &PlantState,
+        previous: Option<&[f64]>,
+    ) -> Result<Tick, ControlError> {
         let desired = trajectory.desired(t);
-        let part = self.plant.part();
-        let fr = self.friction(state);
-        let friction = [
-            fr.fx / part.mass(),
-            fr.fy / part.mass(),
-            fr.torque / part.inertia(),
-        ];
-        let u = self.law.generalized_force(
-            pose3(&state.pose),
-            twist3(&state.twist),
-            &desired,
-            friction,
-        );
-        let (s, c) = state.pose.theta.sin_cos();
-        let body = [c * u[0] + s * u[1], -s * u[0] + c * u[1], u[2]];
-        let forces = self.distributor.distribute(body, previous)?;
+        let u = self.law.generalized_force(&self.model, state, &desired);
+        let forces = distributor.distribute(&u.world_to_body(&state.pose), previous)?;
         Ok(Tick {
             desired,
             generalized_force: u,
@@ -325,45 +388,64 @@ impl ClosedLoop {
         })
     }
 
-    /// Simulates the loop from `initial` over the settings' duration.
+    /// Simulates the loop from `initial` over the settings' duration with the model plant as
+    /// the truth.
     pub fn run(
         &self,
         trajectory: &dyn Trajectory,
         initial: PlantState,
     ) -> Result<ClosedLoopRun, ControlError> {
+        self.run_on(&self.model, trajectory, initial)
+    }
+
+    /// Simulates the loop from `initial` over the settings' duration on the `truth` plant
+    /// (e.g. the model's part on a support with another friction): every tick the law reads
+    /// the truth's state and computes the forces on the model; the forces are held over the
+    /// tick on the truth, with the settings' disturbance of the truth's friction.
+    ///
+    /// Each run distributes on its own solver, so a run's forces do not depend on earlier or
+    /// concurrent runs.
+    pub fn run_on(
+        &self,
+        truth: &PushedPlant,
+        trajectory: &dyn Trajectory,
+        initial: PlantState,
+    ) -> Result<ClosedLoopRun, ControlError> {
         let s = &self.settings;
         initial.pose.validate()?;
-        for v in twist3(&initial.twist) {
-            if !v.is_finite() {
-                return Err(ControlError::setting("initial.twist", "must be finite"));
-            }
-        }
-        let h = 1.0 / self.rate;
-        let ticks = (s.duration * self.rate).round().max(1.0) as usize;
-        let n = self.contacts.len();
+        Twist2::try_new(initial.twist.vx, initial.twist.vy, initial.twist.omega)?;
+        let rule = self.rule;
+        let ticks = rule.ticks;
+        let distributor = self.distributor.clone();
+        let contacts = distributor.contacts();
+        let n = contacts.len();
         let mut rng = SplitMix64::new(s.seed);
         let mut state = initial;
         let mut previous: Option<Vec<f64>> = None;
-        let mut samples = Vec::with_capacity(ticks / s.record_every + 2);
+        let mut samples =
+            Vec::with_capacity(ticks.checked_div(s.record_every).map_or(0, |n| n + 1));
         let mut run = ClosedLoopRun {
             status: ClosedLoopStatus::Tracked,
             rate: self.rate,
             ticks: 0,
+            duration: 0.0,
             spectral_radius: self.spectral_radius,
             lowest_stable_rate: self.lowest_stable_rate,
             samples: Vec::new(),
-            final_pose: [0.0; 3],
-            final_velocity: [0.0; 3],
+            final_pose: initial.pose,
+            final_velocity: initial.twist,
             max_position_error: 0.0,
             final_position_error: 0.0,
             max_orientation_error: 0.0,
             final_orientation_error: 0.0,
             max_normal_force: 0.0,
+            peak_normal_force: vec![0.0; n],
             max_cone_violation: 0.0,
             max_wrench_violation: 0.0,
             max_generalized_force: 0.0,
             saturated_ticks: 0,
             least_violation_ticks: 0,
+            limited_ticks: 0,
             kept_pushing: vec![true; n],
             min_normal_force: vec![f64::INFINITY; n],
             mean_force_change: 0.0,
@@ -372,14 +454,14 @@ impl ClosedLoop {
         };
         let errors = |state: &PlantState, d: &DesiredState| {
             (
-                (state.pose.x - d.pose[0]).hypot(state.pose.y - d.pose[1]),
-                (state.pose.theta - d.pose[2]).abs(),
+                (state.pose.position() - d.pose.position()).norm(),
+                (state.pose.theta - d.pose.theta).abs(),
             )
         };
         let mut diverged = false;
         for k in 0..ticks {
-            let t = k as f64 * h;
-            let tick = self.tick(trajectory, t, &state, previous.as_deref())?;
+            let (t, h) = (rule.time(k), rule.step(k));
+            let tick = self.tick_with(&distributor, trajectory, t, &state, previous.as_deref())?;
             let (pe, oe) = errors(&state, &tick.desired);
             run.max_position_error = run.max_position_error.max(pe);
             run.max_orientation_error = run.max_orientation_error.max(oe);
@@ -387,16 +469,17 @@ impl ClosedLoop {
             let f = &tick.forces;
             run.max_normal_force = run.max_normal_force.max(f.max_normal);
             run.max_cone_violation = run.max_cone_violation.max(f.cone_violation);
-            let wv = f.violation.iter().map(|v| v * v).sum::<f64>().sqrt();
-            run.max_wrench_violation = run.max_wrench_violation.max(wv);
+            run.max_wrench_violation = run.max_wrench_violation.max(f.wrench_violation());
             run.max_generalized_force = run
                 .max_generalized_force
-                .max(tick.generalized_force[0].hypot(tick.generalized_force[1]));
+                .max(tick.generalized_force.force().norm());
             run.saturated_ticks += usize::from(f.at_limit);
             run.least_violation_ticks += usize::from(f.least_violation);
+            run.limited_ticks += usize::from(f.at_limit || f.least_violation);
             for i in 0..n {
-                let fn_i = f.forces[2 * i];
+                let (fn_i, _) = f.agent(i);
                 run.min_normal_force[i] = run.min_normal_force[i].min(fn_i);
+                run.peak_normal_force[i] = run.peak_normal_force[i].max(fn_i);
                 run.kept_pushing[i] &= fn_i > 1e-9 * f.max_normal.max(1e-12);
             }
             if let Some(p) = &previous {
@@ -410,56 +493,52 @@ impl ClosedLoop {
                 run.max_force_change = run.max_force_change.max(d);
             }
             let xi = if s.disturbance > 0.0 {
-                [0, 1, 2].map(|_| s.disturbance * rng.symmetric())
+                Vector3::from_fn(|_, _| s.disturbance * rng.symmetric())
             } else {
-                [0.0; 3]
+                Vector3::zeros()
             };
-            if k % s.record_every == 0 {
+            if s.record_every > 0 && k % s.record_every == 0 {
                 samples.push(ClosedLoopSample {
                     t,
-                    pose: pose3(&state.pose),
-                    velocity: twist3(&state.twist),
+                    pose: state.pose,
+                    velocity: state.twist,
                     desired: tick.desired,
                     generalized_force: tick.generalized_force,
                     forces: tick.forces.clone(),
                     disturbance: xi,
                 });
             }
-            let contacts = &self.contacts;
-            let u = &tick.forces.forces;
-            let plant = &self.plant;
-            let apply = |_: f64, st: &PlantState| {
-                let mut body = Wrench2::ZERO;
-                for (i, c) in contacts.iter().enumerate() {
-                    body += c.wrench(u[2 * i], u[2 * i + 1]);
-                }
-                let fw = st.pose.rotate(body.force());
-                let mut w = Wrench2::new(fw.x, fw.y, body.torque);
-                if s.disturbance > 0.0 {
-                    let bt = st.twist.world_to_body(&st.pose);
-                    let load = plant.support().load(plant.part(), &bt);
-                    let lf = st.pose.rotate(load.force());
-                    w += Wrench2::new(xi[0] * lf.x, xi[1] * lf.y, xi[2] * load.torque);
+            let body = contacts
+                .iter()
+                .enumerate()
+                .fold(Wrench2::ZERO, |acc, (i, c)| {
+                    let (f_n, f_t) = f.agent(i);
+                    acc + c.wrench(f_n, f_t)
+                });
+            let disturbed = s.disturbance > 0.0;
+            state = truth.advance(&state, t, h, |_, st| {
+                let mut w = body.body_to_world(&st.pose);
+                if disturbed {
+                    let fr = truth.support_wrench(st);
+                    w += Wrench2::new(xi[0] * fr.fx, xi[1] * fr.fy, xi[2] * fr.torque);
                 }
                 w
-            };
-            state = self.plant.advance(&state, t, h, apply)?;
+            })?;
             run.ticks = k + 1;
             previous = Some(tick.forces.forces);
-            let d_next = trajectory.desired(t + h);
-            let (pe, _) = errors(&state, &d_next);
+            let (pe, _) = errors(&state, &trajectory.desired(t + h));
             if !(pe <= s.divergence_limit) {
                 diverged = true;
                 break;
             }
         }
-        let t_end = run.ticks as f64 * h;
-        let d_end = trajectory.desired(t_end);
-        let (pe, oe) = errors(&state, &d_end);
+        let t_end = rule.time(run.ticks - 1) + rule.step(run.ticks - 1);
+        run.duration = t_end;
+        let (pe, oe) = errors(&state, &trajectory.desired(t_end));
         run.final_position_error = pe;
         run.final_orientation_error = oe;
-        run.final_pose = pose3(&state.pose);
-        run.final_velocity = twist3(&state.twist);
+        run.final_pose = state.pose;
+        run.final_velocity = state.twist;
         if !diverged {
             run.max_position_error = run.max_position_error.max(pe);
             run.max_orientation_error = run.max_orientation_error.max(oe);

@@ -43,8 +43,10 @@ mod settings;
 pub use settings::{DistributionSettings, InfeasiblePolicy, Objective};
 
 use crate::error::{ControlError, SolverOutcome};
+use crate::{wrench_matrix, PointContact};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
+use graspless_core_types::Wrench2;
 use nalgebra::DMatrix;
 use program::{csc, run_once, ProgramCache, Solve, TickProgram};
 use serde::{Deserialize, Serialize};
@@ -56,24 +58,37 @@ pub struct ContactForces {
     /// `u = (F₁ⁿ, F₁ᵗ, …)` (N), contact frames.
     pub forces: Vec<f64>,
     /// The body-frame wrench `W u` they produce (N, N, N·m).
-    pub achieved: [f64; 3],
+    pub achieved: Wrench2,
     /// Required minus achieved body wrench (0 up to tolerance when feasible).
-    pub violation: [f64; 3],
+    pub violation: Wrench2,
     /// Whether the least-violation fallback was used (the wrench was infeasible).
     pub least_violation: bool,
     /// The largest normal force (N).
     pub max_normal: f64,
-    /// The largest cone or sign violation `max(|Fᵗ| − μFⁿ, −Fⁿ, 0)` (N).
+    /// The largest cone, sign or limit violation `max(|Fᵗ| − μFⁿ, −Fⁿ, Fⁿ − F_max, 0)` (N).
     pub cone_violation: f64,
     /// Whether some agent's normal force sits at the force limit.
     pub at_limit: bool,
+}
+
+impl ContactForces {
+    /// The size of the wrench violation, `|violation|` (Euclidean in N and N·m).
+    pub fn wrench_violation(&self) -> f64 {
+        let v = self.violation;
+        (v.fx * v.fx + v.fy * v.fy + v.torque * v.torque).sqrt()
+    }
+
+    /// Agent `i`'s normal and tangential force `(Fᵢⁿ, Fᵢᵗ)` (N).
+    pub fn agent(&self, i: usize) -> (f64, f64) {
+        (self.forces[2 * i], self.forces[2 * i + 1])
+    }
 }
 
 /// Distributes a body wrench over fixed point contacts.
 #[derive(Debug, Clone)]
 pub struct ForceDistributor {
     w: DMatrix<f64>,
-    mu: Vec<f64>,
+    contacts: Vec<PointContact>,
     torque_scale: f64,
     settings: DistributionSettings,
     /// The tick problem's solver, built on first use and then updated (the `program` module).
@@ -81,34 +96,29 @@ pub struct ForceDistributor {
 }
 
 impl ForceDistributor {
-    /// A distributor for the body-frame wrench matrix `w` (3 × 2N, eq. (5.2)), contact
-    /// friction coefficients `mu` (N, ≥ 0) and the part's radius `torque_scale` (m, for the
-    /// least-violation metric).
+    /// A distributor for `contacts` (at least one): the wrench matrix (5.2) and the cone rows
+    /// (5.3)–(5.4) come from geometry's contact layer; `torque_scale` is the part's radius
+    /// (m, for the least-violation metric).
     pub fn new(
-        w: DMatrix<f64>,
-        mu: Vec<f64>,
+        contacts: &[PointContact],
         torque_scale: f64,
         settings: DistributionSettings,
     ) -> Result<Self, ControlError> {
-        let n = mu.len();
-        if n == 0 || w.nrows() != 3 || w.ncols() != 2 * n {
+        let n = contacts.len();
+        if n == 0 {
             return Err(ControlError::setting(
                 "contacts",
-                format!(
-                    "wrench matrix is {}x{}, expected 3x{} for {n} agents (at least one)",
-                    w.nrows(),
-                    w.ncols(),
-                    2 * n
-                ),
+                "at least one contact is needed",
             ));
         }
+        let w = wrench_matrix(contacts);
         if w.iter().any(|v| !v.is_finite()) {
             return Err(ControlError::setting(
                 "contacts",
                 "wrench matrix has a non-finite entry",
             ));
         }
-        if mu.iter().any(|m| !(m.is_finite() && *m >= 0.0)) {
+        if contacts.iter().any(|c| !(c.mu.is_finite() && c.mu >= 0.0)) {
             return Err(ControlError::setting(
                 "contacts.mu",
                 "must be finite and >= 0",
@@ -120,10 +130,18 @@ impl ForceDistributor {
                 "must be finite and positive",
             ));
         }
-        settings.validate(n)?;
+        let settings = settings.validate()?;
+        if let Objective::Quadratic { weights } = &settings.objective {
+            if !weights.is_empty() && weights.len() != 2 * n {
+                return Err(ControlError::setting(
+                    "objective.weights",
+                    format!("needs {} entries, got {}", 2 * n, weights.len()),
+                ));
+            }
+        }
         Ok(Self {
             w,
-            mu,
+            contacts: contacts.to_vec(),
             torque_scale,
             settings,
             program: ProgramCache::default(),
@@ -132,7 +150,12 @@ impl ForceDistributor {
 
     /// The number of agents N.
     pub fn agents(&self) -> usize {
-        self.mu.len()
+        self.contacts.len()
+    }
+
+    /// The contacts.
+    pub fn contacts(&self) -> &[PointContact] {
+        &self.contacts
     }
 
     /// The body-frame wrench matrix W.
@@ -146,12 +169,31 @@ impl ForceDistributor {
     }
 
     /// The contact forces for the body-frame wrench `wrench = Rᵀ ū` (eqs. (5.20) / (6.32)),
-    /// `previous` the last tick's forces for the smoothing penalty.
+    /// `previous` the last tick's forces for the smoothing penalty. A wrench outside the
+    /// contacts' wrench cone is [`ControlError::Infeasible`] under [`InfeasiblePolicy::Error`]
+    /// (see [`ForceDistributor::try_distribute`] for the outcome without an error).
     pub fn distribute(
         &self,
-        wrench: [f64; 3],
+        wrench: &Wrench2,
         previous: Option<&[f64]>,
     ) -> Result<ContactForces, ControlError> {
+        self.try_distribute(wrench, previous)?
+            .ok_or(ControlError::Infeasible {
+                fx: wrench.fx,
+                fy: wrench.fy,
+                tau: wrench.torque,
+            })
+    }
+
+    /// [`ForceDistributor::distribute`] with infeasibility as an outcome: `Ok(None)` when the
+    /// wrench is outside the contacts' wrench cone and the policy is
+    /// [`InfeasiblePolicy::Error`]; errors only for invalid input and solver faults.
+    pub fn try_distribute(
+        &self,
+        wrench: &Wrench2,
+        previous: Option<&[f64]>,
+    ) -> Result<Option<ContactForces>, ControlError> {
+        let wrench = [wrench.fx, wrench.fy, wrench.torque];
         if wrench.iter().any(|v| !v.is_finite()) {
             return Err(ControlError::setting("wrench", "must be finite"));
         }
@@ -164,13 +206,9 @@ impl ForceDistributor {
             }
         }
         match self.solve(wrench, previous, None)? {
-            Solve::Solved(u) => Ok(self.report(wrench, u, false)),
+            Solve::Solved(u) => Ok(Some(self.report(wrench, u, false))),
             Solve::Infeasible => match self.settings.infeasible {
-                InfeasiblePolicy::Error => Err(ControlError::Infeasible {
-                    fx: wrench[0],
-                    fy: wrench[1],
-                    tau: wrench[2],
-                }),
+                InfeasiblePolicy::Error => Ok(None),
                 InfeasiblePolicy::LeastViolation => {
                     let nearest = self.nearest_wrench(wrench)?;
                     let u = match self.solve(wrench, previous, Some(&nearest))? {
@@ -179,34 +217,33 @@ impl ForceDistributor {
                         // is numerically infeasible keep the first problem's forces.
                         Solve::Infeasible => nearest.1,
                     };
-                    Ok(self.report(wrench, u, true))
+                    Ok(Some(self.report(wrench, u, true)))
                 }
             },
         }
     }
 
     fn report(&self, wrench: [f64; 3], u: Vec<f64>, least_violation: bool) -> ContactForces {
-        let n = self.agents();
         let achieved = self.wrench_of(&u);
         let mut max_normal = f64::NEG_INFINITY;
         let mut cone_violation = 0.0f64;
         let mut at_limit = false;
-        for i in 0..n {
+        for (i, c) in self.contacts.iter().enumerate() {
             let (f_n, f_t) = (u[2 * i], u[2 * i + 1]);
             max_normal = max_normal.max(f_n);
-            cone_violation = cone_violation.max(f_t.abs() - self.mu[i] * f_n).max(-f_n);
+            cone_violation = cone_violation.max(c.cone_violation(f_n, f_t));
             if let Some(l) = self.settings.force_limit {
                 at_limit |= f_n >= l * (1.0 - 1e-6);
                 cone_violation = cone_violation.max(f_n - l);
             }
         }
         ContactForces {
-            achieved,
-            violation: [
+            achieved: Wrench2::new(achieved[0], achieved[1], achieved[2]),
+            violation: Wrench2::new(
                 wrench[0] - achieved[0],
                 wrench[1] - achieved[1],
                 wrench[2] - achieved[2],
-            ],
+            ),
             forces: u,
             least_violation,
             max_normal,
@@ -292,14 +329,17 @@ impl ForceDistributor {
                 }
             }
         }
-        for i in 0..n {
+        for (i, c) in self.contacts.iter().enumerate() {
             let (fnn, ft) = (2 * i, 2 * i + 1);
-            rows.push(vec![(fnn, -1.0)]);
-            b.push(0.0);
-            rows.push(vec![(fnn, -self.mu[i]), (ft, 1.0)]);
-            b.push(0.0);
-            rows.push(vec![(fnn, -self.mu[i]), (ft, -1.0)]);
-            b.push(0.0);
+            // The friction cone's rows (5.3)–(5.4) from the contact layer: row · (Fⁿ, Fᵗ) ≤ 0.
+            for r in c.cone_rows() {
+                let mut row = vec![(fnn, r.x)];
+                if r.y != 0.0 {
+                    row.push((ft, r.y));
+                }
+                rows.push(row);
+                b.push(0.0);
+            }
             if let Some(l) = self.settings.force_limit {
                 rows.push(vec![(fnn, 1.0)]);
                 b.push(l);

@@ -62,6 +62,16 @@ pub enum ControlError {
         /// The lowest rate (Hz) at which the sampled loop is stable.
         lowest_stable_rate: f64,
     },
+    /// The settings ask for more work than the documented ceiling.
+    #[error("{what}: {asked} asked, the ceiling is {limit}")]
+    TooMuchWork {
+        /// What is counted.
+        what: &'static str,
+        /// How much was asked.
+        asked: f64,
+        /// The ceiling.
+        limit: usize,
+    },
     /// A scenario file that cannot be read or parsed.
     #[error("scenario: {0}")]
     Scenario(String),

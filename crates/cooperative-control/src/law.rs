@@ -19,7 +19,9 @@
 use crate::error::ControlError;
 use crate::riccati::{self, RiccatiSolution};
 use crate::trajectory::DesiredState;
-use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3};
+use crate::{PlantState, PushedPlant};
+use graspless_core_types::{Twist2, Wrench2};
+use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 /// The generalized-force controller and its gains.
@@ -61,21 +63,10 @@ impl Controller {
         }
     }
 
-    /// Designs the law (solves (6.22) for H∞) for a part of mass `mass` (kg) and inertia
-    /// `inertia` (kg·m²) about its COM.
-    pub fn design(&self, mass: f64, inertia: f64) -> Result<DesignedLaw, ControlError> {
-        if !(mass.is_finite() && mass > 0.0) {
-            return Err(ControlError::setting(
-                "mass",
-                format!("must be finite and positive, got {mass}"),
-            ));
-        }
-        if !(inertia.is_finite() && inertia > 0.0) {
-            return Err(ControlError::setting(
-                "inertia",
-                format!("must be finite and positive, got {inertia}"),
-            ));
-        }
+    /// Designs the law (solves (6.22) for H∞). The law does not depend on the part: its
+    /// output is an acceleration, which the model plant's inverse dynamics turns into the
+    /// generalized force ([`DesignedLaw::generalized_force`]).
+    pub fn design(&self) -> Result<DesignedLaw, ControlError> {
         let kind = match self {
             Controller::Backstepping { lambda1, lambda2 } => {
                 for (name, v) in [("lambda1", *lambda1), ("lambda2", *lambda2)] {
@@ -99,11 +90,7 @@ impl Controller {
                 r_c,
             } => LawKind::HInfinity(Box::new(HInfinityDesign::new(k1, k2, *gamma, q, r_c)?)),
         };
-        Ok(DesignedLaw {
-            mass,
-            inertia,
-            kind,
-        })
+        Ok(DesignedLaw { kind })
     }
 }
 
@@ -216,13 +203,10 @@ impl HInfinityDesign {
     }
 
     /// The worst-case disturbance `d* = γ⁻² Bᵀ P e` (6.23) for the error e = (q̃₁, q̃̇₁).
-    pub fn worst_case_disturbance(&self, e: &[f64; 6]) -> [f64; 3] {
-        let mut d = [0.0; 3];
-        for (k, dk) in d.iter_mut().enumerate() {
-            *dk =
-                (0..6).map(|j| self.p[(3 + k, j)] * e[j]).sum::<f64>() / (self.gamma * self.gamma);
-        }
-        d
+    pub fn worst_case_disturbance(&self, e: &Vector6<f64>) -> Vector3<f64> {
+        Vector3::from_fn(|k, _| {
+            (0..6).map(|j| self.p[(3 + k, j)] * e[j]).sum::<f64>() / (self.gamma * self.gamma)
+        })
     }
 }
 
@@ -247,11 +231,9 @@ enum LawKind {
     HInfinity(Box<HInfinityDesign>),
 }
 
-/// A designed generalized-force law for a part of known mass and inertia.
+/// A designed generalized-force law.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DesignedLaw {
-    mass: f64,
-    inertia: f64,
     kind: LawKind,
 }
 
@@ -281,24 +263,19 @@ impl DesignedLaw {
         }
     }
 
-    /// The generalized force ū (world frame: N, N, N·m) for the state `pose`, `velocity`
-    /// (world frame), the desired state, and the modelled friction acceleration
-    /// `f = (F_X/m, F_Y/m, T/I₀)`. Eq. (5.18) or (6.20).
-    pub fn generalized_force(
-        &self,
-        pose: [f64; 3],
-        velocity: [f64; 3],
-        desired: &DesiredState,
-        friction: [f64; 3],
-    ) -> [f64; 3] {
-        let e1 = Vector3::from_fn(|k, _| pose[k] - desired.pose[k]);
-        let e1d = Vector3::from_fn(|k, _| velocity[k] - desired.velocity[k]);
+    /// The commanded acceleration `q̈_c` (world frame: m/s², m/s², rad/s²) for the measured
+    /// `state` and the desired state: eq. (5.18) or (6.20) without the friction term, so that
+    /// `ū = M q̈_c − F_support(q, q̇)` — the model's inverse dynamics of `q̈_c`.
+    ///
+    /// Backstepping: `q̈_c = q̈_d − q̃₁ − λ₁ q̃̇₁ − λ₂ q̃₂`; H∞: `q̈_c = q̈_d − K₁ q̃₁ − K₂ q̃̇₁ + u₀`.
+    pub fn commanded_acceleration(&self, state: &PlantState, desired: &DesiredState) -> Twist2 {
+        let e1 = Vector3::from(state.pose) - Vector3::from(desired.pose);
+        let e1d = Vector3::from(state.twist) - Vector3::from(desired.velocity);
         let qdd = Vector3::from(desired.acceleration);
-        let f = Vector3::from(friction);
         let acc = match &self.kind {
             LawKind::Backstepping { lambda1, lambda2 } => {
                 let e2 = e1d + e1 * *lambda1;
-                -e1 - f + qdd - e1d * *lambda1 - e2 * *lambda2
+                -e1 + qdd - e1d * *lambda1 - e2 * *lambda2
             }
             LawKind::HInfinity(d) => {
                 let g = &d.auxiliary_gain;
@@ -307,14 +284,23 @@ impl DesignedLaw {
                         .map(|j| g[(k, j)] * e1[j] + g[(k, j + 3)] * e1d[j])
                         .sum::<f64>()
                 });
-                qdd - d.k1 * e1 - d.k2 * e1d + u0 - f
+                qdd - d.k1 * e1 - d.k2 * e1d + u0
             }
         };
-        [
-            self.mass * acc[0],
-            self.mass * acc[1],
-            self.inertia * acc[2],
-        ]
+        Twist2::from(acc)
+    }
+
+    /// The generalized force ū (world frame, about the COM: N, N, N·m) for the measured
+    /// `state`, eq. (5.18) or (6.20): the `model` plant's inverse dynamics
+    /// ([`PushedPlant::required_wrench`]) of the commanded acceleration, so the modelled
+    /// support friction `f(q)` is cancelled.
+    pub fn generalized_force(
+        &self,
+        model: &PushedPlant,
+        state: &PlantState,
+        desired: &DesiredState,
+    ) -> Wrench2 {
+        model.required_wrench(state, &self.commanded_acceleration(state, desired))
     }
 }
 
@@ -324,23 +310,10 @@ mod tests {
 
     #[test]
     fn thesis_p_and_eigenvalues() {
-        let law = Controller::thesis_h_infinity(0.1)
-            .design(1.7, 0.0037)
-            .unwrap();
+        let law = Controller::thesis_h_infinity(0.1).design().unwrap();
         let d = law.h_infinity().unwrap();
         assert!(d.lyapunov);
-        let printed = [
-            (0, 0, 172.2222),
-            (1, 1, 196.4286),
-            (2, 2, 121.25),
-            (0, 3, 16.6667),
-            (1, 4, 25.0),
-            (2, 5, 6.25),
-            (3, 3, 7.4074),
-            (4, 4, 10.7143),
-            (5, 5, 11.25),
-        ];
-        for (i, j, v) in printed {
+        for (i, j, v) in crate::thesis::PRINTED_P {
             assert!(
                 (d.p[(i, j)] - v).abs() < 5e-4,
                 "P[{i},{j}] = {} vs {v}",
@@ -359,7 +332,7 @@ mod tests {
             *r_c = Matrix3::identity() * 0.02;
         }
         assert!(matches!(
-            c.design(1.7, 0.0037),
+            c.design(),
             Err(ControlError::WeightAboveGamma { .. })
         ));
     }
@@ -370,7 +343,7 @@ mod tests {
         if let Controller::HInfinity { r_c, .. } = &mut c {
             *r_c = Matrix3::identity() * 0.005;
         }
-        let law = c.design(1.7, 0.0037).unwrap();
+        let law = c.design().unwrap();
         let d = law.h_infinity().unwrap();
         assert!(!d.lyapunov && d.residual < 1e-9);
         assert!(d.closed_loop_eigenvalues.iter().all(|e| e[0] < 0.0));

@@ -35,6 +35,7 @@ pub mod trajectory;
 
 pub use closed_loop::{
     ClosedLoop, ClosedLoopRun, ClosedLoopSample, ClosedLoopSettings, ClosedLoopStatus, Tick,
+    TickRule, MAX_TICKS,
 };
 pub use distribution::{
     ContactForces, DistributionSettings, ForceDistributor, InfeasiblePolicy, Objective,
@@ -47,12 +48,3 @@ pub use trajectory::{DesiredState, Harmonic, Polynomial, Trajectory, TrajectoryS
 pub use graspless_geometry::contact::{wrench_matrix, PointContact};
 pub use graspless_geometry::SupportModel;
 pub use graspless_sliding_dynamics::plant::{PlantState, PushedPlant};
-
-/// A contact at a body-frame point on the part's boundary, inward normal from the boundary.
-pub fn contact_on_boundary(
-    part: &graspless_geometry::Part,
-    point: nalgebra::Vector2<f64>,
-    mu: f64,
-) -> Result<PointContact, ControlError> {
-    Ok(PointContact::at_point(part, point, mu)?)
-}

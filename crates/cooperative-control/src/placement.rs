@@ -12,9 +12,9 @@
 use crate::distribution::{DistributionSettings, ForceDistributor, Objective};
 use crate::error::ControlError;
 use crate::trajectory::Trajectory;
-use crate::{wrench_matrix, PointContact, SupportModel};
-use graspless_core_types::{Pose2, Twist2};
-use graspless_geometry::Part;
+use crate::{PlantState, PointContact, PushedPlant};
+use graspless_core_types::Wrench2;
+use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
 /// Settings of the contact search. Every field has a documented default.
@@ -39,16 +39,74 @@ impl Default for PlacementSettings {
     }
 }
 
+impl PlacementSettings {
+    /// Checks every field's range.
+    pub fn validate(&self) -> Result<Self, ControlError> {
+        if !(2..=3).contains(&self.agents) {
+            return Err(ControlError::setting(
+                "agents",
+                format!("must be 2 or 3, got {}", self.agents),
+            ));
+        }
+        if !(1..=MAX_PLACEMENT_SAMPLES).contains(&self.samples) {
+            return Err(ControlError::setting(
+                "samples",
+                format!(
+                    "must be in 1..={MAX_PLACEMENT_SAMPLES}, got {}",
+                    self.samples
+                ),
+            ));
+        }
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return Err(ControlError::setting(
+                "duration",
+                "must be finite and positive",
+            ));
+        }
+        Ok(*self)
+    }
+}
+
+/// The most trajectory samples a search may take (each costs one LP per subset).
+pub const MAX_PLACEMENT_SAMPLES: usize = 10_000;
+
+/// How a contact search ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlacementStatus {
+    /// A subset produces every tick's wrench in its friction cones.
+    Found,
+    /// No subset of the candidates does.
+    NoFeasibleSubset,
+}
+
+/// How one subset fared over the trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "outcome")]
+pub enum SubsetPeak {
+    /// Every tick feasible; the peak normal force (N).
+    Feasible {
+        /// The peak min-max normal force over the ticks (N).
+        peak: f64,
+    },
+    /// Some tick's wrench is outside the subset's wrench cone.
+    Infeasible,
+    /// The peak reached the bound before the last tick (a better subset is known).
+    Bounded,
+}
+
 /// The chosen contacts.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Placement {
+    /// Whether a feasible subset was found (the fields below are empty otherwise).
+    pub status: PlacementStatus,
     /// Indices of the chosen candidates.
     pub indices: Vec<usize>,
-    /// The chosen points (body frame) and inward normals.
-    pub points: Vec<[f64; 2]>,
+    /// The chosen points (body frame).
+    pub points: Vec<Vector2<f64>>,
     /// Their inward normals.
-    pub normals: Vec<[f64; 2]>,
-    /// The peak normal force over the trajectory (N).
+    pub normals: Vec<Vector2<f64>>,
+    /// The peak normal force over the trajectory (N; infinite when none was found).
     pub peak_normal_force: f64,
     /// Subsets examined.
     pub subsets: usize,
@@ -56,52 +114,41 @@ pub struct Placement {
     pub feasible_subsets: usize,
 }
 
-/// The body-frame feed-forward wrenches along the trajectory (see the module docs).
+/// The body-frame feed-forward wrenches along the trajectory (see the module docs): the
+/// `model` plant's inverse dynamics of the desired motion at each sample.
 pub fn feedforward_wrenches(
-    part: &Part,
-    support: &SupportModel,
+    model: &PushedPlant,
     trajectory: &dyn Trajectory,
     settings: &PlacementSettings,
-) -> Result<Vec<[f64; 3]>, ControlError> {
-    if settings.samples < 1 {
-        return Err(ControlError::setting("samples", "must be at least 1"));
-    }
-    if !(settings.duration.is_finite() && settings.duration > 0.0) {
-        return Err(ControlError::setting(
-            "duration",
-            "must be finite and positive",
-        ));
-    }
-    let (m, i0) = (part.mass(), part.inertia());
+) -> Result<Vec<Wrench2>, ControlError> {
+    let settings = settings.validate()?;
     let mut out = Vec::with_capacity(settings.samples);
     for k in 0..settings.samples {
         let t = settings.duration * k as f64 / (settings.samples.max(2) - 1) as f64;
         let d = trajectory.desired(t);
-        let pose = Pose2::new(d.pose[0], d.pose[1], d.pose[2]);
-        let tw = Twist2::new(d.velocity[0], d.velocity[1], d.velocity[2]).world_to_body(&pose);
-        let load = support.load(part, &tw);
-        // Body frame: M q̈ rotated into the body, minus the body-frame friction.
-        let acc = pose.inverse_rotate(nalgebra::Vector2::new(d.acceleration[0], d.acceleration[1]));
-        out.push([
-            m * acc.x - load.fx,
-            m * acc.y - load.fy,
-            i0 * d.acceleration[2] - load.torque,
-        ]);
+        let state = PlantState {
+            pose: d.pose,
+            twist: d.velocity,
+        };
+        out.push(
+            model
+                .required_wrench(&state, &d.acceleration)
+                .world_to_body(&d.pose),
+        );
     }
     Ok(out)
 }
 
-/// The peak min-max normal force of `contacts` over `wrenches`, or `None` if a tick is
-/// infeasible or (with `bound`) the peak reaches `bound`.
+/// The peak min-max normal force of `contacts` over `wrenches`: infeasible if a tick is,
+/// bounded once (with `bound`) the peak reaches `bound`.
 pub fn peak_normal_force(
     contacts: &[PointContact],
-    wrenches: &[[f64; 3]],
+    wrenches: &[Wrench2],
     torque_scale: f64,
     bound: Option<f64>,
-) -> Result<Option<f64>, ControlError> {
+) -> Result<SubsetPeak, ControlError> {
     let dist = ForceDistributor::new(
-        wrench_matrix(contacts),
-        contacts.iter().map(|c| c.mu).collect(),
+        contacts,
         torque_scale,
         DistributionSettings {
             objective: Objective::MinMax,
@@ -110,42 +157,37 @@ pub fn peak_normal_force(
     )?;
     let mut peak = 0.0f64;
     for w in wrenches {
-        match dist.distribute(*w, None) {
-            Ok(f) => peak = peak.max(f.max_normal),
-            Err(ControlError::Infeasible { .. }) => return Ok(None),
-            Err(e) => return Err(e),
+        match dist.try_distribute(w, None)? {
+            Some(f) => peak = peak.max(f.max_normal),
+            None => return Ok(SubsetPeak::Infeasible),
         }
         if bound.is_some_and(|b| peak >= b) {
-            return Ok(None);
+            return Ok(SubsetPeak::Bounded);
         }
     }
-    Ok(Some(peak))
+    Ok(SubsetPeak::Feasible { peak })
 }
 
-/// Chooses `settings.agents` of `candidates` minimising the peak normal force.
+/// Chooses `settings.agents` of `candidates` minimising the peak normal force of the
+/// `model` plant's feed-forward along `trajectory`.
 pub fn choose_contacts(
-    part: &Part,
-    support: &SupportModel,
+    model: &PushedPlant,
     candidates: &[PointContact],
     trajectory: &dyn Trajectory,
     settings: &PlacementSettings,
-) -> Result<Option<Placement>, ControlError> {
+) -> Result<Placement, ControlError> {
+    let settings = settings.validate()?;
     let n = settings.agents;
-    if !(2..=3).contains(&n) {
-        return Err(ControlError::setting(
-            "agents",
-            format!("must be 2 or 3, got {n}"),
-        ));
-    }
     if candidates.len() < n {
         return Err(ControlError::setting(
             "candidates",
             format!("need at least {n}, got {}", candidates.len()),
         ));
     }
-    let mut wrenches = feedforward_wrenches(part, support, trajectory, settings)?;
+    let mut wrenches = feedforward_wrenches(model, trajectory, &settings)?;
     // Hardest ticks first: the largest force magnitude.
-    wrenches.sort_by(|a, b| b[0].hypot(b[1]).total_cmp(&a[0].hypot(a[1])));
+    wrenches.sort_by(|a, b| b.force().norm().total_cmp(&a.force().norm()));
+    let radius = model.part().radius();
     let mut best: Option<(f64, Vec<usize>)> = None;
     let (mut subsets, mut feasible) = (0, 0);
     let m = candidates.len();
@@ -153,9 +195,9 @@ pub fn choose_contacts(
         subsets += 1;
         let cs: Vec<PointContact> = idx.iter().map(|&i| candidates[i]).collect();
         let bound = best.as_ref().map(|b| b.0);
-        if let Some(p) = peak_normal_force(&cs, &wrenches, part.radius(), bound)? {
+        if let SubsetPeak::Feasible { peak } = peak_normal_force(&cs, &wrenches, radius, bound)? {
             feasible += 1;
-            best = Some((p, idx));
+            best = Some((peak, idx));
         }
         Ok(())
     };
@@ -170,18 +212,24 @@ pub fn choose_contacts(
             }
         }
     }
-    Ok(best.map(|(peak, indices)| Placement {
-        points: indices
-            .iter()
-            .map(|&i| [candidates[i].point.x, candidates[i].point.y])
-            .collect(),
-        normals: indices
-            .iter()
-            .map(|&i| [candidates[i].normal.x, candidates[i].normal.y])
-            .collect(),
-        indices,
-        peak_normal_force: peak,
-        subsets,
-        feasible_subsets: feasible,
-    }))
+    Ok(match best {
+        Some((peak, indices)) => Placement {
+            status: PlacementStatus::Found,
+            points: indices.iter().map(|&i| candidates[i].point).collect(),
+            normals: indices.iter().map(|&i| candidates[i].normal).collect(),
+            indices,
+            peak_normal_force: peak,
+            subsets,
+            feasible_subsets: feasible,
+        },
+        None => Placement {
+            status: PlacementStatus::NoFeasibleSubset,
+            indices: Vec::new(),
+            points: Vec::new(),
+            normals: Vec::new(),
+            peak_normal_force: f64::INFINITY,
+            subsets,
+            feasible_subsets: 0,
+        },
+    })
 }

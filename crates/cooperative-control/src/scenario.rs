@@ -7,9 +7,10 @@ use crate::error::ControlError;
 use crate::law::Controller;
 use crate::thesis::{self, Edge};
 use crate::trajectory::TrajectorySpec;
-use crate::{contact_on_boundary, PlantState, SupportModel};
+use crate::{PlantState, PointContact, PushedPlant, SupportModel};
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::{Part, PartSpec};
+use graspless_sliding_dynamics::SimulationSettings;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -26,30 +27,20 @@ pub const SCENARIOS: [&str; 4] = [
 #[serde(deny_unknown_fields)]
 pub struct ContactSpec {
     /// Body-frame point on the boundary (m), COM at the origin.
-    pub point: [f64; 2],
+    pub point: Vector2<f64>,
     /// Contact friction μᵢ ≥ 0.
     pub mu: f64,
-}
-
-/// The support in a scenario file.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SupportSpec {
-    /// Support friction μ > 0.
-    pub mu: f64,
-    /// Gravity g > 0 (m/s²).
-    pub gravity: f64,
 }
 
 /// The initial plant state (world frame) in a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InitialState {
-    /// (x, y, θ).
-    pub pose: [f64; 3],
-    /// (ẋ, ẏ, θ̇).
+    /// The pose.
+    pub pose: Pose2,
+    /// The velocity (ẋ, ẏ, θ̇), default at rest.
     #[serde(default)]
-    pub velocity: [f64; 3],
+    pub velocity: Twist2,
 }
 
 /// A complete scenario.
@@ -60,8 +51,8 @@ pub struct Scenario {
     pub name: String,
     /// The part (the part-file form).
     pub part: PartSpec,
-    /// The support.
-    pub support: SupportSpec,
+    /// The support (the workspace's one support form).
+    pub support: SupportModel,
     /// The contacts.
     pub contacts: Vec<ContactSpec>,
     /// The desired trajectory.
@@ -74,6 +65,9 @@ pub struct Scenario {
     /// The closed loop's settings.
     #[serde(default)]
     pub settings: ClosedLoopSettings,
+    /// The plant's integrator settings (default).
+    #[serde(default)]
+    pub plant: SimulationSettings,
     /// The initial state.
     pub initial: InitialState,
 }
@@ -146,7 +140,7 @@ impl Scenario {
         let contacts = thesis::edge_contacts(&part, edges)?
             .iter()
             .map(|c| ContactSpec {
-                point: [c.point.x, c.point.y],
+                point: c.point,
                 mu: c.mu,
             })
             .collect();
@@ -157,18 +151,16 @@ impl Scenario {
         Ok(Scenario {
             name: name.to_string(),
             part: part.spec().clone(),
-            support: SupportSpec {
-                mu: thesis::SUPPORT_MU,
-                gravity: thesis::GRAVITY,
-            },
+            support: thesis::support()?,
             contacts,
             trajectory,
             controller,
             distribution,
             settings,
+            plant: SimulationSettings::default(),
             initial: InitialState {
-                pose: initial,
-                velocity: [0.0; 3],
+                pose: Pose2::from(initial),
+                velocity: Twist2::ZERO,
             },
         })
     }
@@ -186,10 +178,9 @@ impl Scenario {
         Self::from_json_str(&text)
     }
 
-    /// Validates and builds the closed loop.
+    /// Validates and builds the closed loop (the support's deserialiser has checked it).
     pub fn build(&self) -> Result<BuiltScenario, ControlError> {
         let part = Part::from_spec(&self.part)?;
-        let support = SupportModel::new(self.support.mu, self.support.gravity)?;
         if !self.trajectory.is_finite() {
             return Err(ControlError::setting(
                 "trajectory",
@@ -199,15 +190,14 @@ impl Scenario {
         let contacts = self
             .contacts
             .iter()
-            .map(|c| contact_on_boundary(&part, Vector2::new(c.point[0], c.point[1]), c.mu))
+            .map(|c| PointContact::at_point(&part, c.point, c.mu))
             .collect::<Result<Vec<_>, _>>()?;
-        let [x, y, th] = self.initial.pose;
-        let pose = Pose2::try_new(x, y, th)?;
-        let [vx, vy, w] = self.initial.velocity;
-        let twist = Twist2::try_new(vx, vy, w)?;
+        let pose = self.initial.pose.validate()?;
+        let v = self.initial.velocity;
+        let twist = Twist2::try_new(v.vx, v.vy, v.omega)?;
+        let model = PushedPlant::new(part, self.support.clone(), self.plant)?;
         let closed_loop = ClosedLoop::new(
-            part,
-            support,
+            model,
             contacts,
             &self.controller,
             self.distribution.clone(),

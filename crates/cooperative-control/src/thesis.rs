@@ -12,16 +12,18 @@
 use crate::distribution::{DistributionSettings, Objective};
 use crate::law::Controller;
 use crate::trajectory::{Harmonic, Polynomial, TrajectorySpec};
-use crate::{ControlError, PointContact};
+use crate::{ControlError, PointContact, SupportModel};
 use graspless_geometry::Part;
-use nalgebra::Vector2;
+use nalgebra::{Vector2, Vector3};
 
 /// Support friction μ between the triangle and the plane.
 pub const SUPPORT_MU: f64 = 0.5;
 /// Friction μᵢ between each agent and the triangle.
 pub const CONTACT_MU: f64 = 0.8;
-/// Gravity (m/s²) of the workspace.
-pub const GRAVITY: f64 = graspless_sliding_dynamics::DEFAULT_GRAVITY;
+/// The support of §5.3/§6.3: μ = [`SUPPORT_MU`] under the workspace's default gravity.
+pub fn support() -> Result<SupportModel, ControlError> {
+    Ok(SupportModel::with_friction(SUPPORT_MU)?)
+}
 /// Printed contact points (5.22)/(6.34), body frame (m): on AC, BC, AB.
 pub const PRINTED_POINTS: [[f64; 2]; 3] =
     [[-0.0167, 0.0289], [0.0500, 0.00289], [-0.0400, -0.0283]];
@@ -30,6 +32,20 @@ pub const PRINTED_WRENCH: [[[f64; 2]; 3]; 3] = [
     [[0.5, 0.8660], [-0.8660, 0.5], [0.0476, -0.0333]],
     [[-0.8660, 0.5], [-0.5, -0.8660], [-0.0278, 0.0481]],
     [[0.0, -1.0], [1.0, 0.0], [-0.04, -0.0283]],
+];
+
+/// The printed P of (6.22) for §6.3.1's design (γ = 0.1, R_c = γ² I, Q = 100 I₆): its
+/// nine non-zero entries of the upper triangle as `(row, column, value)`, 0-based.
+pub const PRINTED_P: [(usize, usize, f64); 9] = [
+    (0, 0, 172.2222),
+    (1, 1, 196.4286),
+    (2, 2, 121.25),
+    (0, 3, 16.6667),
+    (1, 4, 25.0),
+    (2, 5, 6.25),
+    (3, 3, 7.4074),
+    (4, 4, 10.7143),
+    (5, 5, 11.25),
 ];
 
 /// The triangle's vertices A, B, C in its file frame (m).
@@ -71,7 +87,7 @@ pub fn edge_contact(part: &Part, edge: Edge) -> Result<PointContact, ControlErro
 
 /// A contact at a body-frame boundary point of a polygonal part, inward normal from the boundary.
 pub fn contact_at(part: &Part, point: Vector2<f64>) -> Result<PointContact, ControlError> {
-    crate::contact_on_boundary(part, point, CONTACT_MU)
+    Ok(PointContact::at_point(part, point, CONTACT_MU)?)
 }
 
 /// Contacts on the named edges, in order.
@@ -82,27 +98,27 @@ pub fn edge_contacts(part: &Part, edges: &[Edge]) -> Result<Vec<PointContact>, C
 /// Trajectory (5.26)–(5.27) = (6.39)–(6.40): X = −t²/10, Y = −t²/5, θ = 0.
 pub fn trajectory_translation() -> TrajectorySpec {
     TrajectorySpec::Polynomial(Polynomial {
-        c0: [0.0; 3],
-        c1: [0.0; 3],
-        c2: [-0.1, -0.2, 0.0],
+        c0: Vector3::zeros(),
+        c1: Vector3::zeros(),
+        c2: Vector3::new(-0.1, -0.2, 0.0),
     })
 }
 
 /// Trajectory (5.28): X = −t²/10, Y = −t²/5, θ = −t²/10.
 pub fn trajectory_translation_rotation() -> TrajectorySpec {
     TrajectorySpec::Polynomial(Polynomial {
-        c0: [0.0; 3],
-        c1: [0.0; 3],
-        c2: [-0.1, -0.2, -0.1],
+        c0: Vector3::zeros(),
+        c1: Vector3::zeros(),
+        c2: Vector3::new(-0.1, -0.2, -0.1),
     })
 }
 
 /// Trajectory (6.38): X = sin t, Y = cos t, θ = ½ sin t.
 pub fn trajectory_circle() -> TrajectorySpec {
     TrajectorySpec::Harmonic(Harmonic {
-        offset: [0.0; 3],
-        sin: [1.0, 0.0, 0.5],
-        cos: [0.0, 1.0, 0.0],
+        offset: Vector3::zeros(),
+        sin: Vector3::new(1.0, 0.0, 0.5),
+        cos: Vector3::new(0.0, 1.0, 0.0),
         omega: 1.0,
     })
 }

@@ -5,17 +5,30 @@
 //! and [`Harmonic`] (the circle (6.38)). A user's own trajectory (an acceleration-to-release
 //! profile, a spline) implements the trait.
 
+use graspless_core_types::{Pose2, Twist2};
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-/// The desired state at one instant, world frame (x, y, θ) of the part's COM.
+/// The desired state at one instant, world frame: the part's COM pose and its derivatives.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DesiredState {
     /// q_d = (X_or, Y_or, θ_r) (m, m, rad).
-    pub pose: [f64; 3],
+    pub pose: Pose2,
     /// q̇_d (m/s, m/s, rad/s).
-    pub velocity: [f64; 3],
+    pub velocity: Twist2,
     /// q̈_d (m/s², m/s², rad/s²).
-    pub acceleration: [f64; 3],
+    pub acceleration: Twist2,
+}
+
+impl DesiredState {
+    /// The state from per-coordinate `(x, y, θ)` vectors of pose, velocity and acceleration.
+    pub fn from_coordinates(q: Vector3<f64>, qd: Vector3<f64>, qdd: Vector3<f64>) -> Self {
+        Self {
+            pose: Pose2::from(q),
+            velocity: Twist2::from(qd),
+            acceleration: Twist2::from(qdd),
+        }
+    }
 }
 
 /// A twice-differentiable desired trajectory.
@@ -42,23 +55,21 @@ impl<T: Trajectory + ?Sized> Trajectory for Box<T> {
 /// eq. (6.39)–(6.40) equals (5.26).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Polynomial {
-    /// Constant terms c₀ per coordinate.
-    pub c0: [f64; 3],
+    /// Constant terms c₀ per coordinate (x, y, θ).
+    pub c0: Vector3<f64>,
     /// Linear terms c₁.
-    pub c1: [f64; 3],
+    pub c1: Vector3<f64>,
     /// Quadratic terms c₂.
-    pub c2: [f64; 3],
+    pub c2: Vector3<f64>,
 }
 
 impl Trajectory for Polynomial {
     fn desired(&self, t: f64) -> DesiredState {
-        let f = |k: usize| self.c0[k] + self.c1[k] * t + self.c2[k] * t * t;
-        let v = |k: usize| self.c1[k] + 2.0 * self.c2[k] * t;
-        DesiredState {
-            pose: [f(0), f(1), f(2)],
-            velocity: [v(0), v(1), v(2)],
-            acceleration: [2.0 * self.c2[0], 2.0 * self.c2[1], 2.0 * self.c2[2]],
-        }
+        DesiredState::from_coordinates(
+            self.c0 + self.c1 * t + self.c2 * t * t,
+            self.c1 + self.c2 * 2.0 * t,
+            self.c2 * 2.0,
+        )
     }
 }
 
@@ -67,12 +78,12 @@ impl Trajectory for Polynomial {
 /// Eq. (6.38): X = sin t, Y = cos t, θ = ½ sin t, i.e. `sin = (1, 0, ½)`, `cos = (0, 1, 0)`, ω = 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Harmonic {
-    /// Constant offsets.
-    pub offset: [f64; 3],
+    /// Constant offsets per coordinate (x, y, θ).
+    pub offset: Vector3<f64>,
     /// Amplitudes of sin(ω t).
-    pub sin: [f64; 3],
+    pub sin: Vector3<f64>,
     /// Amplitudes of cos(ω t).
-    pub cos: [f64; 3],
+    pub cos: Vector3<f64>,
     /// Angular frequency ω (rad/s).
     pub omega: f64,
 }
@@ -81,14 +92,11 @@ impl Trajectory for Harmonic {
     fn desired(&self, t: f64) -> DesiredState {
         let (s, c) = (self.omega * t).sin_cos();
         let w = self.omega;
-        let p = |k: usize| self.offset[k] + self.sin[k] * s + self.cos[k] * c;
-        let v = |k: usize| w * (self.sin[k] * c - self.cos[k] * s);
-        let a = |k: usize| -w * w * (self.sin[k] * s + self.cos[k] * c);
-        DesiredState {
-            pose: [p(0), p(1), p(2)],
-            velocity: [v(0), v(1), v(2)],
-            acceleration: [a(0), a(1), a(2)],
-        }
+        DesiredState::from_coordinates(
+            self.offset + self.sin * s + self.cos * c,
+            (self.sin * c - self.cos * s) * w,
+            (self.sin * s + self.cos * c) * (-w * w),
+        )
     }
 }
 
@@ -105,7 +113,7 @@ pub enum TrajectorySpec {
 impl TrajectorySpec {
     /// Whether every coefficient is finite (and ω finite).
     pub fn is_finite(&self) -> bool {
-        let fin = |a: &[f64; 3]| a.iter().all(|v| v.is_finite());
+        let fin = |a: &Vector3<f64>| a.iter().all(|v| v.is_finite());
         match self {
             TrajectorySpec::Polynomial(p) => fin(&p.c0) && fin(&p.c1) && fin(&p.c2),
             TrajectorySpec::Harmonic(h) => {
@@ -133,26 +141,25 @@ mod tests {
         let h = 1e-5;
         for t in [0.0, 0.3, 1.7, 4.0] {
             let (m, p, d) = (tr.desired(t - h), tr.desired(t + h), tr.desired(t));
-            for k in 0..3 {
-                assert!(((p.pose[k] - m.pose[k]) / (2.0 * h) - d.velocity[k]).abs() < 1e-8);
-                assert!(
-                    ((p.velocity[k] - m.velocity[k]) / (2.0 * h) - d.acceleration[k]).abs() < 1e-8
-                );
-            }
+            let (pq, mq) = (Vector3::from(p.pose), Vector3::from(m.pose));
+            let (pv, mv) = (Vector3::from(p.velocity), Vector3::from(m.velocity));
+            let (v, a) = (Vector3::from(d.velocity), Vector3::from(d.acceleration));
+            assert!(((pq - mq) / (2.0 * h) - v).amax() < 1e-8);
+            assert!(((pv - mv) / (2.0 * h) - a).amax() < 1e-8);
         }
     }
 
     #[test]
     fn derivatives_are_consistent() {
         check_derivatives(&Polynomial {
-            c0: [0.1, 0.0, 0.2],
-            c1: [0.0, 1.0, 0.0],
-            c2: [-0.1, -0.2, -0.1],
+            c0: Vector3::new(0.1, 0.0, 0.2),
+            c1: Vector3::new(0.0, 1.0, 0.0),
+            c2: Vector3::new(-0.1, -0.2, -0.1),
         });
         check_derivatives(&Harmonic {
-            offset: [0.0; 3],
-            sin: [1.0, 0.0, 0.5],
-            cos: [0.0, 1.0, 0.0],
+            offset: Vector3::zeros(),
+            sin: Vector3::new(1.0, 0.0, 0.5),
+            cos: Vector3::new(0.0, 1.0, 0.0),
             omega: 1.0,
         });
     }

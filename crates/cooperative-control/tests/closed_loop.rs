@@ -139,15 +139,16 @@ fn referee(run: &ClosedLoopRun, contacts: Vec<([f64; 2], [f64; 2])>) -> (f64, f6
     for w in run.samples.windows(2) {
         let (a, b) = (&w[0], &w[1]);
         let s0 = [
-            a.pose[0],
-            a.pose[1],
-            a.pose[2],
-            a.velocity[0],
-            a.velocity[1],
-            a.velocity[2],
+            a.pose.x,
+            a.pose.y,
+            a.pose.theta,
+            a.velocity.vx,
+            a.velocity.vy,
+            a.velocity.omega,
         ];
-        let resting =
-            a.velocity.iter().all(|v| v.abs() < 1e-6) || b.velocity.iter().all(|v| v.abs() < 1e-6);
+        let at_rest =
+            |v: &graspless_core_types::Twist2| [v.vx, v.vy, v.omega].iter().all(|c| c.abs() < 1e-6);
+        let resting = at_rest(&a.velocity) || at_rest(&b.velocity);
         if resting {
             // Stick (static friction) is not modelled by the referee's kinetic sum.
             skipped += 1;
@@ -155,11 +156,11 @@ fn referee(run: &ClosedLoopRun, contacts: Vec<([f64; 2], [f64; 2])>) -> (f64, f6
         }
         let s1 = r.step(s0, &a.forces.forces, h, 8);
         dp = dp
-            .max((s1[0] - b.pose[0]).hypot(s1[1] - b.pose[1]))
-            .max((s1[2] - b.pose[2]).abs() * 0.1);
+            .max((s1[0] - b.pose.x).hypot(s1[1] - b.pose.y))
+            .max((s1[2] - b.pose.theta).abs() * 0.1);
         dv = dv
-            .max((s1[3] - b.velocity[0]).hypot(s1[4] - b.velocity[1]))
-            .max((s1[5] - b.velocity[2]).abs() * 0.1);
+            .max((s1[3] - b.velocity.vx).hypot(s1[4] - b.velocity.vy))
+            .max((s1[5] - b.velocity.omega).abs() * 0.1);
     }
     (dp, dv, skipped)
 }
@@ -200,8 +201,8 @@ fn ch5_three_agent_tracks_under_the_referee() {
     // The recorded (referee-checked) states reach the desired trajectory.
     let last = run.samples.last().unwrap();
     let d = s.trajectory.desired(last.t);
-    assert!((last.pose[0] - d.pose[0]).hypot(last.pose[1] - d.pose[1]) < 1e-3);
-    assert!((last.pose[2] - d.pose[2]).abs() < 1e-3);
+    assert!((last.pose.position() - d.pose.position()).norm() < 1e-3);
+    assert!((last.pose.theta - d.pose.theta).abs() < 1e-3);
     assert_eq!(run.status, ClosedLoopStatus::Tracked);
     assert!(run.max_cone_violation < 1e-6);
 }
@@ -225,7 +226,7 @@ fn ch6_three_agent_tracks_with_disturbance_under_the_referee() {
         let last = r.samples.last().unwrap();
         let d = s.trajectory.desired(last.t);
         assert!(
-            (last.pose[0] - d.pose[0]).hypot(last.pose[1] - d.pose[1]) < 0.01,
+            (last.pose.position() - d.pose.position()).norm() < 0.01,
             "{:?}",
             r.status
         );
@@ -275,6 +276,6 @@ fn unknown_scenario_and_bad_gains_are_typed() {
         Err(ControlError::InvalidSetting { .. })
     ));
     let mut s = Scenario::thesis("ch5-two-agent", None).unwrap();
-    s.contacts[0].point = [1.0, 1.0];
+    s.contacts[0].point = nalgebra::Vector2::new(1.0, 1.0);
     assert!(matches!(s.build(), Err(ControlError::Geometry(_))));
 }

@@ -5,11 +5,32 @@
 
 use graspless_cooperative_control::{
     ContactForces, ControlError, DistributionSettings, ForceDistributor, InfeasiblePolicy,
-    Objective,
+    Objective, PointContact,
 };
 use graspless_core_types::strategies::cases;
-use nalgebra::DMatrix;
+use graspless_core_types::Wrench2;
+use nalgebra::{DMatrix, Vector2};
 use proptest::prelude::*;
+
+/// The distributor for `cs` (the contact layer builds its wrench matrix and cone rows).
+fn distributor(
+    cs: &[([f64; 2], [f64; 2], f64)],
+    settings: DistributionSettings,
+) -> Result<ForceDistributor, ControlError> {
+    let contacts: Vec<PointContact> = cs
+        .iter()
+        .map(|(p, n, mu)| PointContact {
+            point: Vector2::from(*p),
+            normal: Vector2::from(*n),
+            mu: *mu,
+        })
+        .collect();
+    ForceDistributor::new(&contacts, 0.1, settings)
+}
+
+fn wr(w: [f64; 3]) -> Wrench2 {
+    Wrench2::new(w[0], w[1], w[2])
+}
 
 /// (points, inward normals, μ) of N contacts on a unit-ish part.
 fn contacts(min: usize, max: usize) -> impl Strategy<Value = Vec<([f64; 2], [f64; 2], f64)>> {
@@ -92,10 +113,8 @@ proptest! {
         let u: Vec<f64> = cs.iter().zip(&raw).flat_map(|((_, _, mu), (fnn, s))| [*fnn, s * mu * fnn]).collect();
         let w = wrench_matrix(&cs) * nalgebra::DVector::from_column_slice(&u);
         let target = [w[0], w[1], w[2]];
-        let d = ForceDistributor::new(
-            wrench_matrix(&cs), cs.iter().map(|c| c.2).collect(), 0.1, settings(minmax, InfeasiblePolicy::Error),
-        ).unwrap();
-        let f = d.distribute(target, None).unwrap();
+        let d = distributor(&cs, settings(minmax, InfeasiblePolicy::Error)).unwrap();
+        let f = d.distribute(&wr(target), None).unwrap();
         let scale = 1.0 + u.iter().map(|v| v.abs()).fold(0.0, f64::max);
         check_forces(&cs, &f, target, scale)?;
         prop_assert!(!f.least_violation);
@@ -131,7 +150,7 @@ proptest! {
         let mut s = settings(minmax, InfeasiblePolicy::Error);
         s.smoothing = smoothing;
         s.force_limit = limit;
-        let d = ForceDistributor::new(wrench_matrix(&cs), cs.iter().map(|c| c.2).collect(), 0.1, s).unwrap();
+        let d = distributor(&cs, s).unwrap();
         let mut prev: Option<Vec<f64>> = None;
         for (raw, pull, use_prev) in &ticks {
             let u: Vec<f64> = cs.iter().zip(raw).flat_map(|((_, _, mu), (fnn, s))| [*fnn, s * mu * fnn]).collect();
@@ -139,8 +158,8 @@ proptest! {
             let sign = if *pull { -1.0 } else { 1.0 };
             let target = [sign * w[0], sign * w[1], sign * w[2]];
             let p = if *use_prev { prev.as_deref() } else { None };
-            let kept = d.distribute(target, p);
-            let fresh = d.clone().distribute(target, p);
+            let kept = d.distribute(&wr(target), p);
+            let fresh = d.clone().distribute(&wr(target), p);
             match (&kept, &fresh) {
                 (Ok(k), Ok(f)) => {
                     let scale = 1.0 + u.iter().chain(&k.forces).map(|v| v.abs()).fold(0.0, f64::max);
@@ -186,17 +205,17 @@ proptest! {
         let mu = cs[0].2;
         let w = wrench_matrix(&cs) * nalgebra::DVector::from_vec(vec![fnn, s * mu * fnn]);
         let target = [-w[0], -w[1], -w[2]];
-        let d = ForceDistributor::new(wrench_matrix(&cs), vec![mu], 0.1, settings(minmax, InfeasiblePolicy::Error)).unwrap();
-        let infeasible = matches!(d.distribute(target, None), Err(ControlError::Infeasible { .. }));
+        let d = distributor(&cs, settings(minmax, InfeasiblePolicy::Error)).unwrap();
+        let infeasible = matches!(d.distribute(&wr(target), None), Err(ControlError::Infeasible { .. }));
         prop_assert!(infeasible);
         // On request: least violation, within the cone, and no better than doing nothing
         // (the zero force leaves the whole wrench as violation).
-        let d = ForceDistributor::new(wrench_matrix(&cs), vec![mu], 0.1, settings(minmax, InfeasiblePolicy::LeastViolation)).unwrap();
-        let f = d.distribute(target, None).unwrap();
+        let d = distributor(&cs, settings(minmax, InfeasiblePolicy::LeastViolation)).unwrap();
+        let f = d.distribute(&wr(target), None).unwrap();
         prop_assert!(f.least_violation);
         prop_assert!(f.cone_violation <= 1e-6 * fnn);
-        let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] / 0.01).sqrt();
-        prop_assert!(norm(f.violation) <= norm(target) * (1.0 + 1e-6));
+        let norm = |v: Wrench2| (v.fx * v.fx + v.fy * v.fy + v.torque * v.torque / 0.01).sqrt();
+        prop_assert!(norm(f.violation) <= norm(wr(target)) * (1.0 + 1e-6));
     }
 
     #[test]
@@ -207,21 +226,21 @@ proptest! {
     ) {
         // Normals within 0.3 rad of +y, μ = 0.2: every cone edge points up, Fy < 0 is out.
         let cs: Vec<_> = (0..n).map(|i| ([0.02 * i as f64, -0.05], [-angles[i].sin(), angles[i].cos()], 0.2)).collect();
-        let d = ForceDistributor::new(wrench_matrix(&cs), vec![0.2; n], 0.1, settings(true, InfeasiblePolicy::Error)).unwrap();
-        let infeasible = matches!(d.distribute([0.0, fy, 0.0], None), Err(ControlError::Infeasible { .. }));
+        let d = distributor(&cs, settings(true, InfeasiblePolicy::Error)).unwrap();
+        let infeasible = matches!(d.distribute(&wr([0.0, fy, 0.0]), None), Err(ControlError::Infeasible { .. }));
         prop_assert!(infeasible);
     }
 
     #[test]
     fn bad_input_is_typed(v in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(-1.0)]) {
-        let w = DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
-        prop_assert!(ForceDistributor::new(w.clone(), vec![v], 0.1, DistributionSettings::default()).is_err());
+        let one = |mu: f64| [([0.0, 0.0], [1.0, 0.0], mu)];
+        prop_assert!(distributor(&one(v), DistributionSettings::default()).is_err());
         let s = DistributionSettings { force_limit: Some(v), ..DistributionSettings::default() };
-        let refused = matches!(ForceDistributor::new(w.clone(), vec![0.5], 0.1, s), Err(ControlError::InvalidSetting { .. }));
+        let refused = matches!(distributor(&one(0.5), s), Err(ControlError::InvalidSetting { .. }));
         prop_assert!(refused);
-        let d = ForceDistributor::new(w, vec![0.5], 0.1, DistributionSettings::default()).unwrap();
+        let d = distributor(&one(0.5), DistributionSettings::default()).unwrap();
         if !v.is_finite() {
-            let refused = matches!(d.distribute([v, 0.0, 0.0], None), Err(ControlError::InvalidSetting { .. }));
+            let refused = matches!(d.distribute(&wr([v, 0.0, 0.0]), None), Err(ControlError::InvalidSetting { .. }));
             prop_assert!(refused);
         }
     }
@@ -235,10 +254,8 @@ fn force_limit_is_respected_or_reported() {
         ([0.05, 0.0], [-1.0, 0.0], 0.5),
     ];
     let limited = |limit: f64, policy| {
-        ForceDistributor::new(
-            wrench_matrix(&cs),
-            vec![0.5, 0.5],
-            0.1,
+        distributor(
+            &cs,
             DistributionSettings {
                 force_limit: Some(limit),
                 infeasible: policy,
@@ -248,18 +265,18 @@ fn force_limit_is_respected_or_reported() {
         .unwrap()
     };
     let f = limited(10.0, InfeasiblePolicy::Error)
-        .distribute([5.0, 0.0, 0.0], None)
+        .distribute(&wr([5.0, 0.0, 0.0]), None)
         .unwrap();
     assert!((f.forces[0] - 5.0).abs() < 1e-6 && f.forces[2].abs() < 1e-6);
     assert!(matches!(
-        limited(3.0, InfeasiblePolicy::Error).distribute([5.0, 0.0, 0.0], None),
+        limited(3.0, InfeasiblePolicy::Error).distribute(&wr([5.0, 0.0, 0.0]), None),
         Err(ControlError::Infeasible { .. })
     ));
     let f = limited(3.0, InfeasiblePolicy::LeastViolation)
-        .distribute([5.0, 0.0, 0.0], None)
+        .distribute(&wr([5.0, 0.0, 0.0]), None)
         .unwrap();
     assert!(f.least_violation && f.at_limit);
-    assert!((f.achieved[0] - 3.0).abs() < 1e-5 && (f.violation[0] - 2.0).abs() < 1e-5);
+    assert!((f.achieved.fx - 3.0).abs() < 1e-5 && (f.violation.fx - 2.0).abs() < 1e-5);
 }
 
 #[test]
@@ -273,10 +290,8 @@ fn smoothing_pulls_towards_the_previous_forces() {
         ([-0.043, 0.025], [s3, -0.5], 0.3),
     ];
     let make = |smoothing| {
-        ForceDistributor::new(
-            wrench_matrix(&cs),
-            vec![0.3; 3],
-            0.1,
+        distributor(
+            &cs,
             DistributionSettings {
                 objective: Objective::Quadratic {
                     weights: Vec::new(),
@@ -288,8 +303,12 @@ fn smoothing_pulls_towards_the_previous_forces() {
         .unwrap()
     };
     let prev = vec![20.0, 0.0, 20.0, 0.0, 20.0, 0.0];
-    let plain = make(0.0).distribute([0.0, 1.0, 0.0], Some(&prev)).unwrap();
-    let smooth = make(10.0).distribute([0.0, 1.0, 0.0], Some(&prev)).unwrap();
+    let plain = make(0.0)
+        .distribute(&wr([0.0, 1.0, 0.0]), Some(&prev))
+        .unwrap();
+    let smooth = make(10.0)
+        .distribute(&wr([0.0, 1.0, 0.0]), Some(&prev))
+        .unwrap();
     let dist = |f: &ContactForces| {
         f.forces
             .iter()

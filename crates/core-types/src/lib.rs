@@ -41,11 +41,12 @@
 pub mod angle;
 mod error;
 mod goal;
+pub mod noise;
 mod pose;
 mod quantity;
-mod triple;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
+mod triple;
 mod twist;
 mod wrench;
 

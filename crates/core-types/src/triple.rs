@@ -25,7 +25,11 @@ impl<'de, T: Triple> Visitor<'de> for TripleVisitor<T> {
 
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         let [a, b, c] = T::FIELDS;
-        write!(f, "a {} as {{\"{a}\", \"{b}\", \"{c}\"}} or [{a}, {b}, {c}]", T::NAME)
+        write!(
+            f,
+            "a {} as {{\"{a}\", \"{b}\", \"{c}\"}} or [{a}, {b}, {c}]",
+            T::NAME
+        )
     }
 
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<T, A::Error> {

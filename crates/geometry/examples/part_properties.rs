@@ -10,7 +10,7 @@ fn main() -> Result<(), graspless_geometry::GeometryError> {
     // file (the same JSON the CLI reads).
     let part = Part::from_json_str(
         r#"{"name": "ch3 triangle", "polygon": [[0, 0], [0.05, 0], [0, 0.1]],
-            "areal_density": 8.1, "friction": 0.3}"#,
+            "areal_density": 8.1, "support": {"mu": 0.3}}"#,
     )?;
     let com = part.com();
     println!("part: ch3 triangle (AB = 0.1 m, BC = 0.05 m)");

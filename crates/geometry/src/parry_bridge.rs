@@ -1,7 +1,9 @@
 //! The one place where geometry meets parry2d-f64 (which speaks glam through glamx):
-//! conversions between nalgebra vectors (our public vocabulary) and parry's, and the
-//! parry-backed convex polygon used for validation and point queries.
+//! conversions between nalgebra vectors (our public vocabulary) and parry's, the
+//! parry-backed convex polygon used for validation and point queries, and [`PartShape`], a
+//! part's exact outline as a parry shape (used by [`crate::query`]).
 
+use crate::Boundary;
 use nalgebra::Vector2;
 use parry2d_f64::math::Vector as PVector;
 use parry2d_f64::shape::ConvexPolygon;
@@ -36,10 +38,30 @@ pub fn convex_hull(points: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
         .collect()
 }
 
+/// A part's convex boundary (body frame) as a parry `SupportMap` and `Shape`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PartShape {
+    boundary: Boundary,
+}
+
+impl PartShape {
+    /// The shape of a part's body-frame `boundary` (`Part::boundary`).
+    pub fn new(boundary: &Boundary) -> Self {
+        Self {
+            boundary: boundary.clone(),
+        }
+    }
+
+    /// The boundary it is built on.
+    pub fn boundary(&self) -> &Boundary {
+        &self.boundary
+    }
+}
+
 /// The part's convex boundary as a parry support map: the exact support point of
 /// [`crate::Boundary::support`] (corners and the analytic extremes of circular and elliptic
 /// arcs), so that parry's GJK, EPA and shape casts work on the true curved outline.
-impl parry2d_f64::shape::SupportMap for crate::query::PartShape {
+impl parry2d_f64::shape::SupportMap for PartShape {
     fn local_support_point(&self, dir: PVector) -> PVector {
         to_parry(self.boundary().support(from_parry(dir)).1)
     }
@@ -50,9 +72,8 @@ mod shape_impl {
     //! generic `parry2d_f64::query::{distance, contact, cast_shapes, closest_points}`
     //! dispatch to the support-map algorithms on the exact outline.
 
-    use super::{from_parry, to_parry, PVector};
+    use super::{from_parry, to_parry, PVector, PartShape};
     use crate::density::Region;
-    use crate::query::PartShape;
     use parry2d_f64::bounding_volume::{Aabb, BoundingSphere};
     use parry2d_f64::mass_properties::MassProperties;
     use parry2d_f64::query::details::local_ray_intersection_with_support_map_with_params;
@@ -162,11 +183,7 @@ mod shape_impl {
 
 /// A ball of radius `radius` at body-frame point `centre` against a part's shape: the
 /// signed distance (negative: penetration depth) by GJK and, when they overlap, EPA.
-pub fn ball_distance(
-    shape: &crate::query::PartShape,
-    centre: Vector2<f64>,
-    radius: f64,
-) -> Option<f64> {
+pub fn ball_distance(shape: &PartShape, centre: Vector2<f64>, radius: f64) -> Option<f64> {
     use parry2d_f64::query::details::contact_support_map_support_map;
     let ball = parry2d_f64::shape::Ball::new(radius);
     let pos12 = parry2d_f64::math::Pose::from_translation(to_parry(centre));
@@ -177,7 +194,7 @@ pub fn ball_distance(
 /// `dir` against a part's shape: the distance to first contact, the contact point on the
 /// part and the part's outward normal there (body frame), by parry's shape cast.
 pub fn ball_cast(
-    shape: &crate::query::PartShape,
+    shape: &PartShape,
     start: Vector2<f64>,
     dir: Vector2<f64>,
     radius: f64,

@@ -6,6 +6,7 @@ use crate::density::{Region, ScalarField};
 use crate::error::JsonError;
 use crate::mass::{integrate_regions, mass_properties, MassProperties};
 use crate::shape::{ArcEdge, Shape};
+use crate::support::SupportModel;
 use crate::GeometryError;
 use graspless_core_types::Positive;
 use nalgebra::Vector2;
@@ -59,9 +60,10 @@ pub struct PartSpec {
     /// Thickness (m): a number or a profile.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thickness: Option<Thickness>,
-    /// Coulomb friction coefficient of the support.
+    /// The support the part rests on (the workspace's one support form,
+    /// `{"mu": .., "gravity": .., "pressure": ..}`), for commands that need one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub friction: Option<f64>,
+    pub support: Option<SupportModel>,
 }
 
 /// A disk in a part file.
@@ -210,7 +212,7 @@ pub struct Part {
     spec: PartSpec,
     shape: Shape,
     density: ScalarField,
-    friction: Option<f64>,
+    support: Option<SupportModel>,
     file_boundary: Boundary,
     boundary: Boundary,
     regions: Vec<Region>,
@@ -238,7 +240,7 @@ impl Part {
             spec: PartSpec::from_shape(&shape, &density),
             shape,
             density,
-            friction: None,
+            support: None,
             file_boundary,
             boundary,
             regions,
@@ -272,9 +274,7 @@ impl Part {
     /// Builds a part from its file form.
     pub fn from_spec(spec: &PartSpec) -> Result<Self, GeometryError> {
         let mut part = Self::new(spec.shape()?, spec.density()?)?;
-        if let Some(mu) = spec.friction {
-            part = part.with_friction(mu)?;
-        }
+        part.support = spec.support.clone();
         part.spec = spec.clone();
         Ok(part)
     }
@@ -300,16 +300,16 @@ impl Part {
         Self::from_json_str(&text)
     }
 
-    /// The same part with a support friction coefficient.
-    pub fn with_friction(mut self, mu: f64) -> Result<Self, GeometryError> {
-        self.friction = Some(Positive::named("friction", mu)?.get());
-        self.spec.friction = self.friction;
-        Ok(self)
+    /// The same part resting on `support` (written to its file form too).
+    pub fn with_support(mut self, support: SupportModel) -> Self {
+        self.spec.support = Some(support.clone());
+        self.support = Some(support);
+        self
     }
 
-    /// The support's Coulomb friction coefficient from the part file, if given.
-    pub fn friction(&self) -> Option<f64> {
-        self.friction
+    /// The support from the part file, if given.
+    pub fn support(&self) -> Option<&SupportModel> {
+        self.support.as_ref()
     }
 
     /// The outline as given.

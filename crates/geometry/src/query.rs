@@ -25,28 +25,16 @@
 //! ```
 
 use crate::parry_bridge;
-use crate::{Boundary, Part};
+pub use crate::parry_bridge::PartShape;
+use crate::Part;
 use graspless_core_types::Pose2;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-/// A part's convex boundary (body frame) as a parry `SupportMap`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PartShape {
-    boundary: Boundary,
-}
-
-impl PartShape {
+impl From<&Part> for PartShape {
     /// The shape of `part` in its body frame.
-    pub fn new(part: &Part) -> Self {
-        Self {
-            boundary: part.boundary().clone(),
-        }
-    }
-
-    /// The boundary it is built on.
-    pub fn boundary(&self) -> &Boundary {
-        &self.boundary
+    fn from(part: &Part) -> Self {
+        PartShape::new(part.boundary())
     }
 }
 
@@ -73,7 +61,7 @@ pub fn finger_distance(part: &Part, part_pose: &Pose2, finger: Vector2<f64>, rad
         return f64::NAN;
     }
     let centre = part_pose.inverse_transform_point(finger);
-    parry_bridge::ball_distance(&PartShape::new(part), centre, radius).unwrap_or(f64::NAN)
+    parry_bridge::ball_distance(&PartShape::from(part), centre, radius).unwrap_or(f64::NAN)
 }
 
 /// The first contact of a finger of `radius` translating from the world point `start`
@@ -104,7 +92,7 @@ pub fn cast_finger(
     let start_b = part_pose.inverse_transform_point(start);
     let dir_b = part_pose.inverse_rotate(dir / n);
     let (distance, point, outward) =
-        parry_bridge::ball_cast(&PartShape::new(part), start_b, dir_b, radius, max_distance)?;
+        parry_bridge::ball_cast(&PartShape::from(part), start_b, dir_b, radius, max_distance)?;
     Some(FingerHit {
         distance,
         point: part_pose.transform_point(point),

@@ -192,7 +192,7 @@ fn clockwise_input_and_duplicates_are_normalised() {
 #[test]
 fn serde_round_trip_validates() {
     let step = Part::from_json_str(
-        r#"{"polygon": [[0,0],[0.1,0],[0.1,0.04],[0,0.04]], "volumetric_density": 2700, "friction": 0.2,
+        r#"{"polygon": [[0,0],[0.1,0],[0.1,0.04],[0,0.04]], "volumetric_density": 2700, "support": {"mu": 0.2},
             "thickness": {"step": {"normal": [1, 0], "offset": 0.06, "below": 0.002, "above": 0.005}}}"#,
     )
     .unwrap();

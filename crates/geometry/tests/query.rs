@@ -26,7 +26,7 @@ fn parts() -> Vec<(&'static str, Part)> {
 #[test]
 fn support_map_is_the_exact_support_point() {
     for (name, part) in parts() {
-        let shape = PartShape::new(&part);
+        let shape = PartShape::from(&part);
         let samples = part.boundary().outline(4_000);
         for k in 0..360 {
             let a = k as f64 * std::f64::consts::TAU / 360.0;
@@ -194,7 +194,7 @@ fn parry_generic_queries_dispatch_to_the_part_shape() {
     use parry2d_f64::query::{self, PointQuery, ShapeCastOptions};
     use parry2d_f64::shape::{Ball, Shape};
     for (name, part) in parts() {
-        let shape = PartShape::new(&part);
+        let shape = PartShape::from(&part);
         let r0 = part.radius();
         let pose = Pose2::new(0.2, 0.1, 0.5);
         let pos1 = Pose::new(PV::new(pose.x, pose.y), pose.theta);

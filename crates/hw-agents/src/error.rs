@@ -156,13 +156,9 @@ pub enum AgentError {
     /// did not converge).
     #[error("the part's seat on the fence did not converge")]
     SeatNotConverged,
-    /// No release pose within reach gives a slide to the goal and an acceleration the
-    /// pushers can produce.
-    #[error("transfer infeasible: {reason}")]
-    TransferInfeasible {
-        /// Why every candidate failed.
-        reason: String,
-    },
+    /// The transfer planner refused its input.
+    #[error(transparent)]
+    Transfer(#[from] graspless_transfer::TransferError),
     /// The finger spacing is outside the gripper's travel.
     #[error("finger spacing {spacing} m outside the gripper's travel [{min}, {max}] m")]
     FingerTravel {

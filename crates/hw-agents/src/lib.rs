@@ -10,6 +10,9 @@
 //! - [`mobile_robot`]: the two-mode robot of §1.1/§2.4 — one wheel at constant speed, the
 //!   other at full or half speed — its R radius, angular and push speeds, a ch. 2 plan
 //!   scheduled as wheel commands, and its differential-drive simulator.
+//! - [`pushers`]: force-controlled pushers: per-tick force commands with saturation and rate
+//!   limits, and the command stream of a transfer's tracked acceleration stage
+//!   (`graspless-transfer` plans the transfer; this crate only turns it into commands).
 //! - [`thrower`]: the 1-DoF fence thrower of §4.3.2 — actuator speed ω, stopper position L
 //!   (4.67)–(4.68), release angle θ₂ (4.69) and swing θ₁ from a planned release velocity,
 //!   and its simulator (PD loop, 2000-count encoder, swing, release, ch. 4 slide).
@@ -49,9 +52,7 @@ pub mod backend;
 mod error;
 pub mod gripper;
 pub mod mobile_robot;
-pub mod noise;
 pub mod pushers;
 pub mod thrower;
-pub mod transfer;
 
 pub use error::AgentError;

@@ -4,7 +4,9 @@
 //! A controller asks for contact forces every tick; a real pusher can neither exceed its
 //! force limit, pull (a push is ≥ 0), nor change its force faster than its actuator allows.
 //! [`ForceShaper`] turns the desired forces into what the pushers are commanded, and says
-//! which limit bit.
+//! which limit bit. [`transfer_stream`] turns the recorded nominal run of a transfer's
+//! tracked acceleration stage (planned by `graspless-transfer`) into the pushers' force
+//! schedule, ending with the release.
 //!
 //! ```
 //! use graspless_hw_agents::pushers::{ForceLimits, ForceShaper};
@@ -21,6 +23,7 @@ use crate::backend::{CommandStream, Timed};
 use crate::error::positive;
 use crate::AgentError;
 use graspless_core_types::Pose2;
+use graspless_transfer::TrackedRun;
 use serde::{Deserialize, Serialize};
 
 /// The agent name in command streams.
@@ -133,6 +136,44 @@ impl ForceShaper {
         }
         CommandStream::new(AGENT, start, goal, commands)
     }
+}
+
+/// The normal-force schedule of a transfer's tracked acceleration stage, for `limits`'
+/// pushers: the forces the closed loop held over each recorded tick of `run` (recorded with
+/// every tick, `PreparedTracking::track(.., true)`), shaped by the limits, then zero force
+/// (the release) at the end of the trajectory. The stream's start is the run's first pose
+/// and its goal the transfer's goal.
+pub fn transfer_stream(
+    run: &TrackedRun,
+    limits: ForceLimits,
+    goal: Pose2,
+) -> Result<CommandStream<ForceCommand>, AgentError> {
+    let samples = &run.run.samples;
+    let Some(first) = samples.first() else {
+        return Err(AgentError::setting(
+            "run",
+            "the tracked run holds no recorded ticks (track it with `record`)",
+        ));
+    };
+    let n = run.contacts.len();
+    let mut shaper = ForceShaper::new(limits, n)?;
+    let mut commands = Vec::with_capacity(samples.len() + 1);
+    for s in samples {
+        let desired: Vec<f64> = (0..n).map(|i| s.forces.agent(i).0).collect();
+        commands.push(Timed::new(
+            s.t,
+            ForceCommand {
+                forces: shaper.shape(&desired)?.forces,
+            },
+        ));
+    }
+    commands.push(Timed::new(
+        run.run.duration,
+        ForceCommand {
+            forces: vec![0.0; n],
+        },
+    ));
+    CommandStream::new(AGENT, first.pose, goal, commands)
 }
 
 #[cfg(test)]

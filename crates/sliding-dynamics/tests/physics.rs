@@ -3,11 +3,11 @@
 
 use graspless_core_types::{GoalError, Pose2, Twist2, Wrench2};
 use graspless_geometry::{MassProperties, Part};
-use nalgebra::Vector2;
 use graspless_sliding_dynamics::{
     FinalMotionKind, SimulationSettings, SlideSimulator, SlidingBody, SlidingError, SupportModel,
 };
 use graspless_thesis_data::ch4 as thesis;
+use nalgebra::Vector2;
 
 const MU: f64 = 0.2;
 const G: f64 = 9.8;

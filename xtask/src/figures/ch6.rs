@@ -6,12 +6,16 @@ use super::ch5::{force_series, plot_series, run_rows, run_scenario};
 use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_cooperative_control::placement::{
-    choose_contacts, feedforward_wrenches, peak_normal_force, PlacementSettings,
+    choose_contacts, feedforward_wrenches, peak_normal_force, PlacementSettings, PlacementStatus,
+    SubsetPeak,
 };
 use graspless_cooperative_control::thesis::{self, Edge};
 use graspless_cooperative_control::{
-    sampling, ClosedLoopRun, Controller, PointContact, SupportModel,
+    sampling, ClosedLoopRun, Controller, PointContact, PushedPlant,
 };
+use graspless_core_types::{Pose2, Twist2};
+use graspless_sliding_dynamics::SimulationSettings;
+use nalgebra::Vector3;
 use std::path::Path;
 
 fn tolerance_4_sig(v: f64) -> f64 {
@@ -29,22 +33,27 @@ fn tracking_figures(
     let names = ["X", "Y", "θ"];
     let mut pos = Vec::new();
     let mut vel = Vec::new();
+    let q = |p: Pose2| Vector3::from(p);
+    let v = |t: Twist2| Vector3::from(t);
     for k in 0..3 {
         pos.push((
             names[k].to_string(),
-            run.samples.iter().map(|s| s.pose[k]).collect(),
+            run.samples.iter().map(|s| q(s.pose)[k]).collect(),
         ));
         pos.push((
             format!("{} desired", names[k]),
-            run.samples.iter().map(|s| s.desired.pose[k]).collect(),
+            run.samples.iter().map(|s| q(s.desired.pose)[k]).collect(),
         ));
         vel.push((
             format!("d{}/dt", names[k]),
-            run.samples.iter().map(|s| s.velocity[k]).collect(),
+            run.samples.iter().map(|s| v(s.velocity)[k]).collect(),
         ));
         vel.push((
             format!("d{}/dt desired", names[k]),
-            run.samples.iter().map(|s| s.desired.velocity[k]).collect(),
+            run.samples
+                .iter()
+                .map(|s| v(s.desired.velocity)[k])
+                .collect(),
         ));
     }
     plot_series(
@@ -66,7 +75,10 @@ fn tracking_figures(
             .map(|k| {
                 (
                     ["ū₁ (N)", "ū₂ (N)", "ū₃ (N·m)"][k].to_string(),
-                    run.samples.iter().map(|s| s.generalized_force[k]).collect(),
+                    run.samples
+                        .iter()
+                        .map(|s| Vector3::from(s.generalized_force)[k])
+                        .collect(),
                 )
             })
             .collect();
@@ -83,21 +95,10 @@ fn tracking_figures(
 
 /// Draws Figs. 6.3–6.13 and adds the chapter's rows.
 pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
-    let part = thesis::triangle()?;
     // P against the printed P (ERRATA 18: R_c = γ² I reduces (6.22) to Lyapunov).
-    let law = Controller::thesis_h_infinity(0.1).design(part.mass(), part.inertia())?;
+    let law = Controller::thesis_h_infinity(0.1).design()?;
     let d = law.h_infinity().ok_or("not an H-infinity law")?;
-    let printed = [
-        (0, 0, 172.2222),
-        (1, 1, 196.4286),
-        (2, 2, 121.25),
-        (0, 3, 16.6667),
-        (1, 4, 25.0),
-        (2, 5, 6.25),
-        (3, 3, 7.4074),
-        (4, 4, 10.7143),
-        (5, 5, 11.25),
-    ];
+    let printed = thesis::PRINTED_P;
     for (i, j, v) in printed {
         report.matches(
             "§6.3.1 P",
@@ -163,7 +164,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     report.row(Verdict::Differs, "§6.3.1", "θ-channel eigenvalue, imaginary part", "±2.7839", format!("±{:.4}", pair[1]), "1/s", "ERRATA 17: s² + 5s + 8 gives ±1.3229; ±2.7839 would need K₁θ = 14, but the printed P matches K₁θ = 8");
 
     for gamma in [0.1, 0.05] {
-        let law = Controller::thesis_h_infinity(gamma).design(part.mass(), part.inertia())?;
+        let law = Controller::thesis_h_infinity(gamma).design()?;
         let d = law.h_infinity().ok_or("not an H-infinity law")?;
         let fastest = d
             .closed_loop_eigenvalues
@@ -270,7 +271,11 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
 /// The where-to-push search (beyond the thesis) against the thesis's edge contacts.
 fn where_to_push(report: &mut Report) -> DynResult<()> {
     let part = thesis::triangle()?;
-    let support = SupportModel::new(thesis::SUPPORT_MU, thesis::GRAVITY)?;
+    let model = PushedPlant::new(
+        part.clone(),
+        thesis::support()?,
+        SimulationSettings::default(),
+    )?;
     let k = 15;
     let candidates: Vec<PointContact> = (0..k)
         .map(|i| PointContact::at_parameter(&part, (i as f64 + 0.5) / k as f64, thesis::CONTACT_MU))
@@ -293,12 +298,12 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
             agents,
             ..PlacementSettings::default()
         };
-        let wrenches = feedforward_wrenches(&part, &support, &traj, &settings)?;
+        let wrenches = feedforward_wrenches(&model, &traj, &settings)?;
         let edge = thesis::edge_contacts(&part, &edges)?;
         let thesis_peak = peak_normal_force(&edge, &wrenches, part.radius(), None)?;
-        let best = choose_contacts(&part, &support, &candidates, &traj, &settings)?;
+        let best = choose_contacts(&model, &candidates, &traj, &settings)?;
         match (thesis_peak, best) {
-            (Some(tp), Some(b)) => {
+            (SubsetPeak::Feasible { peak: tp }, b) if b.status == PlacementStatus::Found => {
                 report.row(
                     Verdict::Differs,
                     item,
@@ -327,9 +332,8 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
                 }
             }
             (tp, b) => report.fail(format!(
-                "{item}: thesis edges feasible {}, search found {}",
-                tp.is_some(),
-                b.is_some()
+                "{item}: thesis edges {tp:?}, search {:?}",
+                b.status
             )),
         }
     }

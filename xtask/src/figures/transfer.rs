@@ -5,11 +5,11 @@
 
 use super::{outline_at, Report, Verdict};
 use crate::DynResult;
-use graspless_hw_agents::transfer::{
-    plan_transfer, MonteCarlo, MonteCarloRequest, TrackedRelease, TransferOutcome, TransferPlanner,
+use graspless_sliding_dynamics::{SimulationSettings, SlideSimulator};
+use graspless_transfer::{
+    LoadedTask, MonteCarlo, MonteCarloRequest, TrackedRelease, TransferOutcome, TransferPlanner,
     TransferTask, ORIENTATION_TOLERANCE, POSITION_TOLERANCE,
 };
-use graspless_sliding_dynamics::{SimulationSettings, SlideSimulator};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -20,32 +20,25 @@ const TASK: &str = concat!(
 
 /// Draws the transfer figures into `out` and appends the rows.
 pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
-    let loaded = TransferTask::load(TASK)?;
-    let task = &loaded.task;
-    let settings = task.settings.clone().unwrap_or_default();
-    let planner = TransferPlanner::new(
-        &loaded.part,
-        loaded.support.clone(),
-        task.pushers,
-        task.reach,
-        settings.clone(),
-    )?;
-    let (start, goal) = (task.start_pose()?, task.goal_pose()?);
+    let mut loaded = TransferTask::load(TASK)?;
+    let r = &mut loaded.request;
+    let mc = r.monte_carlo.get_or_insert(MonteCarloRequest {
+        friction_error: 0.1,
+        runs: 100,
+        seed: 0,
+    });
+    mc.runs = mc.runs.max(1);
+    let outcome = TransferPlanner::new(loaded.settings.clone())?.plan(&loaded.request)?;
+    let r = &loaded.request;
     let stage = TrackedRelease::new(
-        task.controller,
-        task.pushers,
-        loaded.support.clone(),
-        settings.tracking,
+        r.controller,
+        r.pushers,
+        r.support.clone(),
+        loaded.settings.tracking,
     )?;
-    let mc = MonteCarloRequest {
-        friction_error: task.friction_error.unwrap_or(0.1),
-        runs: task.runs.unwrap_or(100),
-        seed: task.seed.unwrap_or(0),
-    };
-    let outcome = plan_transfer(&planner, &start, &goal, &stage, Some(mc))?;
     whole_transfer(out, &loaded, &stage, &outcome)?;
     scatter(out, &outcome)?;
-    rows(report, task.pushers.max_force, &outcome);
+    rows(report, r.pushers.max_force, &outcome);
     Ok(())
 }
 
@@ -117,31 +110,48 @@ fn rows(report: &mut Report, max_force: f64, o: &TransferOutcome) {
 
 fn whole_transfer(
     out: &Path,
-    loaded: &graspless_hw_agents::transfer::LoadedTask,
+    loaded: &LoadedTask,
     stage: &TrackedRelease,
     o: &TransferOutcome,
 ) -> DynResult<()> {
-    let part = &loaded.part;
-    let tracked = stage
+    let part = &loaded.request.part;
+    let support = &loaded.request.support;
+    let prepared = stage
         .prepare_tracking(part, &o.chosen)?
-        .track(&loaded.support, true)?;
-    let slide = SlideSimulator::new(part, loaded.support.clone())?
+        .map_err(|r| format!("the chosen candidate is refused: {r}"))?;
+    let tracked = prepared.track(support, true)?;
+    let slide = SlideSimulator::new(part, support.clone())?
         .with_settings(SimulationSettings {
             sample_interval: Some(0.01),
             ..Default::default()
         })?
         .simulate(&tracked.delivered.pose, &tracked.delivered.velocity)?;
-    let t_release = tracked.samples.last().map_or(0.0, |s| s.t);
+    let samples = &tracked.run.samples;
+    let t_release = tracked.run.duration;
+    // The recorded ticks, and the release state at the end of the last tick.
+    let pushed: Vec<(f64, f64)> = samples
+        .iter()
+        .map(|s| (s.pose.x, s.pose.y))
+        .chain(std::iter::once((
+            tracked.delivered.pose.x,
+            tracked.delivered.pose.y,
+        )))
+        .collect();
+    let desired: Vec<(f64, f64)> = samples
+        .iter()
+        .map(|s| s.desired.pose)
+        .chain(std::iter::once(prepared.commanded().release))
+        .map(|p| (p.x, p.y))
+        .collect();
     let path = out.join("transfer_whole.svg");
     let root = SVGBackend::new(&path, (1100, 460)).into_drawing_area();
     root.fill(&WHITE)?;
     let (left, right) = root.split_horizontally(560);
     let goal = o.chosen.release_plan.goal;
     {
-        let pts: Vec<(f64, f64)> = tracked
-            .samples
+        let pts: Vec<(f64, f64)> = pushed
             .iter()
-            .map(|s| (s.pose.x, s.pose.y))
+            .copied()
             .chain(slide.trajectory.iter().map(|s| (s.pose.x, s.pose.y)))
             .chain(std::iter::once((goal.x, goal.y)))
             .collect();
@@ -182,17 +192,11 @@ fn whole_transfer(
             GREEN.stroke_width(1),
         ))?;
         chart
-            .draw_series(LineSeries::new(
-                tracked.samples.iter().map(|s| (s.desired.x, s.desired.y)),
-                BLACK.stroke_width(1),
-            ))?
+            .draw_series(LineSeries::new(desired, BLACK.stroke_width(1)))?
             .label("desired (acceleration)")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK));
         chart
-            .draw_series(LineSeries::new(
-                tracked.samples.iter().map(|s| (s.pose.x, s.pose.y)),
-                BLUE.stroke_width(2),
-            ))?
+            .draw_series(LineSeries::new(pushed.clone(), BLUE.stroke_width(2)))?
             .label("pushed (tracked on the plant)")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLUE));
         chart
@@ -210,11 +214,11 @@ fn whole_transfer(
     }
     {
         let t_end = t_release + slide.travel_time;
-        let fmax = tracked
-            .samples
+        let limit = loaded.request.pushers.max_force;
+        let fmax = samples
             .iter()
-            .flat_map(|s| s.normal.iter().chain(&s.tangential))
-            .fold(loaded.task.pushers.max_force, |a, b| a.max(b.abs()));
+            .flat_map(|s| s.forces.forces.iter())
+            .fold(limit, |a, b| a.max(b.abs()));
         let mut chart = ChartBuilder::on(&right)
             .caption(
                 "pusher forces (normal solid, tangential thin); release at the dashed line",
@@ -230,23 +234,27 @@ fn whole_transfer(
             .y_desc("force (N)")
             .draw()?;
         let n = tracked.contacts.len();
+        // Forces held over each tick, then zero from the release on.
+        let force = |i: usize, normal: bool| -> Vec<(f64, f64)> {
+            samples
+                .iter()
+                .map(|s| {
+                    let (f_n, f_t) = s.forces.agent(i);
+                    (s.t, if normal { f_n } else { f_t })
+                })
+                .chain([(t_release, 0.0)])
+                .collect()
+        };
         for i in 0..n {
             let colour = Palette99::pick(i).to_rgba();
             chart
-                .draw_series(LineSeries::new(
-                    tracked.samples.iter().map(|s| (s.t, s.normal[i])),
-                    colour.stroke_width(2),
-                ))?
+                .draw_series(LineSeries::new(force(i, true), colour.stroke_width(2)))?
                 .label(format!("pusher {} F_n", i + 1))
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
                 });
-            chart.draw_series(LineSeries::new(
-                tracked.samples.iter().map(|s| (s.t, s.tangential[i])),
-                colour.stroke_width(1),
-            ))?;
+            chart.draw_series(LineSeries::new(force(i, false), colour.stroke_width(1)))?;
         }
-        let limit = loaded.task.pushers.max_force;
         chart
             .draw_series(LineSeries::new(
                 [(0.0, limit), (t_end, limit)],

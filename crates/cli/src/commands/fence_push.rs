@@ -85,7 +85,7 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
     };
     let mu = match &args.mu {
         Some(s) => parse_number("--mu", s)?,
-        None => part.friction().unwrap_or(0.5),
+        None => part.support().map_or(0.5, |s| s.mu()),
     };
     let number = |what: &str, s: &Option<String>| -> Result<f64, CliError> {
         s.as_deref().map_or(Ok(0.0), |s| parse_number(what, s))

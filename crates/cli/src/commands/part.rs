@@ -1,7 +1,7 @@
 //! `graspless part` and `graspless support-load`.
 
 use crate::answer::answer;
-use crate::args::{load_part, parse_twist, parse_vec, support_model};
+use crate::args::{load_part, parse_twist, parse_vec, SupportFlags};
 use crate::error::CliError;
 use graspless_core_types::{Twist2, Wrench2};
 use graspless_geometry::contact::equilibria;
@@ -26,12 +26,8 @@ pub struct SupportLoadArgs {
     /// Twist VX,VY,W: velocity of the centre of mass in the part's frame and spin.
     #[arg(long, allow_hyphen_values = true)]
     pub twist: String,
-    /// Support friction coefficient (overrides the part's `friction`).
-    #[arg(long, allow_hyphen_values = true)]
-    pub mu: Option<String>,
-    /// Gravity (m/s², default 9.8).
-    #[arg(long, allow_hyphen_values = true)]
-    pub g: Option<String>,
+    #[command(flatten)]
+    pub support: SupportFlags,
 }
 
 /// The answer of `graspless part`.
@@ -40,8 +36,8 @@ struct PartAnswer {
     /// Mass, centre of mass (file frame), inertia about the COM.
     #[serde(flatten)]
     mass_properties: MassProperties,
-    /// The file's support friction, if it gives one.
-    friction: Option<f64>,
+    /// The file's support, if it gives one.
+    support: Option<SupportModel>,
     /// The finger spacing asked for.
     #[serde(skip_serializing_if = "Option::is_none")]
     spacing: Option<FingerSpacing>,
@@ -66,7 +62,7 @@ pub fn run_part(args: &PartArgs) -> Result<serde_json::Value, CliError> {
         .transpose()?;
     answer(&PartAnswer {
         mass_properties: part.mass_properties(),
-        friction: part.friction(),
+        support: part.support().cloned(),
         equilibria: spacing.map(|s| equilibria(&part, &s)),
         spacing,
     })
@@ -90,7 +86,7 @@ struct SupportLoadAnswer {
 pub fn run_support_load(args: &SupportLoadArgs) -> Result<serde_json::Value, CliError> {
     let part = load_part(&args.part)?;
     let twist = parse_twist("--twist", &args.twist)?;
-    let support = support_model(&part, args.mu.as_deref(), args.g.as_deref())?;
+    let support = args.support.model(&part)?;
     answer(&SupportLoadAnswer {
         twist,
         wrench: support.load(&part, &twist),

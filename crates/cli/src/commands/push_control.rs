@@ -80,7 +80,7 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         scenario.settings.seed = seed;
     }
     if !args.samples {
-        scenario.settings.record_every = usize::MAX;
+        scenario.settings.record_every = 0;
     }
     let built = scenario.build()?;
     let run = built.run()?;

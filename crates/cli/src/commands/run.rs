@@ -9,9 +9,7 @@
 //! run that misses the goal (1 mm, 0.01 rad) prints its answer and exits 1.
 
 use crate::error::CliError;
-use graspless_hw_agents::transfer::{
-    plan_transfer, MonteCarlo, MonteCarloRequest, TransferPlanner, TransferStatus, TransferTask,
-};
+use graspless_transfer::{MonteCarlo, TransferPlanner, TransferStatus, TransferTask};
 use serde_json::json;
 
 /// Arguments of `graspless run`.
@@ -34,32 +32,15 @@ fn spread(m: &MonteCarlo) -> serde_json::Value {
 /// Runs `run`.
 pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
     let loaded = TransferTask::load(&args.task)?;
-    let task = &loaded.task;
-    let start = task.start_pose()?;
-    let goal = task.goal_pose()?;
-    let planner = TransferPlanner::new(
-        &loaded.part,
-        loaded.support.clone(),
-        task.pushers,
-        task.reach,
-        task.settings.clone().unwrap_or_default(),
-    )?;
-    let mc = match task.runs {
-        Some(runs) if runs > 0 => Some(MonteCarloRequest {
-            friction_error: task.friction_error.unwrap_or(0.1),
-            runs,
-            seed: task.seed.unwrap_or(0),
-        }),
-        _ => None,
-    };
-    let stage = loaded.acceleration_stage()?;
-    let out = plan_transfer(&planner, &start, &goal, stage.as_ref(), mc)?;
+    let request = &loaded.request;
+    let goal = request.goal;
+    let out = TransferPlanner::new(loaded.settings.clone())?.plan(request)?;
     // Every number printed below comes from `out`: refuse a non-finite one up front.
     crate::answer::answer(&out)?;
     let mut v = json!({
         "status": out.status,
-        "controller": task.controller,
-        "acceleration_stage": stage.name(),
+        "controller": request.controller,
+        "acceleration_stage": request.stage,
         "release_pose": &out.chosen.release_pose,
         "release_velocity": &out.chosen.release_velocity(),
         "delivered_pose": &out.nominal.delivered.pose,
@@ -73,7 +54,7 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         "orientation_error": out.nominal.orientation_error,
         "peak_force": out.nominal.delivered.peak_force,
         "pusher_peak_forces": &out.nominal.delivered.pusher_peak_forces,
-        "max_force": task.pushers.max_force,
+        "max_force": request.pushers.max_force,
         "planned_net_force": out.chosen.peak_force,
         "planned_net_torque": out.chosen.peak_torque,
         "slide_length": out.chosen.slide_length,

@@ -1,11 +1,11 @@
 //! `graspless simulate-slide` and `graspless slide` (thesis ch. 4).
 //!
-//! Both read a part file; `--mu` overrides its `friction` and `--g` the default 9.8 m/s².
+//! Both read a part file; `--mu` and `--g` override its `support` (see `crate::args`).
 //! Velocities are the centre of mass's in the world frame (m/s) and the spin (rad/s); poses
 //! are `{x, y, theta}` of the centre of mass. See `docs/sliding.md`.
 
 use crate::answer::answer;
-use crate::args::{load_part, parse_pose, parse_pose_or_identity, parse_twist, support_model};
+use crate::args::{parse_twist, GoalFlag, PartFlag, StartFlag, SupportFlags};
 use crate::error::CliError;
 use graspless_core_types::Pose2;
 use graspless_geometry::SupportModel;
@@ -18,47 +18,34 @@ use serde::Serialize;
 /// Arguments of `graspless simulate-slide`.
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
-    /// Part file (JSON).
-    #[arg(long)]
-    pub part: String,
+    #[command(flatten)]
+    pub part: PartFlag,
     /// Release velocity VX,VY,W (world frame, m/s and rad/s).
     #[arg(long, allow_hyphen_values = true)]
     pub velocity: String,
-    /// Start pose X,Y,TH (default 0,0,0).
-    #[arg(long, allow_hyphen_values = true)]
-    pub start: Option<String>,
-    /// Support friction coefficient (overrides the part's `friction`).
-    #[arg(long, allow_hyphen_values = true)]
-    pub mu: Option<String>,
-    /// Gravity (m/s², default 9.8).
-    #[arg(long, allow_hyphen_values = true)]
-    pub g: Option<String>,
+    #[command(flatten)]
+    pub start: StartFlag,
+    #[command(flatten)]
+    pub support: SupportFlags,
 }
 
 /// Arguments of `graspless slide`.
 #[derive(Debug, clap::Args)]
 pub struct SlideArgs {
-    /// Part file (JSON).
-    #[arg(long)]
-    pub part: String,
-    /// Goal pose X,Y,TH.
-    #[arg(long, allow_hyphen_values = true)]
-    pub goal: String,
-    /// Start pose X,Y,TH (default 0,0,0).
-    #[arg(long, allow_hyphen_values = true)]
-    pub start: Option<String>,
+    #[command(flatten)]
+    pub part: PartFlag,
+    #[command(flatten)]
+    pub goal: GoalFlag,
+    #[command(flatten)]
+    pub start: StartFlag,
     /// Planning method: trust-region (default), basic-shooting, broyden, line-search.
     #[arg(long)]
     pub method: Option<String>,
     /// Initial guess VX,VY,W.
     #[arg(long, allow_hyphen_values = true)]
     pub guess: Option<String>,
-    /// Support friction coefficient (overrides the part's `friction`).
-    #[arg(long, allow_hyphen_values = true)]
-    pub mu: Option<String>,
-    /// Gravity (m/s², default 9.8).
-    #[arg(long, allow_hyphen_values = true)]
-    pub g: Option<String>,
+    #[command(flatten)]
+    pub support: SupportFlags,
     /// Take the goal orientation modulo 2π (plan both turning directions, return the one
     /// with the least release energy) instead of exactly.
     #[arg(long)]
@@ -75,10 +62,10 @@ struct SimulateAnswer {
 
 /// Runs `simulate-slide`: the slide from release to rest.
 pub fn run_simulate(args: &SimulateArgs) -> Result<serde_json::Value, CliError> {
-    let part = load_part(&args.part)?;
+    let part = args.part.load()?;
     let velocity = parse_twist("--velocity", &args.velocity)?;
-    let start = parse_pose_or_identity("--start", args.start.as_deref())?;
-    let support = support_model(&part, args.mu.as_deref(), args.g.as_deref())?;
+    let start = args.start.pose()?;
+    let support = args.support.model(&part)?;
     let sim = SlideSimulator::new(&part, support.clone())?;
     let slide = sim.simulate(&start, &velocity)?;
     answer(&SimulateAnswer { slide, support })
@@ -95,9 +82,9 @@ struct SlideAnswer {
 
 /// Runs `slide`: plans the release velocity to the goal and simulates it.
 pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
-    let part = load_part(&args.part)?;
-    let goal = parse_pose("--goal", &args.goal)?;
-    let start = parse_pose_or_identity("--start", args.start.as_deref())?;
+    let part = args.part.load()?;
+    let goal = args.goal.pose()?;
+    let start = args.start.pose()?;
     let guess = args
         .guess
         .as_deref()
@@ -109,7 +96,7 @@ pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
             .map_err(|e| CliError::Usage(format!("--method: {e}")))?,
         None => Method::default(),
     };
-    let support = support_model(&part, args.mu.as_deref(), args.g.as_deref())?;
+    let support = args.support.model(&part)?;
     let settings = PlannerSettings {
         method,
         orientation: if args.modulo_2pi {

@@ -58,15 +58,11 @@ impl Default for DistributionSettings {
 }
 
 impl DistributionSettings {
-    /// The settings if every field is in range, else the first offending field.
-    pub fn validate(&self, agents: usize) -> Result<(), ControlError> {
+    /// The settings if every field is in range, else the first offending field. The
+    /// number of quadratic weights is checked against the contacts by
+    /// [`crate::ForceDistributor::new`].
+    pub fn validate(&self) -> Result<Self, ControlError> {
         if let Objective::Quadratic { weights } = &self.objective {
-            if !weights.is_empty() && weights.len() != 2 * agents {
-                return Err(ControlError::setting(
-                    "objective.weights",
-                    format!("needs {} entries, got {}", 2 * agents, weights.len()),
-                ));
-            }
             if weights.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
                 return Err(ControlError::setting(
                     "objective.weights",
@@ -94,6 +90,6 @@ impl DistributionSettings {
                 format!("must be in (0, 1e-2], got {}", self.tolerance),
             ));
         }
-        Ok(())
+        Ok(self.clone())
     }
 }

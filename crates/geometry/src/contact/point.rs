@@ -108,6 +108,26 @@ impl PointContact {
         [self.normal + self.mu * t, self.normal - self.mu * t]
     }
 
+    /// The friction cone (5.3)–(5.4) as linear inequalities on the contact-frame force
+    /// `f = (f_n, f_t)`: the force is in the cone when `row · f ≤ 0` for each row, `(−1, 0)`
+    /// (pushing only, (5.4)) and `(−μ, 1)`, `(−μ, −1)` (no slip, (5.3)). The dual description
+    /// of the cone [`PointContact::cone_edges`] span; the force distribution's cone rows.
+    pub fn cone_rows(&self) -> [Vector2<f64>; 3] {
+        [
+            Vector2::new(-1.0, 0.0),
+            Vector2::new(-self.mu, 1.0),
+            Vector2::new(-self.mu, -1.0),
+        ]
+    }
+
+    /// How far the contact-frame force `(f_n, f_t)` lies outside the friction cone:
+    /// `max(row · f, 0)` over [`PointContact::cone_rows`] (N; 0 inside).
+    pub fn cone_violation(&self, f_n: f64, f_t: f64) -> f64 {
+        self.cone_rows()
+            .iter()
+            .fold(0.0f64, |m, r| m.max(r.x * f_n + r.y * f_t))
+    }
+
     /// The wrenches about the centre of mass of the two cone edges: the generators of the
     /// contact's wrench cone.
     pub fn cone_wrenches(&self) -> [Wrench2; 2] {
@@ -238,6 +258,19 @@ mod tests {
         let c = PointContact::at_parameter(&part, 0.1, 0.8).unwrap();
         let [a, b] = c.cone_edges();
         assert!((a + b - 2.0 * c.normal).norm() < 1e-15);
+        // The rows hold the edges on their boundary and the normal inside.
+        let in_frame = |f: Vector2<f64>| (f.dot(&c.normal), f.dot(&c.tangent()));
+        for e in [a, b] {
+            let (f_n, f_t) = in_frame(e);
+            assert!(c.cone_violation(f_n, f_t) < 1e-15);
+            assert!(c
+                .cone_rows()
+                .iter()
+                .any(|r| (r.x * f_n + r.y * f_t).abs() < 1e-15));
+        }
+        assert_eq!(c.cone_violation(1.0, 0.0), 0.0);
+        assert!((c.cone_violation(1.0, 1.0) - 0.2).abs() < 1e-15);
+        assert_eq!(c.cone_violation(-2.0, 0.0), 2.0);
         assert!((cross(c.normal, a) - 0.8).abs() < 1e-15);
         assert!((c.normal.norm() - 1.0).abs() < 1e-15);
         // The inward normal points toward the centre of mass of this convex part.

@@ -9,8 +9,8 @@ use super::agent::{WheelCommand, AGENT};
 use super::TwoModeRobot;
 use crate::backend::{Backend, CommandStream};
 use crate::error::positive;
-use crate::noise::GaussianNoise;
 use crate::AgentError;
+use graspless_core_types::noise::GaussianNoise;
 use graspless_core_types::{angle::wrap_pi, Pose2};
 use serde::{Deserialize, Serialize};
 

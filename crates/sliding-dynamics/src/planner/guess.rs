@@ -22,18 +22,14 @@ pub struct VelocityBounds {
 
 impl VelocityBounds {
     /// The bounds for the displacement from `start` to `goal` (world frame).
-    pub fn new(
-        props: &BodyScales,
-        support: &SupportModel,
-        start: &Pose2,
-        goal: &Pose2,
-    ) -> Self {
+    pub fn new(props: &BodyScales, support: &SupportModel, start: &Pose2, goal: &Pose2) -> Self {
         let two_mug = 2.0 * support.deceleration();
         let dth = goal.theta - start.theta;
         Self {
             vx: (two_mug * (goal.x - start.x).abs()).sqrt(),
             vy: (two_mug * (goal.y - start.y).abs()).sqrt(),
-            omega: (two_mug * dth.abs() * props.mean_radius * props.mass() / props.inertia()).sqrt(),
+            omega: (two_mug * dth.abs() * props.mean_radius * props.mass() / props.inertia())
+                .sqrt(),
         }
     }
 
@@ -107,13 +103,7 @@ pub(crate) fn default_guess(
 }
 
 /// The turn of the fast-translation model (see [`default_guess`]) for a spin `omega0`.
-fn fast_translation_turn(
-    props: &BodyScales,
-    psi: f64,
-    theta0: f64,
-    omega0: f64,
-    t_f: f64,
-) -> f64 {
+fn fast_translation_turn(props: &BodyScales, psi: f64, theta0: f64, omega0: f64, t_f: f64) -> f64 {
     let [jxx, jxy, jyy] = props.second_moments;
     let a = |theta: f64| {
         let (s, c) = (psi - theta).sin_cos();

@@ -168,7 +168,9 @@ impl PushedPlant {
         if body.vx == 0.0 && body.vy == 0.0 && body.omega == 0.0 {
             return Wrench2::ZERO;
         }
-        self.support.load(&self.part, &body).body_to_world(&state.pose)
+        self.support
+            .load(&self.part, &body)
+            .body_to_world(&state.pose)
     }
 
     /// Inverse dynamics, eq. (5.1) solved for the input: the external world-frame wrench

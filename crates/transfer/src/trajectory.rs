@@ -10,22 +10,10 @@
 //! for the displacement Δ and release rate V of that coordinate. Along a straight line the
 //! motion never backs up nor overshoots the release while `VT/Δ ≤ 5/2`.
 
-use crate::AgentError;
+use crate::error::TransferError;
 use graspless_cooperative_control::{DesiredState, Trajectory};
-use graspless_core_types::{Pose2, Twist2, Wrench2};
-use graspless_geometry::{Part, SupportModel};
+use graspless_core_types::{Pose2, Twist2};
 use serde::{Deserialize, Serialize};
-
-/// The desired state at one time (world frame).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Desired {
-    /// Pose.
-    pub pose: Pose2,
-    /// Velocity (COM velocity, spin).
-    pub velocity: Twist2,
-    /// Acceleration (COM acceleration, angular acceleration).
-    pub acceleration: Twist2,
-}
 
 /// A rest-to-release quintic trajectory.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -48,7 +36,7 @@ impl AccelerationTrajectory {
         release: Pose2,
         release_velocity: Twist2,
         duration: f64,
-    ) -> Result<Self, AgentError> {
+    ) -> Result<Self, TransferError> {
         start.validate()?;
         release.validate()?;
         let v = Twist2::try_new(
@@ -74,8 +62,8 @@ impl AccelerationTrajectory {
         })
     }
 
-    /// The desired state at `t` (clamped to `[0, T]`).
-    pub fn desired(&self, t: f64) -> Desired {
+    /// The desired state at `t` (clamped to `[0, T]`; NaN reads as 0).
+    pub fn desired(&self, t: f64) -> DesiredState {
         let t = if t.is_nan() {
             0.0
         } else {
@@ -93,33 +81,15 @@ impl AccelerationTrajectory {
             v[i] = s * s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)) / big_t;
             a[i] = s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5)) / (big_t * big_t);
         }
-        Desired {
+        DesiredState {
             pose: Pose2::new(p[0], p[1], p[2]),
             velocity: Twist2::new(v[0], v[1], v[2]),
             acceleration: Twist2::new(a[0], a[1], a[2]),
         }
     }
 
-    /// The wrench (world frame, about the COM) the pushers must apply at `t` for the part to
-    /// follow the trajectory on `support`: `m a − F_s`, `I₀ α − T_s` with the support
-    /// friction `(F_s, T_s)` of the desired velocity (none at rest).
-    pub fn required_wrench(&self, part: &Part, support: &SupportModel, t: f64) -> Wrench2 {
-        let d = self.desired(t);
-        let body = d.velocity.world_to_body(&d.pose);
-        let friction = if body.norm() == 0.0 {
-            Wrench2::ZERO
-        } else {
-            support.load(part, &body).body_to_world(&d.pose)
-        };
-        Wrench2::new(
-            part.mass() * d.acceleration.vx - friction.fx,
-            part.mass() * d.acceleration.vy - friction.fy,
-            part.inertia() * d.acceleration.omega - friction.torque,
-        )
-    }
-
     /// `n + 1` evenly spaced desired states from 0 to T.
-    pub fn sample(&self, n: usize) -> Vec<(f64, Desired)> {
+    pub fn sample(&self, n: usize) -> Vec<(f64, DesiredState)> {
         let n = n.max(1);
         (0..=n)
             .map(|k| {
@@ -130,16 +100,11 @@ impl AccelerationTrajectory {
     }
 }
 
-/// The cooperative-control view of the trajectory (ch. 5–6 laws read it): `(x, y, θ)` of the
-/// COM, world frame, clamped to `[0, T]` like [`AccelerationTrajectory::desired`].
+/// The cooperative-control view of the trajectory (the ch. 5–6 laws read it), clamped to
+/// `[0, T]` like [`AccelerationTrajectory::desired`].
 impl Trajectory for AccelerationTrajectory {
     fn desired(&self, t: f64) -> DesiredState {
-        let d = AccelerationTrajectory::desired(self, t);
-        DesiredState {
-            pose: [d.pose.x, d.pose.y, d.pose.theta],
-            velocity: [d.velocity.vx, d.velocity.vy, d.velocity.omega],
-            acceleration: [d.acceleration.vx, d.acceleration.vy, d.acceleration.omega],
-        }
+        AccelerationTrajectory::desired(self, t)
     }
 }
 
@@ -179,13 +144,6 @@ mod tests {
             AccelerationTrajectory::new(tr.start, tr.release, tr.release_velocity, 0.0).is_err()
         );
         // The cooperative-control view is the same trajectory.
-        let c = Trajectory::desired(&tr, 0.8);
-        let d = tr.desired(0.8);
-        assert_eq!(c.pose, [d.pose.x, d.pose.y, d.pose.theta]);
-        assert_eq!(c.velocity, [d.velocity.vx, d.velocity.vy, d.velocity.omega]);
-        assert_eq!(
-            c.acceleration,
-            [d.acceleration.vx, d.acceleration.vy, d.acceleration.omega]
-        );
+        assert_eq!(Trajectory::desired(&tr, 0.8), tr.desired(0.8));
     }
 }

@@ -10,20 +10,22 @@
 //! wrench (a share of `count × max_force`, pushing only forward); the force distribution of
 //! ch. 5–6 checks the individual contact forces when the trajectory is tracked.
 
-use super::tracking::TrackingSettings;
-use super::trajectory::AccelerationTrajectory;
-use crate::error::positive;
-use crate::AgentError;
+use crate::error::{positive, Refusal, TransferError};
+use crate::settings::TransferSettings;
+use crate::trajectory::AccelerationTrajectory;
+use graspless_cooperative_control::PlantState;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::{Part, SupportModel};
-use graspless_sliding_dynamics::{PlanRequest, PlannerSettings, ReleasePlan, ReleasePlanner};
+use graspless_sliding_dynamics::plant::PushedPlant;
+use graspless_sliding_dynamics::{PlanRequest, ReleasePlan, ReleasePlanner, SimulationSettings};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The pushing agents: how many, their contact friction and their force limit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Pushers {
-    /// Number of pushers (≥ 1).
+    /// Number of pushers (≥ 1; the tracking stage drives 2 or 3).
     pub count: usize,
     /// Pusher–part friction coefficient (≥ 0).
     pub friction: f64,
@@ -33,73 +35,18 @@ pub struct Pushers {
 
 impl Pushers {
     /// Checks every field.
-    pub fn validate(&self) -> Result<Self, AgentError> {
+    pub fn validate(&self) -> Result<Self, TransferError> {
         if self.count == 0 {
-            return Err(AgentError::setting("pushers.count", "must be ≥ 1"));
+            return Err(TransferError::setting("pushers.count", "must be ≥ 1"));
         }
         if !(self.friction.is_finite() && self.friction >= 0.0) {
-            return Err(AgentError::setting(
+            return Err(TransferError::setting(
                 "pushers.friction",
                 "must be finite and ≥ 0",
             ));
         }
         positive("pushers.max_force", self.max_force)?;
         Ok(*self)
-    }
-}
-
-/// Settings of the transfer planner.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct TransferSettings {
-    /// Share of `count × max_force` the net pushing force may use in the pre-check (default
-    /// 0.5: the rest is left to the distribution over contacts and to feedback).
-    pub force_fraction: f64,
-    /// Candidate release distances as fractions of the reach (default 0.25, 0.5, 0.75, 1).
-    pub release_fractions: Vec<f64>,
-    /// Time samples of the trajectory checks (default 200).
-    pub check_samples: usize,
-    /// The ch. 4 release planner's settings (default).
-    pub planner: PlannerSettings,
-    /// The tracking stage's settings (default).
-    pub tracking: TrackingSettings,
-}
-
-impl Default for TransferSettings {
-    fn default() -> Self {
-        Self {
-            force_fraction: 0.5,
-            release_fractions: vec![0.25, 0.5, 0.75, 1.0],
-            check_samples: 200,
-            planner: PlannerSettings::default(),
-            tracking: TrackingSettings::default(),
-        }
-    }
-}
-
-impl TransferSettings {
-    /// Checks every field.
-    pub fn validate(&self) -> Result<Self, AgentError> {
-        if !(self.force_fraction > 0.0 && self.force_fraction <= 1.0) {
-            return Err(AgentError::setting("force_fraction", "must be in (0, 1]"));
-        }
-        if self.release_fractions.is_empty()
-            || self
-                .release_fractions
-                .iter()
-                .any(|f| !(*f > 0.0 && *f <= 1.0))
-        {
-            return Err(AgentError::setting(
-                "release_fractions",
-                "need values in (0, 1]",
-            ));
-        }
-        if self.check_samples < 10 {
-            return Err(AgentError::setting("check_samples", "must be ≥ 10"));
-        }
-        self.planner.validate()?;
-        self.tracking.validate()?;
-        Ok(self.clone())
     }
 }
 
@@ -143,74 +90,60 @@ impl TransferCandidate {
     }
 }
 
-/// Plans transfers of one part on one support with one set of pushers.
+/// A candidate planned, or the reason it was refused.
+pub type Planned = Result<TransferCandidate, Refusal>;
+
+/// Plans the release candidates of one transfer: one part on its nominal support (the model
+/// plant, whose inverse dynamics the force pre-check uses), one set of pushers, one reach.
 #[derive(Debug, Clone)]
-pub struct TransferPlanner<'a> {
+pub(crate) struct ReleaseCandidates<'a> {
     part: &'a Part,
-    support: SupportModel,
+    model: PushedPlant,
     pushers: Pushers,
     reach: f64,
-    settings: TransferSettings,
+    settings: &'a TransferSettings,
 }
 
-impl<'a> TransferPlanner<'a> {
-    /// The planner (inputs validated).
-    pub fn new(
+impl<'a> ReleaseCandidates<'a> {
+    /// The candidate planner (inputs validated by the caller's request).
+    pub(crate) fn new(
         part: &'a Part,
-        support: SupportModel,
+        support: &SupportModel,
         pushers: Pushers,
         reach: f64,
-        settings: TransferSettings,
-    ) -> Result<Self, AgentError> {
+        settings: &'a TransferSettings,
+    ) -> Result<Self, TransferError> {
         Ok(Self {
             part,
-            support: support.validate()?,
+            model: PushedPlant::new(part.clone(), support.clone(), SimulationSettings::default())?,
             pushers: pushers.validate()?,
             reach: positive("reach", reach)?,
-            settings: settings.validate()?,
+            settings,
         })
     }
 
-    /// The nominal support.
-    pub fn support(&self) -> SupportModel {
-        self.support.clone()
-    }
-
-    /// The part.
-    pub fn part(&self) -> &'a Part {
-        self.part
-    }
-
-    /// The pushers.
-    pub fn pushers(&self) -> &Pushers {
-        &self.pushers
-    }
-
     /// The candidate releasing at `distance` (m, ≤ reach) along the line from `start` to
-    /// `goal`, at `orientation`.
-    pub fn candidate(
+    /// `goal`, at `orientation`, or why it is refused.
+    pub(crate) fn candidate(
         &self,
         start: &Pose2,
         goal: &Pose2,
         distance: f64,
         orientation: ReleaseOrientation,
-    ) -> Result<TransferCandidate, AgentError> {
+    ) -> Result<Planned, TransferError> {
         start.validate()?;
         goal.validate()?;
         positive("distance", distance)?;
-        let infeasible = |reason: String| AgentError::TransferInfeasible { reason };
         if distance > self.reach * (1.0 + 1e-12) {
-            return Err(infeasible(format!(
-                "release distance {distance} m beyond reach {}",
-                self.reach
-            )));
+            return Ok(Err(Refusal::BeyondReach {
+                distance,
+                reach: self.reach,
+            }));
         }
         let line = goal.position() - start.position();
         let total = line.norm();
         if !(distance < total) {
-            return Err(infeasible(format!(
-                "release distance {distance} m leaves no slide to a goal {total} m away"
-            )));
+            return Ok(Err(Refusal::NoSlide { distance, total }));
         }
         let dir = line / total;
         let p = start.position() + distance * dir;
@@ -219,17 +152,21 @@ impl<'a> TransferPlanner<'a> {
             ReleaseOrientation::Goal => goal.theta,
         };
         let release_pose = Pose2::new(p.x, p.y, theta);
-        let planner = ReleasePlanner::new(self.part, self.support.clone(), self.settings.planner)?;
+        let planner = ReleasePlanner::new(
+            self.part,
+            self.model.support().clone(),
+            self.settings.planner,
+        )?;
         let release_plan = planner.plan(&PlanRequest {
             start: release_pose,
             goal: *goal,
             initial_guess: None,
         })?;
         if !release_plan.converged() {
-            return Err(infeasible(format!(
-                "no release velocity slides from {release_pose:?} to the goal ({:?})",
-                release_plan.status
-            )));
+            return Ok(Err(Refusal::NoReleaseVelocity {
+                release: release_pose,
+                status: release_plan.status,
+            }));
         }
         let v = release_plan.release_velocity;
         let speed = v.vx.hypot(v.vy);
@@ -252,29 +189,26 @@ impl<'a> TransferPlanner<'a> {
             }
         }
         let Some((peak_force, trajectory, peak_torque, min_push, _)) = best else {
-            return Err(infeasible(
-                "every acceleration trajectory leaves the reach".into(),
-            ));
+            return Ok(Err(Refusal::LeavesReach));
         };
         let limit =
             self.settings.force_fraction * self.pushers.count as f64 * self.pushers.max_force;
         if peak_force > limit {
-            return Err(infeasible(format!(
-                "the acceleration needs {peak_force:.3} N, the pushers may give {limit:.3} N"
-            )));
+            return Ok(Err(Refusal::NetForce {
+                needed: peak_force,
+                available: limit,
+            }));
         }
         if peak_torque > limit * self.part.radius() {
-            return Err(infeasible(format!(
-                "the acceleration needs {peak_torque:.4} N·m, the pushers may give {:.4} N·m",
-                limit * self.part.radius()
-            )));
+            return Ok(Err(Refusal::NetTorque {
+                needed: peak_torque,
+                available: limit * self.part.radius(),
+            }));
         }
         if min_push < 0.0 {
-            return Err(infeasible(format!(
-                "the trajectory needs the pushers to pull ({min_push:.3} N backwards)"
-            )));
+            return Ok(Err(Refusal::Pulls { push: min_push }));
         }
-        Ok(TransferCandidate {
+        Ok(Ok(TransferCandidate {
             distance,
             orientation,
             release_pose,
@@ -284,13 +218,17 @@ impl<'a> TransferPlanner<'a> {
             peak_force,
             peak_torque,
             min_push,
-        })
+        }))
     }
 
     /// The release options `(distance from the start, orientation)`: each of
     /// `release_fractions` of `reach` (short of the goal), at the start's and at the goal's
     /// orientation.
-    pub fn release_options(&self, start: &Pose2, goal: &Pose2) -> Vec<(f64, ReleaseOrientation)> {
+    pub(crate) fn release_options(
+        &self,
+        start: &Pose2,
+        goal: &Pose2,
+    ) -> Vec<(f64, ReleaseOrientation)> {
         let total = (goal.position() - start.position()).norm();
         self.settings
             .release_fractions
@@ -302,31 +240,32 @@ impl<'a> TransferPlanner<'a> {
             .collect()
     }
 
-    /// Every candidate (distance fractions × both orientations), feasible or with its error.
-    pub fn candidates(
+    /// Every candidate (distance fractions × both orientations), planned or refused, in
+    /// `release_options`' order (planned in parallel: independent release plans).
+    pub(crate) fn candidates(
         &self,
         start: &Pose2,
         goal: &Pose2,
-    ) -> Vec<(
-        f64,
-        ReleaseOrientation,
-        Result<TransferCandidate, AgentError>,
-    )> {
-        // Independent release plans: in parallel (rayon), in `release_options`' order.
+    ) -> Vec<(f64, ReleaseOrientation, Result<Planned, TransferError>)> {
         self.release_options(start, goal)
             .into_par_iter()
             .map(|(d, o)| (d, o, self.candidate(start, goal, d, o)))
             .collect()
     }
 
-    /// (peak |F|, peak |τ|, min forward push, largest distance from the start).
+    /// (peak |F|, peak |τ|, min forward push, largest distance from the start) of the net
+    /// wrench the pushers must give: the model plant's inverse dynamics of the trajectory.
     fn check(&self, tr: &AccelerationTrajectory) -> (f64, f64, f64, f64) {
         let n = self.settings.check_samples;
         let (mut pf, mut pt, mut push, mut reach) = (0.0f64, 0.0f64, f64::INFINITY, 0.0f64);
         for k in 0..=n {
             let t = tr.duration * k as f64 / n as f64;
             let d = tr.desired(t);
-            let w = tr.required_wrench(self.part, &self.support, t);
+            let state = PlantState {
+                pose: d.pose,
+                twist: d.velocity,
+            };
+            let w = self.model.required_wrench(&state, &d.acceleration);
             pf = pf.max(w.force().norm());
             pt = pt.max(w.torque.abs());
             let v = d.velocity.linear();

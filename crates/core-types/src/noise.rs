@@ -1,5 +1,6 @@
-//! Seeded Gaussian noise for the simulated back ends (wheel speeds, encoder jitter, friction
-//! errors): reproducible from one `u64` seed.
+//! Seeded noise for simulated sensors and back ends and for Monte Carlo draws (wheel speeds,
+//! encoder jitter, friction errors): reproducible from one `u64` seed for a given version of
+//! the crate `rand` (its `StdRng` algorithm may change between major versions).
 
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};

@@ -1,88 +1,20 @@
-//! Executing a planned transfer and its Monte Carlo under support-friction error.
-//!
-//! The acceleration stage is an [`AccelerationStage`]: what delivers the part to the
-//! release. [`IdealRelease`] hands over exactly the planned release state (the slide stage
-//! alone); [`super::tracking::TrackedRelease`] (the default) tracks the trajectory with
-//! cooperative pushing on the pushed-body plant (ch. 5–6) and releases the part wherever the
-//! tracking left it. The slide always runs on the *true* support with the ch. 4
-//! simulator.
+//! Executing a planned transfer and its Monte Carlo under support-friction error: the
+//! prepared acceleration stage delivers the part on the *true* support, and the ch. 4
+//! simulator slides it there to rest (forward simulation, never a planner formula).
 
-use super::planner::TransferCandidate;
-use crate::noise::GaussianNoise;
-use crate::AgentError;
-use graspless_core_types::{angle::wrap_pi, Pose2, Twist2};
+use crate::candidate::TransferCandidate;
+use crate::error::TransferError;
+use crate::stage::{AccelerationStage, Delivered, PreparedStage};
+use graspless_core_types::noise::GaussianNoise;
+use graspless_core_types::{angle::wrap_pi, Pose2};
 use graspless_geometry::{Part, SupportModel};
 use graspless_sliding_dynamics::SlideSimulator;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// What the acceleration stage delivered.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Delivered {
-    /// The part's pose at release.
-    pub pose: Pose2,
-    /// Its velocity at release (world).
-    pub velocity: Twist2,
-    /// Largest normal force any one pusher applied (N); `None` when no pusher was simulated
-    /// ([`IdealRelease`]).
-    pub peak_force: Option<f64>,
-    /// Each pusher's largest normal force (N), in contact order (empty for [`IdealRelease`]).
-    pub pusher_peak_forces: Vec<f64>,
-}
-
-/// The first stage of the transfer: bring the part from rest at the start to the release.
-///
-/// [`AccelerationStage::prepare`] does what depends on the plan only (choosing contacts,
-/// designing the law) once per candidate; [`PreparedStage::deliver`] runs the stage on one
-/// true support, so a Monte Carlo prepares once and delivers many times.
-pub trait AccelerationStage: Sync {
-    /// A short name for reports (`"tracking"`, `"ideal-release"`).
-    fn name(&self) -> &'static str;
-
-    /// Prepares the stage for `candidate`, planned on the nominal model.
-    fn prepare<'a>(
-        &'a self,
-        part: &'a Part,
-        candidate: &TransferCandidate,
-    ) -> Result<Box<dyn PreparedStage + 'a>, AgentError>;
-}
-
-/// An acceleration stage prepared for one candidate.
-pub trait PreparedStage: Sync {
-    /// Runs the stage with the part on the true `support`.
-    fn deliver(&self, support: &SupportModel) -> Result<Delivered, AgentError>;
-}
-
-/// Delivers exactly the planned release state: isolates the slide stage.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct IdealRelease;
-
-struct IdealPrepared(TransferCandidate);
-
-impl PreparedStage for IdealPrepared {
-    fn deliver(&self, _support: &SupportModel) -> Result<Delivered, AgentError> {
-        Ok(Delivered {
-            pose: self.0.release_pose,
-            velocity: self.0.release_velocity(),
-            peak_force: None,
-            pusher_peak_forces: Vec::new(),
-        })
-    }
-}
-
-impl AccelerationStage for IdealRelease {
-    fn name(&self) -> &'static str {
-        "ideal-release"
-    }
-
-    fn prepare<'a>(
-        &'a self,
-        _part: &'a Part,
-        candidate: &TransferCandidate,
-    ) -> Result<Box<dyn PreparedStage + 'a>, AgentError> {
-        Ok(Box::new(IdealPrepared(candidate.clone())))
-    }
-}
+/// The most Monte Carlo runs one request may ask for (each is a tracked acceleration and a
+/// slide, some 10 ms on one core).
+pub const MAX_RUNS: usize = 100_000;
 
 /// One executed transfer.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -106,17 +38,9 @@ pub fn execute(
     stage: &dyn AccelerationStage,
     nominal: &SupportModel,
     mu: f64,
-) -> Result<TransferRun, AgentError> {
-    let prepared = stage.prepare(part, candidate)?;
+) -> Result<TransferRun, TransferError> {
+    let prepared = stage.prepare(part, candidate)??;
     execute_prepared(part, candidate, prepared.as_ref(), nominal, mu)
-}
-
-/// The support `nominal` with its friction replaced by `mu`.
-pub fn support_with_friction(nominal: &SupportModel, mu: f64) -> Result<SupportModel, AgentError> {
-    Ok(match nominal.pressure() {
-        Some(p) => SupportModel::with_pressure(mu, p.clone())?,
-        None => SupportModel::new(mu, nominal.gravity())?,
-    })
 }
 
 /// Runs one transfer with a prepared stage: deliver on the true support of friction `mu`,
@@ -127,8 +51,8 @@ pub fn execute_prepared(
     prepared: &dyn PreparedStage,
     nominal: &SupportModel,
     mu: f64,
-) -> Result<TransferRun, AgentError> {
-    let support = support_with_friction(nominal, mu)?;
+) -> Result<TransferRun, TransferError> {
+    let support = nominal.with_mu(mu)?;
     let delivered = prepared.deliver(&support)?;
     let (slide, _) =
         SlideSimulator::new(part, support)?.final_pose(&delivered.pose, &delivered.velocity)?;
@@ -207,8 +131,8 @@ pub fn monte_carlo(
     friction_error: f64,
     runs: usize,
     seed: u64,
-) -> Result<MonteCarlo, AgentError> {
-    let prepared = stage.prepare(part, candidate)?;
+) -> Result<MonteCarlo, TransferError> {
+    let prepared = stage.prepare(part, candidate)??;
     monte_carlo_prepared(
         part,
         candidate,
@@ -229,12 +153,18 @@ pub fn monte_carlo_prepared(
     friction_error: f64,
     runs: usize,
     seed: u64,
-) -> Result<MonteCarlo, AgentError> {
+) -> Result<MonteCarlo, TransferError> {
     if !(friction_error.is_finite() && (0.0..1.0).contains(&friction_error)) {
-        return Err(AgentError::setting("friction_error", "must be in [0, 1)"));
+        return Err(TransferError::setting(
+            "friction_error",
+            "must be in [0, 1)",
+        ));
     }
-    if runs == 0 {
-        return Err(AgentError::setting("runs", "must be ≥ 1"));
+    if !(1..=MAX_RUNS).contains(&runs) {
+        return Err(TransferError::setting(
+            "runs",
+            format!("must be in 1..={MAX_RUNS}, got {runs}"),
+        ));
     }
     let samples: Vec<TransferRun> = (0..runs)
         .into_par_iter()

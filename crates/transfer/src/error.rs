@@ -1,0 +1,161 @@
+//! The crate's error type (invalid input, unreadable task files, faults of the crates below)
+//! and the typed reasons a release candidate is refused (outcomes, recorded on the candidate).
+
+use graspless_cooperative_control::ControlError;
+use graspless_core_types::{Pose2, QuantityError};
+use graspless_geometry::GeometryError;
+use graspless_sliding_dynamics::{PlanStatus, SlidingError};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Why a transfer could not be planned or run.
+#[derive(Debug, Error)]
+pub enum TransferError {
+    /// A pose, speed or physical constant is NaN, infinite or not positive.
+    #[error(transparent)]
+    Quantity(#[from] QuantityError),
+    /// A part or support model was refused.
+    #[error("geometry: {0}")]
+    Geometry(#[from] GeometryError),
+    /// The sliding simulator or release planner refused its input.
+    #[error("sliding: {0}")]
+    Sliding(#[from] SlidingError),
+    /// The closed loop, its law or its force distribution refused its input.
+    #[error("cooperative control: {0}")]
+    Control(#[from] ControlError),
+    /// A setting is out of its documented range.
+    #[error("invalid setting `{name}`: {reason}")]
+    Setting {
+        /// The setting's field name.
+        name: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A task file could not be read.
+    #[error("cannot read the task file {path}: {source}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A task file is not a valid task (JSON syntax, unknown or missing keys, bad values).
+    #[error("task file {path}: {source}")]
+    TaskFile {
+        /// The path.
+        path: String,
+        /// The parser's message.
+        source: serde_json::Error,
+    },
+    /// The acceleration stage refused the candidate it was asked to execute.
+    #[error("the acceleration stage refuses this candidate: {0}")]
+    Refused(#[from] Refusal),
+    /// No release within reach gives a slide to the goal and an acceleration the pushers can
+    /// produce (every candidate's refusal, in order).
+    #[error("transfer infeasible: no release candidate is feasible: {}", list(.refusals))]
+    NoFeasibleRelease {
+        /// Why each candidate was refused.
+        refusals: Vec<Refusal>,
+    },
+}
+
+fn list(refusals: &[Refusal]) -> String {
+    refusals
+        .iter()
+        .map(|r| r.to_string())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+impl TransferError {
+    pub(crate) fn setting(name: &'static str, reason: impl Into<String>) -> Self {
+        Self::Setting {
+            name,
+            reason: reason.into(),
+        }
+    }
+}
+
+/// `value` if finite and strictly positive, else a [`TransferError::Setting`].
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, TransferError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(TransferError::setting(
+            name,
+            format!("must be finite and positive, got {value}"),
+        ))
+    }
+}
+
+/// Why a release candidate was refused: an outcome of planning, not an error.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Error)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Refusal {
+    /// The release lies beyond the pushers' reach.
+    #[error("release distance {distance} m beyond reach {reach}")]
+    BeyondReach {
+        /// Release distance from the start (m).
+        distance: f64,
+        /// The reach (m).
+        reach: f64,
+    },
+    /// The release is at or past the goal.
+    #[error("release distance {distance} m leaves no slide to a goal {total} m away")]
+    NoSlide {
+        /// Release distance from the start (m).
+        distance: f64,
+        /// Distance from the start to the goal (m).
+        total: f64,
+    },
+    /// The ch. 4 planner found no release velocity.
+    #[error("no release velocity slides from {release:?} to the goal ({status:?})")]
+    NoReleaseVelocity {
+        /// The release pose.
+        release: Pose2,
+        /// The release planner's status.
+        status: PlanStatus,
+    },
+    /// Every acceleration trajectory of the duration grid leaves the reach.
+    #[error("every acceleration trajectory leaves the reach")]
+    LeavesReach,
+    /// The net pushing force exceeds the pre-check's share of the pushers' forces.
+    #[error("the acceleration needs {needed:.3} N, the pushers may give {available:.3} N")]
+    NetForce {
+        /// Peak net force along the trajectory (N).
+        needed: f64,
+        /// The pre-check's limit (N).
+        available: f64,
+    },
+    /// The net torque exceeds what the pushers can give at the part's radius.
+    #[error("the acceleration needs {needed:.4} N·m, the pushers may give {available:.4} N·m")]
+    NetTorque {
+        /// Peak net torque (N·m).
+        needed: f64,
+        /// The limit (N·m).
+        available: f64,
+    },
+    /// The trajectory would need the pushers to pull.
+    #[error("the trajectory needs the pushers to pull ({push:.3} N backwards)")]
+    Pulls {
+        /// The smallest forward push (N, negative).
+        push: f64,
+    },
+    /// No set of contacts among the boundary samples produces the acceleration in their
+    /// friction cones.
+    #[error("no {agents} contacts among {candidates} boundary samples produce the acceleration in their friction cones")]
+    NoContacts {
+        /// Pushers.
+        agents: usize,
+        /// Boundary samples offered.
+        candidates: usize,
+    },
+    /// The best contacts need more than one pusher's force limit.
+    #[error("the acceleration needs {needed:.3} N on one pusher, max_force is {max:.3} N")]
+    PusherForce {
+        /// Peak normal force of the best contacts (N).
+        needed: f64,
+        /// The pushers' force limit (N).
+        max: f64,
+    },
+}

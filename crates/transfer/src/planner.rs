@@ -1,0 +1,394 @@
+//! The transfer planner: [`TransferPlanner::new`]`(settings)?.`[`plan`](TransferPlanner::plan)`(&request)`.
+//!
+//! It lists the release options (fractions of the reach, at the start's and at the goal's
+//! orientation), plans each candidate ([`crate::candidate`]), prepares the acceleration
+//! stage for it (contacts chosen, law designed, release corrected: [`crate::tracking`]), and
+//! chooses the release that makes the Monte Carlo spread small (a shorter slide forgives
+//! more); without a Monte Carlo, the shortest slide, known before planning, so the options
+//! are planned in that order until one is feasible. The choice is reported beside the
+//! thesis's: the earliest release at the start's orientation, the slide doing the whole turn,
+//! as in Tables 4.1–4.3. A refused candidate is an outcome recorded on its summary
+//! ([`CandidateStatus`]); errors are for invalid input and faults of the crates below.
+
+use crate::candidate::{
+    Planned, Pushers, ReleaseCandidates, ReleaseOrientation, TransferCandidate,
+};
+use crate::error::{positive, Refusal, TransferError};
+use crate::monte_carlo::{
+    execute_prepared, monte_carlo_prepared, MonteCarlo, Spread, TransferRun, MAX_RUNS,
+};
+use crate::settings::TransferSettings;
+use crate::stage::{AccelerationStage, IdealRelease, PreparedStage};
+use crate::task::{ControllerChoice, StageChoice};
+use crate::tracking::TrackedRelease;
+use graspless_core_types::Pose2;
+use graspless_geometry::{Part, SupportModel};
+use serde::{Deserialize, Serialize};
+
+/// Position tolerance of a nominal transfer (m).
+pub const POSITION_TOLERANCE: f64 = 1e-3;
+/// Orientation tolerance of a nominal transfer (rad).
+pub const ORIENTATION_TOLERANCE: f64 = 1e-2;
+
+/// Monte Carlo request: `runs` seeded runs with friction off by up to ±`friction_error`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MonteCarloRequest {
+    /// Largest relative friction error (in [0, 1), e.g. 0.1).
+    pub friction_error: f64,
+    /// Number of runs (1 to [`MAX_RUNS`]).
+    pub runs: usize,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// What to transfer: the part on its nominal support from rest at `start` to `goal`, with
+/// the pushers, their controller and the acceleration stage, and optionally a Monte Carlo
+/// under friction error.
+#[derive(Debug, Clone)]
+pub struct TransferRequest {
+    /// The part.
+    pub part: Part,
+    /// The nominal support (what the planner and the law's model assume).
+    pub support: SupportModel,
+    /// Start pose (at rest).
+    pub start: Pose2,
+    /// Goal pose.
+    pub goal: Pose2,
+    /// How far from its start the pushers may carry the part (m).
+    pub reach: f64,
+    /// The pushers.
+    pub pushers: Pushers,
+    /// The tracking controller.
+    pub controller: ControllerChoice,
+    /// What delivers the part to the release.
+    pub stage: StageChoice,
+    /// The Monte Carlo, if any.
+    pub monte_carlo: Option<MonteCarloRequest>,
+}
+
+impl TransferRequest {
+    /// Checks every field (the part and support were validated when built).
+    pub fn validate(&self) -> Result<(), TransferError> {
+        self.start.validate()?;
+        self.goal.validate()?;
+        positive("reach", self.reach)?;
+        self.pushers.validate()?;
+        if let Some(mc) = &self.monte_carlo {
+            if !(mc.friction_error.is_finite() && (0.0..1.0).contains(&mc.friction_error)) {
+                return Err(TransferError::setting(
+                    "friction_error",
+                    "must be in [0, 1)",
+                ));
+            }
+            if !(1..=MAX_RUNS).contains(&mc.runs) {
+                return Err(TransferError::setting(
+                    "runs",
+                    format!("must be in 1..={MAX_RUNS}, got {}", mc.runs),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether the nominal transfer reached the goal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TransferStatus {
+    /// Within [`POSITION_TOLERANCE`] and [`ORIENTATION_TOLERANCE`].
+    Reached,
+    /// The plan ran and stopped outside the tolerances.
+    Missed,
+}
+
+/// What became of one release option.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CandidateStatus {
+    /// Planned and prepared by the acceleration stage.
+    Feasible,
+    /// Refused by the planner or the stage (see `refused`).
+    Refused,
+    /// Not planned: without Monte Carlo the choice is the shortest slide, and a release with
+    /// a shorter slide was feasible.
+    Unplanned,
+}
+
+/// A candidate's summary for the report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CandidateSummary {
+    /// Release distance from the start (m).
+    pub distance: f64,
+    /// Release orientation rule.
+    pub orientation: ReleaseOrientation,
+    /// Feasible, refused or not planned.
+    pub status: CandidateStatus,
+    /// The slide length (m) of a feasible candidate.
+    pub slide_length: Option<f64>,
+    /// Why it was refused.
+    pub refused: Option<Refusal>,
+    /// Its Monte Carlo position-error spread, when one was run.
+    pub position_spread: Option<Spread>,
+}
+
+/// The planned and executed transfer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TransferOutcome {
+    /// Whether the nominal run reached the goal.
+    pub status: TransferStatus,
+    /// The chosen candidate.
+    pub chosen: TransferCandidate,
+    /// The thesis's choice (earliest release, start orientation), if feasible.
+    pub thesis: Option<TransferCandidate>,
+    /// The nominal run of the chosen candidate.
+    pub nominal: TransferRun,
+    /// Monte Carlo of the chosen candidate.
+    pub monte_carlo: Option<MonteCarlo>,
+    /// Monte Carlo of the thesis's choice.
+    pub thesis_monte_carlo: Option<MonteCarlo>,
+    /// Every candidate considered.
+    pub candidates: Vec<CandidateSummary>,
+}
+
+/// Plans and runs transfers (see the module docs).
+#[derive(Debug, Clone)]
+pub struct TransferPlanner {
+    settings: TransferSettings,
+}
+
+impl TransferPlanner {
+    /// The planner with validated `settings`.
+    pub fn new(settings: TransferSettings) -> Result<Self, TransferError> {
+        Ok(Self {
+            settings: settings.validate()?,
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &TransferSettings {
+        &self.settings
+    }
+
+    /// The request's acceleration stage: [`StageChoice::Tracking`] designed on the nominal
+    /// support with the request's pushers, controller and the tracking settings, or
+    /// [`IdealRelease`].
+    pub fn stage(
+        &self,
+        request: &TransferRequest,
+    ) -> Result<Box<dyn AccelerationStage>, TransferError> {
+        Ok(match request.stage {
+            StageChoice::Tracking => Box::new(TrackedRelease::new(
+                request.controller,
+                request.pushers,
+                request.support.clone(),
+                self.settings.tracking,
+            )?),
+            StageChoice::IdealRelease => Box::new(IdealRelease),
+        })
+    }
+
+    /// The candidate releasing at `distance` (m) along the line from the request's start to
+    /// its goal, at `orientation`, or why it is refused (the acceleration stage is not
+    /// prepared here).
+    pub fn candidate(
+        &self,
+        request: &TransferRequest,
+        distance: f64,
+        orientation: ReleaseOrientation,
+    ) -> Result<Planned, TransferError> {
+        request.validate()?;
+        ReleaseCandidates::new(
+            &request.part,
+            &request.support,
+            request.pushers,
+            request.reach,
+            &self.settings,
+        )?
+        .candidate(&request.start, &request.goal, distance, orientation)
+    }
+
+    /// Plans the transfer, runs it nominally and, with the request's Monte Carlo, under
+    /// friction error; chooses the candidate with the smallest 95th-percentile position
+    /// error (without Monte Carlo: the shortest slide).
+    pub fn plan(&self, request: &TransferRequest) -> Result<TransferOutcome, TransferError> {
+        request.validate()?;
+        let stage = self.stage(request)?;
+        let stage = stage.as_ref();
+        let part = &request.part;
+        let (start, goal) = (&request.start, &request.goal);
+        let nominal_support = &request.support;
+        let planner = ReleaseCandidates::new(
+            part,
+            nominal_support,
+            request.pushers,
+            request.reach,
+            &self.settings,
+        )?;
+        let mc = request.monte_carlo;
+        let monte_carlo_runs = mc.is_some();
+        let mut summaries = Vec::new();
+        let mut refusals = Vec::new();
+        let mut feasible: Vec<TransferCandidate> = Vec::new();
+        let mut prepared: Vec<Box<dyn PreparedStage + '_>> = Vec::new();
+        // Prepares a planned candidate: `Ok(true)` when feasible, `Ok(false)` when it (or its
+        // plan) is refused, with the refusal listed.
+        let mut admit = |distance: f64,
+                         orientation: ReleaseOrientation,
+                         planned: Result<Planned, TransferError>|
+         -> Result<bool, TransferError> {
+            let refusal = match planned? {
+                Ok(c) => match stage.prepare(part, &c)? {
+                    Ok(p) => {
+                        feasible.push(c);
+                        prepared.push(p);
+                        return Ok(true);
+                    }
+                    Err(r) => r,
+                },
+                Err(r) => r,
+            };
+            summaries.push(CandidateSummary {
+                distance,
+                orientation,
+                status: CandidateStatus::Refused,
+                slide_length: None,
+                refused: Some(refusal.clone()),
+                position_spread: None,
+            });
+            refusals.push(refusal);
+            Ok(false)
+        };
+        let mut thesis_unchecked = None;
+        let mut thesis_option = None;
+        if monte_carlo_runs {
+            // Every candidate planned (in parallel), prepared and, below, run under friction error.
+            for (distance, orientation, c) in planner.candidates(start, goal) {
+                admit(distance, orientation, c)?;
+            }
+        } else {
+            // The choice is the shortest slide, known before planning: plan and prepare in that
+            // order until one is feasible; the rest are listed unplanned. The thesis's choice is
+            // planned for the report, on a second thread.
+            let options = planner.release_options(start, goal);
+            thesis_option = options
+                .iter()
+                .filter(|o| o.1 == ReleaseOrientation::Start)
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .copied();
+            let mut by_slide = options;
+            by_slide.sort_by(|a, b| b.0.total_cmp(&a.0)); // farther release, shorter slide
+            let (thesis_plan, unplanned) = std::thread::scope(|scope| {
+                let thesis = scope.spawn(|| {
+                    thesis_option.and_then(|(d, o)| match planner.candidate(start, goal, d, o) {
+                        Ok(Ok(c)) => Some(c),
+                        _ => None,
+                    })
+                });
+                let mut rest = by_slide.into_iter();
+                for (distance, orientation) in rest.by_ref() {
+                    let planned = planner.candidate(start, goal, distance, orientation);
+                    if admit(distance, orientation, planned)? {
+                        break;
+                    }
+                }
+                Ok::<_, TransferError>((thesis.join().ok().flatten(), rest.collect::<Vec<_>>()))
+            })?;
+            for (distance, orientation) in unplanned {
+                summaries.push(CandidateSummary {
+                    distance,
+                    orientation,
+                    status: CandidateStatus::Unplanned,
+                    slide_length: None,
+                    refused: None,
+                    position_spread: None,
+                });
+            }
+            // The thesis's candidate, unless it is the chosen one (reported from `feasible`).
+            thesis_unchecked = thesis_plan.filter(|t| {
+                !feasible
+                    .iter()
+                    .any(|c| c.distance == t.distance && c.orientation == t.orientation)
+            });
+        }
+        if feasible.is_empty() {
+            return Err(TransferError::NoFeasibleRelease { refusals });
+        }
+        let mut mcs: Vec<Option<MonteCarlo>> = Vec::with_capacity(feasible.len());
+        for (c, p) in feasible.iter().zip(&prepared) {
+            mcs.push(match mc {
+                Some(r) => Some(monte_carlo_prepared(
+                    part,
+                    c,
+                    p.as_ref(),
+                    nominal_support,
+                    r.friction_error,
+                    r.runs,
+                    r.seed,
+                )?),
+                None => None,
+            });
+        }
+        for (c, m) in feasible.iter().zip(&mcs) {
+            summaries.push(CandidateSummary {
+                distance: c.distance,
+                orientation: c.orientation,
+                status: CandidateStatus::Feasible,
+                slide_length: Some(c.slide_length),
+                refused: None,
+                position_spread: m.as_ref().map(|m| m.position_error),
+            });
+        }
+        summaries.sort_by(|a, b| {
+            (a.distance, a.orientation == ReleaseOrientation::Goal)
+                .partial_cmp(&(b.distance, b.orientation == ReleaseOrientation::Goal))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
+        let score = |i: usize| -> (f64, f64) {
+            match &mcs[i] {
+                Some(m) => (m.position_error.p95, m.orientation_error.p95),
+                None => (feasible[i].slide_length, 0.0),
+            }
+        };
+        let best = (0..feasible.len())
+            .min_by(|&a, &b| {
+                score(a)
+                    .partial_cmp(&score(b))
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
+            .unwrap_or(0);
+        let thesis = if monte_carlo_runs {
+            (0..feasible.len())
+                .filter(|&i| feasible[i].orientation == ReleaseOrientation::Start)
+                .min_by(|&a, &b| feasible[a].distance.total_cmp(&feasible[b].distance))
+        } else {
+            (0..feasible.len())
+                .find(|&i| Some((feasible[i].distance, feasible[i].orientation)) == thesis_option)
+        };
+        // Without Monte Carlo the thesis's choice is planned but not prepared, unless chosen.
+        let thesis_candidate = thesis.map(|i| feasible[i].clone()).or(thesis_unchecked);
+        let chosen = feasible[best].clone();
+        let nominal = execute_prepared(
+            part,
+            &chosen,
+            prepared[best].as_ref(),
+            nominal_support,
+            nominal_support.mu(),
+        )?;
+        let status = if nominal.position_error <= POSITION_TOLERANCE
+            && nominal.orientation_error <= ORIENTATION_TOLERANCE
+        {
+            TransferStatus::Reached
+        } else {
+            TransferStatus::Missed
+        };
+        Ok(TransferOutcome {
+            status,
+            monte_carlo: mcs[best].clone(),
+            thesis_monte_carlo: thesis.and_then(|i| mcs[i].clone()),
+            thesis: thesis_candidate,
+            chosen,
+            nominal,
+            candidates: summaries,
+        })
+    }
+}

@@ -1,0 +1,144 @@
+//! The transfer's settings: the release choice and its pre-check ([`TransferSettings`]) and
+//! the tracked acceleration stage ([`TrackingSettings`]). Every field has a documented
+//! default; `validate` checks every range.
+
+use crate::error::{positive, TransferError};
+use graspless_sliding_dynamics::PlannerSettings;
+use serde::{Deserialize, Serialize};
+
+/// The most release fractions a task may list (each is planned and, with Monte Carlo, run).
+pub const MAX_RELEASE_FRACTIONS: usize = 64;
+/// The most time samples of a trajectory check.
+pub const MAX_CHECK_SAMPLES: usize = 100_000;
+/// The most boundary samples offered to the contact search (the search visits every 2- or
+/// 3-subset).
+pub const MAX_CONTACT_CANDIDATES: usize = 64;
+/// The most trajectory samples of the contact search.
+pub const MAX_PLACEMENT_SAMPLES: usize = 1_000;
+
+/// Settings of the transfer planner.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TransferSettings {
+    /// Share of `count × max_force` the net pushing force may use in the pre-check (default
+    /// 0.5: the rest is left to the distribution over contacts and to feedback).
+    pub force_fraction: f64,
+    /// Candidate release distances as fractions of the reach (default 0.25, 0.5, 0.75, 1;
+    /// at most [`MAX_RELEASE_FRACTIONS`]).
+    pub release_fractions: Vec<f64>,
+    /// Time samples of the trajectory checks (default 200, from 10 to
+    /// [`MAX_CHECK_SAMPLES`]).
+    pub check_samples: usize,
+    /// The ch. 4 release planner's settings (default).
+    pub planner: PlannerSettings,
+    /// The tracking stage's settings (default).
+    pub tracking: TrackingSettings,
+}
+
+impl Default for TransferSettings {
+    fn default() -> Self {
+        Self {
+            force_fraction: 0.5,
+            release_fractions: vec![0.25, 0.5, 0.75, 1.0],
+            check_samples: 200,
+            planner: PlannerSettings::default(),
+            tracking: TrackingSettings::default(),
+        }
+    }
+}
+
+impl TransferSettings {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<Self, TransferError> {
+        if !(self.force_fraction > 0.0 && self.force_fraction <= 1.0) {
+            return Err(TransferError::setting(
+                "force_fraction",
+                "must be in (0, 1]",
+            ));
+        }
+        if self.release_fractions.is_empty()
+            || self.release_fractions.len() > MAX_RELEASE_FRACTIONS
+            || self
+                .release_fractions
+                .iter()
+                .any(|f| !(*f > 0.0 && *f <= 1.0))
+        {
+            return Err(TransferError::setting(
+                "release_fractions",
+                format!("need 1 to {MAX_RELEASE_FRACTIONS} values in (0, 1]"),
+            ));
+        }
+        if !(10..=MAX_CHECK_SAMPLES).contains(&self.check_samples) {
+            return Err(TransferError::setting(
+                "check_samples",
+                format!("must be in 10..={MAX_CHECK_SAMPLES}"),
+            ));
+        }
+        self.planner.validate()?;
+        self.tracking.validate()?;
+        Ok(self.clone())
+    }
+}
+
+/// Settings of the tracking stage. Every field has a documented default.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrackingSettings {
+    /// Control rate (Hz, zero-order hold). Default `None`: 200 Hz for backstepping (error
+    /// poles near −4 s⁻¹), the cooperative-control default rate of the design for H∞ (the
+    /// §6.3.1 design needs more than 565 Hz). Refused when the sampled design is unstable.
+    pub rate: Option<f64>,
+    /// Boundary samples offered to the contact search (evenly spaced in the boundary
+    /// parameter, half a step off the first corner). Default 12, from 3 to
+    /// [`MAX_CONTACT_CANDIDATES`].
+    pub contact_candidates: usize,
+    /// Trajectory samples of the contact search. Default 41, from 2 to
+    /// [`MAX_PLACEMENT_SAMPLES`].
+    pub placement_samples: usize,
+    /// Attenuation γ of the ch. 6 H∞ design (§6.3.1 gains). Default 0.1.
+    pub gamma: f64,
+    /// Release corrections on the nominal model (see [`crate::tracking`]). Default 2, at
+    /// most 20.
+    pub corrections: usize,
+}
+
+impl Default for TrackingSettings {
+    fn default() -> Self {
+        Self {
+            rate: None,
+            contact_candidates: 12,
+            placement_samples: 41,
+            gamma: 0.1,
+            corrections: 2,
+        }
+    }
+}
+
+impl TrackingSettings {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<Self, TransferError> {
+        if let Some(r) = self.rate {
+            positive("tracking.rate", r)?;
+        }
+        positive("tracking.gamma", self.gamma)?;
+        if !(3..=MAX_CONTACT_CANDIDATES).contains(&self.contact_candidates) {
+            return Err(TransferError::setting(
+                "tracking.contact_candidates",
+                format!("must be in 3..={MAX_CONTACT_CANDIDATES}"),
+            ));
+        }
+        if self.corrections > 20 {
+            return Err(TransferError::setting(
+                "tracking.corrections",
+                "must be ≤ 20",
+            ));
+        }
+        if !(2..=MAX_PLACEMENT_SAMPLES).contains(&self.placement_samples) {
+            return Err(TransferError::setting(
+                "tracking.placement_samples",
+                format!("must be in 2..={MAX_PLACEMENT_SAMPLES}"),
+            ));
+        }
+        Ok(*self)
+    }
+}
