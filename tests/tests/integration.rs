@@ -6,6 +6,7 @@ mod agents_gripper;
 mod agents_mobile_robot;
 mod agents_thrower;
 mod reference_slider;
+mod scenario_files;
 mod sliding_errata;
 mod sliding_random_parts;
 mod sliding_reference;

@@ -11,6 +11,7 @@
 //! ch. 5–6 checks the individual contact forces when the trajectory is tracked.
 
 use crate::error::{positive, Refusal, TransferError};
+use crate::request::Pushers;
 use crate::settings::TransferSettings;
 use crate::trajectory::AccelerationTrajectory;
 use graspless_cooperative_control::PlantState;
@@ -20,35 +21,6 @@ use graspless_sliding_dynamics::plant::PushedPlant;
 use graspless_sliding_dynamics::{PlanRequest, ReleasePlan, ReleasePlanner, SimulationSettings};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-
-/// The pushing agents: how many, their contact friction and their force limit.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Pushers {
-    /// Number of pushers (≥ 1; the tracking stage drives 2 or 3).
-    pub count: usize,
-    /// Pusher–part friction coefficient (≥ 0).
-    pub friction: f64,
-    /// Largest normal force of one pusher (N, > 0).
-    pub max_force: f64,
-}
-
-impl Pushers {
-    /// Checks every field.
-    pub fn validate(&self) -> Result<Self, TransferError> {
-        if self.count == 0 {
-            return Err(TransferError::setting("pushers.count", "must be ≥ 1"));
-        }
-        if !(self.friction.is_finite() && self.friction >= 0.0) {
-            return Err(TransferError::setting(
-                "pushers.friction",
-                "must be finite and ≥ 0",
-            ));
-        }
-        positive("pushers.max_force", self.max_force)?;
-        Ok(*self)
-    }
-}
 
 /// Which orientation a candidate releases at.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -56,24 +56,26 @@ pub mod candidate;
 mod error;
 pub mod monte_carlo;
 pub mod planner;
+pub mod request;
 pub mod settings;
 pub mod stage;
 pub mod task;
 pub mod tracking;
 pub mod trajectory;
 
-pub use candidate::{Planned, Pushers, ReleaseOrientation, TransferCandidate};
+pub use candidate::{Planned, ReleaseOrientation, TransferCandidate};
 pub use error::{Refusal, TransferError};
 pub use monte_carlo::{
     execute, execute_prepared, friction_of_run, monte_carlo, monte_carlo_prepared, MonteCarlo,
     Spread, TransferRun, MAX_RUNS,
 };
 pub use planner::{
-    CandidateStatus, CandidateSummary, MonteCarloRequest, TransferOutcome, TransferPlanner,
-    TransferRequest, TransferStatus, ORIENTATION_TOLERANCE, POSITION_TOLERANCE,
+    CandidateStatus, CandidateSummary, TransferOutcome, TransferPlanner, TransferStatus,
+    ORIENTATION_TOLERANCE, POSITION_TOLERANCE,
 };
+pub use request::{ControllerChoice, MonteCarloRequest, Pushers, StageChoice, TransferRequest};
 pub use settings::{TrackingSettings, TransferSettings};
 pub use stage::{AccelerationStage, Delivered, IdealRelease, Prepared, PreparedStage};
-pub use task::{ControllerChoice, LoadedTask, PartSource, StageChoice, TransferTask};
+pub use task::{LoadedTask, PartSource, TransferTask};
 pub use tracking::{PreparedTracking, ReleaseMiss, TrackedRelease, TrackedRun};
 pub use trajectory::AccelerationTrajectory;

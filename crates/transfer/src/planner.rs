@@ -10,86 +10,19 @@
 //! as in Tables 4.1–4.3. A refused candidate is an outcome recorded on its summary
 //! ([`CandidateStatus`]); errors are for invalid input and faults of the crates below.
 
-use crate::candidate::{
-    Planned, Pushers, ReleaseCandidates, ReleaseOrientation, TransferCandidate,
-};
-use crate::error::{positive, Refusal, TransferError};
-use crate::monte_carlo::{
-    execute_prepared, monte_carlo_prepared, MonteCarlo, Spread, TransferRun, MAX_RUNS,
-};
+use crate::candidate::{Planned, ReleaseCandidates, ReleaseOrientation, TransferCandidate};
+use crate::error::{Refusal, TransferError};
+use crate::monte_carlo::{execute_prepared, monte_carlo_prepared, MonteCarlo, Spread, TransferRun};
+use crate::request::{StageChoice, TransferRequest};
 use crate::settings::TransferSettings;
 use crate::stage::{AccelerationStage, IdealRelease, PreparedStage};
-use crate::task::{ControllerChoice, StageChoice};
 use crate::tracking::TrackedRelease;
-use graspless_core_types::Pose2;
-use graspless_geometry::{Part, SupportModel};
 use serde::{Deserialize, Serialize};
 
 /// Position tolerance of a nominal transfer (m).
 pub const POSITION_TOLERANCE: f64 = 1e-3;
 /// Orientation tolerance of a nominal transfer (rad).
 pub const ORIENTATION_TOLERANCE: f64 = 1e-2;
-
-/// Monte Carlo request: `runs` seeded runs with friction off by up to ±`friction_error`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct MonteCarloRequest {
-    /// Largest relative friction error (in [0, 1), e.g. 0.1).
-    pub friction_error: f64,
-    /// Number of runs (1 to [`MAX_RUNS`]).
-    pub runs: usize,
-    /// Seed.
-    pub seed: u64,
-}
-
-/// What to transfer: the part on its nominal support from rest at `start` to `goal`, with
-/// the pushers, their controller and the acceleration stage, and optionally a Monte Carlo
-/// under friction error.
-#[derive(Debug, Clone)]
-pub struct TransferRequest {
-    /// The part.
-    pub part: Part,
-    /// The nominal support (what the planner and the law's model assume).
-    pub support: SupportModel,
-    /// Start pose (at rest).
-    pub start: Pose2,
-    /// Goal pose.
-    pub goal: Pose2,
-    /// How far from its start the pushers may carry the part (m).
-    pub reach: f64,
-    /// The pushers.
-    pub pushers: Pushers,
-    /// The tracking controller.
-    pub controller: ControllerChoice,
-    /// What delivers the part to the release.
-    pub stage: StageChoice,
-    /// The Monte Carlo, if any.
-    pub monte_carlo: Option<MonteCarloRequest>,
-}
-
-impl TransferRequest {
-    /// Checks every field (the part and support were validated when built).
-    pub fn validate(&self) -> Result<(), TransferError> {
-        self.start.validate()?;
-        self.goal.validate()?;
-        positive("reach", self.reach)?;
-        self.pushers.validate()?;
-        if let Some(mc) = &self.monte_carlo {
-            if !(mc.friction_error.is_finite() && (0.0..1.0).contains(&mc.friction_error)) {
-                return Err(TransferError::setting(
-                    "friction_error",
-                    "must be in [0, 1)",
-                ));
-            }
-            if !(1..=MAX_RUNS).contains(&mc.runs) {
-                return Err(TransferError::setting(
-                    "runs",
-                    format!("must be in 1..={MAX_RUNS}, got {}", mc.runs),
-                ));
-            }
-        }
-        Ok(())
-    }
-}
 
 /// Whether the nominal transfer reached the goal.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

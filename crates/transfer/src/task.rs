@@ -1,9 +1,8 @@
 //! The transfer task file (`graspless run TASK.json`, documented in `docs/data-formats.md`):
 //! a [`TransferRequest`] and the planner's [`TransferSettings`] in one JSON object.
 
-use crate::candidate::Pushers;
 use crate::error::TransferError;
-use crate::planner::{MonteCarloRequest, TransferRequest};
+use crate::request::{ControllerChoice, MonteCarloRequest, Pushers, StageChoice, TransferRequest};
 use crate::settings::TransferSettings;
 use graspless_core_types::Pose2;
 use graspless_geometry::{Part, PartSpec, SupportModel};
@@ -18,27 +17,6 @@ pub enum PartSource {
     Path(PathBuf),
     /// An inline part (the part file's form).
     Inline(Box<PartSpec>),
-}
-
-/// The controller that tracks the acceleration trajectory.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ControllerChoice {
-    /// Backstepping with QP force distribution (ch. 5).
-    Backstepping,
-    /// H-infinity with min-max LP force distribution (ch. 6).
-    HInfinity,
-}
-
-/// What delivers the part to the release.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum StageChoice {
-    /// Cooperative pushers track the trajectory on the plant (default).
-    #[default]
-    Tracking,
-    /// The planned release state is handed over exactly (the slide stage alone).
-    IdealRelease,
 }
 
 /// A transfer task as written in a task file.

@@ -27,11 +27,11 @@
 //! support, and the final pose is always the forward-simulated slide from what was
 //! delivered.
 
-use crate::candidate::{Pushers, TransferCandidate};
+use crate::candidate::TransferCandidate;
 use crate::error::{Refusal, TransferError};
+use crate::request::{ControllerChoice, Pushers};
 use crate::settings::TrackingSettings;
 use crate::stage::{AccelerationStage, Delivered, Prepared, PreparedStage};
-use crate::task::ControllerChoice;
 use crate::trajectory::AccelerationTrajectory;
 use graspless_cooperative_control::placement::{
     choose_contacts, PlacementSettings, PlacementStatus,
@@ -79,7 +79,7 @@ impl TrackedRelease {
         Ok(Self {
             controller,
             pushers,
-            nominal: nominal.validate()?,
+            nominal,
             settings: settings.validate()?,
         })
     }

@@ -35,7 +35,9 @@ pub const DEFAULT_GRAVITY: f64 = 9.8;
 
 /// The support a part slides or is pushed on: Coulomb friction coefficient μ, gravity g,
 /// and the normal load — the part's own weight (pressure `ρ g`) or a given
-/// [`SupportPressure`]. The one support model of the workspace; validated once, here.
+/// [`SupportPressure`]. The one support model of the workspace; validated once, here: every
+/// constructor and the deserialiser check μ, g and the pressure, and no field can be set
+/// otherwise, so nothing downstream validates a model again.
 ///
 /// Serialised as `{"mu": .., "gravity": .., "pressure": ..}` (`gravity` defaults to
 /// [`DEFAULT_GRAVITY`], `pressure` is omitted for the weight); deserialisation validates
@@ -138,15 +140,6 @@ impl SupportModel {
         Ok(Self {
             gravity: Positive::named("gravity", gravity)?.get(),
             ..self.clone()
-        })
-    }
-
-    /// Re-checks a model built by hand or deserialised.
-    pub fn validate(&self) -> Result<Self, GeometryError> {
-        let model = Self::new(self.mu.get(), self.gravity)?;
-        Ok(Self {
-            pressure: self.pressure.clone().map(|p| p.validate()).transpose()?,
-            ..model
         })
     }
 

@@ -133,7 +133,7 @@ impl FenceThrowerAgent {
             thrower: thrower.validate()?,
             pd: pd.validate()?,
             part,
-            support: support.validate()?,
+            support,
         })
     }
 

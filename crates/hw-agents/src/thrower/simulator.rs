@@ -7,13 +7,13 @@
 //! works out for itself where the part sits on the fence and checks that it really touches
 //! the fence and the stopper; it never evaluates (4.67)–(4.69).
 //!
-//! While the part rides the fence the two turn together about the axis O:
-//! `(J + I₀ + m |Oo|²) θ̈ = τ − b θ̇ + T_O`, with `T_O` the support friction's torque about O
-//! for a rotation about O (constant in the fence frame for a given direction, eqs.
-//! (4.13)–(4.17)); at rest the part sticks while the torque is within `|T_O|`. The fence
-//! and the V-shaped stopper hold the part against the centrifugal force but can only push
-//! it forward: the push they must give along the centre of mass's direction of motion is
-//! `N = (m a_o − F_support) · t̂`, and the part leaves the fence when N would turn negative
+//! While the part rides the fence the two turn together about the axis O — sliding-dynamics'
+//! [`PivotedPart`] integrates `(J + I₀ + m |Oo|²) θ̈ = τ − b θ̇ + T_O` (this back end only
+//! samples the PD loop and reads the encoder); at rest the part sticks while the torque is
+//! within `|T_O|`. The fence and the V-shaped stopper hold the part against the centrifugal
+//! force but can only push it forward: the push they must give along the centre of mass's
+//! direction of motion is the plant's inverse dynamics `N = (m a_o − F_support) · t̂`
+//! ([`PivotedPart::push`]), and the part leaves the fence when N would turn negative
 //! (the fence brakes faster than friction alone brakes the part) once the reference has
 //! stopped. Before that the V-block is taken to cradle the part through the loop's small
 //! speed ripples (encoder quantisation, ramp overshoot); the smallest N seen before the
@@ -26,7 +26,9 @@ use crate::backend::{Backend, CommandStream};
 use crate::AgentError;
 use graspless_core_types::{angle::wrap_pi, Pose2, Twist2};
 use graspless_geometry::{Part, SupportModel};
-use graspless_sliding_dynamics::SlideSimulator;
+use graspless_sliding_dynamics::plant::pivot::{PivotedPart, RotorState};
+use graspless_sliding_dynamics::plant::PushedPlant;
+use graspless_sliding_dynamics::{SimulationSettings, SlideSimulator};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -119,7 +121,7 @@ impl ThrowerSimulator {
             thrower: thrower.validate()?,
             pd: pd.validate()?,
             part,
-            support: support.validate()?,
+            support,
         })
     }
 }
@@ -248,51 +250,14 @@ impl Backend<ThrowerCommand> for ThrowerSimulator {
                 ),
             });
         }
-        // Rigid co-rotation constants (fence frame).
-        let m = self.part.mass();
-        let r_f = seat.position(); // o − O in the fence frame
-        let r_b = Pose2::new(0.0, 0.0, seat.theta).inverse_rotate(r_f); // in the body frame
-        let load = |s: f64| {
-            let tw = Twist2::new(-s * r_b.y, s * r_b.x, s);
-            let w = self.support.load(&self.part, &tw);
-            let f_fence = Pose2::new(0.0, 0.0, seat.theta).rotate(w.force());
-            let torque_o = w.torque + r_f.x * f_fence.y - r_f.y * f_fence.x;
-            (f_fence, torque_o)
-        };
-        let (load_pos, load_neg) = (load(1.0), load(-1.0));
-        let j_tot = self.thrower.inertia + self.part.inertia() + m * r_f.norm_squared();
-        let j_free = self.thrower.inertia;
-        let b = self.thrower.viscous;
+        // The part riding the fence: sliding-dynamics' pivoted plant (fence frame).
+        let plant = PushedPlant::new(
+            self.part.clone(),
+            self.support.clone(),
+            SimulationSettings::default(),
+        )?;
+        let carried = PivotedPart::new(plant, seat, self.thrower.inertia, self.thrower.viscous)?;
         let tmax = self.thrower.max_torque;
-        // Acceleration of the fence for torque τ at speed w; in contact or not.
-        let accel = |tau: f64, w: f64, contact: bool| -> f64 {
-            if !contact {
-                return (tau - b * w) / j_free;
-            }
-            if w == 0.0 {
-                let hold = load_pos.1.abs();
-                if tau.abs() <= hold {
-                    return 0.0;
-                }
-                let l = if tau > 0.0 { load_pos } else { load_neg };
-                return (tau + l.1) / j_tot;
-            }
-            let l = if w > 0.0 { load_pos } else { load_neg };
-            (tau - b * w + l.1) / j_tot
-        };
-        // The push the fence and stopper must give the part along its direction of motion.
-        let tangent = sigma * Vector2::new(-r_f.y, r_f.x) / r_f.norm();
-        let normal_force = |w: f64, a: f64| -> f64 {
-            let acc = Vector2::new(-a * r_f.y, a * r_f.x) - w * w * r_f;
-            let f_sup = if w > 0.0 {
-                load_pos.0
-            } else if w < 0.0 {
-                load_neg.0
-            } else {
-                Vector2::zeros()
-            };
-            (m * acc - f_sup).dot(&tangent)
-        };
         let ts = 1.0 / self.pd.servo_rate;
         let res = self.pd.resolution();
         let win = self.pd.velocity_window;
@@ -330,8 +295,8 @@ impl Backend<ThrowerCommand> for ThrowerSimulator {
             let h = ts / SUBSTEPS as f64;
             let stopped = rv == 0.0 && r == swing.stop;
             for _ in 0..SUBSTEPS {
-                let a0 = accel(tau, w, true);
-                let push = normal_force(w, a0);
+                let a0 = carried.acceleration(tau, w, true);
+                let push = carried.push(w, a0, sigma);
                 if w * sigma > 0.0 && push < 0.0 && stopped {
                     released = Some((t, th, w));
                     break;
@@ -339,14 +304,15 @@ impl Backend<ThrowerCommand> for ThrowerSimulator {
                 if !stopped && w * sigma > 0.0 {
                     min_push = min_push.min(push);
                 }
-                // RK4 on (θ, ω) with τ held.
-                let f = |w: f64| accel(tau, w, true);
-                let (k1t, k1w) = (w, f(w));
-                let (k2t, k2w) = (w + 0.5 * h * k1w, f(w + 0.5 * h * k1w));
-                let (k3t, k3w) = (w + 0.5 * h * k2w, f(w + 0.5 * h * k2w));
-                let (k4t, k4w) = (w + h * k3w, f(w + h * k3w));
-                th += h / 6.0 * (k1t + 2.0 * k2t + 2.0 * k3t + k4t);
-                w += h / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w);
+                let next = carried.advance(
+                    RotorState {
+                        angle: th,
+                        speed: w,
+                    },
+                    tau,
+                    h,
+                );
+                (th, w) = (next.angle, next.speed);
                 t += h;
             }
             if released.is_some() {

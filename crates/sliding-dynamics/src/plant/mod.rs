@@ -51,6 +51,7 @@
 //! ```
 
 mod dynamics;
+pub mod pivot;
 
 use crate::body::{finite_twist, BodyScales};
 use crate::{IntegrationStats, SimulationSettings, SlidingError};
@@ -128,7 +129,7 @@ impl PushedPlant {
         settings: SimulationSettings,
     ) -> Result<Self, SlidingError> {
         let settings = settings.validate()?;
-        let support = support.validate()?;
+
         let props = BodyScales::of(&part)?;
         let scales = dynamics::Scales::new(&part, &support, &props);
         Ok(Self {
@@ -180,12 +181,18 @@ impl PushedPlant {
     /// inverse dynamics of the workspace: the feed-forward of the control laws, the contact
     /// placement, the transfer's trajectory check and the fence thrower's push all call it.
     pub fn required_wrench(&self, state: &PlantState, acceleration: &Twist2) -> Wrench2 {
-        let f = self.support_wrench(state);
+        self.required_wrench_against(acceleration, &self.support_wrench(state))
+    }
+
+    /// [`PushedPlant::required_wrench`] against a support wrench already known (e.g. one
+    /// cached for a motion whose velocity directions do not change): `(m a − F_s, I₀ α − T_s)`,
+    /// every vector in one frame.
+    pub fn required_wrench_against(&self, acceleration: &Twist2, support: &Wrench2) -> Wrench2 {
         let (m, i0) = (self.props.mass(), self.props.inertia());
         Wrench2::new(
-            m * acceleration.vx - f.fx,
-            m * acceleration.vy - f.fy,
-            i0 * acceleration.omega - f.torque,
+            m * acceleration.vx - support.fx,
+            m * acceleration.vy - support.fy,
+            i0 * acceleration.omega - support.torque,
         )
     }
 

@@ -93,7 +93,7 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
     pub fn new(body: &'a B, support: SupportModel) -> Result<Self, SlidingError> {
         Ok(Self {
             body,
-            support: support.validate()?,
+            support,
             props: BodyScales::of(body)?,
             settings: SimulationSettings::default(),
         })

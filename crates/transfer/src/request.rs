@@ -1,0 +1,120 @@
+//! What a transfer is asked to do ([`TransferRequest`]): the part on its nominal support, the
+//! start and goal, the pushers' reach and limits, the controller and the acceleration stage,
+//! and an optional Monte Carlo under friction error.
+
+use crate::error::{positive, TransferError};
+use crate::monte_carlo::MAX_RUNS;
+use graspless_core_types::Pose2;
+use graspless_geometry::{Part, SupportModel};
+use serde::{Deserialize, Serialize};
+
+/// The pushing agents: how many, their contact friction and their force limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pushers {
+    /// Number of pushers (≥ 1; the tracking stage drives 2 or 3).
+    pub count: usize,
+    /// Pusher–part friction coefficient (≥ 0).
+    pub friction: f64,
+    /// Largest normal force of one pusher (N, > 0).
+    pub max_force: f64,
+}
+
+impl Pushers {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<Self, TransferError> {
+        if self.count == 0 {
+            return Err(TransferError::setting("pushers.count", "must be ≥ 1"));
+        }
+        if !(self.friction.is_finite() && self.friction >= 0.0) {
+            return Err(TransferError::setting(
+                "pushers.friction",
+                "must be finite and ≥ 0",
+            ));
+        }
+        positive("pushers.max_force", self.max_force)?;
+        Ok(*self)
+    }
+}
+
+/// The controller that tracks the acceleration trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerChoice {
+    /// Backstepping with QP force distribution (ch. 5).
+    Backstepping,
+    /// H-infinity with min-max LP force distribution (ch. 6).
+    HInfinity,
+}
+
+/// What delivers the part to the release.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StageChoice {
+    /// Cooperative pushers track the trajectory on the plant (default).
+    #[default]
+    Tracking,
+    /// The planned release state is handed over exactly (the slide stage alone).
+    IdealRelease,
+}
+
+/// Monte Carlo request: `runs` seeded runs with friction off by up to ±`friction_error`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MonteCarloRequest {
+    /// Largest relative friction error (in [0, 1), e.g. 0.1).
+    pub friction_error: f64,
+    /// Number of runs (1 to [`MAX_RUNS`]).
+    pub runs: usize,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// What to transfer: the part on its nominal support from rest at `start` to `goal`, with
+/// the pushers, their controller and the acceleration stage, and optionally a Monte Carlo
+/// under friction error.
+#[derive(Debug, Clone)]
+pub struct TransferRequest {
+    /// The part.
+    pub part: Part,
+    /// The nominal support (what the planner and the law's model assume).
+    pub support: SupportModel,
+    /// Start pose (at rest).
+    pub start: Pose2,
+    /// Goal pose.
+    pub goal: Pose2,
+    /// How far from its start the pushers may carry the part (m).
+    pub reach: f64,
+    /// The pushers.
+    pub pushers: Pushers,
+    /// The tracking controller.
+    pub controller: ControllerChoice,
+    /// What delivers the part to the release.
+    pub stage: StageChoice,
+    /// The Monte Carlo, if any.
+    pub monte_carlo: Option<MonteCarloRequest>,
+}
+
+impl TransferRequest {
+    /// Checks every field (the part and support were validated when built).
+    pub fn validate(&self) -> Result<(), TransferError> {
+        self.start.validate()?;
+        self.goal.validate()?;
+        positive("reach", self.reach)?;
+        self.pushers.validate()?;
+        if let Some(mc) = &self.monte_carlo {
+            if !(mc.friction_error.is_finite() && (0.0..1.0).contains(&mc.friction_error)) {
+                return Err(TransferError::setting(
+                    "friction_error",
+                    "must be in [0, 1)",
+                ));
+            }
+            if !(1..=MAX_RUNS).contains(&mc.runs) {
+                return Err(TransferError::setting(
+                    "runs",
+                    format!("must be in 1..={MAX_RUNS}, got {}", mc.runs),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
