@@ -3,7 +3,8 @@
 //! rectangle's iterates and velocity components per iteration), a trajectory plot of one
 //! slide, and the known-physics checks of ERRATA 14.
 
-use super::{outline_at, Report, Verdict};
+use super::plot::{self, outline_at};
+use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::Part;
@@ -472,17 +473,15 @@ fn fig_4_3(
                     .enumerate()
                     .map(|(i, h)| (i as f64, get(&h.release_velocity)))
                     .collect();
-                chart
-                    .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))?
-                    .label(method.name())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
+                plot::labelled_line(
+                    &mut chart,
+                    pts.clone(),
+                    colour.stroke_width(2),
+                    method.name(),
+                )?;
                 chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, colour.filled())))?;
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()?;
+            plot::legend(&mut chart)?;
         }
         root.present()?;
     }
@@ -578,19 +577,14 @@ fn slide_trajectory(out: &Path, parts: &[(&str, Part)], support: &SupportModel) 
             ("0.1 θ̇ (rad/s)", RED, |t| 0.1 * t.omega),
         ];
         for (label, colour, get) in series {
-            chart
-                .draw_series(LineSeries::new(
-                    slide.trajectory.iter().map(|s| (s.time, get(&s.velocity))),
-                    colour.stroke_width(2),
-                ))?
-                .label(label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
+            plot::labelled_line(
+                &mut chart,
+                slide.trajectory.iter().map(|s| (s.time, get(&s.velocity))),
+                colour.stroke_width(2),
+                label,
+            )?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
+        plot::legend(&mut chart)?;
     }
     root.present()?;
     Ok(())

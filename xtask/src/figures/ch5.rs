@@ -2,11 +2,11 @@
 //! triangle's mass properties and its wrench matrices (ERRATA 15), tracking and peak forces of
 //! the backstepping + QP closed loop.
 
+use super::plot::plot_series;
 use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_cooperative_control::thesis::{self, PRINTED_WRENCH};
 use graspless_cooperative_control::{ClosedLoopRun, ClosedLoopStatus, Scenario};
-use plotters::prelude::*;
 use std::path::Path;
 
 /// Runs a thesis scenario with about 1000 recorded ticks.
@@ -17,61 +17,6 @@ pub fn run_scenario(name: &str, gamma: Option<f64>) -> DynResult<(Scenario, Clos
     s.settings.record_every = (ticks / 1000).max(1);
     let run = s.build()?.run()?;
     Ok((s, run))
-}
-
-/// Draws time series `(label, values)` against `t` into an SVG.
-pub fn plot_series(
-    path: &Path,
-    title: &str,
-    y_desc: &str,
-    t: &[f64],
-    series: &[(String, Vec<f64>)],
-) -> DynResult<()> {
-    let root = SVGBackend::new(path, (900, 420)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for (_, v) in series {
-        for x in v {
-            lo = lo.min(*x);
-            hi = hi.max(*x);
-        }
-    }
-    if !(hi > lo) {
-        hi = lo + 1.0;
-    }
-    let pad = 0.05 * (hi - lo);
-    let t_end = t.last().copied().unwrap_or(1.0);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))?;
-    chart
-        .configure_mesh()
-        .x_desc("t (s)")
-        .y_desc(y_desc)
-        .draw()?;
-    for (k, (label, v)) in series.iter().enumerate() {
-        let colour = Palette99::pick(k).to_rgba();
-        let dashed = label.contains("desired");
-        chart
-            .draw_series(LineSeries::new(
-                t.iter().copied().zip(v.iter().copied()),
-                colour.stroke_width(if dashed { 1 } else { 2 }),
-            ))?
-            .label(label.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
-            });
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
-    root.present()?;
-    Ok(())
 }
 
 /// The contact forces of a run: per agent normal and tangential series.

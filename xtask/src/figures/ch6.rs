@@ -2,7 +2,8 @@
 //! eigenvalues (ERRATA 17), the lowest stable sampling rate per γ, tracking and peak forces, and
 //! the where-to-push search against the thesis's edge choice.
 
-use super::ch5::{force_series, plot_series, run_rows, run_scenario};
+use super::ch5::{force_series, run_rows, run_scenario};
+use super::plot::plot_series;
 use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_cooperative_control::placement::{

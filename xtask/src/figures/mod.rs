@@ -8,7 +8,10 @@ mod ch3_fence;
 mod ch4;
 mod ch5;
 mod ch6;
+pub mod plot;
 mod transfer;
+
+pub use plot::outline_at;
 
 use crate::DynResult;
 use serde::Serialize;
@@ -196,27 +199,6 @@ fn verdict_word(v: Verdict, tol: Option<f64>) -> String {
         (Verdict::Fitted, _) => "fitted".into(),
         (Verdict::Input, _) => "input".into(),
     }
-}
-
-/// The part's outline placed at `pose`, as a closed polyline (`n` samples plus the corners,
-/// first point repeated at the end).
-pub fn outline_at(
-    part: &graspless_geometry::Part,
-    pose: &graspless_core_types::Pose2,
-    n: usize,
-) -> Vec<(f64, f64)> {
-    let mut pts: Vec<(f64, f64)> = part
-        .outline(n)
-        .iter()
-        .map(|p| {
-            let q = pose.transform_point(*p);
-            (q.x, q.y)
-        })
-        .collect();
-    if let Some(first) = pts.first().copied() {
-        pts.push(first);
-    }
-    pts
 }
 
 /// Regenerates everything under `out`.

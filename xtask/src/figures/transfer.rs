@@ -3,7 +3,8 @@
 //! Monte Carlo of the final poses under ±10 % support-friction error, our release choice
 //! against the thesis's.
 
-use super::{outline_at, Report, Verdict};
+use super::plot::{self, bounds, outline_at};
+use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_sliding_dynamics::{SimulationSettings, SlideSimulator};
 use graspless_transfer::{
@@ -191,26 +192,25 @@ fn whole_transfer(
             outline_at(part, &goal, 96),
             GREEN.stroke_width(1),
         ))?;
-        chart
-            .draw_series(LineSeries::new(desired, BLACK.stroke_width(1)))?
-            .label("desired (acceleration)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK));
-        chart
-            .draw_series(LineSeries::new(pushed.clone(), BLUE.stroke_width(2)))?
-            .label("pushed (tracked on the plant)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLUE));
-        chart
-            .draw_series(LineSeries::new(
-                slide.trajectory.iter().map(|s| (s.pose.x, s.pose.y)),
-                RED.stroke_width(2),
-            ))?
-            .label("free slide after release")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
+        plot::labelled_line(
+            &mut chart,
+            desired,
+            BLACK.stroke_width(1),
+            "desired (acceleration)",
+        )?;
+        plot::labelled_line(
+            &mut chart,
+            pushed.clone(),
+            BLUE.stroke_width(2),
+            "pushed (tracked on the plant)",
+        )?;
+        plot::labelled_line(
+            &mut chart,
+            slide.trajectory.iter().map(|s| (s.pose.x, s.pose.y)),
+            RED.stroke_width(2),
+            "free slide after release",
+        )?;
+        plot::legend(&mut chart)?;
     }
     {
         let t_end = t_release + slide.travel_time;
@@ -247,46 +247,30 @@ fn whole_transfer(
         };
         for i in 0..n {
             let colour = Palette99::pick(i).to_rgba();
-            chart
-                .draw_series(LineSeries::new(force(i, true), colour.stroke_width(2)))?
-                .label(format!("pusher {} F_n", i + 1))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
-                });
+            plot::labelled_line(
+                &mut chart,
+                force(i, true),
+                colour.stroke_width(2),
+                format!("pusher {} F_n", i + 1),
+            )?;
             chart.draw_series(LineSeries::new(force(i, false), colour.stroke_width(1)))?;
         }
-        chart
-            .draw_series(LineSeries::new(
-                [(0.0, limit), (t_end, limit)],
-                BLACK.stroke_width(1),
-            ))?
-            .label("max_force")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK));
+        plot::labelled_line(
+            &mut chart,
+            [(0.0, limit), (t_end, limit)],
+            BLACK.stroke_width(1),
+            "max_force",
+        )?;
         chart.draw_series(DashedLineSeries::new(
             [(t_release, -0.2 * fmax), (t_release, 1.1 * fmax)],
             4,
             4,
             BLACK.stroke_width(1),
         ))?;
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
+        plot::legend(&mut chart)?;
     }
     root.present()?;
     Ok(())
-}
-
-fn bounds(v: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
-    let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-        (a.min(x), b.max(x))
-    });
-    if lo.is_finite() && hi.is_finite() {
-        (lo - pad, hi + pad)
-    } else {
-        (-1.0, 1.0)
-    }
 }
 
 fn scatter(out: &Path, o: &TransferOutcome) -> DynResult<()> {
@@ -342,11 +326,7 @@ fn scatter(out: &Path, o: &TransferOutcome) -> DynResult<()> {
             .legend(move |(x, y)| Circle::new((x + 8, y), 3, colour.filled()));
     }
     chart.draw_series(std::iter::once(Cross::new((0.0, 0.0), 6, BLACK)))?;
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
+    plot::legend(&mut chart)?;
     root.present()?;
     Ok(())
 }
