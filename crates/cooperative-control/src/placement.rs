@@ -7,7 +7,14 @@
 //! each tick's forces are the min-max LP (6.32), so a set's cost is
 //! `max_k min_u max_i Fᵢⁿ`. The search enumerates the N-subsets with branch and bound: the
 //! ticks are visited hardest first and a subset is dropped as soon as one tick is infeasible or
-//! already costs more than the best subset so far.
+//! already costs more than the best subsets so far. Then the best few subsets are refined
+//! continuously: each contact slides along the boundary (its boundary parameter), by a compass
+//! search on the peak force (the cost is a convex program in the forces for fixed points; the
+//! points are a small smooth search), accepting only improvements.
+//!
+//! Contacts a caller would otherwise use (the thesis's, say) belong among the candidates: the
+//! result is then never worse than them, since the discrete search sees them and the
+//! refinement only improves.
 
 use crate::distribution::{DistributionSettings, ForceDistributor, Objective};
 use crate::error::ControlError;
@@ -27,6 +34,12 @@ pub struct PlacementSettings {
     pub samples: usize,
     /// Duration of the trajectory considered (s). Default 10.
     pub duration: f64,
+    /// How many of the best subsets the continuous refinement starts from (0: none).
+    /// Default 3, at most [`MAX_REFINED_SUBSETS`].
+    pub refine_subsets: usize,
+    /// Cost evaluations (each `samples` LPs) the refinement may spend on one subset.
+    /// Default 150, at most [`MAX_REFINE_EVALUATIONS`].
+    pub refine_evaluations: usize,
 }
 
 impl Default for PlacementSettings {
@@ -35,9 +48,19 @@ impl Default for PlacementSettings {
             agents: 3,
             samples: 41,
             duration: 10.0,
+            refine_subsets: 3,
+            refine_evaluations: 150,
         }
     }
 }
+
+/// The most subsets one search refines.
+pub const MAX_REFINED_SUBSETS: usize = 16;
+/// The most cost evaluations the refinement spends on one subset.
+pub const MAX_REFINE_EVALUATIONS: usize = 10_000;
+/// The refinement stops once its step along the boundary is below this share of the
+/// perimeter.
+const REFINE_STEP: f64 = 1e-5;
 
 impl PlacementSettings {
     /// Checks every field's range.
@@ -61,6 +84,18 @@ impl PlacementSettings {
             return Err(ControlError::setting(
                 "duration",
                 "must be finite and positive",
+            ));
+        }
+        if self.refine_subsets > MAX_REFINED_SUBSETS {
+            return Err(ControlError::setting(
+                "refine_subsets",
+                format!("must be at most {MAX_REFINED_SUBSETS}"),
+            ));
+        }
+        if self.refine_evaluations > MAX_REFINE_EVALUATIONS {
+            return Err(ControlError::setting(
+                "refine_evaluations",
+                format!("must be at most {MAX_REFINE_EVALUATIONS}"),
             ));
         }
         Ok(*self)
@@ -108,6 +143,10 @@ pub struct Placement {
     pub normals: Vec<Vector2<f64>>,
     /// The peak normal force over the trajectory (N; infinite when none was found).
     pub peak_normal_force: f64,
+    /// The best peak among the candidates as given, before the refinement (N).
+    pub discrete_peak_normal_force: f64,
+    /// Cost evaluations the refinement spent.
+    pub refine_evaluations: usize,
     /// Subsets examined.
     pub subsets: usize,
     /// Subsets feasible on every tick.
@@ -168,8 +207,10 @@ pub fn peak_normal_force(
     Ok(SubsetPeak::Feasible { peak })
 }
 
-/// Chooses `settings.agents` of `candidates` minimising the peak normal force of the
-/// `model` plant's feed-forward along `trajectory`.
+/// Chooses `settings.agents` contacts minimising the peak normal force of the `model`
+/// plant's feed-forward along `trajectory`: the best `agents`-subset of `candidates`, then
+/// refined along the boundary of the model's part (see the module docs). The chosen contacts
+/// are in `points`/`normals`; `indices` names the candidates the refinement started from.
 pub fn choose_contacts(
     model: &PushedPlant,
     candidates: &[PointContact],
@@ -188,16 +229,20 @@ pub fn choose_contacts(
     // Hardest ticks first: the largest force magnitude.
     wrenches.sort_by(|a, b| b.force().norm().total_cmp(&a.force().norm()));
     let radius = model.part().radius();
-    let mut best: Option<(f64, Vec<usize>)> = None;
+    let keep = settings.refine_subsets.max(1);
+    // The `keep` best subsets so far, cheapest first.
+    let mut best: Vec<(f64, Vec<usize>)> = Vec::new();
     let (mut subsets, mut feasible) = (0, 0);
     let m = candidates.len();
     let mut visit = |idx: Vec<usize>| -> Result<(), ControlError> {
         subsets += 1;
         let cs: Vec<PointContact> = idx.iter().map(|&i| candidates[i]).collect();
-        let bound = best.as_ref().map(|b| b.0);
+        let bound = (best.len() == keep).then(|| best[keep - 1].0);
         if let SubsetPeak::Feasible { peak } = peak_normal_force(&cs, &wrenches, radius, bound)? {
             feasible += 1;
-            best = Some((peak, idx));
+            let at = best.partition_point(|b| b.0 <= peak);
+            best.insert(at, (peak, idx));
+            best.truncate(keep);
         }
         Ok(())
     };
@@ -212,24 +257,105 @@ pub fn choose_contacts(
             }
         }
     }
-    Ok(match best {
-        Some((peak, indices)) => Placement {
-            status: PlacementStatus::Found,
-            points: indices.iter().map(|&i| candidates[i].point).collect(),
-            normals: indices.iter().map(|&i| candidates[i].normal).collect(),
-            indices,
-            peak_normal_force: peak,
-            subsets,
-            feasible_subsets: feasible,
-        },
-        None => Placement {
+    let Some((discrete, _)) = best.first().cloned() else {
+        return Ok(Placement {
             status: PlacementStatus::NoFeasibleSubset,
             indices: Vec::new(),
             points: Vec::new(),
             normals: Vec::new(),
             peak_normal_force: f64::INFINITY,
+            discrete_peak_normal_force: f64::INFINITY,
+            refine_evaluations: 0,
             subsets,
             feasible_subsets: 0,
-        },
+        });
+    };
+    let part = model.part();
+    let mut chosen: (f64, Vec<PointContact>, Vec<usize>) = (
+        discrete,
+        best[0].1.iter().map(|&i| candidates[i]).collect(),
+        best[0].1.clone(),
+    );
+    let mut evaluations = 0;
+    if settings.refine_subsets > 0 {
+        for (peak, idx) in &best {
+            let start: Vec<PointContact> = idx.iter().map(|&i| candidates[i]).collect();
+            let (p, cs, used) = refine(
+                part,
+                &start,
+                *peak,
+                &wrenches,
+                radius,
+                0.5 / m as f64,
+                settings.refine_evaluations,
+            )?;
+            evaluations += used;
+            if p < chosen.0 {
+                chosen = (p, cs, idx.clone());
+            }
+        }
+    }
+    let (peak, contacts, indices) = chosen;
+    Ok(Placement {
+        status: PlacementStatus::Found,
+        points: contacts.iter().map(|c| c.point).collect(),
+        normals: contacts.iter().map(|c| c.normal).collect(),
+        indices,
+        peak_normal_force: peak,
+        discrete_peak_normal_force: discrete,
+        refine_evaluations: evaluations,
+        subsets,
+        feasible_subsets: feasible,
     })
+}
+
+/// Compass search on the contacts' boundary parameters from `start` (peak `peak`): each
+/// contact in turn moves by ±`step` of the perimeter, an improvement is kept, the step halves
+/// when none is found, until it is below [`REFINE_STEP`] or `budget` evaluations are spent.
+/// Returns the best peak, its contacts and the evaluations used.
+fn refine(
+    part: &graspless_geometry::Part,
+    start: &[PointContact],
+    peak: f64,
+    wrenches: &[Wrench2],
+    radius: f64,
+    mut step: f64,
+    budget: usize,
+) -> Result<(f64, Vec<PointContact>, usize), ControlError> {
+    let boundary = part.boundary();
+    let mut t: Vec<f64> = Vec::with_capacity(start.len());
+    for c in start {
+        t.push(boundary.nearest(c.point).0);
+    }
+    let mut best = (peak, start.to_vec());
+    let mut used = 0;
+    while step >= REFINE_STEP && used < budget {
+        let mut improved = false;
+        for i in 0..t.len() {
+            for dir in [1.0, -1.0] {
+                if used >= budget {
+                    break;
+                }
+                let mut trial_t = t.clone();
+                trial_t[i] = (t[i] + dir * step).rem_euclid(1.0);
+                let mut trial = best.1.clone();
+                trial[i] = PointContact::at_parameter(part, trial_t[i], start[i].mu)?;
+                used += 1;
+                if let SubsetPeak::Feasible { peak } =
+                    peak_normal_force(&trial, wrenches, radius, Some(best.0))?
+                {
+                    if peak < best.0 {
+                        best = (peak, trial);
+                        t = trial_t;
+                        improved = true;
+                        break;
+                    }
+                }
+            }
+        }
+        if !improved {
+            step *= 0.5;
+        }
+    }
+    Ok((best.0, best.1, used))
 }

@@ -4,5 +4,6 @@
 
 mod closed_loop;
 mod distribution;
+mod placement;
 mod riccati;
 mod smoothing;

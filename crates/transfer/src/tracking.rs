@@ -139,6 +139,10 @@ impl TrackedRelease {
                 agents: self.pushers.count,
                 samples: self.settings.placement_samples,
                 duration: trajectory.duration,
+                // The discrete search alone: the continuous refinement costs some 0.7 s per
+                // candidate, ten times the whole nominal transfer.
+                refine_subsets: 0,
+                ..PlacementSettings::default()
             },
         )?;
         if placement.status == PlacementStatus::NoFeasibleSubset {

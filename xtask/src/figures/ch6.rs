@@ -302,9 +302,32 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
         let wrenches = feedforward_wrenches(&model, &traj, &settings)?;
         let edge = thesis::edge_contacts(&part, &edges)?;
         let thesis_peak = peak_normal_force(&edge, &wrenches, part.radius(), None)?;
-        let best = choose_contacts(&model, &candidates, &traj, &settings)?;
+        // The thesis's contacts are among the candidates: the search never loses to them.
+        let offered: Vec<PointContact> = candidates.iter().chain(&edge).copied().collect();
+        let best = choose_contacts(&model, &offered, &traj, &settings)?;
+        // A fine exhaustive search over boundary samples alone (no refinement): the gap.
+        let fine_k = if agents == 2 { 96 } else { 48 };
+        let fine: Vec<PointContact> = (0..fine_k)
+            .map(|i| {
+                PointContact::at_parameter(
+                    &part,
+                    (i as f64 + 0.5) / fine_k as f64,
+                    thesis::CONTACT_MU,
+                )
+            })
+            .collect::<Result<_, _>>()?;
+        let exhaustive = choose_contacts(
+            &model,
+            &fine,
+            &traj,
+            &PlacementSettings {
+                refine_subsets: 0,
+                ..settings
+            },
+        )?;
         match (thesis_peak, best) {
             (SubsetPeak::Feasible { peak: tp }, b) if b.status == PlacementStatus::Found => {
+                let saving = 100.0 * (1.0 - b.peak_normal_force / tp);
                 report.row(
                     Verdict::Differs,
                     item,
@@ -313,22 +336,29 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
                     format!("{:.3}", b.peak_normal_force),
                     "N",
                     &format!(
-                        "feed-forward wrench, {} boundary candidates, {} subsets; saving {:.1} %",
-                        k,
-                        b.subsets,
-                        100.0 * (1.0 - b.peak_normal_force / tp)
+                        "beyond the thesis (§6.4 names it future work): feed-forward wrench, {k} boundary samples and the thesis's contacts, {} subsets, the best 3 refined along the boundary ({} evaluations; {:.3} N before); saving {saving:.1} %",
+                        b.subsets, b.refine_evaluations, b.discrete_peak_normal_force
                     ),
                 );
-                if b.peak_normal_force > tp * (1.0 + 1e-6) && edge.len() == agents {
-                    // The thesis's points are not among the candidates, so a loss is possible; report it.
+                if b.peak_normal_force > tp * (1.0 + 1e-9) {
+                    report.fail(format!(
+                        "{item}: the chosen contacts ({:.4} N) lose to the thesis's ({tp:.4} N)",
+                        b.peak_normal_force
+                    ));
+                }
+                if exhaustive.status == PlacementStatus::Found {
+                    let gap = b.peak_normal_force - exhaustive.peak_normal_force;
                     report.row(
                         Verdict::Differs,
                         item,
-                        "chosen is worse than the edges",
+                        "chosen minus a fine exhaustive search",
                         "",
-                        format!("{:.3}", b.peak_normal_force - tp),
+                        format!("{gap:+.4}"),
                         "N",
-                        "the candidate grid does not contain the thesis's points",
+                        &format!(
+                            "the best of {fine_k} boundary samples ({} subsets, no refinement) peaks at {:.4} N; negative: the refined choice is better",
+                            exhaustive.subsets, exhaustive.peak_normal_force
+                        ),
                     );
                 }
             }
