@@ -34,11 +34,12 @@ pub struct PlacementSettings {
     pub samples: usize,
     /// Duration of the trajectory considered (s). Default 10.
     pub duration: f64,
-    /// How many of the best subsets the continuous refinement starts from (0: none).
-    /// Default 3, at most [`MAX_REFINED_SUBSETS`].
+    /// How many of the best subsets the continuous refinement starts from (0: none; the
+    /// peak force is not convex in the points, so several starts find a better minimum).
+    /// Default 8, at most [`MAX_REFINED_SUBSETS`].
     pub refine_subsets: usize,
     /// Cost evaluations (each `samples` LPs) the refinement may spend on one subset.
-    /// Default 150, at most [`MAX_REFINE_EVALUATIONS`].
+    /// Default 300, at most [`MAX_REFINE_EVALUATIONS`].
     pub refine_evaluations: usize,
 }
 
@@ -48,8 +49,8 @@ impl Default for PlacementSettings {
             agents: 3,
             samples: 41,
             duration: 10.0,
-            refine_subsets: 3,
-            refine_evaluations: 150,
+            refine_subsets: 8,
+            refine_evaluations: 300,
         }
     }
 }

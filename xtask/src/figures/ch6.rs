@@ -277,7 +277,7 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
         thesis::support()?,
         SimulationSettings::default(),
     )?;
-    let k = 15;
+    let k = 24;
     let candidates: Vec<PointContact> = (0..k)
         .map(|i| PointContact::at_parameter(&part, (i as f64 + 0.5) / k as f64, thesis::CONTACT_MU))
         .collect::<Result<_, _>>()?;
@@ -336,10 +336,16 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
                     format!("{:.3}", b.peak_normal_force),
                     "N",
                     &format!(
-                        "beyond the thesis (§6.4 names it future work): feed-forward wrench, {k} boundary samples and the thesis's contacts, {} subsets, the best 3 refined along the boundary ({} evaluations; {:.3} N before); saving {saving:.1} %",
-                        b.subsets, b.refine_evaluations, b.discrete_peak_normal_force
+                        "beyond the thesis (§6.4 names it future work): feed-forward wrench, {k} boundary samples and the thesis's contacts, {} subsets, the best {} refined along the boundary ({} evaluations; {:.3} N before); saving {saving:.1} %",
+                        b.subsets, settings.refine_subsets, b.refine_evaluations, b.discrete_peak_normal_force
                     ),
                 );
+                // Issue 19: the three-agent saving was 43.6 % before the refinement.
+                if agents == 3 && saving < 43.6 {
+                    report.fail(format!(
+                        "{item}: the saving fell to {saving:.1} % (< 43.6 %)"
+                    ));
+                }
                 if b.peak_normal_force > tp * (1.0 + 1e-9) {
                     report.fail(format!(
                         "{item}: the chosen contacts ({:.4} N) lose to the thesis's ({tp:.4} N)",
