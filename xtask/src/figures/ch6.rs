@@ -2,16 +2,21 @@
 //! eigenvalues (ERRATA 17), the lowest stable sampling rate per γ, tracking and peak forces, and
 //! the where-to-push search against the thesis's edge choice.
 
-use super::ch5::{force_series, plot_series, run_rows, run_scenario};
+use super::ch5::{force_series, run_rows, run_scenario};
+use super::plot::plot_series;
 use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_cooperative_control::placement::{
-    choose_contacts, feedforward_wrenches, peak_normal_force, PlacementSettings,
+    choose_contacts, feedforward_wrenches, peak_normal_force, PlacementSettings, PlacementStatus,
+    SubsetPeak,
 };
 use graspless_cooperative_control::thesis::{self, Edge};
 use graspless_cooperative_control::{
-    sampling, ClosedLoopRun, Controller, PointContact, SupportModel,
+    sampling, ClosedLoopRun, Controller, PointContact, PushedPlant,
 };
+use graspless_core_types::{Pose2, Twist2};
+use graspless_sliding_dynamics::SimulationSettings;
+use nalgebra::Vector3;
 use std::path::Path;
 
 fn tolerance_4_sig(v: f64) -> f64 {
@@ -29,22 +34,27 @@ fn tracking_figures(
     let names = ["X", "Y", "θ"];
     let mut pos = Vec::new();
     let mut vel = Vec::new();
+    let q = |p: Pose2| Vector3::from(p);
+    let v = |t: Twist2| Vector3::from(t);
     for k in 0..3 {
         pos.push((
             names[k].to_string(),
-            run.samples.iter().map(|s| s.pose[k]).collect(),
+            run.samples.iter().map(|s| q(s.pose)[k]).collect(),
         ));
         pos.push((
             format!("{} desired", names[k]),
-            run.samples.iter().map(|s| s.desired.pose[k]).collect(),
+            run.samples.iter().map(|s| q(s.desired.pose)[k]).collect(),
         ));
         vel.push((
             format!("d{}/dt", names[k]),
-            run.samples.iter().map(|s| s.velocity[k]).collect(),
+            run.samples.iter().map(|s| v(s.velocity)[k]).collect(),
         ));
         vel.push((
             format!("d{}/dt desired", names[k]),
-            run.samples.iter().map(|s| s.desired.velocity[k]).collect(),
+            run.samples
+                .iter()
+                .map(|s| v(s.desired.velocity)[k])
+                .collect(),
         ));
     }
     plot_series(
@@ -66,7 +76,10 @@ fn tracking_figures(
             .map(|k| {
                 (
                     ["ū₁ (N)", "ū₂ (N)", "ū₃ (N·m)"][k].to_string(),
-                    run.samples.iter().map(|s| s.generalized_force[k]).collect(),
+                    run.samples
+                        .iter()
+                        .map(|s| Vector3::from(s.generalized_force)[k])
+                        .collect(),
                 )
             })
             .collect();
@@ -83,21 +96,10 @@ fn tracking_figures(
 
 /// Draws Figs. 6.3–6.13 and adds the chapter's rows.
 pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
-    let part = thesis::triangle()?;
     // P against the printed P (ERRATA 18: R_c = γ² I reduces (6.22) to Lyapunov).
-    let law = Controller::thesis_h_infinity(0.1).design(part.mass(), part.inertia())?;
+    let law = Controller::thesis_h_infinity(0.1).design()?;
     let d = law.h_infinity().ok_or("not an H-infinity law")?;
-    let printed = [
-        (0, 0, 172.2222),
-        (1, 1, 196.4286),
-        (2, 2, 121.25),
-        (0, 3, 16.6667),
-        (1, 4, 25.0),
-        (2, 5, 6.25),
-        (3, 3, 7.4074),
-        (4, 4, 10.7143),
-        (5, 5, 11.25),
-    ];
+    let printed = thesis::PRINTED_P;
     for (i, j, v) in printed {
         report.matches(
             "§6.3.1 P",
@@ -163,7 +165,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     report.row(Verdict::Differs, "§6.3.1", "θ-channel eigenvalue, imaginary part", "±2.7839", format!("±{:.4}", pair[1]), "1/s", "ERRATA 17: s² + 5s + 8 gives ±1.3229; ±2.7839 would need K₁θ = 14, but the printed P matches K₁θ = 8");
 
     for gamma in [0.1, 0.05] {
-        let law = Controller::thesis_h_infinity(gamma).design(part.mass(), part.inertia())?;
+        let law = Controller::thesis_h_infinity(gamma).design()?;
         let d = law.h_infinity().ok_or("not an H-infinity law")?;
         let fastest = d
             .closed_loop_eigenvalues
@@ -270,8 +272,12 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
 /// The where-to-push search (beyond the thesis) against the thesis's edge contacts.
 fn where_to_push(report: &mut Report) -> DynResult<()> {
     let part = thesis::triangle()?;
-    let support = SupportModel::new(thesis::SUPPORT_MU, thesis::GRAVITY)?;
-    let k = 15;
+    let model = PushedPlant::new(
+        part.clone(),
+        thesis::support()?,
+        SimulationSettings::default(),
+    )?;
+    let k = 24;
     let candidates: Vec<PointContact> = (0..k)
         .map(|i| PointContact::at_parameter(&part, (i as f64 + 0.5) / k as f64, thesis::CONTACT_MU))
         .collect::<Result<_, _>>()?;
@@ -293,12 +299,35 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
             agents,
             ..PlacementSettings::default()
         };
-        let wrenches = feedforward_wrenches(&part, &support, &traj, &settings)?;
+        let wrenches = feedforward_wrenches(&model, &traj, &settings)?;
         let edge = thesis::edge_contacts(&part, &edges)?;
         let thesis_peak = peak_normal_force(&edge, &wrenches, part.radius(), None)?;
-        let best = choose_contacts(&part, &support, &candidates, &traj, &settings)?;
+        // The thesis's contacts are among the candidates: the search never loses to them.
+        let offered: Vec<PointContact> = candidates.iter().chain(&edge).copied().collect();
+        let best = choose_contacts(&model, &offered, &traj, &settings)?;
+        // A fine exhaustive search over boundary samples alone (no refinement): the gap.
+        let fine_k = if agents == 2 { 96 } else { 48 };
+        let fine: Vec<PointContact> = (0..fine_k)
+            .map(|i| {
+                PointContact::at_parameter(
+                    &part,
+                    (i as f64 + 0.5) / fine_k as f64,
+                    thesis::CONTACT_MU,
+                )
+            })
+            .collect::<Result<_, _>>()?;
+        let exhaustive = choose_contacts(
+            &model,
+            &fine,
+            &traj,
+            &PlacementSettings {
+                refine_subsets: 0,
+                ..settings
+            },
+        )?;
         match (thesis_peak, best) {
-            (Some(tp), Some(b)) => {
+            (SubsetPeak::Feasible { peak: tp }, b) if b.status == PlacementStatus::Found => {
+                let saving = 100.0 * (1.0 - b.peak_normal_force / tp);
                 report.row(
                     Verdict::Differs,
                     item,
@@ -307,29 +336,41 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
                     format!("{:.3}", b.peak_normal_force),
                     "N",
                     &format!(
-                        "feed-forward wrench, {} boundary candidates, {} subsets; saving {:.1} %",
-                        k,
-                        b.subsets,
-                        100.0 * (1.0 - b.peak_normal_force / tp)
+                        "beyond the thesis (§6.4 names it future work): feed-forward wrench, {k} boundary samples and the thesis's contacts, {} subsets, the best {} refined along the boundary ({} evaluations; {:.3} N before); saving {saving:.1} %",
+                        b.subsets, settings.refine_subsets, b.refine_evaluations, b.discrete_peak_normal_force
                     ),
                 );
-                if b.peak_normal_force > tp * (1.0 + 1e-6) && edge.len() == agents {
-                    // The thesis's points are not among the candidates, so a loss is possible; report it.
+                // Issue 19: the three-agent saving was 43.6 % before the refinement.
+                if agents == 3 && saving < 43.6 {
+                    report.fail(format!(
+                        "{item}: the saving fell to {saving:.1} % (< 43.6 %)"
+                    ));
+                }
+                if b.peak_normal_force > tp * (1.0 + 1e-9) {
+                    report.fail(format!(
+                        "{item}: the chosen contacts ({:.4} N) lose to the thesis's ({tp:.4} N)",
+                        b.peak_normal_force
+                    ));
+                }
+                if exhaustive.status == PlacementStatus::Found {
+                    let gap = b.peak_normal_force - exhaustive.peak_normal_force;
                     report.row(
                         Verdict::Differs,
                         item,
-                        "chosen is worse than the edges",
+                        "chosen minus a fine exhaustive search",
                         "",
-                        format!("{:.3}", b.peak_normal_force - tp),
+                        format!("{gap:+.4}"),
                         "N",
-                        "the candidate grid does not contain the thesis's points",
+                        &format!(
+                            "the best of {fine_k} boundary samples ({} subsets, no refinement) peaks at {:.4} N; negative: the refined choice is better",
+                            exhaustive.subsets, exhaustive.peak_normal_force
+                        ),
                     );
                 }
             }
             (tp, b) => report.fail(format!(
-                "{item}: thesis edges feasible {}, search found {}",
-                tp.is_some(),
-                b.is_some()
+                "{item}: thesis edges {tp:?}, search {:?}",
+                b.status
             )),
         }
     }

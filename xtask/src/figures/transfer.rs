@@ -3,13 +3,14 @@
 //! Monte Carlo of the final poses under ±10 % support-friction error, our release choice
 //! against the thesis's.
 
-use super::{outline_at, Report, Verdict};
+use super::plot::{self, bounds, outline_at};
+use super::{Report, Verdict};
 use crate::DynResult;
-use graspless_hw_agents::transfer::{
-    plan_transfer, MonteCarlo, MonteCarloRequest, TrackedRelease, TransferOutcome, TransferPlanner,
+use graspless_sliding_dynamics::{SimulationSettings, SlideSimulator};
+use graspless_transfer::{
+    LoadedTask, MonteCarlo, MonteCarloRequest, TrackedRelease, TransferOutcome, TransferPlanner,
     TransferTask, ORIENTATION_TOLERANCE, POSITION_TOLERANCE,
 };
-use graspless_sliding_dynamics::{SimulationSettings, SlideSimulator};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -20,32 +21,25 @@ const TASK: &str = concat!(
 
 /// Draws the transfer figures into `out` and appends the rows.
 pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
-    let loaded = TransferTask::load(TASK)?;
-    let task = &loaded.task;
-    let settings = task.settings.clone().unwrap_or_default();
-    let planner = TransferPlanner::new(
-        &loaded.part,
-        loaded.support.clone(),
-        task.pushers,
-        task.reach,
-        settings.clone(),
-    )?;
-    let (start, goal) = (task.start_pose()?, task.goal_pose()?);
+    let mut loaded = TransferTask::load(TASK)?;
+    let r = &mut loaded.request;
+    let mc = r.monte_carlo.get_or_insert(MonteCarloRequest {
+        friction_error: 0.1,
+        runs: 100,
+        seed: 0,
+    });
+    mc.runs = mc.runs.max(1);
+    let outcome = TransferPlanner::new(loaded.settings.clone())?.plan(&loaded.request)?;
+    let r = &loaded.request;
     let stage = TrackedRelease::new(
-        task.controller,
-        task.pushers,
-        loaded.support.clone(),
-        settings.tracking,
+        r.controller,
+        r.pushers,
+        r.support.clone(),
+        loaded.settings.tracking,
     )?;
-    let mc = MonteCarloRequest {
-        friction_error: task.friction_error.unwrap_or(0.1),
-        runs: task.runs.unwrap_or(100),
-        seed: task.seed.unwrap_or(0),
-    };
-    let outcome = plan_transfer(&planner, &start, &goal, &stage, Some(mc))?;
     whole_transfer(out, &loaded, &stage, &outcome)?;
     scatter(out, &outcome)?;
-    rows(report, task.pushers.max_force, &outcome);
+    rows(report, r.pushers.max_force, &outcome);
     Ok(())
 }
 
@@ -117,31 +111,48 @@ fn rows(report: &mut Report, max_force: f64, o: &TransferOutcome) {
 
 fn whole_transfer(
     out: &Path,
-    loaded: &graspless_hw_agents::transfer::LoadedTask,
+    loaded: &LoadedTask,
     stage: &TrackedRelease,
     o: &TransferOutcome,
 ) -> DynResult<()> {
-    let part = &loaded.part;
-    let tracked = stage
+    let part = &loaded.request.part;
+    let support = &loaded.request.support;
+    let prepared = stage
         .prepare_tracking(part, &o.chosen)?
-        .track(&loaded.support, true)?;
-    let slide = SlideSimulator::new(part, loaded.support.clone())?
+        .map_err(|r| format!("the chosen candidate is refused: {r}"))?;
+    let tracked = prepared.track(support, true)?;
+    let slide = SlideSimulator::new(part, support.clone())?
         .with_settings(SimulationSettings {
             sample_interval: Some(0.01),
             ..Default::default()
         })?
         .simulate(&tracked.delivered.pose, &tracked.delivered.velocity)?;
-    let t_release = tracked.samples.last().map_or(0.0, |s| s.t);
+    let samples = &tracked.run.samples;
+    let t_release = tracked.run.duration;
+    // The recorded ticks, and the release state at the end of the last tick.
+    let pushed: Vec<(f64, f64)> = samples
+        .iter()
+        .map(|s| (s.pose.x, s.pose.y))
+        .chain(std::iter::once((
+            tracked.delivered.pose.x,
+            tracked.delivered.pose.y,
+        )))
+        .collect();
+    let desired: Vec<(f64, f64)> = samples
+        .iter()
+        .map(|s| s.desired.pose)
+        .chain(std::iter::once(prepared.commanded().release))
+        .map(|p| (p.x, p.y))
+        .collect();
     let path = out.join("transfer_whole.svg");
     let root = SVGBackend::new(&path, (1100, 460)).into_drawing_area();
     root.fill(&WHITE)?;
     let (left, right) = root.split_horizontally(560);
     let goal = o.chosen.release_plan.goal;
     {
-        let pts: Vec<(f64, f64)> = tracked
-            .samples
+        let pts: Vec<(f64, f64)> = pushed
             .iter()
-            .map(|s| (s.pose.x, s.pose.y))
+            .copied()
             .chain(slide.trajectory.iter().map(|s| (s.pose.x, s.pose.y)))
             .chain(std::iter::once((goal.x, goal.y)))
             .collect();
@@ -181,40 +192,33 @@ fn whole_transfer(
             outline_at(part, &goal, 96),
             GREEN.stroke_width(1),
         ))?;
-        chart
-            .draw_series(LineSeries::new(
-                tracked.samples.iter().map(|s| (s.desired.x, s.desired.y)),
-                BLACK.stroke_width(1),
-            ))?
-            .label("desired (acceleration)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK));
-        chart
-            .draw_series(LineSeries::new(
-                tracked.samples.iter().map(|s| (s.pose.x, s.pose.y)),
-                BLUE.stroke_width(2),
-            ))?
-            .label("pushed (tracked on the plant)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLUE));
-        chart
-            .draw_series(LineSeries::new(
-                slide.trajectory.iter().map(|s| (s.pose.x, s.pose.y)),
-                RED.stroke_width(2),
-            ))?
-            .label("free slide after release")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
+        plot::labelled_line(
+            &mut chart,
+            desired,
+            BLACK.stroke_width(1),
+            "desired (acceleration)",
+        )?;
+        plot::labelled_line(
+            &mut chart,
+            pushed.clone(),
+            BLUE.stroke_width(2),
+            "pushed (tracked on the plant)",
+        )?;
+        plot::labelled_line(
+            &mut chart,
+            slide.trajectory.iter().map(|s| (s.pose.x, s.pose.y)),
+            RED.stroke_width(2),
+            "free slide after release",
+        )?;
+        plot::legend(&mut chart)?;
     }
     {
         let t_end = t_release + slide.travel_time;
-        let fmax = tracked
-            .samples
+        let limit = loaded.request.pushers.max_force;
+        let fmax = samples
             .iter()
-            .flat_map(|s| s.normal.iter().chain(&s.tangential))
-            .fold(loaded.task.pushers.max_force, |a, b| a.max(b.abs()));
+            .flat_map(|s| s.forces.forces.iter())
+            .fold(limit, |a, b| a.max(b.abs()));
         let mut chart = ChartBuilder::on(&right)
             .caption(
                 "pusher forces (normal solid, tangential thin); release at the dashed line",
@@ -230,55 +234,43 @@ fn whole_transfer(
             .y_desc("force (N)")
             .draw()?;
         let n = tracked.contacts.len();
+        // Forces held over each tick, then zero from the release on.
+        let force = |i: usize, normal: bool| -> Vec<(f64, f64)> {
+            samples
+                .iter()
+                .map(|s| {
+                    let (f_n, f_t) = s.forces.agent(i);
+                    (s.t, if normal { f_n } else { f_t })
+                })
+                .chain([(t_release, 0.0)])
+                .collect()
+        };
         for i in 0..n {
             let colour = Palette99::pick(i).to_rgba();
-            chart
-                .draw_series(LineSeries::new(
-                    tracked.samples.iter().map(|s| (s.t, s.normal[i])),
-                    colour.stroke_width(2),
-                ))?
-                .label(format!("pusher {} F_n", i + 1))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
-                });
-            chart.draw_series(LineSeries::new(
-                tracked.samples.iter().map(|s| (s.t, s.tangential[i])),
-                colour.stroke_width(1),
-            ))?;
+            plot::labelled_line(
+                &mut chart,
+                force(i, true),
+                colour.stroke_width(2),
+                format!("pusher {} F_n", i + 1),
+            )?;
+            chart.draw_series(LineSeries::new(force(i, false), colour.stroke_width(1)))?;
         }
-        let limit = loaded.task.pushers.max_force;
-        chart
-            .draw_series(LineSeries::new(
-                [(0.0, limit), (t_end, limit)],
-                BLACK.stroke_width(1),
-            ))?
-            .label("max_force")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK));
+        plot::labelled_line(
+            &mut chart,
+            [(0.0, limit), (t_end, limit)],
+            BLACK.stroke_width(1),
+            "max_force",
+        )?;
         chart.draw_series(DashedLineSeries::new(
             [(t_release, -0.2 * fmax), (t_release, 1.1 * fmax)],
             4,
             4,
             BLACK.stroke_width(1),
         ))?;
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
+        plot::legend(&mut chart)?;
     }
     root.present()?;
     Ok(())
-}
-
-fn bounds(v: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
-    let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-        (a.min(x), b.max(x))
-    });
-    if lo.is_finite() && hi.is_finite() {
-        (lo - pad, hi + pad)
-    } else {
-        (-1.0, 1.0)
-    }
 }
 
 fn scatter(out: &Path, o: &TransferOutcome) -> DynResult<()> {
@@ -334,11 +326,7 @@ fn scatter(out: &Path, o: &TransferOutcome) -> DynResult<()> {
             .legend(move |(x, y)| Circle::new((x + 8, y), 3, colour.filled()));
     }
     chart.draw_series(std::iter::once(Cross::new((0.0, 0.0), 6, BLACK)))?;
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
+    plot::legend(&mut chart)?;
     root.present()?;
     Ok(())
 }

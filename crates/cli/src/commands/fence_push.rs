@@ -92,12 +92,16 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         },
         ..FenceSettings::default()
     };
-    // Quasi-static motion does not depend on the support's μ (it scales every force alike,
-    // and the answer holds no force): the unit one, not a flag.
-    let support = SupportModel::with_friction(1.0).map_err(|source| CliError::Argument {
-        flag: "--part",
-        source,
-    })?;
+    // Quasi-static motion depends on the support's pressure, not on its μ (which scales
+    // every force alike; the answer holds no force): the part file's support if it gives
+    // one (its pressure), else the part's weight with a unit μ — not a flag.
+    let support = match part.support() {
+        Some(s) => s.clone(),
+        None => SupportModel::with_friction(1.0).map_err(|source| CliError::Argument {
+            flag: "--part",
+            source,
+        })?,
+    };
     let planner = FencePlanner::new(part, support, settings)?;
     let plan = planner.plan(&FenceRequest::new(start, goal))?;
     let run = planner

@@ -89,11 +89,16 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         number("--finger-friction", &args.finger_friction)?,
     )?;
     let pusher = Pusher::single(finger, path)?;
-    // Any μ gives the same motion: the unit one.
-    let support = SupportModel::with_friction(1.0).map_err(|source| CliError::Argument {
-        flag: "--part",
-        source,
-    })?;
+    // Quasi-static motion depends on the support's pressure, not on its μ (which scales
+    // every force alike; the answer holds no force): the part file's support if it gives
+    // one (its pressure), else the part's weight with a unit μ — not a flag.
+    let support = match part.support() {
+        Some(s) => s.clone(),
+        None => SupportModel::with_friction(1.0).map_err(|source| CliError::Argument {
+            flag: "--part",
+            source,
+        })?,
+    };
     let surface = ExactLimitSurface::new(&part, &support)
         .map_err(graspless_quasistatic_push::pusher::PushError::from)?;
     let sim = PushSimulator::new(part, surface, PushSettings::default())?;

@@ -24,7 +24,7 @@ enum Source {
 impl ExactLimitSurface {
     /// The limit surface of `part` on `support` ([`SupportModel::load`]).
     pub fn new(part: &Part, support: &SupportModel) -> Result<Self, LimitSurfaceError> {
-        let support = support.validate()?;
+        let support = support.clone();
         let limit = support
             .load(part, &Twist2::new(1.0, 0.0, 0.0))
             .force()
