@@ -5,7 +5,7 @@ use super::data::{Shape, GLITCH_GAP, PUSHER_FRICTION, PUSHER_RADIUS};
 use super::identify::Identified;
 use super::stats::{error, Summary};
 use super::{Options, Predicted, ShapeModels, COLUMNS, TABLE_RESOLUTION};
-use crate::figures::{Report, Verdict};
+use crate::figures::{plot, Report, Verdict};
 use crate::DynResult;
 use plotters::prelude::*;
 use serde::Serialize;
@@ -432,17 +432,9 @@ fn figure(
                 .filter(|(i, _)| i % stride == 0 || i + 1 == e.len())
                 .map(|(i, v)| (v.min(xmax), (i + 1) as f64 / n))
                 .collect();
-            let colour = colours[c];
-            chart
-                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))?
-                .label(*name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
+            plot::labelled_line(&mut chart, pts, colours[c].stroke_width(2), *name)?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
+        plot::legend(&mut chart)?;
     }
     // A few pushes: start (grey), measured end (black), ours (red), identified (blue), poly4 (green).
     let picks: Vec<&&Predicted> = ["rect1", "tri3", "ellip2", "hex"]
