@@ -54,6 +54,20 @@ pub fn parse_number(what: &str, s: &str) -> Result<f64, CliError> {
     parse_vec::<1>(what, s).map(|[v]| v)
 }
 
+/// The support of a quasi-static command (`push`, `fence-push`): quasi-static motion depends
+/// on the support's pressure, not on its μ (which scales every force alike; those answers
+/// hold no force), so no `--mu` is asked for: the part file's support if it gives one (its
+/// pressure), else the part's weight with a unit μ.
+pub fn quasi_static_support(part: &Part) -> Result<SupportModel, CliError> {
+    match part.support() {
+        Some(s) => Ok(s.clone()),
+        None => SupportModel::with_friction(1.0).map_err(|source| CliError::Argument {
+            flag: "--part",
+            source,
+        }),
+    }
+}
+
 /// Reads and validates a part file.
 pub fn load_part(path: &str) -> Result<Part, CliError> {
     let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {

@@ -2,10 +2,12 @@
 //! the quasi-static referee.
 
 use crate::answer::answer;
-use crate::args::{load_part, parse_number, parse_pose, parse_pose_or_identity, parse_vec};
+use crate::args::{
+    load_part, parse_number, parse_pose, parse_pose_or_identity, parse_vec, quasi_static_support,
+};
 use crate::error::CliError;
 use graspless_core_types::{GoalError, Pose2};
-use graspless_geometry::{FingerSpacing, SupportModel};
+use graspless_geometry::FingerSpacing;
 use graspless_quasistatic_push::virtual_fence::{
     FencePlan, FencePlanner, FenceRequest, FenceSettings, FenceStatus, RefereeSettings,
 };
@@ -92,16 +94,7 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         },
         ..FenceSettings::default()
     };
-    // Quasi-static motion depends on the support's pressure, not on its μ (which scales
-    // every force alike; the answer holds no force): the part file's support if it gives
-    // one (its pressure), else the part's weight with a unit μ — not a flag.
-    let support = match part.support() {
-        Some(s) => s.clone(),
-        None => SupportModel::with_friction(1.0).map_err(|source| CliError::Argument {
-            flag: "--part",
-            source,
-        })?,
-    };
+    let support = quasi_static_support(&part)?;
     let planner = FencePlanner::new(part, support, settings)?;
     let plan = planner.plan(&FenceRequest::new(start, goal))?;
     let run = planner

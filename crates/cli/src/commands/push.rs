@@ -2,10 +2,11 @@
 //! quasi-static pusher (the exact limit surface of the part's support pressure).
 
 use crate::answer::answer;
-use crate::args::{load_part, parse_number, parse_pose_or_identity, parse_vec};
+use crate::args::{
+    load_part, parse_number, parse_pose_or_identity, parse_vec, quasi_static_support,
+};
 use crate::error::CliError;
 use graspless_core_types::Pose2;
-use graspless_geometry::SupportModel;
 use graspless_quasistatic_push::pusher::{
     ContactEvent, ContactMode, ExactLimitSurface, Finger, PushSettings, PushSimulator, Pusher,
 };
@@ -89,16 +90,7 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         number("--finger-friction", &args.finger_friction)?,
     )?;
     let pusher = Pusher::single(finger, path)?;
-    // Quasi-static motion depends on the support's pressure, not on its μ (which scales
-    // every force alike; the answer holds no force): the part file's support if it gives
-    // one (its pressure), else the part's weight with a unit μ — not a flag.
-    let support = match part.support() {
-        Some(s) => s.clone(),
-        None => SupportModel::with_friction(1.0).map_err(|source| CliError::Argument {
-            flag: "--part",
-            source,
-        })?,
-    };
+    let support = quasi_static_support(&part)?;
     let surface = ExactLimitSurface::new(&part, &support)
         .map_err(graspless_quasistatic_push::pusher::PushError::from)?;
     let sim = PushSimulator::new(part, surface, PushSettings::default())?;
