@@ -125,6 +125,33 @@ impl GoalFlag {
     }
 }
 
+/// `--finger-radius R --finger-friction MU_F`: round fingers (default points without friction).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct FingerFlags {
+    /// Finger radius (m, ≥ 0; default 0, a point finger).
+    #[arg(long, allow_hyphen_values = true)]
+    pub finger_radius: Option<String>,
+    /// Finger–part friction μ_f (≥ 0; default 0, frictionless).
+    #[arg(long, allow_hyphen_values = true)]
+    pub finger_friction: Option<String>,
+}
+
+impl FingerFlags {
+    /// The radius (m), 0 when not given.
+    pub fn radius(&self) -> Result<f64, CliError> {
+        self.finger_radius
+            .as_deref()
+            .map_or(Ok(0.0), |s| parse_number("--finger-radius", s))
+    }
+
+    /// The friction μ_f, 0 when not given.
+    pub fn friction(&self) -> Result<f64, CliError> {
+        self.finger_friction
+            .as_deref()
+            .map_or(Ok(0.0), |s| parse_number("--finger-friction", s))
+    }
+}
+
 /// `--mu MU --g G`: the support the part rests on, over the part file's `support`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct SupportFlags {

@@ -7,7 +7,8 @@
 //! - Report rows for every number the chapter prints (with ERRATA 1–5), and the stable
 //!   radius range of R for a triangle on a sand-papered pusher edge (the §2.4 assumption).
 
-use super::{outline_at, Report, Verdict};
+use super::plot::{self, outline_at};
+use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_core_types::Pose2;
 use graspless_geometry::Part;
@@ -152,27 +153,19 @@ fn fig_2_2(out: &Path, report: &mut Report) -> DynResult<()> {
         ("θ (rad)", GREEN, |q| q.theta),
     ];
     for (name, color, f) in series {
-        chart
-            .draw_series(LineSeries::new(
-                samples.iter().map(|(t, q)| (*t, f(q))),
-                color.stroke_width(2),
-            ))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        plot::labelled_line(
+            &mut chart,
+            samples.iter().map(|(t, q)| (*t, f(q))),
+            color.stroke_width(2),
+            name,
+        )?;
     }
     let u1: Vec<(f64, f64)> = samples
         .iter()
         .map(|(t, _)| (*t, traj.motion_at(*t).map_or(0.0, Motion::u1)))
         .collect();
-    chart
-        .draw_series(LineSeries::new(u1, BLACK))?
-        .label("u₁")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
+    plot::labelled_line(&mut chart, u1, BLACK.into(), "u₁")?;
+    plot::legend(&mut chart)?;
     // The path in the plane.
     let part = drawing_triangle()?;
     let mut bbox = (
@@ -402,7 +395,7 @@ fn stability(report: &mut Report) -> DynResult<()> {
     );
     let part = Part::from_file(path)?;
     let com = part.com();
-    let support = graspless_geometry::SupportModel::new(0.3, 9.8)?;
+    let support = graspless_geometry::SupportModel::with_friction(0.3)?;
     // The edge BC runs from (0, 0) to (0.05, 0) in the file frame.
     let at = |x: f64| Vector2::new(x, 0.0) - com;
     let contacts = [

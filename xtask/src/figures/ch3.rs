@@ -2,6 +2,7 @@
 //! function of the §3.6 triangle and its virtual edge) and the shared-geometry numbers
 //! (the chapter 5 triangle's mass properties).
 
+use super::plot;
 use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_geometry::contact::{depth_function, equilibria};
@@ -81,11 +82,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             }))?
             .label("equilibrium (local minimum of depth)")
             .legend(|(x, y)| Cross::new((x, y), 4, RED.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
+        plot::legend(&mut chart)?;
         root.present()?;
     }
 
@@ -112,20 +109,19 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             .y_desc("Y (m)")
             .draw()?;
         let pose = main.contact.pose;
-        let outline = super::outline_at(&part, &pose, 3);
+        let outline = plot::outline_at(&part, &pose, 3);
         chart.draw_series(LineSeries::new(outline, BLACK.stroke_width(2)))?;
         let p = pose.transform_point(main.virtual_edge[0]);
         let q = pose.transform_point(main.virtual_edge[1]);
-        chart
-            .draw_series(LineSeries::new(
-                [(p.x, p.y), (q.x, q.y)],
-                RED.stroke_width(2),
-            ))?
-            .label("virtual edge")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 15, y)], RED));
+        plot::labelled_line(
+            &mut chart,
+            [(p.x, p.y), (q.x, q.y)],
+            RED.stroke_width(2),
+            "virtual edge",
+        )?;
         chart.draw_series([(0.0, 0.0), (0.06, 0.0)].map(|a| Circle::new(a, 5, BLUE.filled())))?;
         chart.draw_series([Cross::new((pose.x, pose.y), 5, BLACK)])?;
-        chart.configure_series_labels().border_style(BLACK).draw()?;
+        plot::legend(&mut chart)?;
         root.present()?;
     }
 

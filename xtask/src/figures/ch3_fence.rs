@@ -2,6 +2,7 @@
 //! goals, plans) and the referee's trajectory of one whole plan, with report rows for the
 //! §3.6 triangle (basins, M_n, plans for C_g1 and C_g2, savings of the search).
 
+use super::plot;
 use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_core_types::{angle::wrap_pi, Pose2};
@@ -104,7 +105,7 @@ fn plan_drawing(part: &Part, plan: &FencePlan) -> Drawing {
     let mut pose = plan.start;
     let sp = plan.spacing;
     for p in &plan.pushes {
-        d.outlines.push((super::outline_at(part, &pose, 3), false));
+        d.outlines.push((plot::outline_at(part, &pose, 3), false));
         let a1 = p.agent_pose.position();
         let a2 = p.agent_pose.transform_point(Vector2::new(sp.x_a2, sp.y_a2));
         let dir = p.agent_pose.rotate(Vector2::new(0.0, 1.0)) * p.distance;
@@ -113,7 +114,7 @@ fn plan_drawing(part: &Part, plan: &FencePlan) -> Drawing {
         d.arrows.push((pt(a2), pt(a2 + dir)));
         pose = p.part_pose_after;
     }
-    d.outlines.push((super::outline_at(part, &pose, 3), true));
+    d.outlines.push((plot::outline_at(part, &pose, 3), true));
     d.goals.push((plan.goal.x, plan.goal.y));
     d
 }
@@ -122,7 +123,7 @@ fn plan_drawing(part: &Part, plan: &FencePlan) -> Drawing {
 pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     let part = super::ch3::ch3_triangle()?;
     let spacing = FingerSpacing::new(0.06, 0.0)?;
-    let support = SupportModel::new(0.3, 9.8)?;
+    let support = SupportModel::with_friction(0.3)?;
     let settings = FenceSettings {
         spacing: Some(spacing),
         ..FenceSettings::default()
@@ -184,9 +185,9 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
                 .referee()
                 .push(before, &p.agent_pose, &spacing, p.distance)?;
             d.outlines
-                .push((super::outline_at(&part, &before, 3), false));
+                .push((plot::outline_at(&part, &before, 3), false));
             d.outlines
-                .push((super::outline_at(&part, &run.final_pose, 3), true));
+                .push((plot::outline_at(&part, &run.final_pose, 3), true));
             let a1 = p.agent_pose.position();
             let a2 = p
                 .agent_pose
@@ -322,11 +323,11 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             ..Drawing::default()
         };
         let mut pose = Pose2::IDENTITY;
-        d.outlines.push((super::outline_at(&part, &pose, 3), false));
+        d.outlines.push((plot::outline_at(&part, &pose, 3), false));
         for &a in &angles {
             let p = e.push_from(&pose, a, 1.1 * e.min_push(a), 1e-3, Some((&part, &spacing)));
             pose = p.part_pose_after;
-            d.outlines.push((super::outline_at(&part, &pose, 3), false));
+            d.outlines.push((plot::outline_at(&part, &pose, 3), false));
         }
         d.goals = goals.iter().map(|g| (g.1.x, g.1.y)).collect();
         draw(

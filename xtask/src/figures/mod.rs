@@ -11,8 +11,6 @@ mod ch6;
 pub mod plot;
 mod transfer;
 
-pub use plot::outline_at;
-
 use crate::DynResult;
 use serde::Serialize;
 use std::fmt::Write as _;

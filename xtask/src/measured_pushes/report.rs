@@ -456,7 +456,7 @@ fn figure(
         ];
         let outlines: Vec<Vec<(f64, f64)>> = poses
             .iter()
-            .map(|(q, _)| crate::figures::outline_at(&shape.part, &shape.to_com(q), 64))
+            .map(|(q, _)| crate::figures::plot::outline_at(&shape.part, &shape.to_com(q), 64))
             .collect();
         let (mut x0, mut x1, mut y0, mut y1) = (
             f64::INFINITY,

@@ -2,9 +2,7 @@
 //! the quasi-static referee.
 
 use crate::answer::answer;
-use crate::args::{
-    load_part, parse_number, parse_pose, parse_pose_or_identity, parse_vec, quasi_static_support,
-};
+use crate::args::{parse_vec, quasi_static_support, FingerFlags, GoalFlag, PartFlag, StartFlag};
 use crate::error::CliError;
 use graspless_core_types::{GoalError, Pose2};
 use graspless_geometry::FingerSpacing;
@@ -17,24 +15,17 @@ use serde::Serialize;
 /// plan and the referee's replay) does not depend on it.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Part file (JSON).
-    #[arg(long)]
-    pub part: String,
-    /// Goal pose X,Y,TH (m, m, rad).
-    #[arg(long, allow_hyphen_values = true)]
-    pub goal: String,
-    /// Start pose X,Y,TH (default 0,0,0).
-    #[arg(long, allow_hyphen_values = true)]
-    pub start: Option<String>,
+    #[command(flatten)]
+    pub part: PartFlag,
+    #[command(flatten)]
+    pub goal: GoalFlag,
+    #[command(flatten)]
+    pub start: StartFlag,
     /// Finger spacing XA2,YA2 (m); default: the library's choice.
     #[arg(long, allow_hyphen_values = true)]
     pub spacing: Option<String>,
-    /// Finger friction μ_f (default 0).
-    #[arg(long, allow_hyphen_values = true)]
-    pub finger_friction: Option<String>,
-    /// Finger radius (m, default 0).
-    #[arg(long, allow_hyphen_values = true)]
-    pub finger_radius: Option<String>,
+    #[command(flatten)]
+    pub finger: FingerFlags,
 }
 
 /// The equilibrium the plan pushes on.
@@ -67,9 +58,9 @@ struct FenceAnswer {
 /// `min_push_source`. A plan whose referee run misses the goal by more than 1 mm or
 /// 0.01 rad, or an infeasible plan, exits 1 with the answer printed.
 pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
-    let part = load_part(&args.part)?;
-    let goal = parse_pose("--goal", &args.goal)?;
-    let start = parse_pose_or_identity("--start", args.start.as_deref())?;
+    let part = args.part.load()?;
+    let goal = args.goal.pose()?;
+    let start = args.start.pose()?;
     let spacing = match &args.spacing {
         Some(s) => {
             let [x, y] = parse_vec::<2>("--spacing", s)?;
@@ -82,14 +73,11 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         }
         None => None,
     };
-    let number = |what: &str, s: &Option<String>| -> Result<f64, CliError> {
-        s.as_deref().map_or(Ok(0.0), |s| parse_number(what, s))
-    };
     let settings = FenceSettings {
         spacing,
         referee: RefereeSettings {
-            finger_friction: number("--finger-friction", &args.finger_friction)?,
-            finger_radius: number("--finger-radius", &args.finger_radius)?,
+            finger_friction: args.finger.friction()?,
+            finger_radius: args.finger.radius()?,
             ..RefereeSettings::default()
         },
         ..FenceSettings::default()
@@ -142,16 +130,17 @@ mod tests {
 
     fn args(goal: &str) -> Args {
         Args {
-            part: concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../docs/data/parts/ch3_triangle.json"
-            )
-            .into(),
-            goal: goal.into(),
-            start: None,
+            part: PartFlag {
+                part: concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../docs/data/parts/ch3_triangle.json"
+                )
+                .into(),
+            },
+            goal: GoalFlag { goal: goal.into() },
+            start: StartFlag { start: None },
             spacing: Some("0.06,0".into()),
-            finger_friction: None,
-            finger_radius: None,
+            finger: FingerFlags::default(),
         }
     }
 
@@ -179,7 +168,7 @@ mod tests {
     fn refuses_bad_input() {
         let mut a = args("1,1,nan");
         assert!(run(&a).is_err());
-        a.goal = "0,0,0".into();
+        a.goal.goal = "0,0,0".into();
         a.spacing = Some("-1,0".into());
         assert!(matches!(run(&a), Err(CliError::Argument { .. })));
     }

@@ -2,9 +2,7 @@
 //! quasi-static pusher (the exact limit surface of the part's support pressure).
 
 use crate::answer::answer;
-use crate::args::{
-    load_part, parse_number, parse_pose_or_identity, parse_vec, quasi_static_support,
-};
+use crate::args::{parse_vec, quasi_static_support, FingerFlags, PartFlag, StartFlag};
 use crate::error::CliError;
 use graspless_core_types::Pose2;
 use graspless_quasistatic_push::pusher::{
@@ -15,24 +13,20 @@ use serde::Serialize;
 
 /// Arguments of `graspless push`.
 #[derive(Debug, clap::Args)]
+///
+/// The part file needs no `support`: quasi-static motion does not depend on the support's μ
+/// (it scales every force alike), so none is asked for.
 pub struct Args {
-    /// Part file (JSON). Its `friction` is not needed: quasi-static motion does not depend
-    /// on the support's μ (it scales every force alike), so none is asked for.
-    #[arg(long)]
-    pub part: String,
+    #[command(flatten)]
+    pub part: PartFlag,
     /// The finger centre's path X0,Y0:X1,Y1[:X2,Y2...] (m, world), at least two points,
     /// at most 10 000.
     #[arg(long, allow_hyphen_values = true)]
     pub pusher: String,
-    /// Finger radius (m, ≥ 0; default 0, a point finger).
-    #[arg(long, allow_hyphen_values = true)]
-    pub finger_radius: Option<String>,
-    /// Finger–part friction μ_f (≥ 0; default 0, frictionless).
-    #[arg(long, allow_hyphen_values = true)]
-    pub finger_friction: Option<String>,
-    /// Start pose X,Y,TH of the part's centre of mass (default 0,0,0).
-    #[arg(long, allow_hyphen_values = true)]
-    pub start: Option<String>,
+    #[command(flatten)]
+    pub finger: FingerFlags,
+    #[command(flatten)]
+    pub start: StartFlag,
 }
 
 /// One sample of the trajectory.
@@ -79,16 +73,10 @@ fn parse_path(s: &str) -> Result<Vec<Vector2<f64>>, CliError> {
 /// `separate` / `stick` / `slide_left` / `slide_right` after every step), the contact
 /// `events`, `first_contact` and the step count.
 pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
-    let part = load_part(&args.part)?;
+    let part = args.part.load()?;
     let path = parse_path(&args.pusher)?;
-    let start = parse_pose_or_identity("--start", args.start.as_deref())?;
-    let number = |what: &str, s: &Option<String>| -> Result<f64, CliError> {
-        s.as_deref().map_or(Ok(0.0), |s| parse_number(what, s))
-    };
-    let finger = Finger::new(
-        number("--finger-radius", &args.finger_radius)?,
-        number("--finger-friction", &args.finger_friction)?,
-    )?;
+    let start = args.start.pose()?;
+    let finger = Finger::new(args.finger.radius()?, args.finger.friction()?)?;
     let pusher = Pusher::single(finger, path)?;
     let support = quasi_static_support(&part)?;
     let surface = ExactLimitSurface::new(&part, &support)
@@ -120,15 +108,16 @@ mod tests {
 
     fn args(pusher: &str) -> Args {
         Args {
-            part: concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../docs/data/parts/ch3_triangle.json"
-            )
-            .into(),
+            part: PartFlag {
+                part: concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../docs/data/parts/ch3_triangle.json"
+                )
+                .into(),
+            },
             pusher: pusher.into(),
-            finger_radius: None,
-            finger_friction: None,
-            start: None,
+            finger: FingerFlags::default(),
+            start: StartFlag { start: None },
         }
     }
 

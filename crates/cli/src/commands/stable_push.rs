@@ -1,19 +1,17 @@
 //! `graspless stable-push`: the time-optimal R/P plan (thesis ch. 2).
 
 use crate::answer::answer;
-use crate::args::{parse_number, parse_pose, parse_pose_or_identity};
+use crate::args::{parse_number, GoalFlag, StartFlag};
 use crate::error::CliError;
 use graspless_quasistatic_push::stable_push::{plan, PushPrimitives, StablePushStatus};
 
 /// Arguments of `graspless stable-push`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Goal pose X,Y,TH (m, m, rad).
-    #[arg(long, allow_hyphen_values = true)]
-    pub goal: String,
-    /// Start pose X,Y,TH (default 0,0,0).
-    #[arg(long, allow_hyphen_values = true)]
-    pub start: Option<String>,
+    #[command(flatten)]
+    pub goal: GoalFlag,
+    #[command(flatten)]
+    pub start: StartFlag,
     /// Radius r of the R motion (m, default 1).
     #[arg(long, allow_hyphen_values = true)]
     pub radius: Option<String>,
@@ -27,8 +25,8 @@ pub struct Args {
 
 /// Runs the command: the crate's `StablePushPlan` as JSON (see `docs/cli.md`).
 pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
-    let goal = parse_pose("--goal", &args.goal)?;
-    let start = parse_pose_or_identity("--start", args.start.as_deref())?;
+    let goal = args.goal.pose()?;
+    let start = args.start.pose()?;
     let number = |what: &str, s: &Option<String>| -> Result<f64, CliError> {
         s.as_deref().map_or(Ok(1.0), |s| parse_number(what, s))
     };
@@ -57,8 +55,8 @@ mod tests {
 
     fn args(goal: &str) -> Args {
         Args {
-            goal: goal.into(),
-            start: None,
+            goal: GoalFlag { goal: goal.into() },
+            start: StartFlag { start: None },
             radius: None,
             omega: None,
             speed: None,
