@@ -15,7 +15,7 @@
 //!    distribution, run by the one closed loop of `graspless-cooperative-control` with the
 //!    nominal model for the law and the true support as the plant; the commanded release is
 //!    corrected on the nominal model by shooting.
-//! 3. **Slide** ([`monte_carlo`]): from whatever the tracking delivered, the ch. 4 simulator
+//! 3. **Slide** ([`mod@monte_carlo`]): from whatever the tracking delivered, the ch. 4 simulator
 //!    slides the part to rest on the true support. The Monte Carlo repeats 2–3 under seeded
 //!    support-friction errors, in parallel.
 //!
