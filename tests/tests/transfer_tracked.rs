@@ -195,3 +195,43 @@ fn refusals_are_typed() {
         Err(TransferError::Setting { .. })
     ));
 }
+
+/// hw-agents turns the tracked stage into the pushers' command stream like any other plan:
+/// every recorded tick's normal forces (within the limits), then the release at the end.
+#[test]
+fn the_tracked_stage_becomes_the_pushers_command_stream() {
+    use graspless_hw_agents::pushers::{transfer_stream, ForceLimits, AGENT};
+    let l = example();
+    let st = stage(&l);
+    let r = &l.request;
+    let c = planner(&l)
+        .candidate(r, 0.3, ReleaseOrientation::Goal)
+        .unwrap()
+        .unwrap();
+    let prepared = st.prepare_tracking(&r.part, &c).unwrap().unwrap();
+    let run = prepared.track(&r.support, true).unwrap();
+    assert_eq!(run.run.samples.len(), run.run.ticks);
+    let limits = ForceLimits {
+        max_force: r.pushers.max_force,
+        // Fast enough not to bind: the stream then repeats the closed loop's forces.
+        max_rate: 1e6,
+        tick: 1.0 / run.run.rate,
+    };
+    let stream = transfer_stream(&run, limits, r.goal).unwrap();
+    assert_eq!(stream.agent, AGENT);
+    assert_eq!(stream.commands.len(), run.run.ticks + 1);
+    for (cmd, s) in stream.commands.iter().zip(&run.run.samples) {
+        assert_eq!(cmd.t, s.t);
+        for (i, f) in cmd.command.forces.iter().enumerate() {
+            let (f_n, _) = s.forces.agent(i);
+            // Tracking pushes only, within the limit: the shaping leaves the forces as they were.
+            assert!((f - f_n.clamp(0.0, limits.max_force)).abs() < 1e-12);
+        }
+    }
+    let last = stream.commands.last().unwrap();
+    assert!((last.t - c.trajectory.duration).abs() < 1e-9);
+    assert!(last.command.forces.iter().all(|f| *f == 0.0));
+    // A run recorded without its ticks is refused.
+    let bare = prepared.track(&r.support, false).unwrap();
+    assert!(transfer_stream(&bare, limits, r.goal).is_err());
+}
