@@ -47,6 +47,24 @@ impl Shape {
         Pose2::new(o.x, o.y, p.theta)
     }
 
+    /// The part's extreme points in its body frame (from the centre of mass): the polygon's
+    /// vertices, or the ellipse's four axis ends.
+    pub fn extreme_points(&self) -> Vec<Vector2<f64>> {
+        match (&self.polygon, &self.ellipse) {
+            (Some(v), _) => v
+                .iter()
+                .map(|p| Vector2::new(p[0], p[1]) - self.com)
+                .collect(),
+            (None, Some([a, b])) => vec![
+                Vector2::new(*a, 0.0) - self.com,
+                Vector2::new(0.0, *b) - self.com,
+                Vector2::new(-*a, 0.0) - self.com,
+                Vector2::new(0.0, -*b) - self.com,
+            ],
+            _ => Vec::new(),
+        }
+    }
+
     /// The part scaled by `k` about its centre of mass (for a pressure concentrated on the
     /// middle of the face).
     pub fn scaled(&self, k: f64) -> DynResult<Part> {

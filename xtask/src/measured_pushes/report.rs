@@ -133,15 +133,27 @@ pub fn write(
     line(&mut text, "overall", &all_clean);
     let _ = writeln!(
         text,
-        "\nidentified (calibration: every fourth push of each log, clean only):\n| group | pushes | k_c | k_r | g_x | g_y | μ_f | mean error mm + deg, before → after |\n|---|---|---|---|---|---|---|---|"
+        "\nidentified (calibration: every fourth push of each log, clean only):\n| group | pushes | load share inner / middle / outer / corners | g_x | g_y | μ_f | mean error mm + deg, before → after |\n|---|---|---|---|---|---|---|"
     );
     for g in &groups {
         let id = &identified[g];
         let p = id.params;
+        let sh = p.shares();
         let _ = writeln!(
             text,
-            "| {} {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} → {:.2} |",
-            g.1, g.0, id.calibration_pushes, p.k, p.kr, p.gx, p.gy, p.mu_f, id.rms.0, id.rms.1
+            "| {} {} | {} | {:.3} / {:.3} / {:.3} / {:.3} | {:.3} | {:.3} | {:.3} | {:.2} → {:.2} |",
+            g.1,
+            g.0,
+            id.calibration_pushes,
+            sh[0],
+            sh[1],
+            sh[2],
+            sh[3],
+            p.gx,
+            p.gy,
+            p.mu_f,
+            id.rms.0,
+            id.rms.1
         );
     }
     let table_err = models
@@ -251,14 +263,18 @@ pub fn write(
     }
     for (key, id) in identified {
         let p = id.params;
+        let sh = p.shares();
         report.row(
             Verdict::Fitted,
             item,
-            &format!("identified {} {}: k_c, k_r, g_x, g_y, μ_f", key.1, key.0),
+            &format!(
+                "identified {} {}: load shares inner, middle, outer, corners; g_x, g_y, μ_f",
+                key.1, key.0
+            ),
             "",
             format!(
-                "{:.3}, {:.3}, {:.3}, {:.3}, {:.3}",
-                p.k, p.kr, p.gx, p.gy, p.mu_f
+                "{:.3}, {:.3}, {:.3}, {:.3}; {:.3}, {:.3}, {:.3}",
+                sh[0], sh[1], sh[2], sh[3], p.gx, p.gy, p.mu_f
             ),
             "",
             &format!(
