@@ -452,7 +452,8 @@ fn figure(
         }
         plot::legend(&mut chart)?;
     }
-    // A few pushes: start (grey), measured end (black), ours (red), identified (blue), poly4 (green).
+    // A few pushes: start (grey), measured end (black), ours (red), identified (blue), poly4
+    // (cyan, as above).
     let picks: Vec<&&Predicted> = ["rect1", "tri3", "ellip2", "hex"]
         .iter()
         .filter_map(|s| {
@@ -468,7 +469,7 @@ fn figure(
             (p.push.end, BLACK),
             (p.poses[0], RED),
             (p.poses[2], BLUE),
-            (p.poses[4], GREEN),
+            (p.poses[4], CYAN),
         ];
         let outlines: Vec<Vec<(f64, f64)>> = poses
             .iter()
@@ -498,7 +499,10 @@ fn figure(
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
         let mut chart = ChartBuilder::on(cell)
             .caption(
-                format!("{} {} #{}", p.push.surface, p.push.shape, p.push.index),
+                format!(
+                    "{} {} #{}: grey start, black measured",
+                    p.push.surface, p.push.shape, p.push.index
+                ),
                 ("sans-serif", 14),
             )
             .margin(8)
