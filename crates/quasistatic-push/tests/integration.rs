@@ -2,6 +2,7 @@
 //! (one link and one copy of the dependencies' generic code instead of one per file:
 //! CI minutes). Run one file's tests with `cargo test --test integration FILE::`.
 
+mod fence_single_finger;
 mod pusher;
 mod virtual_fence;
 mod virtual_fence_planner;

@@ -21,11 +21,11 @@ pub mod settings;
 
 pub use error::FenceError;
 pub use graspless_geometry::support::{SupportModel, DEFAULT_GRAVITY};
-pub use model::{MinPushTable, VirtualEdge};
+pub use model::{FirstContact, MinPushTable, PushFamily, PushStart, VirtualEdge};
 pub use plan::{
     FencePlan, FencePush, FenceRequest, FenceStatus, MinPushSource, PushKind, SequenceKind, Turn,
 };
 pub use planner::precompute::{choose_spacing, spacing_candidates};
 pub use planner::FencePlanner;
 pub use referee::{ContactEvent, FenceReferee, Finger, PushRun, RefereeRun, RefereeSample};
-pub use settings::{FenceSettings, RefereeSettings, SearchSettings};
+pub use settings::{FenceSettings, RefereeSettings, SearchSettings, SingleFingerSettings};

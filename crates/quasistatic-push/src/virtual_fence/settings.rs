@@ -93,6 +93,8 @@ pub struct FenceSettings {
     pub setup_cost: f64,
     /// Bounds of the sequence search ([`SearchSettings`]).
     pub search: SearchSettings,
+    /// Single-finger-first pushes and their capture scan ([`SingleFingerSettings`]).
+    pub single_finger: SingleFingerSettings,
 }
 
 impl FenceSettings {
@@ -123,6 +125,7 @@ impl FenceSettings {
             FingerSpacing::new(s.x_a2, s.y_a2)?;
         }
         self.search.validate()?;
+        self.single_finger.validate()?;
         Ok(*self)
     }
 }
@@ -139,6 +142,7 @@ impl Default for FenceSettings {
             min_usable_turn: 0.05,
             setup_cost: 0.05,
             search: SearchSettings::default(),
+            single_finger: SingleFingerSettings::default(),
         }
     }
 }
@@ -184,6 +188,67 @@ impl Default for SearchSettings {
             max_reversals: 2,
             angle_grid: 6,
             refine_sweeps: 2,
+        }
+    }
+}
+
+/// Single-finger-first non-equilibrium pushes (§3.3.2, Fig. 3.15a): pushes begun by one
+/// finger that turn the part into two-point contact, found by the capture scan of
+/// [`super::planner::capture`] and confirmed in the referee.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SingleFingerSettings {
+    /// Plan single-finger-first pushes (default `true`); `false` keeps only pushes that
+    /// start in two-point contact on the branch (the planner before them).
+    pub enabled: bool,
+    /// Step in θ_n between the scanned reorientations beyond the branch (rad, > 0;
+    /// default 0.15 ≈ 8.6°).
+    pub scan_step: f64,
+    /// Lateral first-contact positions per scanned reorientation, across the part's width
+    /// (3 … 64; default 16).
+    pub lateral_cells: usize,
+    /// Largest reorientation scanned (rad, in (0, π]; default 2.5 ≈ 143°).
+    pub max_turn: f64,
+}
+
+impl SingleFingerSettings {
+    /// Checks every field against its documented range; returns the checked copy.
+    pub fn validate(&self) -> Result<Self, FenceError> {
+        if !(self.scan_step.is_finite() && self.scan_step > 0.0) {
+            return Err(FenceError::setting(
+                "single_finger.scan_step",
+                format!("must be finite and > 0, got {}", self.scan_step),
+            ));
+        }
+        if !(3..=64).contains(&self.lateral_cells) {
+            return Err(FenceError::setting(
+                "single_finger.lateral_cells",
+                format!("must be in 3 ..= 64, got {}", self.lateral_cells),
+            ));
+        }
+        if !(self.max_turn > 0.0 && self.max_turn <= std::f64::consts::PI) {
+            return Err(FenceError::setting(
+                "single_finger.max_turn",
+                format!("must be in (0, π], got {}", self.max_turn),
+            ));
+        }
+        if self.max_turn / self.scan_step > 1000.0 {
+            return Err(FenceError::setting(
+                "single_finger.scan_step",
+                "at most 1000 scanned reorientations (max_turn / scan_step)",
+            ));
+        }
+        Ok(*self)
+    }
+}
+
+impl Default for SingleFingerSettings {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            scan_step: 0.15,
+            lateral_cells: 16,
+            max_turn: 2.5,
         }
     }
 }

@@ -11,6 +11,7 @@
 //! [`FencePlanner::thesis_plan`] runs the thesis's procedure (orientation first with the
 //! fewest pushes, (3.35)–(3.37), then Theorem 3.4) for comparison.
 
+pub mod capture;
 pub mod position;
 pub mod precompute;
 pub(crate) mod search;

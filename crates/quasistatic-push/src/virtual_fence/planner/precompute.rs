@@ -1,7 +1,10 @@
 //! Per-part precomputation: the spacing (given or the library's choice), the equilibria, the
 //! basins and the minimum push distances M_n by the referee (ERRATA 8).
 
-use crate::virtual_fence::model::{branch_of, MinPushTable, VirtualEdge};
+use super::capture;
+use crate::virtual_fence::model::{
+    branch_of, FirstContact, MinPushTable, PushFamily, PushStart, VirtualEdge,
+};
 use crate::virtual_fence::{FenceError, FenceReferee, FenceSettings};
 use graspless_core_types::Pose2;
 use graspless_geometry::contact::equilibria;
@@ -20,20 +23,23 @@ pub fn min_width(part: &Part) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The basin-only edge (no M_n yet): equilibrium, branch, θ₊, θ₋.
+/// The basin-only edge (no M_n yet): equilibrium, branch, and θ₊, θ₋ of the branch.
 fn basin_edge(part: &Part, spacing: &FingerSpacing, eq: &Equilibrium) -> VirtualEdge {
     let branch = branch_of(part, spacing, eq);
     let th = eq.contact.pose.theta;
     let lo = branch.first().map_or(th, |p| p.pose.theta);
     let hi = branch.last().map_or(th, |p| p.pose.theta);
+    let (plus, minus) = ((th - lo).max(0.0), (th - hi).min(0.0));
     VirtualEdge {
         equilibrium: *eq,
         pose: eq.contact.pose,
-        theta_plus: (th - lo).max(0.0),
-        theta_minus: (th - hi).min(0.0),
+        theta_plus: plus,
+        theta_minus: minus,
+        branch_plus: plus,
+        branch_minus: minus,
         branch,
-        min_push_ccw: MinPushTable { points: Vec::new() },
-        min_push_cw: MinPushTable { points: Vec::new() },
+        min_push_ccw: MinPushTable::default(),
+        min_push_cw: MinPushTable::default(),
     }
 }
 
@@ -107,11 +113,18 @@ pub fn choose_spacing(part: &Part) -> Result<FingerSpacing, FenceError> {
     Ok(spacing_candidates(part)?[0])
 }
 
-/// Fills the M_n tables of `edge` with the referee: one push per side from the edge of the
-/// usable basin (`basin_margin` inside it) to within `settle_tolerance` of θ_o; M_n(θ_n) for
-/// every smaller reorientation is read off the same trajectory (the two-contact motion is
-/// autonomous in the orientation). If that push is not complete or settles elsewhere, the
-/// margin is doubled (up to five times) and the usable basin shrinks accordingly.
+/// Fills the M_n tables of `edge` with the referee's push families, per side:
+///
+/// - **two-point**: one push from the edge of the branch (`basin_margin` inside it) to
+///   within `settle_tolerance` of θ_o; M_n(θ_n) for every smaller reorientation is read off
+///   the same trajectory (the two-contact motion is autonomous in the orientation). If that
+///   push is not complete or settles elsewhere, the margin is doubled (up to five times);
+/// - **single-finger-first** (unless [`crate::virtual_fence::SingleFingerSettings::enabled`]
+///   is off): the capture scan of [`capture`] and the referee's push from its outermost
+///   robust row.
+///
+/// θ₊ and θ₋ become the reach the referee confirmed (the families' farthest first
+/// contacts); a family that would leave a gap in the reorientations is dropped.
 pub fn fill_min_push(
     edge: &mut VirtualEdge,
     referee: &FenceReferee,
@@ -119,45 +132,62 @@ pub fn fill_min_push(
     settings: &FenceSettings,
 ) -> Result<(), FenceError> {
     let th_o = edge.theta_o();
+    // The scout of the single-finger capture scan (built once for both sides).
+    let scout = if settings.single_finger.enabled {
+        let steps = capture::scout_steps(referee.part().radius());
+        Some(referee.scout(capture::SCOUT_RESOLUTION, steps)?)
+    } else {
+        None
+    };
     for side in [1.0, -1.0] {
         let full = if side > 0.0 {
-            edge.theta_plus
+            edge.branch_plus
         } else {
-            -edge.theta_minus
+            -edge.branch_minus
         };
+        let mut table = MinPushTable::default();
         let mut margin = settings.basin_margin.max(1e-3);
-        let mut table = None;
         for _ in 0..6 {
             let amax = full - margin;
             if amax <= 1e-3 {
                 break;
             }
-            if let Some(t) = side_table(edge, referee, spacing, settings, side * amax, th_o)? {
-                table = Some(t);
+            if let Some(f) = branch_family(edge, referee, spacing, settings, side * amax, th_o)? {
+                table.families.push(f);
                 break;
             }
             margin *= 2.0;
         }
-        let t = table.unwrap_or(MinPushTable { points: Vec::new() });
+        if let Some(s) = &scout {
+            if let Some(f) =
+                capture::single_finger_family(edge, referee, s, spacing, settings, side)?
+            {
+                table.families.push(f);
+            }
+        }
+        table.keep_contiguous(settings.settle_tolerance);
+        let reach = table.reach();
         if side > 0.0 {
-            edge.min_push_ccw = t;
+            edge.min_push_ccw = table;
+            edge.theta_plus = reach;
         } else {
-            edge.min_push_cw = t;
+            edge.min_push_cw = table;
+            edge.theta_minus = -reach;
         }
     }
     Ok(())
 }
 
-/// One side's table from a referee push of reorientation `theta_n`, or `None` if that push
-/// does not settle at θ_o.
-fn side_table(
+/// The two-point family from a referee push of reorientation `theta_n` started on the
+/// branch, or `None` if that push does not settle at θ_o.
+fn branch_family(
     edge: &VirtualEdge,
     referee: &FenceReferee,
     spacing: &FingerSpacing,
     settings: &FenceSettings,
     theta_n: f64,
     th_o: f64,
-) -> Result<Option<MinPushTable>, FenceError> {
+) -> Result<Option<PushFamily>, FenceError> {
     let c = settings.approach_clearance;
     let tol = settings.settle_tolerance;
     let start_local = edge.start_pose(theta_n, c, Some((referee.part(), spacing)));
@@ -223,7 +253,20 @@ fn side_table(
             run_max = run_max.max(p.1);
             p.1 = run_max;
         }
-        return Ok(Some(MinPushTable { points: table }));
+        let starts = table
+            .into_iter()
+            .map(|(a, m)| PushStart {
+                theta: a,
+                min_push: m,
+                pose: edge.contact_pose(th_o - theta_n.signum() * a),
+                two_point: true,
+            })
+            .collect();
+        return Ok(Some(PushFamily {
+            first_contact: FirstContact::TwoPoint,
+            reach: amax,
+            starts,
+        }));
     }
     Err(FenceError::MinimumPush {
         reason: "the push from the basin edge did not settle at the equilibrium",

@@ -14,7 +14,10 @@
 //! `depth_function`, `equilibria` or `contact_at`.
 
 use super::{FenceError, FencePush, RefereeSettings, SupportModel};
-use crate::pusher::{self, ExactLimitSurface, PushSimulator, PushTrajectory, Pusher};
+use crate::pusher::{
+    self, ExactLimitSurface, LimitSurface, PushSettings, PushSimulator, PushTrajectory, Pusher,
+    TabulatedLimitSurface,
+};
 use graspless_core_types::Pose2;
 use graspless_geometry::{FingerSpacing, Part};
 use nalgebra::Vector2;
@@ -88,10 +91,12 @@ pub struct RefereeRun {
     pub pushes: Vec<PushRun>,
 }
 
-/// The quasi-static two-finger push simulator.
+/// The quasi-static two-finger push simulator, on the exact limit surface of the support
+/// (the referee) or, for the planner's capture scan, on a table of it
+/// ([`FenceReferee::scout`]).
 #[derive(Debug, Clone)]
-pub struct FenceReferee {
-    sim: PushSimulator<ExactLimitSurface>,
+pub struct FenceReferee<L: LimitSurface = ExactLimitSurface> {
+    sim: PushSimulator<L>,
     settings: RefereeSettings,
 }
 
@@ -112,6 +117,32 @@ impl FenceReferee {
         Ok(Self { sim, settings })
     }
 
+    /// A fast approximation of this referee for scanning many candidate pushes: the exact
+    /// limit surface tabulated at `resolution` cells per face side
+    /// ([`TabulatedLimitSurface`]) and the simulator's steps replaced by `steps`. The
+    /// planner uses it only to choose which pushes to run in the referee itself.
+    pub fn scout(
+        &self,
+        resolution: usize,
+        steps: PushSettings,
+    ) -> Result<FenceReferee<TabulatedLimitSurface>, FenceError> {
+        let table = TabulatedLimitSurface::new(self.sim.surface(), resolution).map_err(|_| {
+            FenceError::QuasiStatic {
+                travel: 0.0,
+                reason: "the support's friction load could not be tabulated",
+            }
+        })?;
+        let settings = RefereeSettings {
+            simulation: steps,
+            ..self.settings
+        }
+        .validate()?;
+        let sim = PushSimulator::new(self.sim.part().clone(), table, settings.push_settings())?;
+        Ok(FenceReferee { sim, settings })
+    }
+}
+
+impl<L: LimitSurface> FenceReferee<L> {
     /// The part.
     pub fn part(&self) -> &Part {
         self.sim.part()

@@ -1,14 +1,25 @@
 //! Push primitives of one virtual edge (§3.2–3.3): the equilibrium and its virtual edge, the
-//! basin (θ₋, θ₊) of non-equilibrium pushes it captures (bounded by the complete-push
-//! conditions (3.11)), the first-contact placement and push direction for a chosen
-//! reorientation, the minimum push distance M_n, and the net motions (3.12)–(3.26).
+//! basin (θ₋, θ₊) of non-equilibrium pushes it captures, the first-contact placement and push
+//! direction for a chosen reorientation, the minimum push distance M_n ([`family`]), and the
+//! net motions (3.12)–(3.26).
 //!
 //! The *branch* of an equilibrium is the stretch of two-point contacts around it, found with
 //! geometry's `contact_at` by stepping the contact parameter `t_p` away from the minimum while
 //! the push is complete, the depth keeps rising and the second contact moves continuously.
 //! Its orientations span `[θ_o − θ₊, θ_o − θ₋]`: a part set between the fingers in two-point
 //! contact at orientation `φ` of the branch slides down the depth function to `θ_o`, turning
-//! by `θ_n = θ_o − φ` (CCW when `φ < θ_o`).
+//! by `θ_n = θ_o − φ` (CCW when `φ < θ_o`). The branch bounds the pushes that start in
+//! two-point contact (the complete-push conditions (3.11)); pushes that start on one finger
+//! and turn into two-point contact reach farther (the thesis's Fig. 3.15a): the basin θ₊, θ₋
+//! is what the referee confirms for both kinds ([`family`]).
+//!
+//! Whatever the start, a push that settles ends with the part at the equilibrium pose
+//! `(x_e, y_e + M, θ_o)` of its initial agent frame, `M` the finger travel: the net motion
+//! (3.17)–(3.26) depends on the start placement `(x_p1, y_p1)` and M only.
+
+pub mod family;
+
+pub use family::{FirstContact, MinPushTable, PushFamily, PushStart};
 
 use super::plan::{FencePush, PushKind, Turn};
 use graspless_core_types::Pose2;
@@ -26,40 +37,6 @@ pub struct BranchPoint {
     pub pose: Pose2,
 }
 
-/// Minimum push distance M_n against the reorientation θ_n, on one side of the basin.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct MinPushTable {
-    /// `(|θ_n|, M_n)` pairs with increasing |θ_n|, M_n non-decreasing (rad, m).
-    pub points: Vec<(f64, f64)>,
-}
-
-impl MinPushTable {
-    /// M_n(|θ_n|) by linear interpolation (clamped to the table).
-    pub fn eval(&self, abs_theta: f64) -> f64 {
-        interp(&self.points, abs_theta)
-    }
-    /// The largest |θ_n| the table covers.
-    pub fn max_angle(&self) -> f64 {
-        self.points.last().map_or(0.0, |p| p.0)
-    }
-}
-
-fn interp(pts: &[(f64, f64)], x: f64) -> f64 {
-    match pts.len() {
-        0 => f64::NAN,
-        1 => pts[0].1,
-        _ => {
-            let k = pts.partition_point(|p| p.0 < x).clamp(1, pts.len() - 1);
-            let (a, b) = (pts[k - 1], pts[k]);
-            if b.0 == a.0 {
-                return b.1;
-            }
-            let f = ((x - a.0) / (b.0 - a.0)).clamp(0.0, 1.0);
-            a.1 + f * (b.1 - a.1)
-        }
-    }
-}
-
 /// A virtual edge with its push primitives.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct VirtualEdge {
@@ -67,15 +44,22 @@ pub struct VirtualEdge {
     pub equilibrium: Equilibrium,
     /// The equilibrium pose `(x_e, y_e, θ_o)` of the part in the agent frame.
     pub pose: Pose2,
-    /// Largest CCW reorientation θ₊ of a complete non-equilibrium push (rad, ≥ 0).
+    /// Largest CCW reorientation θ₊ of a complete non-equilibrium push that the referee
+    /// confirms (rad, ≥ 0): the reach of the CCW push families; before they are computed,
+    /// the branch's [`VirtualEdge::branch_plus`].
     pub theta_plus: f64,
-    /// Largest CW reorientation θ₋ (rad, ≤ 0).
+    /// Largest CW reorientation θ₋ the referee confirms (rad, ≤ 0; as `theta_plus`).
     pub theta_minus: f64,
+    /// The CCW extent of the branch: the largest θ_n of a push that starts in two-point
+    /// contact (complete-push conditions (3.11); rad, ≥ 0).
+    pub branch_plus: f64,
+    /// The CW extent of the branch (rad, ≤ 0).
+    pub branch_minus: f64,
     /// The branch, sorted by orientation.
     pub branch: Vec<BranchPoint>,
-    /// M_n for CCW pushes (`θ_n ∈ [0, θ₊ − margin]`).
+    /// Push families and M_n for CCW pushes (`θ_n ∈ [0, usable]`).
     pub min_push_ccw: MinPushTable,
-    /// M_n for CW pushes (`|θ_n| ∈ [0, |θ₋| − margin]`).
+    /// Push families and M_n for CW pushes (`|θ_n| ∈ [0, usable]`).
     pub min_push_cw: MinPushTable,
 }
 
@@ -167,11 +151,24 @@ impl VirtualEdge {
 
     /// M_n(θ_n) (m), from the table of its side.
     pub fn min_push(&self, theta_n: f64) -> f64 {
+        self.table(theta_n).eval(theta_n.abs())
+    }
+
+    /// The M_n table of θ_n's side.
+    pub fn table(&self, theta_n: f64) -> &MinPushTable {
         if theta_n >= 0.0 {
-            self.min_push_ccw.eval(theta_n)
+            &self.min_push_ccw
         } else {
-            self.min_push_cw.eval(-theta_n)
+            &self.min_push_cw
         }
+    }
+
+    /// How a push of θ_n first touches the part (the family that places it; two-point
+    /// without families).
+    pub fn first_contact_kind(&self, theta_n: f64) -> FirstContact {
+        self.table(theta_n)
+            .family(theta_n.abs())
+            .map_or(FirstContact::TwoPoint, |f| f.first_contact)
     }
 
     /// The part's pose in the agent frame in two-point contact at orientation `phi`, exact:
@@ -252,9 +249,11 @@ impl VirtualEdge {
     }
 
     /// The part's pose in the agent frame at the start of a non-equilibrium push of
-    /// reorientation `theta_n`: two-point contact at `θ_o − θ_n` (interpolated between branch
-    /// samples, or exact with `exact = Some((part, spacing))`), moved `clearance` ahead of the
-    /// fingers (+Y). `theta_n = 0` is the equilibrium push's start.
+    /// reorientation `theta_n`, moved `clearance` ahead of the fingers (+Y): the first
+    /// contact of the push family that places it — on one finger, the family's state at
+    /// `θ_o − θ_n`; in two-point contact, the branch's contact at `θ_o − θ_n` (interpolated
+    /// between branch samples, or exact with `exact = Some((part, spacing))`).
+    /// `theta_n = 0` is the equilibrium push's start.
     pub fn start_pose(
         &self,
         theta_n: f64,
@@ -262,8 +261,14 @@ impl VirtualEdge {
         exact: Option<(&Part, &FingerSpacing)>,
     ) -> Pose2 {
         let phi = self.theta_o() - theta_n;
+        let one_finger = (theta_n != 0.0)
+            .then(|| self.table(theta_n).family(theta_n.abs()))
+            .flatten()
+            .and_then(|f| f.placement(theta_n.abs()));
         let c = if theta_n == 0.0 {
             self.pose
+        } else if let Some(p) = one_finger {
+            Pose2::new(p.x, p.y, phi)
         } else if let Some((part, sp)) = exact {
             self.contact_pose_exact(part, sp, phi)
         } else {
