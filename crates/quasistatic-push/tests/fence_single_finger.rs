@@ -175,3 +175,76 @@ fn random_tasks_against_the_two_point_planner() {
     assert!(quantile(&mut d_pushes, 0.5) >= 0.0);
     assert!(quantile(&mut d_dist, 0.5) > 0.0);
 }
+
+/// The basin (§3.6): θ₊ and θ₋ are what the referee confirms, well beyond the branch of
+/// two-point starts on the CCW side; every push of the usable range, placed by its family
+/// and pushed `min_push_factor · M_n`, settles at θ_o in the referee with both fingers on
+/// the part and lands where the net motion (3.17)–(3.26) says; and the pushes at the
+/// usable edges still settle with the first contact moved 1 mm either way across the push
+/// (the margin).
+#[test]
+fn basin_is_confirmed_by_the_referee_with_a_margin() {
+    let p = planner(true);
+    let e = p.edge();
+    let s = p.settings();
+    let (lo, hi) = e.usable();
+    eprintln!(
+        "θ₊ {:.2}° θ₋ {:.2}° (branch {:.2}°, {:.2}°), usable [{:.2}°, {:.2}°]",
+        e.theta_plus.to_degrees(),
+        e.theta_minus.to_degrees(),
+        e.branch_plus.to_degrees(),
+        e.branch_minus.to_degrees(),
+        lo.to_degrees(),
+        hi.to_degrees()
+    );
+    assert!(e.theta_plus > e.branch_plus + 0.3, "{}", e.theta_plus);
+    assert!(e.theta_minus <= e.branch_minus);
+    assert!(
+        hi <= e.theta_plus - s.basin_margin + 1e-9 && lo >= e.theta_minus + s.basin_margin - 1e-9
+    );
+    let sp = p.referee().part().clone();
+    let spacing = FingerSpacing::new(0.06, 0.0).unwrap();
+    let push_of = |theta_n: f64| {
+        e.push_from(
+            &Pose2::IDENTITY,
+            theta_n,
+            s.min_push_factor * e.min_push(theta_n),
+            s.approach_clearance,
+            Some((&sp, &spacing)),
+        )
+    };
+    for k in 1..=12 {
+        for theta_n in [hi * k as f64 / 12.0, lo * k as f64 / 12.0] {
+            let q = push_of(theta_n);
+            let run = p
+                .referee()
+                .push(Pose2::IDENTITY, &q.agent_pose, &spacing, q.distance)
+                .unwrap();
+            let (de, da) = miss(&run.final_pose, &q.part_pose_after);
+            assert!(
+                run.complete && de < 1e-4 && da < s.settle_tolerance.max(1e-3),
+                "θ_n = {theta_n}: {de:.2e} m, {da:.2e} rad, {:?}",
+                run.events
+            );
+        }
+    }
+    for theta_n in [hi, lo] {
+        let q = push_of(theta_n);
+        for shift in [-1e-3, 1e-3] {
+            let agent = q.agent_pose.compose(&Pose2::new(shift, 0.0, 0.0));
+            let run = p
+                .referee()
+                .push(Pose2::IDENTITY, &agent, &spacing, q.distance + 0.05)
+                .unwrap();
+            let da = wrap_pi(run.final_pose.theta - q.part_pose_after.theta).abs();
+            eprintln!(
+                "θ_n = {:.2}°, shift {shift}: {da:.2e} rad",
+                theta_n.to_degrees()
+            );
+            assert!(
+                run.complete && da < 1e-2,
+                "θ_n = {theta_n}, shift {shift}: {da:.2e} rad"
+            );
+        }
+    }
+}

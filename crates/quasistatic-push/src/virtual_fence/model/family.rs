@@ -173,9 +173,11 @@ impl MinPushTable {
             .fold(0.0, f64::max)
     }
 
-    /// Keeps the families whose ranges join up from 0 without a gap wider than `gap` (rad):
-    /// a family beyond a gap would leave reorientations that no push places.
-    pub fn keep_contiguous(&mut self, gap: f64) {
+    /// Keeps the families whose ranges join up without a gap wider than `gap` (rad), the
+    /// first starting within `start` of 0: a family beyond a gap would leave reorientations
+    /// that no push places. (Below the first start, pushes are placed on the branch and
+    /// given the first start's M_n, an upper bound: M_n grows with |θ_n|.)
+    pub fn keep_contiguous(&mut self, start: f64, gap: f64) {
         self.families.retain(|f| !f.starts.is_empty());
         self.families
             .sort_by(|a, b| a.range().0.total_cmp(&b.range().0));
@@ -183,7 +185,8 @@ impl MinPushTable {
         let mut kept = Vec::new();
         for f in std::mem::take(&mut self.families) {
             let (lo, hi) = f.range();
-            if lo <= covered + gap {
+            let allowed = if kept.is_empty() { start } else { gap };
+            if lo <= covered + allowed {
                 covered = covered.max(hi);
                 kept.push(f);
             }

@@ -163,11 +163,13 @@ impl VirtualEdge {
         }
     }
 
-    /// How a push of θ_n first touches the part (the family that places it; two-point
-    /// without families).
+    /// How a push of θ_n first touches the part: the first contact of the family that
+    /// places it, or two-point where that family's start is on the branch (and without
+    /// families).
     pub fn first_contact_kind(&self, theta_n: f64) -> FirstContact {
         self.table(theta_n)
             .family(theta_n.abs())
+            .filter(|f| f.placement(theta_n.abs()).is_some())
             .map_or(FirstContact::TwoPoint, |f| f.first_contact)
     }
 

@@ -219,7 +219,9 @@ fn family_from(
 ) -> Result<Option<PushFamily>, FenceError> {
     let c = settings.approach_clearance;
     let tol = settings.settle_tolerance;
-    let mut travel = 8.0 * referee.part().radius();
+    // Doubled while the part is still turning at the end (the referee's push is the
+    // precomputation's largest cost: start short).
+    let mut travel = 4.0 * referee.part().radius();
     for _ in 0..3 {
         let run = referee.push(start, &Pose2::IDENTITY, spacing, c + travel)?;
         match read_family(&run, th_o, tol, side, reach, settings.basin_margin) {

@@ -146,6 +146,13 @@ pub fn fill_min_push(
             -edge.branch_minus
         };
         let mut table = MinPushTable::default();
+        if let Some(s) = &scout {
+            if let Some(f) =
+                capture::single_finger_family(edge, referee, s, spacing, settings, side)?
+            {
+                table.families.push(f);
+            }
+        }
         let mut margin = settings.basin_margin.max(1e-3);
         for _ in 0..6 {
             let amax = full - margin;
@@ -158,14 +165,8 @@ pub fn fill_min_push(
             }
             margin *= 2.0;
         }
-        if let Some(s) = &scout {
-            if let Some(f) =
-                capture::single_finger_family(edge, referee, s, spacing, settings, side)?
-            {
-                table.families.push(f);
-            }
-        }
-        table.keep_contiguous(settings.settle_tolerance);
+        // A single-finger family may start a little off θ_o (its last one-finger state).
+        table.keep_contiguous(0.5 * settings.basin_margin, settings.settle_tolerance);
         let reach = table.reach();
         if side > 0.0 {
             edge.min_push_ccw = table;
