@@ -1,6 +1,10 @@
 //! Chapter 3 virtual-fence pushing: Figs. 3.15–3.23 (pushes with fingers, reachable cones,
 //! goals, plans) and the referee's trajectory of one whole plan, with report rows for the
-//! §3.6 triangle (basins, M_n, plans for C_g1 and C_g2, savings of the search).
+//! §3.6 triangle (basins, M_n, plans for C_g1 and C_g2, savings of the search), and the
+//! single-finger-first pushes against the planner with two-point starts only
+//! ([`single_finger`]).
+
+mod single_finger;
 
 use super::plot;
 use super::{Report, Verdict};
@@ -145,20 +149,24 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     report.matches("§3.6", "x_e", 0.021, e.pose.x, 1e-3, "m", "");
     report.row(Verdict::Differs, "§3.6", "y_e", "0.003", format!("{:.4}", e.pose.y), "m", "exact COM-to-fence distance of our geometry; the thesis's 0.003 is 1.5 mm lower (likely read off its plot)");
     report.row(Verdict::Differs, "§3.6", "θ₊ (CCW basin)", "53", format!("{:.2}", deg(e.theta_plus)), "deg",
-        "our basin holds only pushes that start in two-point contact on the equilibrium's branch of complete contacts (3.11); it ends at θ_o − θ₊ ≈ 33.6° where A₂'s contact leaves edge BC at C. The thesis's 53° relies on pushes begun by one finger (Fig. 3.15a) that rotate into the branch (Brost's pushing space), which we do not plan with");
+        "the reach the referee confirms for single-finger-first pushes (A₂ touches first and turns the part on to θ_o, where A₁ catches it), for the uniform support pressure, the first contact robust to one lateral cell (1/16 of the part's width) either way; the thesis's basin ends where an edge lies parallel to the fence (θ₊ − θ₋ = 90°, ERRATA 6), which the one-finger phase carries the part past for this known pressure (the thesis assumes none, ERRATA 8)");
+    report.row(Verdict::Differs, "§3.6", "θ₋ (CW basin)", "-37", format!("{:.2}", deg(e.theta_minus)), "deg",
+        "as θ₊, with A₁ touching first: the reach the referee confirms beyond the thesis's end at θ = 90° (edge AB parallel to the fence)");
+    report.row(Verdict::Differs, "§3.6", "θ₊ of pushes starting in two-point contact (3.11)", "53", format!("{:.2}", deg(e.branch_plus)), "deg",
+        "the equilibrium's branch of complete two-point contacts (3.11) ends at θ_o − θ₊ ≈ 33.6° where A₂'s contact leaves edge BC at C; the thesis's 53° needs the pushes begun by one finger (Fig. 3.15a, the row above)");
     report.matches(
         "§3.6",
-        "θ₋ (CW basin)",
+        "θ₋ of pushes starting in two-point contact (3.11)",
         -37.0,
-        deg(e.theta_minus),
+        deg(e.branch_minus),
         1.5,
         "deg",
         "branch end near θ = 90° (edge AB parallel to the fence)",
     );
     report.row(Verdict::Differs, "§3.6", "usable reorientation range", "[-37, 53]", format!("[{:.2}, {:.2}]", deg(lo), deg(hi)), "deg",
-        "basin minus the planner's margin; on the CW side the margin was doubled until the referee's push from the edge stayed in two-point contact throughout");
+        "the referee-confirmed basin (θ₋, θ₊) minus the planner's margin (0.02 rad); wider than the thesis's for the reasons of the θ₊ and θ₋ rows");
     report.row(Verdict::Differs, "§3.6", "M_n at the CCW limit", "0.15 (at 53°)", format!("{:.4} (at {:.1}°)", e.min_push(hi), deg(hi)), "m",
-        "ERRATA 8: the thesis estimates Peshkin–Sanderson's worst case over unknown pressures; ours is the referee's travel to within 1e-4 rad of θ_o for the uniform pressure (times 1.1 in plans), at our smaller θ₊");
+        "ERRATA 8: the thesis estimates Peshkin–Sanderson's worst case over unknown pressures; ours is the referee's travel (one-finger phase, capture and slide) to within 1e-4 rad of θ_o for the uniform pressure (times 1.1 in plans), at our wider θ₊");
     report.row(
         Verdict::Differs,
         "§3.6",
@@ -166,7 +174,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
         "0.12 (at -37°)",
         format!("{:.4} (at {:.1}°)", e.min_push(lo), deg(lo)),
         "m",
-        "as above (known pressure, referee)",
+        "as above (known pressure, referee, at our wider θ₋)",
     );
 
     // Figs. 3.15 / 3.16: one CCW and one CW non-equilibrium push from the origin.
@@ -251,9 +259,14 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
                 "0.6366, 0.7634",
             )
         };
-        report.row(Verdict::Differs, "§3.6", &format!("{gname} plan (thesis procedure)"), thesis_seq,
-            format!("{:?}: {} non-equilibrium + {} equilibrium", thesis.sequence, thesis.non_equilibrium_count(), eqd.len()), "",
-            "our basin (θ₊ ≈ 19°) needs more CCW pushes; with the thesis's θ₊ = 53°, 171° would still need ⌈171/53⌉ = 4 CCW pushes, not 3 (three need θ₊ ≥ 57°, the Fig. 3.14 caption's value)");
+        let ours_seq = single_finger::sequence_text(&thesis);
+        if ours_seq == thesis_seq {
+            report.matches_text("§3.6", &format!("{gname} plan (thesis procedure)"), thesis_seq, &ours_seq,
+                "the thesis's procedure (fewest pushes for the orientation first, (3.35)–(3.37), then Theorem 3.4) on our basin");
+        } else {
+            report.row(Verdict::Differs, "§3.6", &format!("{gname} plan (thesis procedure)"), thesis_seq, ours_seq, "",
+                "the thesis's procedure on our basin: our CW side (θ₋ ≈ −87°) is wider than the CCW side (θ₊ ≈ 80°), so the mixed sequence of 171° + 360° k turns one push CCW and the rest CW instead of one CW and the rest CCW (with the thesis's 53°/−37° it is the other way)");
+        }
         report.row(Verdict::Differs, "§3.6", &format!("{gname} equilibrium push distances m_e (thesis procedure)"), thesis_me, eqd.join(", "), "m",
             "follow from the net motions of the non-equilibrium pushes (our basin and referee M_n differ from the thesis's), so they cannot agree");
         report.row(Verdict::Input, "§3.6", &format!("{gname} cost: thesis procedure vs search"), format!("{:.4}", thesis.cost), format!("{:.4} ({:?}, saves {:.1}%)", ours.cost, ours.sequence, 100.0 * (1.0 - ours.cost / thesis.cost)), "m",
@@ -362,7 +375,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
                     "reachable",
                     "outside the cone",
                     "",
-                    "with our smaller basin the sequence's cone does not contain this goal",
+                    "the sequence of the thesis's figure split with our usable basin (whole pushes of the basin's edge, the rest last): its cone does not contain this goal",
                 );
             }
         }
@@ -425,6 +438,8 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     report.row(Verdict::Input, "§3.7", "search vs thesis procedure, 1000 random goals in [-0.5, 0.5]² × [-π, π]", "not optimised jointly (§3.7)",
         format!("mean saving {:.1}%, largest {:.1}%, thesis procedure infeasible on {thesis_infeasible}", 100.0 * saved / n.max(1) as f64, 100.0 * best), "",
         "same cost for both (finger travel + 0.05 m per push); savings over the tasks both solve");
+
+    single_finger::rows(&planner, &part, support.clone(), settings, &goals, report)?;
 
     // Finger friction: where the triangle settles from 20° (the frictionless equilibrium is 53.04°).
     for mu_f in [0.1, 0.3] {
