@@ -160,7 +160,7 @@ pub fn rows(
             100.0 * quantile(&dist, 0.0)
         ),
         "",
-        "per goal, 1 − ours / the two-point planner's total push distance",
+        "per goal, 1 − ours / the two-point planner's total push distance; both searches minimise distance + 0.05 m per push, so on a few goals ours trades push distance for fewer pushes (the least)",
     );
     Ok(())
 }
