@@ -12,7 +12,7 @@
 //! - **two-point** ([`FirstContact::TwoPoint`]): the push starts with both fingers on the
 //!   equilibrium's branch (placed exactly by geometry's contact functions);
 //! - **single-finger-first** ([`FirstContact::SingleFinger`]): one finger touches first and
-//!   turns the part until the other catches it on the branch (the thesis's Fig. 3.15a); the
+//!   turns the part until the other catches it (on the thesis triangle at θ_o; Fig. 3.15a); the
 //!   one-finger phase, the capture and the slide to θ_o are all in M_n.
 //!
 //! A side's [`MinPushTable`] holds its families; for each θ_n the family with the smallest

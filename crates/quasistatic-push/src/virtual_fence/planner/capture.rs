@@ -1,19 +1,18 @@
 //! Single-finger-first pushes (§3.3.2, Fig. 3.15a): the capture scan that finds how far
-//! beyond the branch a push begun by one finger is still caught in two-point contact and
-//! carried to θ_o, and the push family read off the referee's push from there.
+//! beyond the branch a push begun by one finger still turns the part to θ_o and ends with
+//! both fingers on it, and the push family read off the referee's push from there.
 //!
 //! **First contact.** At orientation `φ = θ_o ∓ θ_n` in the agent frame the part spans
 //! `[x_min, x_max]` across the push; the *lead* finger (A₂ for CCW turns, A₁ for CW ones, by
 //! Mason's voting theorem as in §3.3.2) is placed at `x_min + λ (x_max − x_min)` for
-//! `λ = (j + ½)/n`, `j = 0 … n − 1` ([`SingleFingerSettings::lateral_cells`]), and the part
+//! `λ = (j + ½)/n`, `j = 0 … n − 1` ([`lateral_cells`]), and the part
 //! `approach_clearance` ahead of the first finger to reach it (which may be the other one:
 //! the referee decides what happens).
 //!
-//! **Scan.** Rows `θ_n = θ_b + k Δ` (`θ_b` the branch's extent, `Δ` =
-//! [`SingleFingerSettings::scan_step`], up to [`SingleFingerSettings::max_turn`]), each
-//! pushed in a *scout*: the referee on a table of the support's exact load
-//! ([`FenceReferee::scout`], resolution 8, steps of 0.15 part radii and 0.03 rad) over
-//! 5 part radii of travel. A cell is captured when the scout's push is complete, breaks no
+//! **Scan.** Rows `θ_n = θ_b + k Δ` (`θ_b` the branch's extent, `Δ` = [`scan_step`], up
+//! to [`max_turn`]), each pushed in a *scout*: the referee on a table of the support's exact
+//! load ([`FenceReferee::scout`], resolution 8, steps of at most 0.15 part radii and
+//! 0.05 rad) over 4 part radii of travel. A cell is captured when the scout's push is complete, breaks no
 //! contact and ends within 0.02 rad of θ_o. A row is *robust* when three or more adjacent
 //! cells are captured: the first contact may move by one cell (1/n of the part's width)
 //! either way and the push still captures. The scan walks outward while rows are robust,
@@ -24,8 +23,13 @@
 //! `settle_tolerance`, both fingers touching, no contact broken), its trajectory is the
 //! family: every state from the first contact while the orientation moves monotonically to
 //! θ_o, with M_n the travel left to the settle. Its usable range ends `basin_margin` short
-//! of its first contact. If the referee does not confirm the row, the next row in is tried
-//! (at most three).
+//! of its first contact. The push runs 4 part radii, doubled (twice at most) while the part
+//! still turns at its end. If the referee does not confirm the row, the next row in is
+//! tried (at most three).
+//!
+//! [`lateral_cells`]: crate::virtual_fence::SingleFingerSettings::lateral_cells
+//! [`scan_step`]: crate::virtual_fence::SingleFingerSettings::scan_step
+//! [`max_turn`]: crate::virtual_fence::SingleFingerSettings::max_turn
 
 use crate::pusher::{PushSettings, TabulatedLimitSurface};
 use crate::virtual_fence::model::{FirstContact, PushFamily, PushStart, VirtualEdge};
