@@ -4,6 +4,7 @@
 
 mod contact;
 mod mass;
+mod platform;
 mod props;
 mod query;
 mod support;

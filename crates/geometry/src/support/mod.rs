@@ -18,9 +18,12 @@
 //! form, validation) and knows nothing of parts; what the support does to a part (the load,
 //! the power, a pressure built over a part) is in `on_part`.
 
+mod jacobian;
 mod on_part;
+mod platform;
 // The friction integral, for the limit surfaces of `crate::limit_surface`.
 pub(crate) use on_part::friction_wrench;
+pub use platform::{Footprint, SecondPlatform, Tilt};
 
 use crate::density::Region;
 use crate::mass::integrate_regions;
@@ -41,9 +44,13 @@ pub const DEFAULT_GRAVITY: f64 = 9.8;
 /// constructor and the deserialiser check μ, g and the pressure, and no field can be set
 /// otherwise, so nothing downstream validates a model again.
 ///
-/// Serialised as `{"mu": .., "gravity": .., "pressure": ..}` (`gravity` defaults to
-/// [`DEFAULT_GRAVITY`], `pressure` is omitted for the weight); deserialisation validates
-/// like [`SupportModel::new`].
+/// Optionally a second platform beyond a boundary line, with its own μ and a tilt given
+/// to its load ([`SecondPlatform`], [`Tilt`], module `platform`): the friction coefficient
+/// then varies over the plane, and [`SupportModel::load_at`] takes the part's pose.
+///
+/// Serialised as `{"mu": .., "gravity": .., "pressure": .., "platform2": ..}` (`gravity`
+/// defaults to [`DEFAULT_GRAVITY`], `pressure` is omitted for the weight, `platform2` for
+/// one platform); deserialisation validates like [`SupportModel::new`].
 ///
 /// ```
 /// use graspless_geometry::{support::SupportModel, Part};
@@ -60,6 +67,8 @@ pub struct SupportModel {
     mu: FrictionCoefficient,
     gravity: f64,
     pressure: Option<SupportPressure>,
+    /// A second platform beyond a boundary line ([`SecondPlatform`], Fig. 1.2).
+    second: Option<SecondPlatform>,
 }
 
 /// The serde form of [`SupportModel`].
@@ -71,6 +80,8 @@ struct SupportModelSpec {
     gravity: f64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pressure: Option<SupportPressure>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    platform2: Option<SecondPlatform>,
 }
 
 fn default_gravity() -> f64 {
@@ -80,7 +91,10 @@ fn default_gravity() -> f64 {
 impl TryFrom<SupportModelSpec> for SupportModel {
     type Error = GeometryError;
     fn try_from(s: SupportModelSpec) -> Result<Self, Self::Error> {
-        let model = Self::new(s.mu, s.gravity)?;
+        let model = Self {
+            second: s.platform2,
+            ..Self::new(s.mu, s.gravity)?
+        };
         match s.pressure {
             None => Ok(model),
             Some(p) => Ok(Self {
@@ -97,6 +111,7 @@ impl From<SupportModel> for SupportModelSpec {
             mu: m.mu.get(),
             gravity: m.gravity,
             pressure: m.pressure,
+            platform2: m.second,
         }
     }
 }
@@ -109,6 +124,7 @@ impl SupportModel {
             mu: FrictionCoefficient::new(mu)?,
             gravity: Positive::named("gravity", gravity)?.get(),
             pressure: None,
+            second: None,
         })
     }
 

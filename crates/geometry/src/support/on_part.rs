@@ -114,7 +114,7 @@ fn smooth_fan(region: &Region, twist: &Twist2) -> Wrench2 {
 }
 
 /// The fan from the centre of rotation `c` over one region; `sign` is the sign of ω.
-fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
+pub(super) fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
     let rho_c = region.value(c);
     let mut f = Vector2::zeros();
     let mut t = 0.0;
@@ -154,7 +154,7 @@ fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
 /// Cuts `[a, b]` into intervals graded geometrically toward `u_star` (the parameter nearest
 /// to the centre of rotation, at distance `h`), so that each interval sees a smooth
 /// direction field.
-fn graded(
+pub(super) fn graded(
     a: f64,
     b: f64,
     u_star: f64,

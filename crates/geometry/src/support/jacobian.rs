@@ -1,0 +1,211 @@
+//! The derivative of the support friction (4.13)–(4.17) with respect to the twist, for the
+//! forward sensitivities of the sliding simulator.
+//!
+//! With `v(r) = v + ω × r` and `v̂ = v/|v|`, the derivative of the direction along the twist
+//! component ξ_j is `∂v̂/∂ξ_j = n̂ (n̂ · b_j) / |v|`, `n̂ = v̂⊥`, `b = (e_x, e_y, r⊥)`, so
+//!
+//! ```text
+//! ∂F/∂ξ_j = −∫ p n̂ (n̂·b_j)/|v| dA,   ∂T/∂ξ_j = −∫ p (r × n̂)(n̂·b_j)/|v| dA.
+//! ```
+//!
+//! The integrand has a `1/|r − c|` singularity at the centre of rotation c, integrable in
+//! the plane. On the fan from c (the same fans as the load) a ray `r = c + s d` has a constant
+//! direction, `n̂ = −sign(ω) d/|d|` is radial, `|v| = |ω| s |d|` and `n̂·b_j` and `r × n̂ = c × n̂`
+//! do not depend on s: the radial integral is `∫ p(c + s d) ds / (|ω||d|)` in closed form. Far
+//! from c the plain fan rule integrates the smooth integrand, node by node with the load.
+
+use super::on_part::graded;
+use super::{SupportModel, COR_FAN_RANGE};
+use crate::density::Region;
+use crate::mass::for_each_fan_ray;
+use crate::math::{cross, perp};
+use crate::part::Part;
+use crate::quadrature::gauss8;
+use graspless_core_types::{Twist2, Wrench2};
+use nalgebra::{Matrix3, Vector2, Vector3};
+
+impl SupportModel {
+    /// The load [`SupportModel::load`] on one level platform and its Jacobian with respect
+    /// to the body twist: `jacobian[i][j] = ∂(F_x, F_y, T)_i / ∂(v_x, v_y, ω)_j` (body
+    /// frame). A zero or non-finite twist gives a zero or NaN Jacobian.
+    pub fn load_and_jacobian(&self, part: &Part, body_twist: &Twist2) -> (Wrench2, [[f64; 3]; 3]) {
+        let (w, j) = friction_wrench_jacobian(self.regions_of(part), body_twist, part.radius());
+        let k = self.mu() * self.load_unit();
+        let jac = j * k;
+        (
+            w * k,
+            std::array::from_fn(|i| std::array::from_fn(|c| jac[(i, c)])),
+        )
+    }
+}
+
+/// The friction wrench per unit μ (as `on_part::friction_wrench`) and its twist Jacobian.
+pub(crate) fn friction_wrench_jacobian(
+    regions: &[Region],
+    twist: &Twist2,
+    scale: f64,
+) -> (Wrench2, Matrix3<f64>) {
+    let v = twist.linear();
+    let w = twist.omega;
+    let vn = v.norm();
+    if !(vn.is_finite() && w.is_finite()) {
+        return (
+            Wrench2::new(f64::NAN, f64::NAN, f64::NAN),
+            Matrix3::from_element(f64::NAN),
+        );
+    }
+    if vn == 0.0 && w == 0.0 {
+        return (Wrench2::ZERO, Matrix3::zeros());
+    }
+    let near_cor = (w != 0.0)
+        .then(|| Vector2::new(-v.y / w, v.x / w))
+        .filter(|c| c.norm() <= COR_FAN_RANGE * scale);
+    let mut load = Wrench2::ZERO;
+    let mut jac = Matrix3::zeros();
+    for r in regions {
+        let (l, j) = match near_cor {
+            Some(c) => (
+                super::on_part::cor_fan(r, c, w.signum(), scale),
+                cor_fan_jacobian(r, c, w, scale),
+            ),
+            None => smooth_fan_jacobian(r, twist),
+        };
+        load += l;
+        jac += j;
+    }
+    (load, jac)
+}
+
+/// The smooth fan rule (centre of rotation far away): load and Jacobian node by node.
+fn smooth_fan_jacobian(region: &Region, twist: &Twist2) -> (Wrench2, Matrix3<f64>) {
+    let centre = region.boundary.interior_point();
+    let rs = gauss8();
+    let mut w = Wrench2::ZERO;
+    let mut jac = Matrix3::zeros();
+    for_each_fan_ray(
+        region,
+        centre,
+        gauss8(),
+        std::f64::consts::FRAC_PI_4,
+        |d, wz| {
+            for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
+                let p = centre + d * *sn;
+                let v = twist.point_velocity(p);
+                let n = v.norm();
+                if n > 0.0 {
+                    // The load exactly as `on_part::smooth_fan` sums it.
+                    let k = -(wz * sw * sn * region.value(p)) / n;
+                    w += Wrench2::new(v.x * k, v.y * k, cross(p, v) * k);
+                    let nh = perp(v / n);
+                    let row = Vector3::new(nh.x, nh.y, cross(p, nh)) * k;
+                    let col = Vector3::new(nh.x, nh.y, nh.dot(&perp(p)));
+                    jac += row * col.transpose();
+                }
+            }
+        },
+    );
+    (w, jac)
+}
+
+/// The Jacobian on the fan from the centre of rotation `c` (spin `omega`), over the same
+/// graded boundary rule as the load's fan.
+fn cor_fan_jacobian(region: &Region, c: Vector2<f64>, omega: f64, scale: f64) -> Matrix3<f64> {
+    let rho_c = region.value(c);
+    let sign = omega.signum();
+    let wabs = omega.abs();
+    let pc = perp(c);
+    let mut jac = Matrix3::zeros();
+    for piece in region.boundary.pieces() {
+        let (u_star, h) = piece.nearest(c);
+        if piece.is_straight() && h <= 1e-14 * scale {
+            continue;
+        }
+        let mut add = |u: f64, wt: f64| {
+            let d = piece.point(u) - c;
+            let dn = d.norm();
+            if dn == 0.0 {
+                return;
+            }
+            let area = cross(d, piece.derivative(u));
+            let beta = region.b.dot(&d);
+            let m = rho_c + beta / 2.0; // ∫ ρ(c + s d) ds
+            let nh = d * (-sign / dn);
+            let k = -area * m * wt / (wabs * dn);
+            let row = Vector3::new(nh.x, nh.y, cross(c, nh)) * k;
+            let col = Vector3::new(nh.x, nh.y, nh.dot(&pc));
+            jac += row * col.transpose();
+        };
+        for (a, b) in piece.intervals(std::f64::consts::FRAC_PI_8) {
+            for (lo, hi, rule) in graded(a, b, u_star, h, piece, scale) {
+                let len = hi - lo;
+                for (zn, zw) in rule.nodes.iter().zip(&rule.weights) {
+                    add(lo + len * zn, zw * len);
+                }
+            }
+        }
+    }
+    jac
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Jacobian agrees with central differences of the load, near and far from the
+    /// centre of rotation, on a polygon, a step and a slope density and a disk.
+    #[test]
+    fn jacobian_matches_central_differences() {
+        let json = |field: &str| {
+            Part::from_json_str(&format!(
+                r#"{{"polygon": [[0,0],[0.072,0],[0.072,0.042],[0,0.042]], "areal_density": {field}}}"#
+            ))
+            .unwrap()
+        };
+        let parts = [
+            Part::polygon(&[[0.0, 0.0], [0.06, 0.0], [0.07, 0.04], [0.0, 0.05]], 30.0).unwrap(),
+            Part::disk(0.04, 20.0).unwrap(),
+            json(r#"{"step": {"normal": [1, 0], "offset": 0.036, "below": 27, "above": 54}}"#),
+            json(r#"{"linear": {"at_origin": 13.5, "gradient": [700, 0]}}"#),
+        ];
+        let support = SupportModel::new(0.3, 9.8).unwrap();
+        let twists = [
+            Twist2::new(0.3, 0.1, 0.0),
+            Twist2::new(0.3, -0.2, 2.0),
+            Twist2::new(0.01, 0.02, 3.0),
+            Twist2::new(0.0, 0.0, -1.5),
+            Twist2::new(0.2, 0.05, 40.0),
+        ];
+        for part in &parts {
+            for xi in &twists {
+                let (w, j) = support.load_and_jacobian(part, xi);
+                assert_eq!(w, support.load(part, xi));
+                let x = [xi.vx, xi.vy, xi.omega];
+                let scale = xi.linear().norm() + part.radius() * xi.omega.abs();
+                for c in 0..3 {
+                    let h = 1e-6 * scale / if c == 2 { part.radius() } else { 1.0 };
+                    let (mut a, mut b) = (x, x);
+                    a[c] -= h;
+                    b[c] += h;
+                    let wa = support.load(part, &Twist2::new(a[0], a[1], a[2]));
+                    let wb = support.load(part, &Twist2::new(b[0], b[1], b[2]));
+                    let fd = [
+                        (wb.fx - wa.fx) / (2.0 * h),
+                        (wb.fy - wa.fy) / (2.0 * h),
+                        (wb.torque - wa.torque) / (2.0 * h),
+                    ];
+                    let size = part.mass() * 9.8 * 0.3 / scale;
+                    for i in 0..3 {
+                        let unit = if i == 2 { part.radius() } else { 1.0 };
+                        let unit = unit * if c == 2 { part.radius() } else { 1.0 };
+                        assert!(
+                            (j[i][c] - fd[i]).abs() <= 1e-5 * size * unit,
+                            "{xi:?} [{i}][{c}]: {} vs {}",
+                            j[i][c],
+                            fd[i]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,400 @@
+//! A support made of two platforms (Fig. 1.2): the first, level one the pushers work on, and
+//! a second one beyond a straight boundary line, with its own friction coefficient and a
+//! small tilt (α, β) that two actuators set (§1.1, §7.2).
+//!
+//! # The model
+//!
+//! The second platform is a plane turned by α about the world x axis, then by β about the
+//! world y axis. In its own coordinates, gravity −g e_z has the in-plane component
+//! `g_t = (g sin β cos α, −g sin α)` and the normal component `g cos α cos β`: an element
+//! `dA` of the part resting on it is pulled along the plane by `ρ g_t dA` and pressed onto it
+//! by `cos α cos β` of its weight, so its Coulomb friction is `−μ₂ cos α cos β p v̂ dA`
+//! (eqs. (4.1)–(4.17) with the normal load reduced by the cosine). The first platform is
+//! level (`g_t = 0`, full weight). While the part straddles the boundary line, **each cell of
+//! its footprint takes its own platform's μ, normal load and pull**: the part's density (or
+//! pressure) regions are cut along the line and each side is integrated as its platform
+//! says. The in-plane pull of the cells beyond the line then has a torque about the centre of
+//! mass; once the part lies wholly on one platform the pull acts at the centre of mass.
+//!
+//! # What is neglected
+//!
+//! - The platform's motion: its angular velocity Ω and acceleration Ω̇ (rate-limited tilts)
+//!   add the rotating-frame terms `−2 Ω × v`, `−Ω × (Ω × r)` and `−Ω̇ × r` (r from the tilt
+//!   axes). Ω lies in the plane, so the Coriolis and Euler terms are normal to it and change
+//!   the normal load by `2|Ω||v| + |Ω̇||r|` per unit mass; the centrifugal term pulls along
+//!   the plane by at most `|Ω|²|r|`. At the tilt rates of the transfer's stage 3 (≤ 0.2 rad/s)
+//!   these are about 1 % of the friction deceleration; `tests/tests/stage3_reference.rs`
+//!   bounds what they move the final pose by.
+//! - The projection of the tilted plane on the horizontal: poses are the part's coordinates
+//!   in its platform's plane (the horizontal distance differs by `1 − cos` ≤ 0.4 % at 5°).
+//! - The height step the two platforms make at the boundary when the second is tilted (the
+//!   part is taken to rest on both planes, each cell on its own).
+
+use super::SupportModel;
+use crate::density::Region;
+use crate::mass::integrate_regions;
+use crate::part::Part;
+use crate::GeometryError;
+use graspless_core_types::{ensure_length, FrictionCoefficient, Pose2, Twist2, Wrench2};
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+/// The tilt of the second platform (rad): α about the world x axis, then β about the world
+/// y axis. Level is `(0, 0)`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Tilt {
+    /// Turn about the world x axis (rad): a positive α pulls towards −y.
+    pub alpha: f64,
+    /// Turn about the world y axis (rad): a positive β pulls towards +x.
+    pub beta: f64,
+}
+
+impl Tilt {
+    /// A level platform.
+    pub const LEVEL: Tilt = Tilt {
+        alpha: 0.0,
+        beta: 0.0,
+    };
+
+    /// A tilt, both angles finite and below π/2 in magnitude.
+    pub fn new(alpha: f64, beta: f64) -> Result<Self, GeometryError> {
+        for (name, v) in [("tilt alpha", alpha), ("tilt beta", beta)] {
+            graspless_core_types::ensure_finite(name, v)?;
+            if !(v.abs() < std::f64::consts::FRAC_PI_2) {
+                return Err(GeometryError::Format(format!(
+                    "{name} must lie in (−π/2, π/2), got {v}"
+                )));
+            }
+        }
+        Ok(Self { alpha, beta })
+    }
+
+    /// The tilt that pulls with the in-plane acceleration `pull` (m/s², world axes) under
+    /// gravity `g`: `sin α = −pull_y / g`, `sin β = pull_x / (g cos α)`; `None` when the pull
+    /// is not below g.
+    pub fn for_pull(pull: Vector2<f64>, g: f64) -> Option<Self> {
+        let sa = -pull.y / g;
+        if !(sa.abs() < 1.0) {
+            return None;
+        }
+        let alpha = sa.asin();
+        let sb = pull.x / (g * alpha.cos());
+        if !(sb.abs() < 1.0) {
+            return None;
+        }
+        Some(Self {
+            alpha,
+            beta: sb.asin(),
+        })
+    }
+
+    /// Whether the platform is level.
+    pub fn is_level(&self) -> bool {
+        self.alpha == 0.0 && self.beta == 0.0
+    }
+
+    /// The in-plane component of gravity per unit mass (m/s², world axes):
+    /// `(g sin β cos α, −g sin α)`.
+    pub fn in_plane_gravity(&self, g: f64) -> Vector2<f64> {
+        Vector2::new(
+            g * self.beta.sin() * self.alpha.cos(),
+            -g * self.alpha.sin(),
+        )
+    }
+
+    /// The share of the weight pressing on the plane: `cos α cos β`.
+    pub fn normal_factor(&self) -> f64 {
+        self.alpha.cos() * self.beta.cos()
+    }
+
+    /// The larger of |α| and |β| (rad).
+    pub fn magnitude(&self) -> f64 {
+        self.alpha.abs().max(self.beta.abs())
+    }
+}
+
+/// The second platform of a [`SupportModel`]: it lies to the **left** of the directed
+/// boundary line from `boundary[0]` to `boundary[1]` (world frame), with its own friction
+/// coefficient. Serialised as `{"boundary": [[x, y], [x, y]], "mu": ..}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "SecondPlatformSpec", into = "SecondPlatformSpec")]
+pub struct SecondPlatform {
+    boundary: [[f64; 2]; 2],
+    mu: FrictionCoefficient,
+    /// Unit normal pointing into the second platform.
+    normal: Vector2<f64>,
+    /// `normal · p` on the line.
+    offset: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SecondPlatformSpec {
+    boundary: [[f64; 2]; 2],
+    mu: f64,
+}
+
+impl TryFrom<SecondPlatformSpec> for SecondPlatform {
+    type Error = GeometryError;
+    fn try_from(s: SecondPlatformSpec) -> Result<Self, Self::Error> {
+        Self::new(s.boundary, s.mu)
+    }
+}
+
+impl From<SecondPlatform> for SecondPlatformSpec {
+    fn from(p: SecondPlatform) -> Self {
+        Self {
+            boundary: p.boundary,
+            mu: p.mu.get(),
+        }
+    }
+}
+
+impl SecondPlatform {
+    /// The platform left of the line from `boundary[0]` to `boundary[1]` (two distinct finite
+    /// points) with friction coefficient `mu`.
+    pub fn new(boundary: [[f64; 2]; 2], mu: f64) -> Result<Self, GeometryError> {
+        for p in boundary.iter().flatten() {
+            ensure_length("platform boundary", *p)?;
+        }
+        let a = Vector2::from(boundary[0]);
+        let b = Vector2::from(boundary[1]);
+        let d = b - a;
+        let len = d.norm();
+        if !(len > 1e-9) {
+            return Err(GeometryError::Format(
+                "the platform boundary needs two distinct points".into(),
+            ));
+        }
+        let normal = Vector2::new(-d.y, d.x) / len;
+        Ok(Self {
+            boundary,
+            mu: FrictionCoefficient::new(mu)?,
+            normal,
+            offset: normal.dot(&a),
+        })
+    }
+
+    /// The boundary line's two points (world).
+    pub fn boundary(&self) -> [[f64; 2]; 2] {
+        self.boundary
+    }
+
+    /// The friction coefficient of the second platform.
+    pub fn mu(&self) -> f64 {
+        self.mu.get()
+    }
+
+    /// The unit normal of the boundary line pointing into the second platform.
+    pub fn normal(&self) -> Vector2<f64> {
+        self.normal
+    }
+
+    /// Signed distance of a world point from the line (positive on the second platform).
+    pub fn distance(&self, p: Vector2<f64>) -> f64 {
+        self.normal.dot(&p) - self.offset
+    }
+
+    /// Whether a world point lies on the second platform (the line included).
+    pub fn contains(&self, p: Vector2<f64>) -> bool {
+        self.distance(p) >= 0.0
+    }
+}
+
+/// Where a part's footprint lies: wholly on one platform or straddling the line.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Footprint {
+    /// Every cell on the first platform.
+    First,
+    /// Every cell on the second platform.
+    Second,
+    /// The regions (body frame, centre of mass at the origin) on each side.
+    Straddling {
+        /// On the first platform.
+        first: Vec<Region>,
+        /// On the second platform.
+        second: Vec<Region>,
+    },
+}
+
+impl SupportModel {
+    /// The same support with a second platform left of the line `boundary[0] → boundary[1]`
+    /// with friction coefficient `mu` (see [`SecondPlatform`]).
+    pub fn with_second_platform(
+        &self,
+        boundary: [[f64; 2]; 2],
+        mu: f64,
+    ) -> Result<Self, GeometryError> {
+        Ok(Self {
+            second: Some(SecondPlatform::new(boundary, mu)?),
+            ..self.clone()
+        })
+    }
+
+    /// The same support with the second platform's friction coefficient `mu` (refused
+    /// without a second platform).
+    pub fn with_second_mu(&self, mu: f64) -> Result<Self, GeometryError> {
+        let second = self
+            .second
+            .as_ref()
+            .ok_or_else(|| GeometryError::Format("the support has no second platform".into()))?;
+        Ok(Self {
+            second: Some(SecondPlatform {
+                mu: FrictionCoefficient::new(mu)?,
+                ..second.clone()
+            }),
+            ..self.clone()
+        })
+    }
+
+    /// The second platform, if any.
+    pub fn second_platform(&self) -> Option<&SecondPlatform> {
+        self.second.as_ref()
+    }
+
+    /// Whether the support is one level platform (its load does not depend on the pose).
+    pub fn is_uniform(&self) -> bool {
+        self.second.is_none()
+    }
+
+    /// The friction coefficient under a world point.
+    pub fn mu_at(&self, p: Vector2<f64>) -> f64 {
+        match &self.second {
+            Some(s) if s.contains(p) => s.mu(),
+            _ => self.mu(),
+        }
+    }
+
+    /// Which platform the part at `pose` rests on (cut along the line when it straddles).
+    pub fn footprint(&self, part: &Part, pose: &Pose2) -> Footprint {
+        let Some(s) = &self.second else {
+            return Footprint::First;
+        };
+        let dist = s.distance(pose.position());
+        if dist >= part.radius() {
+            return Footprint::Second;
+        }
+        if dist <= -part.radius() {
+            return Footprint::First;
+        }
+        // The line in the body frame: n_b · p_b = d − n · p_com.
+        let (sn, cs) = pose.theta.sin_cos();
+        let nb = Vector2::new(
+            cs * s.normal.x + sn * s.normal.y,
+            -sn * s.normal.x + cs * s.normal.y,
+        );
+        let db = -dist;
+        let regions = match &self.pressure {
+            None => part.regions(),
+            Some(p) => &p.regions,
+        };
+        cut(regions, nb, db)
+    }
+
+    /// Support friction on `part` at `pose` moving with `body_twist` (COM velocity in body
+    /// axes, spin) when the second platform is tilted by `tilt`: body-frame force and torque
+    /// about the centre of mass, each cell with its own platform's μ and normal load (see the
+    /// module docs). Equals [`SupportModel::load`] on one level platform.
+    pub fn load_at(&self, part: &Part, pose: &Pose2, body_twist: &Twist2, tilt: &Tilt) -> Wrench2 {
+        let Some(s) = &self.second else {
+            return self.load(part, body_twist);
+        };
+        let unit = self.load_unit();
+        let second = s.mu() * tilt.normal_factor() * unit;
+        match self.footprint(part, pose) {
+            Footprint::First => self.load(part, body_twist),
+            Footprint::Second => {
+                super::on_part::friction_wrench(self.regions_of(part), body_twist, part.radius())
+                    * second
+            }
+            Footprint::Straddling {
+                first,
+                second: beyond,
+            } => {
+                super::on_part::friction_wrench(&first, body_twist, part.radius())
+                    * (self.mu() * unit)
+                    + super::on_part::friction_wrench(&beyond, body_twist, part.radius()) * second
+            }
+        }
+    }
+
+    /// Power dissipated by the support friction at `pose` (W, non-negative).
+    pub fn power_at(&self, part: &Part, pose: &Pose2, body_twist: &Twist2, tilt: &Tilt) -> f64 {
+        -self.load_at(part, pose, body_twist, tilt).power(body_twist)
+    }
+
+    /// The pull of gravity along the tilted second platform on `part` at `pose`: world-frame
+    /// force and torque about the centre of mass, `∫ ρ g_t dA` and `∫ (R r) × ρ g_t dA` over
+    /// the cells beyond the line (zero for a level platform or a part wholly on the first).
+    pub fn gravity_at(&self, part: &Part, pose: &Pose2, tilt: &Tilt) -> Wrench2 {
+        if self.second.is_none() || tilt.is_level() {
+            return Wrench2::ZERO;
+        }
+        let gt = tilt.in_plane_gravity(self.gravity);
+        match self.footprint(part, pose) {
+            Footprint::First => Wrench2::ZERO,
+            Footprint::Second => Wrench2::new(part.mass() * gt.x, part.mass() * gt.y, 0.0),
+            Footprint::Straddling { second, .. } => {
+                // The mass beyond the line and its first moment (body frame): the part's
+                // density regions, not the pressure's.
+                let (sn, cs) = pose.theta.sin_cos();
+                let s = self.second.as_ref().expect("checked");
+                let nb = Vector2::new(
+                    cs * s.normal.x + sn * s.normal.y,
+                    -sn * s.normal.x + cs * s.normal.y,
+                );
+                let beyond = if self.pressure.is_none() {
+                    second
+                } else {
+                    match cut(part.regions(), nb, -s.distance(pose.position())) {
+                        Footprint::Straddling { second, .. } => second,
+                        Footprint::Second => part.regions().to_vec(),
+                        _ => Vec::new(),
+                    }
+                };
+                let m2 = integrate_regions(&beyond, |_| 1.0);
+                let mx = integrate_regions(&beyond, |p| p.x);
+                let my = integrate_regions(&beyond, |p| p.y);
+                let r = Vector2::new(cs * mx - sn * my, sn * mx + cs * my);
+                Wrench2::new(m2 * gt.x, m2 * gt.y, r.x * gt.y - r.y * gt.x)
+            }
+        }
+    }
+
+    /// The factor the friction integral per unit μ is multiplied by: g for a part on its
+    /// weight, 1 for a given pressure (already a load).
+    pub(crate) fn load_unit(&self) -> f64 {
+        if self.pressure.is_some() {
+            1.0
+        } else {
+            self.gravity
+        }
+    }
+
+    /// The regions the friction integral runs over: the part's density, or the pressure's.
+    pub(crate) fn regions_of<'a>(&'a self, part: &'a Part) -> &'a [Region] {
+        match &self.pressure {
+            None => part.regions(),
+            Some(p) => &p.regions,
+        }
+    }
+}
+
+/// Cuts body-frame regions along `nb · p = db`: the side `≤` is the first platform.
+fn cut(regions: &[Region], nb: Vector2<f64>, db: f64) -> Footprint {
+    let mut first = Vec::new();
+    let mut second = Vec::new();
+    for r in regions {
+        if let Some(b) = r.boundary.clip(nb, db) {
+            first.push(Region::new(b, r.a, r.b));
+        }
+        if let Some(b) = r.boundary.clip(-nb, -db) {
+            second.push(Region::new(b, r.a, r.b));
+        }
+    }
+    match (first.is_empty(), second.is_empty()) {
+        (false, true) => Footprint::First,
+        (true, false) => Footprint::Second,
+        _ => Footprint::Straddling { first, second },
+    }
+}
