@@ -2,7 +2,8 @@
 //! [`SupportModel`], the one support model of the workspace.
 
 use crate::SlidingError;
-use graspless_core_types::{ensure_finite, Twist2, Wrench2};
+use graspless_core_types::{ensure_finite, Pose2, Twist2, Wrench2};
+use graspless_geometry::support::{LoadJacobian, Tilt};
 use graspless_geometry::{MassProperties, Part, SupportModel};
 use serde::{Deserialize, Serialize};
 
@@ -16,9 +17,21 @@ pub trait SlidingBody {
     /// eq. (A.6)): geometry's one mass-properties type.
     fn mass_properties(&self) -> MassProperties;
     /// The support friction force (body axes) and torque about the centre of mass for the
-    /// part moving with `body_twist` (velocity of the COM in body axes, spin) on `support`,
-    /// eqs. (4.13)–(4.17).
-    fn support_load(&self, body_twist: &Twist2, support: &SupportModel) -> Wrench2;
+    /// part at `pose` moving with `body_twist` (velocity of the COM in body axes, spin) on
+    /// `support` (level), eqs. (4.13)–(4.17). The pose matters only on a support whose
+    /// friction varies over the plane.
+    fn support_load(&self, pose: &Pose2, body_twist: &Twist2, support: &SupportModel) -> Wrench2;
+    /// The same load and its Jacobians with respect to the body twist and the pose, when the
+    /// body can give them (the simulator's forward sensitivities); `None` (the default) makes
+    /// the simulator differentiate internally instead.
+    fn support_load_and_jacobian(
+        &self,
+        _pose: &Pose2,
+        _body_twist: &Twist2,
+        _support: &SupportModel,
+    ) -> Option<LoadJacobian> {
+        None
+    }
     /// ∫∫ r ρ dA (kg·m): the first radial moment of the mass about the centre of mass, which
     /// sets the friction torque of a spin in place (eq. 4.64 with ERRATA 9).
     fn radial_moment(&self) -> f64;
@@ -32,8 +45,17 @@ impl SlidingBody for Part {
     fn mass_properties(&self) -> MassProperties {
         Part::mass_properties(self)
     }
-    fn support_load(&self, body_twist: &Twist2, support: &SupportModel) -> Wrench2 {
-        support.load(self, body_twist)
+    fn support_load(&self, pose: &Pose2, body_twist: &Twist2, support: &SupportModel) -> Wrench2 {
+        support.load_at(self, pose, body_twist, &Tilt::LEVEL)
+    }
+    /// Geometry's [`SupportModel::load_at_and_jacobian`] (level).
+    fn support_load_and_jacobian(
+        &self,
+        pose: &Pose2,
+        body_twist: &Twist2,
+        support: &SupportModel,
+    ) -> Option<LoadJacobian> {
+        Some(support.load_at_and_jacobian(self, pose, body_twist))
     }
     fn radial_moment(&self) -> f64 {
         self.integrate(|p| p.norm())

@@ -6,3 +6,4 @@ mod physics;
 mod planner;
 mod plant;
 mod props;
+mod sensitivity;

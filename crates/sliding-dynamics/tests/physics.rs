@@ -387,7 +387,7 @@ impl SlidingBody for Frictionless {
     fn mass_properties(&self) -> MassProperties {
         unit_props(1.0)
     }
-    fn support_load(&self, _: &Twist2, _: &SupportModel) -> Wrench2 {
+    fn support_load(&self, _: &Pose2, _: &Twist2, _: &SupportModel) -> Wrench2 {
         Wrench2::ZERO
     }
     fn radial_moment(&self) -> f64 {
@@ -404,7 +404,7 @@ impl SlidingBody for Broken {
     fn mass_properties(&self) -> MassProperties {
         unit_props(self.0)
     }
-    fn support_load(&self, _: &Twist2, _: &SupportModel) -> Wrench2 {
+    fn support_load(&self, _: &Pose2, _: &Twist2, _: &SupportModel) -> Wrench2 {
         Wrench2::new(f64::NAN, 0.0, 0.0)
     }
     fn radial_moment(&self) -> f64 {

@@ -13,15 +13,17 @@
 //! direction, `n̂ = −sign(ω) d/|d|` is radial, `|v| = |ω| s |d|` and `n̂·b_j` and `r × n̂ = c × n̂`
 //! do not depend on s: the radial integral is `∫ p(c + s d) ds / (|ω||d|)` in closed form. Far
 //! from c the plain fan rule integrates the smooth integrand, node by node with the load.
+//! Since `n̂·b_j = (n̂, r × n̂)_j`, every node adds a symmetric `k v vᵀ` (the Jacobian of a
+//! gradient: the load is `−∇_ξ` of the dissipated power).
 
 use super::on_part::graded;
-use super::{SupportModel, COR_FAN_RANGE};
+use super::{Footprint, SupportModel, COR_FAN_RANGE};
 use crate::density::Region;
 use crate::mass::for_each_fan_ray;
 use crate::math::{cross, perp};
 use crate::part::Part;
 use crate::quadrature::gauss8;
-use graspless_core_types::{Twist2, Wrench2};
+use graspless_core_types::{Pose2, Twist2, Wrench2};
 use nalgebra::{Matrix3, Vector2, Vector3};
 
 impl SupportModel {
@@ -36,6 +38,80 @@ impl SupportModel {
             w * k,
             std::array::from_fn(|i| std::array::from_fn(|c| jac[(i, c)])),
         )
+    }
+}
+
+/// The derivatives of a load on a support whose friction varies over the plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadJacobian {
+    /// The load: body-frame force and torque about the centre of mass.
+    pub load: Wrench2,
+    /// `twist[i][j] = ∂(F_x, F_y, T)_i/∂(v_x, v_y, ω)_j` (body frame), the pose held.
+    pub twist: [[f64; 3]; 3],
+    /// `pose[i][j] = ∂(F_x, F_y, T)_i/∂(x, y, θ)_j` (world position and orientation), the
+    /// body twist held: zero unless the part straddles the boundary line, where the cut moves.
+    pub pose: [[f64; 3]; 3],
+}
+
+impl SupportModel {
+    /// [`SupportModel::load_at`] on a level support and its Jacobians with respect to the
+    /// body twist (analytic, per platform) and to the pose (zero off the boundary line; while
+    /// the part straddles it, central differences of the cut load with steps of 1e-6 part
+    /// radii and 1e-6 rad: the cut moves smoothly with the pose).
+    pub fn load_at_and_jacobian(
+        &self,
+        part: &Part,
+        pose: &Pose2,
+        body_twist: &Twist2,
+    ) -> LoadJacobian {
+        let matrix = |m: Matrix3<f64>| -> [[f64; 3]; 3] {
+            std::array::from_fn(|i| std::array::from_fn(|c| m[(i, c)]))
+        };
+        let Some(second) = &self.second else {
+            let (load, twist) = self.load_and_jacobian(part, body_twist);
+            return LoadJacobian {
+                load,
+                twist,
+                pose: [[0.0; 3]; 3],
+            };
+        };
+        let unit = self.load_unit();
+        let scale = part.radius();
+        let (k1, k2) = (self.mu() * unit, second.mu() * unit);
+        let (load, twist, straddling) = match self.footprint(part, pose) {
+            Footprint::First => {
+                let (w, j) = friction_wrench_jacobian(self.regions_of(part), body_twist, scale);
+                (w * k1, j * k1, false)
+            }
+            Footprint::Second => {
+                let (w, j) = friction_wrench_jacobian(self.regions_of(part), body_twist, scale);
+                (w * k2, j * k2, false)
+            }
+            Footprint::Straddling { first, second } => {
+                let (w1, j1) = friction_wrench_jacobian(&first, body_twist, scale);
+                let (w2, j2) = friction_wrench_jacobian(&second, body_twist, scale);
+                (w1 * k1 + w2 * k2, j1 * k1 + j2 * k2, true)
+            }
+        };
+        let mut dpose = Matrix3::zeros();
+        if straddling {
+            let level = super::Tilt::LEVEL;
+            let steps = [1e-6 * scale, 1e-6 * scale, 1e-6];
+            for (c, h) in steps.iter().enumerate() {
+                let shift = |sign: f64| {
+                    let mut p = [pose.x, pose.y, pose.theta];
+                    p[c] += sign * h;
+                    self.load_at(part, &Pose2::new(p[0], p[1], p[2]), body_twist, &level)
+                };
+                let d = (shift(1.0) - shift(-1.0)) * (0.5 / h);
+                dpose.set_column(c, &Vector3::new(d.fx, d.fy, d.torque));
+            }
+        }
+        LoadJacobian {
+            load,
+            twist: matrix(twist),
+            pose: matrix(dpose),
+        }
     }
 }
 
@@ -64,10 +140,7 @@ pub(crate) fn friction_wrench_jacobian(
     let mut jac = Matrix3::zeros();
     for r in regions {
         let (l, j) = match near_cor {
-            Some(c) => (
-                super::on_part::cor_fan(r, c, w.signum(), scale),
-                cor_fan_jacobian(r, c, w, scale),
-            ),
+            Some(c) => cor_fan_jacobian(r, c, w, scale),
             None => smooth_fan_jacobian(r, twist),
         };
         load += l;
@@ -76,12 +149,31 @@ pub(crate) fn friction_wrench_jacobian(
     (load, jac)
 }
 
+/// Adds `k v vᵀ` to the symmetric Jacobian (the load is the negative gradient of the
+/// dissipated power, so its twist Jacobian is symmetric: `(n̂·b_j)` is the same vector as
+/// `(n̂, r × n̂)`).
+#[inline]
+fn add_outer(jac: &mut [f64; 6], v: Vector3<f64>, k: f64) {
+    let (a, b, c) = (v[0] * k, v[1] * k, v[2] * k);
+    jac[0] += a * v[0];
+    jac[1] += a * v[1];
+    jac[2] += a * v[2];
+    jac[3] += b * v[1];
+    jac[4] += b * v[2];
+    jac[5] += c * v[2];
+}
+
+/// The full matrix of a symmetric Jacobian accumulated by [`add_outer`].
+fn full(j: &[f64; 6]) -> Matrix3<f64> {
+    Matrix3::new(j[0], j[1], j[2], j[1], j[3], j[4], j[2], j[4], j[5])
+}
+
 /// The smooth fan rule (centre of rotation far away): load and Jacobian node by node.
 fn smooth_fan_jacobian(region: &Region, twist: &Twist2) -> (Wrench2, Matrix3<f64>) {
     let centre = region.boundary.interior_point();
     let rs = gauss8();
     let mut w = Wrench2::ZERO;
-    let mut jac = Matrix3::zeros();
+    let mut jac = [0.0; 6];
     for_each_fan_ray(
         region,
         centre,
@@ -97,24 +189,29 @@ fn smooth_fan_jacobian(region: &Region, twist: &Twist2) -> (Wrench2, Matrix3<f64
                     let k = -(wz * sw * sn * region.value(p)) / n;
                     w += Wrench2::new(v.x * k, v.y * k, cross(p, v) * k);
                     let nh = perp(v / n);
-                    let row = Vector3::new(nh.x, nh.y, cross(p, nh)) * k;
-                    let col = Vector3::new(nh.x, nh.y, nh.dot(&perp(p)));
-                    jac += row * col.transpose();
+                    add_outer(&mut jac, Vector3::new(nh.x, nh.y, cross(p, nh)), k);
                 }
             }
         },
     );
-    (w, jac)
+    (w, full(&jac))
 }
 
-/// The Jacobian on the fan from the centre of rotation `c` (spin `omega`), over the same
-/// graded boundary rule as the load's fan.
-fn cor_fan_jacobian(region: &Region, c: Vector2<f64>, omega: f64, scale: f64) -> Matrix3<f64> {
+/// The load and its Jacobian on the fan from the centre of rotation `c` (spin `omega`), in
+/// one pass over the load's graded boundary rule (the load summed exactly as
+/// `on_part::cor_fan` sums it).
+fn cor_fan_jacobian(
+    region: &Region,
+    c: Vector2<f64>,
+    omega: f64,
+    scale: f64,
+) -> (Wrench2, Matrix3<f64>) {
     let rho_c = region.value(c);
     let sign = omega.signum();
     let wabs = omega.abs();
-    let pc = perp(c);
-    let mut jac = Matrix3::zeros();
+    let mut f = Vector2::zeros();
+    let mut t = 0.0;
+    let mut jac = [0.0; 6];
     for piece in region.boundary.pieces() {
         let (u_star, h) = piece.nearest(c);
         if piece.is_straight() && h <= 1e-14 * scale {
@@ -128,12 +225,15 @@ fn cor_fan_jacobian(region: &Region, c: Vector2<f64>, omega: f64, scale: f64) ->
             }
             let area = cross(d, piece.derivative(u));
             let beta = region.b.dot(&d);
+            let m0 = rho_c / 2.0 + beta / 3.0; // ∫ ρ(c + s d) s ds
+            let m1 = rho_c / 3.0 + beta / 4.0; // ∫ ρ(c + s d) s² ds
+            let uhat = perp(d) * (sign / dn);
+            f -= uhat * (area * m0 * wt);
+            t -= (cross(c, uhat) * m0 + sign * dn * m1) * area * wt;
             let m = rho_c + beta / 2.0; // ∫ ρ(c + s d) ds
             let nh = d * (-sign / dn);
             let k = -area * m * wt / (wabs * dn);
-            let row = Vector3::new(nh.x, nh.y, cross(c, nh)) * k;
-            let col = Vector3::new(nh.x, nh.y, nh.dot(&pc));
-            jac += row * col.transpose();
+            add_outer(&mut jac, Vector3::new(nh.x, nh.y, cross(c, nh)), k);
         };
         for (a, b) in piece.intervals(std::f64::consts::FRAC_PI_8) {
             for (lo, hi, rule) in graded(a, b, u_star, h, piece, scale) {
@@ -144,7 +244,7 @@ fn cor_fan_jacobian(region: &Region, c: Vector2<f64>, omega: f64, scale: f64) ->
             }
         }
     }
-    jac
+    (Wrench2::new(f.x, f.y, t), full(&jac))
 }
 
 #[cfg(test)]

@@ -22,6 +22,7 @@ mod jacobian;
 mod on_part;
 mod platform;
 // The friction integral, for the limit surfaces of `crate::limit_surface`.
+pub use jacobian::LoadJacobian;
 pub(crate) use on_part::friction_wrench;
 pub use platform::{Footprint, SecondPlatform, Tilt};
 

@@ -114,7 +114,7 @@ fn smooth_fan(region: &Region, twist: &Twist2) -> Wrench2 {
 }
 
 /// The fan from the centre of rotation `c` over one region; `sign` is the sign of ω.
-pub(super) fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
+fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
     let rho_c = region.value(c);
     let mut f = Vector2::zeros();
     let mut t = 0.0;

@@ -111,7 +111,7 @@ fn fast_translation_turn(props: &BodyScales, psi: f64, theta0: f64, omega0: f64,
     };
     // y = (θ − θ₀, ln(ω/ω₀)); RK4 in s on [0, 12], then the tail at a frozen ratio.
     let f = |s: f64, y: [f64; 2]| [omega0 * y[1].exp() * t_f * (-s).exp(), -a(theta0 + y[0])];
-    let (h, n) = (0.05, 240);
+    let (h, n) = (0.1, 120);
     let mut y = [0.0, 0.0];
     for i in 0..n {
         let s = i as f64 * h;
@@ -149,7 +149,7 @@ fn fast_translation_spin(
     let mut w1 = 1.2 * w0;
     let (mut g0, mut g1) = (g(w0), g(w1));
     for _ in 0..40 {
-        if g1.abs() <= 1e-12 * dth.abs() {
+        if g1.abs() <= 1e-9 * dth.abs() {
             break;
         }
         let denom = g1 - g0;

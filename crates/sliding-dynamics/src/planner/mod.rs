@@ -274,7 +274,8 @@ pub struct ReleasePlan {
     pub goal: Pose2,
     /// Iterations (updates of the unknowns).
     pub iterations: usize,
-    /// Initial-value problems solved (a Jacobian by internal differentiation counts 4).
+    /// Slides simulated (a Jacobian by forward sensitivities or internal differentiation
+    /// counts as one; the verification reuses the solver's last slide when it can).
     pub simulations: usize,
     /// The initial guess.
     pub initial_guess: Twist2,
@@ -311,6 +312,9 @@ pub(crate) struct SolverOutcome {
     pub simulations: usize,
     pub shooting_residual: Option<[f64; 4]>,
     pub history: Vec<PlanIterate>,
+    /// The pose at rest and travel time of `velocity` if the solver already simulated it
+    /// with the planner's simulator (the verification then reuses it).
+    pub simulated: Option<(Pose2, f64)>,
 }
 
 /// Plans release velocities for one body on one support.
@@ -448,15 +452,16 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
                 simulations: 0,
                 shooting_residual: None,
                 history: Vec::new(),
+                simulated: None,
             };
             return self.verify(start, goal, guess.unwrap_or(Twist2::ZERO), outcome);
         }
-        let solve = |g: Twist2| match self.settings.method {
-            Method::TrustRegion => trust_region::solve(self, start, goal, g),
+        let solve = |g: Twist2, warm: bool| match self.settings.method {
+            Method::TrustRegion => trust_region::solve(self, start, goal, g, warm),
             m => shooting::solve(self, m, start, goal, g),
         };
         if let Some(g) = guess {
-            return self.verify(start, goal, g, solve(g));
+            return self.verify(start, goal, g, solve(g, true));
         }
         // Without a caller's guess, the default guess first; if the solver stalls there (a
         // stationary point of ½|G|² away from the goal, e.g. for slender parts whose spin and
@@ -464,7 +469,7 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
         let mut plan: Option<ReleasePlan> = None;
         let mut simulations = 0;
         for g in self.restart_guesses(start, goal) {
-            let p = self.verify(start, goal, g, solve(g))?;
+            let p = self.verify(start, goal, g, solve(g, false))?;
             simulations += p.simulations;
             let done = p.converged();
             if plan
@@ -500,7 +505,11 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
         initial_guess: Twist2,
         o: SolverOutcome,
     ) -> Result<ReleasePlan, SlidingError> {
-        let (final_pose, travel_time, status) = match self.sim.final_pose(start, &o.velocity) {
+        let simulated = match o.simulated {
+            Some(done) => Ok(done),
+            None => self.sim.final_pose(start, &o.velocity),
+        };
+        let (final_pose, travel_time, status) = match simulated {
             Ok((p, t)) => (p, t, o.status),
             Err(_) => (*start, f64::NAN, PlanStatus::Diverged),
         };

@@ -124,6 +124,7 @@ impl<B: SlidingBody + ?Sized> Shooter<'_, '_, B> {
             simulations: self.simulations,
             shooting_residual: g.map(|g| [g[0], g[1], g[2], g[3]]),
             history: self.history,
+            simulated: None,
         }
     }
 }

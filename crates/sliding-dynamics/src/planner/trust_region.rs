@@ -8,6 +8,13 @@
 //! recomputed whenever a step disappoints (ratio of actual to predicted decrease below ¼) or
 //! was long (more than a fifth of |w|, where the secant model is least trustworthy).
 //! Each iteration is one trial step chosen by Powell's dogleg inside the trust radius.
+//!
+//! Inexact Newton: a shot is simulated at a step-control tolerance loose enough for the
+//! residual it is expected to leave (its error a hundredth of that residual, the loosest
+//! 1e-5), so the first Jacobian and the first steps cost a fraction of a slide; the
+//! convergence test accepts only shots at the planner's own tolerance, and the plan's
+//! verification reuses the last of them. A caller's guess is shot first at the planner's
+//! tolerance (a warm start that is already the answer costs one slide).
 
 use super::guess::{from_w, to_w};
 use super::{broyden_update, PlanIterate, PlanStatus, ReleasePlanner, SolverOutcome};
@@ -20,65 +27,103 @@ struct Point {
     r: Vector3<f64>,
     pose: Pose2,
     time: f64,
+    /// Simulated at the planner's own tolerance (else at a looser one).
+    full: bool,
 }
+
+/// The loosest step-control tolerance of an early shot.
+const LOOSEST: f64 = 1e-5;
 
 pub(super) fn solve<B: SlidingBody + ?Sized>(
     planner: &ReleasePlanner<'_, B>,
     start: &Pose2,
     goal: &Pose2,
     guess: Twist2,
+    warm: bool,
 ) -> SolverOutcome {
     let set = planner.settings();
     let sim = planner.simulator();
+    let base = set.simulation.tolerance;
+    // Forward sensitivities make a Jacobian cost about 1.5 slides: exact Newton steps and
+    // loose early shots pay. Without them (4 slides a Jacobian) every shot is at `base` and
+    // the Jacobian is kept up to date by Broyden's update.
+    let forward = sim.has_forward_sensitivities();
+    let goal_tolerance = set.position_tolerance.min(set.angle_tolerance);
     let k = sim.mass_properties().gyration_radius;
     let velocity_of = |x: &Vector3<f64>| {
         let q = from_w(&[x[0], x[1], x[2]]);
         Twist2::new(q[0], q[1], q[2] / k)
     };
     let residual = |p: &Pose2| Vector3::new(p.x - goal.x, p.y - goal.y, k * (p.theta - goal.theta));
+    let resid_max = |r: &Vector3<f64>| r[0].abs().max(r[1].abs()).max((r[2] / k).abs());
+    // Inexact Newton: a shot expected to leave a residual r (m and rad) is simulated at a
+    // tolerance whose error is about a hundredth of r (the thesis parts' slides at
+    // tolerance τ miss their pose by up to 0.3 τ m and 3 τ rad); the last shots, and every
+    // one the convergence test accepts, at the planner's own.
+    let span = (goal.position() - start.position())
+        .norm()
+        .max(k * (goal.theta - start.theta).abs())
+        .max(1e-3);
+    let tolerance_for = |r: f64| {
+        let mut tol = LOOSEST;
+        while tol > base && tol > 3e-3 * r {
+            tol /= 10.0;
+        }
+        tol.max(base)
+    };
+    let at = |tol: f64| {
+        if tol <= base {
+            Some(sim.with_tolerance(base).ok()?)
+        } else {
+            sim.with_tolerance(tol).ok()
+        }
+    };
     let mut simulations = 0;
     // One slide: the residual at x.
-    let shoot = |x: &Vector3<f64>, sims: &mut usize| -> Option<Point> {
+    let shoot = |x: &Vector3<f64>, tol: f64, sims: &mut usize| -> Option<Point> {
         *sims += 1;
-        let (pose, time) = sim.final_pose(start, &velocity_of(x)).ok()?;
+        let (pose, time) = at(tol)?.final_pose(start, &velocity_of(x)).ok()?;
         let r = residual(&pose);
         r.iter().all(|v| v.is_finite()).then_some(Point {
             x: *x,
             r,
             pose,
             time,
+            full: tol <= base,
         })
     };
-    // Four slides: the residual and its Jacobian at x.
-    let jacobian = |x: &Vector3<f64>, sims: &mut usize| -> Option<(Point, Matrix3<f64>)> {
-        *sims += 4;
-        let s = sim
-            .final_pose_sensitivity(start, &velocity_of(x), set.difference_step)
-            .ok()?;
-        let jp = Matrix3::from_fn(|i, j| s.jacobian[i][j]);
-        let sm = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, k));
-        let dv_dq = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 1.0 / k));
-        let n = x.norm();
-        let wh = x / n;
-        let dq_dw = (Matrix3::identity() - 0.5 * wh * wh.transpose()) / n.sqrt();
-        let j = sm * jp * dv_dq * dq_dw;
-        let r = residual(&s.final_pose);
-        (r.iter().all(|v| v.is_finite()) && j.iter().all(|v| v.is_finite())).then_some((
-            Point {
-                x: *x,
-                r,
-                pose: s.final_pose,
-                time: s.travel_time,
-            },
-            j,
-        ))
-    };
+    // The residual and its Jacobian at x (forward sensitivities: about 1.5 slides; internal
+    // differentiation: 4).
+    let jacobian =
+        |x: &Vector3<f64>, tol: f64, sims: &mut usize| -> Option<(Point, Matrix3<f64>)> {
+            *sims += 1;
+            let s = at(tol)?
+                .final_pose_sensitivity(start, &velocity_of(x), set.difference_step)
+                .ok()?;
+            let jp = Matrix3::from_fn(|i, j| s.jacobian[i][j]);
+            let sm = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, k));
+            let dv_dq = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 1.0 / k));
+            let n = x.norm();
+            let wh = x / n;
+            let dq_dw = (Matrix3::identity() - 0.5 * wh * wh.transpose()) / n.sqrt();
+            let j = sm * jp * dv_dq * dq_dw;
+            let r = residual(&s.final_pose);
+            (r.iter().all(|v| v.is_finite()) && j.iter().all(|v| v.is_finite())).then_some((
+                Point {
+                    x: *x,
+                    r,
+                    pose: s.final_pose,
+                    time: s.travel_time,
+                    full: tol <= base,
+                },
+                j,
+            ))
+        };
     let converged = |r: &Vector3<f64>| {
         r[0].abs() <= set.position_tolerance
             && r[1].abs() <= set.position_tolerance
             && r[2].abs() <= k * set.angle_tolerance
     };
-    let resid_max = |r: &Vector3<f64>| r[0].abs().max(r[1].abs()).max((r[2] / k).abs());
     let mut history = Vec::new();
     let record = |it: usize, p: &Point, history: &mut Vec<PlanIterate>| {
         if set.record_history {
@@ -91,13 +136,23 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
             });
         }
     };
-    let finish = |status, x: &Vector3<f64>, iterations, simulations, history| SolverOutcome {
+    let finish = |status, p: &Point, iterations, simulations, history| SolverOutcome {
         status,
+        velocity: velocity_of(&p.x),
+        iterations,
+        simulations,
+        shooting_residual: None,
+        history,
+        simulated: p.full.then_some((p.pose, p.time)),
+    };
+    let diverged = |x: &Vector3<f64>, iterations, simulations, history| SolverOutcome {
+        status: PlanStatus::Diverged,
         velocity: velocity_of(x),
         iterations,
         simulations,
         shooting_residual: None,
         history,
+        simulated: None,
     };
 
     let q0 = [guess.vx, guess.vy, k * guess.omega];
@@ -105,16 +160,47 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
     if x0.norm() == 0.0 || !x0.iter().all(|v| v.is_finite()) {
         x0 = Vector3::new(1e-6, 0.0, 0.0);
     }
-    let Some((mut cur, mut j)) = jacobian(&x0, &mut simulations) else {
-        return finish(PlanStatus::Diverged, &x0, 0, simulations, history);
+    // A caller's guess may already be the answer (a warm start): one shot at the planner's
+    // tolerance first. A default guess is some millimetres off: its Jacobian at once, loose.
+    let first = if warm {
+        let Some(p) = shoot(&x0, base, &mut simulations) else {
+            return diverged(&x0, 0, simulations, history);
+        };
+        if converged(&p.r) {
+            record(0, &p, &mut history);
+            return finish(PlanStatus::Converged, &p, 0, simulations, history);
+        }
+        if forward {
+            tolerance_for(resid_max(&p.r))
+        } else {
+            base
+        }
+    } else if forward {
+        LOOSEST.max(base)
+    } else {
+        base
+    };
+    let Some((mut cur, mut j)) = jacobian(&x0, first, &mut simulations) else {
+        return diverged(&x0, 0, simulations, history);
     };
     let mut fresh = true;
     record(0, &cur, &mut history);
     let mut radius = cur.x.norm();
     let mut failures = 0;
+    let mut curvature = 1.0 / span;
     for it in 1..=set.max_iterations {
         if converged(&cur.r) {
-            return finish(PlanStatus::Converged, &cur.x, it - 1, simulations, history);
+            if cur.full {
+                return finish(PlanStatus::Converged, &cur, it - 1, simulations, history);
+            }
+            // Accepted only at the planner's own tolerance.
+            match shoot(&cur.x, base, &mut simulations) {
+                Some(p) => cur = p,
+                None => return diverged(&cur.x, it - 1, simulations, history),
+            }
+            if converged(&cur.r) {
+                return finish(PlanStatus::Converged, &cur, it - 1, simulations, history);
+            }
         }
         let g = j.transpose() * cur.r;
         // A step that promises descent, with the decrease the linear model predicts.
@@ -126,26 +212,44 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
             // No descent left: refresh a stale Jacobian once, else the goal is unreachable
             // from here.
             if !fresh {
-                if let Some((pt, jn)) = jacobian(&cur.x, &mut simulations) {
+                if let Some((pt, jn)) = jacobian(&cur.x, base, &mut simulations) {
                     (cur, j, fresh) = (pt, jn, true);
                     continue;
                 }
             }
             return finish(
                 PlanStatus::GoalUnreachable,
-                &cur.x,
+                &cur,
                 it - 1,
                 simulations,
                 history,
             );
         };
-        let trial = shoot(&(cur.x + p), &mut simulations);
+        // The residual the trial should leave: what the linear model predicts, or (a Newton
+        // step predicts zero) the quadratic rate observed so far, at first |r|²/span.
+        let now = resid_max(&cur.r);
+        let expected = resid_max(&(cur.r + j * p)).max(curvature * now * now);
+        let x_trial = cur.x + p;
+        // With forward sensitivities every trial that is not expected to be the last brings
+        // its own Jacobian (exact Newton steps, quadratic convergence), at the tolerance its
+        // residual needs; the others, and every shot without them, are plain slides.
+        // Its residual's error is the floor of the step after it: a hundredth of what that
+        // step should leave, `curvature × expected²` (or of the goal tolerance).
+        let next = (curvature * expected * expected).max(goal_tolerance);
+        let (trial, trial_j) = if forward && expected > 0.1 * goal_tolerance {
+            match jacobian(&x_trial, tolerance_for(next), &mut simulations) {
+                Some((t, jn)) => (Some(t), Some(jn)),
+                None => (None, None),
+            }
+        } else {
+            (shoot(&x_trial, base, &mut simulations), None)
+        };
         let rho = match &trial {
             Some(t) => (0.5 * cur.r.norm_squared() - 0.5 * t.r.norm_squared()) / predicted,
             None => {
                 failures += 1;
                 if failures > 20 {
-                    return finish(PlanStatus::Diverged, &cur.x, it, simulations, history);
+                    return diverged(&cur.x, it, simulations, history);
                 }
                 -1.0
             }
@@ -158,37 +262,44 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
         }
         let accepted = rho > 1e-4;
         if let Some(t) = trial {
-            // Broyden's secant update (as in (4.48)), on every trial that gave a value.
-            broyden_update(&mut j, &p, &(t.r - cur.r));
-            fresh = false;
+            match (accepted, trial_j) {
+                (true, Some(jn)) => (j, fresh) = (jn, true),
+                _ => {
+                    // Broyden's secant update (as in (4.48)), on every trial that gave a value.
+                    broyden_update(&mut j, &p, &(t.r - cur.r));
+                    fresh = false;
+                }
+            }
             if accepted {
+                if now > 0.0 && t.full == cur.full {
+                    curvature = (resid_max(&t.r) / (now * now)).clamp(1e-3 / span, 1e3 / span);
+                }
                 cur = t;
                 record(it, &cur, &mut history);
             }
         }
-        if converged(&cur.r) {
-            return finish(PlanStatus::Converged, &cur.x, it, simulations, history);
+        if converged(&cur.r) && cur.full {
+            return finish(PlanStatus::Converged, &cur, it, simulations, history);
         }
         if (rho < 0.25 || pn > 0.2 * cur.x.norm()) && !fresh {
             // The model disappointed, or the step was long: recompute the Jacobian here.
-            match jacobian(&cur.x, &mut simulations) {
+            let tol = if forward {
+                tolerance_for(resid_max(&cur.r))
+            } else {
+                base
+            };
+            match jacobian(&cur.x, tol, &mut simulations) {
                 Some((pt, jn)) => (cur, j, fresh) = (pt, jn, true),
-                None => return finish(PlanStatus::Diverged, &cur.x, it, simulations, history),
+                None => return diverged(&cur.x, it, simulations, history),
             }
         }
         if radius < 1e-13 * cur.x.norm().max(1e-30) {
-            return finish(
-                PlanStatus::GoalUnreachable,
-                &cur.x,
-                it,
-                simulations,
-                history,
-            );
+            return finish(PlanStatus::GoalUnreachable, &cur, it, simulations, history);
         }
     }
     finish(
         PlanStatus::MaxIterations,
-        &cur.x,
+        &cur,
         set.max_iterations,
         simulations,
         history,

@@ -68,27 +68,35 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
     }
 
     /// Scaled friction acceleration ã = (F_X/m, F_Y/m, k T/I₀)/(μg) for the unit scaled
-    /// world-frame twist direction `u` and orientation `theta`.
+    /// world-frame twist direction `u` at `pose` (the position matters on a support whose
+    /// friction varies over the plane).
     #[inline]
-    pub(super) fn accel(&self, u: [f64; 3], theta: f64, bad: &Cell<Option<Twist2>>) -> [f64; 3] {
+    pub(super) fn accel(&self, u: [f64; 3], pose: &Pose2, bad: &Cell<Option<Twist2>>) -> [f64; 3] {
         let k = self.props.gyration_radius;
-        let pose = Pose2::new(0.0, 0.0, theta);
-        let body = Twist2::new(u[0], u[1], u[2] / k).world_to_body(&pose);
+        let rot = Pose2::new(0.0, 0.0, pose.theta);
+        let body = Twist2::new(u[0], u[1], u[2] / k).world_to_body(&rot);
         let w = self
             .body
-            .support_load(&body, &self.support)
-            .body_to_world(&pose);
-        let mug = self.support.deceleration();
-        let a = [
-            w.fx / (self.props.mass() * mug),
-            w.fy / (self.props.mass() * mug),
-            k * w.torque / (self.props.inertia() * mug),
-        ];
+            .support_load(pose, &body, &self.support)
+            .body_to_world(&rot);
+        let a = self.scale_load(&w);
         if !(a[0].is_finite() && a[1].is_finite() && a[2].is_finite()) {
             bad.set(Some(body));
             return [0.0; 3];
         }
         a
+    }
+
+    /// A world-frame support wrench in the scaled units of ã: `(F_X/m, F_Y/m, k T/I₀)/(μg)`.
+    #[inline]
+    pub(super) fn scale_load(&self, w: &graspless_core_types::Wrench2) -> [f64; 3] {
+        let k = self.props.gyration_radius;
+        let mug = self.support.deceleration();
+        [
+            w.fx / (self.props.mass() * mug),
+            w.fy / (self.props.mass() * mug),
+            k * w.torque / (self.props.inertia() * mug),
+        ]
     }
 
     /// The scaled right-hand side of one trajectory.
@@ -103,8 +111,7 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
         let sigma = y[LN_S].exp();
         let n = (y[3] * y[3] + y[4] * y[4] + y[5] * y[5]).sqrt();
         let u = [y[3] / n, y[4] / n, y[5] / n];
-        let theta = sc.start.theta + y[2] * sc.length / self.props.gyration_radius;
-        let a = self.accel(u, theta, bad);
+        let a = self.accel(u, &self.pose_of(sc, y), bad);
         let dot = u[0] * a[0] + u[1] * a[1] + u[2] * a[2];
         let s2 = sigma * sigma;
         for i in 0..3 {
@@ -121,22 +128,35 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
         &self,
         sc: &Scales,
         y0: [f64; N],
+        observe: impl FnMut(&[f64; N], &[f64; N], &Dense<N>) -> bool,
+    ) -> Result<RunEnd<N>, SlidingError> {
+        let members = N / M;
+        let rhs = |y: &[f64; N], bad: &Cell<Option<Twist2>>| {
+            let mut out = [0.0; N];
+            for m in 0..members {
+                let o = m * M;
+                self.rhs_member(sc, &y[o..o + M], &mut out[o..o + M], bad);
+            }
+            out
+        };
+        self.run_with(sc, y0, rhs, members, members, observe)
+    }
+
+    /// Integrates `y' = rhs(y)` whose first 8 components are one scaled trajectory (the step
+    /// control sees only those) until it has slowed to the closing speed ratio or `observe`
+    /// returns `true`. The twist directions of the first `normalized` blocks of 8 are
+    /// renormalised after each step; `loads` support loads are counted per evaluation.
+    pub(super) fn run_with<const N: usize>(
+        &self,
+        sc: &Scales,
+        y0: [f64; N],
+        rhs: impl Fn(&[f64; N], &Cell<Option<Twist2>>) -> [f64; N],
+        normalized: usize,
+        loads: usize,
         mut observe: impl FnMut(&[f64; N], &[f64; N], &Dense<N>) -> bool,
     ) -> Result<RunEnd<N>, SlidingError> {
         let bad = Cell::new(None);
-        let members = N / M;
-        let mut ode = Dopri5::new(
-            |y: &[f64; N]| {
-                let mut out = [0.0; N];
-                for m in 0..members {
-                    let o = m * M;
-                    self.rhs_member(sc, &y[o..o + M], &mut out[o..o + M], &bad);
-                }
-                out
-            },
-            M,
-            self.settings.tolerance,
-        );
+        let mut ode = Dopri5::new(|y: &[f64; N]| rhs(y, &bad), M, self.settings.tolerance);
         let ln_stop = self.settings.closing_speed_ratio.ln();
         let mut stats = IntegrationStats::default();
         let mut y = y0;
@@ -185,7 +205,7 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
                 continue;
             }
             let mut y_new = out.y_new;
-            for m in 0..members {
+            for m in 0..normalized {
                 let o = m * M;
                 let n = (y_new[o + 3].powi(2) + y_new[o + 4].powi(2) + y_new[o + 5].powi(2)).sqrt();
                 for v in &mut y_new[o + 3..o + 6] {
@@ -203,7 +223,7 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
                 h = (h * crate::ode::step_factor(out.err)).min(h_max);
             }
         }
-        stats.load_evaluations = ode.evaluations * members;
+        stats.load_evaluations = ode.evaluations * loads;
         Ok(RunEnd { y, f, stats })
     }
 

@@ -105,6 +105,21 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
         Ok(self)
     }
 
+    /// The same simulator with the step-control tolerance `tolerance` (a looser one for the
+    /// planner's early shots, see [`crate::planner`]).
+    pub fn with_tolerance(&self, tolerance: f64) -> Result<Self, SlidingError> {
+        Ok(Self {
+            body: self.body,
+            support: self.support.clone(),
+            props: self.props,
+            settings: SimulationSettings {
+                tolerance,
+                ..self.settings
+            }
+            .validate()?,
+        })
+    }
+
     /// The body's mass properties.
     pub fn mass_properties(&self) -> &BodyScales {
         &self.props
