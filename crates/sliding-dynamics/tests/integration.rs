@@ -7,3 +7,4 @@ mod planner;
 mod plant;
 mod props;
 mod sensitivity;
+mod tilted;

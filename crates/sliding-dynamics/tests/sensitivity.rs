@@ -70,10 +70,10 @@ fn forward_sensitivities_agree_with_internal_differentiation() {
 #[test]
 fn forward_sensitivities_across_a_boundary_line() {
     let part = thesis::part("rectangle").unwrap().unwrap();
-    // The second platform beyond x = 0.15 (line from (0.15, −1) to (0.15, 1): left is +x),
+    // The second platform beyond x = 0.15 (line from (0.15, 1) to (0.15, −1): left is +x),
     // 30 % rougher: the slide of about 0.25 m crosses it while spinning.
     let two = support()
-        .with_second_platform([[0.15, -1.0], [0.15, 1.0]], 0.143)
+        .with_second_platform([[0.15, 1.0], [0.15, -1.0]], 0.143)
         .unwrap();
     let v = Twist2::new(0.8, 0.2, 3.0);
     let slide = SlideSimulator::new(&part, two.clone())

@@ -5,6 +5,7 @@ use super::{PlantState, PushedPlant};
 use crate::ode::{step_factor, Dopri5};
 use crate::{IntegrationStats, SlidingError};
 use graspless_core_types::{Pose2, Twist2, Wrench2};
+use graspless_geometry::support::Tilt;
 
 /// Scaled state: `[X/L, Y/L, kθ/L, vx/V, vy/V, kω/V, W/E, D/E, t V/L]` with `W` the
 /// external work and `D` the dissipated energy in units of `E = m V²`.
@@ -72,10 +73,12 @@ impl Run {
     }
 }
 
-/// One integration of the plant under one wrench function.
-pub(super) struct Integration<'a, W> {
+/// One integration of the plant under one wrench function and one tilt schedule of the
+/// support's second platform.
+pub(super) struct Integration<'a, W, T> {
     plant: &'a PushedPlant,
     wrench: W,
+    tilt: T,
     sc: Scales,
     loads: usize,
     bad: Option<SlidingError>,
@@ -85,11 +88,12 @@ fn norm3(q: &[f64]) -> f64 {
     (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt()
 }
 
-impl<'a, W: FnMut(f64, &PlantState) -> Wrench2> Integration<'a, W> {
-    pub(super) fn new(plant: &'a PushedPlant, wrench: W) -> Self {
+impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> Tilt> Integration<'a, W, T> {
+    pub(super) fn new(plant: &'a PushedPlant, wrench: W, tilt: T) -> Self {
         Self {
             plant,
             wrench,
+            tilt,
             sc: plant.scales,
             loads: 0,
             bad: None,
@@ -119,9 +123,12 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2> Integration<'a, W> {
         }
     }
 
-    /// The external wrench at scaled time `tau`, checked finite.
+    /// The external wrench at scaled time `tau` (the agents' and the pull of gravity along a
+    /// tilted second platform), checked finite.
     fn external(&mut self, tau: f64, s: &PlantState) -> Wrench2 {
-        let w = (self.wrench)(tau * self.sc.time, s);
+        let t = tau * self.sc.time;
+        let p = &self.plant;
+        let w = (self.wrench)(t, s) + p.support.gravity_at(&p.part, &s.pose, &(self.tilt)(t));
         if !(w.fx.is_finite() && w.fy.is_finite() && w.torque.is_finite()) && self.bad.is_none() {
             self.bad = Some(SlidingError::NonFiniteWrench {
                 t: tau * self.sc.time,
@@ -134,17 +141,19 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2> Integration<'a, W> {
     }
 
     /// Scaled support wrench `(F/(mV²/L), τ/(k mV²/L))` in the world frame for the scaled
-    /// world twist direction `q` at orientation `theta`.
-    fn support_scaled(&mut self, q: &[f64], theta: f64) -> [f64; 3] {
+    /// world twist direction `q` at `pose` and scaled time `tau` (the friction under each
+    /// cell, with the second platform's tilt then).
+    fn support_scaled(&mut self, q: &[f64], pose: &Pose2, tau: f64) -> [f64; 3] {
         let (v, k) = (self.sc.speed, self.sc.k);
-        let pose = Pose2::new(0.0, 0.0, theta);
-        let body = Twist2::new(q[0] * v, q[1] * v, q[2] * v / k).world_to_body(&pose);
+        let rot = Pose2::new(0.0, 0.0, pose.theta);
+        let body = Twist2::new(q[0] * v, q[1] * v, q[2] * v / k).world_to_body(&rot);
         self.loads += 1;
+        let tilt = (self.tilt)(tau * self.sc.time);
         let w = self
             .plant
             .support
-            .load(&self.plant.part, &body)
-            .body_to_world(&pose);
+            .load_at(&self.plant.part, pose, &body, &tilt)
+            .body_to_world(&rot);
         if !(w.fx.is_finite() && w.fy.is_finite() && w.torque.is_finite()) && self.bad.is_none() {
             self.bad = Some(SlidingError::NonFiniteLoad {
                 vx: body.vx,
@@ -171,12 +180,12 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2> Integration<'a, W> {
         let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
         let (sup, acc) = match frozen {
             Some(u) => {
-                let sup = self.support_scaled(&u, s.pose.theta);
+                let sup = self.support_scaled(&u, &s.pose, tau);
                 let along = dot(&ext, &u) + dot(&sup, &u);
                 (sup, [u[0] * along, u[1] * along, u[2] * along])
             }
             None if norm3(&q) > 0.0 => {
-                let sup = self.support_scaled(&q, s.pose.theta);
+                let sup = self.support_scaled(&q, &s.pose, tau);
                 (sup, [ext[0] + sup[0], ext[1] + sup[1], ext[2] + sup[2]])
             }
             None => ([0.0; 3], ext),
@@ -207,9 +216,23 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2> Integration<'a, W> {
         if wn == 0.0 {
             return Ok(None);
         }
+        // The part in its own frame (body twists and wrenches), where it rests.
+        let here = st.pose;
+        let at_rest = |this: &mut Self, xi: &[f64; 3]| {
+            // A body-frame twist direction: the load at the resting pose, in body axes.
+            let (v, k) = (this.sc.speed, this.sc.k);
+            let body = Twist2::new(xi[0] * v, xi[1] * v, xi[2] * v / k);
+            this.loads += 1;
+            let tilt = (this.tilt)(tau * this.sc.time);
+            let w = this
+                .plant
+                .support
+                .load_at(&this.plant.part, &here, &body, &tilt);
+            this.scale_wrench(&w)
+        };
         // g(ξ) = w·ξ − P(ξ) = (w + F_s(ξ))·ξ, concave, maximised over the unit ball.
         let g = |xi: &[f64; 3], this: &mut Self| {
-            let sup = this.support_scaled(xi, 0.0);
+            let sup = at_rest(this, xi);
             let grad = [w[0] + sup[0], w[1] + sup[1], w[2] + sup[2]];
             (grad[0] * xi[0] + grad[1] * xi[1] + grad[2] * xi[2], grad)
         };

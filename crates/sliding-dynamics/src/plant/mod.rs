@@ -56,6 +56,7 @@ pub mod pivot;
 use crate::body::{finite_twist, BodyScales};
 use crate::{IntegrationStats, SimulationSettings, SlidingError};
 use graspless_core_types::{Pose2, Twist2, Wrench2};
+use graspless_geometry::support::Tilt;
 use graspless_geometry::{Part, SupportModel};
 use serde::{Deserialize, Serialize};
 
@@ -165,13 +166,26 @@ impl PushedPlant {
     /// centre of mass, eqs. (4.13)–(4.17) of the state's twist. Zero at rest (static friction
     /// is not a function of the twist; see the stick rule in the module docs).
     pub fn support_wrench(&self, state: &PlantState) -> Wrench2 {
+        self.support_wrench_tilted(state, &Tilt::LEVEL)
+    }
+
+    /// [`PushedPlant::support_wrench`] with the support's second platform tilted by `tilt`
+    /// (each cell under the part with its own platform's μ and normal load; see geometry's
+    /// `support::platform`).
+    pub fn support_wrench_tilted(&self, state: &PlantState, tilt: &Tilt) -> Wrench2 {
         let body = state.twist.world_to_body(&state.pose);
         if body.vx == 0.0 && body.vy == 0.0 && body.omega == 0.0 {
             return Wrench2::ZERO;
         }
         self.support
-            .load(&self.part, &body)
+            .load_at(&self.part, &state.pose, &body, tilt)
             .body_to_world(&state.pose)
+    }
+
+    /// The pull of gravity along the tilted second platform on the part at `pose` (world
+    /// force and torque about the centre of mass; zero on a level or single platform).
+    pub fn gravity_wrench(&self, pose: &Pose2, tilt: &Tilt) -> Wrench2 {
+        self.support.gravity_at(&self.part, pose, tilt)
     }
 
     /// Inverse dynamics, eq. (5.1) solved for the input: the external world-frame wrench
@@ -213,7 +227,22 @@ impl PushedPlant {
         dt: f64,
         wrench: impl FnMut(f64, &PlantState) -> Wrench2,
     ) -> Result<PlantState, SlidingError> {
-        let run = self.integrate(state, t0, dt, wrench, |_, _| {})?;
+        self.advance_tilted(state, t0, dt, |_| Tilt::LEVEL, wrench)
+    }
+
+    /// [`PushedPlant::advance`] with the support's second platform tilted by `tilt(t)`: its
+    /// in-plane pull of gravity joins the external wrench and its normal load is reduced by
+    /// the cosine (per cell while the part straddles the boundary line). The neglected terms
+    /// (the platform's own motion) are stated in geometry's `support::platform`.
+    pub fn advance_tilted(
+        &self,
+        state: &PlantState,
+        t0: f64,
+        dt: f64,
+        tilt: impl Fn(f64) -> Tilt,
+        wrench: impl FnMut(f64, &PlantState) -> Wrench2,
+    ) -> Result<PlantState, SlidingError> {
+        let run = self.integrate(state, t0, dt, wrench, tilt, |_, _| {})?;
         Ok(run.state)
     }
 
@@ -229,9 +258,14 @@ impl PushedPlant {
             state: *state,
         }];
         let run = match self.settings.sample_interval {
-            None => self.integrate(state, 0.0, duration, &mut wrench, |time, s| {
-                samples.push(PlantSample { time, state: *s })
-            })?,
+            None => self.integrate(
+                state,
+                0.0,
+                duration,
+                &mut wrench,
+                |_| Tilt::LEVEL,
+                |time, s| samples.push(PlantSample { time, state: *s }),
+            )?,
             Some(h) => {
                 let mut total = dynamics::Run {
                     state: *state,
@@ -240,7 +274,14 @@ impl PushedPlant {
                 let n = (duration / h).ceil().max(1.0) as usize;
                 for k in 0..n {
                     let (a, b) = (k as f64 * h, ((k + 1) as f64 * h).min(duration));
-                    let r = self.integrate(&total.state, a, b - a, &mut wrench, |_, _| {})?;
+                    let r = self.integrate(
+                        &total.state,
+                        a,
+                        b - a,
+                        &mut wrench,
+                        |_| Tilt::LEVEL,
+                        |_, _| {},
+                    )?;
                     total.add(&r);
                     samples.push(PlantSample {
                         time: b,
@@ -271,6 +312,7 @@ impl PushedPlant {
         t0: f64,
         dt: f64,
         wrench: impl FnMut(f64, &PlantState) -> Wrench2,
+        tilt: impl Fn(f64) -> Tilt,
         observe: impl FnMut(f64, &PlantState),
     ) -> Result<dynamics::Run, SlidingError> {
         state.pose.validate()?;
@@ -282,6 +324,6 @@ impl PushedPlant {
                 format!("must be finite and non-negative, got {dt}"),
             ));
         }
-        dynamics::Integration::new(self, wrench).run(state, t0, dt, observe)
+        dynamics::Integration::new(self, wrench, tilt).run(state, t0, dt, observe)
     }
 }
