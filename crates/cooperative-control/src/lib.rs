@@ -28,6 +28,7 @@ pub mod law;
 pub mod placement;
 pub mod riccati;
 mod rng;
+pub mod sampled;
 pub mod sampling;
 pub mod scenario;
 pub mod thesis;
@@ -35,13 +36,14 @@ pub mod trajectory;
 
 pub use closed_loop::{
     ClosedLoop, ClosedLoopRun, ClosedLoopSample, ClosedLoopSettings, ClosedLoopStatus, Tick,
-    TickRule, MAX_TICKS,
+    TickObservation, TickRule, MAX_TICKS,
 };
 pub use distribution::{
     ContactForces, DistributionSettings, ForceDistributor, InfeasiblePolicy, Objective,
 };
 pub use error::{ControlError, SolverOutcome};
 pub use law::{Controller, DesignedLaw, HInfinityDesign};
+pub use sampled::{run_sampled, HeldInput, SampledController, SampledEnd};
 pub use scenario::{BuiltScenario, Scenario, SCENARIOS};
 pub use trajectory::{DesiredState, Harmonic, Polynomial, Trajectory, TrajectorySpec};
 

@@ -279,3 +279,39 @@ fn unknown_scenario_and_bad_gains_are_typed() {
     s.contacts[0].point = nalgebra::Vector2::new(1.0, 1.0);
     assert!(matches!(s.build(), Err(ControlError::Geometry(_))));
 }
+
+/// The observer hook (issue 17) sees every tick once, in order, with the state the law
+/// measured (the recorded one), the forces held and their net body wrench; observing does not
+/// change the run.
+#[test]
+fn the_observer_sees_every_tick() {
+    let mut s = Scenario::thesis("ch5-two-agent", None).unwrap();
+    s.settings.duration = 0.5;
+    s.settings.rate = Some(200.0);
+    let built = s.build().unwrap();
+    let cl = &built.closed_loop;
+    let plain = built.run().unwrap();
+    let mut seen = Vec::new();
+    let observed = cl
+        .run_observed(cl.model(), &built.trajectory, built.initial, &mut |o| {
+            let net = o.contacts.iter().enumerate().fold(
+                graspless_core_types::Wrench2::ZERO,
+                |acc, (i, c)| {
+                    let (f_n, f_t) = o.forces.agent(i);
+                    acc + c.wrench(f_n, f_t)
+                },
+            );
+            assert!((net - o.body_wrench).force().norm() < 1e-15);
+            assert_eq!(o.desired, &built.trajectory.desired(o.t));
+            seen.push((o.k, o.t, o.h, *o.state));
+        })
+        .unwrap();
+    assert_eq!(observed, plain);
+    assert_eq!(seen.len(), plain.ticks);
+    for (i, (k, t, h, state)) in seen.iter().enumerate() {
+        assert_eq!(*k, i);
+        assert!((t - i as f64 / 200.0).abs() < 1e-12 && *h > 0.0);
+        assert_eq!(state.pose, plain.samples[i].pose);
+        assert_eq!(state.twist, plain.samples[i].velocity);
+    }
+}

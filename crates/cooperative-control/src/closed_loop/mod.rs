@@ -1,6 +1,7 @@
-//! The closed loop — the one tick loop of the workspace: the law and the force distribution
-//! sampled at a rate (zero-order hold) on a true pushed-body plant, with an optional seeded
-//! disturbance.
+//! The closed loop — the pushers' law on the one tick loop of the workspace
+//! ([`crate::sampled`]): the law and the force distribution sampled at a rate (zero-order
+//! hold) on a true pushed-body plant, with an optional seeded disturbance and an observer
+//! hook ([`ClosedLoop::run_observed`]).
 //!
 //! Two plants take part: the controller's **model** (the part and support the law's
 //! feed-forward cancels) and the simulated **truth** (the same, or another support under
@@ -17,10 +18,13 @@
 //! §6.1.1. The loop refuses a rate at which the sampled design is unstable (see
 //! [`crate::sampling`]) and more than [`MAX_TICKS`] ticks.
 
+mod run;
+
+pub use run::TickObservation;
+
 use crate::distribution::{ContactForces, DistributionSettings, ForceDistributor};
 use crate::error::ControlError;
 use crate::law::{Controller, DesignedLaw};
-use crate::rng::SplitMix64;
 use crate::sampling;
 use crate::trajectory::{DesiredState, Trajectory};
 use crate::{PlantState, PointContact, PushedPlant};
@@ -386,173 +390,5 @@ impl ClosedLoop {
             generalized_force: u,
             forces,
         })
-    }
-
-    /// Simulates the loop from `initial` over the settings' duration with the model plant as
-    /// the truth.
-    pub fn run(
-        &self,
-        trajectory: &dyn Trajectory,
-        initial: PlantState,
-    ) -> Result<ClosedLoopRun, ControlError> {
-        self.run_on(&self.model, trajectory, initial)
-    }
-
-    /// Simulates the loop from `initial` over the settings' duration on the `truth` plant
-    /// (e.g. the model's part on a support with another friction): every tick the law reads
-    /// the truth's state and computes the forces on the model; the forces are held over the
-    /// tick on the truth, with the settings' disturbance of the truth's friction.
-    ///
-    /// Each run distributes on its own solver, so a run's forces do not depend on earlier or
-    /// concurrent runs.
-    pub fn run_on(
-        &self,
-        truth: &PushedPlant,
-        trajectory: &dyn Trajectory,
-        initial: PlantState,
-    ) -> Result<ClosedLoopRun, ControlError> {
-        let s = &self.settings;
-        initial.pose.validate()?;
-        Twist2::try_new(initial.twist.vx, initial.twist.vy, initial.twist.omega)?;
-        let rule = self.rule;
-        let ticks = rule.ticks;
-        let distributor = self.distributor.clone();
-        let contacts = distributor.contacts();
-        let n = contacts.len();
-        let mut rng = SplitMix64::new(s.seed);
-        let mut state = initial;
-        let mut previous: Option<Vec<f64>> = None;
-        let mut samples =
-            Vec::with_capacity(ticks.checked_div(s.record_every).map_or(0, |n| n + 1));
-        let mut run = ClosedLoopRun {
-            status: ClosedLoopStatus::Tracked,
-            rate: self.rate,
-            ticks: 0,
-            duration: 0.0,
-            spectral_radius: self.spectral_radius,
-            lowest_stable_rate: self.lowest_stable_rate,
-            samples: Vec::new(),
-            final_pose: initial.pose,
-            final_velocity: initial.twist,
-            max_position_error: 0.0,
-            final_position_error: 0.0,
-            max_orientation_error: 0.0,
-            final_orientation_error: 0.0,
-            max_normal_force: 0.0,
-            peak_normal_force: vec![0.0; n],
-            max_cone_violation: 0.0,
-            max_wrench_violation: 0.0,
-            max_generalized_force: 0.0,
-            saturated_ticks: 0,
-            least_violation_ticks: 0,
-            limited_ticks: 0,
-            kept_pushing: vec![true; n],
-            min_normal_force: vec![f64::INFINITY; n],
-            mean_force_change: 0.0,
-            max_force_change: 0.0,
-            tracking_cost: 0.0,
-        };
-        let errors = |state: &PlantState, d: &DesiredState| {
-            (
-                (state.pose.position() - d.pose.position()).norm(),
-                (state.pose.theta - d.pose.theta).abs(),
-            )
-        };
-        let mut diverged = false;
-        for k in 0..ticks {
-            let (t, h) = (rule.time(k), rule.step(k));
-            let tick = self.tick_with(&distributor, trajectory, t, &state, previous.as_deref())?;
-            let (pe, oe) = errors(&state, &tick.desired);
-            run.max_position_error = run.max_position_error.max(pe);
-            run.max_orientation_error = run.max_orientation_error.max(oe);
-            run.tracking_cost += pe * pe * h;
-            let f = &tick.forces;
-            run.max_normal_force = run.max_normal_force.max(f.max_normal);
-            run.max_cone_violation = run.max_cone_violation.max(f.cone_violation);
-            run.max_wrench_violation = run.max_wrench_violation.max(f.wrench_violation());
-            run.max_generalized_force = run
-                .max_generalized_force
-                .max(tick.generalized_force.force().norm());
-            run.saturated_ticks += usize::from(f.at_limit);
-            run.least_violation_ticks += usize::from(f.least_violation);
-            run.limited_ticks += usize::from(f.at_limit || f.least_violation);
-            for i in 0..n {
-                let (fn_i, _) = f.agent(i);
-                run.min_normal_force[i] = run.min_normal_force[i].min(fn_i);
-                run.peak_normal_force[i] = run.peak_normal_force[i].max(fn_i);
-                run.kept_pushing[i] &= fn_i > 1e-9 * f.max_normal.max(1e-12);
-            }
-            if let Some(p) = &previous {
-                let d = p
-                    .iter()
-                    .zip(&f.forces)
-                    .map(|(a, b)| (a - b) * (a - b))
-                    .sum::<f64>()
-                    .sqrt();
-                run.mean_force_change += d / (ticks.max(2) - 1) as f64;
-                run.max_force_change = run.max_force_change.max(d);
-            }
-            let xi = if s.disturbance > 0.0 {
-                Vector3::from_fn(|_, _| s.disturbance * rng.symmetric())
-            } else {
-                Vector3::zeros()
-            };
-            if s.record_every > 0 && k % s.record_every == 0 {
-                samples.push(ClosedLoopSample {
-                    t,
-                    pose: state.pose,
-                    velocity: state.twist,
-                    desired: tick.desired,
-                    generalized_force: tick.generalized_force,
-                    forces: tick.forces.clone(),
-                    disturbance: xi,
-                });
-            }
-            let body = contacts
-                .iter()
-                .enumerate()
-                .fold(Wrench2::ZERO, |acc, (i, c)| {
-                    let (f_n, f_t) = f.agent(i);
-                    acc + c.wrench(f_n, f_t)
-                });
-            let disturbed = s.disturbance > 0.0;
-            state = truth.advance(&state, t, h, |_, st| {
-                let mut w = body.body_to_world(&st.pose);
-                if disturbed {
-                    let fr = truth.support_wrench(st);
-                    w += Wrench2::new(xi[0] * fr.fx, xi[1] * fr.fy, xi[2] * fr.torque);
-                }
-                w
-            })?;
-            run.ticks = k + 1;
-            previous = Some(tick.forces.forces);
-            let (pe, _) = errors(&state, &trajectory.desired(t + h));
-            if !(pe <= s.divergence_limit) {
-                diverged = true;
-                break;
-            }
-        }
-        let t_end = rule.time(run.ticks - 1) + rule.step(run.ticks - 1);
-        run.duration = t_end;
-        let (pe, oe) = errors(&state, &trajectory.desired(t_end));
-        run.final_position_error = pe;
-        run.final_orientation_error = oe;
-        run.final_pose = state.pose;
-        run.final_velocity = state.twist;
-        if !diverged {
-            run.max_position_error = run.max_position_error.max(pe);
-            run.max_orientation_error = run.max_orientation_error.max(oe);
-        }
-        run.status = if diverged || !pe.is_finite() {
-            ClosedLoopStatus::Diverged
-        } else if pe > s.tracking_tolerance {
-            ClosedLoopStatus::Missed
-        } else if run.saturated_ticks + run.least_violation_ticks > 0 {
-            ClosedLoopStatus::Saturated
-        } else {
-            ClosedLoopStatus::Tracked
-        };
-        run.samples = samples;
-        Ok(run)
     }
 }
