@@ -21,6 +21,14 @@ pub enum QuantityError {
         /// The value given.
         value: f64,
     },
+    /// The value is negative where zero or more is required.
+    #[error("{name} must be zero or positive, got {value}")]
+    Negative {
+        /// What the value is.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// The value is beyond the largest the library accepts for it.
     #[error("{name} must be at most {max:e} in magnitude, got {value:e}")]
     TooLarge {
