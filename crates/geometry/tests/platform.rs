@@ -2,7 +2,7 @@
 //! a straddling part cut along the boundary line (each side with its own μ and normal load),
 //! the in-plane pull of gravity with its torque while straddling, and typed refusals.
 
-use graspless_core_types::{Pose2, Twist2};
+use graspless_core_types::{Pose2, Twist2, Wrench2};
 use graspless_geometry::support::{Footprint, Tilt};
 use graspless_geometry::{Part, SupportModel};
 use nalgebra::Vector2;
@@ -99,6 +99,44 @@ fn straddling_cells_take_their_own_platform() {
     let w2 = s.load_at(&part, &Pose2::new(0.5, 0.0, 0.0), &t, &tilt);
     let expect_fy = -(0.1 + 0.2 * tilt.normal_factor()) * 0.5 * m * 9.8;
     assert!(close(w2.fy, expect_fy, 1e-12));
+}
+
+#[test]
+fn the_load_splits_by_platform_and_is_linear_in_each_mu() {
+    let part = square();
+    let xi = Twist2::new(0.3, 0.1, 2.0);
+    let s = two();
+    let tilt = Tilt::new(0.02, -0.03).unwrap();
+    for pose in [
+        Pose2::new(0.0, 0.0, 0.3),
+        Pose2::new(0.49, 0.01, 0.4),
+        Pose2::new(1.0, 0.0, -0.2),
+    ] {
+        let [a, b] = s.platform_loads(&part, &pose, &xi, &tilt);
+        let sum = s.load_at(&part, &pose, &xi, &tilt);
+        assert!(
+            (a + b - sum).force().norm() < 1e-15 && close(a.torque + b.torque, sum.torque, 1e-16)
+        );
+        // Each platform's share scales with its own μ only.
+        let [a2, b2] = s
+            .with_mu(0.2)
+            .unwrap()
+            .platform_loads(&part, &pose, &xi, &tilt);
+        assert!((a * 2.0 - a2).force().norm() < 1e-14 && (b - b2).force().norm() < 1e-15);
+        let [a3, b3] = s
+            .with_second_mu(0.1)
+            .unwrap()
+            .platform_loads(&part, &pose, &xi, &tilt);
+        assert!((a - a3).force().norm() < 1e-15 && (b * 0.5 - b3).force().norm() < 1e-14);
+    }
+    // Wholly on one platform the other's share is zero; one platform: the plain load.
+    let [_, b] = s.platform_loads(&part, &Pose2::new(0.0, 0.0, 0.3), &xi, &tilt);
+    assert_eq!(b, Wrench2::ZERO);
+    let [a, _] = s.platform_loads(&part, &Pose2::new(1.0, 0.0, 0.3), &xi, &tilt);
+    assert_eq!(a, Wrench2::ZERO);
+    let one = SupportModel::new(0.1, 9.8).unwrap();
+    let [a, b] = one.platform_loads(&part, &Pose2::new(1.0, 0.0, 0.3), &xi, &tilt);
+    assert_eq!((a, b), (one.load(&part, &xi), Wrench2::ZERO));
 }
 
 #[test]

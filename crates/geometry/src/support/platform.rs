@@ -296,25 +296,43 @@ impl SupportModel {
     /// about the centre of mass, each cell with its own platform's μ and normal load (see the
     /// module docs). Equals [`SupportModel::load`] on one level platform.
     pub fn load_at(&self, part: &Part, pose: &Pose2, body_twist: &Twist2, tilt: &Tilt) -> Wrench2 {
-        let Some(s) = &self.second else {
+        if self.second.is_none() {
             return self.load(part, body_twist);
+        }
+        let [a, b] = self.platform_loads(part, pose, body_twist, tilt);
+        a + b
+    }
+
+    /// [`SupportModel::load_at`] split by platform: the friction of the cells on the first
+    /// and on the second platform (body frame, about the centre of mass), each with its own
+    /// μ and normal load. What an estimator of one platform's μ needs (the load is linear in
+    /// each μ).
+    pub fn platform_loads(
+        &self,
+        part: &Part,
+        pose: &Pose2,
+        body_twist: &Twist2,
+        tilt: &Tilt,
+    ) -> [Wrench2; 2] {
+        let Some(s) = &self.second else {
+            return [self.load(part, body_twist), Wrench2::ZERO];
         };
         let unit = self.load_unit();
         let second = s.mu() * tilt.normal_factor() * unit;
+        let fw = super::on_part::friction_wrench;
         match self.footprint(part, pose) {
-            Footprint::First => self.load(part, body_twist),
-            Footprint::Second => {
-                super::on_part::friction_wrench(self.regions_of(part), body_twist, part.radius())
-                    * second
-            }
+            Footprint::First => [self.load(part, body_twist), Wrench2::ZERO],
+            Footprint::Second => [
+                Wrench2::ZERO,
+                fw(self.regions_of(part), body_twist, part.radius()) * second,
+            ],
             Footprint::Straddling {
                 first,
                 second: beyond,
-            } => {
-                super::on_part::friction_wrench(&first, body_twist, part.radius())
-                    * (self.mu() * unit)
-                    + super::on_part::friction_wrench(&beyond, body_twist, part.radius()) * second
-            }
+            } => [
+                fw(&first, body_twist, part.radius()) * (self.mu() * unit),
+                fw(&beyond, body_twist, part.radius()) * second,
+            ],
         }
     }
 
