@@ -304,6 +304,7 @@ fn the_observer_sees_every_tick() {
             assert!((net - o.body_wrench).force().norm() < 1e-15);
             assert_eq!(o.desired, &built.trajectory.desired(o.t));
             seen.push((o.k, o.t, o.h, *o.state));
+            None
         })
         .unwrap();
     assert_eq!(observed, plain);
@@ -314,4 +315,48 @@ fn the_observer_sees_every_tick() {
         assert_eq!(state.pose, plain.samples[i].pose);
         assert_eq!(state.twist, plain.samples[i].velocity);
     }
+}
+
+/// The observer may hand the law a support for its model plant (issue 17's certainty
+/// equivalence): handing back the model's own support changes nothing; on a truth 20 % off,
+/// handing the true support from the first tick on makes the feed-forward cancel the true
+/// friction, so the part tracks the trajectory closer than with the nominal model.
+#[test]
+fn the_observer_can_replace_the_laws_support() {
+    use graspless_cooperative_control::PushedPlant;
+    let mut s = Scenario::thesis("ch5-three-agent", None).unwrap();
+    s.settings.duration = 2.0;
+    s.settings.rate = Some(1000.0);
+    let built = s.build().unwrap();
+    let cl = &built.closed_loop;
+    let model = cl.model();
+    let same = cl
+        .run_observed(model, &built.trajectory, built.initial, &mut |_| {
+            Some(model.support().clone())
+        })
+        .unwrap();
+    assert_eq!(same, built.run().unwrap());
+    let off = model.support().with_mu(1.2 * model.support().mu()).unwrap();
+    let truth = PushedPlant::new(model.part().clone(), off.clone(), *model.settings()).unwrap();
+    let lag = |run: &ClosedLoopRun| {
+        run.samples
+            .iter()
+            .map(|x| x.pose.distance(&built.trajectory.desired(x.t).pose))
+            .sum::<f64>()
+            / run.samples.len() as f64
+    };
+    let nominal = cl.run_on(&truth, &built.trajectory, built.initial).unwrap();
+    let mut calls = 0;
+    let informed = cl
+        .run_observed(&truth, &built.trajectory, built.initial, &mut |_| {
+            calls += 1;
+            (calls == 1).then(|| off.clone())
+        })
+        .unwrap();
+    assert!(
+        lag(&informed) < 0.8 * lag(&nominal),
+        "{} {}",
+        lag(&informed),
+        lag(&nominal)
+    );
 }

@@ -371,11 +371,19 @@ impl ClosedLoop {
         state: &PlantState,
         previous: Option<&[f64]>,
     ) -> Result<Tick, ControlError> {
-        self.tick_with(&self.distributor, trajectory, t, state, previous)
+        self.tick_with(
+            &self.model,
+            &self.distributor,
+            trajectory,
+            t,
+            state,
+            previous,
+        )
     }
 
     fn tick_with(
         &self,
+        model: &PushedPlant,
         distributor: &ForceDistributor,
         trajectory: &dyn Trajectory,
         t: f64,
@@ -383,7 +391,7 @@ impl ClosedLoop {
         previous: Option<&[f64]>,
     ) -> Result<Tick, ControlError> {
         let desired = trajectory.desired(t);
-        let u = self.law.generalized_force(&self.model, state, &desired);
+        let u = self.law.generalized_force(model, state, &desired);
         let forces = distributor.distribute(&u.world_to_body(&state.pose), previous)?;
         Ok(Tick {
             desired,

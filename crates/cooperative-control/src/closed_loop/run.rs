@@ -8,7 +8,7 @@ use crate::error::ControlError;
 use crate::rng::SplitMix64;
 use crate::sampled::{run_sampled, HeldInput, SampledController};
 use crate::trajectory::{DesiredState, Trajectory};
-use crate::{PlantState, PointContact, PushedPlant};
+use crate::{PlantState, PointContact, PushedPlant, SupportModel};
 use graspless_core_types::{Twist2, Wrench2};
 use nalgebra::Vector3;
 
@@ -36,19 +36,22 @@ impl ClosedLoop {
         trajectory: &dyn Trajectory,
         initial: PlantState,
     ) -> Result<ClosedLoopRun, ControlError> {
-        self.run_observed(truth, trajectory, initial, &mut |_| {})
+        self.run_observed(truth, trajectory, initial, &mut |_| None)
     }
 
     /// [`ClosedLoop::run_on`] with an `observer` called at every tick with what the tick
     /// measured and applied ([`TickObservation`]): the hook for estimators that read the
-    /// agents' force sensors and a camera (the transfer's identification of μ), and, through
-    /// a trajectory with interior mutability, for corrections while the run goes on.
+    /// agents' force sensors and a camera (the transfer's identification of μ). The observer
+    /// may return a support for the law's model plant from the next tick on (certainty
+    /// equivalence: the feed-forward then cancels the identified friction; the law's gains
+    /// stay), and, through a trajectory with interior mutability, correct the trajectory
+    /// while the run goes on.
     pub fn run_observed(
         &self,
         truth: &PushedPlant,
         trajectory: &dyn Trajectory,
         initial: PlantState,
-        observer: &mut dyn FnMut(&TickObservation),
+        observer: &mut dyn FnMut(&TickObservation) -> Option<SupportModel>,
     ) -> Result<ClosedLoopRun, ControlError> {
         initial.pose.validate()?;
         Twist2::try_new(initial.twist.vx, initial.twist.vy, initial.twist.omega)?;
@@ -95,6 +98,7 @@ impl ClosedLoop {
             },
             diverged: false,
             observer,
+            model: None,
         };
         let end = run_sampled(truth, &rule, initial, &mut pushers)?;
         let Pushers {
@@ -171,7 +175,9 @@ struct Pushers<'a, 'o> {
     samples: Vec<ClosedLoopSample>,
     run: ClosedLoopRun,
     diverged: bool,
-    observer: &'o mut dyn FnMut(&TickObservation),
+    observer: &'o mut dyn FnMut(&TickObservation) -> Option<SupportModel>,
+    /// The law's model plant once the observer replaced its support.
+    model: Option<PushedPlant>,
 }
 
 impl SampledController for Pushers<'_, '_> {
@@ -186,6 +192,7 @@ impl SampledController for Pushers<'_, '_> {
         let s = &cl.settings;
         let ticks = cl.rule.ticks;
         let tick = cl.tick_with(
+            self.model.as_ref().unwrap_or(&cl.model),
             &self.distributor,
             self.trajectory,
             t,
@@ -247,7 +254,7 @@ impl SampledController for Pushers<'_, '_> {
                 let (f_n, f_t) = f.agent(i);
                 acc + c.wrench(f_n, f_t)
             });
-        (self.observer)(&TickObservation {
+        let switch = (self.observer)(&TickObservation {
             k,
             t,
             h,
@@ -257,6 +264,10 @@ impl SampledController for Pushers<'_, '_> {
             contacts,
             body_wrench: body,
         });
+        if let Some(support) = switch {
+            let m = &cl.model;
+            self.model = Some(PushedPlant::new(m.part().clone(), support, *m.settings())?);
+        }
         self.previous = Some(tick.forces.forces);
         Ok(HeldInput {
             disturbance: xi,
