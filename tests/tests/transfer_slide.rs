@@ -32,6 +32,7 @@ fn request(goal: Pose2, pushers: Pushers, reach: f64) -> TransferRequest {
         controller: ControllerChoice::Backstepping,
         stage: StageChoice::IdealRelease,
         monte_carlo: None,
+        feedback: Default::default(),
     }
 }
 

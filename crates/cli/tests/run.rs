@@ -73,6 +73,39 @@ fn example_task_is_tracked_released_and_reaches_the_goal() {
         assert!(0.0 <= m && m <= p && p <= x, "{key}: {s}");
     }
     assert!(v["thesis_monte_carlo"]["position_error"]["p95"].is_number());
+    let share = num(mc, "share_within");
+    assert!((0.0..=1.0).contains(&share));
+    assert_eq!(
+        (&v["feedback"], &mc["feedback"]),
+        (&"none".into(), &"none".into())
+    );
+    assert!(v["mu"].is_null() && v["correction"].is_null() && v["sensed_run"].is_null());
+}
+
+/// `"feedback": "identify"`: the nominal run (noise-free sensors) still reaches the goal; the
+/// sensed run on the nominal support identifies μ with the stated noise and corrects the
+/// release with a warm-started re-plan.
+#[test]
+fn identify_reports_mu_and_the_correction() {
+    let f = temp_task("identify.json", |v| {
+        v["feedback"] = "identify".into();
+        v["runs"] = 0.into();
+    });
+    let out = graspless_run(&f);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+    assert_eq!(v["feedback"], "identify");
+    let (mu, sigma) = (num(&v["mu"], "estimate"), num(&v["mu"], "sigma"));
+    assert!(
+        (mu - 0.11).abs() <= 3.0 * sigma && sigma < 0.01,
+        "{mu} ± {sigma}"
+    );
+    assert!(num(&v["mu"], "frames") > 30.0);
+    let c = &v["correction"];
+    assert_eq!(c["status"], "converged");
+    assert!(num(c, "simulations") <= 2.0);
+    assert!(num(&v, "position_error") <= 1e-3, "{}", v["position_error"]);
+    assert!(num(&v["sensed_run"], "position_error").is_finite());
 }
 
 #[test]

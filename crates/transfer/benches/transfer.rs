@@ -30,6 +30,7 @@ fn benches(c: &mut Criterion) {
         controller: ControllerChoice::Backstepping,
         stage: StageChoice::Tracking,
         monte_carlo: None,
+        feedback: Default::default(),
     };
     let planner = TransferPlanner::new(TransferSettings::default()).unwrap();
     let tracking = TrackedRelease::new(

@@ -15,7 +15,7 @@
 //!    distribution, run by the one closed loop of `graspless-cooperative-control` with the
 //!    nominal model for the law and the true support as the plant; the commanded release is
 //!    corrected on the nominal model by shooting.
-//! 3. **Slide** ([`monte_carlo`]): from whatever the tracking delivered, the ch. 4 simulator
+//! 3. **Slide** ([`mod@monte_carlo`]): from whatever the tracking delivered, the ch. 4 simulator
 //!    slides the part to rest on the true support. The Monte Carlo repeats 2–3 under seeded
 //!    support-friction errors, in parallel.
 //!
@@ -39,6 +39,7 @@
 //!     controller: ControllerChoice::Backstepping,
 //!     stage: StageChoice::Tracking,
 //!     monte_carlo: None,
+//!     feedback: Default::default(),
 //! };
 //! let out = TransferPlanner::new(TransferSettings::default())?.plan(&request)?;
 //! assert_eq!(out.status, TransferStatus::Reached);
@@ -53,10 +54,13 @@
 #![warn(missing_docs)]
 
 pub mod candidate;
+pub mod correction;
 mod error;
+pub mod identify;
 pub mod monte_carlo;
 pub mod planner;
 pub mod request;
+pub mod sensors;
 pub mod settings;
 pub mod stage;
 pub mod task;
@@ -66,14 +70,18 @@ pub mod trajectory;
 pub use candidate::{Planned, ReleaseOrientation, TransferCandidate};
 pub use error::{Refusal, TransferError};
 pub use monte_carlo::{
-    execute, execute_prepared, friction_of_run, monte_carlo, monte_carlo_prepared, MonteCarlo,
-    Spread, TransferRun, MAX_RUNS,
+    execute, execute_prepared, execute_with, friction_of_run, monte_carlo, monte_carlo_prepared,
+    monte_carlo_with, sensor_seed, support_of_run, MonteCarlo, RunMode, Spread, TransferRun,
+    MAX_RUNS,
 };
 pub use planner::{
     CandidateStatus, CandidateSummary, TransferOutcome, TransferPlanner, TransferStatus,
     ORIENTATION_TOLERANCE, POSITION_TOLERANCE,
 };
-pub use request::{ControllerChoice, MonteCarloRequest, Pushers, StageChoice, TransferRequest};
+pub use request::{
+    ControllerChoice, Feedback, FeedbackRequest, MonteCarloRequest, Pushers, StageChoice,
+    TransferRequest,
+};
 pub use settings::{TrackingSettings, TransferSettings};
 pub use stage::{AccelerationStage, Delivered, IdealRelease, Prepared, PreparedStage};
 pub use task::{LoadedTask, PartSource, TransferTask};

@@ -1,28 +1,42 @@
 //! Executing a planned transfer and its Monte Carlo under support-friction error: the
-//! prepared acceleration stage delivers the part on the *true* support, and the ch. 4
-//! simulator slides it there to rest (forward simulation, never a planner formula).
+//! prepared acceleration stage delivers the part on the *true* support (sensing and
+//! correcting with [`Feedback::Identify`]), and the ch. 4 simulator slides it there to rest
+//! (forward simulation, never a planner formula).
+//!
+//! In a Monte Carlo each platform's μ is drawn independently, uniform in ±`friction_error`
+//! around its nominal value, and every run's sensor noise has its own seed.
 
 use crate::candidate::TransferCandidate;
+use crate::correction::{ReleaseCorrection, Replan, SensedDelivery, Sensing};
 use crate::error::TransferError;
+use crate::identify::Identification;
+use crate::planner::{ORIENTATION_TOLERANCE, POSITION_TOLERANCE};
+use crate::request::{Feedback, FeedbackRequest};
 use crate::stage::{AccelerationStage, Delivered, PreparedStage};
 use graspless_core_types::noise::GaussianNoise;
 use graspless_core_types::{angle::wrap_pi, Pose2};
 use graspless_geometry::{Part, SupportModel};
-use graspless_sliding_dynamics::SlideSimulator;
+use graspless_sliding_dynamics::{PlannerSettings, SlideSimulator};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The most Monte Carlo runs one request may ask for (each is a tracked acceleration and a
-/// slide, some 10 ms on one core).
+/// slide, some 10–30 ms on one core).
 pub const MAX_RUNS: usize = 100_000;
 
 /// One executed transfer.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TransferRun {
-    /// The true support friction used.
+    /// The true support friction of the first platform.
     pub friction: f64,
+    /// The true friction of the second platform, if there is one.
+    pub friction2: Option<f64>,
     /// What the acceleration stage delivered.
     pub delivered: Delivered,
+    /// The first platform's μ identified while pushing (with feedback).
+    pub identification: Option<Identification>,
+    /// The release correction made with it (with feedback).
+    pub correction: Option<ReleaseCorrection>,
     /// Where the part stopped.
     pub final_pose: Pose2,
     /// Distance to the goal (m).
@@ -31,7 +45,43 @@ pub struct TransferRun {
     pub orientation_error: f64,
 }
 
-/// Runs one transfer on a support of friction `mu` (gravity of `nominal`).
+impl TransferRun {
+    /// Whether the run stopped within [`POSITION_TOLERANCE`] and [`ORIENTATION_TOLERANCE`].
+    pub fn within(&self) -> bool {
+        self.position_error <= POSITION_TOLERANCE && self.orientation_error <= ORIENTATION_TOLERANCE
+    }
+}
+
+/// How runs sense and correct: the request's feedback, the planner for the correction, and
+/// the nominal support the plans were made on.
+#[derive(Debug, Clone, Copy)]
+pub struct RunMode<'a> {
+    /// The feedback.
+    pub feedback: FeedbackRequest,
+    /// The ch. 4 planner's settings (for the release correction).
+    pub planner: PlannerSettings,
+    /// The share of the acceleration at which the release is corrected.
+    pub correct_at: f64,
+    /// The prior on μ relative to the nominal (see [`crate::identify::PushSensing`]).
+    pub mu_prior: f64,
+    /// The nominal support (both platforms).
+    pub nominal: &'a SupportModel,
+}
+
+impl<'a> RunMode<'a> {
+    /// Open loop on `nominal`.
+    pub fn open_loop(nominal: &'a SupportModel) -> Self {
+        Self {
+            feedback: FeedbackRequest::default(),
+            planner: PlannerSettings::default(),
+            correct_at: crate::correction::CORRECT_AT,
+            mu_prior: crate::identify::MU_PRIOR,
+            nominal,
+        }
+    }
+}
+
+/// Runs one transfer on a support of friction `mu` (gravity of `nominal`), open loop.
 pub fn execute(
     part: &Part,
     candidate: &TransferCandidate,
@@ -43,8 +93,9 @@ pub fn execute(
     execute_prepared(part, candidate, prepared.as_ref(), nominal, mu)
 }
 
-/// Runs one transfer with a prepared stage: deliver on the true support of friction `mu`,
-/// then slide there with the ch. 4 simulator (forward simulation, not a planner formula).
+/// Runs one transfer with a prepared stage, open loop: deliver on the true support of
+/// friction `mu` (the second platform, if any, nominal), then slide there with the ch. 4
+/// simulator (forward simulation, not a planner formula).
 pub fn execute_prepared(
     part: &Part,
     candidate: &TransferCandidate,
@@ -52,17 +103,73 @@ pub fn execute_prepared(
     nominal: &SupportModel,
     mu: f64,
 ) -> Result<TransferRun, TransferError> {
-    let support = nominal.with_mu(mu)?;
-    let delivered = prepared.deliver(&support)?;
-    let (slide, _) =
-        SlideSimulator::new(part, support)?.final_pose(&delivered.pose, &delivered.velocity)?;
+    execute_with(
+        part,
+        candidate,
+        prepared,
+        &RunMode::open_loop(nominal),
+        &nominal.with_mu(mu)?,
+        0,
+        true,
+    )
+}
+
+/// Runs one transfer in `mode` on the `truth` support, the sensors seeded by `seed`; with
+/// `detail`, the identification keeps its history (the estimate at every camera frame).
+pub fn execute_with(
+    part: &Part,
+    candidate: &TransferCandidate,
+    prepared: &dyn PreparedStage,
+    mode: &RunMode<'_>,
+    truth: &SupportModel,
+    seed: u64,
+    detail: bool,
+) -> Result<TransferRun, TransferError> {
+    let fb = &mode.feedback;
+    let sensed = if fb.mode.identifies() {
+        prepared.deliver_sensed(
+            truth,
+            &Sensing {
+                sensors: fb.sensors,
+                seed,
+                mu_prior: mode.mu_prior,
+                correction: Some(Replan {
+                    part,
+                    nominal: mode.nominal,
+                    release: candidate.release_pose,
+                    goal: candidate.release_plan.goal,
+                    planned: candidate.release_velocity(),
+                    planner: mode.planner,
+                    at: mode.correct_at,
+                }),
+            },
+        )?
+    } else {
+        SensedDelivery {
+            delivered: prepared.deliver(truth)?,
+            identification: None,
+            correction: None,
+        }
+    };
     let goal = candidate.release_plan.goal;
+    let delivered = &sensed.delivered;
+    let (final_pose, _) = SlideSimulator::new(part, truth.clone())?
+        .final_pose(&delivered.pose, &delivered.velocity)?;
+    let mut identification = sensed.identification;
+    if !detail {
+        if let Some(i) = &mut identification {
+            i.history = Vec::new();
+        }
+    }
     Ok(TransferRun {
-        friction: mu,
-        delivered,
-        final_pose: slide,
-        position_error: (slide.position() - goal.position()).norm(),
-        orientation_error: wrap_pi(slide.theta - goal.theta).abs(),
+        friction: truth.mu(),
+        friction2: truth.second_platform().map(|s| s.mu()),
+        delivered: sensed.delivered,
+        identification,
+        correction: sensed.correction,
+        final_pose,
+        position_error: (final_pose.position() - goal.position()).norm(),
+        orientation_error: wrap_pi(final_pose.theta - goal.theta).abs(),
     })
 }
 
@@ -103,14 +210,18 @@ impl Spread {
 pub struct MonteCarlo {
     /// Number of runs.
     pub runs: usize,
-    /// Largest relative friction error drawn (uniform in ±this).
+    /// Largest relative friction error drawn (uniform in ±this, each platform on its own).
     pub friction_error: f64,
     /// The seed.
     pub seed: u64,
+    /// The feedback the runs used.
+    pub feedback: Feedback,
     /// Position error spread (m).
     pub position_error: Spread,
     /// Orientation error spread (rad).
     pub orientation_error: Spread,
+    /// The share of runs within [`POSITION_TOLERANCE`] and [`ORIENTATION_TOLERANCE`].
+    pub share_within: f64,
     /// Every run.
     pub samples: Vec<TransferRun>,
 }
@@ -122,7 +233,33 @@ pub fn friction_of_run(mu: f64, error: f64, seed: u64, k: usize) -> f64 {
     mu * (1.0 + g.uniform(-error, error))
 }
 
-/// Runs `runs` transfers in parallel (rayon) with friction errors up to ±`friction_error`.
+/// The true support of run `k`: each platform's μ from [`friction_of_run`] on its own
+/// stream.
+pub fn support_of_run(
+    nominal: &SupportModel,
+    error: f64,
+    seed: u64,
+    k: usize,
+) -> Result<SupportModel, TransferError> {
+    let first = nominal.with_mu(friction_of_run(nominal.mu(), error, seed, k))?;
+    Ok(match nominal.second_platform() {
+        None => first,
+        Some(s) => first.with_second_mu(friction_of_run(
+            s.mu(),
+            error,
+            seed ^ 0xD1B5_4A32_D192_ED03,
+            k,
+        ))?,
+    })
+}
+
+/// The sensor seed of run `k`.
+pub fn sensor_seed(seed: u64, k: usize) -> u64 {
+    (seed ^ 0x2545_F491_4F6C_DD1D).wrapping_add((k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+}
+
+/// Runs `runs` transfers in parallel (rayon) with friction errors up to ±`friction_error`,
+/// open loop.
 pub fn monte_carlo(
     part: &Part,
     candidate: &TransferCandidate,
@@ -154,6 +291,28 @@ pub fn monte_carlo_prepared(
     runs: usize,
     seed: u64,
 ) -> Result<MonteCarlo, TransferError> {
+    monte_carlo_with(
+        part,
+        candidate,
+        prepared,
+        &RunMode::open_loop(nominal),
+        friction_error,
+        runs,
+        seed,
+    )
+}
+
+/// Runs `runs` transfers in `mode` in parallel (rayon): run k on [`support_of_run`] with the
+/// sensors seeded by [`sensor_seed`].
+pub fn monte_carlo_with(
+    part: &Part,
+    candidate: &TransferCandidate,
+    prepared: &dyn PreparedStage,
+    mode: &RunMode<'_>,
+    friction_error: f64,
+    runs: usize,
+    seed: u64,
+) -> Result<MonteCarlo, TransferError> {
     if !(friction_error.is_finite() && (0.0..1.0).contains(&friction_error)) {
         return Err(TransferError::setting(
             "friction_error",
@@ -169,18 +328,29 @@ pub fn monte_carlo_prepared(
     let samples: Vec<TransferRun> = (0..runs)
         .into_par_iter()
         .map(|k| {
-            let mu = friction_of_run(nominal.mu(), friction_error, seed, k);
-            execute_prepared(part, candidate, prepared, nominal, mu)
+            let truth = support_of_run(mode.nominal, friction_error, seed, k)?;
+            execute_with(
+                part,
+                candidate,
+                prepared,
+                mode,
+                &truth,
+                sensor_seed(seed, k),
+                false,
+            )
         })
         .collect::<Result<_, _>>()?;
     let pos: Vec<f64> = samples.iter().map(|s| s.position_error).collect();
     let ang: Vec<f64> = samples.iter().map(|s| s.orientation_error).collect();
+    let within = samples.iter().filter(|s| s.within()).count();
     Ok(MonteCarlo {
         runs,
         friction_error,
         seed,
+        feedback: mode.feedback.mode,
         position_error: Spread::of(&pos),
         orientation_error: Spread::of(&ang),
+        share_within: within as f64 / runs as f64,
         samples,
     })
 }
@@ -198,5 +368,23 @@ mod tests {
         let a = friction_of_run(0.3, 0.1, 9, 4);
         assert_eq!(a, friction_of_run(0.3, 0.1, 9, 4));
         assert!((a - 0.3).abs() <= 0.03);
+    }
+
+    #[test]
+    fn each_platform_draws_its_own_friction() {
+        let two = SupportModel::new(0.1, 9.8)
+            .unwrap()
+            .with_second_platform([[0.5, 1.0], [0.5, -1.0]], 0.2)
+            .unwrap();
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for k in 0..200 {
+            let s = support_of_run(&two, 0.1, 3, k).unwrap();
+            a.push(s.mu() / 0.1 - 1.0);
+            b.push(s.second_platform().unwrap().mu() / 0.2 - 1.0);
+        }
+        assert!(a.iter().chain(&b).all(|d| d.abs() <= 0.1));
+        let corr = a.iter().zip(&b).map(|(x, y)| x * y).sum::<f64>() / 200.0 / (0.1f64 * 0.1 / 3.0);
+        assert!(corr.abs() < 0.2, "{corr}");
+        assert_ne!(sensor_seed(3, 0), sensor_seed(3, 1));
     }
 }

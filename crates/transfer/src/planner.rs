@@ -3,20 +3,27 @@
 //! It lists the release options (fractions of the reach, at the start's and at the goal's
 //! orientation), plans each candidate ([`crate::candidate`]), prepares the acceleration
 //! stage for it (contacts chosen, law designed, release corrected: [`crate::tracking`]), and
-//! chooses the release that makes the Monte Carlo spread small (a shorter slide forgives
-//! more); without a Monte Carlo, the shortest slide, known before planning, so the options
-//! are planned in that order until one is feasible. The choice is reported beside the
+//! with a Monte Carlo chooses the release whose worst final error over the corners of the
+//! friction box (each platform's μ at ±`friction_error`, in the request's feedback mode) is
+//! smallest — a screening of a few runs per candidate, in parallel; the Monte Carlo itself
+//! then runs for the chosen candidate and the thesis's choice only. Without a Monte Carlo the
+//! choice is the shortest slide, known before planning, so the options are planned in that
+//! order until one is feasible. The choice is reported beside the
 //! thesis's: the earliest release at the start's orientation, the slide doing the whole turn,
 //! as in Tables 4.1–4.3. A refused candidate is an outcome recorded on its summary
 //! ([`CandidateStatus`]); errors are for invalid input and faults of the crates below.
 
 use crate::candidate::{Planned, ReleaseCandidates, ReleaseOrientation, TransferCandidate};
 use crate::error::{Refusal, TransferError};
-use crate::monte_carlo::{execute_prepared, monte_carlo_prepared, MonteCarlo, Spread, TransferRun};
-use crate::request::{StageChoice, TransferRequest};
+use crate::monte_carlo::{
+    execute_with, monte_carlo_with, MonteCarlo, RunMode, Spread, TransferRun,
+};
+use crate::request::{Feedback, StageChoice, TransferRequest};
+use crate::sensors::SensorSettings;
 use crate::settings::TransferSettings;
-use crate::stage::{AccelerationStage, IdealRelease, PreparedStage};
+use crate::stage::{AccelerationStage, IdealRelease, Prepared, PreparedStage};
 use crate::tracking::TrackedRelease;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Position tolerance of a nominal transfer (m).
@@ -60,8 +67,64 @@ pub struct CandidateSummary {
     pub slide_length: Option<f64>,
     /// Why it was refused.
     pub refused: Option<Refusal>,
-    /// Its Monte Carlo position-error spread, when one was run.
+    /// Its worst final errors on the corners of the friction box (the screening of a
+    /// request with a Monte Carlo).
+    pub worst_case: Option<WorstCase>,
+    /// Its Monte Carlo position-error spread, when one was run (the chosen candidate and the
+    /// thesis's choice).
     pub position_spread: Option<Spread>,
+}
+
+/// A candidate's worst final errors over the corners of the friction box.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WorstCase {
+    /// Largest position error (m).
+    pub position_error: f64,
+    /// Largest orientation error (rad).
+    pub orientation_error: f64,
+}
+
+/// The worst (position, orientation) error of `candidate` over the corners of the friction
+/// box: every platform's μ at (1 ± `error`) of its nominal value (4 supports with a second
+/// platform, else 2), sensor noise seeded by `seed`.
+fn screen(
+    part: &graspless_geometry::Part,
+    candidate: &TransferCandidate,
+    prepared: &dyn PreparedStage,
+    mode: &RunMode<'_>,
+    error: f64,
+    seed: u64,
+) -> Result<(f64, f64), TransferError> {
+    let n = mode.nominal;
+    let mut corners = Vec::new();
+    for a in [-1.0, 1.0] {
+        let first = n.with_mu(n.mu() * (1.0 + a * error))?;
+        match n.second_platform() {
+            None => corners.push(first),
+            Some(s) => {
+                for b in [-1.0, 1.0] {
+                    corners.push(first.with_second_mu(s.mu() * (1.0 + b * error))?);
+                }
+            }
+        }
+    }
+    let mut worst = (0.0f64, 0.0f64);
+    for (k, truth) in corners.iter().enumerate() {
+        let run = execute_with(
+            part,
+            candidate,
+            prepared,
+            mode,
+            truth,
+            crate::monte_carlo::sensor_seed(seed, usize::MAX - k),
+            false,
+        )?;
+        worst = (
+            worst.0.max(run.position_error),
+            worst.1.max(run.orientation_error),
+        );
+    }
+    Ok(worst)
 }
 
 /// The planned and executed transfer.
@@ -69,12 +132,18 @@ pub struct CandidateSummary {
 pub struct TransferOutcome {
     /// Whether the nominal run reached the goal.
     pub status: TransferStatus,
+    /// The feedback the runs used.
+    pub feedback: Feedback,
     /// The chosen candidate.
     pub chosen: TransferCandidate,
     /// The thesis's choice (earliest release, start orientation), if feasible.
     pub thesis: Option<TransferCandidate>,
-    /// The nominal run of the chosen candidate.
+    /// The nominal run of the chosen candidate (nominal support; with feedback, noise-free
+    /// sensors).
     pub nominal: TransferRun,
+    /// With feedback, the chosen candidate run on the nominal support with the stated sensor
+    /// noise (its identification and correction are what `graspless run` reports).
+    pub sensed: Option<TransferRun>,
     /// Monte Carlo of the chosen candidate.
     pub monte_carlo: Option<MonteCarlo>,
     /// Monte Carlo of the thesis's choice.
@@ -141,8 +210,8 @@ impl TransferPlanner {
     }
 
     /// Plans the transfer, runs it nominally and, with the request's Monte Carlo, under
-    /// friction error; chooses the candidate with the smallest 95th-percentile position
-    /// error (without Monte Carlo: the shortest slide).
+    /// friction error; chooses the candidate with the smallest worst-case error on the
+    /// corners of the friction box (without Monte Carlo: the shortest slide).
     pub fn plan(&self, request: &TransferRequest) -> Result<TransferOutcome, TransferError> {
         request.validate()?;
         let stage = self.stage(request)?;
@@ -167,10 +236,11 @@ impl TransferPlanner {
         // plan) is refused, with the refusal listed.
         let mut admit = |distance: f64,
                          orientation: ReleaseOrientation,
-                         planned: Result<Planned, TransferError>|
+                         planned: Result<Planned, TransferError>,
+                         ready: Option<Result<Prepared<_>, TransferError>>|
          -> Result<bool, TransferError> {
             let refusal = match planned? {
-                Ok(c) => match stage.prepare(part, &c)? {
+                Ok(c) => match ready.unwrap_or_else(|| stage.prepare(part, &c))? {
                     Ok(p) => {
                         feasible.push(c);
                         prepared.push(p);
@@ -186,6 +256,7 @@ impl TransferPlanner {
                 status: CandidateStatus::Refused,
                 slide_length: None,
                 refused: Some(refusal.clone()),
+                worst_case: None,
                 position_spread: None,
             });
             refusals.push(refusal);
@@ -194,9 +265,21 @@ impl TransferPlanner {
         let mut thesis_unchecked = None;
         let mut thesis_option = None;
         if monte_carlo_runs {
-            // Every candidate planned (in parallel), prepared and, below, run under friction error.
-            for (distance, orientation, c) in planner.candidates(start, goal) {
-                admit(distance, orientation, c)?;
+            // Every candidate planned and prepared (in parallel) and, below, screened under
+            // friction error.
+            let planned: Vec<_> = planner
+                .candidates(start, goal)
+                .into_par_iter()
+                .map(|(d, o, c)| {
+                    let prep = match &c {
+                        Ok(Ok(cand)) => Some(stage.prepare(part, cand)),
+                        _ => None,
+                    };
+                    (d, o, c, prep)
+                })
+                .collect();
+            for (distance, orientation, c, prep) in planned {
+                admit(distance, orientation, c, prep)?;
             }
         } else {
             // The choice is the shortest slide, known before planning: plan and prepare in that
@@ -220,7 +303,7 @@ impl TransferPlanner {
                 let mut rest = by_slide.into_iter();
                 for (distance, orientation) in rest.by_ref() {
                     let planned = planner.candidate(start, goal, distance, orientation);
-                    if admit(distance, orientation, planned)? {
+                    if admit(distance, orientation, planned, None)? {
                         break;
                     }
                 }
@@ -233,6 +316,7 @@ impl TransferPlanner {
                     status: CandidateStatus::Unplanned,
                     slide_length: None,
                     refused: None,
+                    worst_case: None,
                     position_spread: None,
                 });
             }
@@ -246,39 +330,44 @@ impl TransferPlanner {
         if feasible.is_empty() {
             return Err(TransferError::NoFeasibleRelease { refusals });
         }
-        let mut mcs: Vec<Option<MonteCarlo>> = Vec::with_capacity(feasible.len());
-        for (c, p) in feasible.iter().zip(&prepared) {
-            mcs.push(match mc {
-                Some(r) => Some(monte_carlo_prepared(
-                    part,
-                    c,
-                    p.as_ref(),
-                    nominal_support,
-                    r.friction_error,
-                    r.runs,
-                    r.seed,
-                )?),
-                None => None,
-            });
-        }
-        for (c, m) in feasible.iter().zip(&mcs) {
+        let mode = RunMode {
+            feedback: request.feedback,
+            planner: self.settings.planner,
+            correct_at: self.settings.correct_at,
+            mu_prior: self.settings.mu_prior,
+            nominal: nominal_support,
+        };
+        // With a Monte Carlo, each feasible candidate is screened by its worst final error on
+        // the corners of the friction box (every platform's μ at ±friction_error, the same
+        // sensor seed), in parallel; the Monte Carlo then runs for the chosen candidate and
+        // for the thesis's choice only.
+        let screened: Vec<Option<(f64, f64)>> = match mc {
+            Some(r) => feasible
+                .par_iter()
+                .zip(&prepared)
+                .map(|(c, p)| {
+                    screen(part, c, p.as_ref(), &mode, r.friction_error, r.seed).map(Some)
+                })
+                .collect::<Result<_, TransferError>>()?,
+            None => vec![None; feasible.len()],
+        };
+        for (c, sc) in feasible.iter().zip(&screened) {
             summaries.push(CandidateSummary {
                 distance: c.distance,
                 orientation: c.orientation,
                 status: CandidateStatus::Feasible,
                 slide_length: Some(c.slide_length),
                 refused: None,
-                position_spread: m.as_ref().map(|m| m.position_error),
+                worst_case: sc.map(|(p, o)| WorstCase {
+                    position_error: p,
+                    orientation_error: o,
+                }),
+                position_spread: None,
             });
         }
-        summaries.sort_by(|a, b| {
-            (a.distance, a.orientation == ReleaseOrientation::Goal)
-                .partial_cmp(&(b.distance, b.orientation == ReleaseOrientation::Goal))
-                .unwrap_or(std::cmp::Ordering::Equal)
-        });
         let score = |i: usize| -> (f64, f64) {
-            match &mcs[i] {
-                Some(m) => (m.position_error.p95, m.orientation_error.p95),
+            match screened[i] {
+                Some(s) => s,
                 None => (feasible[i].slide_length, 0.0),
             }
         };
@@ -297,16 +386,73 @@ impl TransferPlanner {
             (0..feasible.len())
                 .find(|&i| Some((feasible[i].distance, feasible[i].orientation)) == thesis_option)
         };
+        let run_mc = |i: usize| -> Result<Option<MonteCarlo>, TransferError> {
+            match mc {
+                Some(r) => Ok(Some(monte_carlo_with(
+                    part,
+                    &feasible[i],
+                    prepared[i].as_ref(),
+                    &mode,
+                    r.friction_error,
+                    r.runs,
+                    r.seed,
+                )?)),
+                None => Ok(None),
+            }
+        };
+        let chosen_mc = run_mc(best)?;
+        let thesis_mc = match thesis {
+            Some(i) if i == best => chosen_mc.clone(),
+            Some(i) => run_mc(i)?,
+            None => None,
+        };
+        for (i, m) in [(Some(best), &chosen_mc), (thesis, &thesis_mc)] {
+            let (Some(i), Some(m)) = (i, m) else { continue };
+            let c = &feasible[i];
+            if let Some(sm) = summaries.iter_mut().find(|s| {
+                s.status == CandidateStatus::Feasible
+                    && s.distance == c.distance
+                    && s.orientation == c.orientation
+            }) {
+                sm.position_spread = Some(m.position_error);
+            }
+        }
+        summaries.sort_by(|a, b| {
+            (a.distance, a.orientation == ReleaseOrientation::Goal)
+                .partial_cmp(&(b.distance, b.orientation == ReleaseOrientation::Goal))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
         // Without Monte Carlo the thesis's choice is planned but not prepared, unless chosen.
         let thesis_candidate = thesis.map(|i| feasible[i].clone()).or(thesis_unchecked);
         let chosen = feasible[best].clone();
-        let nominal = execute_prepared(
+        // The nominal run: nominal support, noise-free sensors (what the plan does when
+        // nothing is off); with feedback, a second run on the nominal support with the stated
+        // sensor noise shows what the identification makes of it.
+        let mut ideal = mode;
+        ideal.feedback.sensors = SensorSettings::ideal();
+        let seed = mc.map_or(0, |r| r.seed);
+        let nominal = execute_with(
             part,
             &chosen,
             prepared[best].as_ref(),
+            &ideal,
             nominal_support,
-            nominal_support.mu(),
+            seed,
+            true,
         )?;
+        let sensed = if mode.feedback.mode.identifies() {
+            Some(execute_with(
+                part,
+                &chosen,
+                prepared[best].as_ref(),
+                &mode,
+                nominal_support,
+                crate::monte_carlo::sensor_seed(seed, usize::MAX - 8),
+                true,
+            )?)
+        } else {
+            None
+        };
         let status = if nominal.position_error <= POSITION_TOLERANCE
             && nominal.orientation_error <= ORIENTATION_TOLERANCE
         {
@@ -316,11 +462,13 @@ impl TransferPlanner {
         };
         Ok(TransferOutcome {
             status,
-            monte_carlo: mcs[best].clone(),
-            thesis_monte_carlo: thesis.and_then(|i| mcs[i].clone()),
+            feedback: request.feedback.mode,
+            monte_carlo: chosen_mc,
+            thesis_monte_carlo: thesis_mc,
             thesis: thesis_candidate,
             chosen,
             nominal,
+            sensed,
             candidates: summaries,
         })
     }

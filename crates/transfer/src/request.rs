@@ -4,6 +4,7 @@
 
 use crate::error::{positive, TransferError};
 use crate::monte_carlo::MAX_RUNS;
+use crate::sensors::SensorSettings;
 use graspless_core_types::Pose2;
 use graspless_geometry::{Part, SupportModel};
 use serde::{Deserialize, Serialize};
@@ -58,6 +59,43 @@ pub enum StageChoice {
     IdealRelease,
 }
 
+/// What the transfer senses and corrects (issue 17; task key `feedback`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Feedback {
+    /// Open loop (`"none"`, the default): plan on the nominal support, execute.
+    #[default]
+    #[serde(rename = "none")]
+    None,
+    /// Identify the first platform's μ while pushing and correct the release with it
+    /// (`"identify"`; [`crate::correction`]).
+    #[serde(rename = "identify")]
+    Identify,
+}
+
+impl Feedback {
+    /// The task-file name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Feedback::None => "none",
+            Feedback::Identify => "identify",
+        }
+    }
+
+    /// Whether the acceleration stage senses (and corrects).
+    pub fn identifies(&self) -> bool {
+        *self != Feedback::None
+    }
+}
+
+/// The feedback of a request: the mode and the sensors.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FeedbackRequest {
+    /// The mode.
+    pub mode: Feedback,
+    /// The sensors (default [`SensorSettings::default`]).
+    pub sensors: SensorSettings,
+}
+
 /// Monte Carlo request: `runs` seeded runs with friction off by up to ±`friction_error`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MonteCarloRequest {
@@ -92,6 +130,8 @@ pub struct TransferRequest {
     pub stage: StageChoice,
     /// The Monte Carlo, if any.
     pub monte_carlo: Option<MonteCarloRequest>,
+    /// Sensing and release correction (default: open loop).
+    pub feedback: FeedbackRequest,
 }
 
 impl TransferRequest {
@@ -101,6 +141,21 @@ impl TransferRequest {
         self.goal.validate()?;
         positive("reach", self.reach)?;
         self.pushers.validate()?;
+        self.feedback.sensors.validate()?;
+        if let Some(s) = self.support.second_platform() {
+            if !s.contains(self.goal.position()) {
+                return Err(TransferError::setting(
+                    "platform2",
+                    "the goal must lie beyond the boundary line, on platform 2",
+                ));
+            }
+            if s.contains(self.start.position()) {
+                return Err(TransferError::setting(
+                    "platform2",
+                    "the start must lie on platform 1",
+                ));
+            }
+        }
         if let Some(mc) = &self.monte_carlo {
             if !(mc.friction_error.is_finite() && (0.0..1.0).contains(&mc.friction_error)) {
                 return Err(TransferError::setting(

@@ -33,6 +33,14 @@ pub struct TransferSettings {
     pub planner: PlannerSettings,
     /// The tracking stage's settings (default).
     pub tracking: TrackingSettings,
+    /// With feedback, the share of the acceleration trajectory at which the release is
+    /// corrected with the identified μ (default [`crate::correction::CORRECT_AT`] = 0.75,
+    /// in (0, 1)).
+    pub correct_at: f64,
+    /// With feedback, the prior on the support's μ: its standard deviation relative to the
+    /// nominal μ (default [`crate::identify::MU_PRIOR`] ≈ 0.058, that of a uniform ±10 %;
+    /// in (0, 1]).
+    pub mu_prior: f64,
 }
 
 impl Default for TransferSettings {
@@ -43,6 +51,8 @@ impl Default for TransferSettings {
             check_samples: 200,
             planner: PlannerSettings::default(),
             tracking: TrackingSettings::default(),
+            correct_at: crate::correction::CORRECT_AT,
+            mu_prior: crate::identify::MU_PRIOR,
         }
     }
 }
@@ -73,6 +83,12 @@ impl TransferSettings {
                 "check_samples",
                 format!("must be in 10..={MAX_CHECK_SAMPLES}"),
             ));
+        }
+        if !(self.correct_at > 0.0 && self.correct_at < 1.0) {
+            return Err(TransferError::setting("correct_at", "must be in (0, 1)"));
+        }
+        if !(self.mu_prior > 0.0 && self.mu_prior <= 1.0) {
+            return Err(TransferError::setting("mu_prior", "must be in (0, 1]"));
         }
         self.planner.validate()?;
         self.tracking.validate()?;

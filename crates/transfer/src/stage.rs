@@ -5,6 +5,7 @@
 //! tracking left it.
 
 use crate::candidate::TransferCandidate;
+use crate::correction::{SensedDelivery, Sensing};
 use crate::error::{Refusal, TransferError};
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::{Part, SupportModel};
@@ -46,9 +47,25 @@ pub trait AccelerationStage: Sync {
 }
 
 /// An acceleration stage prepared for one candidate.
-pub trait PreparedStage: Sync {
+pub trait PreparedStage: Send + Sync {
     /// Runs the stage with the part on the true `support`.
     fn deliver(&self, support: &SupportModel) -> Result<Delivered, TransferError>;
+
+    /// Runs the stage with its sensors on (issue 17): what it identified and, when asked
+    /// for, the release corrected by it ([`crate::correction`]). The default (a stage
+    /// without force sensors, such as [`IdealRelease`]) delivers as [`Self::deliver`] and
+    /// identifies nothing.
+    fn deliver_sensed(
+        &self,
+        support: &SupportModel,
+        _sensing: &Sensing<'_>,
+    ) -> Result<SensedDelivery, TransferError> {
+        Ok(SensedDelivery {
+            delivered: self.deliver(support)?,
+            identification: None,
+            correction: None,
+        })
+    }
 }
 
 /// Delivers exactly the planned release state: isolates the slide stage.

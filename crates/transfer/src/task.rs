@@ -2,7 +2,11 @@
 //! a [`TransferRequest`] and the planner's [`TransferSettings`] in one JSON object.
 
 use crate::error::TransferError;
-use crate::request::{ControllerChoice, MonteCarloRequest, Pushers, StageChoice, TransferRequest};
+use crate::request::{
+    ControllerChoice, Feedback, FeedbackRequest, MonteCarloRequest, Pushers, StageChoice,
+    TransferRequest,
+};
+use crate::sensors::SensorSettings;
 use crate::settings::TransferSettings;
 use graspless_core_types::Pose2;
 use graspless_geometry::{Part, PartSpec, SupportModel};
@@ -54,6 +58,12 @@ pub struct TransferTask {
     /// `"tracking"` (default) or `"ideal-release"`.
     #[serde(default)]
     pub acceleration_stage: StageChoice,
+    /// The sensors (default [`SensorSettings::default`]).
+    #[serde(default)]
+    pub sensors: Option<SensorSettings>,
+    /// `"none"` (default) or `"identify"` (identify μ while pushing and correct the release).
+    #[serde(default)]
+    pub feedback: Feedback,
 }
 
 /// A task file read: the request and the planner's settings.
@@ -122,6 +132,10 @@ impl TransferTask {
             controller: self.controller,
             stage: self.acceleration_stage,
             monte_carlo,
+            feedback: FeedbackRequest {
+                mode: self.feedback,
+                sensors: self.sensors.unwrap_or_default(),
+            },
         };
         request.validate()?;
         Ok(LoadedTask {

@@ -28,11 +28,12 @@
 //! delivered.
 
 use crate::candidate::TransferCandidate;
+use crate::correction::{self, Observed, SensedDelivery, Sensing};
 use crate::error::{Refusal, TransferError};
 use crate::request::{ControllerChoice, Pushers};
 use crate::settings::TrackingSettings;
 use crate::stage::{AccelerationStage, Delivered, Prepared, PreparedStage};
-use crate::trajectory::AccelerationTrajectory;
+use crate::trajectory::{AccelerationTrajectory, CorrectableTrajectory};
 use graspless_cooperative_control::placement::{
     choose_contacts, PlacementSettings, PlacementStatus,
 };
@@ -322,24 +323,72 @@ impl PreparedTracking {
             self.closed_loop
                 .run_on(truth, tr, PlantState::at_rest(tr.start))?
         };
-        let (pose, v) = (run.final_pose, run.final_velocity);
-        let (release, planned) = (self.planned.release, self.planned.release_velocity);
+        let delivered = self.delivered_of(&run);
         Ok(TrackedRun {
-            delivered: Delivered {
-                pose,
-                velocity: v,
-                peak_force: Some(run.max_normal_force),
-                pusher_peak_forces: run.peak_normal_force.clone(),
-            },
+            miss: self.miss_of(&delivered),
+            delivered,
             contacts: self.contacts.clone(),
-            miss: ReleaseMiss {
-                position: (pose.position() - release.position()).norm(),
-                orientation: (pose.theta - release.theta).abs(),
-                speed: (v.vx - planned.vx).hypot(v.vy - planned.vy),
-                spin: (v.omega - planned.omega).abs(),
-            },
             run,
         })
+    }
+
+    fn delivered_of(&self, run: &ClosedLoopRun) -> Delivered {
+        Delivered {
+            pose: run.final_pose,
+            velocity: run.final_velocity,
+            peak_force: Some(run.max_normal_force),
+            pusher_peak_forces: run.peak_normal_force.clone(),
+        }
+    }
+
+    fn miss_of(&self, d: &Delivered) -> ReleaseMiss {
+        let (pose, v) = (d.pose, d.velocity);
+        let (release, planned) = (self.planned.release, self.planned.release_velocity);
+        ReleaseMiss {
+            position: (pose.position() - release.position()).norm(),
+            orientation: (pose.theta - release.theta).abs(),
+            speed: (v.vx - planned.vx).hypot(v.vy - planned.vy),
+            spin: (v.omega - planned.omega).abs(),
+        }
+    }
+
+    /// Tracks with the sensors on (see [`crate::correction`]): the force sensors and the
+    /// camera identify the first platform's μ through the closed loop's observer and, with a
+    /// correction asked for, the release is re-planned on it and delivered.
+    pub fn track_sensed(
+        &self,
+        support: &SupportModel,
+        sensing: &Sensing<'_>,
+    ) -> Result<SensedDelivery, TransferError> {
+        let tr = self.trajectory;
+        let traj = CorrectableTrajectory::new(tr);
+        let model = self.closed_loop.model();
+        let truth = correction::truth(model, support)?;
+        correction::sensed(
+            model.part(),
+            model.support(),
+            &tr,
+            &traj,
+            sensing,
+            |observe| {
+                let run = self.closed_loop.run_observed(
+                    &truth,
+                    &traj,
+                    PlantState::at_rest(tr.start),
+                    &mut |o| {
+                        let forces = |i: usize| o.forces.agent(i);
+                        observe(Observed {
+                            t: o.t,
+                            h: o.h,
+                            state: o.state,
+                            contacts: o.contacts,
+                            forces: &forces,
+                        })
+                    },
+                )?;
+                Ok(self.delivered_of(&run))
+            },
+        )
     }
 }
 
@@ -351,5 +400,13 @@ impl PreparedStage for PreparedTracking {
             }
             _ => Ok(self.track(support, false)?.delivered),
         }
+    }
+
+    fn deliver_sensed(
+        &self,
+        support: &SupportModel,
+        sensing: &Sensing<'_>,
+    ) -> Result<SensedDelivery, TransferError> {
+        self.track_sensed(support, sensing)
     }
 }

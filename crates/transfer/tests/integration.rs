@@ -1,3 +1,4 @@
 //! The crate's integration tests, one binary (see `Cargo.toml`).
 
+mod identify;
 mod task;

@@ -5,7 +5,11 @@
 //! default the pushers tracking the trajectory on the plant), the final pose of the nominal
 //! run and its errors, the largest normal force of one pusher in the tracked run, and with
 //! `runs` the Monte Carlo spread (through the same stage) for our release choice and for the
-//! thesis's. A task no release within reach can serve exits 2; a nominal
+//! thesis's, with the share of runs within 1 mm and 0.01 rad (`share_within`). With
+//! `"feedback": "identify"` the nominal run uses noise-free sensors, and a second run on the
+//! nominal support with the stated sensor noise (`sensed_run`) gives the identified `mu`
+//! (estimate, standard deviation, camera frames) and the release `correction`. A task no release within reach can serve
+//! exits 2; a nominal
 //! run that misses the goal (1 mm, 0.01 rad) prints its answer and exits 1.
 
 use crate::error::CliError;
@@ -24,8 +28,10 @@ fn spread(m: &MonteCarlo) -> serde_json::Value {
         "runs": m.runs,
         "friction_error": m.friction_error,
         "seed": m.seed,
+        "feedback": m.feedback.name(),
         "position_error": m.position_error,
         "orientation_error": m.orientation_error,
+        "share_within": m.share_within,
     })
 }
 
@@ -37,6 +43,7 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
     let out = TransferPlanner::new(loaded.settings.clone())?.plan(request)?;
     // Every number printed below comes from `out`: refuse a non-finite one up front.
     crate::answer::answer(&out)?;
+    let sensed = out.sensed.as_ref();
     let mut v = json!({
         "status": out.status,
         "controller": request.controller,
@@ -64,6 +71,18 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
             "release_distance": t.distance,
         })),
         "candidates": out.candidates,
+        "feedback": out.feedback.name(),
+        "mu": sensed.and_then(|r| r.identification.as_ref()).map(|i| json!({
+            "estimate": i.mu,
+            "sigma": i.sigma,
+            "frames": i.frames,
+        })),
+        "correction": sensed.and_then(|r| r.correction),
+        "sensed_run": sensed.map(|r| json!({
+            "final_pose": &r.final_pose,
+            "position_error": r.position_error,
+            "orientation_error": r.orientation_error,
+        })),
     });
     if let Some(m) = &out.monte_carlo {
         v["monte_carlo"] = spread(m);
