@@ -64,28 +64,12 @@ impl AccelerationTrajectory {
 
     /// The desired state at `t` (clamped to `[0, T]`; NaN reads as 0).
     pub fn desired(&self, t: f64) -> DesiredState {
-        let t = if t.is_nan() {
-            0.0
-        } else {
-            t.clamp(0.0, self.duration)
+        let rest = DesiredState {
+            pose: self.start,
+            velocity: Twist2::ZERO,
+            acceleration: Twist2::ZERO,
         };
-        let big_t = self.duration;
-        let s = t / big_t;
-        let q0 = [self.start.x, self.start.y, self.start.theta];
-        let mut p = [0.0; 3];
-        let mut v = [0.0; 3];
-        let mut a = [0.0; 3];
-        for i in 0..3 {
-            let [c3, c4, c5] = self.coeffs[i];
-            p[i] = q0[i] + s * s * s * (c3 + s * (c4 + s * c5));
-            v[i] = s * s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)) / big_t;
-            a[i] = s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5)) / (big_t * big_t);
-        }
-        DesiredState {
-            pose: Pose2::new(p[0], p[1], p[2]),
-            velocity: Twist2::new(v[0], v[1], v[2]),
-            acceleration: Twist2::new(a[0], a[1], a[2]),
-        }
+        quintic(&rest, &self.coeffs, self.duration, t)
     }
 
     /// `n + 1` evenly spaced desired states from 0 to T.
@@ -168,31 +152,33 @@ impl QuinticSegment {
 
     /// The state `t` s after the segment's start (clamped to `[0, duration]`).
     pub fn desired(&self, t: f64) -> DesiredState {
-        let t = if t.is_nan() {
-            0.0
-        } else {
-            t.clamp(0.0, self.duration)
-        };
-        let big_t = self.duration;
-        let s = t / big_t;
-        let a = &self.from;
-        let p0 = [a.pose.x, a.pose.y, a.pose.theta];
-        let v0 = [a.velocity.vx, a.velocity.vy, a.velocity.omega];
-        let a0 = [a.acceleration.vx, a.acceleration.vy, a.acceleration.omega];
-        let mut p = [0.0; 3];
-        let mut v = [0.0; 3];
-        let mut acc = [0.0; 3];
-        for i in 0..3 {
-            let [c3, c4, c5] = self.coeffs[i];
-            p[i] = p0[i] + v0[i] * t + 0.5 * a0[i] * t * t + s * s * s * (c3 + s * (c4 + s * c5));
-            v[i] = v0[i] + a0[i] * t + s * s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)) / big_t;
-            acc[i] = a0[i] + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5)) / (big_t * big_t);
-        }
-        DesiredState {
-            pose: Pose2::new(p[0], p[1], p[2]),
-            velocity: Twist2::new(v[0], v[1], v[2]),
-            acceleration: Twist2::new(acc[0], acc[1], acc[2]),
-        }
+        quintic(&self.from, &self.coeffs, self.duration, t)
+    }
+}
+
+/// Per coordinate `q(t) = p0 + v0 t + ½ a0 t² + c3 τ³ + c4 τ⁴ + c5 τ⁵` (τ = t / T) and its
+/// derivatives at `t` clamped to `[0, T]` (NaN reads as 0), from the state `from` and the
+/// coefficients `(c3, c4, c5)` of x, y, θ.
+fn quintic(from: &DesiredState, coeffs: &[[f64; 3]; 3], big_t: f64, t: f64) -> DesiredState {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, big_t) };
+    let s = t / big_t;
+    let a = from;
+    let p0 = [a.pose.x, a.pose.y, a.pose.theta];
+    let v0 = [a.velocity.vx, a.velocity.vy, a.velocity.omega];
+    let a0 = [a.acceleration.vx, a.acceleration.vy, a.acceleration.omega];
+    let mut p = [0.0; 3];
+    let mut v = [0.0; 3];
+    let mut acc = [0.0; 3];
+    for i in 0..3 {
+        let [c3, c4, c5] = coeffs[i];
+        p[i] = p0[i] + v0[i] * t + 0.5 * a0[i] * t * t + s * s * s * (c3 + s * (c4 + s * c5));
+        v[i] = v0[i] + a0[i] * t + s * s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)) / big_t;
+        acc[i] = a0[i] + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5)) / (big_t * big_t);
+    }
+    DesiredState {
+        pose: Pose2::new(p[0], p[1], p[2]),
+        velocity: Twist2::new(v[0], v[1], v[2]),
+        acceleration: Twist2::new(acc[0], acc[1], acc[2]),
     }
 }
 
