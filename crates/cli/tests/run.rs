@@ -101,6 +101,12 @@ fn identify_reports_mu_and_the_correction() {
         "{mu} ± {sigma}"
     );
     assert!(num(&v["mu"], "frames") > 30.0);
+    let history = v["mu"]["history"].as_array().unwrap();
+    assert_eq!(history.len() as f64, num(&v["mu"], "frames") + 1.0);
+    let last = history.last().unwrap();
+    assert_eq!((num(last, "mu"), num(last, "sigma")), (mu, sigma));
+    // The push narrows the prior (≈ 5.8 % of μ) by about a third.
+    assert!(num(&history[0], "sigma") > 1.3 * sigma);
     let c = &v["correction"];
     assert_eq!(c["status"], "converged");
     assert!(num(c, "simulations") <= 2.0);

@@ -32,8 +32,12 @@ fn row(name: &str, m: &MonteCarlo) {
         String::new()
     } else {
         let worst = z.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let within = z.iter().filter(|z| z.abs() <= 3.0).count();
         let mean_sigma = sigma.iter().sum::<f64>() / sigma.len() as f64;
-        format!("  μ̂: mean σ {mean_sigma:.5}, worst |μ̂ − μ|/σ {worst:.2}")
+        format!(
+            "  μ̂: mean σ {mean_sigma:.5}, within 3σ {within}/{}, worst |μ̂ − μ|/σ {worst:.2}",
+            z.len()
+        )
     };
     println!(
         "{name:34} position median {:6.2} p95 {:6.2} max {:6.2} mm | orientation median {:.4} p95 {:.4} max {:.4} rad | within {:5.1} %{id}",

@@ -8,7 +8,8 @@
 //! thesis's, with the share of runs within 1 mm and 0.01 rad (`share_within`). With
 //! `"feedback": "identify"` the nominal run uses noise-free sensors, and a second run on the
 //! nominal support with the stated sensor noise (`sensed_run`) gives the identified `mu`
-//! (estimate, standard deviation, camera frames) and the release `correction`. A task no release within reach can serve
+//! (estimate, standard deviation, camera frames, and the estimate at every frame: `history`
+//! of `{t, mu, sigma}`) and the release `correction`. A task no release within reach can serve
 //! exits 2; a nominal
 //! run that misses the goal (1 mm, 0.01 rad) prints its answer and exits 1.
 
@@ -76,6 +77,7 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
             "estimate": i.mu,
             "sigma": i.sigma,
             "frames": i.frames,
+            "history": &i.history,
         })),
         "correction": sensed.and_then(|r| r.correction),
         "sensed_run": sensed.map(|r| json!({
