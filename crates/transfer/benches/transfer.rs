@@ -1,14 +1,16 @@
 //! Criterion benchmarks: a nominal transfer through the tracking stage (target < 100 ms), 100
 //! Monte Carlo runs through it (target < 5 s on two cores), the same with the ideal release
-//! for comparison.
+//! for comparison; one prepared run with identify + correct (issue 17: the sensors on, μ
+//! identified while pushing, the release re-planned at 75 %) beside the same run open loop.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use graspless_core_types::Pose2;
 use graspless_geometry::SupportModel;
 use graspless_thesis_data::ch4 as thesis;
 use graspless_transfer::{
-    execute, monte_carlo, ControllerChoice, IdealRelease, Pushers, ReleaseOrientation, StageChoice,
-    TrackedRelease, TransferPlanner, TransferRequest, TransferSettings,
+    execute, execute_with, monte_carlo, ControllerChoice, Feedback, FeedbackRequest, IdealRelease,
+    Pushers, ReleaseOrientation, RunMode, StageChoice, TrackedRelease, TransferPlanner,
+    TransferRequest, TransferSettings,
 };
 use std::hint::black_box;
 
@@ -74,6 +76,24 @@ fn benches(c: &mut Criterion) {
     group.bench_function("100 Monte Carlo runs, ideal release", |b| {
         b.iter(|| {
             black_box(monte_carlo(&part, &cand, &IdealRelease, &support, 0.1, 100, 1).unwrap())
+        })
+    });
+    let prepared = tracking.prepare_tracking(&part, &cand).unwrap().unwrap();
+    let truth = support.with_mu(1.07 * support.mu()).unwrap();
+    let open = RunMode::open_loop(&support);
+    let mut identify = open;
+    identify.feedback = FeedbackRequest {
+        mode: Feedback::Identify,
+        ..Default::default()
+    };
+    group.bench_function("one prepared run, mu + 7 %, open loop", |b| {
+        b.iter(|| {
+            black_box(execute_with(&part, &cand, &prepared, &open, &truth, 1, false).unwrap())
+        })
+    });
+    group.bench_function("one prepared run, mu + 7 %, identify + correct", |b| {
+        b.iter(|| {
+            black_box(execute_with(&part, &cand, &prepared, &identify, &truth, 1, false).unwrap())
         })
     });
     group.finish();
