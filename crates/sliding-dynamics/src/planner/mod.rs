@@ -483,6 +483,28 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
             }
         }
         let mut plan = plan.ok_or_else(|| SlidingError::setting("initial_guess", "no guess"))?;
+        if !plan.converged() && self.settings.method == Method::TrustRegion {
+            // Within a few tolerances of the goal the slide's own step-control error can stall
+            // the last Newton steps (a thin ellipse spinning fast): once more from the best
+            // velocity, warm, on slides ten times tighter.
+            let tolerance = self.settings.simulation.tolerance / 10.0;
+            if let Ok(sim) = self.sim.with_tolerance(tolerance) {
+                let mut settings = self.settings;
+                settings.simulation.tolerance = tolerance;
+                let tight = ReleasePlanner { sim, settings };
+                let v = plan.release_velocity;
+                let p = tight.verify(
+                    start,
+                    goal,
+                    v,
+                    trust_region::solve(&tight, start, goal, v, true),
+                )?;
+                simulations += p.simulations;
+                if p.converged() {
+                    plan = p;
+                }
+            }
+        }
         plan.simulations = simulations;
         Ok(plan)
     }
