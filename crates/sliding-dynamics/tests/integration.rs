@@ -6,3 +6,5 @@ mod physics;
 mod planner;
 mod plant;
 mod props;
+mod sensitivity;
+mod tilted;

@@ -154,7 +154,7 @@ fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
 /// Cuts `[a, b]` into intervals graded geometrically toward `u_star` (the parameter nearest
 /// to the centre of rotation, at distance `h`), so that each interval sees a smooth
 /// direction field.
-fn graded(
+pub(super) fn graded(
     a: f64,
     b: f64,
     u_star: f64,
