@@ -249,6 +249,19 @@ proptest! {
     }
 }
 
+/// A throw whose lever is barely longer than the part's offset (proptest found it): the
+/// damped seat iteration oscillates there; the bracketed seat is found, and the set-up is
+/// then refused for what it is (the seated part reaches behind the axis), not for a seat
+/// that "did not converge".
+#[test]
+fn a_steep_seat_is_bracketed() {
+    let a = agent("pentagon");
+    let release = Pose2::new(0.1, -0.2, 1.5965011157183562);
+    let v = Twist2::new(0.27109726094194997, 0.04158241164164019, 5.961022118006399);
+    let e = a.setup(&release, &v, FRAC_PI_2).unwrap_err();
+    assert!(matches!(e, AgentError::PartBehindAxis { .. }), "{e}");
+}
+
 /// Erratum: (4.69)'s θ₂ = arcsin(Ẋ/v) is the angle of the line from the axis to the centre of
 /// mass, not the fence's, which is turned a further asin(oA/l) (here 10–20°). A fence stopped
 /// at −θ₂ throws the part in a direction turned by that angle and misses by centimetres.

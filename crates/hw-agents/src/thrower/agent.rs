@@ -237,7 +237,10 @@ impl FenceThrowerAgent {
             }
         }
         if !converged {
-            return Err(AgentError::SeatNotConverged);
+            // Where the lever is barely longer than the offset the map is steep and the
+            // damped iteration oscillates: bracket the seat instead.
+            (fence_angle, offs) =
+                self.bracket_seat(release_pose.theta, lever_angle, lever, sigma)?;
         }
         let (oa, ob, oc) = offs;
         let along = (lever * lever - oa * oa).sqrt();
@@ -336,6 +339,54 @@ impl FenceThrowerAgent {
     /// (oA, oB, oC) for the part at orientation `theta` on a fence at `fence_angle` turning
     /// with sign `sigma`: its extents from the centre of mass towards the fence, towards the
     /// stopper (along the fence, outwards) and towards the axis (along the fence, inwards).
+    /// The seat by bracketing: with `ψ = σ (φ_o − φ_f)` the fixed point is a root of
+    /// `G(ψ) = ψ − asin(oA(φ_f) / l)` on `[0, π/2]` (`G(0) ≤ 0 ≤ G(π/2)`, `G` continuous as
+    /// the support function is); the root nearest the lever line (the first sign change of
+    /// a scan) is bisected to 1e-13 rad.
+    fn bracket_seat(
+        &self,
+        theta: f64,
+        lever_angle: f64,
+        lever: f64,
+        sigma: f64,
+    ) -> Result<(f64, (f64, f64, f64)), AgentError> {
+        let at = |psi: f64| {
+            let phi = lever_angle - sigma * psi;
+            let offs = self.offsets(theta, phi, sigma);
+            (psi - (offs.0 / lever).clamp(-1.0, 1.0).asin(), phi, offs)
+        };
+        const SCAN: usize = 256;
+        let mut lo = 0.0;
+        let mut g_lo = at(lo).0;
+        let mut hi = None;
+        for k in 1..=SCAN {
+            let psi = std::f64::consts::FRAC_PI_2 * k as f64 / SCAN as f64;
+            let g = at(psi).0;
+            if g_lo <= 0.0 && g >= 0.0 {
+                hi = Some(psi);
+                break;
+            }
+            (lo, g_lo) = (psi, g);
+        }
+        let mut hi = hi.ok_or(AgentError::SeatNotConverged)?;
+        for _ in 0..80 {
+            if hi - lo < 1e-13 {
+                break;
+            }
+            let mid = 0.5 * (lo + hi);
+            if at(mid).0 <= 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let (g, phi, offs) = at(0.5 * (lo + hi));
+        if !(g.abs() < 1e-9) || offs.0 >= lever {
+            return Err(AgentError::SeatNotConverged);
+        }
+        Ok((phi, offs))
+    }
+
     fn offsets(&self, theta: f64, fence_angle: f64, sigma: f64) -> (f64, f64, f64) {
         let (s, c) = fence_angle.sin_cos();
         let u = Vector2::new(c, s);
