@@ -168,10 +168,6 @@ impl SupportFlags {
     /// friction and gravity; without a `support` in the file, `--mu` is needed and `--g`
     /// defaults to [`DEFAULT_GRAVITY`].
     pub fn model(&self, part: &Part) -> Result<SupportModel, CliError> {
-        let flag = |source| CliError::Argument {
-            flag: "--mu/--g",
-            source,
-        };
         let mu = self
             .mu
             .as_deref()
@@ -182,23 +178,34 @@ impl SupportFlags {
             .as_deref()
             .map(|s| parse_number("--g", s))
             .transpose()?;
-        let base = match (part.support(), mu) {
-            (Some(s), _) => s.clone(),
-            (None, Some(mu)) => SupportModel::new(mu, DEFAULT_GRAVITY).map_err(flag)?,
-            (None, None) => {
-                return Err(CliError::Usage(
-                    "the part file gives no support: pass --mu".into(),
-                ))
-            }
-        };
-        let with_mu = match mu {
-            Some(mu) => base.with_mu(mu).map_err(flag)?,
-            None => base,
-        };
-        match g {
-            Some(g) => with_mu.with_gravity(g).map_err(flag),
-            None => Ok(with_mu),
+        support_for(part, mu, g)
+    }
+}
+
+/// The support `part` rests on: the part file's `support` with `mu` and `g` replacing its
+/// friction and gravity; without a `support` in the file, `mu` is needed and `g` defaults to
+/// [`DEFAULT_GRAVITY`].
+pub fn support_for(part: &Part, mu: Option<f64>, g: Option<f64>) -> Result<SupportModel, CliError> {
+    let flag = |source| CliError::Argument {
+        flag: "--mu/--g",
+        source,
+    };
+    let base = match (part.support(), mu) {
+        (Some(s), _) => s.clone(),
+        (None, Some(mu)) => SupportModel::new(mu, DEFAULT_GRAVITY).map_err(flag)?,
+        (None, None) => {
+            return Err(CliError::Usage(
+                "the part file gives no support: pass --mu".into(),
+            ))
         }
+    };
+    let with_mu = match mu {
+        Some(mu) => base.with_mu(mu).map_err(flag)?,
+        None => base,
+    };
+    match g {
+        Some(g) => with_mu.with_gravity(g).map_err(flag),
+        None => Ok(with_mu),
     }
 }
 

@@ -9,6 +9,8 @@
 //! `{vx, vy, omega}` everywhere. See `docs/cli.md`.
 //!
 //! The library entry point [`run`] is what the binary calls; tests drive it directly.
+//! [`answers`] builds each command's JSON answer from the library's typed results, for
+//! other front ends that must answer in the same form (the Python package's `to_dict()`).
 //!
 //! ```
 //! let out = graspless_cli::run(["graspless", "stable-push", "--goal", "5,0,4.71238898038469"]);
@@ -23,6 +25,7 @@
 #![warn(missing_docs)]
 
 mod answer;
+pub mod answers;
 mod args;
 mod commands;
 mod error;

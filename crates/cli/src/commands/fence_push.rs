@@ -7,7 +7,7 @@ use crate::error::CliError;
 use graspless_core_types::{GoalError, Pose2};
 use graspless_geometry::FingerSpacing;
 use graspless_quasistatic_push::virtual_fence::{
-    FencePlan, FencePlanner, FenceRequest, FenceSettings, FenceStatus, RefereeSettings,
+    FencePlan, FencePlanner, FenceRequest, FenceSettings, FenceStatus, RefereeRun, RefereeSettings,
 };
 use serde::Serialize;
 
@@ -41,9 +41,9 @@ struct EquilibriumAnswer {
 
 /// The answer of `fence-push`: the crate's `FencePlan` and the referee's replay of it.
 #[derive(Debug, Serialize)]
-struct FenceAnswer {
+struct FenceAnswer<'a> {
     #[serde(flatten)]
-    plan: FencePlan,
+    plan: &'a FencePlan,
     /// Where the referee leaves the part.
     final_pose: Pose2,
     /// The referee's final pose against the goal (orientation modulo 2π).
@@ -51,6 +51,11 @@ struct FenceAnswer {
     equilibrium: EquilibriumAnswer,
     all_pushes_complete: bool,
 }
+
+/// How far (m) from the goal position the referee may end a plan that counts as reached.
+pub const FENCE_POSITION_TOLERANCE: f64 = 1e-3;
+/// How far (rad, modulo 2π) from the goal orientation the referee may end a reached plan.
+pub const FENCE_ORIENTATION_TOLERANCE: f64 = 1e-2;
 
 /// Runs the command: `status`, `spacing`, `sequence`, `pushes` (each `{kind, direction,
 /// distance, reorientation, agent_pose, part_pose_after}`), `total_push_distance`, `cost`,
@@ -88,15 +93,41 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
     let run = planner
         .referee()
         .execute(start, &plan.spacing, &plan.pushes)?;
-    let f = run.final_pose;
-    let goal_error = GoalError::modulo_turn(&f, &goal);
+    let goal_error = GoalError::modulo_turn(&run.final_pose, &goal);
     let (position_error, orientation_error) = (goal_error.position, goal_error.orientation);
-    let e = planner.edge();
     let status = plan.status;
-    let out = answer(&FenceAnswer {
+    let out = fence_answer(&planner, &plan, &run, &goal)?;
+    if status == FenceStatus::Infeasible {
+        return Err(CliError::NotReached {
+            output: out,
+            message: "no push sequence within the search bounds reaches the goal".into(),
+        });
+    }
+    if position_error > FENCE_POSITION_TOLERANCE || orientation_error > FENCE_ORIENTATION_TOLERANCE
+    {
+        return Err(CliError::NotReached {
+            output: out,
+            message: format!(
+                "the referee ends {position_error:.2e} m, {orientation_error:.2e} rad from the goal"
+            ),
+        });
+    }
+    Ok(out)
+}
+
+/// The answer of `fence-push`: `planner`'s `plan` and the referee's replay `run` of it
+/// against `goal` (orientation modulo 2π).
+pub fn fence_answer(
+    planner: &FencePlanner,
+    plan: &FencePlan,
+    run: &RefereeRun,
+    goal: &Pose2,
+) -> Result<serde_json::Value, CliError> {
+    let e = planner.edge();
+    answer(&FenceAnswer {
         plan,
-        final_pose: f,
-        goal_error,
+        final_pose: run.final_pose,
+        goal_error: GoalError::modulo_turn(&run.final_pose, goal),
         equilibrium: EquilibriumAnswer {
             theta_o: e.theta_o(),
             x_e: e.pose.x,
@@ -106,22 +137,7 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
             usable: e.usable(),
         },
         all_pushes_complete: run.pushes.iter().all(|p| p.complete),
-    })?;
-    if status == FenceStatus::Infeasible {
-        return Err(CliError::NotReached {
-            output: out,
-            message: "no push sequence within the search bounds reaches the goal".into(),
-        });
-    }
-    if position_error > 1e-3 || orientation_error > 1e-2 {
-        return Err(CliError::NotReached {
-            output: out,
-            message: format!(
-                "the referee ends {position_error:.2e} m, {orientation_error:.2e} rad from the goal"
-            ),
-        });
-    }
-    Ok(out)
+    })
 }
 
 #[cfg(test)]

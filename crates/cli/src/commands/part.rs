@@ -5,7 +5,7 @@ use crate::args::{load_part, parse_twist, parse_vec, SupportFlags};
 use crate::error::CliError;
 use graspless_core_types::{Twist2, Wrench2};
 use graspless_geometry::contact::equilibria;
-use graspless_geometry::{Equilibrium, FingerSpacing, MassProperties, SupportModel};
+use graspless_geometry::{Equilibrium, FingerSpacing, MassProperties, Part, SupportModel};
 use serde::Serialize;
 
 /// Arguments of `graspless part`.
@@ -60,10 +60,19 @@ pub fn run_part(args: &PartArgs) -> Result<serde_json::Value, CliError> {
             })
         })
         .transpose()?;
+    part_answer(&part, spacing)
+}
+
+/// The answer of `graspless part`: the part's mass properties and support, and with a
+/// `spacing` its equilibria.
+pub fn part_answer(
+    part: &Part,
+    spacing: Option<FingerSpacing>,
+) -> Result<serde_json::Value, CliError> {
     answer(&PartAnswer {
         mass_properties: part.mass_properties(),
         support: part.support().cloned(),
-        equilibria: spacing.map(|s| equilibria(&part, &s)),
+        equilibria: spacing.map(|s| equilibria(part, &s)),
         spacing,
     })
 }
@@ -87,10 +96,20 @@ pub fn run_support_load(args: &SupportLoadArgs) -> Result<serde_json::Value, Cli
     let part = load_part(&args.part)?;
     let twist = parse_twist("--twist", &args.twist)?;
     let support = args.support.model(&part)?;
+    support_load_answer(&part, support, twist)
+}
+
+/// The answer of `graspless support-load`: the support's friction load on `part` moving
+/// with `twist` (part frame) and its power.
+pub fn support_load_answer(
+    part: &Part,
+    support: SupportModel,
+    twist: Twist2,
+) -> Result<serde_json::Value, CliError> {
     answer(&SupportLoadAnswer {
         twist,
-        wrench: support.load(&part, &twist),
-        power: support.power(&part, &twist),
+        wrench: support.load(part, &twist),
+        power: support.power(part, &twist),
         support,
     })
 }

@@ -6,7 +6,8 @@ use crate::args::{parse_vec, quasi_static_support, FingerFlags, PartFlag, StartF
 use crate::error::CliError;
 use graspless_core_types::Pose2;
 use graspless_quasistatic_push::pusher::{
-    ContactEvent, ContactMode, ExactLimitSurface, Finger, PushSettings, PushSimulator, Pusher,
+    ContactEvent, ContactMode, ExactLimitSurface, Finger, PushSettings, PushSimulator,
+    PushTrajectory, Pusher,
 };
 use nalgebra::Vector2;
 use serde::Serialize;
@@ -31,21 +32,21 @@ pub struct Args {
 
 /// One sample of the trajectory.
 #[derive(Debug, Serialize)]
-struct Sample {
+struct Sample<'a> {
     travel: f64,
     pose: Pose2,
-    modes: Vec<ContactMode>,
+    modes: &'a [ContactMode],
 }
 
 /// The answer of `push`.
 #[derive(Debug, Serialize)]
-struct PushAnswer {
+struct PushAnswer<'a> {
     start_pose: Pose2,
     final_pose: Pose2,
     first_contact: Option<f64>,
     travel: f64,
-    trajectory: Vec<Sample>,
-    events: Vec<ContactEvent>,
+    trajectory: Vec<Sample<'a>>,
+    events: &'a [ContactEvent],
     steps: usize,
 }
 
@@ -83,6 +84,11 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         .map_err(graspless_quasistatic_push::pusher::PushError::from)?;
     let sim = PushSimulator::new(part, surface, PushSettings::default())?;
     let run = sim.simulate(start, &pusher)?;
+    push_answer(&run, &pusher)
+}
+
+/// The answer of `push`: the simulated `run` of `pusher`.
+pub fn push_answer(run: &PushTrajectory, pusher: &Pusher) -> Result<serde_json::Value, CliError> {
     answer(&PushAnswer {
         start_pose: run.start_pose,
         final_pose: run.final_pose,
@@ -90,14 +96,14 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         travel: pusher.length(),
         trajectory: run
             .samples
-            .into_iter()
+            .iter()
             .map(|s| Sample {
                 travel: s.travel,
                 pose: s.pose,
-                modes: s.modes,
+                modes: &s.modes,
             })
             .collect(),
-        events: run.events,
+        events: &run.events,
         steps: run.steps,
     })
 }

@@ -3,7 +3,7 @@
 
 use crate::args::parse_number;
 use crate::error::CliError;
-use graspless_cooperative_control::{ClosedLoopStatus, Scenario};
+use graspless_cooperative_control::{BuiltScenario, ClosedLoopRun, ClosedLoopStatus, Scenario};
 
 /// Arguments of `graspless push-control`.
 #[derive(Debug, clap::Args)]
@@ -84,19 +84,7 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
     }
     let built = scenario.build()?;
     let run = built.run()?;
-    let mut value = crate::answer::answer(&run)?;
-    if let Some(obj) = value.as_object_mut() {
-        obj.insert(
-            "scenario".into(),
-            serde_json::Value::String(scenario.name.clone()),
-        );
-        if !args.samples {
-            obj.remove("samples");
-        }
-        if let Some(d) = built.closed_loop.law().h_infinity() {
-            obj.insert("gamma".into(), d.gamma.into());
-        }
-    }
+    let value = push_control_answer(&scenario, &built, &run, args.samples)?;
     match run.status {
         ClosedLoopStatus::Tracked | ClosedLoopStatus::Saturated => Ok(value),
         s => Err(CliError::NotReached {
@@ -107,6 +95,30 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
             ),
         }),
     }
+}
+
+/// The answer of `push-control`: the summary of `run` (the closed loop of `built`, from
+/// `scenario`), with its recorded ticks when `samples`.
+pub fn push_control_answer(
+    scenario: &Scenario,
+    built: &BuiltScenario,
+    run: &ClosedLoopRun,
+    samples: bool,
+) -> Result<serde_json::Value, CliError> {
+    let mut value = crate::answer::answer(run)?;
+    if let Some(obj) = value.as_object_mut() {
+        obj.insert(
+            "scenario".into(),
+            serde_json::Value::String(scenario.name.clone()),
+        );
+        if !samples {
+            obj.remove("samples");
+        }
+        if let Some(d) = built.closed_loop.law().h_infinity() {
+            obj.insert("gamma".into(), d.gamma.into());
+        }
+    }
+    Ok(value)
 }
 
 #[cfg(test)]

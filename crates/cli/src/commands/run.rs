@@ -9,7 +9,9 @@
 //! run that misses the goal (1 mm, 0.01 rad) prints its answer and exits 1.
 
 use crate::error::CliError;
-use graspless_transfer::{MonteCarlo, TransferPlanner, TransferStatus, TransferTask};
+use graspless_transfer::{
+    MonteCarlo, TransferOutcome, TransferPlanner, TransferRequest, TransferStatus, TransferTask,
+};
 use serde_json::json;
 
 /// Arguments of `graspless run`.
@@ -33,10 +35,28 @@ fn spread(m: &MonteCarlo) -> serde_json::Value {
 pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
     let loaded = TransferTask::load(&args.task)?;
     let request = &loaded.request;
-    let goal = request.goal;
     let out = TransferPlanner::new(loaded.settings.clone())?.plan(request)?;
+    let v = transfer_answer(request, &out)?;
+    if out.status == TransferStatus::Missed {
+        return Err(CliError::NotReached {
+            message: format!(
+                "the nominal transfer stopped {:.3e} m and {:.3e} rad from the goal",
+                out.nominal.position_error, out.nominal.orientation_error
+            ),
+            output: v,
+        });
+    }
+    Ok(v)
+}
+
+/// The answer of `run`: the transfer `out` planned and run for `request`.
+pub fn transfer_answer(
+    request: &TransferRequest,
+    out: &TransferOutcome,
+) -> Result<serde_json::Value, CliError> {
+    let goal = request.goal;
     // Every number printed below comes from `out`: refuse a non-finite one up front.
-    crate::answer::answer(&out)?;
+    crate::answer::answer(out)?;
     let mut v = json!({
         "status": out.status,
         "controller": request.controller,
@@ -70,15 +90,6 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
     }
     if let Some(m) = &out.thesis_monte_carlo {
         v["thesis_monte_carlo"] = spread(m);
-    }
-    if out.status == TransferStatus::Missed {
-        return Err(CliError::NotReached {
-            message: format!(
-                "the nominal transfer stopped {:.3e} m and {:.3e} rad from the goal",
-                out.nominal.position_error, out.nominal.orientation_error
-            ),
-            output: v,
-        });
     }
     Ok(v)
 }

@@ -54,10 +54,10 @@ pub struct SlideArgs {
 
 /// The answer of `simulate-slide`: the crate's `Slide` and the support it slid on.
 #[derive(Debug, Serialize)]
-struct SimulateAnswer {
+struct SimulateAnswer<'a> {
     #[serde(flatten)]
-    slide: Slide,
-    support: SupportModel,
+    slide: &'a Slide,
+    support: &'a SupportModel,
 }
 
 /// Runs `simulate-slide`: the slide from release to rest.
@@ -68,16 +68,24 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<serde_json::Value, CliError> 
     let support = args.support.model(&part)?;
     let sim = SlideSimulator::new(&part, support.clone())?;
     let slide = sim.simulate(&start, &velocity)?;
+    simulate_answer(&slide, &support)
+}
+
+/// The answer of `simulate-slide`: the slide and the support it slid on.
+pub fn simulate_answer(
+    slide: &Slide,
+    support: &SupportModel,
+) -> Result<serde_json::Value, CliError> {
     answer(&SimulateAnswer { slide, support })
 }
 
 /// The answer of `slide`: the crate's `ReleasePlan`, its start and the support.
 #[derive(Debug, Serialize)]
-struct SlideAnswer {
+struct SlideAnswer<'a> {
     start: Pose2,
     #[serde(flatten)]
-    plan: ReleasePlan,
-    support: SupportModel,
+    plan: &'a ReleasePlan,
+    support: &'a SupportModel,
 }
 
 /// Runs `slide`: plans the release velocity to the goal and simulates it.
@@ -116,11 +124,7 @@ pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
     let plan = planner.plan(&request)?;
     let status = plan.status;
     let (iterations, err) = (plan.iterations, plan.goal_error);
-    let output = answer(&SlideAnswer {
-        start,
-        plan,
-        support,
-    })?;
+    let output = slide_answer(start, &plan, &support)?;
     if status != PlanStatus::Converged {
         return Err(CliError::NotReached {
             message: format!(
@@ -131,4 +135,17 @@ pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
         });
     }
     Ok(output)
+}
+
+/// The answer of `slide`: the plan from `start` and the support it was planned on.
+pub fn slide_answer(
+    start: Pose2,
+    plan: &ReleasePlan,
+    support: &SupportModel,
+) -> Result<serde_json::Value, CliError> {
+    answer(&SlideAnswer {
+        start,
+        plan,
+        support,
+    })
 }

@@ -1,0 +1,59 @@
+//! # graspless — the Python package
+//!
+//! The extension module `graspless._graspless`, built by maturin from this crate and
+//! re-exported by the pure-Python package `graspless` (python/graspless). Every function
+//! calls the workspace's crates (nothing is re-implemented); every result keeps the crate's
+//! typed result and answers `to_dict()` in the command line's JSON form
+//! ([`graspless_cli::answers`]). Long work runs without the GIL; errors map to the
+//! `graspless.Error` hierarchy with the command line's messages (see `errors`).
+//!
+//! Build and install: `pip install ./python` (or `maturin develop -m python/Cargo.toml`).
+//! See `docs/python.md`.
+
+mod convert;
+mod errors;
+mod part;
+mod slide;
+mod svg;
+mod types;
+
+use pyo3::prelude::*;
+
+/// The extension module.
+#[pymodule]
+fn _graspless(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<types::PyPose>()?;
+    m.add_class::<types::PyTwist>()?;
+    m.add_class::<types::PyWrench>()?;
+    m.add_class::<types::PyGoalError>()?;
+    m.add_class::<part::PyPart>()?;
+    m.add_class::<part::PySupport>()?;
+    m.add_class::<part::SupportLoad>()?;
+    m.add_class::<slide::SlidePlan>()?;
+    m.add_class::<slide::SlideResult>()?;
+    m.add("SLIDE_COLUMNS", slide::SLIDE_COLUMNS)?;
+    m.add("HISTORY_COLUMNS", slide::HISTORY_COLUMNS)?;
+    m.add("DEFAULT_GRAVITY", graspless_geometry::DEFAULT_GRAVITY)?;
+    m.add_function(wrap_pyfunction!(slide::plan_slide, m)?)?;
+    m.add_function(wrap_pyfunction!(slide::simulate_slide, m)?)?;
+    m.add_function(wrap_pyfunction!(support_load, m)?)?;
+    Ok(())
+}
+
+/// The support's Coulomb friction on `part` moving with `twist` `(vx, vy, omega)` (centre
+/// of mass velocity in the part's frame, m/s, and spin, rad/s): force (part frame, N),
+/// torque about the centre of mass (N·m) and dissipated power (W), eqs. (4.13)–(4.17).
+/// `mu` / `gravity` replace the part's support's (`graspless support-load`).
+#[pyfunction]
+#[pyo3(signature = (part, twist, *, mu=None, gravity=None, support=None))]
+fn support_load(
+    py: Python<'_>,
+    part: &Bound<'_, part::PyPart>,
+    twist: &Bound<'_, PyAny>,
+    mu: Option<f64>,
+    gravity: Option<f64>,
+    support: Option<&Bound<'_, PyAny>>,
+) -> PyResult<part::SupportLoad> {
+    part::support_load_of(py, part::part_of(part), twist, mu, gravity, support)
+}
