@@ -182,3 +182,80 @@ pub fn table<'py>(
     out.getattr("flags")?.setattr("writeable", false)?;
     Ok(out)
 }
+
+/// Like [`json_to_py`], with the vocabulary typed: an object of exactly `{x, y, theta}`
+/// becomes a `Pose`, `{vx, vy, omega}` a `Twist`, `{fx, fy, torque}` a `Wrench` (for
+/// attribute access on results; `to_dict()` stays plain JSON).
+pub fn json_to_py_typed<'py>(
+    py: Python<'py>,
+    v: &serde_json::Value,
+) -> PyResult<Bound<'py, PyAny>> {
+    use crate::types::PyWrench;
+    use pyo3::types::PyList;
+    use serde_json::Value;
+    match v {
+        Value::Object(map) => {
+            let num = |k: &str| map.get(k).and_then(Value::as_f64);
+            if map.len() == 3 {
+                if let (Some(x), Some(y), Some(theta)) = (num("x"), num("y"), num("theta")) {
+                    return Ok(Bound::new(py, PyPose::from(Pose2::new(x, y, theta)))?.into_any());
+                }
+                if let (Some(a), Some(b), Some(c)) = (num("vx"), num("vy"), num("omega")) {
+                    return Ok(Bound::new(py, PyTwist::from(Twist2::new(a, b, c)))?.into_any());
+                }
+                if let (Some(a), Some(b), Some(c)) = (num("fx"), num("fy"), num("torque")) {
+                    return Ok(Bound::new(
+                        py,
+                        PyWrench {
+                            fx: a,
+                            fy: b,
+                            torque: c,
+                        },
+                    )?
+                    .into_any());
+                }
+            }
+            let d = PyDict::new(py);
+            for (k, item) in map {
+                d.set_item(k, json_to_py_typed(py, item)?)?;
+            }
+            Ok(d.into_any())
+        }
+        Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(json_to_py_typed(py, item)?)?;
+            }
+            Ok(list.into_any())
+        }
+        other => json_to_py(py, other),
+    }
+}
+
+/// The attribute `name` of a result whose fields are the keys of its JSON answer.
+pub fn answer_attr<'py>(
+    py: Python<'py>,
+    answer: &serde_json::Value,
+    kind: &str,
+    name: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    match answer.get(name) {
+        Some(v) => json_to_py_typed(py, v),
+        None => Err(pyo3::exceptions::PyAttributeError::new_err(format!(
+            "'{kind}' object has no attribute '{name}'"
+        ))),
+    }
+}
+
+/// The attribute names of a result whose fields are the keys of its JSON answer, with
+/// `extra` (its own methods and properties).
+pub fn answer_dir(answer: &serde_json::Value, extra: &[&str]) -> Vec<String> {
+    let mut names: Vec<String> = answer
+        .as_object()
+        .map(|m| m.keys().cloned().collect())
+        .unwrap_or_default();
+    names.extend(extra.iter().map(|s| s.to_string()));
+    names.sort();
+    names.dedup();
+    names
+}

@@ -10,11 +10,17 @@
 //! Build and install: `pip install ./python` (or `maturin develop -m python/Cargo.toml`).
 //! See `docs/python.md`.
 
+mod bench;
+mod control;
 mod convert;
 mod errors;
+mod fence;
 mod part;
+mod push;
 mod slide;
+mod stable_push;
 mod svg;
+mod transfer;
 mod types;
 
 use pyo3::prelude::*;
@@ -32,12 +38,31 @@ fn _graspless(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<part::SupportLoad>()?;
     m.add_class::<slide::SlidePlan>()?;
     m.add_class::<slide::SlideResult>()?;
+    m.add_class::<stable_push::PyStablePushPlan>()?;
+    m.add_class::<fence::PyFencePlan>()?;
+    m.add_class::<push::PushResult>()?;
+    m.add_class::<control::ControlRun>()?;
+    m.add_class::<transfer::TransferResult>()?;
     m.add("SLIDE_COLUMNS", slide::SLIDE_COLUMNS)?;
+    m.add("STABLE_PUSH_COLUMNS", stable_push::STABLE_PUSH_COLUMNS)?;
+    m.add("FENCE_COLUMNS", fence::FENCE_COLUMNS)?;
+    m.add("PUSH_COLUMNS", push::PUSH_COLUMNS)?;
+    m.add("PUSH_MODES", push::PUSH_MODES)?;
+    m.add("CONTROL_COLUMNS", control::CONTROL_COLUMNS)?;
+    m.add("TRANSFER_COLUMNS", transfer::TRANSFER_COLUMNS)?;
+    m.add("MONTE_CARLO_COLUMNS", transfer::MONTE_CARLO_COLUMNS)?;
+    m.add("SCENARIOS", graspless_cooperative_control::SCENARIOS)?;
     m.add("HISTORY_COLUMNS", slide::HISTORY_COLUMNS)?;
     m.add("DEFAULT_GRAVITY", graspless_geometry::DEFAULT_GRAVITY)?;
     m.add_function(wrap_pyfunction!(slide::plan_slide, m)?)?;
     m.add_function(wrap_pyfunction!(slide::simulate_slide, m)?)?;
     m.add_function(wrap_pyfunction!(support_load, m)?)?;
+    m.add_function(wrap_pyfunction!(stable_push::plan_stable_push, m)?)?;
+    m.add_function(wrap_pyfunction!(fence::plan_fence_push, m)?)?;
+    m.add_function(wrap_pyfunction!(push::push, m)?)?;
+    m.add_function(wrap_pyfunction!(control::run_push_control, m)?)?;
+    m.add_function(wrap_pyfunction!(transfer::run_transfer, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::_rust_plan_slide_times, m)?)?;
     Ok(())
 }
 

@@ -10,6 +10,6 @@ pub use crate::commands::fence_push::{
 };
 pub use crate::commands::part::{part_answer, support_load_answer};
 pub use crate::commands::push::push_answer;
-pub use crate::commands::push_control::push_control_answer;
+pub use crate::commands::push_control::{push_control_answer, with_gamma};
 pub use crate::commands::run::transfer_answer;
 pub use crate::commands::slide::{simulate_answer, slide_answer};

@@ -48,24 +48,14 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
                 path: path.clone(),
                 source,
             })?;
-            let mut s =
-                Scenario::from_json_str(&text).map_err(|source| CliError::ScenarioFile {
-                    path: path.clone(),
-                    source,
-                })?;
-            if let Some(g) = gamma {
-                match &mut s.controller {
-                    graspless_cooperative_control::Controller::HInfinity { gamma, .. } => {
-                        *gamma = g
-                    }
-                    _ => {
-                        return Err(CliError::Usage(
-                            "--gamma applies to an H-infinity scenario only".into(),
-                        ))
-                    }
-                }
+            let s = Scenario::from_json_str(&text).map_err(|source| CliError::ScenarioFile {
+                path: path.clone(),
+                source,
+            })?;
+            match gamma {
+                Some(g) => with_gamma(s, g)?,
+                None => s,
             }
-            s
         }
         (None, None) => {
             return Err(CliError::Usage(
@@ -94,6 +84,20 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
                 run.final_position_error
             ),
         }),
+    }
+}
+
+/// `scenario` with the attenuation level γ of its H∞ controller replaced by `gamma`
+/// (`--gamma` on a scenario file); a usage error for any other controller.
+pub fn with_gamma(mut scenario: Scenario, gamma: f64) -> Result<Scenario, CliError> {
+    match &mut scenario.controller {
+        graspless_cooperative_control::Controller::HInfinity { gamma: g, .. } => {
+            *g = gamma;
+            Ok(scenario)
+        }
+        _ => Err(CliError::Usage(
+            "--gamma applies to an H-infinity scenario only".into(),
+        )),
     }
 }
 
