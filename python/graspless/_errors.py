@@ -80,3 +80,8 @@ __all__ = [
     "OutOfRangeError",
     "InternalError",
 ]
+
+# Shown as graspless.<Name> in tracebacks.
+for _name in __all__:
+    globals()[_name].__module__ = "graspless"
+del _name

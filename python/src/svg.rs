@@ -47,9 +47,9 @@ impl Picture {
             .filter(|p| p[0].is_finite() && p[1].is_finite())
         {
             self.empty = false;
-            for i in 0..2 {
-                self.min[i] = self.min[i].min(p[i]);
-                self.max[i] = self.max[i].max(p[i]);
+            for ((lo, hi), v) in self.min.iter_mut().zip(self.max.iter_mut()).zip(p) {
+                *lo = lo.min(*v);
+                *hi = hi.max(*v);
             }
         }
     }

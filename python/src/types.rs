@@ -10,8 +10,8 @@ use pyo3::types::{PyDict, PyIterator, PyTuple};
 macro_rules! triple {
     ($(#[$doc:meta])* $rust:ident, $py:literal, $lib:ty, $a:ident, $b:ident, $c:ident) => {
         $(#[$doc])*
-        #[pyclass(frozen, eq, module = "graspless", name = $py)]
-        #[derive(Debug, Clone, Copy, PartialEq)]
+        #[pyclass(frozen, eq, sequence, module = "graspless", name = $py)]
+        #[derive(Debug, Clone, PartialEq)]
         pub struct $rust {
             #[pyo3(get)]
             pub $a: f64,
@@ -123,7 +123,7 @@ impl From<Wrench2> for PyWrench {
 
 /// How far a plan ends from its goal.
 #[pyclass(frozen, module = "graspless", name = "GoalError")]
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct PyGoalError {
     /// Distance between the reached and goal positions (m).
     #[pyo3(get)]
