@@ -39,16 +39,27 @@ fn spec_from_json(value: serde_json::Value) -> PyResult<Part> {
     Part::from_spec(&spec).map_err(|e| raise("GeometryError", format!("invalid part: {e}")))
 }
 
-/// The density and support keywords every constructor takes, as part-file fields.
-fn common_fields(
-    obj: &mut serde_json::Map<String, serde_json::Value>,
+/// The density keywords every constructor takes.
+struct Density {
     areal_density: Option<f64>,
     volumetric_density: Option<f64>,
     thickness: Option<f64>,
+}
+
+/// A part from the shape fields in `obj` and the keywords every constructor takes (as
+/// part-file fields: the file's validation applies).
+fn build(
+    mut obj: serde_json::Map<String, serde_json::Value>,
+    density: Density,
     support: Option<&Bound<'_, PyAny>>,
     name: Option<String>,
-) -> PyResult<()> {
+) -> PyResult<PyPart> {
     use serde_json::Value;
+    let Density {
+        areal_density,
+        volumetric_density,
+        thickness,
+    } = density;
     match (areal_density, volumetric_density, thickness) {
         (None, None, None) => {
             obj.insert("areal_density".into(), Value::from(1.0));
@@ -81,7 +92,9 @@ fn common_fields(
     if let Some(n) = name {
         obj.insert("name".into(), Value::from(n));
     }
-    Ok(())
+    Ok(PyPart {
+        inner: Arc::new(spec_from_json(obj.into())?),
+    })
 }
 
 /// A support: a `Support`, a dict in the support form, or a number (μ, default gravity).
@@ -178,17 +191,16 @@ impl PyPart {
                 .map_err(|e| raise("GeometryError", format!("invalid part: arcs: {e}")))?;
             obj.insert("arcs".into(), v);
         }
-        common_fields(
-            &mut obj,
-            areal_density,
-            volumetric_density,
-            thickness,
+        build(
+            obj,
+            Density {
+                areal_density,
+                volumetric_density,
+                thickness,
+            },
             support,
             name,
-        )?;
-        Ok(Self {
-            inner: Arc::new(spec_from_json(obj.into())?),
-        })
+        )
     }
 
     /// A disk of `radius` (m) centred at `center` (file frame).
@@ -210,17 +222,16 @@ impl PyPart {
             serde_json::json!({"radius": finite("radius", radius)?,
                 "center": [finite("center", center.0)?, finite("center", center.1)?]}),
         );
-        common_fields(
-            &mut obj,
-            areal_density,
-            volumetric_density,
-            thickness,
+        build(
+            obj,
+            Density {
+                areal_density,
+                volumetric_density,
+                thickness,
+            },
             support,
             name,
-        )?;
-        Ok(Self {
-            inner: Arc::new(spec_from_json(obj.into())?),
-        })
+        )
     }
 
     /// An ellipse of semi-axes `a`, `b` (m), turned by `rotation` (rad) about `center`.
@@ -245,17 +256,16 @@ impl PyPart {
                 "center": [finite("center", center.0)?, finite("center", center.1)?],
                 "rotation": finite("rotation", rotation)?}),
         );
-        common_fields(
-            &mut obj,
-            areal_density,
-            volumetric_density,
-            thickness,
+        build(
+            obj,
+            Density {
+                areal_density,
+                volumetric_density,
+                thickness,
+            },
             support,
             name,
-        )?;
-        Ok(Self {
-            inner: Arc::new(spec_from_json(obj.into())?),
-        })
+        )
     }
 
     /// A part bounded by samples `[[x, y], ...]` of a convex closed curve.
@@ -272,17 +282,16 @@ impl PyPart {
         let pts = points(samples, "samples")?;
         let mut obj = serde_json::Map::new();
         obj.insert("samples".into(), serde_json::json!(pts));
-        common_fields(
-            &mut obj,
-            areal_density,
-            volumetric_density,
-            thickness,
+        build(
+            obj,
+            Density {
+                areal_density,
+                volumetric_density,
+                thickness,
+            },
             support,
             name,
-        )?;
-        Ok(Self {
-            inner: Arc::new(spec_from_json(obj.into())?),
-        })
+        )
     }
 
     /// The same part resting on `support` (a `Support`, a support dict or μ).
