@@ -66,14 +66,14 @@ impl Picture {
             .collect();
         self.extend(&points);
         self.shapes.push(format!(
-            r#"<polygon points="{}" stroke="{stroke}" fill="{fill}" fill-opacity="{opacity}" stroke-width="1.2" vector-effect="non-scaling-stroke"/>"#,
+            r#"<polygon points="{}" stroke="{stroke}" fill="{fill}" fill-opacity="{opacity}" stroke-width="{{SW12}}"/>"#,
             fmt_points(&points)
         ));
         // The centre of mass and the part's own x axis.
         let axis = pose.transform_point(Vector2::new(0.3 * part.radius(), 0.0));
         let line = [[pose.x, pose.y], [axis.x, axis.y]];
         self.shapes.push(format!(
-            r#"<polyline points="{}" stroke="{stroke}" fill="none" stroke-width="1" vector-effect="non-scaling-stroke"/>"#,
+            r#"<polyline points="{}" stroke="{stroke}" fill="none" stroke-width="{{SW10}}"/>"#,
             fmt_points(&line)
         ));
     }
@@ -85,12 +85,12 @@ impl Picture {
         }
         self.extend(points);
         let dash = if dashed {
-            r#" stroke-dasharray="4 3""#
+            r#" stroke-dasharray="{DASH}""#
         } else {
             ""
         };
         self.shapes.push(format!(
-            r#"<polyline points="{}" stroke="{stroke}" fill="none" stroke-width="1.5"{dash} vector-effect="non-scaling-stroke"/>"#,
+            r#"<polyline points="{}" stroke="{stroke}" fill="none" stroke-width="{{SW15}}"{dash}/>"#,
             fmt_points(points)
         ));
     }
@@ -124,8 +124,22 @@ impl Picture {
         );
         // World y up: flip about y = 0.
         out.push_str(r#"<g transform="scale(1,-1)">"#);
+        // Stroke widths in world units (not `vector-effect`, which some renderers ignore):
+        // one pixel is the larger of the two axes' world-per-pixel scales ("meet").
+        let px = (w / WIDTH_PX).max(h / height_px);
+        let (sw10, sw12, sw15) = (
+            format!("{:.6}", px),
+            format!("{:.6}", 1.2 * px),
+            format!("{:.6}", 1.5 * px),
+        );
+        let dash = format!("{:.6} {:.6}", 4.0 * px, 3.0 * px);
         for s in &self.shapes {
-            out.push_str(s);
+            out.push_str(
+                &s.replace("{SW10}", &sw10)
+                    .replace("{SW12}", &sw12)
+                    .replace("{SW15}", &sw15)
+                    .replace("{DASH}", &dash),
+            );
         }
         for (p, colour) in &self.markers {
             let _ = write!(
@@ -133,16 +147,16 @@ impl Picture {
                 r#"<circle cx="{:.6}" cy="{:.6}" r="{:.6}" fill="{colour}"/>"#,
                 p[0],
                 p[1],
-                0.012 * w
+                5.0 * px
             );
         }
         out.push_str("</g>");
         let _ = write!(
             out,
             r##"<text x="{:.6}" y="{:.6}" font-size="{:.6}" font-family="sans-serif" fill="#333">{}</text>"##,
-            x0 + 0.02 * w,
-            -(y0 + h) + 0.06 * h,
-            0.045 * w,
+            x0 + 4.0 * px,
+            -(y0 + h) + 16.0 * px,
+            13.0 * px,
             escape(title)
         );
         out.push_str("</svg>");

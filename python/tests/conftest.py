@@ -61,3 +61,23 @@ def assert_same_answer(ours, theirs, path="", skip=("solve_time",), rel=1e-9, ab
         assert ours == pytest.approx(theirs, rel=rel, abs=abs_), path
     else:
         assert ours == theirs, path
+
+
+def assert_picture(svg, min_shapes=1):
+    """A notebook picture: well-formed SVG, every placeholder filled, stroke widths positive
+    and finite, and at least ``min_shapes`` outlines or paths drawn."""
+    import math
+    import xml.etree.ElementTree as ET
+
+    assert svg.startswith("<svg") and "{" not in svg, svg[:200]
+    root = ET.fromstring(svg)
+    ns = "{http://www.w3.org/2000/svg}"
+    shapes = [e for e in root.iter() if e.tag in (ns + "polygon", ns + "polyline")]
+    assert len(shapes) >= min_shapes, len(shapes)
+    for e in shapes:
+        width = float(e.get("stroke-width"))
+        assert math.isfinite(width) and width > 0, e.attrib
+        dash = e.get("stroke-dasharray")
+        if dash is not None:
+            assert all(math.isfinite(float(d)) and float(d) > 0 for d in dash.split()), dash
+    return root

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import graspless
-from conftest import assert_same_answer
+from conftest import assert_picture, assert_same_answer
 
 GOAL = (-0.2, 0.25, 2.9845130209103035)
 
@@ -37,7 +37,7 @@ def test_replay_table(plan):
     # The fingers keep the spacing: |A2 - A1| = |(x_a2, y_a2)|.
     gap = np.hypot(t[:, 7] - t[:, 5], t[:, 8] - t[:, 6])
     assert np.allclose(gap, 0.06, atol=1e-12)
-    assert plan._repr_svg_().startswith("<svg")
+    assert_picture(plan._repr_svg_(), min_shapes=3)
 
 
 def test_answer_is_the_clis(data, plan, cli):

@@ -4,6 +4,7 @@ name, and the GIL released during long calls."""
 import inspect
 import re
 import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -46,20 +47,28 @@ def test_help_reads_like_the_rust_docs():
 
 
 def test_long_calls_release_the_gil():
-    # While a long call runs in a worker thread, this thread keeps counting: with the GIL
-    # held it could not run at all until the call returned.
+    # While a long call runs in a worker thread, this thread keeps running Python: it stamps
+    # the clock every 1000 loops, and some stamps must fall in the middle half of the call.
+    # With the GIL held through the call this thread could not run at all until it returned.
     done = threading.Event()
-    result = {}
+    span = {}
 
     def work():
-        result["run"] = graspless.run_push_control("ch5-two-agent", rate=1000, samples=False)
+        span["start"] = time.perf_counter()
+        span["run"] = graspless.run_push_control("ch5-two-agent", rate=1000, samples=False)
+        span["end"] = time.perf_counter()
         done.set()
 
+    stamps = []
     worker = threading.Thread(target=work)
-    count = 0
     worker.start()
+    count = 0
     while not done.is_set():
         count += 1
+        if count % 1000 == 0:
+            stamps.append(time.perf_counter())
     worker.join()
-    assert result["run"].ticks == 10000
-    assert count > 10_000, count
+    assert span["run"].ticks == 10000
+    quarter = (span["end"] - span["start"]) / 4
+    inside = [t for t in stamps if span["start"] + quarter < t < span["end"] - quarter]
+    assert len(inside) > 10, (len(inside), len(stamps), span["end"] - span["start"])

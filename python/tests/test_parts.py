@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import graspless
-from conftest import assert_same_answer
+from conftest import assert_picture, assert_same_answer
 
 SQUARE = [[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1]]
 
@@ -88,8 +88,7 @@ def test_outline_and_picture():
     assert np.allclose(np.hypot(outline[:, 0], outline[:, 1]), 0.05, rtol=1e-9)
     assert not outline.flags.writeable
     assert part.contains((0.0, 0.0)) and not part.contains((0.06, 0.0))
-    svg = part._repr_svg_()
-    assert svg.startswith("<svg") and "<polygon" in svg
+    assert_picture(part._repr_svg_())
 
 
 def test_poses_twists_unpack_and_convert():

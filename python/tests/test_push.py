@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import graspless
-from conftest import assert_same_answer
+from conftest import assert_picture, assert_same_answer
 
 
 def test_mid_side_push_translates():
@@ -20,10 +20,15 @@ def test_mid_side_push_translates():
     assert abs(run.final_pose.theta) < 1e-9 and abs(run.final_pose.x) < 1e-9
     assert run.first_contact == pytest.approx(0.05 - 0.03 - 0.00475, abs=1e-6)
     t = run.trajectory
-    assert t.shape == (run.steps + 1, 7) or t.shape[0] > 0
+    assert t.shape == (run.steps + 1, len(graspless.PUSH_COLUMNS)) and not t.flags.owndata
+    assert t[0, 0] == 0.0 and t[-1, 0] == pytest.approx(0.05)  # travel along the path
+    assert np.allclose(t[-1, 1:4], list(run.final_pose), atol=1e-12)
     modes = {graspless.PUSH_MODES[int(m)] for m in t[:, 4]}
     assert modes <= {"separate", "stick"}
     assert run.events[0]["made"] is True
+    svg = assert_picture(run._repr_svg_(), min_shapes=5)  # 2 outlines + 2 axes + 2 paths
+    dashed = [e for e in svg.iter() if e.get("stroke-dasharray")]
+    assert len(dashed) == 1  # the finger's path
 
 
 def test_answer_is_the_clis(data, cli):

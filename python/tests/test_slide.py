@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import graspless
-from conftest import assert_same_answer
+from conftest import assert_picture, assert_same_answer
 
 MU, G = 0.2, 9.8
 
@@ -87,8 +87,7 @@ def test_trajectories_cross_without_copies(disk):
     assert t is plan.trajectory  # built once
     with pytest.raises(ValueError):
         t[0, 0] = 1.0
-    svg = plan._repr_svg_()
-    assert svg.startswith("<svg") and "polyline" in svg
+    assert_picture(plan._repr_svg_(), min_shapes=4)  # start, path, rest: outline + axis
 
 
 def test_refusals(disk):

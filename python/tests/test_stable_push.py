@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import graspless
-from conftest import assert_same_answer
+from conftest import assert_picture, assert_same_answer
 
 
 def integrate(plan, r, w, v, steps_per_second=2000):
@@ -77,5 +77,4 @@ def test_refusals_carry_the_cli_message(cli):
         graspless.plan_stable_push(goal=(1e300, 0, 1))
     code, _, stderr = cli("stable-push", "--goal", "1e300,0,1")
     assert code == 2 and stderr.strip() == f"graspless: {e.value}"
-    svg = graspless.plan_stable_push(goal=(1, 2, 3))._repr_svg_()
-    assert svg.startswith("<svg")
+    assert_picture(graspless.plan_stable_push(goal=(1, 2, 3))._repr_svg_())

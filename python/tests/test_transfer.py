@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import graspless
-from conftest import assert_same_answer
+from conftest import assert_picture, assert_same_answer
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +32,7 @@ def test_nominal_run_reaches_the_goal(result, task):
     # The slide simulated from the delivered state ends where the planner says.
     assert np.allclose(t[-1, 1:4], list(result.final_pose), atol=1e-9)
     assert set(np.unique(t[:, 7])) == {0.0, 1.0}
-    assert result._repr_svg_().startswith("<svg")
+    assert_picture(result._repr_svg_(), min_shapes=3)
 
 
 def test_monte_carlo_runs(result):
