@@ -3,9 +3,12 @@
 
 use crate::convert::{answer_attr, answer_dir, json_to_py, py_to_json_text, table};
 use crate::errors::{input, raise, without_gil};
+use crate::svg::Picture;
 use graspless_cli::answers::{push_control_answer, with_gamma};
 use graspless_cli::CliError;
 use graspless_cooperative_control::{ClosedLoopRun, ClosedLoopStatus, Scenario, SCENARIOS};
+use graspless_core_types::Pose2;
+use graspless_geometry::Part;
 use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -18,18 +21,23 @@ pub const CONTROL_COLUMNS: [&str; 13] = [
 ];
 
 /// A closed-loop run of a cooperative-pushing scenario. Every field of the command line's
-/// summary is an attribute (`status`, `rate`, `ticks`, `spectral_radius`,
-/// `lowest_stable_rate`, `max_position_error`, `final_position_error`,
+/// summary is an attribute (`scenario`, `status`, `rate`, `duration`, `ticks`,
+/// `spectral_radius`, `lowest_stable_rate`, `max_position_error`, `final_position_error`,
 /// `max_orientation_error`, `final_orientation_error`, `max_normal_force`,
-/// `max_cone_violation`, `max_wrench_violation`, `saturated_ticks`, `least_violation_ticks`,
-/// `kept_pushing`, `min_normal_force`, `mean_force_change`, `max_force_change`,
-/// `tracking_cost`, `final_pose`, `final_velocity`, `scenario`, and `gamma` for H∞).
+/// `peak_normal_force`, `min_normal_force`, `max_generalized_force`, `max_cone_violation`,
+/// `max_wrench_violation`, `saturated_ticks`, `limited_ticks`, `least_violation_ticks`,
+/// `kept_pushing`, `mean_force_change`, `max_force_change`, `tracking_cost`, `final_pose`,
+/// `final_velocity`, and `gamma` for H∞).
 /// `samples` is an `(n, 13)` array (`CONTROL_COLUMNS`) of the recorded ticks and `forces` an
 /// `(n, 2k)` array of the k agents' contact forces `(normal, tangential)` (N).
 #[pyclass(frozen, module = "graspless", name = "ControlRun")]
 pub struct ControlRun {
     status: ClosedLoopStatus,
     answer: serde_json::Value,
+    /// The scenario's part (for the picture; `None` if its spec does not build).
+    part: Option<Part>,
+    /// The recorded poses and desired poses (for the picture).
+    poses: Vec<(Pose2, Pose2)>,
     samples: Py<PyArray2<f64>>,
     forces: Py<PyArray2<f64>>,
 }
@@ -61,6 +69,25 @@ impl ControlRun {
     /// The command line's `graspless push-control` answer (without samples).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         json_to_py(py, &self.answer)
+    }
+
+    /// The part at the first and last recorded ticks, the path of its centre of mass
+    /// (orange) and the desired path (dashed).
+    fn _repr_svg_(&self) -> String {
+        let mut pic = Picture::new();
+        let (first, last) = (self.poses.first(), self.poses.last());
+        if let (Some(part), Some((start, _))) = (&self.part, first) {
+            pic.part(part, start, "#7f7f7f", "#d9d9d9", 0.4);
+        }
+        let desired: Vec<[f64; 2]> = self.poses.iter().map(|(_, d)| [d.x, d.y]).collect();
+        let actual: Vec<[f64; 2]> = self.poses.iter().map(|(p, _)| [p.x, p.y]).collect();
+        pic.path(&desired, "#404040", true);
+        pic.path(&actual, "#c55a11", false);
+        if let (Some(part), Some((end, _))) = (&self.part, last) {
+            pic.part(part, end, "#1f4e79", "#9dc3e6", 0.5);
+        }
+        let status = self.answer.get("status").and_then(|s| s.as_str());
+        pic.finish(&format!("push control: {}", status.unwrap_or("?")))
     }
 
     fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
@@ -181,11 +208,17 @@ pub fn run_push_control(
     if !samples {
         scenario.settings.record_every = 0;
     }
-    let (status, answer, tables) = without_gil(py, move || {
+    let (status, answer, tables, part, poses) = without_gil(py, move || {
         let built = scenario.build()?;
         let run = built.run()?;
         let answer = push_control_answer(&scenario, &built, &run, false)?;
-        Ok((run.status, answer, sample_tables(&run)))
+        let part = Part::from_spec(&scenario.part).ok();
+        let poses = run
+            .samples
+            .iter()
+            .map(|s| (s.pose, s.desired.pose))
+            .collect();
+        Ok((run.status, answer, sample_tables(&run), part, poses))
     })?;
     let (rows, k, forces) = tables;
     if k == 0 && !forces.is_empty() {
@@ -194,6 +227,8 @@ pub fn run_push_control(
     Ok(ControlRun {
         status,
         answer,
+        part,
+        poses,
         samples: table(py, CONTROL_COLUMNS.len(), rows)?.unbind(),
         forces: table(py, k.max(1), forces)?.unbind(),
     })

@@ -8,15 +8,19 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyIterator, PyTuple};
 
 macro_rules! triple {
-    ($(#[$doc:meta])* $rust:ident, $py:literal, $lib:ty, $a:ident, $b:ident, $c:ident) => {
+    ($(#[$doc:meta])* $rust:ident, $py:literal, $lib:ty,
+     $a:ident = $da:literal, $b:ident = $db:literal, $c:ident = $dc:literal) => {
         $(#[$doc])*
         #[pyclass(frozen, eq, sequence, module = "graspless", name = $py)]
         #[derive(Debug, Clone, PartialEq)]
         pub struct $rust {
+            #[doc = $da]
             #[pyo3(get)]
             pub $a: f64,
+            #[doc = $db]
             #[pyo3(get)]
             pub $b: f64,
+            #[doc = $dc]
             #[pyo3(get)]
             pub $c: f64,
         }
@@ -78,17 +82,26 @@ macro_rules! triple {
 triple!(
     /// A planar pose: the part's centre of mass `(x, y)` (m, world frame) and `theta`, the
     /// turn of the part's own axes from the world's (rad, CCW positive).
-    PyPose, "Pose", Pose2, x, y, theta
+    PyPose, "Pose", Pose2,
+    x = "The centre of mass's x (m, world frame).",
+    y = "The centre of mass's y (m, world frame).",
+    theta = "The turn of the part's axes from the world's (rad, CCW positive)."
 );
 triple!(
     /// A planar twist: the velocity `(vx, vy)` (m/s) of the centre of mass and the spin
     /// `omega` (rad/s, CCW positive).
-    PyTwist, "Twist", Twist2, vx, vy, omega
+    PyTwist, "Twist", Twist2,
+    vx = "The centre of mass's velocity along x (m/s).",
+    vy = "The centre of mass's velocity along y (m/s).",
+    omega = "The spin (rad/s, CCW positive)."
 );
 triple!(
     /// A planar wrench: the force `(fx, fy)` (N) and the `torque` (N·m) about the centre
     /// of mass.
-    PyWrench, "Wrench", Wrench2, fx, fy, torque
+    PyWrench, "Wrench", Wrench2,
+    fx = "The force along x (N).",
+    fy = "The force along y (N).",
+    torque = "The torque about the centre of mass (N·m, CCW positive)."
 );
 
 impl From<Pose2> for PyPose {

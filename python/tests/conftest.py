@@ -81,3 +81,19 @@ def assert_picture(svg, min_shapes=1):
         if dash is not None:
             assert all(math.isfinite(float(d)) and float(d) > 0 for d in dash.split()), dash
     return root
+
+
+def stub_members(class_name):
+    """The members ``python/graspless/_graspless.pyi`` declares for ``class_name`` (methods,
+    properties and annotated attributes)."""
+    import ast
+
+    import graspless
+
+    tree = ast.parse(Path(graspless.__file__).with_name("_graspless.pyi").read_text())
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef) and node.name == class_name:
+            return {n.name for n in node.body if isinstance(n, ast.FunctionDef)} | {
+                n.target.id for n in node.body if isinstance(n, ast.AnnAssign)
+            }
+    raise AssertionError(f"{class_name} has no stub")

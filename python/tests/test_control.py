@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import graspless
-from conftest import assert_same_answer
+from conftest import assert_picture, assert_same_answer, stub_members
 
 
 @pytest.fixture(scope="module")
@@ -24,6 +24,15 @@ def test_ch5_two_agent_tracks(run):
         run.no_such_field
 
 
+def test_every_field_is_stubbed(run):
+    # The summary's fields are attributes through __getattr__: the stubs must list them all,
+    # and list nothing else (gamma exists for H-infinity scenarios only).
+    public = {a for a in dir(run) if not a.startswith("_")}
+    stubbed = {a for a in stub_members("ControlRun") if not a.startswith("_")}
+    assert public <= stubbed, public - stubbed
+    assert stubbed - public <= {"gamma"}, stubbed - public
+
+
 def test_samples_are_zero_copy_tables(run):
     s = run.samples
     assert s.shape[1] == len(graspless.CONTROL_COLUMNS) and s.shape[0] >= 1000
@@ -31,6 +40,8 @@ def test_samples_are_zero_copy_tables(run):
     # The recorded pose follows the desired one at the end.
     assert np.hypot(s[-1, 1] - s[-1, 7], s[-1, 2] - s[-1, 8]) < 0.01
     assert run.forces.shape == (s.shape[0], 4)
+    svg = assert_picture(run._repr_svg_(), min_shapes=6)  # 2 outlines + 2 axes + 2 paths
+    assert len([e for e in svg.iter() if e.get("stroke-dasharray")]) == 1  # the desired path
 
 
 def test_answer_is_the_clis(cli, run):

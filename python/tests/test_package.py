@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 import graspless
+from conftest import stub_members
 
 STUBS = Path(graspless.__file__).with_name("_graspless.pyi").read_text()
 
@@ -33,6 +34,42 @@ def test_every_public_name_has_docs_and_a_stub():
         if name.startswith("__") or name.endswith("Error") or name == "Error":
             continue
         assert re.search(rf"^(class |def )?{name}\b", STUBS, re.M), f"{name} not in stubs"
+
+
+def test_every_class_member_has_docs_and_a_stub():
+    for name in graspless.__all__:
+        cls = getattr(graspless, name)
+        if not inspect.isclass(cls) or issubclass(cls, BaseException):
+            continue
+        stubbed = stub_members(name)
+        for attr in dir(cls):
+            if attr.startswith("_") and attr != "_repr_svg_":
+                continue
+            assert attr in stubbed, f"{name}.{attr} not in stubs"
+            assert inspect.getdoc(getattr(cls, attr)), f"{name}.{attr} has no docstring"
+
+
+def test_answer_classes_document_every_field():
+    # ControlRun and TransferResult answer their fields through __getattr__: help() shows
+    # them only through the class docstring, which must name every stubbed field.
+    for cls in [graspless.ControlRun, graspless.TransferResult]:
+        doc = inspect.getdoc(cls)
+        for name in stub_members(cls.__name__):
+            if not name.startswith("_") and not hasattr(cls, name):
+                assert f"`{name}`" in doc, f"{cls.__name__}.{name} not in its docstring"
+
+
+def test_function_stubs_have_the_runtime_signatures():
+    import ast
+
+    tree = ast.parse(STUBS)
+    stubs = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef)}
+    for name in graspless.__all__:
+        obj = getattr(graspless, name)
+        if inspect.isbuiltin(obj) or inspect.isfunction(obj):
+            args = stubs[name].args
+            declared = [a.arg for a in args.posonlyargs + args.args + args.kwonlyargs]
+            assert declared == list(inspect.signature(obj).parameters), name
 
 
 def test_help_reads_like_the_rust_docs():
@@ -72,3 +109,42 @@ def test_long_calls_release_the_gil():
     quarter = (span["end"] - span["start"]) / 4
     inside = [t for t in stamps if span["start"] + quarter < t < span["end"] - quarter]
     assert len(inside) > 10, (len(inside), len(stamps), span["end"] - span["start"])
+
+
+def _refusals(data):
+    rect = data / "parts" / "rectangle.json"
+    tri = data / "parts" / "ch3_triangle.json"
+    missing = data / "parts" / "no_such_part.json"
+    return [
+        # (Python call, expected class, the same request on the command line)
+        (lambda: graspless.Part.from_file(missing), graspless.FileError, ["part", missing]),
+        (lambda: graspless.simulate_slide(graspless.Part.from_file(rect), (0.1, 0, 0), mu=-1),
+         graspless.Error, ["simulate-slide", "--part", rect, "--velocity", "0.1,0,0",
+                           "--mu", "-1"]),
+        (lambda: graspless.push(graspless.Part.from_file(tri), [[0, 0], [1, 0]],
+                                finger_radius=-0.01),
+         graspless.PushError, ["push", "--part", tri, "--pusher", "0,0:1,0",
+                               "--finger-radius", "-0.01"]),
+        (lambda: graspless.plan_fence_push(graspless.Part.from_file(tri), goal=(0.1, 0, 0),
+                                           spacing=(0, 0)),
+         graspless.Error, ["fence-push", "--part", tri, "--goal", "0.1,0,0",
+                           "--spacing", "0,0"]),
+        (lambda: graspless.run_transfer(data / "tasks" / "no_such_task.json"),
+         graspless.FileError, ["run", data / "tasks" / "no_such_task.json"]),
+    ]
+
+
+def test_refusals_carry_the_cli_messages(data, cli):
+    # Refusals by the crates (and of files) read as on the command line, except that a
+    # message about one argument names the Python parameter (`spacing: ...`) where the
+    # command line names its flag (`--spacing: ...`).
+    for call, cls, args in _refusals(data):
+        with pytest.raises(cls) as e:
+            call()
+        assert not isinstance(e.value, graspless.InternalError)
+        code, _, stderr = cli(*args)
+        assert code == 2, (args, code, stderr)
+        theirs = re.sub(r"^graspless: --([a-z-]+):",
+                        lambda m: "graspless: " + m.group(1).replace("-", "_") + ":",
+                        stderr.strip())
+        assert theirs == f"graspless: {e.value}", args

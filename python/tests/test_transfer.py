@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import graspless
-from conftest import assert_picture, assert_same_answer
+from conftest import assert_picture, assert_same_answer, stub_members
 
 
 @pytest.fixture(scope="module")
@@ -33,6 +33,12 @@ def test_nominal_run_reaches_the_goal(result, task):
     assert np.allclose(t[-1, 1:4], list(result.final_pose), atol=1e-9)
     assert set(np.unique(t[:, 7])) == {0.0, 1.0}
     assert_picture(result._repr_svg_(), min_shapes=3)
+
+
+def test_every_field_is_stubbed(result):
+    public = {a for a in dir(result) if not a.startswith("_")}
+    stubbed = {a for a in stub_members("TransferResult") if not a.startswith("_")}
+    assert public == stubbed, public ^ stubbed
 
 
 def test_monte_carlo_runs(result):
