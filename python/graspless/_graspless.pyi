@@ -309,6 +309,10 @@ class TransferResult:
     slide_length: float
     thesis_choice: Optional[Dict[str, Any]]
     candidates: List[Dict[str, Any]]
+    feedback: str
+    mu: Optional[Dict[str, Any]]
+    correction: Optional[Dict[str, Any]]
+    sensed_run: Optional[Dict[str, Any]]
     monte_carlo: Dict[str, Any]
     thesis_monte_carlo: Dict[str, Any]
     def to_dict(self) -> Dict[str, Any]: ...

@@ -44,10 +44,12 @@ pub const MONTE_CARLO_COLUMNS: [&str; 12] = [
 /// `delivered_velocity`, `release_distance`, `release_orientation`, `acceleration_time`,
 /// `final_pose`, `goal`, `position_error`, `orientation_error`, `peak_force`,
 /// `pusher_peak_forces`, `max_force`, `planned_net_force`, `planned_net_torque`,
-/// `slide_length`, `controller`, `acceleration_stage`, `thesis_choice`, `candidates`, and
-/// with Monte Carlo runs `monte_carlo`
-/// and `thesis_monte_carlo`, each `{runs, friction_error, seed, position_error,
-/// orientation_error}` with `{median, p95, max}` spreads). `trajectory` is an `(n, 8)` array
+/// `slide_length`, `controller`, `acceleration_stage`, `thesis_choice`, `candidates`,
+/// `feedback` (`"none"` or `"identify"`), with `"identify"` the identified `mu` (`{estimate,
+/// sigma, frames, history}`), the release `correction` and the `sensed_run` (else `None`),
+/// and with Monte Carlo runs `monte_carlo` and `thesis_monte_carlo`, each `{runs,
+/// friction_error, seed, feedback, position_error, orientation_error, share_within}` with
+/// `{median, p95, max}` spreads). `trajectory` is an `(n, 8)` array
 /// (`TRANSFER_COLUMNS`); `monte_carlo_runs` / `thesis_monte_carlo_runs` the runs, `(r, 12)`
 /// (`MONTE_CARLO_COLUMNS`).
 #[pyclass(frozen, module = "graspless", name = "TransferResult")]
