@@ -101,7 +101,7 @@ mod tests {
     }
 
     /// `cargo xtask figures` works end to end (into a temporary folder); every report row
-    /// has a verdict, every `match` row is within its tolerance, `differs` rows say why, and
+    /// has a verdict, every `match` and `check` row holds, `differs`/`plot`/`beyond` rows say why, and
     /// the rows the thesis's key numbers live in are there with the values we reproduce.
     #[test]
     fn figures_regenerate() {
@@ -124,7 +124,25 @@ mod tests {
                         assert_eq!(r["thesis"], r["ours"], "exact match row: {r}");
                     }
                 }
-                "differs" => assert!(!r["note"].as_str().unwrap().trim().is_empty(), "{r}"),
+                "check" => {
+                    // "closed form: 0.166976" within the tolerance, or "bound: ≤ 0.001".
+                    let thesis = r["thesis"].as_str().unwrap();
+                    let (_, reference) = thesis.split_once(": ").expect("named reference");
+                    let o = num(r, "ours");
+                    match (reference.strip_prefix("≤ "), r["tolerance"].as_f64()) {
+                        (Some(bound), None) => {
+                            assert!(o <= bound.parse::<f64>().unwrap(), "{r}")
+                        }
+                        (None, Some(tol)) => {
+                            let t: f64 = reference.parse().unwrap();
+                            assert!((t - o).abs() <= tol * (1.0 + 1e-9) + 1e-12 * t.abs(), "{r}");
+                        }
+                        _ => panic!("a check row is a bound or has a tolerance: {r}"),
+                    }
+                }
+                "differs" | "beyond" | "plot" => {
+                    assert!(!r["note"].as_str().unwrap().trim().is_empty(), "{r}")
+                }
                 "fitted" | "input" => {}
                 other => panic!("unknown verdict {other}: {r}"),
             }
@@ -168,6 +186,15 @@ mod tests {
             );
             assert_eq!(r["verdict"], "differs", "{r}");
         }
+        let r = find(&rows, "Figs. 6.3-6.5, 6.9 (γ = 0.1)", "peak normal force");
+        assert_eq!(r["verdict"], "plot", "{r}");
+        let r = find(&rows, "Fig. 1.2", "Monte Carlo final position spread");
+        assert_eq!(r["verdict"], "beyond", "{r}");
+        let r = find(&rows, "§5.3", "triangle inertia I₀");
+        assert_eq!(
+            r["thesis"], "0.00370000",
+            "one source, the printed 0.0037: {r}"
+        );
         assert!(out.join("fig3_14_depth_function.svg").exists());
         let _ = std::fs::remove_dir_all(&out);
     }

@@ -1,8 +1,9 @@
 //! The thesis's scenarios (§5.3, §6.3): the triangle, its edge contacts, trajectories and gains.
 //!
 //! The triangle has sides AB = a = 0.2 m and AC = b = 0.17 m enclosing ∠A = π/6, areal density
-//! ρ = 200 kg/m²: m = 1.7 kg, I₀ = 0.003726 kg·m² as printed (with AB, AC the sides *at* A; a and
-//! b read as the sides opposite A and B would give 2.79 kg). AB lies on the x axis with the part
+//! ρ = 200 kg/m²: m = 1.7 kg and I₀ = 0.0037 kg·m² as printed ([`PRINTED_MASS`],
+//! [`PRINTED_INERTIA`]; ours is 0.003726), with AB, AC the sides *at* A (a and b read as the
+//! sides opposite A and B would give 2.79 kg). AB lies on the x axis with the part
 //! above it, so the inward normal on AB is (0, 1) as in (5.21). The printed normals and contact
 //! points (5.21)–(5.22) belong to a 30°-60°-90° triangle (AC = 0.1732 rounded to 0.17): on the
 //! triangle as specified BC's inward normal is (−0.849, −0.528), not (−√3/2, −½), and the printed
@@ -16,6 +17,11 @@ use crate::{ControlError, PointContact, SupportModel};
 use graspless_geometry::Part;
 use nalgebra::{Vector2, Vector3};
 
+/// The triangle's mass as printed in §5.3 and §6.3 (kg).
+pub const PRINTED_MASS: f64 = 1.7;
+/// The triangle's moment of inertia about its centre of mass as printed in §5.3 and §6.3
+/// (kg·m², two significant digits; the specified triangle has 0.003726).
+pub const PRINTED_INERTIA: f64 = 0.0037;
 /// Support friction μ between the triangle and the plane.
 pub const SUPPORT_MU: f64 = 0.5;
 /// Friction μᵢ between each agent and the triangle.

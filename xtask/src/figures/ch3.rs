@@ -82,7 +82,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             }))?
             .label("equilibrium (local minimum of depth)")
             .legend(|(x, y)| Cross::new((x, y), 4, RED.stroke_width(2)));
-        plot::legend(&mut chart)?;
+        plot::legend_at(&mut chart, SeriesLabelPosition::UpperLeft)?;
         root.present()?;
     }
 
@@ -168,29 +168,5 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
         "ours is the exact COM-to-chord distance, confirmed by a brute-force minimisation independent of the contact code (crates/geometry/tests/contact.rs); the thesis's value is likely read off its plot (docs/errata.md)",
     );
 
-    // The chapter 5 triangle (a = 0.2 m, b = 0.17 m, ∠A = π/6, ρ = 200 kg/m²).
-    let a = std::f64::consts::FRAC_PI_6;
-    let tri = Part::polygon(
-        &[[0.0, 0.0], [0.17, 0.0], [0.2 * a.cos(), 0.2 * a.sin()]],
-        200.0,
-    )?;
-    report.matches(
-        "§5.3",
-        "triangle mass m",
-        1.7,
-        tri.mass(),
-        1e-9,
-        "kg",
-        "from the triangle a = 0.2 m, b = 0.17 m, ∠A = π/6, ρ = 200 kg/m² (ERRATA 15)",
-    );
-    report.matches(
-        "§5.3",
-        "triangle inertia I₀",
-        0.00373,
-        tri.inertia(),
-        5e-6,
-        "kg·m²",
-        "about the centre of mass, printed to 3 digits; closed form m(a²+b²+c²)/36 matches ours to 1e-12",
-    );
     Ok(())
 }

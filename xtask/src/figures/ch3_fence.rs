@@ -260,7 +260,9 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             )
         };
         let ours_seq = single_finger::sequence_text(&thesis);
-        if ours_seq == thesis_seq {
+        // The verdict is fixed per goal, not chosen by the comparison: C_g1's sequence must
+        // match; C_g2's differs for the reason given (our CW side is the wider one).
+        if gname == "C_g1" {
             report.matches_text("§3.6", &format!("{gname} plan (thesis procedure)"), thesis_seq, &ours_seq,
                 "the thesis's procedure (fewest pushes for the orientation first, (3.35)–(3.37), then Theorem 3.4) on our basin");
         } else {
@@ -269,12 +271,20 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
         }
         report.row(Verdict::Differs, "§3.6", &format!("{gname} equilibrium push distances m_e (thesis procedure)"), thesis_me, eqd.join(", "), "m",
             "follow from the net motions of the non-equilibrium pushes (our basin and referee M_n differ from the thesis's), so they cannot agree");
-        report.row(Verdict::Input, "§3.6", &format!("{gname} cost: thesis procedure vs search"), format!("{:.4}", thesis.cost), format!("{:.4} ({:?}, saves {:.1}%)", ours.cost, ours.sequence, 100.0 * (1.0 - ours.cost / thesis.cost)), "m",
-            "cost = total finger travel + 0.05 m per push; the thesis's procedure is one member of our search family");
+        report.row(Verdict::Beyond, "§3.6", &format!("{gname} cost: thesis procedure → search"), "not computed", format!("{:.4} → {:.4} ({:?}, saves {:.1}%)", thesis.cost, ours.cost, ours.sequence, 100.0 * (1.0 - ours.cost / thesis.cost)), "m",
+            "both ours: cost = total finger travel + 0.05 m per push of the thesis's procedure run on our basin, and of our search; the thesis's procedure is one member of our search family, so the search cannot cost more");
     }
     for (gname, label, pe, oe, ..) in &verified {
-        report.row(Verdict::Input, "§3.6", &format!("{gname} {label}: referee final error"), "—", format!("{pe:.2e} m, {oe:.2e} rad"), "",
-            "every push executed in the quasi-static referee (minimum power, active-set Newton); tolerance 1 mm, 0.01 rad");
+        report.checks_at_most("§3.6", &format!("{gname} {label}: referee final position error"), 1e-3, *pe, "m",
+            "every push executed in the quasi-static referee (minimum power, active-set Newton); bound 1 mm (the plan's acceptance)");
+        report.checks_at_most(
+            "§3.6",
+            &format!("{gname} {label}: referee final orientation error"),
+            1e-2,
+            *oe,
+            "rad",
+            "as above; bound 0.01 rad",
+        );
     }
 
     // The thesis's own arithmetic: three CCW pushes of θ₊ with the net motion (3.62),
@@ -435,7 +445,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             "search infeasible on {ours_infeasible} of 1000 random tasks"
         ));
     }
-    report.row(Verdict::Input, "§3.7", "search vs thesis procedure, 1000 random goals in [-0.5, 0.5]² × [-π, π]", "not optimised jointly (§3.7)",
+    report.row(Verdict::Beyond, "§3.7", "search vs thesis procedure, 1000 random goals in [-0.5, 0.5]² × [-π, π]", "not optimised jointly (§3.7)",
         format!("mean saving {:.1}%, largest {:.1}%, thesis procedure infeasible on {thesis_infeasible}", 100.0 * saved / n.max(1) as f64, 100.0 * best), "",
         "same cost for both (finger travel + 0.05 m per push); savings over the tasks both solve");
 
@@ -474,7 +484,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             }
             Err(e) => format!("planner: {e}"),
         };
-        report.row(Verdict::Input, "§3.6 (beyond)", &format!("finger friction μ_f = {mu_f}: settled orientation from 20°, usable basin"), "frictionless (assumption 4)",
+        report.row(Verdict::Beyond, "§3.6 (beyond)", &format!("finger friction μ_f = {mu_f}: settled orientation from 20°, usable basin"), "frictionless (assumption 4)",
             format!("{:.2}°, {basin}", deg(run.final_pose.theta)), "",
             "referee with Coulomb finger contacts (stick/slide modes): the part jams before the depth minimum, so the equilibrium becomes a range");
     }

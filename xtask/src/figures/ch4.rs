@@ -237,18 +237,29 @@ fn table_4_1(report: &mut Report, parts: &[(&str, Part)], support: &SupportModel
             }
             if method == Method::LineSearch || method == Method::TrustRegion {
                 let v = plan.release_velocity;
+                // Pure translation to the goal's position, v = √(2μg|d|) along d: what the
+                // goal and μg alone give, whatever the part (ERRATA 14's closed form).
+                let d = (row.goal[0], row.goal[1]);
+                let len = d.0.hypot(d.1);
+                let speed = (2.0 * support.deceleration() * len).sqrt();
+                let pure = [speed * d.0 / len, speed * d.1 / len];
                 for (k, (comp, ours, tol)) in [("Ẋ", v.vx, 0.02), ("Ẏ", v.vy, 0.02)]
                     .into_iter()
                     .enumerate()
                 {
                     report.matches(
                         &item,
-                        &format!("planned {comp}, {name}"),
+                        &format!("planned {comp}, {name} (set by the goal and μg: no check of the part)"),
                         row.planned[k],
                         ours,
                         tol,
                         "m/s",
-                        "translation set by the goal and μg; 2 cm/s for the thesis's 8 mm misses and our reconstructed parts",
+                        &format!(
+                            "pure translation √(2μg|d|) gives {:.4}, within this tolerance of both, so the row checks the planner's translation only; the part's spin moves ours by {:+.4}, the thesis's by {:+.4}, of the size of the thesis's own residual (its A misses the goal by up to 8 mm), so the part cannot be told apart here (it enters the fitted θ̇ row)",
+                            pure[k],
+                            ours - pure[k],
+                            row.planned[k] - pure[k]
+                        ),
                     );
                 }
                 report.row(
@@ -342,13 +353,13 @@ fn table_4_2(report: &mut Report, parts: &[(&str, Part)], support: &SupportModel
             "curved part, goal (0.16, 0.057, 1.6572); iteration counts differ with the stop rule and the reconstructed part (docs/errata.md)",
         );
         report.row(
-            Verdict::Fitted,
+            Verdict::Differs,
             &item,
             "planned velocity",
             v3(row.planned),
             ours_velocity,
             "m/s, m/s, rad/s",
-            "ours: every method converges to the same velocity; the curved part was fitted to Table 4.1's planned spin (ERRATA 12)",
+            "ours: every method from every guess converges to the same velocity (to 1e-9 on the pose at rest); the thesis's vary with the guess because it stops at v_f ≤ ε, with up to 8 mm residual (ERRATA 12); the curved part's proportions were fitted to Table 4.1's planned spin",
         );
     }
     Ok(())
@@ -600,18 +611,20 @@ fn physics_rows(report: &mut Report, support: &SupportModel) -> DynResult<()> {
     let mug = support.deceleration();
     let v = 0.6;
     let s = sim.simulate(&Pose2::IDENTITY, &Twist2::new(v, 0.0, 0.0))?;
-    report.matches(
+    report.checks(
         "ERRATA 14",
         "pure translation: distance v²/(2μg), v = 0.6 m/s",
+        "closed form",
         v * v / (2.0 * mug),
         s.final_pose.x,
         1e-9,
         "m",
         "closed form; stop detected as an event (ERRATA 13)",
     );
-    report.matches(
+    report.checks(
         "ERRATA 14",
         "pure translation: time v/(μg)",
+        "closed form",
         v / mug,
         s.travel_time,
         1e-9,
@@ -620,9 +633,10 @@ fn physics_rows(report: &mut Report, support: &SupportModel) -> DynResult<()> {
     );
     let w = 10.0;
     let s = sim.simulate(&Pose2::IDENTITY, &Twist2::new(0.0, 0.0, w))?;
-    report.matches(
+    report.checks(
         "ERRATA 14",
         "disk (R = 5 cm) spun in place at 10 rad/s: turn 3ω²R/(8μg)",
+        "closed form",
         3.0 * w * w * r / (8.0 * mug),
         s.final_pose.theta,
         1e-6,
@@ -631,9 +645,10 @@ fn physics_rows(report: &mut Report, support: &SupportModel) -> DynResult<()> {
     );
     let s = sim.simulate(&Pose2::IDENTITY, &Twist2::new(0.3, 0.0, 10.0))?;
     let k = r / 2f64.sqrt();
-    report.matches(
+    report.checks(
         "ERRATA 14",
         "sliding and spinning disk: v/(Rω) just before the stop",
+        "Farkas et al. 2003",
         0.653,
         s.final_motion.speed_ratio.unwrap_or(f64::NAN) * k / r,
         0.005,

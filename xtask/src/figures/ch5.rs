@@ -36,7 +36,7 @@ pub fn force_series(run: &ClosedLoopRun, normal: bool) -> Vec<(String, Vec<f64>)
 /// Final-error and peak-force rows of a run (the thesis prints plots only).
 pub fn run_rows(report: &mut Report, item: &str, run: &ClosedLoopRun, note: &str) {
     report.row(
-        Verdict::Differs,
+        Verdict::Plot,
         item,
         "final position error",
         "tracks (plot only)",
@@ -48,31 +48,27 @@ pub fn run_rows(report: &mut Report, item: &str, run: &ClosedLoopRun, note: &str
         ),
     );
     report.row(
-        Verdict::Differs,
+        Verdict::Plot,
         item,
         "peak normal force",
         "plot only",
         format!("{:.2}", run.max_normal_force),
         "N",
-        "read from our closed loop; cone violation ≤ solver tolerance",
+        "read from our closed loop",
     );
-    report.row(
-        Verdict::Differs,
+    report.checks_at_most(
         item,
-        "largest cone/sign violation",
-        "0 (constraints (5.3)-(5.4))",
-        format!("{:.1e}", run.max_cone_violation),
+        "largest cone/sign violation (constraints (5.3)-(5.4))",
+        1e-4,
+        run.max_cone_violation,
         "N",
-        "interior-point tolerance of clarabel",
+        "the constraints hold exactly in the thesis; ours to the interior-point tolerance of clarabel",
     );
     if run.status != ClosedLoopStatus::Tracked && run.status != ClosedLoopStatus::Saturated {
         report.fail(format!(
             "{item}: the closed loop did not track ({:?})",
             run.status
         ));
-    }
-    if run.max_cone_violation > 1e-4 {
-        report.fail(format!("{item}: cone violation {}", run.max_cone_violation));
     }
 }
 
@@ -82,20 +78,35 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     report.matches(
         "§5.3",
         "triangle mass m",
-        1.7,
+        thesis::PRINTED_MASS,
         part.mass(),
         1e-9,
         "kg",
-        "a = AB, b = AC at ∠A = π/6, ρ = 200",
+        "a = AB, b = AC at ∠A = π/6, ρ = 200 kg/m² (ERRATA 15)",
     );
     report.matches(
         "§5.3",
         "triangle inertia I₀",
-        0.0037,
+        thesis::PRINTED_INERTIA,
         part.inertia(),
         5e-5,
         "kg·m²",
-        "printed to 2 digits; ours 0.003726",
+        "printed to 2 digits, so ±5e-5",
+    );
+    // The same inertia against the triangle's closed form m (a² + b² + c²) / 36, which shares
+    // no code with the polygon quadrature.
+    let [a, b, c] = thesis::triangle_vertices();
+    let d2 = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2);
+    let closed = part.mass() * (d2(a, b) + d2(b, c) + d2(c, a)) / 36.0;
+    report.checks(
+        "§5.3",
+        "triangle inertia I₀ (all digits)",
+        "closed form",
+        closed,
+        part.inertia(),
+        1e-12,
+        "kg·m²",
+        "m (a² + b² + c²) / 36 for a uniform triangle; the thesis prints 2 digits (row above)",
     );
     let contacts = thesis::edge_contacts(
         &part,
@@ -107,7 +118,11 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             for (c, v) in row.iter().enumerate() {
                 let ours = w[(r, 2 * i + c)];
                 let what = format!("W{} [{}, {}]", i + 1, ["x", "y", "τ"][r], ["n", "t"][c]);
-                if (ours - v).abs() <= 2e-3 {
+                // ERRATA 15 names the printed entries that do not follow from the printed
+                // contacts: all of W2 (BC's normal) and W1's τ-row normal entry. The others
+                // must match; the verdict is fixed here, not chosen by the comparison.
+                let erratum = i == 1 || (i == 0 && r == 2 && c == 0);
+                if !erratum {
                     report.matches(
                         "Eqs. (5.23)-(5.25)",
                         &what,

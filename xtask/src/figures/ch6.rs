@@ -3,7 +3,7 @@
 //! the where-to-push search against the thesis's edge choice.
 
 use super::ch5::{force_series, run_rows, run_scenario};
-use super::plot::plot_series;
+use super::plot::{plot_series, plot_series_clipped};
 use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_cooperative_control::placement::{
@@ -16,8 +16,11 @@ use graspless_cooperative_control::{
 };
 use graspless_core_types::{Pose2, Twist2};
 use graspless_sliding_dynamics::SimulationSettings;
-use nalgebra::Vector3;
+use nalgebra::{DMatrix, Vector3};
 use std::path::Path;
+
+/// Figs. 6.9–6.10 scale their force axis to the samples from this time (s) on.
+const FORCE_AXIS_FROM: f64 = 0.05;
 
 fn tolerance_4_sig(v: f64) -> f64 {
     0.5 * 10f64.powi(v.abs().log10().floor() as i32 - 3)
@@ -57,16 +60,18 @@ fn tracking_figures(
                 .collect(),
         ));
     }
+    // "fig6_3" -> "Fig. 6.3".
+    let title = |f: &str| format!("Fig. {}", f.trim_start_matches("fig").replace('_', "."));
     plot_series(
         &out.join(format!("{}.svg", figs[0])),
-        &format!("{}: H∞ tracking of positions ({label})", figs[0]),
+        &format!("{}: H∞ tracking of positions ({label})", title(figs[0])),
         "m, rad",
         &t,
         &pos,
     )?;
     plot_series(
         &out.join(format!("{}.svg", figs[1])),
-        &format!("{}: H∞ tracking of velocities ({label})", figs[1]),
+        &format!("{}: H∞ tracking of velocities ({label})", title(figs[1])),
         "m/s, rad/s",
         &t,
         &vel,
@@ -83,29 +88,29 @@ fn tracking_figures(
                 )
             })
             .collect();
-        plot_series(
+        // The first tick's spike flattens the rest, as in Figs. 6.9–6.10: clipped.
+        plot_series_clipped(
             &out.join(format!("{}.svg", figs[2])),
-            &format!("{}: generalized forces ({label})", figs[2]),
-            "ū",
+            &format!("{}: generalized forces ({label})", title(figs[2])),
+            "ū (N, N·m)",
             &t,
             &gen,
+            Some(FORCE_AXIS_FROM),
         )?;
     }
     Ok(())
 }
 
-/// Draws Figs. 6.3–6.13 and adds the chapter's rows.
-pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
-    // P against the printed P (ERRATA 18: R_c = γ² I reduces (6.22) to Lyapunov).
-    let law = Controller::thesis_h_infinity(0.1).design()?;
-    let d = law.h_infinity().ok_or("not an H-infinity law")?;
+/// The rows of our P of (6.22) against the printed P: its nine printed entries to 4
+/// significant digits and the printed zeros.
+fn p_rows(report: &mut Report, p: &DMatrix<f64>) {
     let printed = thesis::PRINTED_P;
     for (i, j, v) in printed {
         report.matches(
             "§6.3.1 P",
             &format!("P[{},{}]", i + 1, j + 1),
             v,
-            d.p[(i, j)],
+            p[(i, j)],
             tolerance_4_sig(v),
             "",
             "R_c = γ² I: Lyapunov PA + AᵀP + Q = 0 (ERRATA 18), 4 significant digits",
@@ -118,7 +123,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
                 .iter()
                 .any(|p| (p.0 == *i && p.1 == *j) || (p.0 == *j && p.1 == *i))
         })
-        .map(|(i, j)| d.p[(i, j)].abs())
+        .map(|(i, j)| p[(i, j)].abs())
         .fold(0.0, f64::max);
     report.matches(
         "§6.3.1 P",
@@ -129,6 +134,14 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
         "",
         "printed zeros",
     );
+}
+
+/// Draws Figs. 6.3–6.13 and adds the chapter's rows.
+pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
+    // P against the printed P (ERRATA 18: R_c = γ² I reduces (6.22) to Lyapunov).
+    let law = Controller::thesis_h_infinity(0.1).design()?;
+    let d = law.h_infinity().ok_or("not an H-infinity law")?;
+    p_rows(report, &d.p);
     // Nominal eigenvalues: real ones as printed, the θ pair differs (ERRATA 17).
     for v in [-0.3467, -8.6533, -6.7016, -0.2984] {
         let ours = d
@@ -173,7 +186,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
             .map(|e| e[0])
             .fold(0.0, f64::min);
         report.row(
-            Verdict::Differs,
+            Verdict::Beyond,
             "§6.3.1",
             &format!("fastest closed-loop pole under (6.21), γ = {gamma}"),
             "not printed",
@@ -184,10 +197,10 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
         let (kp, kd) = law.error_gains();
         let lowest = sampling::lowest_stable_rate(&kp, &kd)?;
         report.row(
-            Verdict::Differs,
+            Verdict::Beyond,
             "§6.3.1",
             &format!("lowest stable ZOH rate, γ = {gamma}"),
-            "continuous time",
+            "not computed (the thesis's loop is continuous time)",
             format!("{lowest:.0}"),
             "Hz",
             "spectral radius of the sampled error map < 1",
@@ -198,12 +211,15 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     let (_, g1) = run_scenario("ch6-three-agent", Some(0.1))?;
     tracking_figures(out, &g1, ["fig6_3", "fig6_4", "fig6_5"], "γ = 0.1")?;
     let t: Vec<f64> = g1.samples.iter().map(|s| s.t).collect();
-    plot_series(
+    // The first tick's spike (the part starts off the trajectory) would flatten the
+    // oscillation and the near-constant forces the thesis discusses: the axis is clipped.
+    plot_series_clipped(
         &out.join("fig6_9.svg"),
         "Fig. 6.9: normal forces, three agents (γ = 0.1)",
         "F_n (N)",
         &t,
         &force_series(&g1, true),
+        Some(FORCE_AXIS_FROM),
     )?;
     run_rows(
         report,
@@ -214,12 +230,15 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     let (_, g2) = run_scenario("ch6-three-agent", Some(0.05))?;
     tracking_figures(out, &g2, ["fig6_6", "fig6_7", "fig6_8"], "γ = 0.05")?;
     let t: Vec<f64> = g2.samples.iter().map(|s| s.t).collect();
-    plot_series(
+    // The first tick's spike (the part starts off the trajectory) would flatten the
+    // oscillation and the near-constant forces the thesis discusses: the axis is clipped.
+    plot_series_clipped(
         &out.join("fig6_10.svg"),
         "Fig. 6.10: normal forces, three agents (γ = 0.05)",
         "F_n (N)",
         &t,
         &force_series(&g2, true),
+        Some(FORCE_AXIS_FROM),
     )?;
     run_rows(
         report,
@@ -227,17 +246,20 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
         &g2,
         "initial (1, 0.5, 0.2) at rest, 10 % disturbance seed 0",
     );
-    if g2.tracking_cost >= g1.tracking_cost {
-        report.fail("§6.3.1: γ = 0.05 should track better than γ = 0.1");
-    }
-    report.row(
-        Verdict::Differs,
+    let better = if g2.tracking_cost < g1.tracking_cost {
+        "γ = 0.05"
+    } else {
+        "γ = 0.1"
+    };
+    report.matches_text(
         "§6.3.1",
-        "tracking cost ∫|e|² dt, γ = 0.1 / 0.05",
-        "smaller γ tracks better",
-        format!("{:.4} / {:.4}", g1.tracking_cost, g2.tracking_cost),
-        "m²·s",
-        "the thesis states the ordering only",
+        "the γ that tracks better (smaller ∫|e|² dt)",
+        "γ = 0.05",
+        better,
+        &format!(
+            "the thesis states the ordering only (smaller γ tracks better); ours ∫|e|² dt = {:.4} (γ = 0.1) vs {:.4} m²·s (γ = 0.05)",
+            g1.tracking_cost, g2.tracking_cost
+        ),
     );
 
     // Figs. 6.11-6.13: two agents, γ = 0.05.
@@ -329,14 +351,14 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
             (SubsetPeak::Feasible { peak: tp }, b) if b.status == PlacementStatus::Found => {
                 let saving = 100.0 * (1.0 - b.peak_normal_force / tp);
                 report.row(
-                    Verdict::Differs,
+                    Verdict::Beyond,
                     item,
-                    "peak normal force, thesis edges vs chosen",
-                    format!("{tp:.3}"),
-                    format!("{:.3}", b.peak_normal_force),
+                    "peak normal force: at the thesis's edge contacts → at the chosen contacts",
+                    "not computed (§6.4 names the choice future work)",
+                    format!("{tp:.3} → {:.3}", b.peak_normal_force),
                     "N",
                     &format!(
-                        "beyond the thesis (§6.4 names it future work): feed-forward wrench, {k} boundary samples and the thesis's contacts, {} subsets, the best {} refined along the boundary ({} evaluations; {:.3} N before); saving {saving:.1} %",
+                        "both ours: feed-forward wrench, {k} boundary samples and the thesis's contacts, {} subsets, the best {} refined along the boundary ({} evaluations; {:.3} N before); saving {saving:.1} %",
                         b.subsets, settings.refine_subsets, b.refine_evaluations, b.discrete_peak_normal_force
                     ),
                 );
@@ -346,6 +368,8 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
                         "{item}: the saving fell to {saving:.1} % (< 43.6 %)"
                     ));
                 }
+                // A sanity check only: the thesis's contacts are among the candidates, so the
+                // search cannot lose to them by construction (no report row claims it).
                 if b.peak_normal_force > tp * (1.0 + 1e-9) {
                     report.fail(format!(
                         "{item}: the chosen contacts ({:.4} N) lose to the thesis's ({tp:.4} N)",
@@ -354,15 +378,14 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
                 }
                 if exhaustive.status == PlacementStatus::Found {
                     let gap = b.peak_normal_force - exhaustive.peak_normal_force;
-                    report.row(
-                        Verdict::Differs,
+                    report.checks_at_most(
                         item,
-                        "chosen minus a fine exhaustive search",
-                        "",
-                        format!("{gap:+.4}"),
+                        "peak normal force: chosen minus a finer exhaustive search",
+                        0.0,
+                        gap,
                         "N",
                         &format!(
-                            "the best of {fine_k} boundary samples ({} subsets, no refinement) peaks at {:.4} N; negative: the refined choice is better",
+                            "the best of {fine_k} boundary samples ({} subsets, no refinement; not among the search's candidates) peaks at {:.4} N; the refined choice must not be worse",
                             exhaustive.subsets, exhaustive.peak_normal_force
                         ),
                     );
@@ -375,4 +398,43 @@ fn where_to_push(report: &mut Report) -> DynResult<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The real P rows on our design pass; the same rows with one entry perturbed by one unit
+    /// of the printed precision, or a printed zero made non-zero, fail.
+    #[test]
+    fn the_p_rows_flip_when_our_p_is_perturbed() {
+        let law = Controller::thesis_h_infinity(0.1).design().unwrap();
+        let p = law.h_infinity().unwrap().p.clone();
+        let mut report = Report::default();
+        p_rows(&mut report, &p);
+        assert!(report.failures.is_empty(), "{:?}", report.failures);
+        assert_eq!(report.rows.len(), 10);
+
+        let mut perturbed = p.clone();
+        perturbed[(1, 4)] += 2.0 * tolerance_4_sig(25.0);
+        let mut report = Report::default();
+        p_rows(&mut report, &perturbed);
+        assert_eq!(report.failures.len(), 1, "{:?}", report.failures);
+        assert!(
+            report.failures[0].contains("P[2,5]"),
+            "{:?}",
+            report.failures
+        );
+
+        let mut perturbed = p;
+        perturbed[(0, 1)] = 1e-6;
+        let mut report = Report::default();
+        p_rows(&mut report, &perturbed);
+        assert_eq!(report.failures.len(), 1, "{:?}", report.failures);
+        assert!(
+            report.failures[0].contains("off-pattern"),
+            "{:?}",
+            report.failures
+        );
+    }
 }

@@ -8,8 +8,8 @@ use super::{Report, Verdict};
 use crate::DynResult;
 use graspless_sliding_dynamics::{SimulationSettings, SlideSimulator};
 use graspless_transfer::{
-    LoadedTask, MonteCarlo, MonteCarloRequest, TrackedRelease, TransferOutcome, TransferPlanner,
-    TransferTask, ORIENTATION_TOLERANCE, POSITION_TOLERANCE,
+    monte_carlo, LoadedTask, MonteCarlo, MonteCarloRequest, TrackedRelease, TransferCandidate,
+    TransferOutcome, TransferPlanner, TransferTask,
 };
 use plotters::prelude::*;
 use std::path::Path;
@@ -39,45 +39,49 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     )?;
     whole_transfer(out, &loaded, &stage, &outcome)?;
     scatter(out, &outcome)?;
-    rows(report, r.pushers.max_force, &outcome);
+    rows(report, &loaded, &stage, &outcome)?;
     Ok(())
 }
 
-fn rows(report: &mut Report, max_force: f64, o: &TransferOutcome) {
-    let note = "issue 11 acceptance (the thesis describes Fig. 1.2 but never closes it): tracked by the pushers on the plant, slid by the ch. 4 simulator";
-    report.matches(
+/// The Monte Carlo seed of the report's comparison of the two release choices: not the
+/// request's, with which the planner chose (minimising p95 over candidates that include the
+/// thesis's choice, so that on those seeds ours cannot spread more by construction).
+const FRESH_SEED: u64 = 0x5EED_F0E5;
+
+fn rows(
+    report: &mut Report,
+    loaded: &LoadedTask,
+    stage: &TrackedRelease,
+    o: &TransferOutcome,
+) -> DynResult<()> {
+    let r = &loaded.request;
+    let max_force = r.pushers.max_force;
+    let note = "issue 11 acceptance, 1 mm and 0.01 rad (the thesis describes Fig. 1.2 but never closes it): tracked by the pushers on the plant, slid by the ch. 4 simulator";
+    report.checks_at_most(
         "Fig. 1.2",
         "nominal transfer: final position error",
-        0.0,
+        1e-3,
         o.nominal.position_error,
-        POSITION_TOLERANCE,
         "m",
         note,
     );
-    report.matches(
+    report.checks_at_most(
         "Fig. 1.2",
         "nominal transfer: final orientation error",
-        0.0,
+        0.01,
         o.nominal.orientation_error,
-        ORIENTATION_TOLERANCE,
         "rad",
         note,
     );
     let peak = o.nominal.delivered.peak_force.unwrap_or(f64::NAN);
-    report.row(
-        Verdict::Differs,
+    report.checks_at_most(
         "Fig. 1.2",
         "largest normal force of one pusher (tracked)",
-        "not given",
-        format!("{peak:.3}"),
+        max_force * (1.0 + 1e-9),
+        peak,
         "N",
-        &format!("the thesis prints no transfer forces; our limit max_force = {max_force} N"),
+        &format!("the thesis prints no transfer forces; the bound is our limit max_force = {max_force} N"),
     );
-    if !(peak <= max_force * (1.0 + 1e-9)) {
-        report.fail(format!(
-            "transfer: a pusher applied {peak} N beyond max_force {max_force} N"
-        ));
-    }
     let spread = |m: &MonteCarlo| {
         format!(
             "median {:.2}, p95 {:.2}, max {:.2} mm; θ p95 {:.3} rad",
@@ -87,26 +91,45 @@ fn rows(report: &mut Report, max_force: f64, o: &TransferOutcome) {
             m.orientation_error.p95
         )
     };
-    match (&o.monte_carlo, &o.thesis_monte_carlo, &o.thesis) {
-        (Some(ours), Some(th), Some(tc)) => {
-            report.row(
-                Verdict::Differs,
-                "Fig. 1.2",
-                "Monte Carlo final position spread, ±10 % support μ",
-                spread(th),
-                spread(ours),
-                "",
-                &format!(
-                    "thesis column: the thesis's release choice (earliest, {:.3} m, start orientation) run through our tracking stage; ours: release at {:.3} m, {:?} orientation, {} runs",
-                    tc.distance, o.chosen.distance, o.chosen.orientation, ours.runs
-                ),
-            );
-            if ours.position_error.p95 > th.position_error.p95 {
-                report.fail("transfer: our release choice spreads more than the thesis's");
-            }
-        }
-        _ => report.fail("transfer: the Monte Carlo of ours or of the thesis's choice is missing"),
+    let (Some(mc), Some(tc)) = (r.monte_carlo, &o.thesis) else {
+        report.fail("transfer: no Monte Carlo request or the thesis's choice is infeasible");
+        return Ok(());
+    };
+    // Both choices again on fresh seeds: the comparison is then not the planner's own score.
+    let fresh = |c: &TransferCandidate| {
+        monte_carlo(
+            &r.part,
+            c,
+            stage,
+            &r.support,
+            mc.friction_error,
+            mc.runs,
+            FRESH_SEED,
+        )
+    };
+    let (ours, th) = (fresh(&o.chosen)?, fresh(tc)?);
+    report.row(
+        Verdict::Beyond,
+        "Fig. 1.2",
+        "Monte Carlo final position spread, ±10 % support μ, fresh seeds: ours / the thesis's release choice",
+        format!(
+            "release as early as possible (ours: {:.3} m), start orientation; no spread printed",
+            tc.distance
+        ),
+        format!("ours {} / thesis's choice {}", spread(&ours), spread(&th)),
+        "",
+        &format!(
+            "ours: release at {:.3} m, {:?} orientation, chosen by p95 on seed {}; both re-run here on seed {FRESH_SEED:#x}, {} runs each, through our tracking stage; figures fails if ours spreads more (p95)",
+            o.chosen.distance, o.chosen.orientation, mc.seed, ours.runs
+        ),
+    );
+    if !(ours.position_error.p95 <= th.position_error.p95) {
+        report.fail(format!(
+            "transfer: on fresh seeds our release choice spreads more than the thesis's (p95 {} vs {} m)",
+            ours.position_error.p95, th.position_error.p95
+        ));
     }
+    Ok(())
 }
 
 fn whole_transfer(
@@ -210,7 +233,7 @@ fn whole_transfer(
             RED.stroke_width(2),
             "free slide after release",
         )?;
-        plot::legend(&mut chart)?;
+        plot::legend_at(&mut chart, SeriesLabelPosition::LowerRight)?;
     }
     {
         let t_end = t_release + slide.travel_time;
@@ -303,7 +326,9 @@ fn scatter(out: &Path, o: &TransferOutcome) -> DynResult<()> {
     let runs = sets.first().map_or(0, |s| s.1.runs);
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            format!("Final poses of {runs} transfers, support μ ±10 % (goal at 0)"),
+            format!(
+                "Final poses of {runs} transfers, support μ ±10 % (goal at 0), the planner's seeds"
+            ),
             ("sans-serif", 14),
         )
         .margin(10)
@@ -326,7 +351,7 @@ fn scatter(out: &Path, o: &TransferOutcome) -> DynResult<()> {
             .legend(move |(x, y)| Circle::new((x + 8, y), 3, colour.filled()));
     }
     chart.draw_series(std::iter::once(Cross::new((0.0, 0.0), 6, BLACK)))?;
-    plot::legend(&mut chart)?;
+    plot::legend_at(&mut chart, SeriesLabelPosition::UpperLeft)?;
     root.present()?;
     Ok(())
 }

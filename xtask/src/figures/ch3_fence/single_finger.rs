@@ -94,21 +94,17 @@ pub fn rows(
             "issue 19's goal: no more pushes than the thesis and less push distance than the planner with two-point starts only (figures fails otherwise); {}, {one_finger} of them begun by one finger; replayed in the referee, it ends within 1 mm and 0.01 rad of the goal",
             sequence_text(&ours)
         );
-        if n == thesis_pushes {
-            report.matches(
-                "§3.6",
-                &format!("{gname} pushes (search)"),
-                thesis_pushes as f64,
-                n as f64,
-                0.0,
-                "",
-                &note,
-            );
-        } else {
-            report.row(Verdict::Differs, "§3.6", &format!("{gname} pushes (search)"), thesis_pushes, n, "",
-                &format!("{note}; fewer than the thesis's because our basin is wider (θ₊, θ₋ rows) and the search weighs push distance against pushes"));
-        }
-        report.row(Verdict::Input, "§3.6", &format!("{gname} push distance (search): two-point starts only → with single-finger-first pushes"), "—",
+        // The claim is "no more pushes than the thesis's plan" (printed: 5 for C_g1, 7 for
+        // C_g2), a bound, so the row is a check whatever the count (not a match when equal).
+        report.checks_at_most(
+            "§3.6",
+            &format!("{gname} pushes (search), at most the thesis's plan's"),
+            thesis_pushes as f64,
+            n as f64,
+            "",
+            &format!("{note}; fewer than the thesis's where our basin is wider (θ₊, θ₋ rows) and the search weighs push distance against pushes"),
+        );
+        report.row(Verdict::Beyond, "§3.6", &format!("{gname} push distance (search): two-point starts only → with single-finger-first pushes"), "—",
             format!("{:.4} ({} pushes) → {:.4}", before.total_push_distance, before.pushes.len(), ours.total_push_distance), "m",
             "total finger travel of the searched plan, before and after issue 19 (the thesis gives no distances for its plans)");
     }
@@ -145,11 +141,11 @@ pub fn rows(
     if quantile(&dist, 0.5) <= 0.0 {
         report.fail("single-finger-first pushes do not save push distance on the median");
     }
-    report.row(Verdict::Input, "§3.6 (beyond)", "single-finger-first vs two-point starts only, 1000 random goals in [-0.5, 0.5]² × [-π, π]: pushes saved", "—",
+    report.row(Verdict::Beyond, "§3.6 (beyond)", "single-finger-first vs two-point starts only, 1000 random goals in [-0.5, 0.5]² × [-π, π]: pushes saved", "—",
         format!("median {}, p95 {}, least {}", quantile(&pushes, 0.5), quantile(&pushes, 0.95), quantile(&pushes, 0.0)), "",
         "per goal, the two-point planner's pushes minus ours; every plan of these goals is replayed in the referee within 1 mm and 0.01 rad by the heavy test (cargo xtask proptest)");
     report.row(
-        Verdict::Input,
+        Verdict::Beyond,
         "§3.6 (beyond)",
         "single-finger-first vs two-point starts only, 1000 random goals: push distance saved",
         "—",
