@@ -1,4 +1,9 @@
-//! Shared helpers of the cross-crate tests in `tests/tests/`: an independent reference
-//! slider for chapter 4 ([`mod@reference`]).
+//! Shared helpers of the cross-crate tests in `tests/tests/`: independent references that
+//! share no code with what they judge — a reference slider for chapter 4
+//! ([`mod@reference`]) and a reference quasi-static pusher for the virtual fence
+//! ([`mod@quasi_static`]), both on one cell cloud ([`mod@cell_cloud`]).
 
+pub mod cell_cloud;
+pub mod outline;
+pub mod quasi_static;
 pub mod reference;

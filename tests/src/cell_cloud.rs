@@ -1,0 +1,299 @@
+//! The cell cloud of the independent references (`reference`, `quasi_static`): mass points
+//! over a part built from [`Part::contains`] and [`Part::density_at`] only (and, for
+//! [`CellCloud::clipped`], the references' own [`Outline`]).
+//!
+//! The square `[−R, R]²` around the part's centre of mass (R the part's radius) is cut into
+//! `n × n` cells. A cell whose four corners and centre are all inside the part, with a
+//! linear density over it, is one mass point at its centre; a cell that the boundary or a
+//! density jump cuts is split into four, recursively, `depth` times. The last pieces are
+//! kept if their centre is inside ([`CellCloud::new`]), or clipped exactly to the outline
+//! polygon, one point of the clipped area at the clipped centroid ([`CellCloud::clipped`]:
+//! area and centre of mass exact for a uniform density, whatever the grid). The cloud's own
+//! mass, centre of mass and moment of inertia are used, not geometry's.
+
+use crate::outline::Outline;
+use graspless_geometry::Part;
+use nalgebra::Vector2;
+
+/// A cloud of mass points over a part, in the part's body frame.
+#[derive(Debug, Clone)]
+pub struct CellCloud {
+    /// Positions relative to the cloud's own centre of mass (body axes, m).
+    pub points: Vec<Vector2<f64>>,
+    /// Masses (kg).
+    pub masses: Vec<f64>,
+    /// Areas of the cells the points stand for (m²).
+    pub areas: Vec<f64>,
+    /// Each cell's second moment of area about its point per unit area and axis (m²;
+    /// `h²/12` for a square of side h).
+    pub spreads: Vec<f64>,
+    /// The cloud's centre of mass in the part's body frame (≈ 0).
+    pub com: Vector2<f64>,
+    /// Total mass (kg).
+    pub mass: f64,
+    /// Moment of inertia about the cloud's centre of mass (kg·m²).
+    pub inertia: f64,
+    /// Whether [`CellCloud::resolved`] met its convergence test before its grid cap (always
+    /// `true` for a cloud built by [`CellCloud::new`], whose resolution the caller chose).
+    /// A slide on an unresolved cloud is not a reference.
+    pub converged: bool,
+}
+
+impl CellCloud {
+    /// `n × n` cells over the part's bounding square; a cell that the boundary or a density
+    /// jump cuts is split in four, recursively, `depth` times (its smallest pieces are
+    /// `2^depth` times finer), the last pieces kept if their centre is inside.
+    pub fn new(part: &Part, n: usize, depth: u32) -> Self {
+        let r = part.radius() * (1.0 + 1e-9);
+        let h = 2.0 * r / n as f64;
+        let lo = Vector2::new(-r, -r);
+        let mut cells = Cells::default();
+        for i in 0..n {
+            for j in 0..n {
+                let c0 = lo + Vector2::new(i as f64 * h, j as f64 * h);
+                refine(part, None, c0, h, depth, &mut cells);
+            }
+        }
+        Self::from_cells(cells)
+    }
+
+    /// Like [`CellCloud::new`], but the finest pieces that the boundary cuts are clipped to
+    /// `outline` (the part's own, not grown): one point of the clipped area (times the
+    /// density there) at the clipped piece's centroid.
+    pub fn clipped(part: &Part, outline: &Outline, n: usize, depth: u32) -> Self {
+        let r = part.radius() * (1.0 + 1e-9);
+        let h = 2.0 * r / n as f64;
+        let lo = Vector2::new(-r, -r);
+        let mut cells = Cells::default();
+        let poly: Vec<Vector2<f64>> = (0..outline.len()).map(|k| outline.vertex(k)).collect();
+        for i in 0..n {
+            for j in 0..n {
+                let c0 = lo + Vector2::new(i as f64 * h, j as f64 * h);
+                refine(part, Some(&poly), c0, h, depth, &mut cells);
+            }
+        }
+        Self::from_cells(cells)
+    }
+
+    fn from_cells(cells: Cells) -> Self {
+        let Cells {
+            pts,
+            ms,
+            areas,
+            spreads,
+        } = cells;
+        let mass: f64 = ms.iter().sum();
+        let com = pts
+            .iter()
+            .zip(&ms)
+            .fold(Vector2::zeros(), |a, (p, m)| a + p * *m)
+            / mass;
+        let points: Vec<Vector2<f64>> = pts.iter().map(|p| p - com).collect();
+        let inertia = points
+            .iter()
+            .zip(&ms)
+            .zip(&spreads)
+            .map(|((p, m), sp)| m * (p.norm_squared() + 2.0 * sp))
+            .sum();
+        Self {
+            points,
+            masses: ms,
+            areas,
+            spreads,
+            com,
+            mass,
+            inertia,
+            converged: true,
+        }
+    }
+
+    /// A cloud that resolves the part: starting at 100 × 100 cells refined 5 times, the top
+    /// grid is doubled (with the same refinement depth, so that the finest cells halve too)
+    /// until the cloud's own mass and centre of mass change by less than 1e-4 (of the mass
+    /// and of the radius) — thin slivers, whose tips slip between the
+    /// corners of coarse cells, need a finer grid. At most 1600 × 1600.
+    ///
+    /// (Keeping the finest cell size fixed while doubling the top grid, as an earlier version
+    /// did, converged to a wrong mass on a 1 mm × 0.6 m sliver: 23 % of it missing.)
+    pub fn resolved(part: &Part) -> Self {
+        let mut n = 100;
+        let depth = 5;
+        let mut cloud = Self::new(part, n, depth);
+        cloud.converged = false;
+        while n < 1600 {
+            n *= 2;
+            let finer = Self::new(part, n, depth);
+            let dm = (finer.mass - cloud.mass).abs() / finer.mass;
+            let dc = (finer.com - cloud.com).norm() / part.radius();
+            cloud = finer;
+            cloud.converged = dm < 1e-4 && dc < 1e-4;
+            if cloud.converged {
+                break;
+            }
+        }
+        cloud
+    }
+
+    /// Support friction per unit μg on the cloud moving with `v` (COM velocity) and spin `w`,
+    /// all in the cloud's axes: `(F, T, Σ m_i |v_i|)`.
+    pub fn friction(&self, v: Vector2<f64>, w: f64) -> (Vector2<f64>, f64, f64) {
+        let mut f = Vector2::zeros();
+        let mut t = 0.0;
+        let mut p = 0.0;
+        for (r, m) in self.points.iter().zip(&self.masses) {
+            let vi = Vector2::new(v.x - w * r.y, v.y + w * r.x);
+            let n = vi.norm();
+            if n > 0.0 {
+                let fi = vi * (-m / n);
+                f += fi;
+                t += r.x * fi.y - r.y * fi.x;
+                p += m * n;
+            }
+        }
+        (f, t, p)
+    }
+}
+
+#[derive(Default)]
+struct Cells {
+    pts: Vec<Vector2<f64>>,
+    ms: Vec<f64>,
+    areas: Vec<f64>,
+    spreads: Vec<f64>,
+}
+
+/// Adds the cell with lower-left corner `c0` and side `h` to the cloud: one point if it is
+/// inside with a linear density (centre value = mean of the corners), else four sub-cells;
+/// at the last level, the cell's centre if inside (no `outline`) or the cell clipped to
+/// `outline`.
+fn refine(
+    part: &Part,
+    outline: Option<&[Vector2<f64>]>,
+    c0: Vector2<f64>,
+    h: f64,
+    depth: u32,
+    cells: &mut Cells,
+) {
+    let centre = c0 + Vector2::new(h / 2.0, h / 2.0);
+    let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+        .map(|(a, b)| c0 + Vector2::new(a * h, b * h));
+    let inside = corners.map(|c| part.contains(c));
+    let all = inside.iter().all(|c| *c);
+    let rho_c = part.density_at(centre);
+    let mean = corners.iter().map(|c| part.density_at(*c)).sum::<f64>() / 4.0;
+    let linear = (mean - rho_c).abs() <= 1e-12 * rho_c.abs();
+    let any = inside.iter().any(|c| *c) || part.contains(centre);
+    if outline.is_none() && !any {
+        // (A vertex poking into a cell past none of its corners nor its centre is missed:
+        // a sliver of area below the cell's.)
+        return;
+    }
+    if all && linear {
+        cells.pts.push(centre);
+        cells.ms.push(rho_c * h * h);
+        cells.areas.push(h * h);
+        cells.spreads.push(h * h / 12.0);
+        return;
+    }
+    if depth == 0 {
+        match outline {
+            None => {
+                if part.contains(centre) {
+                    cells.pts.push(centre);
+                    cells.ms.push(rho_c * h * h);
+                    cells.areas.push(h * h);
+                    cells.spreads.push(h * h / 12.0);
+                }
+            }
+            Some(poly) => {
+                if let Some((area, c, spread)) = clip_square(poly, c0, h) {
+                    cells.pts.push(c);
+                    cells.ms.push(part.density_at(c) * area);
+                    cells.areas.push(area);
+                    cells.spreads.push(spread);
+                }
+            }
+        }
+        return;
+    }
+    if let (Some(poly), false, true) = (outline, any, linear) {
+        // No corner inside: the cell meets the part at most in a sliver by a vertex; clip it
+        // whole.
+        if let Some((area, c, spread)) = clip_square(poly, c0, h) {
+            cells.pts.push(c);
+            cells.ms.push(part.density_at(c) * area);
+            cells.areas.push(area);
+            cells.spreads.push(spread);
+        }
+        return;
+    }
+    let hh = h / 2.0;
+    for (a, b) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
+        refine(
+            part,
+            outline,
+            c0 + Vector2::new(a * hh, b * hh),
+            hh,
+            depth - 1,
+            cells,
+        );
+    }
+}
+
+/// The convex polygon `poly` (counter-clockwise) clipped to the square `[c0, c0 + h]²`
+/// (Sutherland–Hodgman): its area, centroid and second moment about the centroid per unit
+/// area and axis, if it is not empty.
+fn clip_square(
+    poly: &[Vector2<f64>],
+    c0: Vector2<f64>,
+    h: f64,
+) -> Option<(f64, Vector2<f64>, f64)> {
+    let mut pts: Vec<Vector2<f64>> = poly.to_vec();
+    // Inside ⇔ side(p) ≥ 0 for each of the four edges: (axis, sign, offset).
+    let sides = [
+        (0, 1.0, c0.x),
+        (0, -1.0, c0.x + h),
+        (1, 1.0, c0.y),
+        (1, -1.0, c0.y + h),
+    ];
+    let side = |p: &Vector2<f64>, (axis, sign, at): (usize, f64, f64)| sign * (p[axis] - at);
+    for edge in sides {
+        if pts.is_empty() {
+            return None;
+        }
+        let mut out = Vec::with_capacity(pts.len() + 4);
+        for k in 0..pts.len() {
+            let (a, b) = (pts[k], pts[(k + 1) % pts.len()]);
+            let (fa, fb) = (side(&a, edge), side(&b, edge));
+            if fa >= 0.0 {
+                out.push(a);
+            }
+            if (fa >= 0.0) != (fb >= 0.0) {
+                out.push(a + (b - a) * (fa / (fa - fb)));
+            }
+        }
+        pts = out;
+    }
+    if pts.len() < 3 {
+        return None;
+    }
+    // Area, first and second moments of the polygon (shoelace), about c0 for accuracy.
+    let (mut a2, mut cx, mut cy, mut ixx, mut iyy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for k in 0..pts.len() {
+        let (p, q) = (pts[k] - c0, pts[(k + 1) % pts.len()] - c0);
+        let w = p.x * q.y - q.x * p.y;
+        a2 += w;
+        cx += (p.x + q.x) * w;
+        cy += (p.y + q.y) * w;
+        ixx += (p.y * p.y + p.y * q.y + q.y * q.y) * w;
+        iyy += (p.x * p.x + p.x * q.x + q.x * q.x) * w;
+    }
+    let area = a2 / 2.0;
+    if area <= 1e-18 * h * h {
+        return None;
+    }
+    let (mx, my) = (cx / (3.0 * a2), cy / (3.0 * a2));
+    // ∫y² = Σ(...)w/12, ∫x² likewise; about the centroid, averaged over the two axes.
+    let spread = ((ixx / 12.0 - area * my * my) + (iyy / 12.0 - area * mx * mx)) / (2.0 * area);
+    Some((area, c0 + Vector2::new(mx, my), spread.max(0.0)))
+}
