@@ -6,9 +6,10 @@
 //! `n × n` cells. A cell whose four corners and centre are all inside the part, with a
 //! linear density over it, is one mass point at its centre; a cell that the boundary or a
 //! density jump cuts is split into four, recursively, `depth` times. The last pieces are
-//! kept if their centre is inside ([`CellCloud::new`]), or clipped exactly to the outline
-//! polygon, one point of the clipped area at the clipped centroid ([`CellCloud::clipped`]:
-//! area and centre of mass exact for a uniform density, whatever the grid). The cloud's own
+//! kept if their centre is inside ([`CellCloud::new`]). [`CellCloud::clipped`] instead clips
+//! a cell that the boundary cuts exactly to the outline polygon, one point of the clipped
+//! area at the clipped centroid (split only where a density jump cuts it): area and centre
+//! of mass exact for a uniform density, whatever the grid. The cloud's own
 //! mass, centre of mass and moment of inertia are used, not geometry's.
 
 use crate::outline::Outline;
@@ -57,9 +58,9 @@ impl CellCloud {
         Self::from_cells(cells)
     }
 
-    /// Like [`CellCloud::new`], but the finest pieces that the boundary cuts are clipped to
-    /// `outline` (the part's own, not grown): one point of the clipped area (times the
-    /// density there) at the clipped piece's centroid.
+    /// Like [`CellCloud::new`], but a cell that the boundary cuts is clipped to `outline`
+    /// (the part's own, not grown): one point of the clipped area (times the density there)
+    /// at the clipped piece's centroid; only cells that a density jump cuts are split.
     pub fn clipped(part: &Part, outline: &Outline, n: usize, depth: u32) -> Self {
         let r = part.radius() * (1.0 + 1e-9);
         let h = 2.0 * r / n as f64;
@@ -162,6 +163,29 @@ struct Cells {
     spreads: Vec<f64>,
 }
 
+impl Cells {
+    /// A piece of area `area`, centroid `c` and area covariance `cov` as one mass point:
+    /// mass `ρ(c) A`, at the mass centroid `c + cov ∇ρ / ρ(c)` — both exact for a density
+    /// linear over the piece (the gradient by central differences of `density_at`, a
+    /// hundredth of the piece's size apart).
+    fn push_piece(&mut self, part: &Part, (area, c, cov): Piece) {
+        let rho = part.density_at(c);
+        let e = 1e-2 * (cov[0] + cov[1]).sqrt().max(1e-300);
+        let grad = Vector2::new(
+            part.density_at(c + Vector2::new(e, 0.0)) - part.density_at(c - Vector2::new(e, 0.0)),
+            part.density_at(c + Vector2::new(0.0, e)) - part.density_at(c - Vector2::new(0.0, e)),
+        ) / (2.0 * e);
+        let shift = Vector2::new(
+            cov[0] * grad.x + cov[2] * grad.y,
+            cov[2] * grad.x + cov[1] * grad.y,
+        ) / rho;
+        self.pts.push(c + shift);
+        self.ms.push(rho * area);
+        self.areas.push(area);
+        self.spreads.push((cov[0] + cov[1]) / 2.0);
+    }
+}
+
 /// Adds the cell with lower-left corner `c0` and side `h` to the cloud: one point if it is
 /// inside with a linear density (centre value = mean of the corners), else four sub-cells;
 /// at the last level, the cell's centre if inside (no `outline`) or the cell clipped to
@@ -189,10 +213,16 @@ fn refine(
         return;
     }
     if all && linear {
-        cells.pts.push(centre);
-        cells.ms.push(rho_c * h * h);
-        cells.areas.push(h * h);
-        cells.spreads.push(h * h / 12.0);
+        let s2 = h * h / 12.0;
+        match outline {
+            None => {
+                cells.pts.push(centre);
+                cells.ms.push(rho_c * h * h);
+                cells.areas.push(h * h);
+                cells.spreads.push(s2);
+            }
+            Some(_) => cells.push_piece(part, (h * h, centre, [s2, s2, 0.0])),
+        }
         return;
     }
     if depth == 0 {
@@ -206,24 +236,26 @@ fn refine(
                 }
             }
             Some(poly) => {
-                if let Some((area, c, spread)) = clip_square(poly, c0, h) {
-                    cells.pts.push(c);
-                    cells.ms.push(part.density_at(c) * area);
-                    cells.areas.push(area);
-                    cells.spreads.push(spread);
+                if let Some(piece) = clip_square(poly, c0, h) {
+                    cells.push_piece(part, piece);
                 }
             }
         }
         return;
     }
-    if let (Some(poly), false, true) = (outline, any, linear) {
-        // No corner inside: the cell meets the part at most in a sliver by a vertex; clip it
-        // whole.
-        if let Some((area, c, spread)) = clip_square(poly, c0, h) {
-            cells.pts.push(c);
-            cells.ms.push(part.density_at(c) * area);
-            cells.areas.push(area);
-            cells.spreads.push(spread);
+    if let (Some(poly), false) = (outline, linear) {
+        // A straight density jump across the cell: split it there (exact for a step).
+        if let Some(pieces) = split_at_jump(part, poly, c0, h) {
+            for piece in pieces {
+                cells.push_piece(part, piece);
+            }
+            return;
+        }
+    }
+    if let (Some(poly), true) = (outline, linear) {
+        // Clipping is exact: only a density jump needs a finer cell.
+        if let Some(piece) = clip_square(poly, c0, h) {
+            cells.push_piece(part, piece);
         }
         return;
     }
@@ -240,60 +272,120 @@ fn refine(
     }
 }
 
+/// A piece of a cell: area, centroid, covariance of its area about it (xx, yy, xy; m²).
+type Piece = (f64, Vector2<f64>, [f64; 3]);
+
 /// The convex polygon `poly` (counter-clockwise) clipped to the square `[c0, c0 + h]²`
-/// (Sutherland–Hodgman): its area, centroid and second moment about the centroid per unit
-/// area and axis, if it is not empty.
-fn clip_square(
-    poly: &[Vector2<f64>],
-    c0: Vector2<f64>,
-    h: f64,
-) -> Option<(f64, Vector2<f64>, f64)> {
-    let mut pts: Vec<Vector2<f64>> = poly.to_vec();
-    // Inside ⇔ side(p) ≥ 0 for each of the four edges: (axis, sign, offset).
-    let sides = [
-        (0, 1.0, c0.x),
-        (0, -1.0, c0.x + h),
-        (1, 1.0, c0.y),
-        (1, -1.0, c0.y + h),
-    ];
-    let side = |p: &Vector2<f64>, (axis, sign, at): (usize, f64, f64)| sign * (p[axis] - at);
-    for edge in sides {
-        if pts.is_empty() {
-            return None;
+/// (Sutherland–Hodgman): its area, centroid and spread, if it is not empty.
+fn clip_square(poly: &[Vector2<f64>], c0: Vector2<f64>, h: f64) -> Option<Piece> {
+    moments(&clip_to_square(poly, c0, h), c0, h)
+}
+
+/// `poly` clipped to the half-plane `n · (p − a) ≥ 0`.
+fn clip_half(pts: &[Vector2<f64>], a: Vector2<f64>, n: Vector2<f64>) -> Vec<Vector2<f64>> {
+    let mut out = Vec::with_capacity(pts.len() + 2);
+    for k in 0..pts.len() {
+        let (p, q) = (pts[k], pts[(k + 1) % pts.len()]);
+        let (fp, fq) = (n.dot(&(p - a)), n.dot(&(q - a)));
+        if fp >= 0.0 {
+            out.push(p);
         }
-        let mut out = Vec::with_capacity(pts.len() + 4);
-        for k in 0..pts.len() {
-            let (a, b) = (pts[k], pts[(k + 1) % pts.len()]);
-            let (fa, fb) = (side(&a, edge), side(&b, edge));
-            if fa >= 0.0 {
-                out.push(a);
-            }
-            if (fa >= 0.0) != (fb >= 0.0) {
-                out.push(a + (b - a) * (fa / (fa - fb)));
-            }
+        if (fp >= 0.0) != (fq >= 0.0) {
+            out.push(p + (q - p) * (fp / (fp - fq)));
         }
-        pts = out;
     }
+    out
+}
+
+fn clip_to_square(poly: &[Vector2<f64>], c0: Vector2<f64>, h: f64) -> Vec<Vector2<f64>> {
+    let mut pts: Vec<Vector2<f64>> = poly.to_vec();
+    let far = c0 + Vector2::new(h, h);
+    for (a, n) in [
+        (c0, Vector2::x()),
+        (far, -Vector2::x()),
+        (c0, Vector2::y()),
+        (far, -Vector2::y()),
+    ] {
+        if pts.is_empty() {
+            break;
+        }
+        pts = clip_half(&pts, a, n);
+    }
+    pts
+}
+
+/// Area, centroid and spread of a polygon (shoelace, about `c0` for accuracy).
+fn moments(pts: &[Vector2<f64>], c0: Vector2<f64>, h: f64) -> Option<Piece> {
     if pts.len() < 3 {
         return None;
     }
-    // Area, first and second moments of the polygon (shoelace), about c0 for accuracy.
-    let (mut a2, mut cx, mut cy, mut ixx, mut iyy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut a2, mut cx, mut cy, mut iyy, mut ixx, mut ixy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     for k in 0..pts.len() {
         let (p, q) = (pts[k] - c0, pts[(k + 1) % pts.len()] - c0);
         let w = p.x * q.y - q.x * p.y;
         a2 += w;
         cx += (p.x + q.x) * w;
         cy += (p.y + q.y) * w;
-        ixx += (p.y * p.y + p.y * q.y + q.y * q.y) * w;
-        iyy += (p.x * p.x + p.x * q.x + q.x * q.x) * w;
+        iyy += (p.y * p.y + p.y * q.y + q.y * q.y) * w;
+        ixx += (p.x * p.x + p.x * q.x + q.x * q.x) * w;
+        ixy += (p.x * q.y + 2.0 * p.x * p.y + 2.0 * q.x * q.y + q.x * p.y) * w;
     }
     let area = a2 / 2.0;
     if area <= 1e-18 * h * h {
         return None;
     }
     let (mx, my) = (cx / (3.0 * a2), cy / (3.0 * a2));
-    // ∫y² = Σ(...)w/12, ∫x² likewise; about the centroid, averaged over the two axes.
-    let spread = ((ixx / 12.0 - area * my * my) + (iyy / 12.0 - area * mx * mx)) / (2.0 * area);
-    Some((area, c0 + Vector2::new(mx, my), spread.max(0.0)))
+    // ∫x² = Σ(…)w/12, ∫y² likewise, ∫xy = Σ(…)w/24; about the centroid, per unit area.
+    let cov = [
+        (ixx / 12.0 / area - mx * mx).max(0.0),
+        (iyy / 12.0 / area - my * my).max(0.0),
+        ixy / 24.0 / area - mx * my,
+    ];
+    Some((area, c0 + Vector2::new(mx, my), cov))
+}
+
+/// The cell `[c0, c0 + h]²` clipped to `poly` and split along a straight density jump that
+/// crosses it: the jump is located on the two cell edges whose ends differ in density by
+/// bisection of [`Part::density_at`]. `None` unless exactly two edges hold a jump.
+fn split_at_jump(
+    part: &Part,
+    poly: &[Vector2<f64>],
+    c0: Vector2<f64>,
+    h: f64,
+) -> Option<Vec<Piece>> {
+    let corners = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+        .map(|(a, b)| c0 + Vector2::new(a * h, b * h));
+    let mut jumps = Vec::new();
+    for k in 0..4 {
+        let (a, b) = (corners[k], corners[(k + 1) % 4]);
+        let (ra, rb) = (part.density_at(a), part.density_at(b));
+        let mid = part.density_at((a + b) / 2.0);
+        let scale = ra.abs().max(rb.abs());
+        if (mid - (ra + rb) / 2.0).abs() <= 1e-9 * scale {
+            continue; // linear along this edge: no jump on it
+        }
+        // Bisection on which end's value the density is nearer to.
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..60 {
+            let t = 0.5 * (lo + hi);
+            let r = part.density_at(a + (b - a) * t);
+            if (r - ra).abs() <= (r - rb).abs() {
+                lo = t;
+            } else {
+                hi = t;
+            }
+        }
+        jumps.push(a + (b - a) * (0.5 * (lo + hi)));
+    }
+    if jumps.len() != 2 || (jumps[1] - jumps[0]).norm() < 1e-9 * h {
+        return None;
+    }
+    let cell = clip_to_square(poly, c0, h);
+    let d = jumps[1] - jumps[0];
+    let n = Vector2::new(-d.y, d.x);
+    let pieces: Vec<Piece> = [n, -n]
+        .iter()
+        .filter_map(|m| moments(&clip_half(&cell, jumps[0], *m), c0, h))
+        .collect();
+    Some(pieces)
 }

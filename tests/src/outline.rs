@@ -83,7 +83,7 @@ pub struct Run {
 
 impl Outline {
     /// Sampling step of curves, in turn of the normal (rad).
-    pub const ANGLE_STEP: f64 = 2.5e-4;
+    pub const ANGLE_STEP: f64 = 5e-5;
     /// A vertex whose normal turns by more than this (rad) is a corner.
     pub const SHARP_TURN: f64 = 1e-3;
 
@@ -220,6 +220,36 @@ impl Outline {
         self.radius
     }
 
+    /// The smallest width of the outline (m): attained flush with a facet, so exact over
+    /// the facets for up to 4096 of them; over 1440 directions beyond (sampled curves,
+    /// whose widths vary smoothly).
+    pub fn min_width(&self) -> f64 {
+        let n = self.pts.len();
+        let width_along = |e: V2| {
+            let (lo, hi) = self
+                .pts
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| {
+                    let d = p.dot(&e);
+                    (m.0.min(d), m.1.max(d))
+                });
+            hi - lo
+        };
+        if n <= 4096 {
+            self.normals
+                .iter()
+                .map(|nu| width_along(*nu))
+                .fold(f64::INFINITY, f64::min)
+        } else {
+            (0..1440)
+                .map(|j| {
+                    let a = PI * j as f64 / 1440.0;
+                    width_along(Vector2::new(a.cos(), a.sin()))
+                })
+                .fold(f64::INFINITY, f64::min)
+        }
+    }
+
     /// The facet that the ray from the centre of mass through `c` crosses.
     pub fn locate(&self, c: V2) -> usize {
         let a0 = self.angles[0];
@@ -330,24 +360,52 @@ impl Outline {
     }
 }
 
-/// Walks from facet `k0` to the neighbouring facet that minimises `f` (unimodal along the
-/// visible part of a convex outline).
+/// The facet near `k0` that minimises `f` (unimodal along the visible part of a convex
+/// outline): gallop from `k0` the way `f` falls, doubling the stride, then bisect the last
+/// bracket by ternary search.
 fn walk(k0: usize, n: usize, f: impl Fn(usize) -> f64) -> usize {
-    let mut k = k0;
-    let mut fk = f(k);
-    for step in [1, n - 1] {
-        loop {
-            let j = (k + step) % n;
-            let fj = f(j);
-            if fj < fk {
-                k = j;
-                fk = fj;
-            } else {
-                break;
-            }
+    let at = |i: i64| i.rem_euclid(n as i64) as usize;
+    let k = k0 as i64;
+    let f0 = f(k0);
+    let dir = if f(at(k + 1)) < f0 {
+        1
+    } else if f(at(k - 1)) < f0 {
+        -1
+    } else {
+        return k0;
+    };
+    // Gallop: the last point that fell, and the first beyond it that did not.
+    let (mut lo, mut best, mut fb) = (k, k + dir, f(at(k + dir)));
+    let mut stride = 1i64;
+    let hi = loop {
+        stride *= 2;
+        if stride as usize > n {
+            break best + dir;
+        }
+        let next = best + dir * stride;
+        let fnx = f(at(next));
+        if fnx >= fb {
+            break next;
+        }
+        lo = best;
+        best = next;
+        fb = fnx;
+    };
+    // Ternary search on [lo, hi] (ordered along `dir`).
+    let (mut a, mut b) = if dir > 0 { (lo, hi) } else { (hi, lo) };
+    while b - a > 2 {
+        let m1 = a + (b - a) / 3;
+        let m2 = b - (b - a) / 3;
+        if f(at(m1)) < f(at(m2)) {
+            b = m2;
+        } else {
+            a = m1;
         }
     }
-    k
+    (a..=b)
+        .min_by(|i, j| f(at(*i)).total_cmp(&f(at(*j))))
+        .map(at)
+        .unwrap_or(k0)
 }
 
 fn cross(a: V2, b: V2) -> f64 {

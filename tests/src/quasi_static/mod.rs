@@ -84,16 +84,19 @@ pub struct PusherSettings {
     /// Largest finger travel per step (m, default 5e-3; at most 5e-3, half the relaxation
     /// length of the drift correction).
     pub max_step: f64,
-    /// Largest turn of the part per step (rad, default 0.01).
+    /// Largest turn of the part per step (rad, default 0.03).
     pub max_turn: f64,
-    /// Largest slip of a finger along the part per step (m, default 2.5e-4: on a sampled
-    /// curve a step slides over many facets, whose normals RK4 samples at four stages).
+    /// Largest slip of a finger along a sampled curve per step (m, default 2.5e-4: a step
+    /// slides over many facets, whose normals RK4 samples at four stages; straight facets
+    /// need no limit).
     pub max_slip: f64,
     /// Largest change of the twist over a step, relative to its size or to a tenth of the
-    /// finger speed, whichever is larger (default 0.02; a step that changes it more is
+    /// finger speed, whichever is larger (default 0.05; a step that changes it more is
     /// halved).
     pub max_change: f64,
-    /// Step budget of one push (default 200 000).
+    /// Step budget of one push (default 20 000; a push of 40 part radii takes about 700,
+    /// and a step at most ~150 solves of the mode: the work of a push is bounded, and a
+    /// push that spends it ends in [`QuasiStaticError::StepBudget`]).
     pub max_steps: usize,
 }
 
@@ -103,10 +106,10 @@ impl Default for PusherSettings {
             cells: 40,
             depth: 3,
             max_step: 5e-3,
-            max_turn: 0.01,
+            max_turn: 0.03,
             max_slip: 2.5e-4,
-            max_change: 0.02,
-            max_steps: 200_000,
+            max_change: 0.05,
+            max_steps: 20_000,
         }
     }
 }
@@ -192,15 +195,21 @@ pub struct ReferencePush {
     pub touching_at_end: Vec<bool>,
     /// Every finger touches at the end and none let go after all had touched (§3.1.2).
     pub complete: bool,
+    /// The largest gap (m) that a finger opened after all had touched (0 if none let go).
+    pub max_lift: f64,
     /// The trajectory (one sample per step).
     pub samples: Vec<PushSample>,
     /// Largest normal force of a finger (N).
     pub peak_normal_force: f64,
     /// Integration steps.
     pub steps: usize,
-    /// Times the fingers moved on by `1e-9` of the part's radius with the part at rest,
-    /// because no mode could move it (facet boundaries of sampled curves).
+    /// Times the fingers moved on with the part at rest because no mode could move it
+    /// (facet boundaries of sampled curves): by 1e-9 of the part's size, doubling while it
+    /// stays stuck, at most 1e-4 of it.
     pub nudges: usize,
+    /// Times no mode held its signs and the least violating one (by less than 1e-6) moved
+    /// the part (a finger touching with zero force and zero gap rate).
+    pub ties: usize,
 }
 
 /// The reference quasi-static pusher of one part on its support with given fingers.
@@ -215,6 +224,7 @@ pub struct ReferencePusher {
     mu_g: f64,
     width: f64,
     touch: f64,
+    curved: bool,
 }
 
 /// Finger travel (m) below which a step counts as no progress, relative to the scale.
@@ -224,9 +234,20 @@ const NO_PROGRESS: f64 = 1e-13;
 /// plus twice the gap a step's slip over a sampled curve's facets can open
 /// (`max_slip × turn per facet`).
 const TOUCH: f64 = 1e-7;
+/// A finger that carried the part over the last step still touches within this gap
+/// (relative to the scale).
+const KEEP: f64 = 1e-5;
+/// Sign margins (forces relative to the weight, speeds to the finger's) a mode may miss by
+/// rounding when it is chosen (and within a step on a polygon before the step is cut
+/// there); by how much the least violating mode may miss when none holds; and, on sampled
+/// curves, how far a sign may go wrong within a step (a contact lets go at most 1e-6 of the
+/// weight late: the facets' normals flip a grazing contact's signs back and forth at that
+/// level — near a rest the driving forces are as small, so a polygon keeps the tight bound).
+const SIGN: f64 = 1e-9;
+const TIE: f64 = 1e-6;
 /// The nudge (relative to the scale) and how many a push may take.
 const NUDGE: f64 = 1e-9;
-const MAX_NUDGES: usize = 1000;
+const MAX_NUDGES: usize = 2000;
 /// A touching point finger this close to a corner (relative) is at the corner.
 const AT_CORNER: f64 = 1e-6;
 
@@ -278,18 +299,7 @@ impl ReferencePusher {
             Pressure::Uniform => cloud.areas.iter().map(|a| a / area * cloud.mass).collect(),
         };
         let power = Power::new(&points, &weights, &cloud.spreads, scale);
-        let width = (0..64)
-            .map(|j| {
-                let a = std::f64::consts::PI * j as f64 / 64.0;
-                let e = Vector2::new(a.cos(), a.sin());
-                let (lo, hi) =
-                    (0..outline.len()).fold((f64::INFINITY, f64::NEG_INFINITY), |m, k| {
-                        let d = outline.vertex(k).dot(&e);
-                        (m.0.min(d), m.1.max(d))
-                    });
-                hi - lo
-            })
-            .fold(f64::INFINITY, f64::min);
+        let width = outline.min_width();
         let facet_turn = (0..outline.len())
             .filter(|&k| !outline.is_corner(k))
             .map(|k| {
@@ -297,8 +307,9 @@ impl ReferencePusher {
                 (a.x * b.y - a.y * b.x).abs()
             })
             .fold(0.0, f64::max);
-        let touch = TOUCH * scale + 2.0 * settings.max_slip * facet_turn;
+        let touch = TOUCH * scale.min(width) + 2.0 * settings.max_slip * facet_turn;
         Ok(Self {
+            curved: facet_turn > 0.0,
             touch,
             outline,
             power,
@@ -314,6 +325,12 @@ impl ReferencePusher {
     /// The outline the fingers meet.
     pub fn outline(&self) -> &Outline {
         &self.outline
+    }
+
+    /// Whether the outline samples a curve (arcs, ellipses, disks, or a grown finger): rests
+    /// are then resolved to about a facet (≈ 1e-4 rad, `tests/tests/fence_reference.rs`).
+    pub fn curved(&self) -> bool {
+        self.curved
     }
 
     /// Number of cells in the cloud.
@@ -391,10 +408,12 @@ impl ReferencePusher {
             changes: Vec::new(),
             touching_at_end: vec![false; nf],
             complete: false,
+            max_lift: 0.0,
             samples: Vec::new(),
             peak_normal_force: 0.0,
             steps: 0,
             nudges: 0,
+            ties: 0,
         };
         let mut pose = part_pose;
         let mut s = 0.0;
@@ -403,8 +422,16 @@ impl ReferencePusher {
         let mut broke = false;
         let mut guess = V3::zeros();
         let mut h_next = self.settings.max_step;
+        let mut last: Option<(Vec<Option<Feature>>, Vec<Mode>)> = None;
+        // Fingers whose mode carried the part over the last step: they stay in contact
+        // until a mode lets them go (drift is pulled back by the Baumgarte term).
+        let mut carrying = vec![false; nf];
+        let mut stuck = 0i32;
         loop {
-            let state = self.classify(&pose, fingers, dir, s);
+            let state = self.classify(&pose, fingers, dir, s, &carrying);
+            for (c, st) in carrying.iter_mut().zip(&state) {
+                *c &= st.0;
+            }
             for i in 0..nf {
                 if state[i].0 != was[i] {
                     run.changes.push(ContactChange {
@@ -417,6 +444,14 @@ impl ReferencePusher {
                     }
                 }
                 was[i] = state[i].0;
+            }
+            if all_since {
+                for (i, f) in fingers.iter().enumerate() {
+                    if !was[i] {
+                        let c = pose.inverse_transform_point(f + dir * s);
+                        run.max_lift = run.max_lift.max(self.outline.nearest(c).distance);
+                    }
+                }
             }
             all_since |= was.iter().all(|t| *t);
             if s >= distance {
@@ -444,13 +479,49 @@ impl ReferencePusher {
                 continue;
             }
             let features: Vec<Option<Feature>> = state.iter().map(|t| t.1).collect();
-            let mut candidates = self.consistent_modes(&pose, fingers, dir, s, &features, &guess);
-            if candidates.is_empty() {
-                return Err(QuasiStaticError::NoMode { travel: s });
-            }
+            // Frictionless fingers on runs: the problem is convex, so modes whose signs hold
+            // are its unique minimum; the last step's modes, if they still hold, need no
+            // search.
+            let convex = self.fingers.friction == 0.0
+                && features
+                    .iter()
+                    .flatten()
+                    .all(|f| matches!(f, Feature::Run(_)));
+            let kept = last
+                .as_ref()
+                .filter(|(f, _)| convex && *f == features)
+                .and_then(|(_, modes)| {
+                    let contacts = self.contacts(&pose, fingers, dir, s, &features, modes);
+                    let (solved, margin, forces) = self.solve(&contacts, &guess)?;
+                    (margin >= -SIGN).then(|| (modes.clone(), solved, forces, margin))
+                });
+            let mut candidates = match kept {
+                Some(c) => vec![c],
+                None => {
+                    let all = self.solved_modes(&pose, fingers, dir, s, &features, &guess);
+                    let held: Vec<_> = all.iter().filter(|c| c.3 >= -SIGN).cloned().collect();
+                    if held.is_empty() {
+                        // A degenerate contact (a finger touching with zero force and zero
+                        // gap rate): every mode misses a sign by rounding; the least
+                        // violating one, if it misses by less than `TIE`, moves the part.
+                        let best = all.into_iter().max_by(|a, b| a.3.total_cmp(&b.3));
+                        match best {
+                            Some(c) if c.3 >= -TIE => {
+                                run.ties += 1;
+                                vec![c]
+                            }
+                            _ => return Err(QuasiStaticError::NoMode { travel: s }),
+                        }
+                    } else {
+                        held
+                    }
+                }
+            };
             candidates.sort_by(|a, b| a.1.power.total_cmp(&b.1.power));
             let mut moved = false;
-            for (modes, solved, forces) in &candidates {
+            for (modes, solved, forces, margin) in &candidates {
+                let base = if self.curved { TIE } else { SIGN };
+                let slack = base + 2.0 * (-margin).max(0.0);
                 if let Some((next, travel)) = self.step(
                     &pose,
                     fingers,
@@ -461,6 +532,7 @@ impl ReferencePusher {
                     modes,
                     solved,
                     &mut h_next,
+                    slack,
                 ) {
                     if travel - s > NO_PROGRESS * l || travel >= distance {
                         run.samples.push(PushSample {
@@ -469,25 +541,37 @@ impl ReferencePusher {
                             forces: self
                                 .world_forces(&pose, fingers, dir, s, &features, modes, solved),
                         });
+                        let progress = travel - s;
                         pose = next;
                         s = travel;
                         guess = solved.xi;
+                        last = Some((features.clone(), modes.clone()));
+                        let mut m = modes.iter();
+                        for (i, f) in features.iter().enumerate() {
+                            carrying[i] = f.is_some() && m.next() != Some(&Mode::Separate);
+                        }
                         run.peak_normal_force = forces
                             .iter()
                             .fold(run.peak_normal_force, |a, f| a.max(f * self.mu_g));
                         moved = true;
+                        if progress > 1e-6 * self.width.min(l) {
+                            stuck = 0;
+                        }
                         break;
                     }
                 }
             }
             if !moved {
                 // A facet boundary of a sampled curve where the normal's jump flips every
-                // mode at once: the fingers move on by 1e-9 of the scale, the part at rest.
+                // mode at once: the fingers move on with the part at rest, by 1e-9 of the
+                // part's size, doubling while the part stays stuck (at most 1e-4 of it).
                 run.nudges += 1;
                 if run.nudges > MAX_NUDGES {
                     return Err(QuasiStaticError::NoMode { travel: s });
                 }
-                s = (s + NUDGE * l).min(distance);
+                let fine = self.width.min(l);
+                s = (s + (NUDGE * fine * 2f64.powi(stuck)).min(1e-4 * fine)).min(distance);
+                stuck += 1;
             }
         }
         run.samples.push(PushSample {
@@ -508,20 +592,24 @@ impl ReferencePusher {
         fingers: &[V2],
         dir: V2,
         s: f64,
+        carrying: &[bool],
     ) -> Vec<(bool, Option<Feature>)> {
-        let l = self.scale;
+        // Distances are judged against the part's smaller size (a sliver's width).
+        let fine = self.scale.min(self.width);
         fingers
             .iter()
-            .map(|f| {
+            .zip(carrying)
+            .map(|(f, carries)| {
                 let c = pose.inverse_transform_point(f + dir * s);
                 let near = self.outline.nearest(c);
-                if near.distance > self.touch {
+                let tol = if *carries { KEEP * fine } else { self.touch };
+                if near.distance > tol {
                     return (false, None);
                 }
                 let k = near.facet;
                 let corner = [k, k + 1].into_iter().find(|&v| {
                     self.outline.is_corner(v)
-                        && (c - self.outline.vertex(v)).norm() <= AT_CORNER * l
+                        && (c - self.outline.vertex(v)).norm() <= AT_CORNER * fine
                 });
                 let feature = match corner {
                     Some(v) => Feature::Corner(v % self.outline.len()),
@@ -558,10 +646,10 @@ impl ReferencePusher {
         out
     }
 
-    /// Every combination of modes of the touching fingers whose signs hold at `(pose, s)`,
-    /// with its solution and normal forces (per unit μg).
+    /// Every combination of modes of the touching fingers at `(pose, s)` that solves, with
+    /// its solution, normal forces (per unit μg) and sign margin.
     #[allow(clippy::type_complexity)]
-    fn consistent_modes(
+    fn solved_modes(
         &self,
         pose: &Pose2,
         fingers: &[V2],
@@ -569,7 +657,7 @@ impl ReferencePusher {
         s: f64,
         features: &[Option<Feature>],
         guess: &V3,
-    ) -> Vec<(Vec<Mode>, Solved, Vec<f64>)> {
+    ) -> Vec<(Vec<Mode>, Solved, Vec<f64>, f64)> {
         let mu = self.fingers.friction;
         let options: Vec<Vec<Mode>> = features
             .iter()
@@ -596,9 +684,7 @@ impl ReferencePusher {
                 .collect();
             let contacts = self.contacts(pose, fingers, dir, s, features, &modes);
             if let Some((solved, margin, forces)) = self.solve(&contacts, &start) {
-                if margin >= -1e-9 {
-                    out.push((modes, solved, forces));
-                }
+                out.push((modes, solved, forces, margin));
             }
         }
         out
@@ -708,6 +794,7 @@ impl ReferencePusher {
         features: &[Option<Feature>],
         modes: &[Mode],
         guess: &V3,
+        slack: f64,
     ) -> Option<f64> {
         let l = self.scale;
         let mut worst = f64::INFINITY;
@@ -729,7 +816,7 @@ impl ReferencePusher {
         }
         let contacts = self.contacts(pose, fingers, dir, s, features, modes);
         let (_, margin, _) = self.solve(&contacts, guess)?;
-        Some(worst.min(margin + 1e-9))
+        Some(worst.min(margin + slack))
     }
 
     /// One RK4 step of the mode from `(pose, s)`, cut back to the first event. Returns the
@@ -746,6 +833,7 @@ impl ReferencePusher {
         modes: &[Mode],
         solved: &Solved,
         h_next: &mut f64,
+        slack: f64,
     ) -> Option<(Pose2, f64)> {
         let set = &self.settings;
         let l = self.scale;
@@ -757,7 +845,7 @@ impl ReferencePusher {
         if omega * h > set.max_turn {
             h = set.max_turn / omega;
         }
-        if slip * h > set.max_slip {
+        if self.curved && slip * h > set.max_slip {
             h = set.max_slip / slip;
         }
         // An untouched finger may not jump across the part within a step.
@@ -806,7 +894,16 @@ impl ReferencePusher {
                 modes,
                 &s3.xi,
             )?;
-            let change = (scaled(&k4) - scaled(&k1)).norm() / scaled(&k1).norm().max(0.1);
+            let mut change = (scaled(&k4) - scaled(&k1)).norm() / scaled(&k1).norm().max(0.1);
+            // Near a rest the spin is a small part of the twist that relaxes over lengths
+            // far shorter than the step: RK4 would overshoot it. On a polygon its own
+            // relative change is bounded too, while the step turns the part by more than
+            // 1e-9 rad (below that the spin is rounding noise). Not on a sampled curve:
+            // there the spin jumps sign from facet to facet (a disk under a finger turns
+            // by ±1e-3 rad per metre), and bounding it halved the steps to nothing.
+            if !self.curved && k1.z.abs() * dt > 1e-9 {
+                change = change.max(0.1 * (k4.z - k1.z).abs() / k1.z.abs());
+            }
             Some((
                 add(pose, &(k1 + k2 * 2.0 + k3 * 2.0 + k4), dt / 6.0),
                 change,
@@ -827,7 +924,7 @@ impl ReferencePusher {
         *h_next = (2.0 * h).min(set.max_step);
         let value = |f: f64| -> Option<(Pose2, f64)> {
             let q = if f == 1.0 { first? } else { advance(h, f)?.0 };
-            let e = self.event(&q, fingers, dir, s + h * f, features, modes, &xi0)?;
+            let e = self.event(&q, fingers, dir, s + h * f, features, modes, &xi0, slack)?;
             Some((q, e))
         };
         let full = value(1.0);

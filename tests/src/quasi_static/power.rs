@@ -299,7 +299,11 @@ fn minimise(power: &Power, rows: &[V3], rhs: &[f64], guess: &V3) -> Option<V3> {
             return (gn <= 1e-9 * power.total()).then(|| at(&z));
         }
     }
-    None
+    // The iteration budget spent on steps that no longer change `P` (rounding level near
+    // the minimum): converged if the gradient is as small as the no-decrease exit takes.
+    let g: Vec<f64> = null.iter().map(|n| n.dot(&g3)).collect();
+    let gn = g.iter().map(|v| v * v).sum::<f64>().sqrt();
+    (gn <= 1e-9 * power.total()).then(|| at(&z))
 }
 
 /// Two rows with a generator that is not a row (a sliding contact): the root of
