@@ -1,13 +1,16 @@
 //! Chapter 4 judged by the independent reference slider (`graspless_tests::reference`): the
 //! simulator's final poses on asymmetric parts, and every sliding-planner test's plan
-//! re-simulated there, with goals the simulator did not make.
+//! (crates/sliding-dynamics/tests/planner.rs, sliding_random_parts.rs) re-simulated there,
+//! for all four methods (`Method::ALL`), with goals the simulator did not make (the thesis's
+//! tables, or where the reference itself rested).
 //!
 //! Agreement required: 0.1 mm and 1 mrad per metre of slide (and per radian of turn), at
 //! least 0.1 mm and 1 mrad — the bar for a 1 m-scale slide — plus 3e-4 of the
-//! part's radius per radian turned in position. Reached over the 41 fixed comparisons (the
+//! part's radius per radian turned in position. Reached over the 44 fixed comparisons (the
 //! six thesis parts from Table 4.1's velocities and from 1 m-scale releases, an ellipse and
-//! an arc-edged step part, every planner test's plan): ≤ 6.9e-5 m and ≤ 3.8e-4 rad (printed
-//! with `--nocapture`).
+//! an arc-edged step part, every planner test's plan, the methods rotating): ≤ 1.8e-5 m and
+//! ≤ 4.2e-4 rad (printed with `--nocapture`). The angle is the reference's: its cloud's
+//! quadrature error on the thesis parts' long spins (≈ 1e-4 relative).
 //! `GRASPLESS_HEAVY=1` (`cargo xtask proptest`) re-simulates every method's plans too.
 
 use graspless_core_types::strategies::cases;
@@ -138,12 +141,13 @@ fn plan_reaches_goal_in_reference(
     assert_within(part, start, goal, err, what);
 }
 
-/// Table 4.1 (planner.rs's `table_4_1_every_method_reaches_the_goal`): the default method
-/// from the default guess and Algorithm 3 from the thesis's guess (every method from both
-/// guesses when heavy); the goals are the thesis's, not made by the simulator.
+/// Table 4.1 (planner.rs's `table_4_1_every_method_reaches_the_goal`): every method from
+/// both guesses when heavy; in CI two plans a part, the methods rotating over the six parts
+/// so that each of the four methods is judged from our default guess and from the
+/// thesis's. The goals are the thesis's, not made by the simulator.
 #[test]
 fn table_4_1_plans_reach_the_goal_in_the_reference() {
-    for row in thesis::table_4_1() {
+    for (i, row) in thesis::table_4_1().iter().enumerate() {
         let p = part(&row.part);
         let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
         let goal = Pose2::from(row.goal);
@@ -155,8 +159,8 @@ fn table_4_1_plans_reach_the_goal_in_the_reference() {
                 .collect()
         } else {
             vec![
-                (Method::TrustRegion, None),
-                (Method::LineSearch, Some(thesis_guess)),
+                (Method::ALL[i % 4], None),
+                (Method::ALL[(i + 1) % 4], Some(thesis_guess)),
             ]
         };
         for (method, guess) in runs {
@@ -193,18 +197,34 @@ fn table_4_2_plans_reach_the_goal_in_the_reference() {
     }
 }
 
-/// `general_start_poses_and_exact_turns` and `modulo_two_pi_picks_the_cheapest_branch`.
+/// `general_start_poses_and_exact_turns` and `modulo_two_pi_picks_the_cheapest_branch`; the
+/// start-pose goals by every method.
 #[test]
 fn start_poses_turns_and_branches_reach_the_goal_in_the_reference() {
     let p = part("step");
     let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
-    let planner = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
     let start = Pose2::new(0.5, -0.2, 2.0);
-    for goal in [
+    let goals = [
         Pose2::new(0.3, 0.0, 3.5),
         Pose2::new(0.7, -0.1, 2.0 + 2.0 * std::f64::consts::PI),
         Pose2::new(0.45, -0.25, 1.0),
-    ] {
+    ];
+    let runs: Vec<(Method, Pose2)> = if heavy() {
+        Method::ALL
+            .iter()
+            .flat_map(|m| goals.map(|g| (*m, g)))
+            .collect()
+    } else {
+        // Each goal by our method and one thesis method, the three thesis methods rotating.
+        goals
+            .iter()
+            .enumerate()
+            .flat_map(|(k, g)| [(Method::TrustRegion, *g), (Method::ALL[k + 1], *g)])
+            .collect()
+    };
+    for (method, goal) in runs {
+        let planner =
+            ReleasePlanner::new(&p, support(), PlannerSettings::with_method(method)).unwrap();
         let plan = planner
             .plan(&PlanRequest {
                 start,
@@ -212,7 +232,14 @@ fn start_poses_turns_and_branches_reach_the_goal_in_the_reference() {
                 initial_guess: None,
             })
             .unwrap();
-        plan_reaches_goal_in_reference(&p, &reference, &start, &plan, &goal, &format!("{goal:?}"));
+        plan_reaches_goal_in_reference(
+            &p,
+            &reference,
+            &start,
+            &plan,
+            &goal,
+            &format!("{method} {goal:?}"),
+        );
     }
     let p = part("rectangle");
     let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
@@ -262,14 +289,18 @@ proptest! {
 
 proptest! {
     // Each case slides the reference twice and plans (0.3 s to 16 s: the slope part's cloud
-    // has a million points): 8 in CI, `cargo xtask proptest` runs up to 100.
-    #![proptest_config(ProptestConfig { cases: cases(8).min(100), ..ProptestConfig::default() })]
+    // has a million points): 16 in CI, `cargo xtask proptest` runs up to 100.
+    #![proptest_config(ProptestConfig { cases: cases(16).min(100), ..ProptestConfig::default() })]
 
-    /// `random_reachable_goals_are_planned` with goals the simulator did not make: the
-    /// reference slides a random release velocity, the planner plans back to where it
-    /// rested, and the plan, slid in the reference, rests there too.
+    /// `random_reachable_goals_are_planned` with goals the simulator did not make, for all
+    /// four methods: the reference slides a random release velocity, the planner plans back
+    /// to where it rested from its default guess, and the plan, slid in the reference, rests
+    /// there too. Our default method must converge; a thesis method (§4.1.2) may instead
+    /// end in its typed status `MaxIterations` or `Diverged` (planner.rs only requires the
+    /// default method here), which claims no pose and is counted, not judged.
     #[test]
     fn goals_made_by_the_reference_are_planned(
+        method in proptest::sample::select(Method::ALL.to_vec()),
         part_index in 0usize..6,
         fx in 0.5f64..1.5, fy in 0.5f64..1.5, fw in 0.5f64..1.5,
         heading in -0.5f64..0.5,
@@ -283,12 +314,48 @@ proptest! {
         let start = Pose2::new(0.1, 0.2, heading);
         let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
         let goal = reference.simulate(&start, &v).final_pose;
-        let planner = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
+        let planner = ReleasePlanner::new(&p, support(), PlannerSettings::with_method(method)).unwrap();
         let plan = planner.plan(&PlanRequest { start, goal, initial_guess: None }).unwrap();
-        prop_assert_eq!(plan.status, PlanStatus::Converged);
+        if method != Method::TrustRegion && matches!(plan.status, PlanStatus::MaxIterations | PlanStatus::Diverged) {
+            eprintln!("{}: {method} ends {:?}", row.part, plan.status);
+            return Ok(());
+        }
+        prop_assert_eq!(plan.status, PlanStatus::Converged, "{} {}", row.part, method);
         let err = reference_error(&reference, &start, &plan.release_velocity, &goal);
         let (tp, ta) = tolerance(p.radius(), &start, &goal);
         prop_assert!(err.0 <= tp && err.1 <= ta,
-            "{}: plan rests {:.3e} m, {:.3e} rad from the reference's goal", row.part, err.0, err.1);
+            "{} {}: plan rests {:.3e} m, {:.3e} rad from the reference's goal", row.part, method, err.0, err.1);
+    }
+}
+
+proptest! {
+    // Each case slides the reference twice and plans (1–20 s): 4 in CI, `cargo xtask
+    // proptest` runs up to 100.
+    #![proptest_config(ProptestConfig { cases: cases(4).min(100), ..ProptestConfig::default() })]
+
+    /// `random_parts_plans_are_confirmed` (sliding_random_parts.rs, judged there by the
+    /// simulator) with the reference as the judge: random convex polygons with uniform,
+    /// step and slope densities, a random release slid in the reference makes the goal, our
+    /// default method plans it, and the plan rests there in the reference.
+    #[test]
+    fn random_part_goals_made_by_the_reference_are_planned(
+        shape in graspless_geometry::strategies::convex_polygon(0.05),
+        density in graspless_geometry::strategies::density(0.05),
+        v in graspless_core_types::strategies::twist(0.8, 8.0),
+    ) {
+        let p = Part::new(graspless_geometry::Shape::Polygon { vertices: shape, arcs: vec![] }, density)
+            .map_err(|e| TestCaseError::fail(format!("{e}")))?;
+        let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
+        // A sliver the reference's grid cannot resolve (it says so) is no test of ours (as in
+        // `random_parts_slide_like_the_reference`).
+        prop_assume!(reference.cloud().converged);
+        let goal = reference.simulate(&Pose2::IDENTITY, &v).final_pose;
+        let planner = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
+        let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
+        prop_assert_eq!(plan.status, PlanStatus::Converged, "{:?}", plan);
+        let err = reference_error(&reference, &Pose2::IDENTITY, &plan.release_velocity, &goal);
+        let (tp, ta) = tolerance(p.radius(), &Pose2::IDENTITY, &goal);
+        prop_assert!(err.0 <= tp && err.1 <= ta,
+            "plan rests {:.3e} m, {:.3e} rad from the reference's goal", err.0, err.1);
     }
 }
