@@ -179,22 +179,48 @@ fn table_4_1_plans_reach_the_goal_in_the_reference() {
     }
 }
 
-/// Table 4.2 (`table_4_2_eight_guesses_for_the_curved_part`): the default method from all
-/// eight guesses.
+/// Table 4.2 (`table_4_2_eight_guesses_for_the_curved_part`): our method from all eight
+/// guesses, and the thesis methods (every one from every guess when heavy; in CI one a
+/// guess, rotating). Ours must converge; a thesis method may end in its typed status
+/// `MaxIterations` or `Diverged` from a far guess (the thesis needs up to 184 iterations),
+/// which claims no pose; what it reports as converged is judged.
 #[test]
 fn table_4_2_plans_reach_the_goal_in_the_reference() {
     let p = part("curved");
     let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
     let goal = Pose2::from(thesis::table_4_2_goal());
-    let planner = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
-    for row in thesis::table_4_2() {
+    let planners: Vec<_> = Method::ALL
+        .iter()
+        .map(|m| ReleasePlanner::new(&p, support(), PlannerSettings::with_method(*m)).unwrap())
+        .collect();
+    let (mut judged, mut refused) = (0, 0);
+    for (i, row) in thesis::table_4_2().iter().enumerate() {
         let guess = Twist2::new(row.guess[0], row.guess[1], row.guess[2]);
-        let plan = planner
-            .plan(&PlanRequest::from_origin(goal).with_guess(guess))
-            .unwrap();
-        let what = format!("Table 4.2 case {}", row.case);
-        plan_reaches_goal_in_reference(&p, &reference, &Pose2::IDENTITY, &plan, &goal, &what);
+        let methods: Vec<usize> = if heavy() {
+            (0..4).collect()
+        } else {
+            vec![0, 1 + i % 3]
+        };
+        for m in methods {
+            let plan = planners[m]
+                .plan(&PlanRequest::from_origin(goal).with_guess(guess))
+                .unwrap();
+            let what = format!("Table 4.2 case {} {}", row.case, Method::ALL[m]);
+            if m > 0
+                && matches!(
+                    plan.status,
+                    PlanStatus::MaxIterations | PlanStatus::Diverged
+                )
+            {
+                eprintln!("{what}: {:?}", plan.status);
+                refused += 1;
+                continue;
+            }
+            plan_reaches_goal_in_reference(&p, &reference, &Pose2::IDENTITY, &plan, &goal, &what);
+            judged += 1;
+        }
     }
+    eprintln!("Table 4.2: {judged} plans judged, {refused} thesis-method plans not converged");
 }
 
 /// `general_start_poses_and_exact_turns` and `modulo_two_pi_picks_the_cheapest_branch`; the
