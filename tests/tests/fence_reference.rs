@@ -36,7 +36,7 @@ use std::f64::consts::PI;
 const MU: f64 = 0.3;
 
 /// `GRASPLESS_HEAVY=1` (`cargo xtask proptest`) replays every plan of the crate's tests; CI
-/// replays a deterministic subset of the long loops (every fourth dead-zone goal, 16 of the
+/// replays a deterministic subset of the long loops (every sixth dead-zone goal, 8 of the
 /// 100 random goals) and fewer property cases.
 fn heavy() -> bool {
     std::env::var_os("GRASPLESS_HEAVY").is_some()
@@ -59,6 +59,29 @@ const LIFT: f64 = 1e-5;
 
 fn support() -> SupportModel {
     SupportModel::new(MU, G).unwrap()
+}
+
+/// The reference with the thesis's frictionless point fingers, at its default resolution.
+fn point_reference(part: &Part) -> ReferencePusher {
+    ReferencePusher::new(
+        part,
+        MU,
+        G,
+        Fingers::POINT,
+        Pressure::Weight,
+        PusherSettings::default(),
+    )
+    .unwrap()
+}
+
+/// The crate's referee with its default settings.
+fn referee_of(part: &Part) -> graspless_quasistatic_push::virtual_fence::FenceReferee {
+    graspless_quasistatic_push::virtual_fence::FenceReferee::new(
+        part.clone(),
+        support(),
+        RefereeSettings::default(),
+    )
+    .unwrap()
 }
 
 fn triangle() -> Part {
@@ -196,7 +219,7 @@ fn thesis_triangle_plans_reach_the_goal_in_the_reference() {
     report("§3.6 plans", all);
 }
 
-/// `dead_zone_needs_reversal_pushes`: the 36 goals at Δθ = π (9 in CI), with and without
+/// `dead_zone_needs_reversal_pushes`: the 36 goals at Δθ = π (6 in CI), with and without
 /// reversal pushes; the plain planner's infeasible answers have no pushes.
 #[test]
 fn dead_zone_plans_reach_the_goal_in_the_reference() {
@@ -213,7 +236,7 @@ fn dead_zone_plans_reach_the_goal_in_the_reference() {
     let full = planner(triangle(), Some(sp));
     let reference = reference_for(&full);
     let mut all = Replay::default();
-    let every = if heavy() { 1 } else { 4 };
+    let every = if heavy() { 1 } else { 6 };
     for k in (0..36).step_by(every) {
         let a = k as f64 * PI / 18.0;
         let goal = Pose2::new(0.3 * a.cos(), 0.3 * a.sin(), PI);
@@ -233,7 +256,7 @@ fn dead_zone_plans_reach_the_goal_in_the_reference() {
 }
 
 /// `search_is_never_worse_than_the_thesis_procedure`: its 100 random goals (the same
-/// deterministic sequence; the first 16 in CI), both plans.
+/// deterministic sequence; the first 8 in CI), both plans.
 #[test]
 fn random_goal_plans_reach_the_goal_in_the_reference() {
     let p = planner(triangle(), Some(FingerSpacing::new(0.06, 0.0).unwrap()));
@@ -241,7 +264,7 @@ fn random_goal_plans_reach_the_goal_in_the_reference() {
     let mut rng = proptest::test_runner::TestRunner::deterministic();
     let goal_s = (-0.5f64..0.5, -0.5f64..0.5, -PI..PI);
     let mut all = Replay::default();
-    for _ in 0..if heavy() { 100 } else { 16 } {
+    for _ in 0..if heavy() { 100 } else { 8 } {
         let (x, y, t) = goal_s.new_tree(&mut rng).unwrap().current();
         let g = Pose2::new(x, y, t);
         let ours = p.plan(Pose2::IDENTITY, g).unwrap();
@@ -298,9 +321,9 @@ fn random_part() -> impl Strategy<Value = Part> {
 }
 
 proptest! {
-    // Each case plans and replays 5–36 pushes (2–40 s): 4 in CI, `cargo xtask proptest`
+    // Each case plans and replays 5–36 pushes (2–40 s): 3 in CI, `cargo xtask proptest`
     // raises it.
-    #![proptest_config(ProptestConfig::with_cases(cases(4)))]
+    #![proptest_config(ProptestConfig::with_cases(cases(3)))]
 
     /// `controllability_theorem_3_1`, judged by the reference: random convex polygons,
     /// arc-edged parts and ellipses, the library's spacing, a random goal; the plan reaches
@@ -360,9 +383,9 @@ fn in_agent_frame(pose: &Pose2, travel: f64) -> Pose2 {
 }
 
 proptest! {
-    // Each case pushes a part some 40 radii several times (1–5 s for curves): 6 in CI,
+    // Each case pushes a part some 40 radii several times (1–5 s for curves): 4 in CI,
     // `PROPTEST_CASES` (`cargo xtask proptest`) raises it.
-    #![proptest_config(ProptestConfig::with_cases(cases(6)))]
+    #![proptest_config(ProptestConfig::with_cases(cases(4)))]
 
     /// Geometry's `equilibria` (depth-function minima) against where the reference
     /// settles. From each listed equilibrium turned 1 mrad either way, the reference comes
@@ -386,8 +409,7 @@ proptest! {
         part in dense_part(),
         k in 0.3f64..0.95, tilt in -0.3f64..0.3, turn in -PI..PI,
     ) {
-        let reference = ReferencePusher::new(&part, MU, G, Fingers::POINT, Pressure::Weight, PusherSettings::default()).unwrap();
-        let referee = graspless_quasistatic_push::virtual_fence::FenceReferee::new(part.clone(), support(), RefereeSettings::default()).unwrap();
+        let (reference, referee) = (point_reference(&part), referee_of(&part));
         let x_a2 = k * reference.outline().min_width();
         let spacing = FingerSpacing::new(x_a2, tilt * x_a2).unwrap();
         let sp = (spacing.x_a2, spacing.y_a2);
@@ -482,15 +504,7 @@ fn a_listed_equilibrium_at_a_jump_is_not_a_rest() {
             "areal_density": {"step": {"normal": [1.0, 0.0], "offset": 0.010732308163328402, "below": 1.0, "above": 0.1}}}"#,
     )
     .unwrap();
-    let reference = ReferencePusher::new(
-        &part,
-        MU,
-        G,
-        Fingers::POINT,
-        Pressure::Weight,
-        PusherSettings::default(),
-    )
-    .unwrap();
+    let reference = point_reference(&part);
     let x_a2 = 0.7473761388092998 * reference.outline().min_width();
     let spacing = FingerSpacing::new(x_a2, 0.0).unwrap();
     let listed = equilibria(&part, &spacing)
@@ -528,12 +542,7 @@ fn a_listed_equilibrium_at_a_jump_is_not_a_rest() {
         depth(s0 + 1e-4) < depth(s0) && depth(s0) < depth(s0 - 1e-4),
         "the depth keeps falling"
     );
-    let referee = graspless_quasistatic_push::virtual_fence::FenceReferee::new(
-        part.clone(),
-        support(),
-        RefereeSettings::default(),
-    )
-    .unwrap();
+    let referee = referee_of(&part);
     let travel = 40.0 * part.radius();
     let start = Pose2::new(c.x, c.y + 1e-6, c.theta);
     let ours = in_agent_frame(
@@ -580,26 +589,13 @@ fn a_rest_past_the_first_crossing_is_missing_from_equilibria() {
     let r = part.radius();
     let travel = 40.0 * r;
     let start = Pose2::new(x_a2 / 2.0, r + 1e-3, -0.38732125353866315);
-    let reference = ReferencePusher::new(
-        &part,
-        MU,
-        G,
-        Fingers::POINT,
-        Pressure::Weight,
-        PusherSettings::default(),
-    )
-    .unwrap();
+    let reference = point_reference(&part);
     let ours = reference
         .fence_push(start, &Pose2::IDENTITY, (x_a2, 0.0), travel)
         .unwrap();
-    let theirs = graspless_quasistatic_push::virtual_fence::FenceReferee::new(
-        part.clone(),
-        support(),
-        RefereeSettings::default(),
-    )
-    .unwrap()
-    .push(start, &Pose2::IDENTITY, &spacing, travel)
-    .unwrap();
+    let theirs = referee_of(&part)
+        .push(start, &Pose2::IDENTITY, &spacing, travel)
+        .unwrap();
     assert!(ours.complete && theirs.complete);
     let (a, b) = (
         in_agent_frame(&ours.final_pose, travel),
@@ -641,21 +637,8 @@ fn a_listed_equilibrium_where_the_fingers_leave_the_part() {
             "arcs": [{"edge": 1, "radius": 0.13450725557030438}], "areal_density": 36.598426509382335}"#,
     )
     .unwrap();
-    let reference = ReferencePusher::new(
-        &part,
-        MU,
-        G,
-        Fingers::POINT,
-        Pressure::Weight,
-        PusherSettings::default(),
-    )
-    .unwrap();
-    let referee = graspless_quasistatic_push::virtual_fence::FenceReferee::new(
-        part.clone(),
-        support(),
-        RefereeSettings::default(),
-    )
-    .unwrap();
+    let reference = point_reference(&part);
+    let referee = referee_of(&part);
     let x_a2 = 0.49927301566506105 * reference.outline().min_width();
     let spacing = FingerSpacing::new(x_a2, 0.24032048019815475 * x_a2).unwrap();
     let sp = (spacing.x_a2, spacing.y_a2);
@@ -699,21 +682,8 @@ fn an_arc_edged_rest_next_to_a_corner() {
             "arcs": [{"edge": 1, "radius": 0.13653182888359341}], "areal_density": 1}"#,
     )
     .unwrap();
-    let reference = ReferencePusher::new(
-        &part,
-        MU,
-        G,
-        Fingers::POINT,
-        Pressure::Weight,
-        PusherSettings::default(),
-    )
-    .unwrap();
-    let referee = graspless_quasistatic_push::virtual_fence::FenceReferee::new(
-        part.clone(),
-        support(),
-        RefereeSettings::default(),
-    )
-    .unwrap();
+    let reference = point_reference(&part);
+    let referee = referee_of(&part);
     let x_a2 = 0.8600982257794945 * reference.outline().min_width();
     let spacing = FingerSpacing::new(x_a2, -0.04994983029735851 * x_a2).unwrap();
     let travel = 40.0 * part.radius();
