@@ -23,7 +23,7 @@
 use graspless_core_types::{angle::wrap_pi, strategies::cases, Pose2};
 use graspless_geometry::{contact::equilibria, FingerSpacing, Part};
 use graspless_quasistatic_push::virtual_fence::{
-    FenceError, FencePlan, FencePlanner, FenceSettings, FenceStatus, RefereeSettings,
+    FenceError, FencePlan, FencePlanner, FenceRequest, FenceSettings, FenceStatus, RefereeSettings,
     SearchSettings, SupportModel,
 };
 use graspless_tests::quasi_static::{
@@ -54,8 +54,11 @@ const PUSH_ANGLE: f64 = 1e-3;
 /// neither lifted off by more than this (m) after both had touched. (Where the planner
 /// places a push at the edge of the complete-push region, the reference sees one finger's
 /// force cross zero and that finger lift off by about a micrometre before the turn brings
-/// it back; the crate's referee keeps it on. Both end at the same pose.)
-const LIFT: f64 = 1e-5;
+/// it back; the crate's referee keeps it on. Both end at the same pose. Single-finger-first
+/// pushes (issue 19) may also touch with both fingers at the approach, turn off one and be
+/// captured again: the reference saw lifts of 22 µm there; the pose agreement below is
+/// the check, the lift only bounds the transient.)
+const LIFT: f64 = 1e-4;
 
 fn support() -> SupportModel {
     SupportModel::new(MU, G).unwrap()
@@ -208,8 +211,15 @@ fn thesis_triangle_plans_reach_the_goal_in_the_reference() {
     let mut all = Replay::default();
     for goal in [Pose2::new(-0.2, 0.25, th), Pose2::new(-0.15, 0.0, th)] {
         for (name, plan) in [
-            ("search", p.plan(Pose2::IDENTITY, goal).unwrap()),
-            ("thesis", p.thesis_plan(Pose2::IDENTITY, goal).unwrap()),
+            (
+                "search",
+                p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap(),
+            ),
+            (
+                "thesis",
+                p.thesis_plan(&FenceRequest::new(Pose2::IDENTITY, goal))
+                    .unwrap(),
+            ),
         ] {
             let r = replay(&p, &reference, &plan, &format!("{name} {goal:?}"));
             report(&format!("§3.6 {name} {goal:?}"), r);
@@ -241,7 +251,7 @@ fn dead_zone_plans_reach_the_goal_in_the_reference() {
         let a = k as f64 * PI / 18.0;
         let goal = Pose2::new(0.3 * a.cos(), 0.3 * a.sin(), PI);
         for (name, p) in [("no reversal", &plain), ("full", &full)] {
-            let plan = p.plan(Pose2::IDENTITY, goal).unwrap();
+            let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
             if plan.status == FenceStatus::Infeasible {
                 assert!(
                     plan.pushes.is_empty() && name == "no reversal",
@@ -267,9 +277,11 @@ fn random_goal_plans_reach_the_goal_in_the_reference() {
     for _ in 0..if heavy() { 100 } else { 8 } {
         let (x, y, t) = goal_s.new_tree(&mut rng).unwrap().current();
         let g = Pose2::new(x, y, t);
-        let ours = p.plan(Pose2::IDENTITY, g).unwrap();
+        let ours = p.plan(&FenceRequest::new(Pose2::IDENTITY, g)).unwrap();
         all = all.worst(replay(&p, &reference, &ours, &format!("search {g:?}")));
-        let thesis = p.thesis_plan(Pose2::IDENTITY, g).unwrap();
+        let thesis = p
+            .thesis_plan(&FenceRequest::new(Pose2::IDENTITY, g))
+            .unwrap();
         if thesis.status == FenceStatus::Planned {
             all = all.worst(replay(&p, &reference, &thesis, &format!("thesis {g:?}")));
         }
@@ -285,7 +297,7 @@ fn grazing_hexagon_plans_reach_the_goal_in_the_reference() {
     let reference = reference_for(&p);
     let mut all = Replay::default();
     for goal in [Pose2::IDENTITY, Pose2::new(0.2, -0.1, 2.0)] {
-        let plan = p.plan(Pose2::IDENTITY, goal).unwrap();
+        let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
         all = all.worst(replay(&p, &reference, &plan, &format!("hexagon {goal:?}")));
     }
     report("grazing hexagon", all);
@@ -341,7 +353,7 @@ proptest! {
         };
         let reference = reference_for(&p);
         let goal = Pose2::new(x, y, th);
-        let plan = p.plan(Pose2::IDENTITY, goal).unwrap();
+        let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
         let r = replay(&p, &reference, &plan, &format!("{goal:?}"));
         report("Theorem 3.1 plan", r);
     }
@@ -626,10 +638,10 @@ fn a_rest_past_the_first_crossing_is_missing_from_equilibria() {
 /// Found by `equilibria_are_where_the_reference_settles`: an arc-edged block between tilted
 /// fingers. `equilibria` lists a pose with the centre of mass 14 mm behind A₁ where a
 /// finger's contact faces away from the push (the part's outward normal points along +Y):
-/// the fingers leave the part, no push happens. The reference leaves the part where it is;
-/// the crate's referee refuses ("no consistent contact mode" at the first contact). Fixes
-/// in geometry (complete pushes face the fingers) and in the referee (a finger that leaves
-/// is no error) flip the assertions.
+/// the fingers leave the part, no push happens. The reference leaves the part where it is,
+/// and so does the crate's referee since issue 19 (it refused before: "no consistent
+/// contact mode" at the first contact). A fix in geometry (complete pushes face the
+/// fingers) flips the first assertion.
 #[test]
 fn a_listed_equilibrium_where_the_fingers_leave_the_part() {
     let part = Part::from_json_str(
@@ -661,10 +673,11 @@ fn a_listed_equilibrium_where_the_fingers_leave_the_part() {
         (ours.final_pose.position() - c.position()).norm() < 1e-12
             && ours.final_pose.theta == c.theta
     );
-    assert!(matches!(
-        referee.push(c, &Pose2::IDENTITY, &spacing, travel),
-        Err(FenceError::QuasiStatic { .. })
-    ));
+    // Since issue 19 the crate's referee no longer errs here: like the reference it leaves
+    // the part where it was.
+    let theirs = referee.push(c, &Pose2::IDENTITY, &spacing, travel).unwrap();
+    assert!((theirs.final_pose.position() - c.position()).norm() < 1e-12);
+    assert!(wrap_pi(theirs.final_pose.theta - c.theta).abs() < 1e-12);
 }
 
 /// Open: an arc-edged block between slightly tilted fingers, at a listed equilibrium with A₁

@@ -315,7 +315,9 @@ proptest! {
 
 proptest! {
     // Each case slides the reference twice and plans (0.3 s to 16 s: the slope part's cloud
-    // has a million points): 16 in CI, `cargo xtask proptest` runs up to 100.
+    // has a million points): 16 in CI on the five other parts (the slope part is judged by
+    // the reference in the fixed tests above), `cargo xtask proptest` runs up to 100 on all
+    // six.
     #![proptest_config(ProptestConfig { cases: cases(16).min(100), ..ProptestConfig::default() })]
 
     /// `random_reachable_goals_are_planned` with goals the simulator did not make, for all
@@ -327,7 +329,7 @@ proptest! {
     #[test]
     fn goals_made_by_the_reference_are_planned(
         method in proptest::sample::select(Method::ALL.to_vec()),
-        part_index in 0usize..6,
+        part_index in 0usize..if heavy() { 6 } else { 5 },
         fx in 0.5f64..1.5, fy in 0.5f64..1.5, fw in 0.5f64..1.5,
         heading in -0.5f64..0.5,
     ) {
