@@ -289,6 +289,34 @@ fn random_goal_plans_reach_the_goal_in_the_reference() {
     report("random-goal plans", all);
 }
 
+/// `random_tasks_against_the_two_point_planner` (quasistatic-push's fence_single_finger.rs,
+/// issue 19): its random goals (the same xorshift64* sequence: the first 4 in CI, all 1000
+/// with `GRASPLESS_HEAVY`), planned with single-finger-first pushes, reach the goal in the
+/// reference.
+#[test]
+fn single_finger_random_tasks_reach_the_goal_in_the_reference() {
+    struct Uniform(u64);
+    impl Uniform {
+        fn next(&mut self, lo: f64, hi: f64) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            let u = (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64;
+            lo + (hi - lo) * u
+        }
+    }
+    let p = planner(triangle(), Some(FingerSpacing::new(0.06, 0.0).unwrap()));
+    let reference = reference_for(&p);
+    let mut rng = Uniform(0x9E37_79B9_7F4A_7C15);
+    let mut all = Replay::default();
+    for k in 0..if heavy() { 1000 } else { 4 } {
+        let g = Pose2::new(rng.next(-0.5, 0.5), rng.next(-0.5, 0.5), rng.next(-PI, PI));
+        let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, g)).unwrap();
+        all = all.worst(replay(&p, &reference, &plan, &format!("task {k}: {g:?}")));
+    }
+    report("single-finger random tasks", all);
+}
+
 /// `grazing_contact_hexagon_plans_and_executes`.
 #[test]
 fn grazing_hexagon_plans_reach_the_goal_in_the_reference() {
