@@ -16,7 +16,7 @@
 //! Since `n̂·b_j = (n̂, r × n̂)_j`, every node adds a symmetric `k v vᵀ` (the Jacobian of a
 //! gradient: the load is `−∇_ξ` of the dissipated power).
 
-use super::on_part::graded;
+use super::on_part::cor_fan_with;
 use super::{Footprint, SupportModel, COR_FAN_RANGE};
 use crate::density::Region;
 use crate::mass::for_each_fan_ray;
@@ -198,53 +198,23 @@ fn smooth_fan_jacobian(region: &Region, twist: &Twist2) -> (Wrench2, Matrix3<f64
 }
 
 /// The load and its Jacobian on the fan from the centre of rotation `c` (spin `omega`), in
-/// one pass over the load's graded boundary rule (the load summed exactly as
-/// `on_part::cor_fan` sums it).
+/// one pass over the load's graded boundary rule: `on_part::cor_fan_with` sums the load
+/// (the same code as the load itself) and hands each node to the Jacobian's term.
 fn cor_fan_jacobian(
     region: &Region,
     c: Vector2<f64>,
     omega: f64,
     scale: f64,
 ) -> (Wrench2, Matrix3<f64>) {
-    let rho_c = region.value(c);
     let sign = omega.signum();
     let wabs = omega.abs();
-    let mut f = Vector2::zeros();
-    let mut t = 0.0;
     let mut jac = [0.0; 6];
-    for piece in region.boundary.pieces() {
-        let (u_star, h) = piece.nearest(c);
-        if piece.is_straight() && h <= 1e-14 * scale {
-            continue;
-        }
-        let mut add = |u: f64, wt: f64| {
-            let d = piece.point(u) - c;
-            let dn = d.norm();
-            if dn == 0.0 {
-                return;
-            }
-            let area = cross(d, piece.derivative(u));
-            let beta = region.b.dot(&d);
-            let m0 = rho_c / 2.0 + beta / 3.0; // ∫ ρ(c + s d) s ds
-            let m1 = rho_c / 3.0 + beta / 4.0; // ∫ ρ(c + s d) s² ds
-            let uhat = perp(d) * (sign / dn);
-            f -= uhat * (area * m0 * wt);
-            t -= (cross(c, uhat) * m0 + sign * dn * m1) * area * wt;
-            let m = rho_c + beta / 2.0; // ∫ ρ(c + s d) ds
-            let nh = d * (-sign / dn);
-            let k = -area * m * wt / (wabs * dn);
-            add_outer(&mut jac, Vector3::new(nh.x, nh.y, cross(c, nh)), k);
-        };
-        for (a, b) in piece.intervals(std::f64::consts::FRAC_PI_8) {
-            for (lo, hi, rule) in graded(a, b, u_star, h, piece, scale) {
-                let len = hi - lo;
-                for (zn, zw) in rule.nodes.iter().zip(&rule.weights) {
-                    add(lo + len * zn, zw * len);
-                }
-            }
-        }
-    }
-    (Wrench2::new(f.x, f.y, t), full(&jac))
+    let w = cor_fan_with(region, c, sign, scale, |d, dn, area_wt, m| {
+        let nh = d * (-sign / dn);
+        let k = -area_wt * m / (wabs * dn);
+        add_outer(&mut jac, Vector3::new(nh.x, nh.y, cross(c, nh)), k);
+    });
+    (w, full(&jac))
 }
 
 #[cfg(test)]

@@ -115,6 +115,18 @@ fn smooth_fan(region: &Region, twist: &Twist2) -> Wrench2 {
 
 /// The fan from the centre of rotation `c` over one region; `sign` is the sign of ω.
 fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
+    cor_fan_with(region, c, sign, scale, |_, _, _, _| {})
+}
+
+/// [`cor_fan`], calling `node(d, |d|, area · weight, ∫ ρ(c + s d) ds)` at every node of its
+/// graded boundary rule as well (the load's Jacobian sums its own terms on the same nodes).
+pub(super) fn cor_fan_with(
+    region: &Region,
+    c: Vector2<f64>,
+    sign: f64,
+    scale: f64,
+    mut node: impl FnMut(Vector2<f64>, f64, f64, f64),
+) -> Wrench2 {
     let rho_c = region.value(c);
     let mut f = Vector2::zeros();
     let mut t = 0.0;
@@ -138,6 +150,7 @@ fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
             f -= uhat * (jac * m0 * wt);
             // r × û with r = c + s d; d × û = sign |d|.
             t -= (cross(c, uhat) * m0 + sign * dn * m1) * jac * wt;
+            node(d, dn, jac * wt, rho_c + beta / 2.0);
         };
         for (a, b) in piece.intervals(std::f64::consts::FRAC_PI_8) {
             for (lo, hi, rule) in graded(a, b, u_star, h, piece, scale) {
