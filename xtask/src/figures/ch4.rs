@@ -430,15 +430,34 @@ fn fig_4_3(
                 (goal.x, goal.y),
                 ("sans-serif", 14).into_font().color(&RED),
             )))?;
+            // Iterates closer than 8 mm to a labelled one (or to the goal) share its label,
+            // written as a range ("6–12"), so the cluster at the goal stays legible.
+            let mut labels: Vec<(Pose2, usize, usize)> = Vec::new();
             for (i, p) in rests.iter().enumerate() {
                 let shade = 60 + (150 * i / rests.len().max(1)) as u8;
                 chart.draw_series(LineSeries::new(
                     outline_at(part, p, 96),
                     RGBColor(0, 0, shade).stroke_width(1),
                 ))?;
+                let near = |a: &Pose2, b: &Pose2| (a.x - b.x).hypot(a.y - b.y) < 6e-3;
+                let anchor = if near(p, &goal) { goal } else { *p };
+                match labels.iter_mut().find(|l| near(&l.0, &anchor)) {
+                    Some(l) => l.2 = i,
+                    None => labels.push((anchor, i, i)),
+                }
+            }
+            for (p, first, last) in &labels {
+                let text = if first == last {
+                    format!("{first}")
+                } else {
+                    format!("{first}–{last}")
+                };
+                // Labels of iterates at the goal go below it, clear of its "G".
+                let at_goal = (p.x - goal.x).hypot(p.y - goal.y) < 6e-3;
+                let y = if at_goal { goal.y - 0.012 } else { p.y };
                 chart.draw_series(std::iter::once(Text::new(
-                    format!("{i}"),
-                    (p.x, p.y),
+                    text,
+                    (p.x, y),
                     ("sans-serif", 11),
                 )))?;
             }
