@@ -5,5 +5,6 @@
 
 pub mod cell_cloud;
 pub mod outline;
+pub mod pushed_reference;
 pub mod quasi_static;
 pub mod reference;

@@ -5,6 +5,7 @@
 mod agents_gripper;
 mod agents_mobile_robot;
 mod agents_thrower;
+mod closed_loop_reference;
 mod fence_reference;
 mod reference_pusher;
 mod reference_slider;

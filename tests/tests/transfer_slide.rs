@@ -1,7 +1,8 @@
 //! The transfer of Fig. 1.2, release choice and slide stage: candidates within reach, the
 //! ch. 4 release velocity, the acceleration trajectory's force pre-check, the nominal slide
 //! to the goal, and the seeded Monte Carlo under ±10 % support-friction error, thesis's
-//! choice against ours.
+//! choice against ours. The nominal slide's stop is checked by the independent reference
+//! slider.
 
 use graspless_core_types::Pose2;
 use graspless_geometry::SupportModel;
@@ -50,7 +51,10 @@ fn nominal_and_monte_carlo() {
     });
     let out = planner().plan(&req).unwrap();
     assert_eq!(out.status, TransferStatus::Reached);
+    // The transfer's acceptance (issue 11): within 1 mm and 0.01 rad of the goal.
     assert!(out.nominal.position_error < 1e-3 && out.nominal.orientation_error < 1e-2);
+    // The independent reference slider stops where we say, from the ideal release.
+    super::transfer_tracked::assert_agrees_with_reference(&req.part, &req.support, &out.nominal);
     for c in &out.candidates {
         eprintln!("{c:?}");
     }

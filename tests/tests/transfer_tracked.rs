@@ -2,16 +2,27 @@
 //! acceleration trajectory on the pushed-body plant, release, the part slides on the true
 //! support. Nominally it stops within 1 mm and 0.01 rad of the goal — checked again by the
 //! independent reference slider of `graspless_tests::reference` from the state the tracking
-//! delivered — and under ±10 % support-friction error the Monte Carlo runs through the same
-//! stage.
+//! delivered, whose stop must agree with our final pose to the reference's accuracy — and
+//! under ±10 % support-friction error the Monte Carlo runs through the same stage. The
+//! tracked stage itself is judged tick by tick by the pushed-motion reference of
+//! `graspless_tests::pushed_reference`.
+//!
+//! Pass/fail tolerances are literals stated here, not the crate's constants.
 
 use graspless_core_types::Pose2;
+use graspless_geometry::{Part, SupportModel};
+use graspless_tests::pushed_reference::{recorded_ticks, PushedReferee};
 use graspless_tests::reference::ReferenceSlider;
 use graspless_transfer::{
     execute, monte_carlo, CandidateStatus, ControllerChoice, LoadedTask, MonteCarloRequest,
-    Pushers, Refusal, ReleaseOrientation, TrackedRelease, TransferError, TransferPlanner,
-    TransferStatus, TransferTask, ORIENTATION_TOLERANCE, POSITION_TOLERANCE,
+    PreparedTracking, Pushers, Refusal, ReleaseOrientation, TrackedRelease, TransferCandidate,
+    TransferError, TransferPlanner, TransferRun, TransferStatus, TransferTask,
 };
+
+/// The transfer's acceptance (issue 11, Fig. 1.2): the part stops within 1 mm of the goal.
+const POSITION_TOLERANCE: f64 = 1e-3;
+/// ... and within 0.01 rad of its orientation.
+const ORIENTATION_TOLERANCE: f64 = 1e-2;
 
 /// The example task, nominal (its Monte Carlo dropped; the tests that want one set it).
 fn example() -> LoadedTask {
@@ -38,9 +49,22 @@ fn stage(l: &LoadedTask) -> TrackedRelease {
     .unwrap()
 }
 
+/// The release at 0.3 of the reach, goal orientation, prepared for tracking.
+fn prepared_release(l: &LoadedTask) -> (TransferCandidate, PreparedTracking) {
+    let c = planner(l)
+        .candidate(&l.request, 0.3, ReleaseOrientation::Goal)
+        .unwrap()
+        .unwrap();
+    let prepared = stage(l)
+        .prepare_tracking(&l.request.part, &c)
+        .unwrap()
+        .unwrap();
+    (c, prepared)
+}
+
 /// The reference slider's tolerance against ours (see `sliding_reference.rs`): 0.1 mm per
 /// metre travelled (at least 0.1 mm) plus 3e-4 R per radian turned; 1 mrad per radian.
-fn reference_tolerance(radius: f64, start: &Pose2, end: &Pose2) -> (f64, f64) {
+pub(crate) fn reference_tolerance(radius: f64, start: &Pose2, end: &Pose2) -> (f64, f64) {
     let travel = (end.position() - start.position()).norm();
     let turn = (end.theta - start.theta).abs();
     (
@@ -104,6 +128,31 @@ fn nominal_transfer_reaches_the_goal_checked_by_the_reference_slider() {
     );
     assert!(pe <= POSITION_TOLERANCE + tp, "reference: {pe} m");
     assert!(oe <= ORIENTATION_TOLERANCE + ta, "reference: {oe} rad");
+    // The reference's stop is our final pose, to the reference's accuracy.
+    assert_agrees_with_reference(&l.request.part, &l.request.support, &out.nominal);
+}
+
+/// The reference slider's stop from the state `run` delivered agrees with `run`'s final
+/// pose within the reference's stated accuracy ([`reference_tolerance`]); returns the
+/// mismatches `(m, rad)`.
+pub(crate) fn assert_agrees_with_reference(
+    part: &Part,
+    support: &SupportModel,
+    run: &TransferRun,
+) -> (f64, f64) {
+    let reference = ReferenceSlider::new(part, run.friction, support.gravity());
+    assert!(reference.cloud().converged);
+    let d = &run.delivered;
+    let r = reference.simulate(&d.pose, &d.velocity).final_pose;
+    let (tp, ta) = reference_tolerance(part.radius(), &d.pose, &r);
+    let dp = (r.position() - run.final_pose.position()).norm();
+    let da = (r.theta - run.final_pose.theta).abs();
+    eprintln!(
+        "reference vs ours (μ {:.4}): {dp:.3e} m (tolerance {tp:.1e}), {da:.3e} rad ({ta:.1e})",
+        run.friction
+    );
+    assert!(dp <= tp && da <= ta, "{dp} m, {da} rad");
+    (dp, da)
 }
 
 #[test]
@@ -124,6 +173,7 @@ fn h_infinity_tracks_the_thesis_release_too() {
     );
     assert!(run.position_error <= POSITION_TOLERANCE);
     assert!(run.orientation_error <= ORIENTATION_TOLERANCE);
+    assert_agrees_with_reference(&r.part, &r.support, &run);
 }
 
 #[test]
@@ -157,6 +207,15 @@ fn monte_carlo_under_friction_error_runs_through_the_tracking_stage() {
         .iter()
         .all(|m| (m / l.request.support.mu() - 1.0).abs() <= 0.1 + 1e-12));
     assert!(mus.windows(2).any(|w| w[0] != w[1]));
+    // The runs on the lowest and the highest friction drawn stop where the reference slider
+    // stops from what their tracking delivered.
+    let by_mu = |a: &&TransferRun, b: &&TransferRun| a.friction.total_cmp(&b.friction);
+    for run in [
+        ours.samples.iter().min_by(by_mu).unwrap(),
+        ours.samples.iter().max_by(by_mu).unwrap(),
+    ] {
+        assert_agrees_with_reference(&l.request.part, &l.request.support, run);
+    }
     // Friction error spreads the final poses; the spread is ordered and ours is not worse.
     let s = ours.position_error;
     assert!(s.median <= s.p95 && s.p95 <= s.max && s.max > POSITION_TOLERANCE);
@@ -202,13 +261,8 @@ fn refusals_are_typed() {
 fn the_tracked_stage_becomes_the_pushers_command_stream() {
     use graspless_hw_agents::pushers::{transfer_stream, ForceLimits, AGENT};
     let l = example();
-    let st = stage(&l);
+    let (c, prepared) = prepared_release(&l);
     let r = &l.request;
-    let c = planner(&l)
-        .candidate(r, 0.3, ReleaseOrientation::Goal)
-        .unwrap()
-        .unwrap();
-    let prepared = st.prepare_tracking(&r.part, &c).unwrap().unwrap();
     let run = prepared.track(&r.support, true).unwrap();
     assert_eq!(run.run.samples.len(), run.run.ticks);
     let limits = ForceLimits {
@@ -234,4 +288,33 @@ fn the_tracked_stage_becomes_the_pushers_command_stream() {
     // A run recorded without its ticks is refused.
     let bare = prepared.track(&r.support, false).unwrap();
     assert!(transfer_stream(&bare, limits, r.goal).is_err());
+}
+
+/// The tracked acceleration stage judged tick by tick by the pushed-motion reference (its
+/// own cell cloud, friction sum, contact wrenches, stick rule and RK4; see
+/// `closed_loop_reference.rs`): on the nominal support and on a truth with 10 % more
+/// friction than the law's model, every recorded tick lands within 1 % of what the support
+/// friction does in one tick (`μ g h`, `½ μ g h²`); a referee with half the friction fails.
+#[test]
+fn the_tracked_stage_agrees_with_the_pushed_reference_tick_by_tick() {
+    let l = example();
+    let (_, prepared) = prepared_release(&l);
+    let r = &l.request;
+    for factor in [1.0, 1.1] {
+        let truth = r.support.with_mu(factor * r.support.mu()).unwrap();
+        assert!(truth.pressure().is_none());
+        let run = prepared.track(&truth, true).unwrap();
+        let referee = PushedReferee::new(&r.part, truth.mu(), truth.gravity(), &run.contacts);
+        let mu_g = truth.mu() * truth.gravity();
+        let h = 1.0 / run.run.rate;
+        // 1 % of the friction's effect on one tick (the tolerance of closed_loop_reference.rs).
+        let (tp, tv) = (0.01 * 0.5 * mu_g * h * h, 0.01 * mu_g * h);
+        let a = referee.agreement(recorded_ticks(&run.run), r.part.radius());
+        eprintln!("tracked stage, μ × {factor}: {a:?}; tolerance {tp:e} m, {tv:e} m/s");
+        assert_eq!(a.ticks, run.run.ticks);
+        assert!(a.position <= tp && a.velocity <= tv, "{a:?}");
+        let bad = referee.with_friction_scaled(0.5);
+        let m = bad.agreement(recorded_ticks(&run.run), r.part.radius());
+        assert!(m.position > tp && m.velocity > tv, "{m:?}");
+    }
 }

@@ -1,0 +1,173 @@
+//! The closed loop of chapters 5–6 judged tick by tick by the pushed-motion reference of
+//! `graspless_tests::pushed_reference` (its own cell cloud, friction sum, contact wrenches,
+//! stick rule and RK4; no code shared with cooperative-control's loop or the pushed plant):
+//! every recorded tick — at rest or moving, with the run's own disturbance — is replayed from
+//! the recorded state under the recorded contact forces and must land on the next recorded
+//! state.
+//!
+//! The tolerance is 1 % of what the support friction does in one tick, `μ g h` in velocity
+//! and `½ μ g h²` in position: a model missing the friction, half of it, or the stick rule
+//! fails (`a_mutated_friction_model_fails_the_check`). Measured (1 kHz ch. 5 run): 5e-5 of
+//! `μ g h`, 2.5e-4 of `½ μ g h²`; the 5 kHz disturbed ch. 6 run 5.5e-4 of both.
+
+use graspless_cooperative_control::{ClosedLoopRun, ClosedLoopStatus, Scenario, Trajectory};
+use graspless_core_types::Twist2;
+use graspless_geometry::Part;
+use graspless_tests::pushed_reference::{recorded_ticks, Agreement, PushedReferee};
+
+/// The pass/fail fraction of the friction's effect on one tick (see the module docs): 20×
+/// above the worst measured agreement, 50× below what half the friction makes.
+const FRACTION: f64 = 0.01;
+
+struct Judged {
+    scenario: Scenario,
+    run: ClosedLoopRun,
+    referee: PushedReferee,
+    /// The part's radius (weighs angles in the mismatches).
+    radius: f64,
+    mu_g: f64,
+}
+
+/// A thesis scenario run over `duration` s (at `rate` Hz, or the design's default), with the
+/// referee for its part, support and contacts.
+fn scenario(name: &str, gamma: Option<f64>, duration: f64, rate: Option<f64>) -> Judged {
+    let mut s = Scenario::thesis(name, gamma).unwrap();
+    s.settings.duration = duration;
+    s.settings.rate = rate;
+    let built = s.build().unwrap();
+    let model = built.closed_loop.model();
+    // The referee reads the part's shape and density, μ, g and the contacts' points and
+    // normals: data, no physics. The support is the part's own weight.
+    assert!(model.support().pressure().is_none());
+    let referee = PushedReferee::new(
+        model.part(),
+        model.support().mu(),
+        model.support().gravity(),
+        built.closed_loop.contacts(),
+    );
+    let mu_g = model.support().mu() * model.support().gravity();
+    Judged {
+        radius: Part::from_spec(&s.part).unwrap().radius(),
+        run: built.run().unwrap(),
+        scenario: s,
+        referee,
+        mu_g,
+    }
+}
+
+impl Judged {
+    /// The tolerances `(position, velocity)` of a tick of length `h`.
+    fn tolerance(&self, h: f64) -> (f64, f64) {
+        (FRACTION * 0.5 * self.mu_g * h * h, FRACTION * self.mu_g * h)
+    }
+
+    fn judge(&self, referee: &PushedReferee) -> Agreement {
+        referee.agreement(recorded_ticks(&self.run), self.radius)
+    }
+
+    fn within(&self, a: &Agreement) -> bool {
+        let (tp, tv) = self.tolerance(1.0 / self.run.rate);
+        a.position <= tp && a.velocity <= tv
+    }
+}
+
+fn at_rest(v: &Twist2) -> bool {
+    v.vx == 0.0 && v.vy == 0.0 && v.omega == 0.0
+}
+
+/// Ticks that began and ended at rest in the recording.
+fn recorded_rest(run: &ClosedLoopRun) -> usize {
+    recorded_ticks(run)
+        .iter()
+        .filter(|t| at_rest(&t.velocity) && at_rest(&t.end_velocity))
+        .count()
+}
+
+/// Chapter 5's three agents from rest: the law models kinetic friction only (zero at rest),
+/// so the part sticks until the feedback exceeds the friction limit (about 0.7 s); those
+/// ticks are refereed by the reference's own stick rule, the break-away and the tracking
+/// after it by its integration.
+#[test]
+fn ch5_every_tick_at_rest_or_moving_agrees_with_the_reference() {
+    let j = scenario("ch5-three-agent", None, 4.0, Some(1000.0));
+    let a = j.judge(&j.referee);
+    let (tp, tv) = j.tolerance(1e-3);
+    eprintln!("ch5: {a:?}; tolerance {tp:e} m, {tv:e} m/s");
+    assert_eq!(a.ticks, j.run.ticks);
+    assert!(j.within(&a), "{a:?}");
+    // Hundreds of ticks at rest, each one held by the reference's stick rule where the
+    // recording held it, and one break-away, where the recording broke away.
+    let rest = recorded_rest(&j.run);
+    assert!(rest > 500, "{rest} ticks at rest");
+    assert_eq!(a.stuck, rest);
+    assert_eq!(a.broke_away, 1);
+    assert_eq!(a.began_at_rest, rest + 1);
+    // The refereed states reach the desired trajectory.
+    let last = j.run.samples.last().unwrap();
+    let d = j.scenario.trajectory.desired(last.t);
+    assert!((last.pose.position() - d.pose.position()).norm() < 1e-3);
+    assert!((last.pose.theta - d.pose.theta).abs() < 1e-3);
+    assert_eq!(j.run.status, ClosedLoopStatus::Tracked);
+    assert!(j.run.max_cone_violation < 1e-6);
+}
+
+/// Chapter 6's H∞ loop at 5 kHz with its 10 % friction disturbance: the run whose tracking
+/// is asserted is the one refereed, with the disturbance factors it recorded.
+#[test]
+fn ch6_disturbed_run_agrees_with_the_reference() {
+    let j = scenario("ch6-three-agent", Some(0.1), 3.0, None);
+    assert!(j.run.rate >= 2000.0);
+    assert_eq!(j.scenario.settings.disturbance, 0.1);
+    let disturbed = j
+        .run
+        .samples
+        .iter()
+        .filter(|s| s.disturbance.norm() > 0.0)
+        .count();
+    assert_eq!(disturbed, j.run.ticks);
+    let a = j.judge(&j.referee);
+    let (tp, tv) = j.tolerance(1.0 / j.run.rate);
+    eprintln!("ch6: {a:?}; tolerance {tp:e} m, {tv:e} m/s");
+    assert!(j.within(&a), "{a:?}");
+    // Starting at rest, kilonewtons break it away at once.
+    assert_eq!((a.began_at_rest, a.broke_away), (1, 1));
+    // Without the disturbance the reference misses: it is part of what is judged.
+    let mut clean = j.run.clone();
+    clean.samples.iter_mut().for_each(|s| s.disturbance *= 0.0);
+    let c = j.referee.agreement(recorded_ticks(&clean), j.radius);
+    assert!(!j.within(&c), "{c:?}");
+    let last = j.run.samples.last().unwrap();
+    let d = j.scenario.trajectory.desired(last.t);
+    assert!(
+        (last.pose.position() - d.pose.position()).norm() < 0.01,
+        "{:?}",
+        j.run.status
+    );
+    // The initial error (1, −0.5, 0.2) at rest asks for kilonewtons.
+    assert!(j.run.max_normal_force > 500.0);
+}
+
+/// The check can fail: referees built on a mutated model — the support friction halved or
+/// zeroed, or the stick rule dropped — disagree with the recording beyond the tolerance
+/// (the stick rule on the ticks at rest alone).
+#[test]
+fn a_mutated_friction_model_fails_the_check() {
+    let j = scenario("ch5-three-agent", None, 1.0, Some(1000.0));
+    let good = j.judge(&j.referee);
+    assert!(j.within(&good), "{good:?}");
+    let (tp, tv) = j.tolerance(1e-3);
+    for factor in [0.5, 0.0] {
+        let m = j.judge(&j.referee.clone().with_friction_scaled(factor));
+        eprintln!("friction × {factor}: {m:?}");
+        assert!(!j.within(&m), "{m:?}");
+        assert!(
+            m.velocity > 10.0 * tv && m.rest_velocity > 10.0 * tv,
+            "{m:?}"
+        );
+        // Half the friction limit no longer holds the part where the recording stuck.
+        assert!(m.stuck < good.stuck, "{m:?}");
+    }
+    let m = j.judge(&j.referee.clone().without_stick());
+    eprintln!("no stick rule: {m:?}");
+    assert!(m.rest_velocity > tv && m.rest_position > tp, "{m:?}");
+}
