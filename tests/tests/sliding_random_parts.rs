@@ -49,15 +49,18 @@ proptest! {
         }
     }
 
+    /// Random polygons on supports down to μ = 0.05, released near-pure translating,
+    /// near-pure spinning or both: every goal a slide made is planned (goals near the start
+    /// included: a small slide is a goal like any other).
     #[test]
     fn random_parts_plans_are_confirmed(
         part in graspless_geometry::strategies::polygon_part(0.05),
-        v in strategies::twist(0.8, 8.0),
+        mu in strategies::friction(),
+        v in strategies::release_twist(0.8, 8.0),
     ) {
-        let support = SupportModel::new(0.2, 9.8).unwrap();
+        let support = SupportModel::new(mu, 9.8).unwrap();
         let sim = SlideSimulator::new(&part, support.clone()).unwrap();
         let goal = sim.simulate(&Pose2::IDENTITY, &v).unwrap().final_pose;
-        prop_assume!(goal.distance(&Pose2::IDENTITY) > 1e-3 || goal.theta.abs() > 1e-2);
         let planner = ReleasePlanner::new(&part, support, PlannerSettings::default()).unwrap();
         let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
         prop_assert_eq!(plan.status, PlanStatus::Converged);
@@ -70,24 +73,24 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig { cases: cases(24), ..ProptestConfig::default() })]
 
-    /// Hard parts (ellipses, arcs, densities, slivers; 1 cm to 30 cm): whatever the planner
-    /// reports as converged is confirmed by simulation, and a goal made by a simulation is
-    /// never declared infeasible by a typed error.
+    /// Hard parts (ellipses, arcs, densities, slivers; 1 cm to 30 cm) on supports down to
+    /// μ = 0.05, released near-pure translating, near-pure spinning or both: a goal made by
+    /// a simulation is reachable, so the plan converges and is confirmed by simulation.
     #[test]
-    fn hard_parts_plans_are_confirmed_when_converged(
+    fn hard_parts_plans_are_confirmed(
         part in part_of_size(0.01, 0.3),
-        v in strategies::twist(0.8, 8.0),
+        mu in strategies::friction(),
+        v in strategies::release_twist(0.8, 8.0),
     ) {
-        let support = SupportModel::new(0.2, 9.8).unwrap();
+        let support = SupportModel::new(mu, 9.8).unwrap();
         let sim = SlideSimulator::new(&part, support.clone()).unwrap();
         let goal = sim.simulate(&Pose2::IDENTITY, &v).unwrap().final_pose;
         let planner = ReleasePlanner::new(&part, support, PlannerSettings::default()).unwrap();
         let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
-        if plan.status == PlanStatus::Converged {
-            let check = sim.simulate(&Pose2::IDENTITY, &plan.release_velocity).unwrap();
-            prop_assert!(check.final_pose.distance(&goal) < 1e-6);
-            prop_assert!((check.final_pose.theta - goal.theta).abs() < 1e-6);
-        }
+        prop_assert_eq!(plan.status, PlanStatus::Converged, "{:?} from {:?}: {:?}", part.spec(), v, plan);
+        let check = sim.simulate(&Pose2::IDENTITY, &plan.release_velocity).unwrap();
+        prop_assert!(check.final_pose.distance(&goal) < 1e-6);
+        prop_assert!((check.final_pose.theta - goal.theta).abs() < 1e-6);
     }
 }
 

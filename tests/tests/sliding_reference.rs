@@ -68,6 +68,24 @@ fn reference_error(
     )
 }
 
+/// Whether the reference judges `part`. It declines only a sliver, and says so: its cloud
+/// did not converge below [`graspless_tests::cell_cloud::CellCloud::resolved`]'s grid cap,
+/// and the part's area is below a tenth of its radius squared (over 300 random parts of
+/// `part_of_size` and `convex_polygon`, every declined part was below 0.07 R², 15 % of the
+/// draws). Anything else it declines fails the test.
+fn resolves(reference: &ReferenceSlider, part: &Part) -> Result<bool, TestCaseError> {
+    if reference.cloud().converged {
+        return Ok(true);
+    }
+    let area: f64 = reference.cloud().areas.iter().sum();
+    let r = part.radius();
+    prop_assert!(
+        area < 0.1 * r * r,
+        "the reference declined a part that is no sliver: area {area:e} m², radius {r} m"
+    );
+    Ok(false)
+}
+
 fn assert_within(part: &Part, start: &Pose2, expected: &Pose2, err: (f64, f64), what: &str) {
     let (tp, ta) = tolerance(part.radius(), start, expected);
     eprintln!(
@@ -296,15 +314,16 @@ proptest! {
     #[test]
     fn random_parts_slide_like_the_reference(
         p in graspless_geometry::strategies::part_of_size(0.01, 0.3),
-        mu in 0.2f64..1.0,
-        v in graspless_core_types::strategies::twist(1.0, 30.0),
+        mu in graspless_core_types::strategies::friction(),
+        v in graspless_core_types::strategies::release_twist(1.0, 30.0),
         start in graspless_core_types::strategies::pose(1.0),
     ) {
         let support = Support::new(mu, 9.8).unwrap();
         let ours = SlideSimulator::new(&p, support).unwrap().simulate(&start, &v).unwrap().final_pose;
         let reference = ReferenceSlider::new(&p, mu, 9.8);
-        // A sliver the reference's grid cannot resolve (it says so) is no test of ours.
-        prop_assume!(reference.cloud().converged);
+        if !resolves(&reference, &p)? {
+            return Ok(());
+        }
         let err = reference_error(&reference, &start, &v, &ours);
         let (tp, ta) = tolerance(p.radius(), &start, &ours);
         prop_assert!(err.0 <= tp && err.1 <= ta,
@@ -349,6 +368,10 @@ proptest! {
             return Ok(());
         }
         prop_assert_eq!(plan.status, PlanStatus::Converged, "{} {}", row.part, method);
+        if method == Method::TrustRegion {
+            // Ours from its default guess (planner.rs's bound on goals the simulator made).
+            prop_assert!(plan.iterations <= 8, "{} iterations", plan.iterations);
+        }
         let err = reference_error(&reference, &start, &plan.release_velocity, &goal);
         let (tp, ta) = tolerance(p.radius(), &start, &goal);
         prop_assert!(err.0 <= tp && err.1 <= ta,
@@ -369,16 +392,18 @@ proptest! {
     fn random_part_goals_made_by_the_reference_are_planned(
         shape in graspless_geometry::strategies::convex_polygon(0.05),
         density in graspless_geometry::strategies::density(0.05),
-        v in graspless_core_types::strategies::twist(0.8, 8.0),
+        mu in graspless_core_types::strategies::friction(),
+        v in graspless_core_types::strategies::release_twist(0.8, 8.0),
     ) {
         let p = Part::new(graspless_geometry::Shape::Polygon { vertices: shape, arcs: vec![] }, density)
             .map_err(|e| TestCaseError::fail(format!("{e}")))?;
-        let reference = ReferenceSlider::new(&p, thesis::MU, thesis::G);
-        // A sliver the reference's grid cannot resolve (it says so) is no test of ours (as in
-        // `random_parts_slide_like_the_reference`).
-        prop_assume!(reference.cloud().converged);
+        let reference = ReferenceSlider::new(&p, mu, thesis::G);
+        if !resolves(&reference, &p)? {
+            return Ok(());
+        }
         let goal = reference.simulate(&Pose2::IDENTITY, &v).final_pose;
-        let planner = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
+        let support = Support::new(mu, thesis::G).unwrap();
+        let planner = ReleasePlanner::new(&p, support, PlannerSettings::default()).unwrap();
         let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
         prop_assert_eq!(plan.status, PlanStatus::Converged, "{:?}", plan);
         let err = reference_error(&reference, &Pose2::IDENTITY, &plan.release_velocity, &goal);

@@ -19,6 +19,23 @@ pub fn twist(v: f64, w: f64) -> impl Strategy<Value = Twist2> {
     (-v..=v, -v..=v, -w..=w).prop_map(|(a, b, c)| Twist2::new(a, b, c))
 }
 
+/// A release twist bounded like [`twist`] that reaches the hard cases of a slide: half the
+/// draws general, a quarter near-pure translation (|ω| below 1e-3 of `w`), a quarter
+/// near-pure spin (|v| below 1e-3 of `v`). Never exactly zero in both parts.
+pub fn release_twist(v: f64, w: f64) -> impl Strategy<Value = Twist2> {
+    let small = |x: f64| -1e-3 * x..=1e-3 * x;
+    prop_oneof![
+        2 => twist(v, w),
+        1 => (-v..=v, -v..=v, small(w), any::<bool>()).prop_map(move |(a, b, c, s)| {
+            // Not both linear components tiny: a translation of at least a tenth of `v`.
+            let a = if a.hypot(b) < 0.1 * v { if s { 0.1 * v } else { -0.1 * v } } else { a };
+            Twist2::new(a, b, c)
+        }),
+        1 => (small(v), small(v), 0.1 * w..=w, any::<bool>())
+            .prop_map(|(a, b, c, s)| Twist2::new(a, b, if s { c } else { -c })),
+    ]
+}
+
 /// A Coulomb friction coefficient in [0.05, 1.0].
 pub fn friction() -> impl Strategy<Value = f64> {
     0.05f64..=1.0

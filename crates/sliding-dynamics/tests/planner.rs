@@ -1,5 +1,13 @@
-//! The release-velocity planners (§4.1.2–4.2) judged by forward simulation: Table 4.1 for
-//! every method, Table 4.2's eight guesses, goal branches, statuses and bad input.
+//! The release-velocity planners (§4.1.2–4.2): Table 4.1 for every method, Table 4.2's
+//! eight guesses, goal branches, iteration counts, statuses and bad input.
+//!
+//! The plans here are checked for *consistency* with the crate's own simulator — the one the
+//! planner shoots with, so that check says the plan reports what it shot, not that the
+//! physics reaches the goal. The judge that did not make the plans is the independent
+//! reference slider: every test's plan here (all four methods) is re-simulated there in
+//! `tests/tests/sliding_reference.rs`, with goals the simulator did not make (the thesis's
+//! tables, or where the reference itself rested: its property replaces the
+//! simulator-made-goal property that was here).
 
 use graspless_core_types::strategies::cases;
 use graspless_core_types::{Pose2, Twist2};
@@ -19,7 +27,9 @@ fn support() -> SupportModel {
     SupportModel::new(thesis::MU, thesis::G).unwrap()
 }
 
-/// The referee: an independent simulator (default settings) slides the planned velocity.
+/// The plan's consistency with the crate's simulator (default settings): the planned
+/// velocity rests at the goal there, after the plan's travel time, at the pose the plan
+/// reports. (The independent judge is `tests/tests/sliding_reference.rs`.)
 fn check_by_simulation(part: &Part, start: &Pose2, plan: &ReleasePlan, goal: &Pose2, what: &str) {
     assert_eq!(plan.status, PlanStatus::Converged, "{what}: {plan:?}");
     let sim = SlideSimulator::new(part, support()).unwrap();
@@ -340,29 +350,6 @@ fn bounds_reproduce_the_thesis_curved_part_numbers() {
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: cases(24), ..ProptestConfig::default() })]
-
-    /// Goals made by simulating random release velocities are planned back from the default
-    /// guess, and the plan is confirmed by simulation.
-    #[test]
-    fn random_reachable_goals_are_planned(
-        part_index in 0usize..6,
-        fx in 0.5f64..1.5, fy in 0.5f64..1.5, fw in 0.5f64..1.5,
-        heading in -0.5f64..0.5,
-    ) {
-        let row = &thesis::table_4_1()[part_index];
-        let p = part(&row.part);
-        let (c, s) = heading.sin_cos();
-        let v = Twist2::new(row.planned[0] * fx * s - row.planned[1] * fy * c,
-                            row.planned[0] * fx * c + row.planned[1] * fy * s,
-                            row.planned[2] * fw);
-        let start = Pose2::new(0.1, 0.2, heading);
-        let sim = SlideSimulator::new(&p, support()).unwrap();
-        let goal = sim.simulate(&start, &v).unwrap().final_pose;
-        let planner = ReleasePlanner::new(&p, support(), PlannerSettings::default()).unwrap();
-        let plan = planner.plan(&PlanRequest { start, goal, initial_guess: None }).unwrap();
-        check_by_simulation(&p, &start, &plan, &goal, &row.part);
-        prop_assert!(plan.iterations <= 8);
-    }
 
     /// No input makes the planner panic.
     #[test]
