@@ -27,6 +27,38 @@ fn planner() -> FencePlanner {
     FencePlanner::new(triangle(), SupportModel::new(0.3, 9.8).unwrap(), settings).unwrap()
 }
 
+/// The parts of the random-goal property: the §3.6 triangle, a rectangle, a pentagon and a
+/// slope-density quadrilateral, each with the library's finger spacing.
+fn parts() -> Vec<Part> {
+    let slope = Part::new(
+        graspless_geometry::Shape::Polygon {
+            vertices: vec![[0.0, 0.0], [0.06, 0.0], [0.05, 0.04], [0.0, 0.03]],
+            arcs: vec![],
+        },
+        graspless_geometry::ScalarField::Linear {
+            at_origin: 1.0,
+            gradient: [20.0, 5.0],
+        },
+    )
+    .unwrap();
+    vec![
+        triangle(),
+        Part::polygon(&[[0.0, 0.0], [0.06, 0.0], [0.06, 0.035], [0.0, 0.035]], 1.0).unwrap(),
+        Part::polygon(
+            &[
+                [0.0, 0.0],
+                [0.04, 0.0],
+                [0.055, 0.03],
+                [0.02, 0.05],
+                [-0.015, 0.03],
+            ],
+            1.0,
+        )
+        .unwrap(),
+        slope,
+    ]
+}
+
 fn home() -> Pose2 {
     Pose2::new(0.0, -0.2, 0.0)
 }
@@ -38,7 +70,7 @@ fn run(
 ) -> Result<graspless_hw_agents::gripper::GripperRun, AgentError> {
     let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal))?;
     assert_eq!(plan.status, FenceStatus::Planned);
-    let agent = GripperAgent::new(arm, triangle())?;
+    let agent = GripperAgent::new(arm, p.part().clone())?;
     let stream = agent.commands(&plan, &home())?;
     // Every push is a contact then a push along +Y; phases come in order.
     let phases: Vec<Phase> = stream
@@ -159,10 +191,22 @@ fn refusals() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(cases(16)))]
 
-    /// Random goals: planned, turned into waypoints, reached in the referee without sweeps.
+    /// Random goals for several parts (the library's spacing; the §3.6 triangle also at its
+    /// x_a2 = 0.06 m): planned, turned into waypoints, reached in the referee without sweeps.
     #[test]
-    fn random_goals(x in -0.3f64..0.3, y in -0.3f64..0.3, th in -3.0f64..3.0) {
-        let p = planner();
+    fn random_goals(
+        which in 0usize..5,
+        x in -0.3f64..0.3, y in -0.3f64..0.3, th in -3.0f64..3.0,
+    ) {
+        let p = match which {
+            0 => planner(),
+            k => FencePlanner::new(
+                parts()[k - 1].clone(),
+                SupportModel::new(0.3, 9.8).unwrap(),
+                FenceSettings::default(),
+            )
+            .unwrap(),
+        };
         let goal = Pose2::new(x, y, th);
         match run(&p, goal, GripperArm { reach: 2.0, ..GripperArm::default() }) {
             Ok(r) => {

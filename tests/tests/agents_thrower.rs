@@ -222,25 +222,26 @@ fn simulator_refuses_bad_streams() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(cases(24)))]
 
-    /// Random throws the thrower accepts land where an ideal throw would: the release the
-    /// simulator produced is close to the planned one.
+    /// Random throws of every thesis part that the thrower accepts land where an ideal
+    /// throw would: the release the simulator produced is close to the planned one.
     #[test]
     fn random_releases_match_the_setup(
+        name in proptest::sample::select(thesis::PART_NAMES.to_vec()),
         vx in 0.2f64..0.8, vy in -0.4f64..0.4, w in prop_oneof![2.0f64..6.0, -6.0f64..-2.0],
         theta in -3.0f64..3.0,
     ) {
-        let a = agent("pentagon");
+        let a = agent(name);
         let release = Pose2::new(0.1, -0.2, theta);
         let v = Twist2::new(vx, vy, w);
         match a.setup(&release, &v, FRAC_PI_2) {
             Ok(setup) => {
                 let stream = a.commands(&setup, &release).unwrap();
-                let run = simulator("pentagon", PdLoop::default()).execute(&stream).unwrap();
+                let run = simulator(name, PdLoop::default()).execute(&stream).unwrap();
                 prop_assert_eq!(run.status, ThrowStatus::Released);
                 let dp = (run.release_pose.position() - release.position()).norm();
                 let dv = (run.release_velocity.linear() - v.linear()).norm() / v.linear().norm();
                 prop_assert!(dp < 5e-3 && dv < 0.05 && (run.release_velocity.omega - w).abs() < 0.2,
-                    "dp {} dv {} w {} vs {}", dp, dv, run.release_velocity.omega, w);
+                    "{}: dp {} dv {} w {} vs {}", name, dp, dv, run.release_velocity.omega, w);
             }
             Err(e) => prop_assert!(matches!(e,
                 AgentError::StopperBeyondFence { .. } | AgentError::LeverTooShort { .. }

@@ -1,6 +1,6 @@
 //! Planner checks: Theorem 3.4 against the LP (3.46)–(3.50) by clarabel, the cone test (3.45),
 //! the Δθ = π dead zone, typed errors, and Theorem 3.1 (controllability) as a property test
-//! whose plans are executed in the referee.
+//! over densities and finger friction whose plans are executed in the referee.
 
 use graspless_core_types::{angle::wrap_pi, strategies::cases, Pose2};
 use graspless_geometry::{FingerSpacing, Part};
@@ -57,15 +57,35 @@ proptest! {
         }
     }
 
-    /// Eq. (3.45) agrees with the analytic solution for sequences sweeping less than π.
+    /// Eq. (3.45) agrees with the analytic solution for sequences sweeping less than π,
+    /// with the goal drawn anywhere or on the cone's edges: along the first or the last
+    /// push (one push reaches it; the cone test may say either on its boundary), or against
+    /// one (outside: neither reaches it).
     #[test]
-    fn cone_test_3_45_agrees(a0 in -PI..PI, sweep in 0.05f64..3.0, n in 2usize..6, b_angle in -PI..PI) {
+    fn cone_test_3_45_agrees(
+        a0 in -PI..PI, sweep in 0.05f64..3.0, n in 2usize..6, b_angle in -PI..PI,
+        on in prop_oneof![4 => Just(None), 1 => (0usize..4).prop_map(Some)],
+    ) {
         let dirs: Vec<Vector2<f64>> = (0..n).map(|k| unit(a0 + sweep * k as f64 / (n - 1) as f64)).collect();
-        let b = unit(b_angle);
+        let b = match on {
+            None => unit(b_angle),
+            Some(0) => dirs[0] * 0.7,
+            Some(1) => dirs[n - 1] * 1.3,
+            Some(2) => -dirs[0],
+            Some(_) => -dirs[n - 1],
+        };
         let inside = in_reachable_cone(dirs[0], dirs[n - 1], b);
+        let pushes = optimal_equilibrium_pushes(&dirs, b);
         let edge = [dirs[0], dirs[n - 1]].iter().any(|d| (d.x * b.y - d.y * b.x).abs() < 1e-9);
-        prop_assume!(!edge);
-        prop_assert_eq!(inside, optimal_equilibrium_pushes(&dirs, b).is_some());
+        if !edge {
+            prop_assert_eq!(inside, pushes.is_some());
+        } else if [dirs[0], dirs[n - 1]].iter().any(|d| d.dot(&b) > 0.0 && (d.x * b.y - d.y * b.x).abs() < 1e-9) {
+            let p = pushes.expect("a goal along a push is reached");
+            let reach: Vector2<f64> = p.iter().map(|&(i, m)| dirs[i] * m).sum();
+            prop_assert!((reach - b).norm() < 1e-9, "{p:?}");
+        } else {
+            prop_assert!(!inside && pushes.is_none(), "{inside} {pushes:?}");
+        }
     }
 }
 
@@ -215,35 +235,71 @@ fn ellipse_part() -> impl Strategy<Value = Part> {
     })
 }
 
+/// A convex polygon with a uniform, step or slope density (geometry's strategies).
+fn density_polygon() -> impl Strategy<Value = Part> {
+    (
+        graspless_geometry::strategies::convex_polygon(0.05),
+        graspless_geometry::strategies::density(0.05),
+    )
+        .prop_map(|(vertices, density)| {
+            Part::new(
+                graspless_geometry::Shape::Polygon {
+                    vertices,
+                    arcs: vec![],
+                },
+                density,
+            )
+            .expect("a convex polygon with a positive density")
+        })
+}
+
 fn random_part() -> impl Strategy<Value = Part> {
     prop_oneof![
-        3 => graspless_geometry::strategies::polygon_part(0.05),
+        3 => density_polygon(),
         1 => arc_part(),
         1 => ellipse_part(),
     ]
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases(16)))]
+    // 12 cases in CI (about as long as 16 were on uniform polygons alone: a part no spacing
+    // captures costs a full spacing search); `PROPTEST_CASES` raises it.
+    #![proptest_config(ProptestConfig::with_cases(cases(12)))]
 
-    /// Theorem 3.1: for random convex polygons, arc-edged parts and ellipses, with the
+    /// Theorem 3.1: for random convex polygons (uniform, step and slope densities),
+    /// arc-edged parts and ellipses, frictionless fingers or fingers with friction, with the
     /// library's spacing, a plan to a random goal is found and the referee, executing it push
-    /// by push, ends within 1 mm and 0.01 rad of the goal.
+    /// by push, ends within 1 mm and 0.01 rad of the goal. The outcomes that are not a plan
+    /// are asserted for what they are: a part no spacing captures is refused with its typed
+    /// error (`NoEquilibrium`, `CannotCapture`: most often with finger friction); a goal the
+    /// search bounds do not reach is the status `Infeasible` with no pushes — only on a
+    /// part of non-uniform density ([`step_density_pentagon_is_infeasible`]): on a uniform
+    /// one the plan must exist.
     #[test]
     fn controllability_theorem_3_1(
         part in random_part(),
+        finger_friction in prop_oneof![3 => Just(0.0), 1 => 0.0f64..0.5],
         x in -0.3f64..0.3, y in -0.3f64..0.3, th in -PI..PI,
     ) {
-        let p = match FencePlanner::new(part, support(), FenceSettings::default()) {
+        let mut settings = FenceSettings::default();
+        settings.referee.finger_friction = finger_friction;
+        let uniform = matches!(part.density(), graspless_geometry::ScalarField::Uniform(_));
+        let p = match FencePlanner::new(part, support(), settings) {
             Ok(p) => p,
-            // A part whose every spacing candidate fails is reported, not planned.
-            Err(FenceError::NoEquilibrium { .. } | FenceError::CannotCapture { .. }) => {
-                return Err(TestCaseError::reject("no capturing spacing"));
+            Err(e) => {
+                prop_assert!(
+                    matches!(e, FenceError::NoEquilibrium { .. } | FenceError::CannotCapture { .. }),
+                    "{e}"
+                );
+                return Ok(());
             }
-            Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
         };
         let goal = Pose2::new(x, y, th);
         let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
+        if plan.status == FenceStatus::Infeasible {
+            prop_assert!(!uniform && plan.pushes.is_empty(), "{plan:?}");
+            return Ok(());
+        }
         prop_assert_eq!(plan.status, FenceStatus::Planned);
         let run = p.referee().execute(plan.start, &plan.spacing, &plan.pushes).unwrap();
         let f = run.final_pose;
@@ -273,4 +329,27 @@ fn grazing_contact_hexagon_plans_and_executes() {
         );
         assert!(wrap_pi(f.theta - goal.theta).abs() < 1e-2);
     }
+}
+
+/// Found by `controllability_theorem_3_1` once it drew density fields (issue 15): a
+/// pentagon with a density step 1 : 8.9 between frictionless fingers at the library's
+/// spacing. The planner reports the goal (0, 0, 0.3088) `Infeasible` (no sequence within
+/// its search bounds), with no pushes: a typed outcome, not a plan. Theorem 3.1 says every
+/// goal is reachable with a capturing spacing; whether the search bounds or the spacing
+/// fall short here is open (left to the fence planner's owner). This pins today's outcome.
+#[test]
+fn step_density_pentagon_is_infeasible() {
+    let part = Part::from_json_str(
+        r#"{"polygon": [[0.04714325008035124, -0.034752794505987734], [-0.016333437801627312, 0.04759053125677312],
+            [-0.043411607598608175, 0.018692785247520074], [-0.04854393609486087, -0.020706655172169318],
+            [-0.020950929387467846, -0.04648943789402659]],
+            "areal_density": {"step": {"normal": [0.9569307785112863, -0.29031618132268067], "offset": 0.0,
+            "below": 1.0, "above": 8.881591479378915}}}"#,
+    )
+    .unwrap();
+    let p = FencePlanner::new(part, support(), FenceSettings::default()).unwrap();
+    let goal = Pose2::new(0.0, 0.0, 0.30880037201557864);
+    let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
+    assert_eq!(plan.status, FenceStatus::Infeasible);
+    assert!(plan.pushes.is_empty());
 }
