@@ -11,9 +11,10 @@
 //! `μ g h`, 2.5e-4 of `½ μ g h²`; the 5 kHz disturbed ch. 6 run 5.5e-4 of both.
 
 use graspless_cooperative_control::{ClosedLoopRun, ClosedLoopStatus, Scenario, Trajectory};
-use graspless_core_types::Twist2;
-use graspless_geometry::Part;
+use graspless_core_types::{Pose2, Twist2};
+use graspless_geometry::{Part, PointContact};
 use graspless_tests::pushed_reference::{recorded_ticks, Agreement, PushedReferee};
+use nalgebra::{Vector2, Vector3};
 
 /// The pass/fail fraction of the friction's effect on one tick (see the module docs): 20×
 /// above the worst measured agreement, 50× below what half the friction makes.
@@ -170,4 +171,83 @@ fn a_mutated_friction_model_fails_the_check() {
     let m = j.judge(&j.referee.clone().without_stick());
     eprintln!("no stick rule: {m:?}");
     assert!(m.rest_velocity > tv && m.rest_position > tp, "{m:?}");
+}
+
+/// A 4 cm disk (ρ = 50 kg/m²) on μ = 0.4, pushed at (−R, 0) along +x and by a tangential
+/// couple at (±R, 0): the referee's own closed forms.
+fn disk_referee() -> (PushedReferee, f64, f64) {
+    let r = 0.04;
+    let part = Part::from_json_str(r#"{"disk": {"radius": 0.04}, "areal_density": 50}"#).unwrap();
+    let contacts = [
+        PointContact::new(Vector2::new(-r, 0.0), Vector2::new(1.0, 0.0), 0.5).unwrap(),
+        PointContact::new(Vector2::new(r, 0.0), Vector2::new(-1.0, 0.0), 0.5).unwrap(),
+    ];
+    let referee = PushedReferee::new(&part, 0.4, 9.8, &contacts);
+    (referee, part.mass(), r)
+}
+
+/// The referee against closed forms on a disk: a push through the centre of mass sticks
+/// below `μ m g` and above it accelerates at `F/m − μ g` with no spin (to 1e-9 relative: the
+/// cloud's translation friction is exact); a pure couple sticks below the disk's friction
+/// torque `(2/3) μ m g R` and above it spins up without translating; a free slide of pure
+/// translation stops after `v²/(2 μ g)`.
+#[test]
+fn the_pushed_reference_meets_closed_forms() {
+    let (referee, m, r) = disk_referee();
+    let (m_cloud, _) = referee.mass_properties();
+    assert!((m_cloud / m - 1.0).abs() < 1e-6, "{m_cloud} vs {m}");
+    let mu_g = 0.4 * 9.8;
+    let h = 1e-3;
+    let zero = Vector3::zeros();
+    let rest = (Pose2::IDENTITY, Twist2::ZERO);
+    // Through the centre of mass.
+    for (factor, sticks) in [(0.98, true), (1.02, false), (3.0, false)] {
+        let f = factor * mu_g * m;
+        let t = referee.tick(&rest.0, &rest.1, &[f, 0.0, 0.0, 0.0], &zero, h);
+        if sticks {
+            assert_eq!((t.pose, t.velocity), rest, "{factor}");
+            assert_eq!(t.stuck_substeps, t.substeps);
+        } else {
+            // The referee's own mass (its cloud's; within 1e-6 of the part's).
+            let a = f / m_cloud - mu_g;
+            assert_eq!(t.breakaways, 1);
+            assert!(
+                (t.velocity.vx / (a * h) - 1.0).abs() < 1e-9,
+                "{factor}: {t:?}"
+            );
+            assert!(
+                (t.pose.x / (0.5 * a * h * h) - 1.0).abs() < 1e-9,
+                "{factor}: {t:?}"
+            );
+            assert!(t.velocity.vy.abs() + t.velocity.omega.abs() * r < 1e-12 * a * h);
+        }
+    }
+    // A pure couple: f_t on both contacts (tangents (0, −1) at +R and (0, 1) at −R).
+    let limit = 2.0 / 3.0 * mu_g * m * r;
+    for (factor, sticks) in [(0.98, true), (1.02, false)] {
+        let f = factor * limit / (2.0 * r);
+        let t = referee.tick(&rest.0, &rest.1, &[0.0, f, 0.0, f], &zero, h);
+        if sticks {
+            assert_eq!((t.pose, t.velocity), rest, "couple {factor}");
+        } else {
+            assert_eq!(t.breakaways, 1);
+            // Clockwise (the couple's torque is −2 R f), no translation.
+            assert!(t.velocity.omega < 0.0, "{t:?}");
+            assert!(t.velocity.vx.hypot(t.velocity.vy) < 1e-9 * t.velocity.omega.abs() * r);
+        }
+    }
+    // A free slide of pure translation, tick by tick until it rests.
+    let (v0, mut pose, mut v) = (0.3, Pose2::IDENTITY, Twist2::new(0.3, 0.0, 0.0));
+    let mut ticks = 0;
+    while v != Twist2::ZERO {
+        let t = referee.tick(&pose, &v, &[0.0; 4], &zero, h);
+        (pose, v) = (t.pose, t.velocity);
+        ticks += 1;
+        assert!(ticks < 1000);
+    }
+    let d = v0 * v0 / (2.0 * mu_g);
+    assert!(
+        (pose.x / d - 1.0).abs() < 1e-9 && pose.y.abs() < 1e-12,
+        "{pose:?} vs {d}"
+    );
 }
