@@ -137,6 +137,9 @@ fn ch6_disturbed_run_agrees_with_the_reference() {
     clean.samples.iter_mut().for_each(|s| s.disturbance *= 0.0);
     let c = j.referee.agreement(recorded_ticks(&clean), j.radius);
     assert!(!j.within(&c), "{c:?}");
+    // Nor does a referee with half the support friction.
+    let half = j.judge(&j.referee.clone().with_friction_scaled(0.5));
+    assert!(!j.within(&half), "{half:?}");
     let last = j.run.samples.last().unwrap();
     let d = j.scenario.trajectory.desired(last.t);
     assert!(
