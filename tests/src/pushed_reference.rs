@@ -30,10 +30,18 @@
 //!   the current twist; the remainder of the tick starts at rest (stick or break away
 //!   again). What the closing misses is of order `μ g dt²`.
 //!
-//! Accuracy: the cloud's quadrature of the friction of a spinning part (≈ 1e-4 relative at
-//! 60 × 60 cells), the RK4 error at the substep, and the closing error: far below the
-//! friction's own effect on a tick, `μ g h` in velocity and `½ μ g h²` in position, which is
-//! what the tests compare a mismatch with (see `tests/tests/closed_loop_reference.rs`).
+//! Scope: a level support carrying the part's own weight (pressure ∝ the part's density),
+//! μ uniform over the plane; a held wrench fixed in the part's frame.
+//!
+//! Accuracy: closed forms on a disk (`tests/tests/closed_loop_reference.rs`): a push through
+//! the centre of mass sticks below `μ m g` and accelerates at `F/m − μ g` above it (1e-9
+//! relative), a couple sticks below `(2/3) μ m g R`, a free translation stops at
+//! `v²/(2 μ g)` (1e-9). Against the recorded runs the mismatch per tick is at most 5e-5 of
+//! `μ g h` in velocity and 2.5e-4 of `½ μ g h²` in position (ch. 5 at 1 kHz), 5.5e-4 and
+//! 8.4e-4 (the disturbed ch. 6 run at 5 kHz), 2.3e-4 and 2.4e-4 (the transfer's tracked
+//! stage at 200 Hz): the cloud's quadrature of a spinning part's friction, the RK4 error at the
+//! substep and the closing error, far below the friction's own effect on a tick, which is
+//! what the tests compare a mismatch with.
 
 use crate::cell_cloud::CellCloud;
 use crate::outline::Outline;

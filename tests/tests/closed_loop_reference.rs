@@ -8,7 +8,7 @@
 //! The tolerance is 1 % of what the support friction does in one tick, `μ g h` in velocity
 //! and `½ μ g h²` in position: a model missing the friction, half of it, or the stick rule
 //! fails (`a_mutated_friction_model_fails_the_check`). Measured (1 kHz ch. 5 run): 5e-5 of
-//! `μ g h`, 2.5e-4 of `½ μ g h²`; the 5 kHz disturbed ch. 6 run 5.5e-4 of both.
+//! `μ g h`, 2.5e-4 of `½ μ g h²`; the 5 kHz disturbed ch. 6 run 5.5e-4 and 8.4e-4.
 
 use graspless_cooperative_control::{ClosedLoopRun, ClosedLoopStatus, Scenario, Trajectory};
 use graspless_core_types::{Pose2, Twist2};
@@ -16,7 +16,7 @@ use graspless_geometry::{Part, PointContact};
 use graspless_tests::pushed_reference::{recorded_ticks, Agreement, PushedReferee};
 use nalgebra::{Vector2, Vector3};
 
-/// The pass/fail fraction of the friction's effect on one tick (see the module docs): 20×
+/// The pass/fail fraction of the friction's effect on one tick (see the module docs): 12×
 /// above the worst measured agreement, 50× below what half the friction makes.
 const FRACTION: f64 = 0.01;
 
