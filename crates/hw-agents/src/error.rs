@@ -189,6 +189,18 @@ pub enum AgentError {
     /// The cooperative-control law, force distribution or closed loop refused its input.
     #[error("cooperative control: {0}")]
     Control(#[from] graspless_cooperative_control::ControlError),
+    /// A tilt set-point beyond the platform's angle limit.
+    #[error("tilt {axis} = {angle} rad (command {index:?}) beyond the platform's limit {max} rad")]
+    TiltLimit {
+        /// The command's index (`None`: the platform's start).
+        index: Option<usize>,
+        /// `"alpha"` or `"beta"`.
+        axis: &'static str,
+        /// The angle asked for (rad).
+        angle: f64,
+        /// The limit (rad).
+        max: f64,
+    },
     /// The release-velocity plan did not converge, so there is nothing to throw.
     #[error("the release-velocity plan did not converge ({status})")]
     ReleasePlan {

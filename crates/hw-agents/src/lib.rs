@@ -16,6 +16,10 @@
 //! - [`thrower`]: the 1-DoF fence thrower of §4.3.2 — actuator speed ω, stopper position L
 //!   (4.67)–(4.68), release angle θ₂ (4.69) and swing θ₁ from a planned release velocity,
 //!   and its simulator (PD loop, 2000-count encoder, swing, release, ch. 4 slide).
+//! - [`tilt_platform`]: the second platform's two tilt actuators (stage 3 of Fig. 1.2) with
+//!   angle, rate and acceleration limits, a set-point command stream and its simulator.
+//! - [`camera`]: the camera that measures the sliding part's pose at a rate with seeded
+//!   Gaussian noise, and its back end over a true trajectory.
 //!
 //! ```
 //! use graspless_core_types::Pose2;
@@ -49,10 +53,12 @@
 #![warn(missing_docs)]
 
 pub mod backend;
+pub mod camera;
 mod error;
 pub mod gripper;
 pub mod mobile_robot;
 pub mod pushers;
 pub mod thrower;
+pub mod tilt_platform;
 
 pub use error::AgentError;
