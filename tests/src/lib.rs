@@ -7,3 +7,4 @@ pub mod cell_cloud;
 pub mod outline;
 pub mod quasi_static;
 pub mod reference;
+pub mod reference_tilt;

@@ -117,3 +117,241 @@ fn disk_ends_with_the_farkas_ratio() {
         assert!((ratio - 0.653).abs() < 0.005, "{ratio}");
     }
 }
+
+// ---- The tilted reference (issue 17 stage 3) against closed forms ----
+
+mod tilted {
+    use super::*;
+    use graspless_tests::reference_tilt::{TiltState, TiltedReference, TwoPlatforms};
+    use nalgebra::Vector2;
+
+    /// The second platform everywhere near the origin: left of the line heading −y at
+    /// x = −5, i.e. x ≥ −5.
+    fn everywhere_second(mu2: f64) -> TwoPlatforms {
+        TwoPlatforms {
+            boundary: [[-5.0, 1.0], [-5.0, -1.0]],
+            mu1: 0.3,
+            mu2,
+            g: G,
+        }
+    }
+
+    fn parts() -> Vec<(&'static str, Part)> {
+        vec![
+            ("disk", Part::disk(0.04, 10.0).unwrap()),
+            (
+                "square",
+                Part::polygon(
+                    &[[-0.03, -0.03], [0.03, -0.03], [0.03, 0.03], [-0.03, 0.03]],
+                    10.0,
+                )
+                .unwrap(),
+            ),
+        ]
+    }
+
+    /// The in-plane pull and normal share the reference builds from 3-vectors, against the
+    /// closed form of `R_x(α) R_y(β)`: `(g sin β cos α, −g sin α)` and `cos α cos β`.
+    #[test]
+    fn pull_and_normal_of_the_tilted_plane() {
+        for (a, b) in [(0.03f64, -0.05f64), (-0.08, 0.02), (0.0, 0.087)] {
+            let (gt, c) = TiltedReference::pull_and_normal(a, b, G);
+            assert!((gt.x - G * b.sin() * a.cos()).abs() < 1e-14);
+            assert!((gt.y + G * a.sin()).abs() < 1e-14);
+            assert!((c - a.cos() * b.cos()).abs() < 1e-15);
+        }
+    }
+
+    /// A disk or a square translating on a uniform tilt along the pull (or against it)
+    /// decelerates by `g μ cos α cos β ∓ |g_t|`, in a straight line, and then stays (the
+    /// tilt is below the friction angle): distance `v²/(2a)` to rounding.
+    #[test]
+    fn translation_on_a_uniform_tilt_decelerates_by_the_closed_form() {
+        let mu2 = 0.2;
+        let (alpha, beta): (f64, f64) = (0.03, 0.05);
+        let gt = Vector2::new(G * beta.sin() * alpha.cos(), -G * alpha.sin());
+        let c = alpha.cos() * beta.cos();
+        let tilt = move |_t: f64| TiltState::fixed(alpha, beta);
+        for (name, part) in parts() {
+            let r = TiltedReference::new(&part, everywhere_second(mu2));
+            for sign in [1.0, -1.0] {
+                let u = gt.normalize() * sign;
+                let v0 = 0.6;
+                let decel = G * mu2 * c - sign * gt.norm();
+                let start = Pose2::new(0.1, -0.2, 0.3);
+                let run = r.simulate(&start, &Twist2::new(v0 * u.x, v0 * u.y, 0.0), 1.2, &tilt);
+                let moved = run.final_pose.position() - start.position();
+                let d = v0 * v0 / (2.0 * decel);
+                assert!(run.at_rest && run.restarts == 0, "{name}: {run:?}");
+                assert!(
+                    (moved.norm() - d).abs() < 1e-9 * d,
+                    "{name} {sign}: {} vs {d}",
+                    moved.norm()
+                );
+                assert!(
+                    (moved.x * u.y - moved.y * u.x).abs() < 1e-9 * d,
+                    "{name}: off line"
+                );
+                assert!(
+                    (run.final_pose.theta - start.theta).abs() < 1e-9,
+                    "{name}: turned"
+                );
+            }
+        }
+    }
+
+    /// At rest on a tilt below the friction angle (tan 5° = 0.0875 < μ = 0.1) the part
+    /// stays; on μ = 0.05 it slides from rest at `g (sin β − μ cos β)`: ½ a t² after t.
+    #[test]
+    fn rest_below_and_slide_above_the_friction_angle() {
+        let beta = 5f64.to_radians();
+        let tilt = move |_t: f64| TiltState::fixed(0.0, beta);
+        for (name, part) in parts() {
+            let start = Pose2::new(0.0, 0.0, 0.4);
+            let held = TiltedReference::new(&part, everywhere_second(0.1));
+            let run = held.simulate(&start, &Twist2::ZERO, 0.5, &tilt);
+            assert!(run.at_rest && run.restarts == 0, "{name}: {run:?}");
+            assert_eq!(run.final_pose, start, "{name}");
+            let mu = 0.05;
+            let slips = TiltedReference::new(&part, everywhere_second(mu));
+            let t = 0.5;
+            let run = slips.simulate(&start, &Twist2::ZERO, t, &tilt);
+            let a = G * (beta.sin() - mu * beta.cos());
+            let x = 0.5 * a * t * t;
+            assert_eq!(run.restarts, 1, "{name}");
+            assert!(
+                (run.final_pose.x - x).abs() < 1e-6 * x,
+                "{name}: {} vs {x}",
+                run.final_pose.x
+            );
+            assert!(run.final_pose.y.abs() < 1e-6 * x && (run.final_pose.theta - 0.4).abs() < 1e-6);
+            assert!((run.final_twist.vx - a * t).abs() < 1e-6 * a * t);
+        }
+    }
+}
+
+/// The tilted reference against the crate's tilted plant (`PushedPlant::advance_tilted`)
+/// on parts crossing the line, spinning, under a constant and a time-varying tilt, and one
+/// stopping astride the line: the final poses agree within 30 µm and 0.5 mrad (measured:
+/// 7.3 µm and 0.19 mrad at worst).
+mod tilted_against_the_plant {
+    use super::*;
+    use graspless_core_types::Wrench2;
+    use graspless_geometry::support::Tilt;
+    use graspless_geometry::SupportModel;
+    use graspless_sliding_dynamics::plant::{PlantState, PushedPlant};
+    use graspless_sliding_dynamics::SimulationSettings;
+    use graspless_tests::reference_tilt::{TiltState, TiltedReference, TwoPlatforms};
+
+    const LINE: [[f64; 2]; 2] = [[0.2, 1.0], [0.2, -1.0]]; // platform 2 is x ≥ 0.2
+
+    fn case(
+        name: &str,
+        part: &Part,
+        (mu1, mu2): (f64, f64),
+        start: PlantState,
+        duration: f64,
+        tilt: impl Fn(f64) -> TiltState,
+    ) -> (f64, f64) {
+        let support = SupportModel::new(mu1, G)
+            .unwrap()
+            .with_second_platform(LINE, mu2)
+            .unwrap();
+        let plant = PushedPlant::new(part.clone(), support, SimulationSettings::default()).unwrap();
+        let clock = std::time::Instant::now();
+        let crate_end = plant
+            .advance_tilted(
+                &start,
+                0.0,
+                duration,
+                |t| {
+                    let s = tilt(t);
+                    Tilt::new(s.alpha, s.beta).unwrap()
+                },
+                |_, _| Wrench2::ZERO,
+            )
+            .unwrap();
+        let platforms = TwoPlatforms {
+            boundary: LINE,
+            mu1,
+            mu2,
+            g: G,
+        };
+        let t_crate = clock.elapsed();
+        let r = TiltedReference::new(part, platforms);
+        let run = r.simulate(&start.pose, &start.twist, duration, &tilt);
+        eprintln!(
+            "{name}: crate {t_crate:?}, reference {:?} (test profile, loaded machine), {} restarts",
+            clock.elapsed() - t_crate,
+            run.restarts
+        );
+        let dp = (run.final_pose.position() - crate_end.pose.position()).norm();
+        let dth = (run.final_pose.theta - crate_end.pose.theta).abs();
+        eprintln!(
+            "{name}: crate {:?} reference {:?}: {dp:.2e} m, {dth:.2e} rad (rest {} / {})",
+            crate_end.pose,
+            run.final_pose,
+            crate_end.twist == Twist2::ZERO,
+            run.at_rest
+        );
+        (dp, dth)
+    }
+
+    #[test]
+    fn agree_across_the_line_and_under_a_moving_tilt() {
+        let plate = Part::polygon(
+            &[[-0.03, -0.02], [0.03, -0.02], [0.03, 0.02], [-0.03, 0.02]],
+            36.45,
+        )
+        .unwrap();
+        let tri = Part::polygon(&[[0.0, 0.0], [0.08, 0.0], [0.02, 0.05]], 8.1).unwrap();
+        let beta: f64 = 0.06;
+        let results = [
+            case(
+                "plate crossing onto β = 0.06",
+                &plate,
+                (0.1, 0.2),
+                PlantState {
+                    pose: Pose2::new(0.1, 0.0, 0.3),
+                    twist: Twist2::new(0.8, 0.05, 2.0),
+                },
+                1.0,
+                move |_| TiltState::fixed(0.02, beta),
+            ),
+            case(
+                "triangle under a swinging tilt",
+                &tri,
+                (0.1, 0.15),
+                PlantState {
+                    pose: Pose2::new(0.3, 0.0, -0.2),
+                    twist: Twist2::new(0.3, -0.2, 4.0),
+                },
+                1.5,
+                |t: f64| {
+                    let w = 2.0;
+                    let a = 0.05;
+                    TiltState {
+                        alpha: a * (w * t).sin(),
+                        beta: -0.5 * a * (w * t).cos(),
+                        rate: [a * w * (w * t).cos(), 0.5 * a * w * (w * t).sin()],
+                        acceleration: [-a * w * w * (w * t).sin(), 0.5 * a * w * w * (w * t).cos()],
+                    }
+                },
+            ),
+            case(
+                "plate stopping astride the line",
+                &plate,
+                (0.3, 0.2),
+                PlantState {
+                    pose: Pose2::new(0.12, 0.0, 0.0),
+                    twist: Twist2::new(0.75, 0.0, 1.0),
+                },
+                0.8,
+                |_| TiltState::fixed(0.0, 0.04),
+            ),
+        ];
+        for (dp, dth) in results {
+            assert!(dp < 3e-5 && dth < 5e-4, "{dp} {dth}");
+        }
+    }
+}
