@@ -1,7 +1,8 @@
 //! Shared helpers of the cross-crate tests in `tests/tests/`: independent references that
 //! share no code with what they judge — a reference slider for chapter 4
-//! ([`mod@reference`]) and a reference quasi-static pusher for the virtual fence
-//! ([`mod@quasi_static`]), both on one cell cloud ([`mod@cell_cloud`]).
+//! ([`mod@reference`]), its stage-3 sibling on two platforms with a time-varying tilt
+//! ([`mod@reference_tilt`]), and a reference quasi-static pusher for the virtual fence
+//! ([`mod@quasi_static`]), all on one cell cloud ([`mod@cell_cloud`]).
 
 pub mod cell_cloud;
 pub mod outline;

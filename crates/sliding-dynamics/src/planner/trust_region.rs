@@ -14,7 +14,10 @@
 //! 1e-5), so the first Jacobian and the first steps cost a fraction of a slide; the
 //! convergence test accepts only shots at the planner's own tolerance, and the plan's
 //! verification reuses the last of them. A caller's guess is shot first at the planner's
-//! tolerance (a warm start that is already the answer costs one slide).
+//! tolerance (a warm start that is already the answer costs one slide). A trial whose
+//! chord step (on the fresh Jacobian it was stepped with, Broyden-updated) is predicted to
+//! reach the goal is a plain slide, not a sensitivity (≈ 1.4 slides at the planner's
+//! tolerance): on the Table 4.1 goals this takes 0.3–0.5 slides off a plan.
 
 use super::guess::{from_w, to_w};
 use super::{broyden_update, PlanIterate, PlanStatus, ReleasePlanner, SolverOutcome};
@@ -236,7 +239,12 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
         // Its residual's error is the floor of the step after it: a hundredth of what that
         // step should leave, `curvature × expected²` (or of the goal tolerance).
         let next = (curvature * expected * expected).max(goal_tolerance);
-        let (trial, trial_j) = if forward && expected > 0.1 * goal_tolerance {
+        // A chord step from the trial on this Jacobian (fresh here, Broyden-updated by the
+        // trial) leaves about `2 curvature × |r here| × expected`: the Jacobian's error over
+        // the step times the step. When that already reaches the goal, the trial's own
+        // Jacobian would be wasted: a plain slide at the planner's tolerance will do.
+        let chord_finishes = fresh && 2.0 * curvature * now * expected <= goal_tolerance;
+        let (trial, trial_j) = if forward && expected > 0.1 * goal_tolerance && !chord_finishes {
             match jacobian(&x_trial, tolerance_for(next), &mut simulations) {
                 Some((t, jn)) => (Some(t), Some(jn)),
                 None => (None, None),
