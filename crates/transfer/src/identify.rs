@@ -85,8 +85,8 @@ pub const MU_PRIOR: f64 = 0.057_735_026_918_962_58;
 /// Speed (m/s, with the spin scaled by the radius of gyration) under which the estimator
 /// treats the part as possibly at rest.
 const REST_SPEED: f64 = 2e-3;
-/// Model noise on the acceleration (m/s²).
-const MODEL_ACCELERATION: f64 = 0.01;
+/// Model noise on the acceleration (m/s²), unless set ([`FrictionEstimator::with_model_noise`]).
+pub const MODEL_ACCELERATION: f64 = 0.01;
 
 /// The Kalman filter of the module docs.
 #[derive(Debug, Clone)]
@@ -103,9 +103,18 @@ pub struct FrictionEstimator<'a> {
     p: Matrix7,
     frames: usize,
     history: Vec<MuEstimate>,
+    model_acceleration: f64,
 }
 
 impl<'a> FrictionEstimator<'a> {
+    /// The same estimator with the model noise `acceleration` (m/s², its equivalent on the
+    /// spin) instead of [`MODEL_ACCELERATION`]: what the model does not describe, e.g. the
+    /// other platform's μ known only to a few per cent.
+    pub fn with_model_noise(mut self, acceleration: f64) -> Self {
+        self.model_acceleration = acceleration;
+        self
+    }
+
     /// An estimator of `side`'s μ for `part` on `support` (whose other platform's μ is taken
     /// as known), starting at `start` with standard deviations `pose_sigma` (m and rad) and
     /// `speed_sigma` (m/s and rad/s), and the prior μ ~ N(`support`'s μ of `side`,
@@ -148,6 +157,7 @@ impl<'a> FrictionEstimator<'a> {
             p,
             frames: 0,
             history: Vec::new(),
+            model_acceleration: MODEL_ACCELERATION,
         }
     }
 
@@ -256,9 +266,9 @@ impl<'a> FrictionEstimator<'a> {
             b[(3 + i, i)] = h * minv[i];
         }
         let model = Matrix3::from_diagonal(&Vector3::new(
-            (MODEL_ACCELERATION * self.mass).powi(2),
-            (MODEL_ACCELERATION * self.mass).powi(2),
-            (MODEL_ACCELERATION * self.inertia / self.k).powi(2),
+            (self.model_acceleration * self.mass).powi(2),
+            (self.model_acceleration * self.mass).powi(2),
+            (self.model_acceleration * self.inertia / self.k).powi(2),
         ));
         let q = b * (known_cov + model) * b.transpose();
         self.z = next;

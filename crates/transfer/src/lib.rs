@@ -63,6 +63,7 @@ pub mod request;
 pub mod sensors;
 pub mod settings;
 pub mod stage;
+pub mod stage3;
 pub mod task;
 pub mod tracking;
 pub mod trajectory;

@@ -1,0 +1,240 @@
+//! The stage-3 guidance law: the tilt to move to (at the actuators' rate) and hold such that
+//! a point-mass model of the slide stops at the goal (see the module docs of
+//! [`crate::stage3`]).
+
+use super::TiltLimits;
+use graspless_geometry::support::Tilt;
+use nalgebra::{Matrix2, Vector2};
+
+/// The controller's point-mass model of the slide from the estimated state.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SlideModel {
+    /// The first platform's μ (identified while pushing).
+    pub mu1: f64,
+    /// The second platform's μ (estimated now).
+    pub mu2: f64,
+    /// Gravity (m/s²).
+    pub g: f64,
+    /// The boundary line's unit normal, towards the second platform.
+    pub normal: Vector2<f64>,
+    /// The line's offset: a point p is on the second platform when `normal · p ≥ offset`.
+    pub offset: f64,
+    /// The footprint's extent along the normal from the centre of mass: (behind, ahead) (m,
+    /// behind ≤ 0 ≤ ahead).
+    pub extent: (f64, f64),
+    /// The actuators' limits.
+    pub limits: TiltLimits,
+    /// The largest pull as a share of μ₂ g.
+    pub pull_share: f64,
+}
+
+/// The model's time step (s).
+const STEP: f64 = 0.01;
+/// The model's longest prediction (steps): 30 s.
+const HORIZON: usize = 3000;
+/// Gauss–Newton iterations per tick (warm-started from the last tick's choice).
+const ITERATIONS: usize = 2;
+
+impl SlideModel {
+    /// The share of the weight beyond the line of a footprint whose centre of mass is at `p`
+    /// (linear in the distance over the footprint's extent).
+    pub fn share(&self, p: Vector2<f64>) -> f64 {
+        let d = self.normal.dot(&p) - self.offset;
+        let (lo, hi) = self.extent;
+        ((d + hi) / (hi - lo).max(1e-9)).clamp(0.0, 1.0)
+    }
+
+    /// The pull (m/s², world) the tilt gives the cells beyond the line at the share `f`:
+    /// wholly beyond, `g_t`; straddling, only its component along the normal, scaled by `f`
+    /// (the controller applies no torque, see [`Self::applied`]).
+    fn pull(&self, tilt: &Tilt, f: f64) -> Vector2<f64> {
+        let gt = tilt.in_plane_gravity(self.g);
+        if f >= 1.0 {
+            gt
+        } else {
+            self.normal * (f * gt.dot(&self.normal))
+        }
+    }
+
+    /// The tilt inside the limits nearest to `x` = (α, β): each angle within ±`max_tilt`, the
+    /// pull at most `pull_share · μ₂ g`.
+    pub fn project(&self, x: [f64; 2]) -> Tilt {
+        let max = self.limits.max_tilt;
+        let t = Tilt {
+            alpha: x[0].clamp(-max, max),
+            beta: x[1].clamp(-max, max),
+        };
+        let pull = t.in_plane_gravity(self.g).norm();
+        let cap = self.pull_share * self.mu2 * self.g;
+        if pull > cap {
+            let k = cap / pull;
+            Tilt {
+                alpha: t.alpha * k,
+                beta: t.beta * k,
+            }
+        } else {
+            t
+        }
+    }
+
+    /// Where the point mass at `p` moving with `v` stops when the tilt moves from `now`
+    /// towards `target` at the rate limit and stays there (`None`: no stop within the
+    /// horizon).
+    pub fn stop(
+        &self,
+        p: Vector2<f64>,
+        v: Vector2<f64>,
+        now: Tilt,
+        target: Tilt,
+    ) -> Option<Vector2<f64>> {
+        let (mut p, mut v, mut tilt) = (p, v, now);
+        for _ in 0..HORIZON {
+            let speed = v.norm();
+            if speed <= 1e-9 {
+                return Some(p);
+            }
+            let f = self.share(p);
+            let mu = self.mu1 * (1.0 - f) + self.mu2 * f * tilt.normal_factor();
+            let a = self.pull(&tilt, f) - v * (self.g * mu / speed);
+            // Stops within the step (friction beats the pull along the motion): close it.
+            let along = a.dot(&v) / speed;
+            if along < 0.0 && speed <= -along * STEP {
+                return Some(p + v * (0.5 * speed / -along));
+            }
+            p += v * STEP + a * (0.5 * STEP * STEP);
+            v += a * STEP;
+            tilt = self.limits.limit(&tilt, &target, STEP);
+        }
+        None
+    }
+
+    /// Damped Gauss–Newton steps with backtracking on the target tilt (α, β) towards a
+    /// predicted stop at `goal`, inside the limits, from `warm` (the last tick's choice).
+    pub fn choose(
+        &self,
+        p: Vector2<f64>,
+        v: Vector2<f64>,
+        now: Tilt,
+        warm: Tilt,
+        goal: Vector2<f64>,
+    ) -> Tilt {
+        let r = |t: Tilt| self.stop(p, v, now, t).map(|s| s - goal);
+        let mut x = self.project([warm.alpha, warm.beta]);
+        let Some(mut r0) = r(x) else {
+            return Tilt::LEVEL;
+        };
+        let h = 1e-3 * self.limits.max_tilt;
+        for _ in 0..ITERATIONS {
+            if r0.norm() < 1e-6 {
+                break;
+            }
+            // Finite differences of the stop (the model is cheap; the projection is not
+            // differentiated).
+            let col = |da: f64, db: f64| {
+                let y = Tilt {
+                    alpha: x.alpha + da,
+                    beta: x.beta + db,
+                };
+                r(y).map(|ry| (ry - r0) / h)
+            };
+            let (Some(c0), Some(c1)) = (col(h, 0.0), col(0.0, h)) else {
+                break;
+            };
+            let j = Matrix2::from_columns(&[c0, c1]);
+            let jt = j.transpose();
+            let jtj = jt * j;
+            let damping = 1e-6 * jtj.trace().max(1e-12);
+            let Some(inv) = (jtj + Matrix2::identity() * damping).try_inverse() else {
+                break;
+            };
+            let d = -(inv * jt * r0);
+            let mut accepted = false;
+            let mut step = 1.0;
+            for _ in 0..4 {
+                let y = self.project([x.alpha + step * d[0], x.beta + step * d[1]]);
+                if let Some(ry) = r(y) {
+                    if ry.norm() < r0.norm() {
+                        (x, r0, accepted) = (y, ry, true);
+                        break;
+                    }
+                }
+                step *= 0.5;
+            }
+            if !accepted {
+                break;
+            }
+        }
+        x
+    }
+
+    /// What the controller applies of a target: wholly on one side, the target; straddling
+    /// the line, only the tilt of its pull along the lever `lever` (no torque about the centre
+    /// of mass: the release made the orientation right).
+    pub fn applied(&self, target: &Tilt, straddling: Option<Vector2<f64>>) -> Tilt {
+        match straddling {
+            None => *target,
+            Some(l) => {
+                let gt = target.in_plane_gravity(self.g);
+                Tilt::for_pull(l * gt.dot(&l), self.g).unwrap_or(Tilt::LEVEL)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(max_tilt: f64) -> SlideModel {
+        SlideModel {
+            mu1: 0.1,
+            mu2: 0.1,
+            g: 9.8,
+            normal: Vector2::new(1.0, 0.0),
+            offset: -1.0,
+            extent: (-0.03, 0.03),
+            limits: TiltLimits {
+                max_tilt,
+                max_tilt_rate: 10.0,
+            },
+            pull_share: 0.8,
+        }
+    }
+
+    #[test]
+    fn level_stop_is_the_closed_form() {
+        let m = model(0.05);
+        let v = 0.5;
+        let s = m
+            .stop(
+                Vector2::zeros(),
+                Vector2::new(v, 0.0),
+                Tilt::LEVEL,
+                Tilt::LEVEL,
+            )
+            .unwrap();
+        let d = v * v / (2.0 * 0.1 * 9.8);
+        assert!(
+            (s.x - d).abs() < 1e-3 * d && s.y.abs() < 1e-12,
+            "{s} vs {d}"
+        );
+    }
+
+    #[test]
+    fn the_choice_reaches_a_reachable_goal_and_stays_in_the_limits() {
+        let m = model(0.05);
+        let (p, v) = (Vector2::zeros(), Vector2::new(0.5, 0.0));
+        let goal = Vector2::new(0.14, 0.01);
+        let mut t = Tilt::LEVEL;
+        for _ in 0..5 {
+            t = m.choose(p, v, Tilt::LEVEL, t, goal);
+        }
+        let s = m.stop(p, v, Tilt::LEVEL, t).unwrap();
+        assert!((s - goal).norm() < 1e-4, "{s} {t:?}");
+        assert!(t.magnitude() <= 0.05);
+        // Farther than the largest pull allows: the pull is capped.
+        let t = m.choose(p, v, Tilt::LEVEL, Tilt::LEVEL, Vector2::new(5.0, 0.0));
+        assert!(t.in_plane_gravity(9.8).norm() <= 0.8 * 0.1 * 9.8 * (1.0 + 1e-12));
+        assert!(t.beta > 0.0);
+    }
+}

@@ -1,0 +1,358 @@
+//! Stage 3 of Fig. 1.2 (issue 17): the part slides from the release over the boundary line
+//! onto the second platform, whose tilt two actuators change under feedback from the camera.
+//!
+//! # API
+//!
+//! [`TiltController::new`]`(`[`TiltSettings`]`)?` then
+//! [`run`](TiltController::run)`(&`[`TiltRequest`]`, detail)` → [`TiltRun`] with a
+//! [`TiltStatus`]. The request holds the part, the controller's **model** support (both
+//! platforms: the first's μ as identified while pushing, the second's nominal, which the run
+//! identifies), the **truth** support the slide is simulated on (the sliding-dynamics
+//! pushed-body plant on two tilted platforms, [`PushedPlant::advance_tilted`] through the
+//! workspace's one tick loop, `cooperative_control::run_sampled`), the goal, the true release
+//! state, the velocity the controller believes was released, the sensors and a seed. The
+//! run refuses with a typed error: no second platform in the model or the truth, a goal not
+//! beyond the boundary line, bad settings, more than [`MAX_TICKS`] ticks.
+//!
+//! ```
+//! use graspless_core_types::{Pose2, Twist2};
+//! use graspless_cooperative_control::PlantState;
+//! use graspless_geometry::{Part, SupportModel};
+//! use graspless_transfer::sensors::SensorSettings;
+//! use graspless_transfer::stage3::{TiltController, TiltRequest, TiltSettings, TiltStatus};
+//!
+//! let part = Part::polygon(&[[-0.03, -0.02], [0.03, -0.02], [0.03, 0.02], [-0.03, 0.02]], 36.45)?;
+//! let model = SupportModel::with_friction(0.1)?.with_second_platform([[0.2, 1.0], [0.2, -1.0]], 0.12)?;
+//! let truth = model.with_second_mu(0.13)?; // 8 % more than the nominal
+//! let release = PlantState { pose: Pose2::new(0.0, 0.0, 0.0), twist: Twist2::new(0.9, 0.0, 0.0) };
+//! let request = TiltRequest {
+//!     part: &part,
+//!     model: &model,
+//!     truth: &truth,
+//!     goal: Pose2::new(0.36, 0.01, 0.0),
+//!     release,
+//!     believed_velocity: release.twist,
+//!     sensors: SensorSettings::default(),
+//!     seed: 1,
+//! };
+//! let run = TiltController::new(TiltSettings::default())?.run(&request, false)?;
+//! assert_eq!(run.status, TiltStatus::Reached);
+//! assert!(run.position_error < 1e-3);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! # What the tilt can and cannot control (§7.2's open question)
+//!
+//! A uniform tilt adds the pull `m g_t` at the centre of mass of the cells beyond the line.
+//! Wholly on one platform the part's equations are `m v̇ = μ N L(ξ) + m g_t`,
+//! `I₀ ω̇ = μ N T(ξ)`: the tilt enters the translation directly but the spin only through the
+//! friction torque `T`, which depends on the tilt only through the twist the pull changes.
+//! For a part on its own weight a pure translation has `T = 0` (each cell's friction is
+//! proportional to its mass, so the friction acts at the centre of mass), so once the spin
+//! is zero it stays zero whatever the tilt: **the orientation of a translating part is not
+//! controllable by a uniform tilt**. While the part spins the tilt can only speed or slow
+//! the translation, which changes how fast the spin decays: a narrow band of final
+//! orientations, and the band shrinks with the spin. The position, by contrast, is fully
+//! controllable while the part moves: the pull along the velocity changes the stopping
+//! distance (from `v²/(2g(μ + s))` to `v²/(2g(μ − s))`, s the sine of the tilt), the pull
+//! across it bends the path. While the part straddles the line the pull acts on the cells
+//! beyond it only and has a torque — a brief, weak handle on the orientation that the
+//! controller does not use. Stopped on a tilt below the friction angle, the part stays.
+//! (The thesis, §1.1 and §7.2, proposes the second platform's tilt for the fine positioning
+//! and leaves how to control it open; the close of ch. 4 notes that the slide's final pose
+//! is sensitive to μ. This is our answer, not the thesis's.)
+//!
+//! So the design: **the release makes the orientation right, the tilt fixes the position.**
+//! The transfer releasing at the goal's orientation with no spin (a translation slide) has
+//! its orientation held by the physics, and the tilt steers the centre of mass to the goal;
+//! the orientation errors left are the release's (what the tracking delivers) and the torque
+//! of the μ step while the part straddles the line. A release at the start's orientation
+//! (the slide does the turn) keeps the orientation error its spin decay makes of the friction
+//! error: the tilt cannot remove it.
+//!
+//! # The controller
+//!
+//! Every camera frame (the control rate is the camera's):
+//! 1. **Estimate.** A Kalman filter ([`crate::identify::FrictionEstimator`] on the second
+//!    platform, the first's μ taken as identified) corrects the state and μ₂ with the frame
+//!    and predicts over the tick under the known pull of the tilt.
+//! 2. **Guide.** A receding-horizon choice of the target tilt (α, β): the tilt to move
+//!    to at the rate limit and then hold such that a point-mass model of the slide stops the
+//!    centre of mass at the goal. The model integrates (10 ms steps)
+//!    `v̇ = p_f − g (μ₁(1 − f) + μ̂₂ f cos α cos β) v̂`, f the share of the footprint beyond the
+//!    line (linear in the distance of the centre of mass over the footprint's extent), the
+//!    pull `p_f = g_t` wholly beyond and its component along the line's normal, times f,
+//!    while straddling; two damped Gauss–Newton steps a tick on the two angles (finite
+//!    differences, backtracking), warm-started from the last tick, projected on the limits:
+//!    each angle within `max_tilt` and the pull at most [`TiltSettings::pull_share`] of
+//!    μ̂₂ g (so the part always stops and, stopped, stays). Re-planned every tick, so the
+//!    model's errors (μ₁ known to a few per cent, the straddle) are fed back; the rate limit
+//!    is in the model, so the law does not ask for what the actuators cannot follow.
+//! 3. **Apply.** Wholly on the second platform, the target. Before the line and while the
+//!    part straddles it, only the target's pull along the direction without torque (the
+//!    line's normal before it; the centroid of the cells beyond it while straddling): the tilt
+//!    leaves the spin alone, since the release made the orientation right.
+//! 4. **Actuate.** Each angle moves towards the command at most `max_tilt_rate` per second,
+//!    linearly over the tick.
+//!
+//! The run ends when the truth is at rest, or at [`TiltSettings::duration`] (status
+//! [`TiltStatus::Moving`]).
+
+mod guidance;
+mod run;
+
+use crate::error::{positive, TransferError};
+use crate::identify::{Identification, MU_PRIOR};
+use crate::sensors::SensorSettings;
+use graspless_cooperative_control::PlantState;
+#[cfg(doc)]
+use graspless_cooperative_control::PushedPlant;
+use graspless_core_types::{Pose2, Twist2};
+use graspless_geometry::support::Tilt;
+use graspless_geometry::{Part, SupportModel};
+use serde::{Deserialize, Serialize};
+
+/// The largest tilt the platform model accepts (rad, 10°): the small-angle model of
+/// geometry's `support::platform` and its neglected terms are stated up to here.
+pub const MAX_TILT: f64 = 0.175;
+/// The largest tilt rate accepted (rad/s): the rotating-frame terms the model neglects grow
+/// with it (see geometry's `support::platform`).
+pub const MAX_TILT_RATE: f64 = 0.5;
+/// The longest stage-3 run (s): a ceiling on its work.
+pub const MAX_DURATION: f64 = 60.0;
+/// The most control ticks of one run (`duration × camera_rate`): a ceiling on its work.
+pub const MAX_TICKS: usize = 200_000;
+
+/// The second platform's actuators: angle and rate limits (task key `platform2`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TiltLimits {
+    /// Largest |α| and |β| (rad, in (0, [`MAX_TILT`]]; default 5° = 0.0873).
+    pub max_tilt: f64,
+    /// Largest rate of each angle (rad/s, in (0, [`MAX_TILT_RATE`]]; default 0.2).
+    pub max_tilt_rate: f64,
+}
+
+impl Default for TiltLimits {
+    fn default() -> Self {
+        Self {
+            max_tilt: 0.0873,
+            max_tilt_rate: 0.2,
+        }
+    }
+}
+
+impl TiltLimits {
+    /// Checks both limits.
+    pub fn validate(&self) -> Result<Self, TransferError> {
+        positive("platform2.max_tilt", self.max_tilt)?;
+        positive("platform2.max_tilt_rate", self.max_tilt_rate)?;
+        if self.max_tilt > MAX_TILT {
+            return Err(TransferError::setting(
+                "platform2.max_tilt",
+                format!("must be at most {MAX_TILT} rad (the small-angle model)"),
+            ));
+        }
+        if self.max_tilt_rate > MAX_TILT_RATE {
+            return Err(TransferError::setting(
+                "platform2.max_tilt_rate",
+                format!("must be at most {MAX_TILT_RATE} rad/s (the neglected terms)"),
+            ));
+        }
+        Ok(*self)
+    }
+
+    /// The tilt the actuators reach from `from` towards `to` in `h` seconds: each angle
+    /// clamped to ±`max_tilt` and moved at most `max_tilt_rate · h`.
+    pub fn limit(&self, from: &Tilt, to: &Tilt, h: f64) -> Tilt {
+        let step = self.max_tilt_rate * h;
+        let one = |a: f64, b: f64| {
+            let b = b.clamp(-self.max_tilt, self.max_tilt);
+            (a + (b - a).clamp(-step, step)).clamp(-self.max_tilt, self.max_tilt)
+        };
+        Tilt {
+            alpha: one(from.alpha, to.alpha),
+            beta: one(from.beta, to.beta),
+        }
+    }
+}
+
+/// Settings of the stage-3 controller. Every field has a documented default.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TiltSettings {
+    /// The actuators' limits (default [`TiltLimits::default`]).
+    pub limits: TiltLimits,
+    /// The longest run (s, in (0, [`MAX_DURATION`]]; default 20).
+    pub duration: f64,
+    /// The largest pull as a share of the second platform's friction deceleration μ̂₂ g (in
+    /// (0, 1); default 0.8): below one the part always stops and, stopped, stays.
+    pub pull_share: f64,
+    /// The prior's standard deviation of μ₂ relative to its nominal value (default
+    /// [`MU_PRIOR`], that of a uniform ±10 %).
+    pub mu_prior: f64,
+    /// Standard deviation of the believed release velocity (m/s; default 0.02).
+    pub speed_sigma: f64,
+    /// Standard deviation of the believed release spin (rad/s; default 0.2).
+    pub spin_sigma: f64,
+    /// The estimator's model noise on the acceleration (m/s²; default 0.05, about what the
+    /// first platform's μ known to 5 % leaves unexplained).
+    pub model_noise: f64,
+}
+
+impl Default for TiltSettings {
+    fn default() -> Self {
+        Self {
+            limits: TiltLimits::default(),
+            duration: 20.0,
+            pull_share: 0.8,
+            mu_prior: MU_PRIOR,
+            speed_sigma: 0.02,
+            spin_sigma: 0.2,
+            model_noise: 0.05,
+        }
+    }
+}
+
+impl TiltSettings {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<Self, TransferError> {
+        self.limits.validate()?;
+        positive("stage3.duration", self.duration)?;
+        if self.duration > MAX_DURATION {
+            return Err(TransferError::setting(
+                "stage3.duration",
+                format!("must be at most {MAX_DURATION} s"),
+            ));
+        }
+        positive("stage3.pull_share", self.pull_share)?;
+        if self.pull_share >= 1.0 {
+            return Err(TransferError::setting(
+                "stage3.pull_share",
+                "must be below 1 (else the pull may beat the friction)",
+            ));
+        }
+        positive("stage3.mu_prior", self.mu_prior)?;
+        positive("stage3.speed_sigma", self.speed_sigma)?;
+        positive("stage3.spin_sigma", self.spin_sigma)?;
+        positive("stage3.model_noise", self.model_noise)?;
+        Ok(*self)
+    }
+}
+
+/// What one stage-3 run starts from and knows.
+#[derive(Debug, Clone, Copy)]
+pub struct TiltRequest<'a> {
+    /// The part.
+    pub part: &'a Part,
+    /// The controller's model: both platforms, the first's μ as identified, the second's
+    /// nominal (the prior of its identification).
+    pub model: &'a SupportModel,
+    /// The true support the slide is simulated on (both platforms).
+    pub truth: &'a SupportModel,
+    /// The goal (on the second platform).
+    pub goal: Pose2,
+    /// The true state at release.
+    pub release: PlantState,
+    /// The release velocity the controller believes (e.g. the commanded one): the mean of
+    /// its prior; the pose's prior is the first camera frame.
+    pub believed_velocity: Twist2,
+    /// The camera (its noise and rate; the control rate is the camera's).
+    pub sensors: SensorSettings,
+    /// Seed of the camera noise.
+    pub seed: u64,
+}
+
+/// How a stage-3 run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TiltStatus {
+    /// At rest within 1 mm and 0.01 rad of the goal.
+    Reached,
+    /// At rest outside them.
+    Missed,
+    /// Still moving at the run's duration (the ceiling).
+    Moving,
+}
+
+/// One control tick.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TiltSample {
+    /// Time since release (s).
+    pub t: f64,
+    /// The true pose at the start of the tick.
+    pub pose: Pose2,
+    /// The estimated pose (after the frame).
+    pub estimate: Pose2,
+    /// The tilt at the start of the tick.
+    pub tilt: Tilt,
+    /// The tilt the law asked for (before the actuators' rate limit).
+    pub command: Tilt,
+    /// The estimated μ₂.
+    pub mu: f64,
+    /// Its standard deviation.
+    pub sigma: f64,
+}
+
+/// A moment of the run: when and where.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StageMark {
+    /// Time since release (s).
+    pub t: f64,
+    /// The true pose.
+    pub pose: Pose2,
+}
+
+/// A stage-3 run: from release to rest under tilt feedback.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TiltRun {
+    /// How it ended.
+    pub status: TiltStatus,
+    /// Where the part stopped (or was at the duration).
+    pub final_pose: Pose2,
+    /// Distance to the goal (m).
+    pub position_error: f64,
+    /// Orientation error wrapped to [0, π] (rad).
+    pub orientation_error: f64,
+    /// Time from release to the end (s).
+    pub duration: f64,
+    /// When the footprint first reached the second platform (`None`: never).
+    pub entry: Option<StageMark>,
+    /// The largest |α|, |β| the actuators reached (rad).
+    pub peak_tilt: f64,
+    /// The largest rate of either angle (rad/s).
+    pub peak_rate: f64,
+    /// The second platform's μ identified on the way (its history with `detail`).
+    pub identification: Identification,
+    /// Every tick (with `detail`; else empty).
+    pub samples: Vec<TiltSample>,
+}
+
+/// The stage-3 controller (see the module docs).
+#[derive(Debug, Clone, Copy)]
+pub struct TiltController {
+    settings: TiltSettings,
+}
+
+impl TiltController {
+    /// The controller with validated `settings`.
+    pub fn new(settings: TiltSettings) -> Result<Self, TransferError> {
+        Ok(Self {
+            settings: settings.validate()?,
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &TiltSettings {
+        &self.settings
+    }
+
+    /// Runs the controlled slide of `request` on its truth; with `detail`, every tick and the
+    /// estimate's history are kept.
+    pub fn run(&self, request: &TiltRequest<'_>, detail: bool) -> Result<TiltRun, TransferError> {
+        run::run(&self.settings, request, detail)
+    }
+}
+
+#[cfg(test)]
+mod tests;

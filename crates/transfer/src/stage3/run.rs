@@ -1,0 +1,284 @@
+//! The stage-3 loop: the estimator, the guidance law and the actuators as a controller of
+//! the workspace's one tick loop, on the true plant.
+
+use super::guidance::SlideModel;
+use super::{
+    StageMark, TiltLimits, TiltRequest, TiltRun, TiltSample, TiltSettings, TiltStatus, MAX_TICKS,
+};
+use crate::error::TransferError;
+use crate::identify::{FrictionEstimator, PlatformSide};
+use crate::planner::{ORIENTATION_TOLERANCE, POSITION_TOLERANCE};
+use crate::sensors::SensorSettings;
+use graspless_cooperative_control::{
+    run_sampled, ControlError, HeldInput, PlantState, PushedPlant, SampledController, TickRule,
+};
+use graspless_core_types::noise::GaussianNoise;
+use graspless_core_types::{angle::wrap_pi, Twist2};
+use graspless_geometry::support::{Footprint, Tilt};
+use graspless_geometry::{Part, SupportModel};
+use graspless_sliding_dynamics::SimulationSettings;
+use nalgebra::{Matrix3, Vector2};
+
+/// Speed (m/s) under which the law holds its last choice (the part is stopping: nothing
+/// left to steer, and the direction of motion is noise).
+const HOLD_SPEED: f64 = 1e-4;
+
+/// The footprint's extent along the world direction `n` from the centre of mass at the
+/// orientation `theta`: (behind, ahead).
+fn extent(part: &Part, theta: f64, n: Vector2<f64>) -> (f64, f64) {
+    let nb = graspless_core_types::Pose2::new(0.0, 0.0, theta).inverse_rotate(n);
+    part.outline(64)
+        .iter()
+        .map(|q| q.dot(&nb))
+        .fold((0.0f64, 0.0f64), |(lo, hi), d| (lo.min(d), hi.max(d)))
+}
+
+/// A probe tilt (rad) whose pull measures the share of the weight beyond the line.
+const PROBE: f64 = 0.01;
+
+struct TiltFeedback<'a> {
+    part: &'a Part,
+    model: &'a SupportModel,
+    goal: graspless_core_types::Pose2,
+    limits: TiltLimits,
+    slide: SlideModel,
+    g: f64,
+    /// The boundary line's normal, towards the second platform.
+    normal: Vector2<f64>,
+    sensors: SensorSettings,
+    noise: GaussianNoise,
+    estimator: FrictionEstimator<'a>,
+    tilt: Tilt,
+    target: Tilt,
+    detail: bool,
+    samples: Vec<TiltSample>,
+    peak_tilt: f64,
+    peak_rate: f64,
+    entry: Option<StageMark>,
+    stopped: bool,
+}
+
+impl TiltFeedback<'_> {
+    /// The share of the part's weight on the second platform at the estimated pose, and the
+    /// direction of a pull without torque ([`Situation::lever`]).
+    fn share(&self, pose: &graspless_core_types::Pose2) -> (f64, Option<Vector2<f64>>) {
+        match self.model.footprint(self.part, pose) {
+            Footprint::First => (0.0, Some(self.normal)),
+            Footprint::Second => (1.0, None),
+            Footprint::Straddling { .. } => {
+                // Pulls along x and along −y: the force is the mass beyond the line times the
+                // pull, the torque its centroid's lever r: τx = −r_y F, τy = −r_x F.
+                let along_x = Tilt {
+                    alpha: 0.0,
+                    beta: PROBE,
+                };
+                let along_y = Tilt {
+                    alpha: PROBE,
+                    beta: 0.0,
+                };
+                let wx = self.model.gravity_at(self.part, pose, &along_x);
+                let wy = self.model.gravity_at(self.part, pose, &along_y);
+                let full = self.part.mass() * along_x.in_plane_gravity(self.g).x;
+                let share = (wx.fx / full).clamp(0.0, 1.0);
+                let lever = if wx.fx > 0.0 {
+                    let fy = -wy.fy;
+                    Vector2::new(-wy.torque / fy, -wx.torque / wx.fx)
+                } else {
+                    self.normal
+                };
+                let lever = lever.try_normalize(1e-12).unwrap_or(self.normal);
+                (share, Some(lever))
+            }
+        }
+    }
+}
+
+impl SampledController for TiltFeedback<'_> {
+    fn command(
+        &mut self,
+        _k: usize,
+        t: f64,
+        h: f64,
+        state: &PlantState,
+    ) -> Result<HeldInput, ControlError> {
+        let camera = self.sensors.pose_noise;
+        let seen = camera.measure(&state.pose, &mut self.noise);
+        self.estimator.update(t, &seen, &camera);
+        let est = self.estimator.state();
+        if self.entry.is_none() && self.model.footprint(self.part, &state.pose) != Footprint::First
+        {
+            self.entry = Some(StageMark {
+                t,
+                pose: state.pose,
+            });
+        }
+        let (_, lever) = self.share(&est.pose);
+        let model = SlideModel {
+            mu2: self.estimator.mu().max(1e-3),
+            ..self.slide
+        };
+        let v = est.twist.linear();
+        if v.norm() > HOLD_SPEED {
+            self.target = model.choose(
+                est.pose.position(),
+                v,
+                self.tilt,
+                self.target,
+                self.goal.position(),
+            );
+        }
+        let applied = model.applied(&self.target, lever);
+        let next = self.limits.limit(&self.tilt, &applied, h);
+        if self.detail {
+            self.samples.push(TiltSample {
+                t,
+                pose: state.pose,
+                estimate: est.pose,
+                tilt: self.tilt,
+                command: self.target,
+                mu: self.estimator.mu(),
+                sigma: self.estimator.sigma(),
+            });
+        }
+        self.peak_tilt = self.peak_tilt.max(next.magnitude());
+        if h > 0.0 {
+            let rate = (next.alpha - self.tilt.alpha)
+                .abs()
+                .max((next.beta - self.tilt.beta).abs())
+                / h;
+            self.peak_rate = self.peak_rate.max(rate);
+        }
+        // The estimator's prediction under the pull it knows (the tilt at mid-tick).
+        let mid = Tilt {
+            alpha: 0.5 * (self.tilt.alpha + next.alpha),
+            beta: 0.5 * (self.tilt.beta + next.beta),
+        };
+        let pull = self.model.gravity_at(self.part, &est.pose, &mid);
+        self.estimator.predict(h, &pull, &Matrix3::zeros(), &mid);
+        let held = HeldInput::tilt(self.tilt, next);
+        self.tilt = next;
+        Ok(held)
+    }
+
+    fn after(&mut self, _k: usize, _t: f64, _h: f64, state: &PlantState) -> bool {
+        if state.twist == Twist2::ZERO {
+            self.stopped = true;
+            return false;
+        }
+        true
+    }
+}
+
+/// [`super::TiltController::run`].
+pub(super) fn run(
+    settings: &TiltSettings,
+    request: &TiltRequest<'_>,
+    detail: bool,
+) -> Result<TiltRun, TransferError> {
+    let sensors = request.sensors.validate()?;
+    request.goal.validate()?;
+    let (Some(second), Some(_)) = (
+        request.model.second_platform(),
+        request.truth.second_platform(),
+    ) else {
+        return Err(TransferError::setting(
+            "platform2",
+            "stage 3 needs a second platform in the model and the truth",
+        ));
+    };
+    if !second.contains(request.goal.position()) {
+        return Err(TransferError::setting(
+            "platform2",
+            "the goal must lie beyond the boundary line, on platform 2",
+        ));
+    }
+    let ticks = settings.duration * sensors.camera_rate;
+    if !(ticks <= MAX_TICKS as f64) {
+        return Err(TransferError::setting(
+            "stage3.duration",
+            format!(
+                "{ticks} control ticks (duration × camera_rate) exceed the ceiling {MAX_TICKS}"
+            ),
+        ));
+    }
+    let camera = sensors.pose_noise;
+    let mut noise = GaussianNoise::new(request.seed);
+    let first = camera.measure(&request.release.pose, &mut noise);
+    let believed = PlantState {
+        pose: first,
+        twist: request.believed_velocity,
+    };
+    let estimator = FrictionEstimator::new(
+        request.part,
+        request.model.clone(),
+        PlatformSide::Second,
+        &believed,
+        (camera.position.max(1e-6), camera.orientation.max(1e-5)),
+        (settings.speed_sigma, settings.spin_sigma),
+        settings.mu_prior * second.mu(),
+    )
+    .with_model_noise(settings.model_noise);
+    let truth = PushedPlant::new(
+        request.part.clone(),
+        request.truth.clone(),
+        SimulationSettings::default(),
+    )?;
+    let mut fb = TiltFeedback {
+        part: request.part,
+        model: request.model,
+        goal: request.goal,
+        limits: settings.limits,
+        slide: SlideModel {
+            mu1: request.model.mu(),
+            mu2: second.mu(),
+            g: request.model.gravity(),
+            normal: second.normal(),
+            offset: -second.distance(Vector2::zeros()),
+            extent: extent(request.part, request.release.pose.theta, second.normal()),
+            limits: settings.limits,
+            pull_share: settings.pull_share,
+        },
+        g: request.model.gravity(),
+        normal: second.normal(),
+        sensors,
+        noise,
+        estimator,
+        tilt: Tilt::LEVEL,
+        target: Tilt::LEVEL,
+        detail,
+        samples: Vec::new(),
+        peak_tilt: 0.0,
+        peak_rate: 0.0,
+        entry: None,
+        stopped: false,
+    };
+    let rule = TickRule::new(settings.duration, sensors.camera_rate)?;
+    let end = run_sampled(&truth, &rule, request.release, &mut fb)?;
+    let duration = rule.time(end.ticks - 1) + rule.step(end.ticks - 1);
+    let final_pose = end.state.pose;
+    let position_error = (final_pose.position() - request.goal.position()).norm();
+    let orientation_error = wrap_pi(final_pose.theta - request.goal.theta).abs();
+    let status = if !fb.stopped {
+        TiltStatus::Moving
+    } else if position_error <= POSITION_TOLERANCE && orientation_error <= ORIENTATION_TOLERANCE {
+        TiltStatus::Reached
+    } else {
+        TiltStatus::Missed
+    };
+    let mut identification = fb.estimator.identification();
+    if !detail {
+        identification.history = Vec::new();
+    }
+    Ok(TiltRun {
+        status,
+        final_pose,
+        position_error,
+        orientation_error,
+        duration,
+        entry: fb.entry,
+        peak_tilt: fb.peak_tilt,
+        peak_rate: fb.peak_rate,
+        identification,
+        samples: fb.samples,
+    })
+}
