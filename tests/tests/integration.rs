@@ -15,6 +15,7 @@ mod sliding_reference;
 mod stable_push_integration;
 mod stable_push_optimality;
 mod stable_push_stability;
+mod stage3_reference;
 mod tidy;
 mod transfer_slide;
 mod transfer_tracked;
