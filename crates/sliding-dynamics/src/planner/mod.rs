@@ -472,13 +472,21 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
             let p = self.verify(start, goal, g, solve(g, false))?;
             simulations += p.simulations;
             let done = p.converged();
+            // Stalled within a few tolerances of the goal: the slide's noise floor, which the
+            // tighter slides below resolve (another guess would only find the same floor).
+            let near = p.goal_error.max_component()
+                <= 100.0
+                    * self
+                        .settings
+                        .position_tolerance
+                        .max(self.settings.angle_tolerance);
             if plan
                 .as_ref()
                 .is_none_or(|b| p.goal_error.max_component() < b.goal_error.max_component())
             {
                 plan = Some(p);
             }
-            if done || self.settings.method != Method::TrustRegion {
+            if done || near || self.settings.method != Method::TrustRegion {
                 break;
             }
         }

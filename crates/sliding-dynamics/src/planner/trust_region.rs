@@ -18,6 +18,9 @@
 //! chord step (on the fresh Jacobian it was stepped with, Broyden-updated) is predicted to
 //! reach the goal is a plain slide, not a sensitivity (≈ 1.4 slides at the planner's
 //! tolerance): on the Table 4.1 goals this takes 0.3–0.5 slides off a plan.
+//! Within `NOISE_FLOOR` (30) goal tolerances, two trials at the planner's tolerance, stepped
+//! on a fresh Jacobian, that still disappoint meet the slide's own step-control noise: the
+//! solve stops as unreachable there and the planner retries warm on tighter slides.
 
 use super::guess::{from_w, to_w};
 use super::{broyden_update, PlanIterate, PlanStatus, ReleasePlanner, SolverOutcome};
@@ -36,6 +39,9 @@ struct Point {
 
 /// The loosest step-control tolerance of an early shot.
 const LOOSEST: f64 = 1e-5;
+/// Residuals (in goal tolerances) below which a disappointing exact step is taken for the
+/// slide's own noise floor.
+const NOISE_FLOOR: f64 = 30.0;
 
 pub(super) fn solve<B: SlidingBody + ?Sized>(
     planner: &ReleasePlanner<'_, B>,
@@ -190,6 +196,7 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
     record(0, &cur, &mut history);
     let mut radius = cur.x.norm();
     let mut failures = 0;
+    let mut floor_hits = 0;
     let mut curvature = 1.0 / span;
     for it in 1..=set.max_iterations {
         if converged(&cur.r) {
@@ -262,6 +269,20 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
                 -1.0
             }
         };
+        // Within a few tolerances of the goal, a trial at the planner's tolerance stepped on a
+        // fresh Jacobian that still disappoints meets the slide's own step-control error (its
+        // pose is not smooth in the velocity below that level), not the model's: after two,
+        // stop (the planner retries on tighter slides) rather than shrink the radius away.
+        if rho < 0.25
+            && fresh
+            && trial.as_ref().is_some_and(|t| t.full)
+            && now <= NOISE_FLOOR * goal_tolerance
+        {
+            floor_hits += 1;
+            if floor_hits >= 2 {
+                return finish(PlanStatus::GoalUnreachable, &cur, it, simulations, history);
+            }
+        }
         let pn = p.norm();
         if rho < 0.25 {
             radius = 0.25 * pn;
@@ -366,6 +387,38 @@ mod tests {
         let p = dogleg(&j, &r, &g, 0.1).unwrap();
         assert!((p.norm() - 0.1).abs() < 1e-12);
         assert!((r + j * p).norm() < r.norm());
+    }
+
+    /// A thin ellipse spinning fast (tests/sliding_random_parts' `thin_ellipse_goal_is_planned`)
+    /// whose slides at the planner's tolerance leave a noise floor of a few 1e-9 rad: the
+    /// default guess stalls there, is stopped after two disappointing exact steps, and the
+    /// retry on tighter slides converges — 12 slides, where shrinking the radius away and
+    /// restarting from the next guess cost 25.
+    #[test]
+    fn a_noise_floor_is_left_for_tighter_slides_early() {
+        use crate::{PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, SupportModel};
+        use graspless_geometry::{Part, ScalarField, Shape};
+        let part = Part::new(
+            Shape::Ellipse {
+                a: 0.1213865217131675,
+                b: 0.0047682343686106425,
+                center: [-0.000550498572171822, -0.003885735858436969],
+                rotation: 3.936862645666814,
+            },
+            ScalarField::Uniform(1.0),
+        )
+        .unwrap();
+        let support = SupportModel::new(0.2, 9.8).unwrap();
+        let v = Twist2::new(-0.5640792897610121, -0.4131062120679567, 5.562411031971602);
+        let goal = SlideSimulator::new(&part, support.clone())
+            .unwrap()
+            .simulate(&Pose2::IDENTITY, &v)
+            .unwrap()
+            .final_pose;
+        let planner = ReleasePlanner::new(&part, support, PlannerSettings::default()).unwrap();
+        let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
+        assert_eq!(plan.status, PlanStatus::Converged);
+        assert!(plan.simulations <= 14, "{} slides", plan.simulations);
     }
 
     /// A residual orthogonal to the range of a singular Jacobian has no descent direction:
