@@ -101,6 +101,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 },
                 ..stated
             },
+            ..Default::default()
         };
         row(name, &mc(&mode)?);
     }

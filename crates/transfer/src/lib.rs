@@ -85,6 +85,7 @@ pub use request::{
 };
 pub use settings::{TrackingSettings, TransferSettings};
 pub use stage::{AccelerationStage, Delivered, IdealRelease, Prepared, PreparedStage};
-pub use task::{LoadedTask, PartSource, TransferTask};
+pub use stage3::{TiltController, TiltLimits, TiltRequest, TiltRun, TiltSettings, TiltStatus};
+pub use task::{LoadedTask, PartSource, Platform2, TransferTask};
 pub use tracking::{PreparedTracking, ReleaseMiss, TrackedRelease, TrackedRun};
 pub use trajectory::AccelerationTrajectory;

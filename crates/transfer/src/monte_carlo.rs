@@ -1,7 +1,9 @@
 //! Executing a planned transfer and its Monte Carlo under support-friction error: the
 //! prepared acceleration stage delivers the part on the *true* support (sensing and
 //! correcting with [`Feedback::Identify`]), and the ch. 4 simulator slides it there to rest
-//! (forward simulation, never a planner formula).
+//! (forward simulation, never a planner formula); with [`Feedback::IdentifyTilt`] the slide
+//! is stage 3 ([`crate::stage3`]): the tilt controller on the pushed-body plant of the true
+//! support.
 //!
 //! In a Monte Carlo each platform's μ is drawn independently, uniform in ±`friction_error`
 //! around its nominal value, and every run's sensor noise has its own seed.
@@ -13,16 +15,21 @@ use crate::identify::Identification;
 use crate::planner::{ORIENTATION_TOLERANCE, POSITION_TOLERANCE};
 use crate::request::{Feedback, FeedbackRequest};
 use crate::stage::{AccelerationStage, Delivered, PreparedStage};
+use crate::stage3::{TiltController, TiltRequest, TiltRun};
+use graspless_cooperative_control::PlantState;
 use graspless_core_types::noise::GaussianNoise;
 use graspless_core_types::{angle::wrap_pi, Pose2};
 use graspless_geometry::{Part, SupportModel};
-use graspless_sliding_dynamics::{PlannerSettings, SlideSimulator};
+use graspless_sliding_dynamics::{PlanStatus, PlannerSettings, SlideSimulator};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The most Monte Carlo runs one request may ask for (each is a tracked acceleration and a
 /// slide, some 10–30 ms on one core).
 pub const MAX_RUNS: usize = 100_000;
+
+/// Mixed into a run's sensor seed for the camera of stage 3.
+const STAGE3_SEED: u64 = 0x5EED_0003_7117_0003;
 
 /// One executed transfer.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -37,6 +44,11 @@ pub struct TransferRun {
     pub identification: Option<Identification>,
     /// The release correction made with it (with feedback).
     pub correction: Option<ReleaseCorrection>,
+    /// Time from the release to rest (s; the duration of the slide, stage 3 included).
+    pub slide_time: f64,
+    /// Stage 3, with [`Feedback::IdentifyTilt`]: the slide steered by the second platform's
+    /// tilt (its ticks and the μ₂ history only in a detailed run).
+    pub stage3: Option<TiltRun>,
     /// Where the part stopped.
     pub final_pose: Pose2,
     /// Distance to the goal (m).
@@ -153,8 +165,41 @@ pub fn execute_with(
     };
     let goal = candidate.release_plan.goal;
     let delivered = &sensed.delivered;
-    let (final_pose, _) = SlideSimulator::new(part, truth.clone())?
-        .final_pose(&delivered.pose, &delivered.velocity)?;
+    let (final_pose, slide_time, stage3) = if fb.mode.tilts() {
+        // Stage 3: the model takes the identified μ₁ (the nominal without an
+        // identification), the controller believes the velocity the tracking was asked to
+        // deliver (the corrected one when the correction converged).
+        let mu1 = sensed
+            .identification
+            .as_ref()
+            .map_or(mode.nominal.mu(), |i| i.mu);
+        let model = mode.nominal.with_mu(mu1)?;
+        let believed = match &sensed.correction {
+            Some(c) if c.status == PlanStatus::Converged => c.velocity,
+            _ => candidate.release_velocity(),
+        };
+        let run = TiltController::new(fb.tilt)?.run(
+            &TiltRequest {
+                part,
+                model: &model,
+                truth,
+                goal,
+                release: PlantState {
+                    pose: delivered.pose,
+                    twist: delivered.velocity,
+                },
+                believed_velocity: believed,
+                sensors: fb.sensors,
+                seed: seed ^ STAGE3_SEED,
+            },
+            detail,
+        )?;
+        (run.final_pose, run.duration, Some(run))
+    } else {
+        let (pose, time) = SlideSimulator::new(part, truth.clone())?
+            .final_pose(&delivered.pose, &delivered.velocity)?;
+        (pose, time, None)
+    };
     let mut identification = sensed.identification;
     if !detail {
         if let Some(i) = &mut identification {
@@ -167,6 +212,8 @@ pub fn execute_with(
         delivered: sensed.delivered,
         identification,
         correction: sensed.correction,
+        slide_time,
+        stage3,
         final_pose,
         position_error: (final_pose.position() - goal.position()).norm(),
         orientation_error: wrap_pi(final_pose.theta - goal.theta).abs(),

@@ -6,7 +6,9 @@
 //! with a Monte Carlo chooses the release whose worst final error over the corners of the
 //! friction box (each platform's μ at ±`friction_error`, in the request's feedback mode) is
 //! smallest — a screening of a few runs per candidate, in parallel; the Monte Carlo itself
-//! then runs for the chosen candidate and the thesis's choice only. Without a Monte Carlo the
+//! then runs for the chosen candidate and the thesis's choice only (with
+//! [`Feedback::IdentifyTilt`], the worst error in units of the tolerances ranks them: the
+//! tilt fixes the position, not the orientation). Without a Monte Carlo the
 //! choice is the shortest slide, known before planning, so the options are planned in that
 //! order until one is feasible. The choice is reported beside the
 //! thesis's: the earliest release at the start's orientation, the slide doing the whole turn,
@@ -365,8 +367,14 @@ impl TransferPlanner {
                 position_spread: None,
             });
         }
+        // With stage 3 the tilt fixes the position but not the orientation: the worst error
+        // in units of the tolerances ranks the candidates (else position, then orientation).
+        let tilts = request.feedback.mode.tilts();
         let score = |i: usize| -> (f64, f64) {
             match screened[i] {
+                Some((p, o)) if tilts => {
+                    ((p / POSITION_TOLERANCE).max(o / ORIENTATION_TOLERANCE), p)
+                }
                 Some(s) => s,
                 None => (feasible[i].slide_length, 0.0),
             }

@@ -5,6 +5,7 @@
 use crate::error::{positive, TransferError};
 use crate::monte_carlo::MAX_RUNS;
 use crate::sensors::SensorSettings;
+use crate::stage3::TiltSettings;
 use graspless_core_types::Pose2;
 use graspless_geometry::{Part, SupportModel};
 use serde::{Deserialize, Serialize};
@@ -70,6 +71,10 @@ pub enum Feedback {
     /// (`"identify"`; [`crate::correction`]).
     #[serde(rename = "identify")]
     Identify,
+    /// Identify and correct as [`Feedback::Identify`], then steer the slide on the second
+    /// platform by its tilt under camera feedback (`"identify+tilt"`; [`crate::stage3`]).
+    #[serde(rename = "identify+tilt")]
+    IdentifyTilt,
 }
 
 impl Feedback {
@@ -78,7 +83,13 @@ impl Feedback {
         match self {
             Feedback::None => "none",
             Feedback::Identify => "identify",
+            Feedback::IdentifyTilt => "identify+tilt",
         }
+    }
+
+    /// Whether stage 3 steers the slide by the second platform's tilt.
+    pub fn tilts(&self) -> bool {
+        *self == Feedback::IdentifyTilt
     }
 
     /// Whether the acceleration stage senses (and corrects).
@@ -87,13 +98,16 @@ impl Feedback {
     }
 }
 
-/// The feedback of a request: the mode and the sensors.
+/// The feedback of a request: the mode, the sensors and the stage-3 controller.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FeedbackRequest {
     /// The mode.
     pub mode: Feedback,
     /// The sensors (default [`SensorSettings::default`]).
     pub sensors: SensorSettings,
+    /// The stage-3 controller's settings, its tilt limits from the task's `platform2`
+    /// (default [`TiltSettings::default`]; used with [`Feedback::IdentifyTilt`]).
+    pub tilt: TiltSettings,
 }
 
 /// Monte Carlo request: `runs` seeded runs with friction off by up to ±`friction_error`.
@@ -142,6 +156,13 @@ impl TransferRequest {
         positive("reach", self.reach)?;
         self.pushers.validate()?;
         self.feedback.sensors.validate()?;
+        self.feedback.tilt.validate()?;
+        if self.feedback.mode.tilts() && self.support.second_platform().is_none() {
+            return Err(TransferError::setting(
+                "feedback",
+                "\"identify+tilt\" needs a second platform (`platform2`)",
+            ));
+        }
         if let Some(s) = self.support.second_platform() {
             if !s.contains(self.goal.position()) {
                 return Err(TransferError::setting(

@@ -1,13 +1,14 @@
 //! The transfer task file (`graspless run TASK.json`, documented in `docs/data-formats.md`):
 //! a [`TransferRequest`] and the planner's [`TransferSettings`] in one JSON object.
 
-use crate::error::TransferError;
+use crate::error::{positive, TransferError};
 use crate::request::{
     ControllerChoice, Feedback, FeedbackRequest, MonteCarloRequest, Pushers, StageChoice,
     TransferRequest,
 };
 use crate::sensors::SensorSettings;
 use crate::settings::TransferSettings;
+use crate::stage3::{TiltLimits, TiltSettings};
 use graspless_core_types::Pose2;
 use graspless_geometry::{Part, PartSpec, SupportModel};
 use serde::{Deserialize, Serialize};
@@ -61,9 +62,51 @@ pub struct TransferTask {
     /// The sensors (default [`SensorSettings::default`]).
     #[serde(default)]
     pub sensors: Option<SensorSettings>,
-    /// `"none"` (default) or `"identify"` (identify μ while pushing and correct the release).
+    /// `"none"` (default), `"identify"` (identify μ while pushing and correct the release) or
+    /// `"identify+tilt"` (then steer the slide by the second platform's tilt: needs
+    /// `platform2`).
     #[serde(default)]
     pub feedback: Feedback,
+    /// The second platform beyond a boundary line (default none; the goal must lie on it).
+    #[serde(default)]
+    pub platform2: Option<Platform2>,
+}
+
+/// The task key `platform2`: the second platform (Fig. 1.2), left of the directed boundary
+/// line, with its friction coefficient and its actuators' tilt limits.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Platform2 {
+    /// Two points of the boundary line (m); the platform lies to the left of the first → second.
+    pub boundary: [[f64; 2]; 2],
+    /// Its support friction coefficient μ₂ (> 0).
+    pub friction: f64,
+    /// Largest |α|, |β| (rad; default 0.0873, 5°; at most [`crate::stage3::MAX_TILT`]).
+    #[serde(default = "default_max_tilt")]
+    pub max_tilt: f64,
+    /// Largest rate of each angle (rad/s; default 0.2; at most
+    /// [`crate::stage3::MAX_TILT_RATE`]).
+    #[serde(default = "default_max_tilt_rate")]
+    pub max_tilt_rate: f64,
+}
+
+fn default_max_tilt() -> f64 {
+    TiltLimits::default().max_tilt
+}
+
+fn default_max_tilt_rate() -> f64 {
+    TiltLimits::default().max_tilt_rate
+}
+
+impl Platform2 {
+    /// The actuators' limits, checked.
+    pub fn limits(&self) -> Result<TiltLimits, TransferError> {
+        TiltLimits {
+            max_tilt: self.max_tilt,
+            max_tilt_rate: self.max_tilt_rate,
+        }
+        .validate()
+    }
 }
 
 /// A task file read: the request and the planner's settings.
@@ -105,7 +148,7 @@ impl TransferTask {
             }
             PartSource::Inline(spec) => Part::from_spec(spec)?,
         };
-        let support = match (&self.support, part.support()) {
+        let mut support = match (&self.support, part.support()) {
             (Some(s), _) | (None, Some(s)) => s.clone(),
             (None, None) => {
                 return Err(TransferError::setting(
@@ -114,6 +157,18 @@ impl TransferTask {
                 ))
             }
         };
+        let mut tilt = TiltSettings::default();
+        if let Some(p2) = &self.platform2 {
+            if support.second_platform().is_some() {
+                return Err(TransferError::setting(
+                    "platform2",
+                    "given twice: in the task and in the support",
+                ));
+            }
+            tilt.limits = p2.limits()?;
+            positive("platform2.friction", p2.friction)?;
+            support = support.with_second_platform(p2.boundary, p2.friction)?;
+        }
         let monte_carlo = match self.runs {
             Some(runs) if runs > 0 => Some(MonteCarloRequest {
                 friction_error: self.friction_error.unwrap_or(0.1),
@@ -135,6 +190,7 @@ impl TransferTask {
             feedback: FeedbackRequest {
                 mode: self.feedback,
                 sensors: self.sensors.unwrap_or_default(),
+                tilt,
             },
         };
         request.validate()?;

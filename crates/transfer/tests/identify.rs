@@ -196,6 +196,7 @@ fn the_monte_carlo_with_identification_beats_open_loop_without_noise() {
     mode.feedback = FeedbackRequest {
         mode: Feedback::Identify,
         sensors: SensorSettings::ideal(),
+        ..Default::default()
     };
     let id = monte_carlo_with(&r.part, &s.candidate, &s.prepared, &mode, 0.1, 8, 5).unwrap();
     assert_eq!(

@@ -1,4 +1,5 @@
 //! The crate's integration tests, one binary (see `Cargo.toml`).
 
 mod identify;
+mod stage3;
 mod task;

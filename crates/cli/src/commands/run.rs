@@ -9,7 +9,12 @@
 //! `"feedback": "identify"` the nominal run uses noise-free sensors, and a second run on the
 //! nominal support with the stated sensor noise (`sensed_run`) gives the identified `mu`
 //! (estimate, standard deviation, camera frames, and the estimate at every frame: `history`
-//! of `{t, mu, sigma}`) and the release `correction`. A task no release within reach can serve
+//! of `{t, mu, sigma}`) and the release `correction`. With `"feedback": "identify+tilt"`
+//! (and `platform2`) the slide is stage 3, steered by the second platform's tilt: `mu`
+//! gains `platform2` (μ₂ identified on the way) and `stage3` summarises the sensed run's
+//! tilt feedback (status, errors, peak tilt and rate). Every answer lists `stages`
+//! (`accelerate`, `release`, `slide`, and `tilt` with stage 3: name, duration, end pose).
+//! A task no release within reach can serve
 //! exits 2; a nominal
 //! run that misses the goal (1 mm, 0.01 rad) prints its answer and exits 1.
 
@@ -36,6 +41,32 @@ fn spread(m: &MonteCarlo) -> serde_json::Value {
         "orientation_error": m.orientation_error,
         "share_within": m.share_within,
     })
+}
+
+/// The nominal run's stages: `accelerate` (the tracked push to the release), `release` (an
+/// instant: the delivered pose), `slide` (to rest, or with stage 3 to the footprint's first
+/// touch of the second platform) and `tilt` (stage 3, when present: to rest under the tilt
+/// feedback), each `{name, duration, end_pose}`.
+fn stages(out: &TransferOutcome) -> serde_json::Value {
+    let run = &out.nominal;
+    let delivered = run.delivered.pose;
+    let mut v = vec![
+        json!({"name": "accelerate", "duration": out.chosen.trajectory.duration, "end_pose": &delivered}),
+        json!({"name": "release", "duration": 0.0, "end_pose": &delivered}),
+    ];
+    match &run.stage3 {
+        Some(s) => {
+            let (t, pose) = s
+                .entry
+                .map_or((s.duration, s.final_pose), |e| (e.t, e.pose));
+            v.push(json!({"name": "slide", "duration": t, "end_pose": &pose}));
+            v.push(json!({"name": "tilt", "duration": s.duration - t, "end_pose": &s.final_pose}));
+        }
+        None => v.push(
+            json!({"name": "slide", "duration": run.slide_time, "end_pose": &run.final_pose}),
+        ),
+    }
+    serde_json::Value::Array(v)
 }
 
 /// Runs `run`.
@@ -93,11 +124,26 @@ pub fn transfer_answer(
         })),
         "candidates": out.candidates,
         "feedback": out.feedback.name(),
+        "stages": stages(out),
         "mu": sensed.and_then(|r| r.identification.as_ref()).map(|i| json!({
             "estimate": i.mu,
             "sigma": i.sigma,
             "frames": i.frames,
             "history": &i.history,
+            "platform2": sensed.and_then(|r| r.stage3.as_ref()).map(|s| json!({
+                "estimate": s.identification.mu,
+                "sigma": s.identification.sigma,
+                "frames": s.identification.frames,
+                "history": &s.identification.history,
+            })),
+        })),
+        "stage3": sensed.and_then(|r| r.stage3.as_ref()).map(|s| json!({
+            "status": s.status,
+            "final_pose": &s.final_pose,
+            "position_error": s.position_error,
+            "orientation_error": s.orientation_error,
+            "peak_tilt": s.peak_tilt,
+            "peak_tilt_rate": s.peak_rate,
         })),
         "correction": sensed.and_then(|r| r.correction),
         "sensed_run": sensed.map(|r| json!({

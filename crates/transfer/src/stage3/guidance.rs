@@ -167,17 +167,17 @@ impl SlideModel {
         x
     }
 
-    /// What the controller applies of a target: wholly on one side, the target; straddling
-    /// the line, only the tilt of its pull along the lever `lever` (no torque about the centre
-    /// of mass: the release made the orientation right).
-    pub fn applied(&self, target: &Tilt, straddling: Option<Vector2<f64>>) -> Tilt {
-        match straddling {
-            None => *target,
-            Some(l) => {
-                let gt = target.in_plane_gravity(self.g);
-                Tilt::for_pull(l * gt.dot(&l), self.g).unwrap_or(Tilt::LEVEL)
-            }
-        }
+    /// What the controller applies of a target: wholly on the second platform, the target.
+    /// Before the line (`lever` the line's normal) and while the part straddles it (`lever`
+    /// towards the centroid of the cells beyond it), only the target's pull along the lever,
+    /// which has no torque about the centre of mass: the release made the orientation right,
+    /// the tilt leaves the spin alone.
+    pub fn applied(&self, target: &Tilt, lever: Option<Vector2<f64>>) -> Tilt {
+        let Some(l) = lever else {
+            return *target;
+        };
+        let gt = target.in_plane_gravity(self.g);
+        Tilt::for_pull(l * gt.dot(&l), self.g).unwrap_or(Tilt::LEVEL)
     }
 }
 

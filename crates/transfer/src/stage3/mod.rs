@@ -56,8 +56,12 @@
 //! controllable while the part moves: the pull along the velocity changes the stopping
 //! distance (from `v²/(2g(μ + s))` to `v²/(2g(μ − s))`, s the sine of the tilt), the pull
 //! across it bends the path. While the part straddles the line the pull acts on the cells
-//! beyond it only and has a torque — a brief, weak handle on the orientation that the
-//! controller does not use. Stopped on a tilt below the friction angle, the part stays.
+//! beyond it only and has a torque — a brief, weak handle on the orientation. Its one use
+//! would be to cancel the torque of the friction step there (the cells beyond the line, mass
+//! m₂ at r₂, take the other μ: `−m₂ g (μ₂ cos α cos β − μ₁) r₂ × v̂` for a translation), but
+//! that needs μ₂ − μ₁ better than the estimates know it while the part straddles the line:
+//! tried on the example task's Monte Carlo (100 runs), it doubled the orientation error
+//! (median 3.2 against 1.6 mrad), so the controller does not use it. Stopped on a tilt below the friction angle, the part stays.
 //! (The thesis, §1.1 and §7.2, proposes the second platform's tilt for the fine positioning
 //! and leaves how to control it open; the close of ch. 4 notes that the slide's final pose
 //! is sensitive to μ. This is our answer, not the thesis's.)
@@ -90,8 +94,8 @@
 //!    is in the model, so the law does not ask for what the actuators cannot follow.
 //! 3. **Apply.** Wholly on the second platform, the target. Before the line and while the
 //!    part straddles it, only the target's pull along the direction without torque (the
-//!    line's normal before it; the centroid of the cells beyond it while straddling): the tilt
-//!    leaves the spin alone, since the release made the orientation right.
+//!    line's normal before it; the centroid of the cells beyond it while straddling): the
+//!    tilt leaves the spin alone, since the release made the orientation right.
 //! 4. **Actuate.** Each angle moves towards the command at most `max_tilt_rate` per second,
 //!    linearly over the tick.
 //!
@@ -163,9 +167,10 @@ impl TiltLimits {
     }
 
     /// The tilt the actuators reach from `from` towards `to` in `h` seconds: each angle
-    /// clamped to ±`max_tilt` and moved at most `max_tilt_rate · h`.
+    /// clamped to ±`max_tilt` and moved at most `max_tilt_rate · h` (less a part in 10⁹, so
+    /// that the rate measured back from the two angles never exceeds the limit by a rounding).
     pub fn limit(&self, from: &Tilt, to: &Tilt, h: f64) -> Tilt {
-        let step = self.max_tilt_rate * h;
+        let step = self.max_tilt_rate * h * (1.0 - 1e-9);
         let one = |a: f64, b: f64| {
             let b = b.clamp(-self.max_tilt, self.max_tilt);
             (a + (b - a).clamp(-step, step)).clamp(-self.max_tilt, self.max_tilt)

@@ -131,11 +131,11 @@ fn the_limits_hold_at_every_tick() {
     assert!(run.samples.len() > 10);
     for w in run.samples.windows(2) {
         let (a, b) = (w[0].tilt, w[1].tilt);
-        assert!(b.magnitude() <= 0.03 + 1e-15, "{b:?}");
+        assert!(b.magnitude() <= 0.03, "{b:?}");
         let rate = (b.alpha - a.alpha).abs().max((b.beta - a.beta).abs()) / h;
-        assert!(rate <= 0.1 * (1.0 + 1e-9), "{rate}");
+        assert!(rate <= 0.1, "{rate}");
     }
-    assert!(run.peak_tilt <= 0.03 + 1e-15 && run.peak_rate <= 0.1 * (1.0 + 1e-9));
+    assert!(run.peak_tilt <= 0.03 && run.peak_rate <= 0.1);
     // The limits bind: the actuators are used.
     assert!(run.peak_tilt > 0.005, "{}", run.peak_tilt);
 }
