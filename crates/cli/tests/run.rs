@@ -114,6 +114,50 @@ fn identify_reports_mu_and_the_correction() {
     assert!(num(&v["sensed_run"], "position_error").is_finite());
 }
 
+/// The example task with a second platform and `"feedback": "identify+tilt"`: the stages
+/// (accelerate, release, slide, tilt) chain their end poses to the final pose, μ₂ is
+/// identified on the way, and the Monte Carlo reports its share within 1 mm and 0.01 rad.
+#[test]
+fn identify_and_tilt_reports_the_stages_and_both_mus() {
+    let example = tasks_dir().join("rectangle_two_platforms.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(example).unwrap()).unwrap();
+    v["part"] = tasks_dir()
+        .join("../parts/rectangle.json")
+        .to_string_lossy()
+        .into_owned()
+        .into();
+    v["runs"] = 2.into();
+    let p = std::env::temp_dir().join(format!("graspless-run-{}-tilt.json", std::process::id()));
+    std::fs::write(&p, serde_json::to_string(&v).unwrap()).unwrap();
+    let out = graspless_run(&p.to_string_lossy());
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+    assert_eq!(v["feedback"], "identify+tilt");
+    let stages = v["stages"].as_array().unwrap();
+    let names: Vec<&str> = stages.iter().map(|s| s["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["accelerate", "release", "slide", "tilt"]);
+    assert!(stages.iter().all(|s| num(s, "duration") >= 0.0));
+    assert_eq!(stages[3]["end_pose"], v["final_pose"]);
+    assert_eq!(stages[0]["end_pose"], v["delivered_pose"]);
+    // The slide ends where the footprint reaches the line x = 0.38 (half a diagonal of the
+    // 5.85 × 5.15 cm rectangle at most from its centre).
+    let x = num(&stages[2]["end_pose"], "x");
+    assert!(x < 0.38 && x > 0.38 - 0.04, "{x}");
+    let mu2 = &v["mu"]["platform2"];
+    let (mu, sigma) = (num(mu2, "estimate"), num(mu2, "sigma"));
+    assert!(
+        (mu - 0.13).abs() <= 3.0 * sigma && sigma < 0.005,
+        "{mu} ± {sigma}"
+    );
+    assert_eq!(v["stage3"]["status"], "reached");
+    assert!(num(&v["stage3"], "peak_tilt") <= 0.0873);
+    assert!(num(&v["stage3"], "peak_tilt_rate") <= 0.2);
+    let share = num(&v["monte_carlo"], "share_within");
+    assert!((0.0..=1.0).contains(&share));
+    assert!(num(&v, "position_error") <= 1e-3, "{}", v["position_error"]);
+}
+
 #[test]
 fn ideal_release_stays_an_option() {
     let f = temp_task("ideal.json", |v| {
