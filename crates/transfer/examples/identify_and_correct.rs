@@ -82,6 +82,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         correct_at: loaded.settings.correct_at,
         mu_prior: loaded.settings.mu_prior,
         nominal: &r.support,
+        correct_before_tilt: false,
     };
     let mc =
         |mode: &RunMode<'_>| monte_carlo_with(&r.part, &out.chosen, &prepared, mode, 0.1, runs, 7);

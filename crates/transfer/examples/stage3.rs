@@ -70,17 +70,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             correct_at: loaded.settings.correct_at,
             mu_prior: loaded.settings.mu_prior,
             nominal: &r.support,
+            correct_before_tilt: false,
         };
-        let show = |name: &str, c: &TransferCandidate| -> Result<(), Box<dyn std::error::Error>> {
+        let show = |name: &str,
+                    c: &TransferCandidate,
+                    mode: &RunMode<'_>|
+         -> Result<(), Box<dyn std::error::Error>> {
             let prepared = stage
                 .prepare_tracking(&r.part, c)?
                 .map_err(|e| format!("refused: {e}"))?;
             let t = Instant::now();
-            let m = monte_carlo_with(&r.part, c, &prepared, &mode, 0.1, runs, 7)?;
+            let m = monte_carlo_with(&r.part, c, &prepared, mode, 0.1, runs, 7)?;
             row(name, c, &m, t.elapsed().as_secs_f64());
             Ok(())
         };
-        show(feedback.name(), &out.chosen)?;
+        show(feedback.name(), &out.chosen, &mode)?;
+        if feedback == Feedback::IdentifyTilt {
+            // The release corrected too before stage 3.
+            let corrected = RunMode {
+                correct_before_tilt: true,
+                ..mode
+            };
+            show("+correct+tilt", &out.chosen, &corrected)?;
+        }
         if feedback == Feedback::IdentifyTilt && !only_tilt {
             // The best release at the start's orientation by the same screening.
             let best_start = out
@@ -96,7 +108,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 });
             if let Some((d, _)) = best_start {
                 if let Ok(c) = planner.candidate(&r, d, ReleaseOrientation::Start)? {
-                    show("tilt, start ori.", &c)?;
+                    show("tilt, start ori.", &c, &mode)?;
                 }
             }
         }

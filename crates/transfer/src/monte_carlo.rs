@@ -78,6 +78,10 @@ pub struct RunMode<'a> {
     pub mu_prior: f64,
     /// The nominal support (both platforms).
     pub nominal: &'a SupportModel,
+    /// With [`Feedback::IdentifyTilt`], whether the release is also corrected (default
+    /// false: stage 3 fixes the position, and the re-plan's slides over two platforms are
+    /// most of a run's time).
+    pub correct_before_tilt: bool,
 }
 
 impl<'a> RunMode<'a> {
@@ -89,6 +93,7 @@ impl<'a> RunMode<'a> {
             correct_at: crate::correction::CORRECT_AT,
             mu_prior: crate::identify::MU_PRIOR,
             nominal,
+            correct_before_tilt: false,
         }
     }
 }
@@ -145,7 +150,7 @@ pub fn execute_with(
                 sensors: fb.sensors,
                 seed,
                 mu_prior: mode.mu_prior,
-                correction: Some(Replan {
+                correction: (mode.correct_before_tilt || !fb.mode.tilts()).then_some(Replan {
                     part,
                     nominal: mode.nominal,
                     release: candidate.release_pose,
@@ -168,7 +173,7 @@ pub fn execute_with(
     let (final_pose, slide_time, stage3) = if fb.mode.tilts() {
         // Stage 3: the model takes the identified μ₁ (the nominal without an
         // identification), the controller believes the velocity the tracking was asked to
-        // deliver (the corrected one when the correction converged).
+        // deliver (the corrected one when a correction converged).
         let mu1 = sensed
             .identification
             .as_ref()

@@ -338,6 +338,7 @@ impl TransferPlanner {
             correct_at: self.settings.correct_at,
             mu_prior: self.settings.mu_prior,
             nominal: nominal_support,
+            correct_before_tilt: false,
         };
         // With a Monte Carlo, each feasible candidate is screened by its worst final error on
         // the corners of the friction box (every platform's μ at ±friction_error, the same

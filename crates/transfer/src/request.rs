@@ -71,8 +71,10 @@ pub enum Feedback {
     /// (`"identify"`; [`crate::correction`]).
     #[serde(rename = "identify")]
     Identify,
-    /// Identify and correct as [`Feedback::Identify`], then steer the slide on the second
-    /// platform by its tilt under camera feedback (`"identify+tilt"`; [`crate::stage3`]).
+    /// Identify the first platform's μ while pushing as [`Feedback::Identify`] (the release
+    /// is not re-planned unless [`crate::RunMode::correct_before_tilt`]: the tilt fixes the
+    /// position), then steer the slide on the second platform by its tilt under camera
+    /// feedback (`"identify+tilt"`; [`crate::stage3`]).
     #[serde(rename = "identify+tilt")]
     IdentifyTilt,
 }
