@@ -9,6 +9,7 @@ mod ch4;
 mod ch5;
 mod ch6;
 pub mod plot;
+mod stage3;
 mod transfer;
 
 use crate::DynResult;
@@ -332,6 +333,7 @@ pub fn run(out: &Path) -> DynResult<()> {
         ("ch5", ch5::run),
         ("ch6", ch6::run),
         ("transfer", transfer::run),
+        ("stage3", stage3::run),
     ];
     // The chapters are independent (own files, own rows): one thread each, the rows merged
     // in the order above.
