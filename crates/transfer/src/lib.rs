@@ -18,6 +18,10 @@
 //! 3. **Slide** ([`mod@monte_carlo`]): from whatever the tracking delivered, the ch. 4 simulator
 //!    slides the part to rest on the true support. The Monte Carlo repeats 2–3 under seeded
 //!    support-friction errors, in parallel.
+//! 4. **Stage 3** ([`stage3`], feedback `"identify+tilt"`, issue 17): with a second platform
+//!    beyond a boundary line, the slide onto it is steered by its tilt under camera feedback
+//!    (μ₂ identified on the way) on the pushed-body plant of the true support: the release
+//!    makes the orientation right, the tilt fixes the position.
 //!
 //! ```
 //! use graspless_core_types::Pose2;
