@@ -18,6 +18,10 @@
 //! 3. **Slide** ([`mod@monte_carlo`]): from whatever the tracking delivered, the ch. 4 simulator
 //!    slides the part to rest on the true support. The Monte Carlo repeats 2–3 under seeded
 //!    support-friction errors, in parallel.
+//! 4. **Stage 3** ([`stage3`], feedback `"identify+tilt"`, issue 17): with a second platform
+//!    beyond a boundary line, the slide onto it is steered by its tilt under camera feedback
+//!    (μ₂ identified on the way) on the pushed-body plant of the true support: the release
+//!    makes the orientation right, the tilt fixes the position.
 //!
 //! ```
 //! use graspless_core_types::Pose2;
@@ -85,6 +89,7 @@ pub use request::{
 };
 pub use settings::{TrackingSettings, TransferSettings};
 pub use stage::{AccelerationStage, Delivered, IdealRelease, Prepared, PreparedStage};
-pub use task::{LoadedTask, PartSource, TransferTask};
+pub use stage3::{TiltController, TiltLimits, TiltRequest, TiltRun, TiltSettings, TiltStatus};
+pub use task::{LoadedTask, PartSource, Platform2, TransferTask};
 pub use tracking::{PreparedTracking, ReleaseMiss, TrackedRelease, TrackedRun};
 pub use trajectory::AccelerationTrajectory;
