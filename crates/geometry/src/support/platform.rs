@@ -4,8 +4,9 @@
 //!
 //! # The model
 //!
-//! The second platform is a plane turned by α about the world x axis, then by β about the
-//! world y axis. In its own coordinates, gravity −g e_z has the in-plane component
+//! The second platform is a plane turned by β about the world y axis, then by α about the
+//! world x axis (the rotation `R_x(α) R_y(β)`; the order only matters at second order in the
+//! angles). In its own coordinates, gravity −g e_z has the in-plane component
 //! `g_t = (g sin β cos α, −g sin α)` and the normal component `g cos α cos β`: an element
 //! `dA` of the part resting on it is pulled along the plane by `ρ g_t dA` and pressed onto it
 //! by `cos α cos β` of its weight, so its Coulomb friction is `−μ₂ cos α cos β p v̂ dA`
@@ -22,9 +23,13 @@
 //!   add the rotating-frame terms `−2 Ω × v`, `−Ω × (Ω × r)` and `−Ω̇ × r` (r from the tilt
 //!   axes). Ω lies in the plane, so the Coriolis and Euler terms are normal to it and change
 //!   the normal load by `2|Ω||v| + |Ω̇||r|` per unit mass; the centrifugal term pulls along
-//!   the plane by at most `|Ω|²|r|`. At the tilt rates of the transfer's stage 3 (≤ 0.2 rad/s)
-//!   these are about 1 % of the friction deceleration; `tests/tests/stage3_reference.rs`
-//!   bounds what they move the final pose by.
+//!   the plane by at most `|Ω|²|r|`. They are **not negligible against a
+//!   1 mm goal**: at 0.2 rad/s and 1 m/s the Coriolis term alone is 2|Ω||v| ≈ 0.4 m/s², 4–6 %
+//!   of the normal load. `tests/tests/stage3_reference.rs` measures them in the independent
+//!   tilted reference (tilt commands of the stage-3 controller followed by the hw-agents
+//!   platform at 0.2 rad/s, 2 rad/s²): the normal load stays above 94 % of the weight and the
+//!   open-loop final pose moves by up to 0.94 mm and 1.07 mrad. A closed loop corrects part of
+//!   that; the model does not include them.
 //! - The projection of the tilted plane on the horizontal: poses are the part's coordinates
 //!   in its platform's plane (the horizontal distance differs by `1 − cos` ≤ 0.4 % at 5°).
 //! - The height step the two platforms make at the boundary when the second is tilted (the
@@ -39,8 +44,8 @@ use graspless_core_types::{ensure_length, FrictionCoefficient, Pose2, Twist2, Wr
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-/// The tilt of the second platform (rad): α about the world x axis, then β about the world
-/// y axis. Level is `(0, 0)`.
+/// The tilt of the second platform (rad): β about the world y axis, then α about the world
+/// x axis (`R_x(α) R_y(β)`). Level is `(0, 0)`.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Tilt {
     /// Turn about the world x axis (rad): a positive α pulls towards −y.
