@@ -1,8 +1,10 @@
 //! Criterion benchmarks of stage 3 (issue 17) on the example task with a second platform
 //! (`docs/data/tasks/rectangle_two_platforms.json`): one prepared transfer with
-//! identify + tilt (target < 200 ms), 1000 Monte Carlo runs with it (target < 10 s on two
-//! cores), and the whole `graspless run` of the task (load, plan with its screening and Monte
-//! Carlo; target < 3 s).
+//! identify + tilt (target < 200 ms), 100 Monte Carlo runs with it (the issue's target is
+//! 1000 runs < 10 s on two cores: the runs are independent, so 1000 take ten times 100; 100
+//! keep the bench's ten samples to minutes), and the whole `graspless run` of the task (load,
+//! plan with its screening and its Monte Carlo of `runs` = 20 for ours and the thesis's
+//! choice; target < 3 s).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use graspless_transfer::{
@@ -63,10 +65,10 @@ fn benches(c: &mut Criterion) {
             )
         })
     });
-    group.bench_function("1000 Monte Carlo runs, identify + tilt", |b| {
+    group.bench_function("100 Monte Carlo runs, identify + tilt", |b| {
         b.iter(|| {
             black_box(
-                monte_carlo_with(&request.part, &cand, &prepared, &mode, 0.1, 1000, 1).unwrap(),
+                monte_carlo_with(&request.part, &cand, &prepared, &mode, 0.1, 100, 1).unwrap(),
             )
         })
     });
