@@ -4,11 +4,18 @@
 //! judged here by the plant it runs on; the independent reference slider with the tilt term
 //! (`tests/src/`) judges it in the workspace's tests.
 
+use graspless_cooperative_control::PlantState;
+use graspless_core_types::strategies::cases;
+use graspless_core_types::{Pose2, Twist2};
+use graspless_geometry::{Part, SupportModel};
 use graspless_thesis_data::data_path;
+use graspless_transfer::sensors::SensorSettings;
 use graspless_transfer::{
     execute_with, Feedback, ReleaseOrientation, RunMode, TiltLimits, TiltStatus, TrackedRelease,
     TransferError, TransferPlanner, TransferTask,
 };
+use graspless_transfer::{TiltController, TiltRequest, TiltSettings};
+use proptest::prelude::*;
 use std::path::Path;
 
 fn inline_task(extra: &str) -> String {
@@ -175,4 +182,83 @@ fn identify_and_tilt_lands_where_open_loop_misses() {
         .samples
         .iter()
         .all(|s| s.tilt.magnitude() <= lim.max_tilt));
+}
+
+/// Any float, the awkward ones included.
+fn any_float() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(-1.0),
+        Just(0.0),
+        Just(1e300),
+        -1.0..1.0f64,
+        1e-12..100.0f64,
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(16)))]
+
+    /// Arbitrary settings: the controller is built or refused with a typed setting error,
+    /// never a panic.
+    #[test]
+    fn arbitrary_settings_are_accepted_or_refused_by_name(
+        max_tilt in any_float(), rate in any_float(), duration in any_float(),
+        share in any_float(), noise in any_float(),
+    ) {
+        let s = TiltSettings {
+            limits: TiltLimits { max_tilt, max_tilt_rate: rate },
+            duration,
+            pull_share: share,
+            model_noise: noise,
+            ..TiltSettings::default()
+        };
+        match TiltController::new(s) {
+            Ok(c) => prop_assert_eq!(*c.settings(), s),
+            Err(e) => prop_assert!(matches!(e, TransferError::Setting { .. }), "{e:?}"),
+        }
+    }
+
+    /// Arbitrary releases towards a goal on the second platform: a run ends with a status
+    /// (at most its duration) inside the limits at every tick, or a typed error.
+    #[test]
+    fn arbitrary_releases_end_with_a_status_inside_the_limits(
+        speed in 0.0..2.0f64, heading in -0.5..0.5f64, spin in -3.0..3.0f64,
+        gy in -0.05..0.05f64, f1 in 0.9..1.1f64, f2 in 0.9..1.1f64, seed in any::<u64>(),
+    ) {
+        let part = Part::polygon(
+            &[[-0.03, -0.02], [0.03, -0.02], [0.03, 0.02], [-0.03, 0.02]],
+            36.45,
+        ).unwrap();
+        let model = SupportModel::with_friction(0.1).unwrap()
+            .with_second_platform([[0.2, 1.0], [0.2, -1.0]], 0.12).unwrap();
+        let truth = model.with_mu(0.1 * f1).unwrap().with_second_mu(0.12 * f2).unwrap();
+        let release = PlantState {
+            pose: Pose2::IDENTITY,
+            twist: Twist2::new(speed * heading.cos(), speed * heading.sin(), spin),
+        };
+        let settings = TiltSettings { duration: 5.0, ..TiltSettings::default() };
+        let run = TiltController::new(settings).unwrap().run(
+            &TiltRequest {
+                part: &part,
+                model: &model,
+                truth: &truth,
+                goal: Pose2::new(0.4, gy, 0.0),
+                release,
+                believed_velocity: release.twist,
+                sensors: SensorSettings::default(),
+                seed,
+            },
+            true,
+        ).unwrap();
+        let lim = settings.limits;
+        prop_assert!(run.duration <= 5.0 + 1e-9);
+        prop_assert!(run.peak_tilt <= lim.max_tilt && run.peak_rate <= lim.max_tilt_rate);
+        prop_assert!(run.samples.iter().all(|s| s.tilt.magnitude() <= lim.max_tilt));
+        prop_assert!(run.final_pose.x.is_finite() && run.identification.mu.is_finite());
+        if run.status == TiltStatus::Reached {
+            prop_assert!(run.position_error <= 1e-3 && run.orientation_error <= 1e-2);
+        }
+    }
 }
