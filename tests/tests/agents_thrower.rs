@@ -2,11 +2,12 @@
 //! ch. 4, set up by (4.67)–(4.69), swung under the simulated PD loop and 2000-count
 //! encoder, released and slid to rest on the true support; random releases; refusals.
 
-use graspless_core_types::{strategies::cases, Pose2, Twist2};
+use graspless_core_types::{angle::wrap_pi, strategies::cases, Pose2, Twist2};
 use graspless_geometry::SupportModel;
 use graspless_hw_agents::backend::{Backend, CommandStream, Timed};
 use graspless_hw_agents::thrower::{
-    FenceThrower, FenceThrowerAgent, PdLoop, ThrowStatus, ThrowerCommand, ThrowerSimulator,
+    FenceThrower, FenceThrowerAgent, PdLoop, ThrowRun, ThrowStatus, ThrowerCommand,
+    ThrowerSimulator,
 };
 use graspless_hw_agents::AgentError;
 use graspless_thesis_data::ch4 as thesis;
@@ -67,6 +68,7 @@ fn thesis_throws_land_near_their_goals() {
             "{name}: {:?}",
             (run.position_error, run.orientation_error)
         );
+        assert_slide_agrees_with_reference(name, &run);
         let fine = PdLoop {
             kp: 2000.0,
             kd: 40.0,
@@ -106,6 +108,28 @@ fn thesis_throws_land_near_their_goals() {
             (run.position_error, run.orientation_error)
         );
     }
+}
+
+/// The slide after the release, judged by the independent reference slider
+/// (`graspless_tests::reference`, sharing no code with sliding-dynamics): from the release
+/// state the simulated thrower produced, the reference must stop where the thrower's run
+/// says the part stopped, within the reference's own accuracy (`reference_tolerance` of
+/// `transfer_tracked.rs`: 0.1 mm per metre plus 3e-4 R per radian, 1 mrad per radian).
+fn assert_slide_agrees_with_reference(name: &str, run: &ThrowRun) {
+    let part = thesis::part(name).unwrap().unwrap();
+    let reference = graspless_tests::reference::ReferenceSlider::new(&part, thesis::MU, thesis::G);
+    assert!(reference.cloud().converged, "{name}");
+    let end = reference
+        .simulate(&run.release_pose, &run.release_velocity)
+        .final_pose;
+    let (tp, ta) =
+        super::transfer_tracked::reference_tolerance(part.radius(), &run.release_pose, &end);
+    let dp = (end.position() - run.final_pose.position()).norm();
+    let da = wrap_pi(end.theta - run.final_pose.theta).abs();
+    eprintln!(
+        "  reference slide vs the thrower's: {dp:.2e} m (≤ {tp:.1e}), {da:.2e} rad (≤ {ta:.1e})"
+    );
+    assert!(dp <= tp && da <= ta, "{name}: {dp} m, {da} rad");
 }
 
 #[test]
