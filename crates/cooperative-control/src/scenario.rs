@@ -173,9 +173,11 @@ impl Scenario {
     /// Reads a scenario file.
     pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Self, ControlError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ControlError::Scenario(format!("{}: {e}", path.display())))?;
-        Self::from_json_str(&text)
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            ControlError::Scenario(format!("cannot read scenario file {}: {e}", path.display()))
+        })?;
+        serde_json::from_str(&text)
+            .map_err(|e| ControlError::Scenario(format!("scenario file {}: {e}", path.display())))
     }
 
     /// Validates and builds the closed loop (the support's deserialiser has checked it).

@@ -252,6 +252,29 @@ fn too_low_a_rate_is_refused() {
     }
 }
 
+/// Work beyond the documented ceiling (`duration × rate` ticks) is refused before any is
+/// done; the thesis's heaviest run sits at the ceiling.
+#[test]
+fn ticks_beyond_the_ceiling_are_refused() {
+    use graspless_cooperative_control::{TickRule, MAX_TICKS};
+    for rate in [1e9, 1e5, 10_000.0 * (1.0 + 1e-9)] {
+        match TickRule::new(10.0, rate) {
+            Err(ControlError::TooMuchWork { asked, limit, .. }) => {
+                assert_eq!(limit, MAX_TICKS);
+                assert!(asked > MAX_TICKS as f64, "{asked}");
+            }
+            other => panic!("rate {rate}: expected TooMuchWork, got {other:?}"),
+        }
+    }
+    assert_eq!(TickRule::new(10.0, 10_000.0).unwrap().ticks, MAX_TICKS);
+    let mut s = Scenario::thesis("ch5-two-agent", None).unwrap();
+    s.settings.rate = Some(1e9);
+    assert!(matches!(s.build(), Err(ControlError::TooMuchWork { .. })));
+    let s = Scenario::thesis("ch6-two-agent", None).unwrap();
+    let ticks = s.build().unwrap().closed_loop.tick_rule().ticks;
+    assert_eq!(ticks, MAX_TICKS);
+}
+
 #[test]
 fn unknown_scenario_and_bad_gains_are_typed() {
     assert!(matches!(

@@ -187,8 +187,19 @@ proptest! {
                     check_forces(&cs, one, target, scale)?;
                     prev = Some(one.forces.clone());
                 }
-                // Both refuse (infeasible, or a solver failure).
-                (Err(_), Err(_)) => {}
+                // Both refuse: each with the typed infeasibility or a solver failure, and the
+                // infeasibility only for a pulled wrench (an unpulled one is made of cone
+                // forces of at most 10·√2 N, within every force limit drawn: feasible).
+                (Err(a), Err(b)) => {
+                    for e in [a, b] {
+                        let infeasible = matches!(e, ControlError::Infeasible { .. });
+                        prop_assert!(
+                            infeasible || matches!(e, ControlError::Solver(_)),
+                            "refused with {e:?}"
+                        );
+                        prop_assert!(*pull || !infeasible, "a feasible wrench refused: {e:?}");
+                    }
+                }
                 _ => prop_assert!(false, "kept {kept:?} vs fresh {fresh:?}"),
             }
         }

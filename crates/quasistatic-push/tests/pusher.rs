@@ -295,6 +295,36 @@ fn polyline_paths_and_ceilings() {
         tight.simulate(Pose2::IDENTITY, &p),
         Err(PushError::StepBudget { max_steps: 3 })
     ));
+    // Budgets above their ceilings are refused, at the ceiling accepted.
+    let at = PushSettings {
+        max_steps: PushSettings::MAX_STEPS,
+        max_newton_iterations: PushSettings::MAX_NEWTON_ITERATIONS,
+        ..PushSettings::default()
+    };
+    assert_eq!(at.validate().unwrap(), at);
+    for (over, what) in [
+        (
+            PushSettings {
+                max_steps: PushSettings::MAX_STEPS + 1,
+                ..at
+            },
+            "max_steps",
+        ),
+        (
+            PushSettings {
+                max_newton_iterations: PushSettings::MAX_NEWTON_ITERATIONS + 1,
+                ..at
+            },
+            "max_newton_iterations",
+        ),
+    ] {
+        match over.validate() {
+            Err(PushError::Ceiling { what: w, got, max }) => {
+                assert_eq!((w, got), (what, max + 1));
+            }
+            other => panic!("{what}: expected Ceiling, got {other:?}"),
+        }
+    }
 }
 
 proptest! {

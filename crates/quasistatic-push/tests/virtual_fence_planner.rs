@@ -163,6 +163,53 @@ fn typed_errors() {
         FencePlanner::new(triangle(), support(), bad),
         Err(FenceError::InvalidSetting { .. })
     ));
+    // The search's sizes have ceilings: one above each is refused, naming the field.
+    let at = SearchSettings {
+        extra_pushes: SearchSettings::MAX_EXTRA_PUSHES,
+        max_reversals: SearchSettings::MAX_REVERSALS,
+        angle_grid: SearchSettings::MAX_ANGLE_GRID,
+        refine_sweeps: SearchSettings::MAX_REFINE_SWEEPS,
+    };
+    assert_eq!(at.validate().unwrap(), at);
+    for (over, field) in [
+        (
+            SearchSettings {
+                extra_pushes: at.extra_pushes + 1,
+                ..at
+            },
+            "search.extra_pushes",
+        ),
+        (
+            SearchSettings {
+                max_reversals: at.max_reversals + 1,
+                ..at
+            },
+            "search.max_reversals",
+        ),
+        (
+            SearchSettings {
+                angle_grid: at.angle_grid + 1,
+                ..at
+            },
+            "search.angle_grid",
+        ),
+        (
+            SearchSettings {
+                refine_sweeps: at.refine_sweeps + 1,
+                ..at
+            },
+            "search.refine_sweeps",
+        ),
+    ] {
+        let settings = FenceSettings {
+            search: over,
+            ..FenceSettings::default()
+        };
+        match FencePlanner::new(triangle(), support(), settings) {
+            Err(FenceError::InvalidSetting { name, .. }) => assert_eq!(name, field),
+            other => panic!("{field}: expected InvalidSetting, got {other:?}"),
+        }
+    }
 }
 
 /// The search never costs more than the thesis's procedure (it contains it).

@@ -459,6 +459,10 @@ fn bad_input_is_a_typed_error() {
             ..Default::default()
         },
         SimulationSettings {
+            max_steps: SimulationSettings::MAX_STEPS + 1,
+            ..Default::default()
+        },
+        SimulationSettings {
             sample_interval: Some(0.0),
             ..Default::default()
         },
@@ -477,6 +481,24 @@ fn bad_input_is_a_typed_error() {
         (Pose2::new(1.0, 2.0, 3.0), 0.0)
     );
     assert_eq!(s.final_motion.kind, FinalMotionKind::None);
+    // More samples than the ceiling (a sample interval far below the slide's time, even
+    // below its ulp) are refused, not recorded without end.
+    for dt in [1e-9, 1e-300] {
+        let fine = sim
+            .clone()
+            .with_settings(SimulationSettings {
+                sample_interval: Some(dt),
+                ..Default::default()
+            })
+            .unwrap();
+        match fine.simulate(&o, &Twist2::new(0.1, 0.0, 0.0)) {
+            Err(SlidingError::InvalidSetting { name, reason }) => {
+                assert_eq!(name, "sample_interval");
+                assert!(reason.contains("samples"), "{reason}");
+            }
+            other => panic!("sample interval {dt}: {other:?}"),
+        }
+    }
 
     let free = SlideSimulator::new(&Frictionless, support()).unwrap();
     assert!(matches!(

@@ -33,9 +33,10 @@ use nalgebra::{DMatrix, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// The most ticks one run may take (`duration × rate`): a documented ceiling on the work a
-/// run's settings ask for (about a minute of computing), refused with
-/// [`ControlError::TooMuchWork`] above it.
-pub const MAX_TICKS: usize = 1_000_000;
+/// run's settings ask for, refused with [`ControlError::TooMuchWork`] above it. It is the
+/// thesis's heaviest run (ch6-two-agent: 10 s at 10 kHz), about 6 s of one core at
+/// opt-level 2 (a tick costs 40–70 µs with two or three agents).
+pub const MAX_TICKS: usize = 100_000;
 
 /// The one tick rule of the workspace: a run of `duration` seconds at `rate` Hz takes
 /// `⌈duration · rate⌉` ticks (at least one) at `t_k = k / rate`, every one `1 / rate` long

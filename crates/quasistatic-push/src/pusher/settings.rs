@@ -17,10 +17,12 @@ pub struct PushSettings {
     /// friction limit μ N, velocity constraints relative to the finger speed) is below this
     /// (> 0; default 1e-10).
     pub newton_tolerance: f64,
-    /// Newton iteration budget per solve (≥ 1; default 40).
+    /// Newton iteration budget per solve (1 ..= [`PushSettings::MAX_NEWTON_ITERATIONS`];
+    /// default 40).
     pub max_newton_iterations: usize,
-    /// Integration step budget per push (≥ 1; default 200 000): the work ceiling. A push
-    /// that needs more is refused ([`PushError::StepBudget`]).
+    /// Integration step budget per push (1 ..= [`PushSettings::MAX_STEPS`]; default
+    /// 200 000): the work ceiling. A push that needs more is refused
+    /// ([`PushError::StepBudget`]).
     pub max_steps: usize,
     /// Spin below which a part touched by two or more fingers counts as translating with
     /// them (rad per metre of finger travel, > 0; default 1e-5); the rest of the straight
@@ -32,6 +34,12 @@ pub struct PushSettings {
 }
 
 impl PushSettings {
+    /// Ceiling of [`PushSettings::max_steps`]: a push may take at most this many integration
+    /// steps (about 5 s of one core at ~5 µs a step), whatever the settings ask.
+    pub const MAX_STEPS: usize = 1_000_000;
+    /// Ceiling of [`PushSettings::max_newton_iterations`] per quasi-static solve.
+    pub const MAX_NEWTON_ITERATIONS: usize = 1_000;
+
     /// Checks every field against its documented range; returns the checked copy.
     pub fn validate(&self) -> Result<Self, PushError> {
         let pos = |name, v: f64| {
@@ -49,11 +57,24 @@ impl PushSettings {
         pos("contact_tolerance", self.contact_tolerance)?;
         pos("newton_tolerance", self.newton_tolerance)?;
         pos("settled_spin", self.settled_spin)?;
-        if self.max_newton_iterations == 0 || self.max_steps == 0 {
-            return Err(PushError::setting(
-                "max_newton_iterations / max_steps",
-                "must be at least 1".to_string(),
-            ));
+        for (name, v, hi) in [
+            (
+                "max_newton_iterations",
+                self.max_newton_iterations,
+                Self::MAX_NEWTON_ITERATIONS,
+            ),
+            ("max_steps", self.max_steps, Self::MAX_STEPS),
+        ] {
+            if v == 0 {
+                return Err(PushError::setting(name, "must be at least 1".to_string()));
+            }
+            if v > hi {
+                return Err(PushError::Ceiling {
+                    what: name,
+                    max: hi,
+                    got: v,
+                });
+            }
         }
         Ok(*self)
     }

@@ -152,30 +152,64 @@ impl Default for FenceSettings {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct SearchSettings {
-    /// Non-equilibrium pushes beyond the fewest a direction needs (default 2).
+    /// Non-equilibrium pushes beyond the fewest a direction needs (0 ..=
+    /// [`SearchSettings::MAX_EXTRA_PUSHES`]; default 2).
     pub extra_pushes: usize,
-    /// Most opposite-direction (reversal) pushes before the main sequence (default 2).
+    /// Most opposite-direction (reversal) pushes before the main sequence (0 ..=
+    /// [`SearchSettings::MAX_REVERSALS`]; default 2).
     pub max_reversals: usize,
-    /// Reorientation grid per push over the usable basin (default 6 values per side).
+    /// Reorientation grid per push over the usable basin (2 ..=
+    /// [`SearchSettings::MAX_ANGLE_GRID`]; default 6 values per side).
     pub angle_grid: usize,
-    /// Coordinate-descent sweeps refining the angles of the best sequence (default 2).
+    /// Coordinate-descent sweeps refining the angles of the best sequence (0 ..=
+    /// [`SearchSettings::MAX_REFINE_SWEEPS`]; default 2).
     pub refine_sweeps: usize,
 }
 
 impl SearchSettings {
-    /// Checks the bounds.
+    /// Ceiling of [`SearchSettings::extra_pushes`]: the search's work ceilings keep it bounded.
+    pub const MAX_EXTRA_PUSHES: usize = 6;
+    /// Ceiling of [`SearchSettings::max_reversals`].
+    pub const MAX_REVERSALS: usize = 4;
+    /// Ceiling of [`SearchSettings::angle_grid`].
+    pub const MAX_ANGLE_GRID: usize = 64;
+    /// Ceiling of [`SearchSettings::refine_sweeps`].
+    pub const MAX_REFINE_SWEEPS: usize = 16;
+
+    /// Checks the bounds (each field within its ceiling); returns the checked copy.
     pub fn validate(&self) -> Result<Self, FenceError> {
-        if self.angle_grid < 2 {
-            return Err(FenceError::setting(
+        for (name, v, lo, hi) in [
+            (
+                "search.extra_pushes",
+                self.extra_pushes,
+                0,
+                Self::MAX_EXTRA_PUSHES,
+            ),
+            (
+                "search.max_reversals",
+                self.max_reversals,
+                0,
+                Self::MAX_REVERSALS,
+            ),
+            (
                 "search.angle_grid",
-                "must be at least 2",
-            ));
-        }
-        if self.extra_pushes > 6 || self.max_reversals > 4 {
-            return Err(FenceError::setting(
-                "search",
-                "extra_pushes ≤ 6 and max_reversals ≤ 4 keep the search bounded",
-            ));
+                self.angle_grid,
+                2,
+                Self::MAX_ANGLE_GRID,
+            ),
+            (
+                "search.refine_sweeps",
+                self.refine_sweeps,
+                0,
+                Self::MAX_REFINE_SWEEPS,
+            ),
+        ] {
+            if !(lo..=hi).contains(&v) {
+                return Err(FenceError::setting(
+                    name,
+                    format!("must be in {lo} ..= {hi} (the search's work ceiling), got {v}"),
+                ));
+            }
         }
         Ok(*self)
     }

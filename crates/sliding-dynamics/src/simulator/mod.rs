@@ -175,11 +175,17 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
         let mut samples = vec![self.sample(&sc, &y0)];
         let interval = self.settings.sample_interval.map(|dt| dt / sc.time);
         let mut next_sample = interval.unwrap_or(0.0);
+        let mut too_many = false;
         let end = self.run(&sc, y0, |_y, y_new, dense| {
             match interval {
                 None => samples.push(self.sample(&sc, y_new)),
                 Some(dt) => {
                     while next_sample <= y_new[TIME] {
+                        // The ceiling (also the way out when `dt` is below the time's ulp).
+                        if samples.len() >= SimulationSettings::MAX_SAMPLES {
+                            too_many = true;
+                            return true;
+                        }
                         let th = solve_dense(dense, |z| z[TIME] - next_sample);
                         samples.push(self.sample(&sc, &dense.eval(th)));
                         next_sample += dt;
@@ -188,6 +194,15 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
             }
             false
         })?;
+        if too_many {
+            return Err(SlidingError::setting(
+                "sample_interval",
+                format!(
+                    "the slide would record more than {} samples (the work ceiling)",
+                    SimulationSettings::MAX_SAMPLES
+                ),
+            ));
+        }
         let (pose, time) = self.close(&sc, &end.y[..M], &end.f[..M]);
         check_finite_pose(&pose)?;
         samples.push(SlideSample {

@@ -18,10 +18,12 @@ pub struct SimulationSettings {
     /// The closing leaves a relative error of this order in the travel time and of its
     /// square in the displacement. Default `1e-9`; range (0, 1e-3].
     pub closing_speed_ratio: f64,
-    /// Largest number of accepted plus rejected steps. Default `20_000`.
+    /// Largest number of accepted plus rejected steps. Default `20_000`; range
+    /// 1 ..= [`SimulationSettings::MAX_STEPS`].
     pub max_steps: usize,
     /// Sample the trajectory every this many seconds (plus the start and the stop).
-    /// Default `None`: one sample per integration step.
+    /// Default `None`: one sample per integration step. A slide that would record more than
+    /// [`SimulationSettings::MAX_SAMPLES`] samples is refused.
     pub sample_interval: Option<f64>,
 }
 
@@ -38,6 +40,12 @@ impl Default for SimulationSettings {
 }
 
 impl SimulationSettings {
+    /// Ceiling of [`SimulationSettings::max_steps`] (a step costs a few µs).
+    pub const MAX_STEPS: usize = 1_000_000;
+    /// The most samples one slide may record at a
+    /// [`sample_interval`](SimulationSettings::sample_interval).
+    pub const MAX_SAMPLES: usize = 1_000_000;
+
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<Self, SlidingError> {
         let in_range = |v: f64, hi: f64| v.is_finite() && v > 0.0 && v <= hi;
@@ -61,8 +69,15 @@ impl SimulationSettings {
                 format!("must be in (0, 1e-3], got {}", self.closing_speed_ratio),
             ));
         }
-        if self.max_steps == 0 {
-            return Err(SlidingError::setting("max_steps", "must be at least 1"));
+        if !(1..=Self::MAX_STEPS).contains(&self.max_steps) {
+            return Err(SlidingError::setting(
+                "max_steps",
+                format!(
+                    "must be in 1 ..= {} (the work ceiling), got {}",
+                    Self::MAX_STEPS,
+                    self.max_steps
+                ),
+            ));
         }
         if let Some(dt) = self.sample_interval {
             if !(dt.is_finite() && dt > 0.0) {
