@@ -6,10 +6,10 @@
 pub use crate::answer::answer;
 pub use crate::args::{load_part, quasi_static_support, support_for};
 pub use crate::commands::fence_push::{
-    fence_answer, FENCE_ORIENTATION_TOLERANCE, FENCE_POSITION_TOLERANCE,
+    fence_answer, FENCE_MAX_FINGER_RADIUS, FENCE_ORIENTATION_TOLERANCE, FENCE_POSITION_TOLERANCE,
 };
 pub use crate::commands::part::{part_answer, support_load_answer};
-pub use crate::commands::push::push_answer;
+pub use crate::commands::push::{push_answer, PUSH_MAX_STEPS};
 pub use crate::commands::push_control::{push_control_answer, with_gamma};
 pub use crate::commands::run::transfer_answer;
-pub use crate::commands::slide::{simulate_answer, slide_answer};
+pub use crate::commands::slide::{simulate_answer, slide_answer, SLIDE_MAX_TURN};

@@ -71,7 +71,7 @@ pub fn quasi_static_support(part: &Part) -> Result<SupportModel, CliError> {
 /// Reads and validates a part file.
 pub fn load_part(path: &str) -> Result<Part, CliError> {
     let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {
-        path: path.to_string(),
+        path: format!("part file {path}"),
         source,
     })?;
     Part::from_json_str(&text).map_err(|source| CliError::Part {

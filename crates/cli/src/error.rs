@@ -15,7 +15,7 @@ pub enum CliError {
     /// A file could not be read.
     #[error("cannot read {path}: {source}")]
     Io {
-        /// The path given.
+        /// The file, named by its kind and the path given (`part file parts/x.json`).
         path: String,
         /// The I/O error.
         source: std::io::Error,

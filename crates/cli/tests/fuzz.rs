@@ -1,11 +1,24 @@
 //! Fuzz-style property test of every subcommand through the library entry point
-//! [`graspless_cli::run`] (no subprocess per case): arbitrary arguments and part files must
-//! give exit 0 with finite JSON, 1 with a planner status, or 2 with one line on stderr —
-//! never a panic, a hang or a JSON `null` standing for a number. Also the specific inputs
-//! that once printed `null` answers with exit 0.
+//! [`graspless_cli::run`] (no subprocess per case; a few hostile cases per subcommand also
+//! through the binary, where a panic is exit 101): arbitrary arguments, part, scenario and
+//! task files — huge (1e300), tiny (1e-300), zero, negative, non-numbers, missing and unknown
+//! keys, wrong types — must give exit 0 with finite JSON, 1 with a planner status, or 2 with
+//! one line on stderr: never a panic, a JSON `null` standing for a number, or an answer
+//! slower than [`WALL_CEILING`] (the commands' work ceilings are listed in `docs/cli.md`,
+//! "Work ceilings"). Inputs are drawn so that a case is cheap (the scenario files are cut to
+//! half a second, transfer tasks ask for no Monte Carlo runs, rates stay low): the 512 CI
+//! cases take about 30 s on two loaded cores. Also the specific inputs that once printed
+//! `null` answers with exit 0.
 
 use graspless_core_types::strategies::cases;
 use proptest::prelude::*;
+use serde_json::{json, Value};
+use std::time::{Duration, Instant};
+
+/// The longest any one case may take, wall clock: generous for a loaded 2-core machine (the
+/// costliest input drawn here takes about 3 s there; the ceilings of `docs/cli.md` bound
+/// every command to seconds).
+const WALL_CEILING: Duration = Duration::from_secs(20);
 
 fn data(rel: &str) -> String {
     graspless_thesis_data::data_path(rel)
@@ -13,33 +26,48 @@ fn data(rel: &str) -> String {
         .into_owned()
 }
 
+/// A temporary file holding `text`, named after its content (a shrunk case names the file
+/// that failed, not the last one written).
 fn temp_file(name: &str, text: &str) -> String {
-    let p = std::env::temp_dir().join(format!("graspless-fuzz-{}-{name}", std::process::id()));
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    text.hash(&mut h);
+    let p = std::env::temp_dir().join(format!(
+        "graspless-fuzz-{}-{:016x}-{name}",
+        std::process::id(),
+        h.finish()
+    ));
     std::fs::write(&p, text).unwrap();
     p.to_string_lossy().into_owned()
 }
 
-/// Numbers as a user might type them, including the hostile ones.
+/// Numbers as a user might type them: ordinary ones more than half of the time, and each
+/// hostile one (huge, tiny, subnormal, zero, negative zero, not finite, not a number, empty).
 fn number() -> impl Strategy<Value = String> {
     prop_oneof![
-        (-10.0f64..10.0).prop_map(|x| format!("{x}")),
-        (-1e3f64..1e3).prop_map(|x| format!("{x:e}")),
-        Just("0".to_string()),
-        Just("-0".to_string()),
-        Just("1e308".to_string()),
-        Just("-1e308".to_string()),
-        Just("1e-320".to_string()),
-        Just("1e300".to_string()),
-        Just("NaN".to_string()),
-        Just("inf".to_string()),
-        Just("x".to_string()),
-        Just("".to_string()),
+        12 => (-10.0f64..10.0).prop_map(|x| format!("{x}")),
+        4 => (-1e3f64..1e3).prop_map(|x| format!("{x:e}")),
+        12 => prop::sample::select(vec![
+            "0", "-0", "1e308", "-1e308", "1e-320", "1e300", "-1e300", "1e-300", "NaN", "inf",
+            "x", "",
+        ])
+        .prop_map(String::from),
+    ]
+}
+
+/// A number in `lo..hi` mostly (a value the command can answer for), any number sometimes.
+fn sane(lo: f64, hi: f64) -> impl Strategy<Value = String> {
+    prop_oneof![
+        3 => (lo..hi).prop_map(|x| format!("{x}")),
+        1 => number(),
     ]
 }
 
 fn vector(n: usize) -> impl Strategy<Value = String> {
     prop_oneof![
-        4 => proptest::collection::vec(number(), n).prop_map(|v| v.join(",")),
+        3 => proptest::collection::vec((-2.0f64..2.0).prop_map(|x| format!("{x}")), n)
+            .prop_map(|v| v.join(",")),
+        3 => proptest::collection::vec(number(), n).prop_map(|v| v.join(",")),
         1 => proptest::collection::vec(number(), 0..5).prop_map(|v| v.join(",")),
     ]
 }
@@ -70,9 +98,33 @@ fn part_file() -> impl Strategy<Value = String> {
     let disk = (number(), number()).prop_map(|(r, rho)| {
         format!("{{\"disk\": {{\"radius\": {r}}}, \"areal_density\": {rho}, \"support\": {{\"mu\": 0.3}}}}")
     });
+    // Random valid parts beyond the shipped ones: convex polygons on a circle.
+    let convex = (
+        proptest::collection::vec(0.0f64..1.0, 3..8),
+        0.02f64..0.2,
+        sane(1.0, 500.0),
+        proptest::option::of(sane(0.05, 1.0)),
+    )
+        .prop_map(|(cuts, r, rho, mu)| {
+            let total: f64 = cuts.iter().map(|c| 0.2 + c).sum();
+            let mut a = 0.0;
+            let pts: Vec<String> = cuts
+                .iter()
+                .map(|c| {
+                    a += (0.2 + c) / total * std::f64::consts::TAU;
+                    format!("[{},{}]", r * a.cos(), r * a.sin())
+                })
+                .collect();
+            let mu = mu.map_or(String::new(), |m| format!(", \"support\": {{\"mu\": {m}}}"));
+            format!(
+                "{{\"polygon\": [{}], \"areal_density\": {rho}{mu}}}",
+                pts.join(",")
+            )
+        });
     let junk = "[ -~]{0,40}";
     prop_oneof![
-        3 => shipped,
+        6 => shipped,
+        2 => convex.prop_map(|t| temp_file("convex.json", &t)),
         2 => polygon.prop_map(|t| temp_file(&format!("p{}.json", t.len() % 7), &t)),
         1 => disk.prop_map(|t| temp_file(&format!("d{}.json", t.len() % 5), &t)),
         1 => junk.prop_map(|t| temp_file("junk.json", &t)),
@@ -80,47 +132,313 @@ fn part_file() -> impl Strategy<Value = String> {
     ]
 }
 
+/// Small lengths (m) mostly, any number sometimes: pushes and goals stay cheap.
+fn coord() -> impl Strategy<Value = String> {
+    prop_oneof![
+        4 => (-0.3f64..0.3).prop_map(|x| format!("{x}")),
+        1 => number(),
+    ]
+}
+
+fn coords(n: usize) -> impl Strategy<Value = String> {
+    prop_oneof![
+        4 => proptest::collection::vec(coord(), n).prop_map(|v| v.join(",")),
+        1 => vector(n),
+    ]
+}
+
+/// Control rates (Hz): low ones (at most 2 000 ticks of the scenarios below) and hostile ones.
+fn rate() -> impl Strategy<Value = String> {
+    prop_oneof![
+        4 => (1.0f64..200.0).prop_map(|x| format!("{x}")),
+        1 => prop::sample::select(vec!["0", "-5", "1e-300", "1e9", "1e300", "NaN", "x", ""])
+            .prop_map(String::from),
+    ]
+}
+
+/// JSON values a hostile file might hold where a number, string or object belongs.
+fn hostile_json() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        prop::sample::select(vec![1e300, -1e300, 1e-300, 0.0, -1.0, 0.5, 3.0])
+            .prop_map(Value::from),
+        prop::sample::select(vec!["NaN", "inf", "x", ""]).prop_map(Value::from),
+        Just(Value::Null),
+        Just(json!([])),
+        Just(json!({})),
+        Just(json!(true)),
+        Just(json!([1e300, -1e300, 1e-300])),
+    ]
+}
+
+/// One edit of a JSON file: a key removed, an unknown key added, or a value (top level or one
+/// level down) replaced by a hostile one; the key is picked by index among the present ones.
+#[derive(Debug, Clone)]
+enum Edit {
+    None,
+    Remove(usize),
+    Unknown,
+    Replace(usize, Option<usize>, Value),
+}
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        2 => Just(Edit::None),
+        1 => any::<usize>().prop_map(Edit::Remove),
+        1 => Just(Edit::Unknown),
+        3 => (any::<usize>(), proptest::option::of(any::<usize>()), hostile_json())
+            .prop_map(|(a, b, v)| Edit::Replace(a, b, v)),
+    ]
+}
+
+fn apply(v: &mut Value, e: &Edit) {
+    let Some(obj) = v.as_object_mut() else { return };
+    let keys: Vec<String> = obj.keys().cloned().collect();
+    let pick = |i: usize| keys[i % keys.len()].clone();
+    match e {
+        Edit::None => {}
+        Edit::Remove(i) => {
+            obj.remove(&pick(*i));
+        }
+        Edit::Unknown => {
+            obj.insert("frction".into(), json!(0.3));
+        }
+        Edit::Replace(i, inner, x) => {
+            let slot = obj.get_mut(&pick(*i)).expect("a present key");
+            match (inner, slot.as_object_mut()) {
+                (Some(j), Some(o)) if !o.is_empty() => {
+                    let k: Vec<String> = o.keys().cloned().collect();
+                    o.insert(k[j % k.len()].clone(), x.clone());
+                }
+                _ => *slot = x.clone(),
+            }
+        }
+    }
+}
+
+fn json_file(stem: &str, v: &Value) -> String {
+    temp_file(&format!("{stem}.json"), &serde_json::to_string(v).unwrap())
+}
+
+/// Scenario files: a shipped one cut to half a second, with one edit.
+fn scenario_file() -> impl Strategy<Value = String> {
+    (
+        prop::sample::select(vec!["ch5-two-agent", "ch5-three-agent", "ch6-three-agent"]),
+        edit(),
+    )
+        .prop_map(|(name, e)| {
+            let text = std::fs::read_to_string(data(&format!("scenarios/{name}.json"))).unwrap();
+            let mut v: Value = serde_json::from_str(&text).unwrap();
+            v["settings"]["duration"] = json!(0.5);
+            apply(&mut v, &e);
+            // Keep a case cheap: at most 0.5 s of simulated time, at most 5 kHz (2 500 ticks).
+            if let Some(d) = v["settings"]["duration"].as_f64() {
+                if d > 0.5 {
+                    v["settings"]["duration"] = json!(0.5);
+                }
+            }
+            if let Some(r) = v["settings"]["rate"].as_f64() {
+                if r > 5e3 {
+                    v["settings"]["rate"] = json!(1e9);
+                }
+            }
+            json_file("scenario", &v)
+        })
+}
+
+/// Goals of a transfer task: near the shipped one (0.56 m from the start, beyond the 0.3 m
+/// reach), or hostile. (A goal within the reach costs 20–44 s on two loaded cores: the
+/// transfer's own gap, not bounded yet.)
+fn task_goal() -> impl Strategy<Value = String> {
+    prop_oneof![
+        3 => (-0.05f64..0.05, -0.05f64..0.05, -0.5f64..0.5)
+            .prop_map(|(x, y, t)| format!("{},{},{}", 0.55 + x, 0.12 + y, 1.2 + t)),
+        1 => proptest::collection::vec(
+            prop::sample::select(vec!["1e300", "-1e300", "1e-300", "NaN", "x", "40"]),
+            3,
+        )
+        .prop_map(|v| v.join(",")),
+    ]
+}
+
+/// Transfer task files: the shipped one without Monte Carlo runs, with one edit (a drawn
+/// `runs` count stays 0 or 1, or is beyond every ceiling: each run is a whole transfer).
+fn task_file() -> impl Strategy<Value = String> {
+    (edit(), proptest::option::of(task_goal())).prop_map(|(e, goal)| {
+        let text = std::fs::read_to_string(data("tasks/rectangle_transfer.json")).unwrap();
+        let mut v: Value = serde_json::from_str(&text).unwrap();
+        v["part"] = json!(data("parts/rectangle.json"));
+        v["runs"] = json!(0);
+        if let Some(g) = goal {
+            let g: Vec<Value> = g
+                .split(',')
+                .map(|x| x.parse::<f64>().map_or(json!(x), Value::from))
+                .collect();
+            v["goal"] = Value::Array(g);
+        }
+        apply(&mut v, &e);
+        // `reach` sets the transfer's work without a ceiling yet (1 m: 16 s, 1e300: 30 s on
+        // two loaded cores; transfer's own gap): past the shipped 0.3 m, at most 0.5 m.
+        if let Some(r) = v["reach"].as_f64() {
+            if r > 0.5 {
+                v["reach"] = json!(0.5);
+            }
+        }
+        if let Some(r) = v["runs"].as_f64() {
+            if (2.0..1e9).contains(&r) {
+                v["runs"] = json!(1);
+            }
+        }
+        json_file("task", &v)
+    })
+}
+
+fn opt(flag: &str, v: Option<String>) -> Vec<String> {
+    v.map_or(Vec::new(), |v| vec![flag.to_string(), v])
+}
+
 fn command() -> impl Strategy<Value = Vec<String>> {
     let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    let method = prop::sample::select(vec![
+        "trust-region",
+        "basic-shooting",
+        "broyden",
+        "line-search",
+        "newton",
+    ]);
     prop_oneof![
         (part_file(), proptest::option::of(vector(2))).prop_map(move |(p, sp)| {
             let mut a = s(&["part", &p]);
-            if let Some(sp) = sp {
-                a.extend(s(&["--spacing", &sp]));
-            }
-            a
-        }),
-        (part_file(), vector(3), proptest::option::of(number())).prop_map(move |(p, t, mu)| {
-            let mut a = s(&["support-load", &p, "--twist", &t]);
-            if let Some(mu) = mu {
-                a.extend(s(&["--mu", &mu]));
-            }
+            a.extend(opt("--spacing", sp));
             a
         }),
         (
+            part_file(),
+            vector(3),
+            proptest::option::of(sane(0.05, 1.0)),
+            proptest::option::of(sane(1.0, 20.0))
+        )
+            .prop_map(move |(p, t, mu, g)| {
+                let mut a = s(&["support-load", &p, "--twist", &t]);
+                a.extend(opt("--mu", mu));
+                a.extend(opt("--g", g));
+                a
+            }),
+        (
             vector(3),
             proptest::option::of(vector(3)),
-            proptest::option::of(number())
+            proptest::option::of(sane(0.1, 5.0)),
+            proptest::option::of(sane(0.1, 5.0)),
+            proptest::option::of(sane(0.1, 5.0))
         )
-            .prop_map(move |(g, st, r)| {
+            .prop_map(move |(g, st, r, w, v)| {
                 let mut a = s(&["stable-push", "--goal", &g]);
-                if let Some(st) = st {
-                    a.extend(s(&["--start", &st]));
-                }
-                if let Some(r) = r {
-                    a.extend(s(&["--radius", &r]));
+                a.extend(opt("--start", st));
+                a.extend(opt("--radius", r));
+                a.extend(opt("--omega", w));
+                a.extend(opt("--speed", v));
+                a
+            }),
+        (
+            part_file(),
+            vector(3),
+            proptest::option::of(vector(3)),
+            proptest::option::of(sane(0.05, 1.0)),
+            proptest::option::of(sane(1.0, 20.0))
+        )
+            .prop_map(move |(p, v, st, mu, g)| {
+                let mut a = s(&["simulate-slide", "--part", &p, "--velocity", &v]);
+                a.extend(opt("--start", st));
+                a.extend(opt("--mu", mu));
+                a.extend(opt("--g", g));
+                a
+            }),
+        (
+            part_file(),
+            coords(3),
+            proptest::option::of(coords(3)),
+            proptest::option::of(method),
+            proptest::option::of(vector(3)),
+            sane(0.05, 1.0),
+            any::<bool>()
+        )
+            .prop_map(move |(p, g, st, m, guess, mu, modulo)| {
+                let mut a = s(&["slide", "--part", &p, "--goal", &g, "--mu", &mu]);
+                a.extend(opt("--start", st));
+                a.extend(opt("--method", m.map(String::from)));
+                a.extend(opt("--guess", guess));
+                if modulo {
+                    a.push("--modulo-2pi".into());
                 }
                 a
             }),
-        (part_file(), vector(3), proptest::option::of(number())).prop_map(move |(p, v, mu)| {
-            let mut a = s(&["simulate-slide", "--part", &p, "--velocity", &v]);
-            if let Some(mu) = mu {
-                a.extend(s(&["--mu", &mu]));
-            }
-            a
-        }),
-        (part_file(), vector(3))
-            .prop_map(move |(p, g)| s(&["slide", "--part", &p, "--goal", &g, "--mu", "0.2"])),
+        (
+            part_file(),
+            proptest::collection::vec(coords(2), 0..5),
+            proptest::option::of(sane(0.0, 0.01)),
+            proptest::option::of(sane(0.0, 0.5)),
+            proptest::option::of(coords(3))
+        )
+            .prop_map(move |(p, path, r, f, st)| {
+                let mut a = s(&["push", "--part", &p, "--pusher", &path.join(":")]);
+                a.extend(opt("--finger-radius", r));
+                a.extend(opt("--finger-friction", f));
+                a.extend(opt("--start", st));
+                a
+            }),
+        (
+            part_file(),
+            coords(3),
+            proptest::option::of(coords(3)),
+            proptest::option::of(prop_oneof![
+                3 => (0.02f64..0.1, -0.02f64..0.02).prop_map(|(x, y)| format!("{x},{y}")),
+                1 => coords(2),
+            ]),
+            proptest::option::of(sane(0.0, 0.01)),
+            proptest::option::of(sane(0.0, 0.5))
+        )
+            .prop_map(move |(p, g, st, sp, r, f)| {
+                let mut a = s(&["fence-push", "--part", &p, "--goal", &g]);
+                a.extend(opt("--start", st));
+                a.extend(opt("--spacing", sp));
+                a.extend(opt("--finger-radius", r));
+                a.extend(opt("--finger-friction", f));
+                a
+            }),
+        (
+            prop_oneof![
+                prop::sample::select(vec![
+                    "ch5-two-agent",
+                    "ch5-three-agent",
+                    "ch6-three-agent",
+                    "ch6-two-agent",
+                    "ch9",
+                ])
+                .prop_map(|n| vec!["--scenario".to_string(), n.to_string()]),
+                scenario_file().prop_map(|f| vec!["--scenario-file".to_string(), f]),
+            ],
+            rate(),
+            prop_oneof![3 => Just(None), 1 => sane(0.1, 10.0).prop_map(Some)],
+            proptest::option::of(any::<u64>()),
+            any::<bool>()
+        )
+            .prop_map(move |(which, rate, gamma, seed, samples)| {
+                // A rate always: the ch6 scenarios' own (5 and 10 kHz) cost seconds.
+                let mut a = s(&["push-control"]);
+                a.extend(which);
+                a.extend(s(&["--rate", &rate]));
+                a.extend(opt("--gamma", gamma));
+                a.extend(opt("--seed", seed.map(|x| x.to_string())));
+                if samples {
+                    a.push("--samples".into());
+                }
+                a
+            }),
+        prop_oneof![
+            4 => task_file(),
+            1 => Just("/nonexistent/task.json".to_string()),
+            1 => "[ -~]{0,40}".prop_map(|t| temp_file("task-junk.json", &t)),
+        ]
+        .prop_map(move |t| s(&["run", &t])),
         proptest::collection::vec("[ -~]{0,12}", 0..4),
     ]
 }
@@ -142,19 +460,36 @@ fn nulls(v: &serde_json::Value, path: &str, out: &mut Vec<String>) {
 }
 
 /// Fields that are `Option`s in the answer types (a `null` there means "none").
-const OPTIONAL: [&str; 6] = [
+const OPTIONAL: [&str; 18] = [
     "support",
     "centre_of_rotation",
     "speed_ratio",
     "shooting_residual",
     "family",
     "pressure",
+    // `run` (the transfer's optional results: no runs asked, no feedback, no thesis choice).
+    "slide_length",
+    "refused",
+    "worst_case",
+    "position_spread",
+    "thesis_choice",
+    "sensed_run",
+    "mu",
+    "correction",
+    "peak_force",
+    "identification",
+    "monte_carlo",
+    // `push`: no contact.
+    "first_contact",
 ];
 
 fn check(args: &[String]) {
     let mut argv = vec!["graspless".to_string()];
     argv.extend(args.iter().cloned());
+    let started = Instant::now();
     let out = graspless_cli::run(argv);
+    let took = started.elapsed();
+    assert!(took <= WALL_CEILING, "{args:?}: {took:?}");
     match out.code {
         0 | 1 => {
             let v: serde_json::Value = serde_json::from_str(&out.stdout)
@@ -247,6 +582,212 @@ fn errors_are_labelled_by_what_was_wrong() {
     let out = run(&["part", &bad]);
     assert!(
         out.stderr.starts_with("graspless: invalid part file"),
+        "{}",
+        out.stderr
+    );
+}
+
+/// Through the binary (where a panic is exit 101 and a hang a stuck process): hostile
+/// inputs to every subcommand answer or refuse in one line, each within the wall ceiling.
+#[test]
+fn the_binary_answers_hostile_input_to_every_subcommand() {
+    let tri = data("parts/ch3_triangle.json");
+    let rect = data("parts/rectangle.json");
+    let typo = temp_file(
+        "bin-typo.json",
+        r#"{"polygon": [[0,0],[1,0],[0,1]], "areal_density": 1, "frction": 1}"#,
+    );
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["part", &typo],
+        vec!["part", &tri, "--spacing", "1e-300,1e300"],
+        vec![
+            "support-load",
+            &tri,
+            "--twist",
+            "1e300,-1e-300,0",
+            "--mu",
+            "1e300",
+        ],
+        vec![
+            "stable-push",
+            "--goal",
+            "1e300,1e-300,0",
+            "--radius",
+            "1e-300",
+        ],
+        vec!["simulate-slide", "--part", &rect, "--velocity", "1e300,0,0"],
+        vec![
+            "slide",
+            "--part",
+            &rect,
+            "--goal",
+            "0.1,0,1e300",
+            "--mu",
+            "0.2",
+        ],
+        vec!["push", "--part", &tri, "--pusher", "-0.1,0:1e300,0"],
+        vec![
+            "fence-push",
+            "--part",
+            &tri,
+            "--goal",
+            "1e300,0,0",
+            "--finger-radius",
+            "-0",
+        ],
+        vec![
+            "push-control",
+            "--scenario",
+            "ch5-two-agent",
+            "--rate",
+            "1e9",
+        ],
+        vec!["push-control", "--scenario-file", &typo],
+        vec!["run", &typo],
+    ];
+    for args in cases {
+        let started = Instant::now();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_graspless"))
+            .args(&args)
+            .output()
+            .expect("run graspless");
+        let took = started.elapsed();
+        assert!(took <= WALL_CEILING, "{args:?}: {took:?}");
+        let code = out.status.code();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            matches!(code, Some(0..=2)),
+            "{args:?}: exit {code:?}: {stderr}"
+        );
+        if code != Some(0) {
+            assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+            assert!(stderr.starts_with("graspless: "), "{args:?}: {stderr}");
+        }
+    }
+}
+
+/// Every input that sets an amount of work has a ceiling with a typed refusal above it
+/// (the list: `docs/cli.md`, "Work ceilings"); each refusal comes at once.
+#[test]
+fn work_beyond_the_ceilings_is_refused() {
+    use graspless_cli::answers::{FENCE_MAX_FINGER_RADIUS, PUSH_MAX_STEPS, SLIDE_MAX_TURN};
+    let tri = data("parts/ch3_triangle.json");
+    let rect = data("parts/rectangle.json");
+    let refused = |args: &[&str], what: &str| {
+        let started = Instant::now();
+        let out = run(args);
+        assert!(started.elapsed() < Duration::from_secs(5), "{args:?}");
+        assert_eq!(out.code, 2, "{args:?}: {out:?}");
+        assert!(out.stderr.contains(what), "{args:?}: {}", out.stderr);
+    };
+    // Closed-loop ticks (duration × rate): ch5-two-agent runs 10 s.
+    refused(
+        &[
+            "push-control",
+            "--scenario",
+            "ch5-two-agent",
+            "--rate",
+            "1e5",
+        ],
+        "the ceiling is 100000",
+    );
+    refused(
+        &[
+            "push-control",
+            "--scenario",
+            "ch5-two-agent",
+            "--rate",
+            "1e9",
+        ],
+        "closed-loop ticks",
+    );
+    // The slide planner's turn.
+    let turn = format!("0.1,0,{}", SLIDE_MAX_TURN * 1.01);
+    refused(
+        &["slide", "--part", &rect, "--goal", &turn, "--mu", "0.2"],
+        &format!("the ceiling is {SLIDE_MAX_TURN} rad"),
+    );
+    // ... which --modulo-2pi brings within reach.
+    let out = run(&[
+        "slide",
+        "--part",
+        &rect,
+        "--goal",
+        &turn,
+        "--mu",
+        "0.2",
+        "--modulo-2pi",
+    ]);
+    assert!(out.code == 0 || out.code == 1, "{out:?}");
+    // Pusher travel: 100 m of finger travel needs more than the push's step ceiling.
+    refused(
+        &["push", "--part", &tri, "--pusher", "-0.1,0:100,0"],
+        &format!("more than {PUSH_MAX_STEPS} integration steps"),
+    );
+    // The fence's finger (its referee pushes grow costly with it).
+    let radius = format!("{}", FENCE_MAX_FINGER_RADIUS * 1.01);
+    refused(
+        &[
+            "fence-push",
+            "--part",
+            &tri,
+            "--goal",
+            "0,0,0.2",
+            "--finger-radius",
+            &radius,
+        ],
+        &format!("the ceiling is {FENCE_MAX_FINGER_RADIUS} m"),
+    );
+    // Path points.
+    let path = vec!["0,0"; 10_001].join(":");
+    refused(
+        &["push", "--part", &tri, "--pusher", &path],
+        "at most 10000 points",
+    );
+}
+
+/// Error messages name the file and its kind.
+#[test]
+fn file_errors_name_the_file_and_its_kind() {
+    let typo = temp_file(
+        "kind-typo.json",
+        r#"{"polygon": [[0,0],[1,0],[0,1]], "areal_density": 1, "frction": 1}"#,
+    );
+    for (args, start) in [
+        (
+            vec!["part", "/nonexistent/p.json"],
+            "graspless: cannot read part file /nonexistent/p.json: ".to_string(),
+        ),
+        (
+            vec!["part", typo.as_str()],
+            format!("graspless: invalid part file {typo}: "),
+        ),
+        (
+            vec!["push-control", "--scenario-file", "/nonexistent/s.json"],
+            "graspless: cannot read scenario file /nonexistent/s.json: ".to_string(),
+        ),
+        (
+            vec!["push-control", "--scenario-file", typo.as_str()],
+            format!("graspless: invalid scenario file {typo}: "),
+        ),
+        (
+            vec!["run", typo.as_str()],
+            format!("graspless: transfer: task file {typo}: "),
+        ),
+    ] {
+        let out = run(&args);
+        assert_eq!(out.code, 2, "{args:?}");
+        assert!(out.stderr.starts_with(&start), "{args:?}: {}", out.stderr);
+    }
+    // A task file's part file is named too (through the geometry's `Part::from_file`).
+    let task = std::fs::read_to_string(data("tasks/rectangle_transfer.json")).unwrap();
+    let mut v: Value = serde_json::from_str(&task).unwrap();
+    v["part"] = json!(typo);
+    let task = json_file("kind-task", &v);
+    let out = run(&["run", &task]);
+    assert_eq!(out.code, 2);
+    assert!(
+        out.stderr.contains(&format!("part file {typo}: ")) && out.stderr.contains("frction"),
         "{}",
         out.stderr
     );

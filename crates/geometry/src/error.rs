@@ -112,8 +112,17 @@ pub enum GeometryError {
     /// The part file is not valid JSON (or not of the file format's shape).
     #[error("malformed part file: {0}")]
     Json(#[from] JsonError),
+    /// A part file read by [`crate::Part::from_file`] that does not describe a valid part:
+    /// the error names the file.
+    #[error("part file {path}: {source}")]
+    PartFile {
+        /// The path given.
+        path: String,
+        /// What is wrong with it.
+        source: Box<GeometryError>,
+    },
     /// The part file could not be read.
-    #[error("cannot read {path}: {source}")]
+    #[error("cannot read part file {path}: {source}")]
     Io {
         /// The path given.
         path: String,

@@ -290,14 +290,18 @@ impl Part {
         Self::from_spec(&spec)
     }
 
-    /// Reads a part file.
+    /// Reads a part file; its errors name the file ([`GeometryError::Io`],
+    /// [`GeometryError::PartFile`]).
     pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Self, GeometryError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|e| GeometryError::Io {
             path: path.display().to_string(),
             source: e.into(),
         })?;
-        Self::from_json_str(&text)
+        Self::from_json_str(&text).map_err(|e| GeometryError::PartFile {
+            path: path.display().to_string(),
+            source: Box::new(e),
+        })
     }
 
     /// The same part resting on `support` (written to its file form too).

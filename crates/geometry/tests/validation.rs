@@ -156,3 +156,50 @@ fn support_pressure_deserialises_through_validation() {
     bad_boundary["regions"][0]["boundary"][0]["Arc"]["u1"] = serde_json::json!(1e12);
     assert!(serde_json::from_value::<SupportPressure>(bad_boundary).is_err());
 }
+
+/// A part file's errors name the file and its kind: an unreadable one, a malformed one and
+/// one describing an invalid part.
+#[test]
+fn part_file_errors_name_the_file() {
+    let dir = std::env::temp_dir();
+    let path = |name: &str| dir.join(format!("graspless-geometry-{}-{name}", std::process::id()));
+    let missing = path("missing.json");
+    match Part::from_file(&missing) {
+        Err(e @ GeometryError::Io { .. }) => {
+            let m = e.to_string();
+            assert!(m.starts_with("cannot read part file "), "{m}");
+            assert!(m.contains(&missing.display().to_string()), "{m}");
+        }
+        other => panic!("{other:?}"),
+    }
+    for (name, text, inner) in [
+        (
+            "typo.json",
+            r#"{"polygon": [[0,0],[1,0],[0,1]], "areal_density": 1, "frction": 1}"#,
+            "unknown field `frction`",
+        ),
+        (
+            "nonconvex.json",
+            r#"{"polygon": [[0,0],[2,0],[1,0.3],[2,2],[0,2]], "areal_density": 1}"#,
+            "",
+        ),
+    ] {
+        let p = path(name);
+        std::fs::write(&p, text).unwrap();
+        let e = Part::from_file(&p).unwrap_err();
+        std::fs::remove_file(&p).unwrap();
+        match &e {
+            GeometryError::PartFile { path, source } => {
+                assert_eq!(path, &p.display().to_string());
+                assert!(!matches!(**source, GeometryError::PartFile { .. }));
+            }
+            other => panic!("{name}: {other:?}"),
+        }
+        let m = e.to_string();
+        assert!(
+            m.starts_with(&format!("part file {}: ", p.display())),
+            "{m}"
+        );
+        assert!(m.contains(inner), "{m}");
+    }
+}

@@ -52,6 +52,12 @@ struct FenceAnswer<'a> {
     all_pushes_complete: bool,
 }
 
+/// The largest finger radius (m) `fence-push` plans with: the planner's referee pushes (the
+/// minimum push distances, the capture scan over spacings) grow costly with the finger, from
+/// ~3 s of one loaded core at 2 cm to ~13 s at 1 m on the ch. 3 triangle; larger radii are
+/// refused ([`CliError::Usage`] naming the ceiling).
+pub const FENCE_MAX_FINGER_RADIUS: f64 = 0.05;
+
 /// How far (m) from the goal position the referee may end a plan that counts as reached.
 pub const FENCE_POSITION_TOLERANCE: f64 = 1e-3;
 /// How far (rad, modulo 2π) from the goal orientation the referee may end a reached plan.
@@ -78,11 +84,17 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         }
         None => None,
     };
+    let finger_radius = args.finger.radius()?;
+    if finger_radius > FENCE_MAX_FINGER_RADIUS {
+        return Err(CliError::Usage(format!(
+            "--finger-radius: {finger_radius} m, the ceiling is {FENCE_MAX_FINGER_RADIUS} m"
+        )));
+    }
     let settings = FenceSettings {
         spacing,
         referee: RefereeSettings {
             finger_friction: args.finger.friction()?,
-            finger_radius: args.finger.radius()?,
+            finger_radius,
             ..RefereeSettings::default()
         },
         ..FenceSettings::default()

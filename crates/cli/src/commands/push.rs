@@ -50,6 +50,11 @@ struct PushAnswer<'a> {
     steps: usize,
 }
 
+/// The most integration steps `push` takes (the library's budget is 10× larger): with the
+/// default 2.5 mm steps, 50 m of finger travel, at most a few seconds of one core. A push
+/// that needs more is refused (`push: the push needs more than 20000 integration steps`).
+pub const PUSH_MAX_STEPS: usize = 20_000;
+
 /// Parses `X0,Y0:X1,Y1[:...]`.
 fn parse_path(s: &str) -> Result<Vec<Vector2<f64>>, CliError> {
     let pts: Vec<&str> = s.split(':').collect();
@@ -82,7 +87,11 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
     let support = quasi_static_support(&part)?;
     let surface = ExactLimitSurface::new(&part, &support)
         .map_err(graspless_quasistatic_push::pusher::PushError::from)?;
-    let sim = PushSimulator::new(part, surface, PushSettings::default())?;
+    let settings = PushSettings {
+        max_steps: PUSH_MAX_STEPS,
+        ..PushSettings::default()
+    };
+    let sim = PushSimulator::new(part, surface, settings)?;
     let run = sim.simulate(start, &pusher)?;
     push_answer(&run, &pusher)
 }

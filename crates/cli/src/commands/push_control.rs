@@ -45,7 +45,7 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
         (Some(name), _) => Scenario::thesis(name, gamma)?,
         (None, Some(path)) => {
             let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {
-                path: path.clone(),
+                path: format!("scenario file {path}"),
                 source,
             })?;
             let s = Scenario::from_json_str(&text).map_err(|source| CliError::ScenarioFile {
