@@ -5,7 +5,7 @@ use graspless_core_types::strategies::{any_f64, pose, twist};
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::contact::{contact_at, equilibria};
 use graspless_geometry::strategies::convex_polygon;
-use graspless_geometry::{FingerSpacing, Part, SupportModel};
+use graspless_geometry::{FingerSpacing, GeometryError, Part, SupportModel};
 use nalgebra::Vector2;
 use proptest::prelude::*;
 
@@ -193,8 +193,19 @@ proptest! {
         let _ = part.boundary().at(b);
         let _ = part.boundary().param_of(Vector2::new(a, b));
         let _ = part.contains(Vector2::new(a, c));
-        if let Ok(sp) = FingerSpacing::new(a.abs().min(1.0), b.min(1.0)) {
-            let _ = contact_at(part.boundary(), c, &sp);
+        let (x, y) = (a.abs().min(1.0), b.min(1.0));
+        match FingerSpacing::new(x, y) {
+            Ok(sp) => {
+                let _ = contact_at(part.boundary(), c, &sp);
+            }
+            // Refused only for what the constructor documents: x_a2 not positive, or a
+            // non-finite / beyond-MAX_LENGTH coordinate (a quantity error).
+            Err(GeometryError::InvalidSpacing(_)) => prop_assert!(x <= 0.0, "x_a2 {x}"),
+            Err(GeometryError::Quantity(_)) => prop_assert!(
+                !(x.is_finite() && y.is_finite() && y.abs() <= graspless_core_types::MAX_LENGTH),
+                "({x}, {y})"
+            ),
+            Err(e) => prop_assert!(false, "({x}, {y}): {e:?}"),
         }
     }
 

@@ -49,6 +49,11 @@ impl Default for RobotSimSettings {
 }
 
 impl RobotSimSettings {
+    /// The most integration steps one stream may take (its duration over
+    /// [`RobotSimSettings::step`], and the noise draws): about a second of one core; a stream
+    /// that needs more is refused before any step.
+    pub const MAX_STEPS: usize = 10_000_000;
+
     /// Checks every field.
     pub fn validate(&self) -> Result<Self, AgentError> {
         positive("step", self.step)?;
@@ -166,6 +171,18 @@ impl Backend<WheelCommand> for RobotSimulator {
             }
         }
         let s = self.settings;
+        if let (Some(first), Some(last)) = (stream.commands.first(), stream.commands.last()) {
+            let asked = (last.t - first.t) / s.step;
+            if !(asked <= RobotSimSettings::MAX_STEPS as f64) {
+                return Err(AgentError::setting(
+                    "step",
+                    format!(
+                        "the stream needs {asked:.3e} steps, the ceiling is {}",
+                        RobotSimSettings::MAX_STEPS
+                    ),
+                ));
+            }
+        }
         let rho = self.robot.wheel_radius;
         let b = self.robot.wheel_base;
         let mut noise = s.noise.map(|n| (n, GaussianNoise::new(n.seed)));
@@ -217,8 +234,11 @@ impl Backend<WheelCommand> for RobotSimulator {
                 q = rk4(q, h, vl, vr, b);
                 t += h;
                 steps += 1;
-                if steps > 100_000_000 {
-                    return Err(AgentError::setting("step", "more than 1e8 steps"));
+                if steps > RobotSimSettings::MAX_STEPS {
+                    return Err(AgentError::setting(
+                        "step",
+                        format!("more than {} steps", RobotSimSettings::MAX_STEPS),
+                    ));
                 }
             }
         }
@@ -235,5 +255,53 @@ impl Backend<WheelCommand> for RobotSimulator {
             steps,
             samples,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::backend::Timed;
+    use crate::mobile_robot::WheelCommand;
+
+    fn stream(duration: f64) -> CommandStream<WheelCommand> {
+        let go = |t, v| Timed {
+            t,
+            command: WheelCommand {
+                mode: None,
+                left: v,
+                right: v,
+            },
+        };
+        CommandStream::new(
+            AGENT,
+            Pose2::IDENTITY,
+            Pose2::IDENTITY,
+            vec![go(0.0, 1.0), go(duration, 0.0)],
+        )
+        .unwrap()
+    }
+
+    /// A stream longer than the step ceiling is refused at once, one within it runs.
+    #[test]
+    fn streams_beyond_the_step_ceiling_are_refused() {
+        let settings = RobotSimSettings {
+            sample_interval: 0.0,
+            ..RobotSimSettings::default()
+        };
+        let mut sim =
+            RobotSimulator::new(TwoModeRobot::default(), Pose2::IDENTITY, settings).unwrap();
+        let ceiling = RobotSimSettings::MAX_STEPS as f64 * settings.step;
+        let started = std::time::Instant::now();
+        match sim.execute(&stream(ceiling * 1.01)) {
+            Err(AgentError::Setting { name, reason }) => {
+                assert_eq!(name, "step");
+                assert!(reason.contains("the ceiling is"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(started.elapsed().as_secs_f64() < 0.5);
+        let run = sim.execute(&stream(1.0)).unwrap();
+        assert!(run.steps >= 1000 && run.steps <= 1001, "{}", run.steps);
     }
 }
