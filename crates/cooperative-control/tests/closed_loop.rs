@@ -275,6 +275,39 @@ fn ticks_beyond_the_ceiling_are_refused() {
     assert_eq!(ticks, MAX_TICKS);
 }
 
+/// A scenario file's errors name the file and its kind.
+#[test]
+fn scenario_file_errors_name_the_file() {
+    let missing = std::env::temp_dir().join("graspless-no-such-scenario.json");
+    match Scenario::from_file(&missing) {
+        Err(ControlError::Scenario(m)) => assert!(
+            m.starts_with(&format!(
+                "cannot read scenario file {}: ",
+                missing.display()
+            )),
+            "{m}"
+        ),
+        other => panic!("{other:?}"),
+    }
+    let typo = std::env::temp_dir().join(format!(
+        "graspless-scenario-typo-{}.json",
+        std::process::id()
+    ));
+    std::fs::write(&typo, r#"{"nme": "x"}"#).unwrap();
+    let e = Scenario::from_file(&typo);
+    std::fs::remove_file(&typo).unwrap();
+    match e {
+        Err(ControlError::Scenario(m)) => {
+            assert!(
+                m.starts_with(&format!("scenario file {}: ", typo.display())),
+                "{m}"
+            );
+            assert!(m.contains("unknown field `nme`"), "{m}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
 fn unknown_scenario_and_bad_gains_are_typed() {
     assert!(matches!(
