@@ -41,6 +41,11 @@ const RELEASE_WINDOW: f64 = 2.0;
 /// Sub-steps of the dynamics per servo period.
 const SUBSTEPS: usize = 4;
 
+/// The most servo ticks one throw may take (the swing's ramp, cruise and release window
+/// times the servo rate): a throw asking for more (a crawling swing, a GHz servo) is refused
+/// before any tick ([`AgentError::Setting`] on `servo_rate`).
+pub const MAX_SERVO_TICKS: usize = 1_000_000;
+
 /// How a throw ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -269,6 +274,15 @@ impl Backend<ThrowerCommand> for ThrowerSimulator {
         let t_ramp = swing.speed.abs() / swing.accel;
         let t_end =
             t_ramp + ((swing.stop - swing.start).abs()) / swing.speed.abs() + RELEASE_WINDOW;
+        let ticks = t_end * self.pd.servo_rate;
+        if !(ticks <= MAX_SERVO_TICKS as f64) {
+            return Err(AgentError::setting(
+                "servo_rate",
+                format!(
+                    "the throw needs {ticks:.3e} servo ticks, the ceiling is {MAX_SERVO_TICKS}"
+                ),
+            ));
+        }
         let mut released = None;
         let mut min_push = f64::INFINITY;
         let mut k = 0usize;
@@ -360,5 +374,61 @@ impl Backend<ThrowerCommand> for ThrowerSimulator {
             min_push,
             samples,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::backend::Timed;
+
+    /// A disk seated on the fence at its start, swung at `speed` rad/s.
+    fn throw(speed: f64) -> CommandStream<ThrowerCommand> {
+        let (r, stopper) = (0.02, 0.1);
+        let at = |t, command| Timed { t, command };
+        CommandStream::new(
+            AGENT,
+            Pose2::new(stopper - r, r, 0.0),
+            Pose2::IDENTITY,
+            vec![
+                at(
+                    0.0,
+                    ThrowerCommand::Setup {
+                        base: [0.0, 0.0],
+                        stopper,
+                    },
+                ),
+                at(
+                    0.0,
+                    ThrowerCommand::Swing {
+                        start_angle: 0.0,
+                        stop_angle: 1.0,
+                        speed,
+                        acceleration: 10.0,
+                    },
+                ),
+            ],
+        )
+        .unwrap()
+    }
+
+    /// A swing whose servo ticks exceed the ceiling is refused at once.
+    #[test]
+    fn throws_beyond_the_servo_tick_ceiling_are_refused() {
+        let part = Part::disk(0.02, 10.0).unwrap();
+        let support = SupportModel::new(0.3, 9.8).unwrap();
+        let mut sim =
+            ThrowerSimulator::new(FenceThrower::default(), PdLoop::default(), part, support)
+                .unwrap();
+        // 1 rad at 1e-4 rad/s: 1e4 s of swing at the default 1 kHz servo.
+        let started = std::time::Instant::now();
+        match sim.execute(&throw(1e-4)) {
+            Err(AgentError::Setting { name, reason }) => {
+                assert_eq!(name, "servo_rate");
+                assert!(reason.contains("the ceiling is"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(started.elapsed().as_secs_f64() < 0.5);
     }
 }
