@@ -25,6 +25,62 @@ fn too_low_a_rate_is_refused() {
     }
 }
 
+/// Work beyond the documented ceiling (`duration × rate` ticks) is refused before any is
+/// done; the thesis's heaviest run sits at the ceiling.
+#[test]
+fn ticks_beyond_the_ceiling_are_refused() {
+    use graspless_cooperative_control::{TickRule, MAX_TICKS};
+    for rate in [1e9, 1e5, 10_000.0 * (1.0 + 1e-9)] {
+        match TickRule::new(10.0, rate) {
+            Err(ControlError::TooMuchWork { asked, limit, .. }) => {
+                assert_eq!(limit, MAX_TICKS);
+                assert!(asked > MAX_TICKS as f64, "{asked}");
+            }
+            other => panic!("rate {rate}: expected TooMuchWork, got {other:?}"),
+        }
+    }
+    assert_eq!(TickRule::new(10.0, 10_000.0).unwrap().ticks, MAX_TICKS);
+    let mut s = Scenario::thesis("ch5-two-agent", None).unwrap();
+    s.settings.rate = Some(1e9);
+    assert!(matches!(s.build(), Err(ControlError::TooMuchWork { .. })));
+    let s = Scenario::thesis("ch6-two-agent", None).unwrap();
+    let ticks = s.build().unwrap().closed_loop.tick_rule().ticks;
+    assert_eq!(ticks, MAX_TICKS);
+}
+
+/// A scenario file's errors name the file and its kind.
+#[test]
+fn scenario_file_errors_name_the_file() {
+    let missing = std::env::temp_dir().join("graspless-no-such-scenario.json");
+    match Scenario::from_file(&missing) {
+        Err(ControlError::Scenario(m)) => assert!(
+            m.starts_with(&format!(
+                "cannot read scenario file {}: ",
+                missing.display()
+            )),
+            "{m}"
+        ),
+        other => panic!("{other:?}"),
+    }
+    let typo = std::env::temp_dir().join(format!(
+        "graspless-scenario-typo-{}.json",
+        std::process::id()
+    ));
+    std::fs::write(&typo, r#"{"nme": "x"}"#).unwrap();
+    let e = Scenario::from_file(&typo);
+    std::fs::remove_file(&typo).unwrap();
+    match e {
+        Err(ControlError::Scenario(m)) => {
+            assert!(
+                m.starts_with(&format!("scenario file {}: ", typo.display())),
+                "{m}"
+            );
+            assert!(m.contains("unknown field `nme`"), "{m}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
 fn unknown_scenario_and_bad_gains_are_typed() {
     assert!(matches!(
