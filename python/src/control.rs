@@ -163,7 +163,7 @@ fn scenario_arg(obj: &Bound<'_, PyAny>, gamma: Option<f64>) -> PyResult<Scenario
     let shown = path.display().to_string();
     let text = std::fs::read_to_string(&path).map_err(|source| {
         to_py(CliError::Io {
-            path: shown.clone(),
+            path: format!("scenario file {shown}"),
             source,
         })
     })?;
