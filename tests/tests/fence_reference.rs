@@ -351,10 +351,26 @@ fn ellipse_part() -> impl Strategy<Value = Part> {
     })
 }
 
-/// The parts of `controllability_theorem_3_1`.
+/// The parts of `controllability_theorem_3_1`: random convex polygons (uniform, step or
+/// slope density), arc-edged parts and ellipses.
 fn random_part() -> impl Strategy<Value = Part> {
+    let dense_polygon = (
+        graspless_geometry::strategies::convex_polygon(0.05),
+        graspless_geometry::strategies::density(0.05),
+    )
+        .prop_filter_map("a part", |(vertices, d)| {
+            Part::new(
+                graspless_geometry::Shape::Polygon {
+                    vertices,
+                    arcs: vec![],
+                },
+                d,
+            )
+            .ok()
+        });
     prop_oneof![
-        3 => graspless_geometry::strategies::polygon_part(0.05),
+        2 => graspless_geometry::strategies::polygon_part(0.05),
+        1 => dense_polygon,
         1 => arc_part(),
         1 => ellipse_part(),
     ]
@@ -365,16 +381,21 @@ proptest! {
     // raises it.
     #![proptest_config(ProptestConfig::with_cases(cases(3)))]
 
-    /// `controllability_theorem_3_1`, judged by the reference: random convex polygons,
-    /// arc-edged parts and ellipses, the library's spacing, a random goal; the plan reaches
-    /// it in the reference. A part with no capturing spacing is refused with its typed
-    /// error (and nothing is replayed).
+    /// `controllability_theorem_3_1`, judged by the reference: random convex polygons (with
+    /// density fields), arc-edged parts and ellipses, finger friction as that property draws
+    /// it, the library's spacing, a random goal; the plan reaches it in the reference (with
+    /// the same finger friction). A part with no capturing spacing is refused with its typed
+    /// error, and a goal the planner calls infeasible has no pushes (and nothing is
+    /// replayed).
     #[test]
     fn controllability_plans_reach_the_goal_in_the_reference(
         part in random_part(),
+        finger_friction in prop_oneof![3 => Just(0.0), 1 => 0.0f64..0.5],
         x in -0.3f64..0.3, y in -0.3f64..0.3, th in -PI..PI,
     ) {
-        let p = match FencePlanner::new(part, support(), FenceSettings::default()) {
+        let mut settings = FenceSettings::default();
+        settings.referee.finger_friction = finger_friction;
+        let p = match FencePlanner::new(part, support(), settings) {
             Ok(p) => p,
             Err(FenceError::NoEquilibrium { .. } | FenceError::CannotCapture { .. }) => return Ok(()),
             Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
@@ -382,6 +403,10 @@ proptest! {
         let reference = reference_for(&p);
         let goal = Pose2::new(x, y, th);
         let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
+        if plan.status == FenceStatus::Infeasible {
+            prop_assert!(plan.pushes.is_empty(), "{plan:?}");
+            return Ok(());
+        }
         let r = replay(&p, &reference, &plan, &format!("{goal:?}"));
         report("Theorem 3.1 plan", r);
     }
