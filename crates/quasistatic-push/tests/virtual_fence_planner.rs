@@ -9,7 +9,7 @@ use graspless_quasistatic_push::virtual_fence::planner::position::{
 };
 use graspless_quasistatic_push::virtual_fence::{
     FenceError, FencePlanner, FenceRequest, FenceSettings, FenceStatus, SearchSettings,
-    SupportModel,
+    SequenceKind, SupportModel,
 };
 use nalgebra::Vector2;
 use proptest::prelude::*;
@@ -121,7 +121,7 @@ fn dead_zone_needs_reversal_pushes() {
         if plain.status == FenceStatus::Infeasible {
             dead += 1;
             assert!(plain.pushes.is_empty());
-            assert!(full.sequence != graspless_quasistatic_push::virtual_fence::SequenceKind::Ccw);
+            assert!(full.sequence != SequenceKind::Ccw);
         }
     }
     assert!(dead > 0, "no dead zone found at Δθ = π");
@@ -269,12 +269,13 @@ proptest! {
     /// Theorem 3.1: for random convex polygons (uniform, step and slope densities),
     /// arc-edged parts and ellipses, frictionless fingers or fingers with friction, with the
     /// library's spacing, a plan to a random goal is found and the referee, executing it push
-    /// by push, ends within 1 mm and 0.01 rad of the goal. The outcomes that are not a plan
-    /// are asserted for what they are: a part no spacing captures is refused with its typed
-    /// error (`NoEquilibrium`, `CannotCapture`: most often with finger friction); a goal the
-    /// search bounds do not reach is the status `Infeasible` with no pushes — only on a
-    /// part of non-uniform density ([`step_density_pentagon_is_infeasible`]): on a uniform
-    /// one the plan must exist.
+    /// by push, ends within 1 mm and 0.01 rad of the goal. The one case the theorem excludes
+    /// is a part with no usable basin — its hypothesis "θ_n(k) ∈ (θ₋, θ₊)" needs a
+    /// non-equilibrium push that settles, on at least one side (with one side, the proof's
+    /// 2π periodicity turns the part a full turn more): such a part is refused by
+    /// `FencePlanner::new` with its typed error (`NoEquilibrium`, `CannotCapture`: most
+    /// often with finger friction). Once a planner exists every goal must be `Planned`, on
+    /// any density ([`step_density_pentagon_plans_one_sided_basin`]): `Infeasible` fails.
     #[test]
     fn controllability_theorem_3_1(
         part in random_part(),
@@ -283,7 +284,6 @@ proptest! {
     ) {
         let mut settings = FenceSettings::default();
         settings.referee.finger_friction = finger_friction;
-        let uniform = matches!(part.density(), graspless_geometry::ScalarField::Uniform(_));
         let p = match FencePlanner::new(part, support(), settings) {
             Ok(p) => p,
             Err(e) => {
@@ -296,11 +296,7 @@ proptest! {
         };
         let goal = Pose2::new(x, y, th);
         let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
-        if plan.status == FenceStatus::Infeasible {
-            prop_assert!(!uniform && plan.pushes.is_empty(), "{plan:?}");
-            return Ok(());
-        }
-        prop_assert_eq!(plan.status, FenceStatus::Planned);
+        prop_assert_eq!(plan.status, FenceStatus::Planned, "usable {:?}", p.edge().usable());
         let run = p.referee().execute(plan.start, &plan.spacing, &plan.pushes).unwrap();
         let f = run.final_pose;
         prop_assert!((f.position() - goal.position()).norm() < 1e-3, "{f:?} vs {goal:?}");
@@ -333,12 +329,14 @@ fn grazing_contact_hexagon_plans_and_executes() {
 
 /// Found by `controllability_theorem_3_1` once it drew density fields (issue 15): a
 /// pentagon with a density step 1 : 8.9 between frictionless fingers at the library's
-/// spacing. The planner reports the goal (0, 0, 0.3088) `Infeasible` (no sequence within
-/// its search bounds), with no pushes: a typed outcome, not a plan. Theorem 3.1 says every
-/// goal is reachable with a capturing spacing; whether the search bounds or the spacing
-/// fall short here is open (left to the fence planner's owner). This pins today's outcome.
+/// spacing. The referee confirms no CW push at the planner's equilibrium (usable basin
+/// [0, 0.71] rad), so there are no CW or reversal sequences, and the CCW sequence of
+/// Δθ = 0.309 rad sweeps a cone that misses the goal: the planner once reported it
+/// `Infeasible`. Theorem 3.1's proof turns the part a full turn more (2π periodicity); the
+/// planner now does when one side is unusable. The plan turns CCW by Δθ + 2π and the
+/// referee, push by push, reaches the goal within 1 mm / 0.01 rad.
 #[test]
-fn step_density_pentagon_is_infeasible() {
+fn step_density_pentagon_plans_one_sided_basin() {
     let part = Part::from_json_str(
         r#"{"polygon": [[0.04714325008035124, -0.034752794505987734], [-0.016333437801627312, 0.04759053125677312],
             [-0.043411607598608175, 0.018692785247520074], [-0.04854393609486087, -0.020706655172169318],
@@ -348,8 +346,31 @@ fn step_density_pentagon_is_infeasible() {
     )
     .unwrap();
     let p = FencePlanner::new(part, support(), FenceSettings::default()).unwrap();
+    let (cw, ccw) = p.edge().usable();
+    assert!(cw == 0.0 && ccw > 0.5, "the one-sided basin: [{cw}, {ccw}]");
     let goal = Pose2::new(0.0, 0.0, 0.30880037201557864);
     let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
-    assert_eq!(plan.status, FenceStatus::Infeasible);
-    assert!(plan.pushes.is_empty());
+    assert_eq!(plan.status, FenceStatus::Planned);
+    assert_eq!(plan.sequence, SequenceKind::Ccw);
+    let turned: f64 = plan.pushes.iter().map(|q| q.reorientation).sum();
+    assert!(
+        (turned - (goal.theta + 2.0 * PI)).abs() < 1e-9,
+        "turned {turned}"
+    );
+    let run = p
+        .referee()
+        .execute(plan.start, &plan.spacing, &plan.pushes)
+        .unwrap();
+    let f = run.final_pose;
+    assert!(
+        (f.position() - goal.position()).norm() < 1e-3,
+        "{f:?} vs {goal:?}"
+    );
+    assert!(wrap_pi(f.theta - goal.theta).abs() < 1e-2, "{f:?}");
+    // The thesis's procedure (CCW, CW, CW-CCW, CCW-CW with the fewest pushes) has no such
+    // sequence: with the CW side unusable it has only the CCW one, whose cone misses.
+    let thesis = p
+        .thesis_plan(&FenceRequest::new(Pose2::IDENTITY, goal))
+        .unwrap();
+    assert_eq!(thesis.status, FenceStatus::Infeasible);
 }

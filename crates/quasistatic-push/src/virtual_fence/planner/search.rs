@@ -9,8 +9,11 @@
 //! opposite pushes first (all of one angle from a grid of `angle_grid` values over the usable
 //! basin), then `J = J_min … J_min + extra_pushes` main pushes (3.35) whose angles follow one
 //! of three patterns — the thesis's (3.36)–(3.37) (largest first, remainder last), remainder
-//! first, or equal — and refines the cheapest by coordinate descent on the angles. The result
-//! is optimal over that family (and locally in the angles), not globally.
+//! first, or equal — and refines the cheapest by coordinate descent on the angles. When the
+//! basin is usable on one side only (no reversal pushes, one main direction), the main total
+//! is also tried one full turn larger (Theorem 3.1's proof, 2π periodicity; see
+//! `full_turns`). The result is optimal over that family (and locally in the angles), not
+//! globally.
 //!
 //! The thesis's procedure (Fig. 3.12) is the subset: `r ∈ {0, 1}` with the reversal at its
 //! largest angle, `J = J_min`, the thesis's pattern; its cheapest feasible member is reported
@@ -110,6 +113,21 @@ pub(crate) fn thesis_candidates(delta: f64, u: Usable) -> Vec<Vec<f64>> {
     out
 }
 
+/// Extra full turns of the main sequence: one when the opposite side of the basin is not
+/// usable, none otherwise.
+///
+/// Theorem 3.1's proof turns the part through the goal orientation "considering the 2π
+/// periodicity" until the equilibrium-push directions sweep more than π. With both sides
+/// usable, the CCW or the CW total (3.32)–(3.33) is at least π and reversal pushes close the
+/// Δθ = π dead zone, so no full turn is needed. With one side only (the referee confirmed no
+/// push on the other), the main total is Δθ (or 2π − Δθ) and its cone may miss the goal; a
+/// total of Δθ + 2π sweeps the directions all the way round in steps no larger than the
+/// usable basin (below π), so they positively span R² (Fig. 3.7): every goal position is
+/// reachable.
+fn full_turns(rmax: f64) -> usize {
+    usize::from(rmax <= 0.0)
+}
+
 /// Every signed angle list of the search family (see the module doc).
 pub(crate) fn search_candidates(
     delta: f64,
@@ -136,13 +154,15 @@ pub(crate) fn search_candidates(
                 (1..=grid).map(|k| rmax * k as f64 / grid as f64).collect()
             };
             for alpha in alphas {
-                let total = main_total(main, delta) + r as f64 * alpha;
-                let j0 = j_min(total, mmax);
-                for j in j0..=j0 + extra {
-                    for p in patterns(total, j, mmax) {
-                        let mut seq: Vec<f64> = (0..r).map(|_| -sign * alpha).collect();
-                        seq.extend(p.iter().map(|a| sign * a));
-                        out.push(seq);
+                for turns in 0..=full_turns(rmax) {
+                    let total = main_total(main, delta) + r as f64 * alpha + turns as f64 * TAU;
+                    let j0 = j_min(total, mmax);
+                    for j in j0..=j0 + extra {
+                        for p in patterns(total, j, mmax) {
+                            let mut seq: Vec<f64> = (0..r).map(|_| -sign * alpha).collect();
+                            seq.extend(p.iter().map(|a| sign * a));
+                            out.push(seq);
+                        }
                     }
                 }
             }
