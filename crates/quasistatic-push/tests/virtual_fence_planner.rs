@@ -314,17 +314,29 @@ fn grazing_contact_hexagon_plans_and_executes() {
     for goal in [Pose2::IDENTITY, Pose2::new(0.2, -0.1, 2.0)] {
         let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
         assert_eq!(plan.status, FenceStatus::Planned);
-        let run = p
-            .referee()
-            .execute(plan.start, &plan.spacing, &plan.pushes)
-            .unwrap();
-        let f = run.final_pose;
-        assert!(
-            (f.position() - goal.position()).norm() < 1e-3,
-            "{f:?} vs {goal:?}"
-        );
-        assert!(wrap_pi(f.theta - goal.theta).abs() < 1e-2);
+        assert_referee_reaches(&p, &plan, &goal);
     }
+}
+
+/// The referee, executing the plan push by push, ends within 1 mm and 0.01 rad of the goal.
+fn assert_referee_reaches(
+    p: &FencePlanner,
+    plan: &graspless_quasistatic_push::virtual_fence::FencePlan,
+    goal: &Pose2,
+) {
+    let run = p
+        .referee()
+        .execute(plan.start, &plan.spacing, &plan.pushes)
+        .unwrap();
+    let f = run.final_pose;
+    assert!(
+        (f.position() - goal.position()).norm() < 1e-3,
+        "{f:?} vs {goal:?}"
+    );
+    assert!(
+        wrap_pi(f.theta - goal.theta).abs() < 1e-2,
+        "{f:?} vs {goal:?}"
+    );
 }
 
 /// Found by `controllability_theorem_3_1` once it drew density fields (issue 15): a
@@ -357,16 +369,7 @@ fn step_density_pentagon_plans_one_sided_basin() {
         (turned - (goal.theta + 2.0 * PI)).abs() < 1e-9,
         "turned {turned}"
     );
-    let run = p
-        .referee()
-        .execute(plan.start, &plan.spacing, &plan.pushes)
-        .unwrap();
-    let f = run.final_pose;
-    assert!(
-        (f.position() - goal.position()).norm() < 1e-3,
-        "{f:?} vs {goal:?}"
-    );
-    assert!(wrap_pi(f.theta - goal.theta).abs() < 1e-2, "{f:?}");
+    assert_referee_reaches(&p, &plan, &goal);
     // The thesis's procedure (CCW, CW, CW-CCW, CCW-CW with the fewest pushes) has no such
     // sequence: with the CW side unusable it has only the CCW one, whose cone misses.
     let thesis = p

@@ -228,3 +228,25 @@ pub(crate) fn refine(
     }
     (best, best_cost)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn turns(seq: &[f64]) -> f64 {
+        seq.iter().sum()
+    }
+
+    /// One usable side: the main total is also tried one full turn larger (and only then).
+    #[test]
+    fn a_one_sided_basin_adds_a_full_turn() {
+        let delta = 0.3;
+        let one = search_candidates(delta, Usable { ccw: 0.7, cw: 0.0 }, 2, 2, 6);
+        assert!(one.iter().all(|s| s.iter().all(|&a| a > 0.0)));
+        assert!(one.iter().any(|s| (turns(s) - delta).abs() < 1e-9));
+        assert!(one.iter().any(|s| (turns(s) - delta - TAU).abs() < 1e-9));
+        let two = search_candidates(delta, Usable { ccw: 0.7, cw: 0.5 }, 2, 2, 6);
+        // Both sides: CCW totals Δθ (+ reversals), CW totals 2π − Δθ (+ reversals), no full turn.
+        assert!(two.iter().all(|s| turns(s).abs() < TAU - 1e-9));
+    }
+}
