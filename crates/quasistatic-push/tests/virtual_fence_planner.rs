@@ -424,3 +424,32 @@ fn step_density_pentagon_plans_one_sided_basin() {
         .unwrap();
     assert_eq!(thesis.status, FenceStatus::Infeasible);
 }
+
+/// Found by `controllability_theorem_3_1` once it drew finger friction (issue 15), open: a
+/// near-triangular uniform kite between fingers with friction 0.15 has a usable basin of
+/// only ±0.126 rad, so the plan to (0, 0, −1.943) takes 39 pushes, and every
+/// non-equilibrium push ends ≈ 1e-4 m from the net motion (3.25) the planner predicts — the
+/// model places the settled part on the fingers as frictionless fingers would, while with
+/// friction it slides less along the edge. The errors add up to ≈ 2 mm at the goal. This
+/// test pins the finding (the plan is made, the referee lands between 1 and 5 mm off); when
+/// the planner takes each push's displacement from the referee, it flips to the 1 mm goal.
+#[test]
+fn finger_friction_kite_misses_by_the_net_motion_model() {
+    let part = Part::from_json_str(
+        r#"{"polygon": [[0.05, 0], [0, 5e-5], [-0.05, 0], [0, -0.05]], "areal_density": 1}"#,
+    )
+    .unwrap();
+    let mut settings = FenceSettings::default();
+    settings.referee.finger_friction = 0.1518;
+    let p = FencePlanner::new(part, support(), settings).unwrap();
+    let goal = Pose2::new(0.0, 0.0, -1.943);
+    let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
+    assert_eq!(plan.status, FenceStatus::Planned);
+    let run = p
+        .referee()
+        .execute(plan.start, &plan.spacing, &plan.pushes)
+        .unwrap();
+    let miss = (run.final_pose.position() - goal.position()).norm();
+    eprintln!("{} pushes, miss {miss:.3e} m", plan.pushes.len());
+    assert!(miss > 1e-3 && miss < 5e-3, "{miss}");
+}
