@@ -25,8 +25,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The most Monte Carlo runs one request may ask for (each is a tracked acceleration and a
-/// slide, some 10–30 ms on one core).
-pub const MAX_RUNS: usize = 100_000;
+/// slide, some 10–50 ms on one core with feedback: 10 000 runs take minutes, not hours).
+pub const MAX_RUNS: usize = 10_000;
 
 /// Mixed into a run's sensor seed for the camera of stage 3.
 const STAGE3_SEED: u64 = 0x5EED_0003_7117_0003;
