@@ -85,7 +85,7 @@ pub use planner::{
 };
 pub use request::{
     ControllerChoice, Feedback, FeedbackRequest, MonteCarloRequest, Pushers, StageChoice,
-    TransferRequest,
+    TransferRequest, MAX_REACH,
 };
 pub use settings::{TrackingSettings, TransferSettings};
 pub use stage::{AccelerationStage, Delivered, IdealRelease, Prepared, PreparedStage};

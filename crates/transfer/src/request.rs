@@ -123,6 +123,11 @@ pub struct MonteCarloRequest {
     pub seed: u64,
 }
 
+/// The longest reach a request may give (m). The planner's work grows with it (longer
+/// pushes to track, longer slides to plan: 0.3 m plans in 0.3 s, 1 m in about 16 s on a
+/// loaded machine), and the thesis's pushers reach 0.3 m.
+pub const MAX_REACH: f64 = 1.0;
+
 /// What to transfer: the part on its nominal support from rest at `start` to `goal`, with
 /// the pushers, their controller and the acceleration stage, and optionally a Monte Carlo
 /// under friction error.
@@ -136,7 +141,7 @@ pub struct TransferRequest {
     pub start: Pose2,
     /// Goal pose.
     pub goal: Pose2,
-    /// How far from its start the pushers may carry the part (m).
+    /// How far from its start the pushers may carry the part (m, in (0, [`MAX_REACH`]]).
     pub reach: f64,
     /// The pushers.
     pub pushers: Pushers,
@@ -156,6 +161,15 @@ impl TransferRequest {
         self.start.validate()?;
         self.goal.validate()?;
         positive("reach", self.reach)?;
+        if self.reach > MAX_REACH {
+            return Err(TransferError::setting(
+                "reach",
+                format!(
+                    "must be at most {MAX_REACH} m (the work ceiling), got {}",
+                    self.reach
+                ),
+            ));
+        }
         self.pushers.validate()?;
         self.feedback.sensors.validate()?;
         self.feedback.tilt.validate()?;

@@ -103,6 +103,16 @@ fn refusals_are_typed_and_name_the_file() {
 #[test]
 fn work_has_ceilings() {
     let dir = Path::new(".");
+    let far = inline_task(r#", "support": {"mu": 0.2}"#).replace(
+        r#""reach": 0.3"#,
+        &format!(r#""reach": {}"#, 1.5 * graspless_transfer::MAX_REACH),
+    );
+    let t: TransferTask = serde_json::from_str(&far).unwrap();
+    let refused = t.resolve(dir).and_then(|l| l.request.validate());
+    assert!(
+        matches!(refused, Err(TransferError::Setting { name: "reach", .. })),
+        "{refused:?}"
+    );
     let runs = format!(r#", "support": {{"mu": 0.2}}, "runs": {}"#, MAX_RUNS + 1);
     let t: TransferTask = serde_json::from_str(&inline_task(&runs)).unwrap();
     assert!(matches!(
