@@ -23,7 +23,9 @@ use graspless_hw_agents::tilt_platform::{
 };
 use graspless_tests::reference_tilt::{SampledTilt, TiltedReference, TwoPlatforms};
 use graspless_transfer::sensors::SensorSettings;
-use graspless_transfer::stage3::{TiltController, TiltRequest, TiltRun, TiltSettings, TiltStatus};
+use graspless_transfer::stage3::{
+    TiltController, TiltLimits, TiltRequest, TiltRun, TiltSettings, TiltStatus, MAX_TILT_ACCEL,
+};
 
 const LINE: [[f64; 2]; 2] = [[0.2, 1.0], [0.2, -1.0]]; // platform 2 is x ≥ 0.2
 const MU1: f64 = 0.1;
@@ -101,6 +103,19 @@ fn cases() -> Vec<Case> {
     out
 }
 
+/// The controller's settings: the default but for actuators at the acceleration ceiling
+/// (at the default 2 rad/s² some of these runs stop past the 1 mm: the braking tilt arrives
+/// late; see `graspless_transfer::stage3::actuators`).
+fn settings() -> TiltSettings {
+    TiltSettings {
+        limits: TiltLimits {
+            max_tilt_accel: MAX_TILT_ACCEL,
+            ..TiltLimits::default()
+        },
+        ..TiltSettings::default()
+    }
+}
+
 fn run(part: &Part, m: &SupportModel, c: &Case) -> TiltRun {
     let request = TiltRequest {
         part,
@@ -112,7 +127,7 @@ fn run(part: &Part, m: &SupportModel, c: &Case) -> TiltRun {
         sensors: SensorSettings::default(),
         seed: c.seed,
     };
-    TiltController::new(TiltSettings::default())
+    TiltController::new(settings())
         .unwrap()
         .run(&request, true)
         .unwrap()
@@ -180,8 +195,7 @@ fn stage3_runs_replayed_in_the_reference_land() {
 /// the tilt a real platform reaches (its 1 ms ticks).
 fn through_the_platform(run: &TiltRun) -> SampledTilt {
     let limits = PlatformLimits {
-        max_tilt: TiltSettings::default().limits.max_tilt,
-        max_rate: TiltSettings::default().limits.max_tilt_rate,
+        actuators: TiltSettings::default().limits,
         ..PlatformLimits::default()
     };
     let setpoints: Vec<(f64, Tilt)> = run.samples.iter().map(|s| (s.t, s.tilt)).collect();
@@ -194,7 +208,7 @@ fn through_the_platform(run: &TiltRun) -> SampledTilt {
         .unwrap()
         .execute(&plan.stream)
         .unwrap();
-    assert!(platform.max_acceleration <= limits.max_acceleration * (1.0 + 1e-9));
+    assert!(platform.max_acceleration <= limits.actuators.max_tilt_accel * (1.0 + 1e-9));
     SampledTilt::new(
         platform
             .samples
@@ -205,7 +219,8 @@ fn through_the_platform(run: &TiltRun) -> SampledTilt {
 }
 
 /// The neglected terms at the rate and acceleration limits: on the tilt the hw-agents
-/// platform reaches from the controller's tilts (0.2 rad/s, 2 rad/s²), adding the platform's
+/// platform reaches from the controller's tilts (the default 0.2 rad/s, 2 rad/s²; the
+/// controller's actuators at [`settings`]' ceiling acceleration), adding the platform's
 /// motion (Coriolis, centrifugal, Euler) to the reference changes the normal load by at most
 /// 7 % of the weight (5.6 % seen) (Coriolis `2|Ω||v|` ≈ 0.4 m/s² at 1 m/s), and moves the open-loop final
 /// pose by less than 1.5 mm and 1.5 mrad (0.94 mm and 1.07 mrad seen over the six runs and
@@ -215,10 +230,12 @@ fn through_the_platform(run: &TiltRun) -> SampledTilt {
 /// causes, but its model neglects the terms.
 ///
 /// With `GRASPLESS_HEAVY=1` all six runs, and also the controller's own tilt, whose rate
-/// jumps tick to tick (no acceleration limit): there the Euler term leaves as little as 6 %
+/// changes tick to tick (at the 10 ms tick; before the loop held the acceleration limit it
+/// jumped): there the Euler term leaves as little as 6 %
 /// of the weight on the platform and the final pose moves by up to 1.4 mm and 1.5 mrad
-/// (printed, not asserted). The platform's lag itself (its acceleration limit, which the
-/// controller's actuator model lacks) moves the open-loop end by up to 6 mm (printed).
+/// (printed, not asserted; measured before the loop held the acceleration limit). The
+/// platform's lag behind the loop's tilt (2 against 10 rad/s²) moves the open-loop end
+/// (printed).
 /// CI: the first two runs.
 #[test]
 fn the_neglected_platform_motion_at_the_limits() {

@@ -88,6 +88,10 @@ pub struct Platform2 {
     /// [`crate::stage3::MAX_TILT_RATE`]).
     #[serde(default = "default_max_tilt_rate")]
     pub max_tilt_rate: f64,
+    /// Largest acceleration of each angle (rad/s²; default 2; at most
+    /// [`crate::stage3::MAX_TILT_ACCEL`]).
+    #[serde(default = "default_max_tilt_accel")]
+    pub max_tilt_accel: f64,
 }
 
 fn default_max_tilt() -> f64 {
@@ -98,12 +102,17 @@ fn default_max_tilt_rate() -> f64 {
     TiltLimits::default().max_tilt_rate
 }
 
+fn default_max_tilt_accel() -> f64 {
+    TiltLimits::default().max_tilt_accel
+}
+
 impl Platform2 {
     /// The actuators' limits, checked.
     pub fn limits(&self) -> Result<TiltLimits, TransferError> {
         TiltLimits {
             max_tilt: self.max_tilt,
             max_tilt_rate: self.max_tilt_rate,
+            max_tilt_accel: self.max_tilt_accel,
         }
         .validate()
     }

@@ -45,7 +45,8 @@ fn the_example_task_with_a_second_platform_reads() {
         r.feedback.tilt.limits,
         TiltLimits {
             max_tilt: 0.0873,
-            max_tilt_rate: 0.2
+            max_tilt_rate: 0.2,
+            max_tilt_accel: 2.0
         }
     );
 }
@@ -208,7 +209,7 @@ proptest! {
         share in any_float(), noise in any_float(),
     ) {
         let s = TiltSettings {
-            limits: TiltLimits { max_tilt, max_tilt_rate: rate },
+            limits: TiltLimits { max_tilt, max_tilt_rate: rate, ..TiltLimits::default() },
             duration,
             pull_share: share,
             model_noise: noise,

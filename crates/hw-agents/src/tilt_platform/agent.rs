@@ -5,23 +5,22 @@ use crate::error::{finite, positive};
 use crate::AgentError;
 use graspless_core_types::Pose2;
 use graspless_geometry::support::Tilt;
+pub use graspless_transfer::stage3::TiltLimits as ActuatorLimits;
 use serde::{Deserialize, Serialize};
 
 /// The agent name in command streams.
 pub const AGENT: &str = "tilt-platform";
 
-/// Limits of the two tilt actuators (the same for both axes) and the control tick.
+/// Limits of the two tilt actuators (the same for both axes: the one model of
+/// [`graspless_transfer::stage3::actuators`], whose profile the simulator runs) and the
+/// control tick.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TiltLimits {
-    /// Largest |α| and |β| (rad, in (0, π/4]; default 5° = 0.0873 rad, issue 17's bound).
-    pub max_tilt: f64,
-    /// Largest |α̇| and |β̇| (rad/s, > 0; default 0.2, the rate geometry's
-    /// `support::platform` states its neglected terms at).
-    pub max_rate: f64,
-    /// Largest |α̈| and |β̈| (rad/s², > 0; default 2): a real actuator cannot jump its
-    /// rate, and the platform's angular acceleration is one of the neglected terms.
-    pub max_acceleration: f64,
+    /// Angle, rate and acceleration limits (default [`ActuatorLimits::default`]: 5° =
+    /// 0.0873 rad, issue 17's bound; 0.2 rad/s, the rate geometry's `support::platform`
+    /// states its neglected terms at; 2 rad/s², a real actuator cannot jump its rate).
+    pub actuators: ActuatorLimits,
     /// Control tick of the actuators (s, > 0; default 1 ms).
     pub tick: f64,
 }
@@ -29,31 +28,23 @@ pub struct TiltLimits {
 impl Default for TiltLimits {
     fn default() -> Self {
         Self {
-            max_tilt: 5f64.to_radians(),
-            max_rate: 0.2,
-            max_acceleration: 2.0,
+            actuators: ActuatorLimits::default(),
             tick: 1e-3,
         }
     }
 }
 
 impl TiltLimits {
-    /// Checks every field.
+    /// Checks every field (the actuators' limits with their ceilings).
     pub fn validate(&self) -> Result<Self, AgentError> {
-        positive("max_tilt", self.max_tilt)?;
-        if self.max_tilt > std::f64::consts::FRAC_PI_4 {
-            return Err(AgentError::setting(
-                "max_tilt",
-                format!(
-                    "must be ≤ π/4 (a small-tilt platform), got {}",
-                    self.max_tilt
-                ),
-            ));
-        }
-        positive("max_rate", self.max_rate)?;
-        positive("max_acceleration", self.max_acceleration)?;
+        self.actuators.validate()?;
         positive("tick", self.tick)?;
         Ok(*self)
+    }
+
+    /// Largest |α| and |β| (rad).
+    pub fn max_tilt(&self) -> f64 {
+        self.actuators.max_tilt
     }
 }
 
@@ -124,7 +115,7 @@ impl TiltPlatformAgent {
         start: Pose2,
         goal: Pose2,
     ) -> Result<TiltPlan, AgentError> {
-        let m = self.limits.max_tilt;
+        let m = self.limits.max_tilt();
         let mut clamped = Vec::new();
         let mut commands = Vec::with_capacity(setpoints.len());
         for (index, (t, tilt)) in setpoints.iter().enumerate() {

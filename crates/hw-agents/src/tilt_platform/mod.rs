@@ -2,8 +2,8 @@
 //! platform by α about the world x axis, the other by β about the world y axis (the
 //! [`Tilt`](graspless_geometry::support::Tilt) convention of geometry's `support::platform`).
 //!
-//! - [`agent`]: the [`TiltLimits`] (angle, rate and acceleration of each actuator, control
-//!   tick), and the [`TiltPlatformAgent`] that turns a controller's tilt set-points into a
+//! - [`agent`]: the [`TiltLimits`] (angle, rate and acceleration of each actuator — the one
+//!   actuator model, transfer's `stage3::actuators` — and the control tick), and the [`TiltPlatformAgent`] that turns a controller's tilt set-points into a
 //!   command stream. The agent **clamps** a set-point beyond the angle limit to the limit
 //!   (each axis on its own) and says which commands it clamped.
 //! - [`simulator`]: the back end. It **refuses** a stream whose set-point lies beyond the
@@ -30,14 +30,15 @@
 //! assert_eq!(plan.clamped, vec![1]);
 //! let mut platform = TiltPlatformSimulator::new(limits)?;
 //! let run = platform.execute(&plan.stream)?;
-//! assert!(run.max_rate <= limits.max_rate + 1e-12 && run.max_angle <= limits.max_tilt + 1e-12);
+//! let a = limits.actuators;
+//! assert!(run.max_rate <= a.max_tilt_rate + 1e-12 && run.max_angle <= a.max_tilt + 1e-12);
 //! let end = run.final_tilt();
-//! assert!((end.alpha - 0.0524).abs() < 1e-9 && (end.beta - limits.max_tilt).abs() < 1e-9);
+//! assert!((end.alpha - 0.0524).abs() < 1e-9 && (end.beta - a.max_tilt).abs() < 1e-9);
 //! # Ok::<(), graspless_hw_agents::AgentError>(())
 //! ```
 
 pub mod agent;
 pub mod simulator;
 
-pub use agent::{TiltCommand, TiltLimits, TiltPlan, TiltPlatformAgent};
+pub use agent::{ActuatorLimits, TiltCommand, TiltLimits, TiltPlan, TiltPlatformAgent};
 pub use simulator::{TiltPlatformSimulator, TiltRun, TiltSample};

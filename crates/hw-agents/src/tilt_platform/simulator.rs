@@ -1,16 +1,17 @@
 //! The tilt platform's back end: each actuator follows its latest set-point tick by tick
 //! with the rate and the acceleration held, braking so as to stop on it.
 //!
-//! Per axis and tick `h` (acceleration limit `a`, rate limit `r`): the new rate `w` is the
-//! fastest towards the set-point within `[v − a h, v + a h] ∩ [−r, r]` (v the current rate)
-//! such that a tick at `w` followed by braking by `a h` a tick still stops on the set-point
-//! (found by bisection: the travel is monotone in `w`); the axis then moves by `w h`. The angle is piecewise linear in time (constant rate over
-//! a tick), its rate piecewise constant.
+//! Per axis and tick: the one actuator profile of the workspace,
+//! [`graspless_transfer::stage3::actuators`] (the stage-3 loop's truth and prediction run
+//! it too, at the camera's tick): the fastest rate within a tick's acceleration and the rate
+//! limit from which braking still stops on the set-point. The angle is piecewise linear in
+//! time (constant rate over a tick), its rate piecewise constant.
 
 use super::agent::{TiltCommand, TiltLimits, AGENT};
 use crate::backend::{Backend, CommandStream};
 use crate::AgentError;
 use graspless_geometry::support::Tilt;
+use graspless_transfer::stage3::actuators::Actuator;
 use serde::{Deserialize, Serialize};
 
 /// The most ticks one execution may take (a stream longer than this is refused).
@@ -122,79 +123,16 @@ fn check(
 ) -> Result<(), AgentError> {
     for (axis, angle) in [("alpha", alpha), ("beta", beta)] {
         crate::error::finite(axis, angle)?;
-        if angle.abs() > limits.max_tilt {
+        if angle.abs() > limits.max_tilt() {
             return Err(AgentError::TiltLimit {
                 index,
                 axis,
                 angle,
-                max: limits.max_tilt,
+                max: limits.max_tilt(),
             });
         }
     }
     Ok(())
-}
-
-/// One actuator.
-#[derive(Debug, Clone, Copy)]
-struct Axis {
-    angle: f64,
-    rate: f64,
-}
-
-impl Axis {
-    /// One tick towards `target`: the fastest new rate (within a tick's acceleration of the
-    /// current one and the rate limit) from which braking by `a h` a tick still stops on
-    /// the target; the hardest braking if none does (only after the set-point moved).
-    fn step(&mut self, target: f64, l: &TiltLimits) {
-        let (a, h) = (l.max_acceleration, l.tick);
-        let e = target - self.angle;
-        let s = if e != 0.0 {
-            e.signum()
-        } else {
-            -self.rate.signum()
-        };
-        let (e, v) = (s * e, s * self.rate);
-        // Travel of a tick at rate w, then braking by a h a tick to rest.
-        let travel = |w: f64| {
-            if w <= 0.0 {
-                return w * h;
-            }
-            let n = (w / (a * h)).floor();
-            h * w + h * (n * w - a * h * n * (n + 1.0) / 2.0)
-        };
-        let lo = (v - a * h).max(-l.max_rate);
-        let hi = (v + a * h).min(l.max_rate);
-        let w = if travel(hi) <= e {
-            hi
-        } else if travel(lo) > e {
-            lo
-        } else {
-            let (mut x, mut y) = (lo, hi);
-            for _ in 0..60 {
-                let m = 0.5 * (x + y);
-                if travel(m) <= e {
-                    x = m;
-                } else {
-                    y = m;
-                }
-            }
-            x
-        };
-        self.rate = s * w;
-        let next = self.angle + self.rate * h;
-        // The angle limit is held whatever the set-points did (never bites for set-points
-        // within the limit: braking for the nearer set-point stops short of the limit).
-        if next.abs() > l.max_tilt {
-            let held = next.clamp(-l.max_tilt, l.max_tilt);
-            self.rate = (held - self.angle) / h;
-            self.angle = held;
-        } else {
-            self.angle = next;
-        }
-        if (target - self.angle).abs() < 1e-15 && self.rate.abs() <= a * h {
-            self.angle = target;
-        }
-    }
 }
 
 impl Backend<TiltCommand> for TiltPlatformSimulator {
@@ -212,7 +150,8 @@ impl Backend<TiltCommand> for TiltPlatformSimulator {
             check(&l, Some(index), c.command.alpha, c.command.beta)?;
         }
         // Ticks: to the last command, then long enough to settle from anywhere.
-        let settle = 2.0 * l.max_tilt / l.max_rate + 2.0 * l.max_rate / l.max_acceleration;
+        let a = l.actuators;
+        let settle = 2.0 * a.max_tilt / a.max_tilt_rate + 2.0 * a.max_tilt_rate / a.max_tilt_accel;
         let ticks = ((stream.duration() + settle) / l.tick).ceil() + 1.0;
         if !(ticks <= MAX_TICKS as f64) {
             return Err(AgentError::Stream {
@@ -225,11 +164,11 @@ impl Backend<TiltCommand> for TiltPlatformSimulator {
             });
         }
         let mut axes = [
-            Axis {
+            Actuator {
                 angle: self.start.alpha,
                 rate: 0.0,
             },
-            Axis {
+            Actuator {
                 angle: self.start.beta,
                 rate: 0.0,
             },
@@ -270,7 +209,7 @@ impl Backend<TiltCommand> for TiltPlatformSimulator {
             }
             let before = [axes[0].rate, axes[1].rate];
             for (ax, g) in axes.iter_mut().zip(target) {
-                ax.step(g, &l);
+                ax.step(g, &a, l.tick);
             }
             for i in 0..2 {
                 max_angle = max_angle.max(axes[i].angle.abs());
@@ -298,7 +237,7 @@ impl Backend<TiltCommand> for TiltPlatformSimulator {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{TiltPlan, TiltPlatformAgent};
+    use super::super::{ActuatorLimits, TiltPlan, TiltPlatformAgent};
     use super::*;
     use crate::backend::Timed;
     use graspless_core_types::Pose2;
@@ -323,9 +262,13 @@ mod tests {
     #[test]
     fn steps_take_the_trapezoid_time() {
         let l = TiltLimits::default();
+        let c = l.actuators;
         for (delta, time) in [
-            (0.08, 0.08 / l.max_rate + l.max_rate / l.max_acceleration),
-            (0.01, 2.0 * (0.01 / l.max_acceleration).sqrt()),
+            (
+                0.08,
+                0.08 / c.max_tilt_rate + c.max_tilt_rate / c.max_tilt_accel,
+            ),
+            (0.01, 2.0 * (0.01 / c.max_tilt_accel).sqrt()),
         ] {
             let r = run(&[(
                 0.0,
@@ -380,15 +323,31 @@ mod tests {
     #[test]
     fn bad_input_gets_typed_errors() {
         let l = TiltLimits::default();
+        let c = l.actuators;
         for bad in [
-            TiltLimits { max_rate: 0.0, ..l },
             TiltLimits {
-                max_tilt: f64::NAN,
+                actuators: ActuatorLimits {
+                    max_tilt_rate: 0.0,
+                    ..c
+                },
                 ..l
             },
-            TiltLimits { max_tilt: 1.0, ..l },
             TiltLimits {
-                max_acceleration: -1.0,
+                actuators: ActuatorLimits {
+                    max_tilt: f64::NAN,
+                    ..c
+                },
+                ..l
+            },
+            TiltLimits {
+                actuators: ActuatorLimits { max_tilt: 1.0, ..c },
+                ..l
+            },
+            TiltLimits {
+                actuators: ActuatorLimits {
+                    max_tilt_accel: -1.0,
+                    ..c
+                },
                 ..l
             },
             TiltLimits {
@@ -398,7 +357,9 @@ mod tests {
         ] {
             assert!(matches!(
                 TiltPlatformAgent::new(bad),
-                Err(AgentError::Quantity(_) | AgentError::Setting { .. })
+                Err(AgentError::Quantity(_)
+                    | AgentError::Setting { .. }
+                    | AgentError::Transfer(graspless_transfer::TransferError::Setting { .. }))
             ));
             assert!(TiltPlatformSimulator::new(bad).is_err());
         }
@@ -490,6 +451,7 @@ mod tests {
             raw in proptest::collection::vec((0.0..0.4f64, -0.15..0.15f64, -0.15..0.15f64), 1..8),
         ) {
             let l = TiltLimits::default();
+        let c = l.actuators;
             let mut t = 0.0;
             let setpoints: Vec<(f64, Tilt)> = raw
                 .iter()
@@ -500,22 +462,22 @@ mod tests {
                 .collect();
             let p = plan(&setpoints);
             for (k, (_, s)) in setpoints.iter().enumerate() {
-                let over = s.alpha.abs() > l.max_tilt || s.beta.abs() > l.max_tilt;
+                let over = s.alpha.abs() > c.max_tilt || s.beta.abs() > c.max_tilt;
                 prop_assert_eq!(p.clamped.contains(&k), over);
             }
             let r = TiltPlatformSimulator::new(l).unwrap().execute(&p.stream).unwrap();
             let eps = 1e-12;
-            prop_assert!(r.max_angle <= l.max_tilt + eps);
-            prop_assert!(r.max_rate <= l.max_rate + eps);
-            prop_assert!(r.max_acceleration <= l.max_acceleration * (1.0 + 1e-9));
+            prop_assert!(r.max_angle <= c.max_tilt + eps);
+            prop_assert!(r.max_rate <= c.max_tilt_rate + eps);
+            prop_assert!(r.max_acceleration <= c.max_tilt_accel * (1.0 + 1e-9));
             for w in r.samples.windows(2) {
                 let (a, b) = (w[0], w[1]);
                 for (x, y) in [(a.tilt.alpha, b.tilt.alpha), (a.tilt.beta, b.tilt.beta)] {
-                    prop_assert!(y.abs() <= l.max_tilt + eps);
-                    prop_assert!((y - x).abs() <= l.max_rate * l.tick * (1.0 + 1e-9));
+                    prop_assert!(y.abs() <= c.max_tilt + eps);
+                    prop_assert!((y - x).abs() <= c.max_tilt_rate * l.tick * (1.0 + 1e-9));
                 }
                 for i in 0..2 {
-                    prop_assert!((b.rate[i] - a.rate[i]).abs() <= l.max_acceleration * l.tick * (1.0 + 1e-9));
+                    prop_assert!((b.rate[i] - a.rate[i]).abs() <= c.max_tilt_accel * l.tick * (1.0 + 1e-9));
                 }
             }
             let last = p.stream.commands.last().unwrap().command;

@@ -2,7 +2,7 @@
 //! a point-mass model of the slide stops at the goal (see the module docs of
 //! [`crate::stage3`]).
 
-use super::TiltLimits;
+use super::{TiltActuators, TiltLimits};
 use graspless_geometry::support::Tilt;
 use nalgebra::{Matrix2, Vector2};
 
@@ -77,17 +77,19 @@ impl SlideModel {
         }
     }
 
-    /// Where the point mass at `p` moving with `v` stops when the tilt moves from `now`
-    /// towards `target` at the rate limit and stays there (`None`: no stop within the
+    /// Where the point mass at `p` moving with `v` stops when the actuators move from `now`
+    /// (angles and rates) towards `target` through their profile and stay there (`None`: no stop within the
     /// horizon).
     pub fn stop(
         &self,
         p: Vector2<f64>,
         v: Vector2<f64>,
-        now: Tilt,
+        now: TiltActuators,
         target: Tilt,
     ) -> Option<Vector2<f64>> {
-        let (mut p, mut v, mut tilt) = (p, v, now);
+        let (mut p, mut v, mut actuators) = (p, v, now);
+        let mut tilt = actuators.tilt();
+        let normal_part = self.applied(&target, Some(self.normal));
         for _ in 0..HORIZON {
             let speed = v.norm();
             if speed <= 1e-9 {
@@ -103,7 +105,10 @@ impl SlideModel {
             }
             p += v * STEP + a * (0.5 * STEP * STEP);
             v += a * STEP;
-            tilt = self.limits.limit(&tilt, &target, STEP);
+            // The actuators head for what the controller applies: before the line and
+            // while straddling only the target's pull along the normal (see `applied`).
+            let heading = if f >= 1.0 { target } else { normal_part };
+            tilt = actuators.step(&heading, &self.limits, STEP);
         }
         None
     }
@@ -114,7 +119,7 @@ impl SlideModel {
         &self,
         p: Vector2<f64>,
         v: Vector2<f64>,
-        now: Tilt,
+        now: TiltActuators,
         warm: Tilt,
         goal: Vector2<f64>,
     ) -> Tilt {
@@ -196,6 +201,7 @@ mod tests {
             limits: TiltLimits {
                 max_tilt,
                 max_tilt_rate: 10.0,
+                max_tilt_accel: 1e3,
             },
             pull_share: 0.8,
         }
@@ -209,7 +215,7 @@ mod tests {
             .stop(
                 Vector2::zeros(),
                 Vector2::new(v, 0.0),
-                Tilt::LEVEL,
+                TiltActuators::default(),
                 Tilt::LEVEL,
             )
             .unwrap();
@@ -227,13 +233,19 @@ mod tests {
         let goal = Vector2::new(0.14, 0.01);
         let mut t = Tilt::LEVEL;
         for _ in 0..5 {
-            t = m.choose(p, v, Tilt::LEVEL, t, goal);
+            t = m.choose(p, v, TiltActuators::default(), t, goal);
         }
-        let s = m.stop(p, v, Tilt::LEVEL, t).unwrap();
+        let s = m.stop(p, v, TiltActuators::default(), t).unwrap();
         assert!((s - goal).norm() < 1e-4, "{s} {t:?}");
         assert!(t.magnitude() <= 0.05);
         // Farther than the largest pull allows: the pull is capped.
-        let t = m.choose(p, v, Tilt::LEVEL, Tilt::LEVEL, Vector2::new(5.0, 0.0));
+        let t = m.choose(
+            p,
+            v,
+            TiltActuators::default(),
+            Tilt::LEVEL,
+            Vector2::new(5.0, 0.0),
+        );
         assert!(t.in_plane_gravity(9.8).norm() <= 0.8 * 0.1 * 9.8 * (1.0 + 1e-12));
         assert!(t.beta > 0.0);
     }

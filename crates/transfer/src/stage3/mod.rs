@@ -81,7 +81,7 @@
 //!    platform, the first's μ taken as identified) corrects the state and μ₂ with the frame
 //!    and predicts over the tick under the known pull of the tilt.
 //! 2. **Guide.** A receding-horizon choice of the target tilt (α, β): the tilt to move
-//!    to at the rate limit and then hold such that a point-mass model of the slide stops the
+//!    to through the actuators' profile and then hold such that a point-mass model of the slide stops the
 //!    centre of mass at the goal. The model integrates (10 ms steps)
 //!    `v̇ = p_f − g (μ₁(1 − f) + μ̂₂ f cos α cos β) v̂`, f the share of the footprint beyond the
 //!    line (linear in the distance of the centre of mass over the footprint's extent), the
@@ -90,20 +90,26 @@
 //!    differences, backtracking), warm-started from the last tick, projected on the limits:
 //!    each angle within `max_tilt` and the pull at most [`TiltSettings::pull_share`] of
 //!    μ̂₂ g (so the part always stops and, stopped, stays). Re-planned every tick, so the
-//!    model's errors (μ₁ known to a few per cent, the straddle) are fed back; the rate limit
-//!    is in the model, so the law does not ask for what the actuators cannot follow.
+//!    model's errors (μ₁ known to a few per cent, the straddle) are fed back; the actuators'
+//!    profile (rate and acceleration) is in the model, so the law does not ask for what the actuators cannot follow.
 //! 3. **Apply.** Wholly on the second platform, the target. Before the line and while the
 //!    part straddles it, only the target's pull along the direction without torque (the
 //!    line's normal before it; the centroid of the cells beyond it while straddling): the
 //!    tilt leaves the spin alone, since the release made the orientation right.
-//! 4. **Actuate.** Each angle moves towards the command at most `max_tilt_rate` per second,
-//!    linearly over the tick.
+//! 4. **Actuate.** Each angle moves towards the command with its rate within
+//!    `max_tilt_rate` and its acceleration within `max_tilt_accel`, braking in time to stop
+//!    on it ([`actuators`], the profile the hardware agents' tilt platform runs too), linearly
+//!    over the tick. The guidance predicts with the same profile from the actuators' angle
+//!    and rate.
 //!
 //! The run ends when the truth is at rest, or at [`TiltSettings::duration`] (status
 //! [`TiltStatus::Moving`]).
 
+pub mod actuators;
 mod guidance;
 mod run;
+
+pub use actuators::{TiltActuators, TiltLimits, MAX_TILT, MAX_TILT_ACCEL, MAX_TILT_RATE};
 
 use crate::error::{positive, TransferError};
 use crate::identify::{Identification, MU_PRIOR};
@@ -116,71 +122,10 @@ use graspless_geometry::support::Tilt;
 use graspless_geometry::{Part, SupportModel};
 use serde::{Deserialize, Serialize};
 
-/// The largest tilt the platform model accepts (rad, 10°): the small-angle model of
-/// geometry's `support::platform` and its neglected terms are stated up to here.
-pub const MAX_TILT: f64 = 0.175;
-/// The largest tilt rate accepted (rad/s): the rotating-frame terms the model neglects grow
-/// with it (see geometry's `support::platform`).
-pub const MAX_TILT_RATE: f64 = 0.5;
 /// The longest stage-3 run (s): a ceiling on its work.
 pub const MAX_DURATION: f64 = 60.0;
 /// The most control ticks of one run (`duration × camera_rate`): a ceiling on its work.
 pub const MAX_TICKS: usize = 200_000;
-
-/// The second platform's actuators: angle and rate limits (task key `platform2`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TiltLimits {
-    /// Largest |α| and |β| (rad, in (0, [`MAX_TILT`]]; default 5° = 0.0873).
-    pub max_tilt: f64,
-    /// Largest rate of each angle (rad/s, in (0, [`MAX_TILT_RATE`]]; default 0.2).
-    pub max_tilt_rate: f64,
-}
-
-impl Default for TiltLimits {
-    fn default() -> Self {
-        Self {
-            max_tilt: 0.0873,
-            max_tilt_rate: 0.2,
-        }
-    }
-}
-
-impl TiltLimits {
-    /// Checks both limits.
-    pub fn validate(&self) -> Result<Self, TransferError> {
-        positive("platform2.max_tilt", self.max_tilt)?;
-        positive("platform2.max_tilt_rate", self.max_tilt_rate)?;
-        if self.max_tilt > MAX_TILT {
-            return Err(TransferError::setting(
-                "platform2.max_tilt",
-                format!("must be at most {MAX_TILT} rad (the small-angle model)"),
-            ));
-        }
-        if self.max_tilt_rate > MAX_TILT_RATE {
-            return Err(TransferError::setting(
-                "platform2.max_tilt_rate",
-                format!("must be at most {MAX_TILT_RATE} rad/s (the neglected terms)"),
-            ));
-        }
-        Ok(*self)
-    }
-
-    /// The tilt the actuators reach from `from` towards `to` in `h` seconds: each angle
-    /// clamped to ±`max_tilt` and moved at most `max_tilt_rate · h` (less a part in 10⁹, so
-    /// that the rate measured back from the two angles never exceeds the limit by a rounding).
-    pub fn limit(&self, from: &Tilt, to: &Tilt, h: f64) -> Tilt {
-        let step = self.max_tilt_rate * h * (1.0 - 1e-9);
-        let one = |a: f64, b: f64| {
-            let b = b.clamp(-self.max_tilt, self.max_tilt);
-            (a + (b - a).clamp(-step, step)).clamp(-self.max_tilt, self.max_tilt)
-        };
-        Tilt {
-            alpha: one(from.alpha, to.alpha),
-            beta: one(from.beta, to.beta),
-        }
-    }
-}
 
 /// Settings of the stage-3 controller. Every field has a documented default.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -327,6 +272,8 @@ pub struct TiltRun {
     pub peak_tilt: f64,
     /// The largest rate of either angle (rad/s).
     pub peak_rate: f64,
+    /// The largest acceleration of either angle (rad/s², rate change over a tick).
+    pub peak_accel: f64,
     /// The second platform's μ identified on the way (its history with `detail`).
     pub identification: Identification,
     /// Every tick (with `detail`; else empty).

@@ -3,7 +3,8 @@
 
 use super::guidance::SlideModel;
 use super::{
-    StageMark, TiltLimits, TiltRequest, TiltRun, TiltSample, TiltSettings, TiltStatus, MAX_TICKS,
+    StageMark, TiltActuators, TiltLimits, TiltRequest, TiltRun, TiltSample, TiltSettings,
+    TiltStatus, MAX_TICKS,
 };
 use crate::error::TransferError;
 use crate::identify::{FrictionEstimator, PlatformSide};
@@ -49,11 +50,14 @@ struct TiltFeedback<'a> {
     noise: GaussianNoise,
     estimator: FrictionEstimator<'a>,
     tilt: Tilt,
+    /// The actuators' angles and rates (their angles are `tilt`).
+    actuators: TiltActuators,
     target: Tilt,
     detail: bool,
     samples: Vec<TiltSample>,
     peak_tilt: f64,
     peak_rate: f64,
+    peak_accel: f64,
     entry: Option<StageMark>,
     stopped: bool,
 }
@@ -122,13 +126,14 @@ impl SampledController for TiltFeedback<'_> {
             self.target = model.choose(
                 est.pose.position(),
                 v,
-                self.tilt,
+                self.actuators,
                 self.target,
                 self.goal.position(),
             );
         }
         let applied = model.applied(&self.target, lever);
-        let next = self.limits.limit(&self.tilt, &applied, h);
+        let before = self.actuators.rates();
+        let next = self.actuators.step(&applied, &self.limits, h);
         if self.detail {
             self.samples.push(TiltSample {
                 t,
@@ -147,6 +152,12 @@ impl SampledController for TiltFeedback<'_> {
                 .max((next.beta - self.tilt.beta).abs())
                 / h;
             self.peak_rate = self.peak_rate.max(rate);
+            let after = self.actuators.rates();
+            let accel = (after[0] - before[0])
+                .abs()
+                .max((after[1] - before[1]).abs())
+                / h;
+            self.peak_accel = self.peak_accel.max(accel);
         }
         // The estimator's prediction under the pull it knows (the tilt at mid-tick).
         let mid = Tilt {
@@ -244,11 +255,13 @@ pub(super) fn run(
         noise,
         estimator,
         tilt: Tilt::LEVEL,
+        actuators: TiltActuators::default(),
         target: Tilt::LEVEL,
         detail,
         samples: Vec::new(),
         peak_tilt: 0.0,
         peak_rate: 0.0,
+        peak_accel: 0.0,
         entry: None,
         stopped: false,
     };
@@ -278,6 +291,7 @@ pub(super) fn run(
         entry: fb.entry,
         peak_tilt: fb.peak_tilt,
         peak_rate: fb.peak_rate,
+        peak_accel: fb.peak_accel,
         identification,
         samples: fb.samples,
     })

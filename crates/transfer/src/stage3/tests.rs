@@ -82,7 +82,17 @@ fn a_run_with_the_friction_off_lands() {
     let (part, m) = (plate(), model());
     let goal = Pose2::new(0.4, 0.02, 0.0);
     // The release is planned on the nominal μ's, 2 cm to the side; the truth is 10 % off on
-    // each platform, both ways: open loop these stop 1–3 cm away.
+    // each platform, both ways: open loop these stop 1–3 cm away. Actuators at the
+    // acceleration ceiling: at the default 2 rad/s² the corner (μ₁ + 10 %, μ₂ − 10 %) stops
+    // 9.6 mm past the goal (the braking tilt arrives too late on this 0.9 s slide).
+    let fast = TiltController::new(TiltSettings {
+        limits: TiltLimits {
+            max_tilt_accel: MAX_TILT_ACCEL,
+            ..TiltLimits::default()
+        },
+        ..TiltSettings::default()
+    })
+    .unwrap();
     let rel = release(nominal_speed(0.4, 0.1, 0.12), 0.0);
     for (k, (f1, f2)) in [(1.1, 1.1), (0.9, 0.9), (1.1, 0.9), (0.9, 1.1)]
         .into_iter()
@@ -93,7 +103,7 @@ fn a_run_with_the_friction_off_lands() {
             .unwrap()
             .with_second_mu(0.12 * f2)
             .unwrap();
-        let run = controller()
+        let run = fast
             .run(&request(&part, &m, &truth, rel, goal, 10 + k as u64), true)
             .unwrap();
         assert_eq!(
@@ -115,6 +125,7 @@ fn the_limits_hold_at_every_tick() {
         limits: TiltLimits {
             max_tilt: 0.03,
             max_tilt_rate: 0.1,
+            max_tilt_accel: 1.0,
         },
         ..TiltSettings::default()
     };
@@ -129,13 +140,23 @@ fn the_limits_hold_at_every_tick() {
         .unwrap();
     let h = 1.0 / SensorSettings::default().camera_rate;
     assert!(run.samples.len() > 10);
+    let rate = |a: Tilt, b: Tilt| [(b.alpha - a.alpha) / h, (b.beta - a.beta) / h];
     for w in run.samples.windows(2) {
         let (a, b) = (w[0].tilt, w[1].tilt);
         assert!(b.magnitude() <= 0.03, "{b:?}");
-        let rate = (b.alpha - a.alpha).abs().max((b.beta - a.beta).abs()) / h;
-        assert!(rate <= 0.1, "{rate}");
+        let r = rate(a, b);
+        assert!(r[0].abs().max(r[1].abs()) <= 0.1, "{r:?}");
     }
-    assert!(run.peak_tilt <= 0.03 && run.peak_rate <= 0.1);
+    // The acceleration: the rate's change from one tick to the next (from rest at release).
+    let mut tilts: Vec<Tilt> = vec![Tilt::LEVEL];
+    tilts.extend(run.samples.iter().map(|s| s.tilt));
+    for w in tilts.windows(3) {
+        let (r0, r1) = (rate(w[0], w[1]), rate(w[1], w[2]));
+        let acc = (r1[0] - r0[0]).abs().max((r1[1] - r0[1]).abs()) / h;
+        assert!(acc <= 1.0 * (1.0 + 1e-6), "{acc}");
+    }
+    assert!(run.peak_tilt <= 0.03 && run.peak_rate <= 0.1 && run.peak_accel <= 1.0);
+    assert!(run.peak_accel > 0.5, "{}", run.peak_accel);
     // The limits bind: the actuators are used.
     assert!(run.peak_tilt > 0.005, "{}", run.peak_tilt);
 }
@@ -147,6 +168,7 @@ fn bad_settings_and_requests_are_typed_errors() {
             limits: TiltLimits {
                 max_tilt: 0.5,
                 max_tilt_rate: 0.1,
+                ..TiltLimits::default()
             },
             ..TiltSettings::default()
         },
@@ -154,6 +176,14 @@ fn bad_settings_and_requests_are_typed_errors() {
             limits: TiltLimits {
                 max_tilt: 0.05,
                 max_tilt_rate: f64::NAN,
+                ..TiltLimits::default()
+            },
+            ..TiltSettings::default()
+        },
+        TiltSettings {
+            limits: TiltLimits {
+                max_tilt_accel: 20.0,
+                ..TiltLimits::default()
             },
             ..TiltSettings::default()
         },

@@ -1,0 +1,291 @@
+//! The second platform's two tilt actuators: their limits (angle, rate, acceleration) and
+//! the one profile step both the stage-3 loop (its truth and its prediction) and the
+//! hardware agents' tilt platform simulator use.
+//!
+//! Per axis and tick `h` (acceleration limit `a`, rate limit `r`): the new rate `w` is the
+//! fastest towards the set-point within `[v − a h, v + a h] ∩ [−r, r]` (v the current rate)
+//! such that a tick at `w` followed by braking by `a h` a tick still stops on the set-point
+//! (found by bisection: the travel is monotone in `w`); the axis then moves by `w h`. The
+//! angle is piecewise linear in time (constant rate over a tick), its rate piecewise
+//! constant: a rest-to-rest profile that brakes in time.
+
+use crate::error::{positive, TransferError};
+use graspless_geometry::support::Tilt;
+use serde::{Deserialize, Serialize};
+
+/// The largest tilt the platform model accepts (rad, 10°): the small-angle model of
+/// geometry's `support::platform` and its neglected terms are stated up to here.
+pub const MAX_TILT: f64 = 0.175;
+/// The largest tilt rate accepted (rad/s): the rotating-frame terms the model neglects grow
+/// with it (see geometry's `support::platform`).
+pub const MAX_TILT_RATE: f64 = 0.5;
+/// The largest tilt acceleration accepted (rad/s²): the platform's angular acceleration is
+/// a term the model neglects (geometry's `support::platform`); at this ceiling a point
+/// 0.1 m from the axis is pushed by 1 m/s², about the friction deceleration of μ = 0.1.
+pub const MAX_TILT_ACCEL: f64 = 10.0;
+
+/// A part in 10⁹ taken off the rate and acceleration limits, so that the rate and the
+/// acceleration measured back from the angles never exceed the limits by a rounding.
+const MARGIN: f64 = 1.0 - 1e-9;
+
+/// The second platform's actuators: angle, rate and acceleration limits (task key
+/// `platform2`), the same for both axes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TiltLimits {
+    /// Largest |α| and |β| (rad, in (0, [`MAX_TILT`]]; default 5° = 0.0873).
+    pub max_tilt: f64,
+    /// Largest rate of each angle (rad/s, in (0, [`MAX_TILT_RATE`]]; default 0.2).
+    pub max_tilt_rate: f64,
+    /// Largest acceleration of each angle (rad/s², in (0, [`MAX_TILT_ACCEL`]]; default 2):
+    /// a real actuator cannot jump its rate.
+    #[serde(default = "default_max_tilt_accel")]
+    pub max_tilt_accel: f64,
+}
+
+fn default_max_tilt_accel() -> f64 {
+    TiltLimits::default().max_tilt_accel
+}
+
+impl Default for TiltLimits {
+    fn default() -> Self {
+        Self {
+            max_tilt: 0.0873,
+            max_tilt_rate: 0.2,
+            max_tilt_accel: 2.0,
+        }
+    }
+}
+
+impl TiltLimits {
+    /// Checks the three limits.
+    pub fn validate(&self) -> Result<Self, TransferError> {
+        for (key, value, max, why) in [
+            (
+                "platform2.max_tilt",
+                self.max_tilt,
+                MAX_TILT,
+                "rad (the small-angle model)",
+            ),
+            (
+                "platform2.max_tilt_rate",
+                self.max_tilt_rate,
+                MAX_TILT_RATE,
+                "rad/s (the neglected terms)",
+            ),
+            (
+                "platform2.max_tilt_accel",
+                self.max_tilt_accel,
+                MAX_TILT_ACCEL,
+                "rad/s² (the neglected terms)",
+            ),
+        ] {
+            positive(key, value)?;
+            if value > max {
+                return Err(TransferError::setting(
+                    key,
+                    format!("must be at most {max} {why}"),
+                ));
+            }
+        }
+        Ok(*self)
+    }
+
+    /// The time a rest-to-rest move of `delta` rad takes (s): the trapezoid's
+    /// `Δ/r + r/a`, or the triangle's `2 √(Δ/a)` for a short move (`Δ ≤ r²/a`).
+    pub fn move_time(&self, delta: f64) -> f64 {
+        let (r, a, d) = (self.max_tilt_rate, self.max_tilt_accel, delta.abs());
+        if d > r * r / a {
+            d / r + r / a
+        } else {
+            2.0 * (d / a).sqrt()
+        }
+    }
+}
+
+/// One actuator: its angle (rad) and rate (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Actuator {
+    /// The angle (rad).
+    pub angle: f64,
+    /// Its rate (rad/s).
+    pub rate: f64,
+}
+
+impl Actuator {
+    /// One tick `h` towards `target`: the fastest new rate (within a tick's acceleration of
+    /// the current one and the rate limit) from which braking by `a h` a tick still stops
+    /// on the target; the hardest braking if none does (only after the set-point moved).
+    /// The angle limit is held whatever the target.
+    pub fn step(&mut self, target: f64, limits: &TiltLimits, h: f64) {
+        let (a, r) = (
+            limits.max_tilt_accel * MARGIN,
+            limits.max_tilt_rate * MARGIN,
+        );
+        let e = target - self.angle;
+        let s = if e != 0.0 {
+            e.signum()
+        } else {
+            -self.rate.signum()
+        };
+        let (e, v) = (s * e, s * self.rate);
+        // Travel of a tick at rate w, then braking by a h a tick to rest.
+        let travel = |w: f64| {
+            if w <= 0.0 {
+                return w * h;
+            }
+            let n = (w / (a * h)).floor();
+            h * w + h * (n * w - a * h * n * (n + 1.0) / 2.0)
+        };
+        let lo = (v - a * h).max(-r);
+        let hi = (v + a * h).min(r);
+        let w = if travel(hi) <= e {
+            hi
+        } else if travel(lo) > e {
+            lo
+        } else {
+            let (mut x, mut y) = (lo, hi);
+            for _ in 0..60 {
+                let m = 0.5 * (x + y);
+                if travel(m) <= e {
+                    x = m;
+                } else {
+                    y = m;
+                }
+            }
+            x
+        };
+        self.rate = s * w;
+        let next = self.angle + self.rate * h;
+        // The angle limit is held whatever the set-points did (never bites for set-points
+        // within the limit: braking for the nearer set-point stops short of the limit).
+        if next.abs() > limits.max_tilt {
+            let held = next.clamp(-limits.max_tilt, limits.max_tilt);
+            self.rate = (held - self.angle) / h;
+            self.angle = held;
+        } else {
+            self.angle = next;
+        }
+        if (target - self.angle).abs() < 1e-15 && self.rate.abs() <= a * h {
+            self.angle = target;
+        }
+    }
+}
+
+/// The two actuators: α about the world x axis, β about the world y axis.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct TiltActuators {
+    /// The α actuator.
+    pub alpha: Actuator,
+    /// The β actuator.
+    pub beta: Actuator,
+}
+
+impl TiltActuators {
+    /// Both actuators at rest at `tilt`.
+    pub fn at_rest(tilt: Tilt) -> Self {
+        Self {
+            alpha: Actuator {
+                angle: tilt.alpha,
+                rate: 0.0,
+            },
+            beta: Actuator {
+                angle: tilt.beta,
+                rate: 0.0,
+            },
+        }
+    }
+
+    /// The tilt now.
+    pub fn tilt(&self) -> Tilt {
+        Tilt {
+            alpha: self.alpha.angle,
+            beta: self.beta.angle,
+        }
+    }
+
+    /// `(α̇, β̇)` (rad/s).
+    pub fn rates(&self) -> [f64; 2] {
+        [self.alpha.rate, self.beta.rate]
+    }
+
+    /// One tick `h` of both actuators towards `target` (each clamped to ±`max_tilt`):
+    /// [`Actuator::step`] per axis. Returns the tilt reached.
+    pub fn step(&mut self, target: &Tilt, limits: &TiltLimits, h: f64) -> Tilt {
+        let m = limits.max_tilt;
+        self.alpha.step(target.alpha.clamp(-m, m), limits, h);
+        self.beta.step(target.beta.clamp(-m, m), limits, h);
+        self.tilt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A rest-to-rest step at the stage-3 tick (10 ms) takes the trapezoid's time to a
+    /// tick or two, and holds the rate and acceleration limits at every tick.
+    #[test]
+    fn a_step_takes_the_trapezoid_time_inside_the_limits() {
+        let l = TiltLimits::default();
+        let h = 0.01;
+        let mut act = TiltActuators::default();
+        let target = Tilt {
+            alpha: 0.06,
+            beta: -0.005,
+        };
+        let mut reached = [None, None];
+        let mut prev = act;
+        for k in 1..1000 {
+            act.step(&target, &l, h);
+            for (i, (now, before)) in [(act.alpha, prev.alpha), (act.beta, prev.beta)]
+                .into_iter()
+                .enumerate()
+            {
+                assert!(((now.angle - before.angle) / h).abs() <= l.max_tilt_rate);
+                assert!(((now.rate - before.rate) / h).abs() <= l.max_tilt_accel);
+                let goal = [target.alpha, target.beta][i];
+                if reached[i].is_none() && now.angle == goal && now.rate.abs() < 1e-12 {
+                    reached[i] = Some(k as f64 * h);
+                }
+            }
+            prev = act;
+        }
+        for (i, d) in [0.06f64, 0.005].into_iter().enumerate() {
+            let t = reached[i].expect("reached");
+            assert!((t - l.move_time(d)).abs() <= 3.0 * h, "{d}: {t}");
+        }
+    }
+
+    #[test]
+    fn limits_beyond_their_ceilings_are_refused_by_name() {
+        let l = TiltLimits::default();
+        for (bad, key) in [
+            (
+                TiltLimits {
+                    max_tilt_accel: 11.0,
+                    ..l
+                },
+                "platform2.max_tilt_accel",
+            ),
+            (
+                TiltLimits {
+                    max_tilt_accel: 0.0,
+                    ..l
+                },
+                "platform2.max_tilt_accel",
+            ),
+            (
+                TiltLimits {
+                    max_tilt_rate: f64::NAN,
+                    ..l
+                },
+                "platform2.max_tilt_rate",
+            ),
+            (TiltLimits { max_tilt: 0.2, ..l }, "platform2.max_tilt"),
+        ] {
+            let e = bad.validate().unwrap_err().to_string();
+            assert!(e.contains(key), "{e}");
+        }
+    }
+}
