@@ -89,6 +89,8 @@ fn platform2_keys_and_their_refusals() {
         (r#""max_tilt": 0.5"#, "platform2.max_tilt"),
         (r#""max_tilt_rate": 0"#, "platform2.max_tilt_rate"),
         (r#""max_tilt": -0.01"#, "platform2.max_tilt"),
+        (r#""max_tilt_accel": 11"#, "platform2.max_tilt_accel"),
+        (r#""max_tilt_accel": 0"#, "platform2.max_tilt_accel"),
     ] {
         let e = resolve(&format!(
             r#", "platform2": {{"boundary": [[0.4, 1], [0.4, -1]], "friction": 0.12, {extra}}}"#
