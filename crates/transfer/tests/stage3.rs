@@ -45,7 +45,8 @@ fn the_example_task_with_a_second_platform_reads() {
         r.feedback.tilt.limits,
         TiltLimits {
             max_tilt: 0.0873,
-            max_tilt_rate: 0.2
+            max_tilt_rate: 0.2,
+            max_tilt_accel: 2.0
         }
     );
 }
@@ -88,6 +89,8 @@ fn platform2_keys_and_their_refusals() {
         (r#""max_tilt": 0.5"#, "platform2.max_tilt"),
         (r#""max_tilt_rate": 0"#, "platform2.max_tilt_rate"),
         (r#""max_tilt": -0.01"#, "platform2.max_tilt"),
+        (r#""max_tilt_accel": 11"#, "platform2.max_tilt_accel"),
+        (r#""max_tilt_accel": 0"#, "platform2.max_tilt_accel"),
     ] {
         let e = resolve(&format!(
             r#", "platform2": {{"boundary": [[0.4, 1], [0.4, -1]], "friction": 0.12, {extra}}}"#
@@ -208,7 +211,7 @@ proptest! {
         share in any_float(), noise in any_float(),
     ) {
         let s = TiltSettings {
-            limits: TiltLimits { max_tilt, max_tilt_rate: rate },
+            limits: TiltLimits { max_tilt, max_tilt_rate: rate, ..TiltLimits::default() },
             duration,
             pull_share: share,
             model_noise: noise,
