@@ -24,7 +24,7 @@ use graspless_hw_agents::tilt_platform::{
 use graspless_tests::reference_tilt::{SampledTilt, TiltedReference, TwoPlatforms};
 use graspless_transfer::sensors::SensorSettings;
 use graspless_transfer::stage3::{
-    TiltController, TiltLimits, TiltRequest, TiltRun, TiltSettings, TiltStatus, MAX_TILT_ACCEL,
+    TiltController, TiltRequest, TiltRun, TiltSettings, TiltStatus, MAX_TILT_ACCEL,
 };
 
 const LINE: [[f64; 2]; 2] = [[0.2, 1.0], [0.2, -1.0]]; // platform 2 is x ≥ 0.2
@@ -103,17 +103,13 @@ fn cases() -> Vec<Case> {
     out
 }
 
-/// The controller's settings: the default but for actuators at the acceleration ceiling
-/// (at the default 2 rad/s² some of these runs stop past the 1 mm: the braking tilt arrives
+/// The controller's settings: the default (actuators at 10 rad/s², the acceleration
+/// ceiling; at 2 rad/s² some of these runs stop past the 1 mm: the braking tilt arrives
 /// late; see `graspless_transfer::stage3::actuators`).
 fn settings() -> TiltSettings {
-    TiltSettings {
-        limits: TiltLimits {
-            max_tilt_accel: MAX_TILT_ACCEL,
-            ..TiltLimits::default()
-        },
-        ..TiltSettings::default()
-    }
+    let s = TiltSettings::default();
+    assert_eq!(s.limits.max_tilt_accel, MAX_TILT_ACCEL);
+    s
 }
 
 fn run(part: &Part, m: &SupportModel, c: &Case) -> TiltRun {
@@ -191,7 +187,7 @@ fn stage3_runs_replayed_in_the_reference_land() {
 }
 
 /// The controller's tilts (one per 10 ms tick) played as set-points by the hw-agents tilt
-/// platform with the controller's angle and rate limits and a 2 rad/s² acceleration limit:
+/// platform with the controller's angle and rate limits and its acceleration limit (10 rad/s²):
 /// the tilt a real platform reaches (its 1 ms ticks).
 fn through_the_platform(run: &TiltRun) -> SampledTilt {
     let limits = PlatformLimits {
@@ -219,23 +215,19 @@ fn through_the_platform(run: &TiltRun) -> SampledTilt {
 }
 
 /// The neglected terms at the rate and acceleration limits: on the tilt the hw-agents
-/// platform reaches from the controller's tilts (the default 0.2 rad/s, 2 rad/s²; the
-/// controller's actuators at [`settings`]' ceiling acceleration), adding the platform's
-/// motion (Coriolis, centrifugal, Euler) to the reference changes the normal load by at most
-/// 7 % of the weight (5.6 % seen) (Coriolis `2|Ω||v|` ≈ 0.4 m/s² at 1 m/s), and moves the open-loop final
-/// pose by less than 1.5 mm and 1.5 mrad (0.94 mm and 1.07 mrad seen over the six runs and
-/// both pivots), whether the tilt axes cross at the goal or on the boundary line 20 cm
-/// before it. That is **not** small against the transfer's 1 mm: open loop, a few per cent
-/// of the friction over a 20 cm slide is millimetres; the closed loop sees the motion it
-/// causes, but its model neglects the terms.
+/// platform reaches from the controller's tilts (the default 0.2 rad/s, 10 rad/s², at its
+/// 1 ms tick), adding the platform's motion (Coriolis, centrifugal, Euler) to the reference
+/// leaves at least 70 % of the weight on the platform (72 % seen: the Euler term `|Ω̇||r|`
+/// is 2 m/s² at 10 rad/s² and 0.2 m, briefly, while the rate changes) and moves the
+/// open-loop final pose by less than 1.5 mm and 1.5 mrad (0.75 mm and 0.53 mrad seen in
+/// CI's two runs and both pivots), whether the tilt axes cross at the goal or on the
+/// boundary line 20 cm before it. That is **not** small against the transfer's 1 mm: open
+/// loop, a few per cent of the friction over a 20 cm slide is a fraction of a millimetre;
+/// the closed loop sees the motion it causes, but its model neglects the terms.
 ///
-/// With `GRASPLESS_HEAVY=1` all six runs, and also the controller's own tilt, whose rate
-/// changes tick to tick (at the 10 ms tick; before the loop held the acceleration limit it
-/// jumped): there the Euler term leaves as little as 6 %
-/// of the weight on the platform and the final pose moves by up to 1.4 mm and 1.5 mrad
-/// (printed, not asserted; measured before the loop held the acceleration limit). The
-/// platform's lag behind the loop's tilt (2 against 10 rad/s²) moves the open-loop end
-/// (printed).
+/// With `GRASPLESS_HEAVY=1` all six runs, and also the controller's own tilt at its 10 ms
+/// tick (printed, not asserted). The platform's lag behind the loop's tilt moves the
+/// open-loop end (printed).
 /// CI: the first two runs.
 #[test]
 fn the_neglected_platform_motion_at_the_limits() {
@@ -269,7 +261,7 @@ fn the_neglected_platform_motion_at_the_limits() {
                     "{} ({}) pivot {pivot:?}: moved {dp:.2e} m {dth:.2e} rad, normal ≥ \
                      {:.4} g (open loop, the platform's lag alone: {lag:.2e} m)",
                     c.name,
-                    if limited { "2 rad/s²" } else { "as applied" },
+                    if limited { "platform" } else { "as applied" },
                     moving.min_normal_share
                 );
                 if limited {
@@ -282,13 +274,13 @@ fn the_neglected_platform_motion_at_the_limits() {
         }
     }
     eprintln!(
-        "worst at 2 rad/s²: {worst_dp:.2e} m, {worst_dth:.2e} rad, normal ≥ {least_normal:.4} g"
+        "worst through the platform: {worst_dp:.2e} m, {worst_dth:.2e} rad, normal ≥ {least_normal:.4} g"
     );
     assert!(
         worst_dp < 1.5e-3 && worst_dth < 1.5e-3,
         "{worst_dp} {worst_dth}"
     );
-    assert!(least_normal > 0.93, "{least_normal}");
+    assert!(least_normal > 0.70, "{least_normal}");
     // Not vacuous: the terms act.
     assert!(worst_dp > 1e-5, "{worst_dp}");
 }

@@ -460,7 +460,7 @@ fn nulls(v: &serde_json::Value, path: &str, out: &mut Vec<String>) {
 }
 
 /// Fields that are `Option`s in the answer types (a `null` there means "none").
-const OPTIONAL: [&str; 18] = [
+const OPTIONAL: [&str; 20] = [
     "support",
     "centre_of_rotation",
     "speed_ratio",
@@ -479,6 +479,8 @@ const OPTIONAL: [&str; 18] = [
     "peak_force",
     "identification",
     "monte_carlo",
+    "stage3",
+    "platform2",
     // `push`: no contact.
     "first_contact",
 ];

@@ -46,7 +46,7 @@ fn the_example_task_with_a_second_platform_reads() {
         TiltLimits {
             max_tilt: 0.0873,
             max_tilt_rate: 0.2,
-            max_tilt_accel: 2.0
+            max_tilt_accel: 10.0
         }
     );
 }

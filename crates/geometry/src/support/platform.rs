@@ -27,9 +27,10 @@
 //!   1 mm goal**: at 0.2 rad/s and 1 m/s the Coriolis term alone is 2|Ω||v| ≈ 0.4 m/s², 4–6 %
 //!   of the normal load. `tests/tests/stage3_reference.rs` measures them in the independent
 //!   tilted reference (tilt commands of the stage-3 controller followed by the hw-agents
-//!   platform at 0.2 rad/s, 2 rad/s²): the normal load stays above 94 % of the weight and the
-//!   open-loop final pose moves by up to 0.94 mm and 1.07 mrad. A closed loop corrects part of
-//!   that; the model does not include them.
+//!   platform at 0.2 rad/s, 10 rad/s²): the Euler term `|Ω̇||r|` leaves at times only 72 % of
+//!   the weight on the platform (2 rad/s²: 94 %), and the open-loop final pose moves by up to
+//!   0.75 mm and 0.53 mrad (2 rad/s²: 0.94 mm, 1.07 mrad, the lag acting longer). A closed
+//!   loop corrects part of that; the model does not include them.
 //! - The projection of the tilted plane on the horizontal: poses are the part's coordinates
 //!   in its platform's plane (the horizontal distance differs by `1 − cos` ≤ 0.4 % at 5°).
 //! - The height step the two platforms make at the boundary when the second is tilted (the

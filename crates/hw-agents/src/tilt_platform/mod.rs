@@ -19,7 +19,7 @@
 //! use graspless_hw_agents::backend::Backend;
 //! use graspless_hw_agents::tilt_platform::{TiltLimits, TiltPlatformAgent, TiltPlatformSimulator};
 //!
-//! let limits = TiltLimits::default(); // 5°, 0.2 rad/s, 2 rad/s², 1 ms
+//! let limits = TiltLimits::default(); // 5°, 0.2 rad/s, 10 rad/s², 1 ms
 //! let agent = TiltPlatformAgent::new(limits)?;
 //! // 3° about x at once, then 10° about y (clamped to 5°) after half a second.
 //! let plan = agent.stream(

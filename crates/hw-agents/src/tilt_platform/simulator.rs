@@ -263,12 +263,14 @@ mod tests {
     fn steps_take_the_trapezoid_time() {
         let l = TiltLimits::default();
         let c = l.actuators;
+        // Half the shortest step that reaches the rate limit: a triangle.
+        let short = 0.5 * c.max_tilt_rate.powi(2) / c.max_tilt_accel;
         for (delta, time) in [
             (
                 0.08,
                 0.08 / c.max_tilt_rate + c.max_tilt_rate / c.max_tilt_accel,
             ),
-            (0.01, 2.0 * (0.01 / c.max_tilt_accel).sqrt()),
+            (short, 2.0 * (short / c.max_tilt_accel).sqrt()),
         ] {
             let r = run(&[(
                 0.0,

@@ -82,17 +82,11 @@ fn a_run_with_the_friction_off_lands() {
     let (part, m) = (plate(), model());
     let goal = Pose2::new(0.4, 0.02, 0.0);
     // The release is planned on the nominal μ's, 2 cm to the side; the truth is 10 % off on
-    // each platform, both ways: open loop these stop 1–3 cm away. Actuators at the
-    // acceleration ceiling: at the default 2 rad/s² the corner (μ₁ + 10 %, μ₂ − 10 %) stops
-    // 9.6 mm past the goal (the braking tilt arrives too late on this 0.9 s slide).
-    let fast = TiltController::new(TiltSettings {
-        limits: TiltLimits {
-            max_tilt_accel: MAX_TILT_ACCEL,
-            ..TiltLimits::default()
-        },
-        ..TiltSettings::default()
-    })
-    .unwrap();
+    // each platform, both ways: open loop these stop 1–3 cm away. Default actuators
+    // (10 rad/s²); at 2 rad/s² the corner (μ₁ + 10 %, μ₂ − 10 %) stops 9.6 mm past the goal
+    // (the braking tilt arrives too late on this 0.9 s slide).
+    assert_eq!(TiltLimits::default().max_tilt_accel, MAX_TILT_ACCEL);
+    let fast = TiltController::new(TiltSettings::default()).unwrap();
     let rel = release(nominal_speed(0.4, 0.1, 0.12), 0.0);
     for (k, (f1, f2)) in [(1.1, 1.1), (0.9, 0.9), (1.1, 0.9), (0.9, 1.1)]
         .into_iter()
