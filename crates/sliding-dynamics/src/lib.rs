@@ -74,7 +74,7 @@ pub use error::SlidingError;
 pub use graspless_geometry::support::{SupportModel, DEFAULT_GRAVITY};
 pub use planner::{
     GoalOrientation, Method, PlanIterate, PlanRequest, PlanStatus, PlannerSettings, ReleasePlan,
-    ReleasePlanner, VelocityBounds,
+    ReleasePlanner, VelocityBounds, MAX_ITERATIONS as MAX_PLANNER_ITERATIONS,
 };
 pub use simulator::{
     FinalMotion, FinalMotionKind, IntegrationStats, SimulationSettings, Slide, SlideSample,

@@ -115,6 +115,10 @@ pub enum GoalOrientation {
     Modulo2Pi,
 }
 
+/// The largest iteration budget [`PlannerSettings::validate`] accepts: an iteration costs one
+/// to a few slides (milliseconds each), so the ceiling is seconds to a minute of work.
+pub const MAX_ITERATIONS: usize = 10_000;
+
 /// Planner settings. Every field has a documented default.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -122,7 +126,7 @@ pub struct PlannerSettings {
     /// The method. Default [`Method::TrustRegion`].
     pub method: Method,
     /// Iteration budget (an iteration is one update of the unknowns; the thesis needs up to
-    /// 184). Default `300`.
+    /// 184). Default `300`, at most [`MAX_ITERATIONS`].
     pub max_iterations: usize,
     /// Position tolerance on the pose at rest (m). Default `1e-9`.
     pub position_tolerance: f64,
@@ -179,10 +183,13 @@ impl PlannerSettings {
                 ))
             }
         };
-        if self.max_iterations == 0 {
+        if !(1..=MAX_ITERATIONS).contains(&self.max_iterations) {
             return Err(SlidingError::setting(
                 "max_iterations",
-                "must be at least 1",
+                format!(
+                    "must be in 1..={MAX_ITERATIONS} (the work ceiling), got {}",
+                    self.max_iterations
+                ),
             ));
         }
         pos("position_tolerance", self.position_tolerance, 1.0)?;
