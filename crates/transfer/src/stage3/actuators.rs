@@ -136,7 +136,7 @@ impl Actuator {
             if w <= 0.0 {
                 return w * h;
             }
-            let n = (w / (a * h)).floor();
+            let n = floor_positive(w / (a * h));
             h * w + h * (n * w - a * h * n * (n + 1.0) / 2.0)
         };
         let lo = (v - a * h).max(-r);
@@ -145,10 +145,18 @@ impl Actuator {
             hi
         } else if travel(lo) > e {
             lo
+        } else if e == 0.0 && v == 0.0 && lo == -hi {
+            // At rest on the target: the bisection below would give exactly 0 (its first
+            // midpoint is 0, travel(0) = 0 ≤ e, and every positive rate overshoots).
+            0.0
         } else {
             let (mut x, mut y) = (lo, hi);
             for _ in 0..60 {
                 let m = 0.5 * (x + y);
+                if m == x || m == y {
+                    // No float strictly between x and y: the rest would not move them.
+                    break;
+                }
                 if travel(m) <= e {
                     x = m;
                 } else {
@@ -171,6 +179,17 @@ impl Actuator {
         if (target - self.angle).abs() < 1e-15 && self.rate.abs() <= a * h {
             self.angle = target;
         }
+    }
+}
+
+/// `⌊q⌋` for the quotient of the travel above, without the libm call (`floor` is not
+/// inlined on the baseline x86-64 target and was 7 % of a stage-3 run): for `0 ≤ q < 2⁵²` the
+/// truncating cast is exact and equals `floor`; anything else (NaN too) goes to `floor`.
+fn floor_positive(q: f64) -> f64 {
+    if (0.0..4_503_599_627_370_496.0).contains(&q) {
+        (q as u64) as f64
+    } else {
+        q.floor()
     }
 }
 
@@ -256,6 +275,113 @@ mod tests {
         for (i, d) in [0.06f64, 0.005].into_iter().enumerate() {
             let t = reached[i].expect("reached");
             assert!((t - l.move_time(d)).abs() <= 3.0 * h, "{d}: {t}");
+        }
+    }
+
+    /// The plain step (libm `floor`, all 60 halvings, no shortcut): what
+    /// [`Actuator::step`] computed before its speed-ups, kept to check they change no bit.
+    fn plain_step(act: &mut Actuator, target: f64, limits: &TiltLimits, h: f64) {
+        let (a, r) = (
+            limits.max_tilt_accel * MARGIN,
+            limits.max_tilt_rate * MARGIN,
+        );
+        let e = target - act.angle;
+        let s = if e != 0.0 {
+            e.signum()
+        } else {
+            -act.rate.signum()
+        };
+        let (e, v) = (s * e, s * act.rate);
+        let travel = |w: f64| {
+            if w <= 0.0 {
+                return w * h;
+            }
+            let n = (w / (a * h)).floor();
+            h * w + h * (n * w - a * h * n * (n + 1.0) / 2.0)
+        };
+        let lo = (v - a * h).max(-r);
+        let hi = (v + a * h).min(r);
+        let w = if travel(hi) <= e {
+            hi
+        } else if travel(lo) > e {
+            lo
+        } else {
+            let (mut x, mut y) = (lo, hi);
+            for _ in 0..60 {
+                let m = 0.5 * (x + y);
+                if travel(m) <= e {
+                    x = m;
+                } else {
+                    y = m;
+                }
+            }
+            x
+        };
+        act.rate = s * w;
+        let next = act.angle + act.rate * h;
+        if next.abs() > limits.max_tilt {
+            let held = next.clamp(-limits.max_tilt, limits.max_tilt);
+            act.rate = (held - act.angle) / h;
+            act.angle = held;
+        } else {
+            act.angle = next;
+        }
+        if (target - act.angle).abs() < 1e-15 && act.rate.abs() <= a * h {
+            act.angle = target;
+        }
+    }
+
+    /// The step's shortcuts (at rest on the target, the bisection's fixed point, the cast
+    /// for `floor`) give the plain step's result to the bit: from a grid of states, and
+    /// along moves to set-points that jump every few ticks (braking, overshoot, rest).
+    #[test]
+    fn the_step_is_bit_identical_to_the_plain_bisection() {
+        let same = |x: Actuator, y: Actuator| {
+            x.angle.to_bits() == y.angle.to_bits() && x.rate.to_bits() == y.rate.to_bits()
+        };
+        for l in [
+            TiltLimits::default(),
+            TiltLimits {
+                max_tilt_accel: 2.0,
+                ..TiltLimits::default()
+            },
+        ] {
+            let h = 0.01;
+            let m = l.max_tilt;
+            for i in -8..=8 {
+                for j in -8..=8 {
+                    for k in -8..=8 {
+                        let start = Actuator {
+                            angle: m * f64::from(i) / 8.0,
+                            rate: l.max_tilt_rate * f64::from(j) / 8.0,
+                        };
+                        let target = m * f64::from(k) / 8.0;
+                        let (mut fast, mut plain) = (start, start);
+                        fast.step(target, &l, h);
+                        plain_step(&mut plain, target, &l, h);
+                        assert!(same(fast, plain), "{start:?} → {target}");
+                    }
+                }
+            }
+            let (mut fast, mut plain) = (Actuator::default(), Actuator::default());
+            let mut seed = 0x2545_F491_4F6C_DD1Du64;
+            let mut target = 0.0;
+            for tick in 0..20_000 {
+                if tick % 37 == 0 {
+                    seed ^= seed << 13;
+                    seed ^= seed >> 7;
+                    seed ^= seed << 17;
+                    // Every fourth jump is back to the current angle (a stop on the spot).
+                    target = if seed % 4 == 0 {
+                        fast.angle
+                    } else {
+                        m * ((seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0)
+                    };
+                }
+                fast.step(target, &l, h);
+                plain_step(&mut plain, target, &l, h);
+                assert!(same(fast, plain), "tick {tick}: {fast:?} vs {plain:?}");
+            }
         }
     }
 
