@@ -425,16 +425,15 @@ fn step_density_pentagon_plans_one_sided_basin() {
     assert_eq!(thesis.status, FenceStatus::Infeasible);
 }
 
-/// Found by `controllability_theorem_3_1` once it drew finger friction (issue 15), open: a
+/// Found by `controllability_theorem_3_1` once it drew finger friction (issue 15): a
 /// near-triangular uniform kite between fingers with friction 0.15 has a usable basin of
-/// only ±0.126 rad, so the plan to (0, 0, −1.943) takes 39 pushes, and every
-/// non-equilibrium push ends ≈ 1e-4 m from the net motion (3.25) the planner predicts — the
-/// model places the settled part on the fingers as frictionless fingers would, while with
-/// friction it slides less along the edge. The errors add up to ≈ 2 mm at the goal. This
-/// test pins the finding (the plan is made, the referee lands between 1 and 5 mm off); when
-/// the planner takes each push's displacement from the referee, it flips to the 1 mm goal.
+/// only ±0.126 rad, so the plan to (0, 0, −1.943) takes 41 pushes. With friction the settled
+/// part slides less along the pushed edge than the net motion (3.25) says (≈ 1e-4 m a push),
+/// and with (3.25) the plan landed ≈ 2 mm off in the referee. The planner takes each
+/// non-equilibrium push's motion from the referee's push of that θ_n: the plan reaches the
+/// goal within 1 mm / 0.01 rad, and the referee ends where the plan says (1e-5 m).
 #[test]
-fn finger_friction_kite_misses_by_the_net_motion_model() {
+fn finger_friction_kite_reaches_the_goal_with_the_referee_motion() {
     let part = Part::from_json_str(
         r#"{"polygon": [[0.05, 0], [0, 5e-5], [-0.05, 0], [0, -0.05]], "areal_density": 1}"#,
     )
@@ -450,6 +449,14 @@ fn finger_friction_kite_misses_by_the_net_motion_model() {
         .execute(plan.start, &plan.spacing, &plan.pushes)
         .unwrap();
     let miss = (run.final_pose.position() - goal.position()).norm();
-    eprintln!("{} pushes, miss {miss:.3e} m", plan.pushes.len());
-    assert!(miss > 1e-3 && miss < 5e-3, "{miss}");
+    let turn_miss = wrap_pi(run.final_pose.theta - goal.theta).abs();
+    let planned_miss = (run.final_pose.position() - plan.planned_final_pose.position()).norm();
+    eprintln!(
+        "{} pushes, miss {miss:.3e} m, {turn_miss:.3e} rad, from the planned pose {planned_miss:.3e} m",
+        plan.pushes.len()
+    );
+    assert!(plan.pushes.len() > 20, "{}", plan.pushes.len());
+    assert!(miss < 1e-3, "{miss}");
+    assert!(turn_miss < 0.01, "{turn_miss}");
+    assert!(planned_miss < 1e-5, "{planned_miss}");
 }

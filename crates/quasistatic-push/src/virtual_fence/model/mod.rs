@@ -308,13 +308,28 @@ impl VirtualEdge {
         exact: Option<(&Part, &FingerSpacing)>,
     ) -> FencePush {
         let start = self.start_pose(theta_n, clearance, exact);
+        let distance = clearance + travel;
+        let end = Pose2::new(self.pose.x, self.pose.y + distance, self.pose.theta);
+        Self::push_between(pose, theta_n, theta_n, distance, &start, &end)
+    }
+
+    /// A push of `distance` of a part at `pose` (world) that starts at `start` and ends at
+    /// `end` in its agent frame, turning the part by `turn` (unwrapped): [`Self::push_from`]
+    /// with the end given (the referee's settled push with finger friction) instead of the
+    /// equilibrium pose.
+    pub fn push_between(
+        pose: &Pose2,
+        theta_n: f64,
+        turn: f64,
+        distance: f64,
+        start: &Pose2,
+        end: &Pose2,
+    ) -> FencePush {
         // Agent frame: pose = A ∘ start  ⇒  A = pose ∘ start⁻¹; θ_a = θ − θ_o + θ_n (3.17).
         let agent = pose.compose(&start.inverse());
-        let distance = clearance + travel;
-        let end_local = Pose2::new(self.pose.x, self.pose.y + distance, self.pose.theta);
-        let mut after = agent.compose(&end_local);
-        // Keep θ unwrapped: the part turns by exactly θ_n.
-        after.theta = pose.theta + theta_n;
+        let mut after = agent.compose(end);
+        // Keep θ unwrapped.
+        after.theta = pose.theta + turn;
         FencePush {
             kind: if theta_n == 0.0 {
                 PushKind::Equilibrium

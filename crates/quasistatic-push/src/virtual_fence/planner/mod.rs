@@ -19,7 +19,10 @@ pub(crate) mod search;
 use super::model::{equilibrium_direction, VirtualEdge};
 use super::plan::{FencePlan, FencePush, FenceRequest, FenceStatus, MinPushSource, SequenceKind};
 use super::{error::finite_pose, FenceError, FenceReferee, FenceSettings, SupportModel};
-use graspless_core_types::{angle::wrap_two_pi, Pose2};
+use graspless_core_types::{
+    angle::{wrap_pi, wrap_two_pi},
+    Pose2,
+};
 use graspless_geometry::{FingerSpacing, Part};
 use nalgebra::Vector2;
 use search::Usable;
@@ -32,6 +35,27 @@ pub struct FencePlanner {
     spacing: FingerSpacing,
     edges: Vec<VirtualEdge>,
     referee: FenceReferee,
+}
+
+/// The referee's push of one reorientation θ_n from the planner's start placement, in the
+/// push's agent frame: where the part starts and where it ends after the finger travel.
+#[derive(Debug, Clone, Copy)]
+struct Settled {
+    theta_n: f64,
+    start: Pose2,
+    end: Pose2,
+}
+
+impl Settled {
+    /// The part's position change in the agent frame (replaces (3.25)).
+    fn displacement(&self) -> Vector2<f64> {
+        self.end.position() - self.start.position()
+    }
+
+    /// The part's turn (≈ θ_n, within the settle tolerance).
+    fn turn(&self) -> f64 {
+        wrap_pi(self.end.theta - self.start.theta)
+    }
 }
 
 /// A candidate evaluated: its angles, equilibrium pushes per slot and cost.
@@ -181,16 +205,48 @@ impl FencePlanner {
 
     /// Evaluates a list of reorientations: Theorem 3.4's equilibrium pushes and the cost.
     fn evaluate(&self, start: &Pose2, goal: &Pose2, angles: &[f64]) -> Option<Evaluated> {
-        self.evaluate_with(start, goal, angles, false)
+        self.evaluate_with(start, goal, angles, false, &[])
     }
 
-    /// [`Self::evaluate`] with interpolated (fast) or exact start placements.
+    /// The referee's push of each distinct reorientation of `angles` from its exact start
+    /// placement, when the fingers have friction: there the settled part does not sit where
+    /// (3.25) puts it (it slides less along the pushed edge), so the plan takes each
+    /// non-equilibrium push's motion from the referee. Frictionless fingers: none (the net
+    /// motion (3.25) is the settled push's).
+    fn settled_pushes(&self, angles: &[f64]) -> Result<Vec<Settled>, FenceError> {
+        let mut out: Vec<Settled> = Vec::new();
+        if self.settings.referee.finger_friction <= 0.0 {
+            return Ok(out);
+        }
+        let c = self.settings.approach_clearance;
+        for &a in angles {
+            if out.iter().any(|s| s.theta_n == a) {
+                continue;
+            }
+            let start = self
+                .edge()
+                .start_pose(a, c, Some((&self.part, &self.spacing)));
+            let run =
+                self.referee
+                    .push(start, &Pose2::IDENTITY, &self.spacing, c + self.travel(a))?;
+            out.push(Settled {
+                theta_n: a,
+                start,
+                end: run.final_pose,
+            });
+        }
+        Ok(out)
+    }
+
+    /// [`Self::evaluate`] with interpolated (fast) or exact start placements, and the
+    /// referee's motion for the reorientations in `settled`.
     fn evaluate_with(
         &self,
         start: &Pose2,
         goal: &Pose2,
         angles: &[f64],
         exact: bool,
+        settled: &[Settled],
     ) -> Option<Evaluated> {
         let ex = exact.then_some((&self.part, &self.spacing));
         let e = self.edge();
@@ -203,22 +259,25 @@ impl FencePlanner {
         let mut cost = 0.0;
         // Candidates repeat a few angles many times: each angle's travel and local
         // displacement once (the exact placement is the costly part of a plan).
-        let mut seen: Vec<(f64, f64, Vector2<f64>)> = Vec::with_capacity(4);
+        let mut seen: Vec<(f64, f64, Vector2<f64>, f64)> = Vec::with_capacity(4);
         for &a in angles {
             dirs.push(equilibrium_direction(th, th_o));
-            let (travel, d) = match seen.iter().find(|s| s.0 == a) {
-                Some(&(_, t, d)) => (t, d),
+            let (travel, d, turn) = match seen.iter().find(|s| s.0 == a) {
+                Some(&(_, t, d, turn)) => (t, d, turn),
                 None => {
                     let t = self.travel(a);
-                    let d = e.local_displacement(a, t, c, ex);
-                    seen.push((a, t, d));
-                    (t, d)
+                    let (d, turn) = match settled.iter().find(|s| s.theta_n == a) {
+                        Some(s) => (s.displacement(), s.turn()),
+                        None => (e.local_displacement(a, t, c, ex), a),
+                    };
+                    seen.push((a, t, d, turn));
+                    (t, d, turn)
                 }
             };
             let tha = th - th_o + a; // (3.17)
             let (s, co) = tha.sin_cos();
             pos += Vector2::new(co * d.x - s * d.y, s * d.x + co * d.y); // (3.25)
-            th += a;
+            th += turn;
             cost += c + travel + setup;
         }
         dirs.push(equilibrium_direction(th, th_o));
@@ -274,7 +333,7 @@ impl FencePlanner {
                 }
             }
         }
-        Ok(self.build(start, goal, best))
+        self.build(start, goal, best)
     }
 
     /// The thesis's procedure (§3.5.4, Fig. 3.12): the cheapest feasible of the CCW, CW,
@@ -289,7 +348,7 @@ impl FencePlanner {
             .iter()
             .filter_map(|a| self.evaluate(&start, &goal, a))
             .min_by(|a, b| a.cost.total_cmp(&b.cost));
-        Ok(self.build(start, goal, best))
+        self.build(start, goal, best)
     }
 
     /// The plan for a given list of reorientations (signed, rad) with Theorem 3.4's
@@ -318,7 +377,7 @@ impl FencePlanner {
                 ));
             }
         }
-        Ok(self.build(start, goal, self.evaluate(&start, &goal, angles)))
+        self.build(start, goal, self.evaluate(&start, &goal, angles))
     }
 
     /// The equilibrium-push directions of the slots of a list of reorientations from `start`
@@ -348,15 +407,25 @@ impl FencePlanner {
         (dirs, pose.position())
     }
 
-    fn build(&self, start: Pose2, goal: Pose2, ev: Option<Evaluated>) -> FencePlan {
+    fn build(
+        &self,
+        start: Pose2,
+        goal: Pose2,
+        ev: Option<Evaluated>,
+    ) -> Result<FencePlan, FenceError> {
         let e = self.edge();
         let c = self.settings.approach_clearance;
-        // The search used interpolated placements: redo the equilibrium pushes with the exact
-        // ones (same reorientations).
-        let ev = ev.and_then(|ev| self.evaluate_with(&start, &goal, &ev.angles, true));
+        // The search used interpolated placements and (3.25): redo the equilibrium pushes
+        // with the exact ones and, with finger friction, the referee's motion (same
+        // reorientations).
+        let settled = match &ev {
+            Some(ev) => self.settled_pushes(&ev.angles)?,
+            None => Vec::new(),
+        };
+        let ev = ev.and_then(|ev| self.evaluate_with(&start, &goal, &ev.angles, true, &settled));
         let ex = Some((&self.part, &self.spacing));
         let Some(ev) = ev else {
-            return FencePlan {
+            return Ok(FencePlan {
                 status: FenceStatus::Infeasible,
                 spacing: self.spacing,
                 pushes: Vec::new(),
@@ -367,7 +436,7 @@ impl FencePlanner {
                 min_push_source: MinPushSource::Referee,
                 start,
                 goal,
-            };
+            });
         };
         let mut pose = start;
         let mut pushes: Vec<FencePush> = Vec::new();
@@ -380,7 +449,17 @@ impl FencePlanner {
                 }
             }
             if let Some(&a) = ev.angles.get(slot) {
-                let p = e.push_from(&pose, a, self.travel(a), c, ex);
+                let p = match settled.iter().find(|s| s.theta_n == a) {
+                    Some(s) => VirtualEdge::push_between(
+                        &pose,
+                        a,
+                        s.turn(),
+                        c + self.travel(a),
+                        &s.start,
+                        &s.end,
+                    ),
+                    None => e.push_from(&pose, a, self.travel(a), c, ex),
+                };
                 pose = p.part_pose_after;
                 pushes.push(p);
             }
@@ -399,7 +478,7 @@ impl FencePlanner {
                 }
             }
         };
-        FencePlan {
+        Ok(FencePlan {
             status: FenceStatus::Planned,
             spacing: self.spacing,
             total_push_distance: pushes.iter().map(|p| p.distance).sum(),
@@ -410,6 +489,6 @@ impl FencePlanner {
             min_push_source: MinPushSource::Referee,
             start,
             goal,
-        }
+        })
     }
 }
