@@ -15,7 +15,10 @@
 //!
 //! Whatever the start, a push that settles ends with the part at the equilibrium pose
 //! `(x_e, y_e + M, θ_o)` of its initial agent frame, `M` the finger travel: the net motion
-//! (3.17)–(3.26) depends on the start placement `(x_p1, y_p1)` and M only.
+//! (3.17)–(3.26) depends on the start placement `(x_p1, y_p1)` and M only. That holds for
+//! frictionless fingers; with finger friction the settled part sits elsewhere on the fingers
+//! (it slides less along the pushed edge), and the planner places it by the referee's push
+//! instead ([`VirtualEdge::push_between`]).
 
 pub mod family;
 

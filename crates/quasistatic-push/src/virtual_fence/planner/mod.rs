@@ -2,7 +2,9 @@
 //!
 //! The part's motion is the switched system (3.27): equilibrium pushes (3.28) translate it
 //! along `v_k = (−sin θ_a, cos θ_a)` with θ_a = θ − θ_o, non-equilibrium pushes (3.29) turn it
-//! by `θ_n ∈ [θ₋, θ₊]` and move it by (3.25). A plan solves (3.30).
+//! by `θ_n ∈ [θ₋, θ₊]` and move it by (3.25). A plan solves (3.30). With finger friction
+//! the plan's non-equilibrium pushes move the part as the referee's push of each θ_n does
+//! (the search still ranks candidates by (3.25)): see `docs/virtual-fence.md`.
 //!
 //! **Cost.** The total finger travel (approach clearance included) plus
 //! [`FenceSettings::setup_cost`] per push. For a fixed list of reorientations the optimal
