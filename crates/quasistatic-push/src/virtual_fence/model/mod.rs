@@ -15,7 +15,10 @@
 //!
 //! Whatever the start, a push that settles ends with the part at the equilibrium pose
 //! `(x_e, y_e + M, θ_o)` of its initial agent frame, `M` the finger travel: the net motion
-//! (3.17)–(3.26) depends on the start placement `(x_p1, y_p1)` and M only.
+//! (3.17)–(3.26) depends on the start placement `(x_p1, y_p1)` and M only. That holds for
+//! frictionless fingers; with finger friction the settled part sits elsewhere on the fingers
+//! (it slides less along the pushed edge), and the planner places it by the referee's push
+//! instead ([`VirtualEdge::push_between`]).
 
 pub mod family;
 
@@ -308,13 +311,28 @@ impl VirtualEdge {
         exact: Option<(&Part, &FingerSpacing)>,
     ) -> FencePush {
         let start = self.start_pose(theta_n, clearance, exact);
+        let distance = clearance + travel;
+        let end = Pose2::new(self.pose.x, self.pose.y + distance, self.pose.theta);
+        Self::push_between(pose, theta_n, theta_n, distance, &start, &end)
+    }
+
+    /// A push of `distance` of a part at `pose` (world) that starts at `start` and ends at
+    /// `end` in its agent frame, turning the part by `turn` (unwrapped): [`Self::push_from`]
+    /// with the end given (the referee's settled push with finger friction) instead of the
+    /// equilibrium pose.
+    pub fn push_between(
+        pose: &Pose2,
+        theta_n: f64,
+        turn: f64,
+        distance: f64,
+        start: &Pose2,
+        end: &Pose2,
+    ) -> FencePush {
         // Agent frame: pose = A ∘ start  ⇒  A = pose ∘ start⁻¹; θ_a = θ − θ_o + θ_n (3.17).
         let agent = pose.compose(&start.inverse());
-        let distance = clearance + travel;
-        let end_local = Pose2::new(self.pose.x, self.pose.y + distance, self.pose.theta);
-        let mut after = agent.compose(&end_local);
-        // Keep θ unwrapped: the part turns by exactly θ_n.
-        after.theta = pose.theta + theta_n;
+        let mut after = agent.compose(end);
+        // Keep θ unwrapped.
+        after.theta = pose.theta + turn;
         FencePush {
             kind: if theta_n == 0.0 {
                 PushKind::Equilibrium
