@@ -313,6 +313,8 @@ class TransferResult:
     mu: Optional[Dict[str, Any]]
     correction: Optional[Dict[str, Any]]
     sensed_run: Optional[Dict[str, Any]]
+    stages: List[Dict[str, Any]]
+    stage3: Optional[Dict[str, Any]]
     monte_carlo: Dict[str, Any]
     thesis_monte_carlo: Dict[str, Any]
     def to_dict(self) -> Dict[str, Any]: ...
