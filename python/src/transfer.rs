@@ -45,9 +45,11 @@ pub const MONTE_CARLO_COLUMNS: [&str; 12] = [
 /// `final_pose`, `goal`, `position_error`, `orientation_error`, `peak_force`,
 /// `pusher_peak_forces`, `max_force`, `planned_net_force`, `planned_net_torque`,
 /// `slide_length`, `controller`, `acceleration_stage`, `thesis_choice`, `candidates`,
-/// `feedback` (`"none"` or `"identify"`), with `"identify"` the identified `mu` (`{estimate,
-/// sigma, frames, history}`), the release `correction` and the `sensed_run` (else `None`),
-/// and with Monte Carlo runs `monte_carlo` and `thesis_monte_carlo`, each `{runs,
+/// `feedback` (`"none"`, `"identify"` or `"identify+tilt"`), with feedback the identified
+/// `mu` (`{estimate, sigma, frames, history}`, with `"identify+tilt"` also `platform2`), the
+/// release `correction` and the `sensed_run` (else `None`), `stages` (each `{name,
+/// duration, end_pose}`: accelerate, release, slide and with `"identify+tilt"` tilt), with
+/// `"identify+tilt"` the `stage3` summary (else `None`), and with Monte Carlo runs `monte_carlo` and `thesis_monte_carlo`, each `{runs,
 /// friction_error, seed, feedback, position_error, orientation_error, share_within}` with
 /// `{median, p95, max}` spreads). `trajectory` is an `(n, 8)` array
 /// (`TRANSFER_COLUMNS`); `monte_carlo_runs` / `thesis_monte_carlo_runs` the runs, `(r, 12)`
