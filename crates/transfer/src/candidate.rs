@@ -12,7 +12,7 @@
 
 use crate::error::{positive, Refusal, TransferError};
 use crate::request::Pushers;
-use crate::settings::TransferSettings;
+use crate::settings::{TransferSettings, MAX_ACCELERATION_TIME};
 use crate::trajectory::AccelerationTrajectory;
 use graspless_cooperative_control::PlantState;
 use graspless_core_types::{Pose2, Twist2};
@@ -142,8 +142,10 @@ impl<'a> ReleaseCandidates<'a> {
         }
         let v = release_plan.release_velocity;
         let speed = v.vx.hypot(v.vy);
-        // Durations T = β d / v for β on a grid up to 5/2 (no overshoot); the smallest peak force.
+        // Durations T = β d / v for β on a grid up to 5/2 (no overshoot), at most
+        // MAX_ACCELERATION_TIME; the smallest peak force.
         let mut best: Option<(f64, AccelerationTrajectory, f64, f64, f64)> = None;
+        let mut shortest = f64::INFINITY;
         for k in 1..=20 {
             let beta = 2.5 * k as f64 / 20.0;
             let t = if speed > 0.0 {
@@ -151,6 +153,10 @@ impl<'a> ReleaseCandidates<'a> {
             } else {
                 beta
             };
+            shortest = shortest.min(t);
+            if !(t <= MAX_ACCELERATION_TIME) {
+                continue;
+            }
             let tr = AccelerationTrajectory::new(*start, release_pose, v, t)?;
             let (peak_f, peak_t, min_push, reach_used) = self.check(&tr);
             if reach_used > self.reach * (1.0 + 1e-9) {
@@ -159,6 +165,12 @@ impl<'a> ReleaseCandidates<'a> {
             if best.as_ref().is_none_or(|b| peak_f < b.0) {
                 best = Some((peak_f, tr, peak_t, min_push, reach_used));
             }
+        }
+        if !(shortest <= MAX_ACCELERATION_TIME) {
+            return Ok(Err(Refusal::AccelerationTooLong {
+                shortest,
+                ceiling: MAX_ACCELERATION_TIME,
+            }));
         }
         let Some((peak_force, trajectory, peak_torque, min_push, _)) = best else {
             return Ok(Err(Refusal::LeavesReach));
@@ -194,22 +206,37 @@ impl<'a> ReleaseCandidates<'a> {
     }
 
     /// The release options `(distance from the start, orientation)`: each of
-    /// `release_fractions` of `reach` (short of the goal), at the start's and at the goal's
-    /// orientation.
+    /// `release_fractions` of `reach` (short of the goal: at most 0.999 of the way), at the
+    /// start's and at the goal's orientation, each option once (fractions beyond a goal
+    /// within the reach all release at 0.999 of the way).
+    ///
+    /// At one distance the start's orientation comes first (the thesis's slides do the
+    /// turn), except for a goal within the reach: there the nearest releases leave a slide
+    /// of a fraction of a millimetre, which can do a turn only by a near-pure spin release
+    /// (for the rectangle's goal (0.21, 0.11, −1.84) at reach 0.3: 1 mm/s and −12.8 rad/s, a
+    /// grid of 30 s to 10 min of acceleration), so the goal's orientation comes first and the
+    /// pushers do the turn.
     pub(crate) fn release_options(
         &self,
         start: &Pose2,
         goal: &Pose2,
     ) -> Vec<(f64, ReleaseOrientation)> {
         let total = (goal.position() - start.position()).norm();
-        self.settings
-            .release_fractions
-            .iter()
-            .flat_map(|&f| {
-                let d = (f * self.reach).min(total * (1.0 - 1e-3));
-                [ReleaseOrientation::Start, ReleaseOrientation::Goal].map(|o| (d, o))
-            })
-            .collect()
+        let order = if total <= self.reach {
+            [ReleaseOrientation::Goal, ReleaseOrientation::Start]
+        } else {
+            [ReleaseOrientation::Start, ReleaseOrientation::Goal]
+        };
+        let mut options: Vec<(f64, ReleaseOrientation)> = Vec::new();
+        for &f in &self.settings.release_fractions {
+            let d = (f * self.reach).min(total * (1.0 - 1e-3));
+            for o in order {
+                if !options.contains(&(d, o)) {
+                    options.push((d, o));
+                }
+            }
+        }
+        options
     }
 
     /// Every candidate (distance fractions × both orientations), planned or refused, in

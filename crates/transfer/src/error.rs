@@ -31,6 +31,17 @@ pub enum TransferError {
         /// What is wrong.
         reason: String,
     },
+    /// The request or the settings ask for more work than a documented ceiling (the
+    /// `MAX_*` constants of this crate; `docs/cli.md`, "Work ceilings").
+    #[error("too much work: `{what}` is {value}, the ceiling is {ceiling}")]
+    TooMuchWork {
+        /// The input that sets the work (its task-file key).
+        what: &'static str,
+        /// The value asked for.
+        value: f64,
+        /// The ceiling.
+        ceiling: f64,
+    },
     /// A task file could not be read.
     #[error("cannot read the task file {path}: {source}")]
     Io {
@@ -68,6 +79,19 @@ fn list(refusals: &[Refusal]) -> String {
 }
 
 impl TransferError {
+    /// `Err(TooMuchWork)` when `value` exceeds `ceiling`.
+    pub(crate) fn at_most(what: &'static str, value: f64, ceiling: f64) -> Result<(), Self> {
+        if value > ceiling {
+            Err(Self::TooMuchWork {
+                what,
+                value,
+                ceiling,
+            })
+        } else {
+            Ok(())
+        }
+    }
+
     pub(crate) fn setting(name: &'static str, reason: impl Into<String>) -> Self {
         Self::Setting {
             name,
@@ -115,6 +139,16 @@ pub enum Refusal {
         release: Pose2,
         /// The release planner's status.
         status: PlanStatus,
+    },
+    /// Every duration of the candidate's grid is beyond the acceleration stage's ceiling
+    /// ([`crate::settings::MAX_ACCELERATION_TIME`]): a release so slow next to its distance
+    /// (e.g. a near-pure spin) that rest-to-release would take minutes of tracking.
+    #[error("the acceleration would take at least {shortest:.3} s, the ceiling is {ceiling} s")]
+    AccelerationTooLong {
+        /// The shortest duration of the grid (s).
+        shortest: f64,
+        /// The ceiling (s).
+        ceiling: f64,
     },
     /// Every acceleration trajectory of the duration grid leaves the reach.
     #[error("every acceleration trajectory leaves the reach")]

@@ -87,7 +87,10 @@ pub use request::{
     ControllerChoice, Feedback, FeedbackRequest, MonteCarloRequest, Pushers, StageChoice,
     TransferRequest, MAX_REACH,
 };
-pub use settings::{TrackingSettings, TransferSettings};
+pub use settings::{
+    TrackingSettings, TransferSettings, MAX_ACCELERATION_TIME, MAX_CHECK_SAMPLES,
+    MAX_CONTACT_CANDIDATES, MAX_CORRECTIONS, MAX_PLACEMENT_SAMPLES, MAX_RELEASE_FRACTIONS,
+};
 pub use stage::{AccelerationStage, Delivered, IdealRelease, Prepared, PreparedStage};
 pub use stage3::{TiltController, TiltLimits, TiltRequest, TiltRun, TiltSettings, TiltStatus};
 pub use task::{LoadedTask, PartSource, Platform2, TransferTask};

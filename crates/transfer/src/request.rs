@@ -123,9 +123,10 @@ pub struct MonteCarloRequest {
     pub seed: u64,
 }
 
-/// The longest reach a request may give (m). The planner's work grows with it (longer
-/// pushes to track, longer slides to plan: 0.3 m plans in 0.3 s, 1 m in about 16 s on a
-/// loaded machine), and the thesis's pushers reach 0.3 m.
+/// The longest reach a request may give (m; beyond it [`TransferError::TooMuchWork`]). The
+/// planner's work grows with it (longer pushes to track, longer slides to plan), and the
+/// thesis's pushers reach 0.3 m; the acceleration stage's own duration is bounded by
+/// [`crate::settings::MAX_ACCELERATION_TIME`].
 pub const MAX_REACH: f64 = 1.0;
 
 /// What to transfer: the part on its nominal support from rest at `start` to `goal`, with
@@ -161,15 +162,7 @@ impl TransferRequest {
         self.start.validate()?;
         self.goal.validate()?;
         positive("reach", self.reach)?;
-        if self.reach > MAX_REACH {
-            return Err(TransferError::setting(
-                "reach",
-                format!(
-                    "must be at most {MAX_REACH} m (the work ceiling), got {}",
-                    self.reach
-                ),
-            ));
-        }
+        TransferError::at_most("reach", self.reach, MAX_REACH)?;
         self.pushers.validate()?;
         self.feedback.sensors.validate()?;
         self.feedback.tilt.validate()?;
@@ -200,12 +193,10 @@ impl TransferRequest {
                     "must be in [0, 1)",
                 ));
             }
-            if !(1..=MAX_RUNS).contains(&mc.runs) {
-                return Err(TransferError::setting(
-                    "runs",
-                    format!("must be in 1..={MAX_RUNS}, got {}", mc.runs),
-                ));
+            if mc.runs == 0 {
+                return Err(TransferError::setting("runs", "must be ≥ 1"));
             }
+            TransferError::at_most("runs", mc.runs as f64, MAX_RUNS as f64)?;
         }
         Ok(())
     }

@@ -62,12 +62,7 @@ impl SensorSettings {
         self.force_noise.validate()?;
         self.pose_noise.validate()?;
         positive("sensors.camera_rate", self.camera_rate)?;
-        if self.camera_rate > MAX_CAMERA_RATE {
-            return Err(TransferError::setting(
-                "sensors.camera_rate",
-                format!("must be at most {MAX_CAMERA_RATE} Hz"),
-            ));
-        }
+        TransferError::at_most("sensors.camera_rate", self.camera_rate, MAX_CAMERA_RATE)?;
         Ok(*self)
     }
 }

@@ -15,6 +15,16 @@ pub const MAX_CHECK_SAMPLES: usize = 100_000;
 pub const MAX_CONTACT_CANDIDATES: usize = 64;
 /// The most trajectory samples of the contact search.
 pub const MAX_PLACEMENT_SAMPLES: usize = 1_000;
+/// The most release corrections of the tracking stage (each tracks the whole trajectory).
+pub const MAX_CORRECTIONS: usize = 20;
+/// The longest acceleration stage a candidate may ask for (s of simulated time): durations
+/// of the candidate's grid beyond it are not considered, and a candidate whose every
+/// duration exceeds it is refused ([`crate::Refusal::AccelerationTooLong`]), so the planner
+/// moves on. 10 s is 2 000 ticks of the backstepping stage at 200 Hz and 10 000 of the H∞
+/// stage at 1 kHz; the thesis's pushes take under 2 s, the default example's 1.4 s. Before
+/// this ceiling a goal within the reach could choose a near-pure spin release (1 mm/s,
+/// −12.8 rad/s) whose grid asked for 387 s of tracking (13 s of wall time, issue 15).
+pub const MAX_ACCELERATION_TIME: f64 = 10.0;
 
 /// Settings of the transfer planner.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -66,8 +76,12 @@ impl TransferSettings {
                 "must be in (0, 1]",
             ));
         }
+        TransferError::at_most(
+            "release_fractions",
+            self.release_fractions.len() as f64,
+            MAX_RELEASE_FRACTIONS as f64,
+        )?;
         if self.release_fractions.is_empty()
-            || self.release_fractions.len() > MAX_RELEASE_FRACTIONS
             || self
                 .release_fractions
                 .iter()
@@ -78,6 +92,11 @@ impl TransferSettings {
                 format!("need 1 to {MAX_RELEASE_FRACTIONS} values in (0, 1]"),
             ));
         }
+        TransferError::at_most(
+            "check_samples",
+            self.check_samples as f64,
+            MAX_CHECK_SAMPLES as f64,
+        )?;
         if !(10..=MAX_CHECK_SAMPLES).contains(&self.check_samples) {
             return Err(TransferError::setting(
                 "check_samples",
@@ -114,7 +133,7 @@ pub struct TrackingSettings {
     /// Attenuation γ of the ch. 6 H∞ design (§6.3.1 gains). Default 0.1.
     pub gamma: f64,
     /// Release corrections on the nominal model (see [`crate::tracking`]). Default 2, at
-    /// most 20.
+    /// most [`MAX_CORRECTIONS`].
     pub corrections: usize,
 }
 
@@ -137,16 +156,25 @@ impl TrackingSettings {
             positive("tracking.rate", r)?;
         }
         positive("tracking.gamma", self.gamma)?;
+        TransferError::at_most(
+            "tracking.contact_candidates",
+            self.contact_candidates as f64,
+            MAX_CONTACT_CANDIDATES as f64,
+        )?;
+        TransferError::at_most(
+            "tracking.placement_samples",
+            self.placement_samples as f64,
+            MAX_PLACEMENT_SAMPLES as f64,
+        )?;
+        TransferError::at_most(
+            "tracking.corrections",
+            self.corrections as f64,
+            MAX_CORRECTIONS as f64,
+        )?;
         if !(3..=MAX_CONTACT_CANDIDATES).contains(&self.contact_candidates) {
             return Err(TransferError::setting(
                 "tracking.contact_candidates",
                 format!("must be in 3..={MAX_CONTACT_CANDIDATES}"),
-            ));
-        }
-        if self.corrections > 20 {
-            return Err(TransferError::setting(
-                "tracking.corrections",
-                "must be ≤ 20",
             ));
         }
         if !(2..=MAX_PLACEMENT_SAMPLES).contains(&self.placement_samples) {

@@ -262,8 +262,8 @@ fn feedback_and_sensor_keys() {
     ));
     assert!(matches!(
         task(r#", "sensors": {"camera_rate": 1e9}"#),
-        Err(TransferError::Setting {
-            name: "sensors.camera_rate",
+        Err(TransferError::TooMuchWork {
+            what: "sensors.camera_rate",
             ..
         })
     ));

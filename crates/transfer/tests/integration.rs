@@ -3,3 +3,4 @@
 mod identify;
 mod stage3;
 mod task;
+mod within_reach;

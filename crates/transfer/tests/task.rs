@@ -110,14 +110,17 @@ fn work_has_ceilings() {
     let t: TransferTask = serde_json::from_str(&far).unwrap();
     let refused = t.resolve(dir).and_then(|l| l.request.validate());
     assert!(
-        matches!(refused, Err(TransferError::Setting { name: "reach", .. })),
+        matches!(
+            refused,
+            Err(TransferError::TooMuchWork { what: "reach", .. })
+        ),
         "{refused:?}"
     );
     let runs = format!(r#", "support": {{"mu": 0.2}}, "runs": {}"#, MAX_RUNS + 1);
     let t: TransferTask = serde_json::from_str(&inline_task(&runs)).unwrap();
     assert!(matches!(
         t.resolve(dir),
-        Err(TransferError::Setting { name: "runs", .. })
+        Err(TransferError::TooMuchWork { what: "runs", .. })
     ));
     let t: TransferTask = serde_json::from_str(&inline_task(
         r#", "support": {"mu": 0.2}, "settings": {"check_samples": 100000000}"#,
@@ -125,8 +128,8 @@ fn work_has_ceilings() {
     .unwrap();
     assert!(matches!(
         t.resolve(dir),
-        Err(TransferError::Setting {
-            name: "check_samples",
+        Err(TransferError::TooMuchWork {
+            what: "check_samples",
             ..
         })
     ));
@@ -136,8 +139,8 @@ fn work_has_ceilings() {
     };
     assert!(matches!(
         TransferPlanner::new(many),
-        Err(TransferError::Setting {
-            name: "release_fractions",
+        Err(TransferError::TooMuchWork {
+            what: "release_fractions",
             ..
         })
     ));
@@ -145,8 +148,8 @@ fn work_has_ceilings() {
     s.tracking.contact_candidates = 1000;
     assert!(matches!(
         TransferPlanner::new(s),
-        Err(TransferError::Setting {
-            name: "tracking.contact_candidates",
+        Err(TransferError::TooMuchWork {
+            what: "tracking.contact_candidates",
             ..
         })
     ));
