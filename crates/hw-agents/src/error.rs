@@ -23,6 +23,17 @@ pub enum AgentError {
         /// What is wrong.
         reason: String,
     },
+    /// An input asks for more work than a documented ceiling (e.g. a gripper move longer
+    /// than [`crate::gripper::MAX_SWEEP_SAMPLES`] clearance samples).
+    #[error("{what}: {asked} asked, the ceiling is {limit}")]
+    TooMuchWork {
+        /// What is counted.
+        what: &'static str,
+        /// How much was asked.
+        asked: f64,
+        /// The ceiling.
+        limit: usize,
+    },
     /// The stable-push planner or stability check refused its input.
     #[error("stable push: {0}")]
     StablePush(#[from] StablePushError),

@@ -171,16 +171,18 @@ impl GripperAgent {
             let end = off(&p, push.distance);
             let retreat = off(&p, push.distance - a.standoff);
             // Transit: straight, or backed off at both ends.
-            let clear = |from: &Pose2, to: &Pose2| {
-                sweep_clearance(&self.part, &part_pose, &sp, from, to, a.finger_radius, 1e-3)
-                    >= a.clearance
+            let clear = |from: &Pose2, to: &Pose2| -> Result<bool, AgentError> {
+                Ok(
+                    sweep_clearance(&self.part, &part_pose, &sp, from, to, a.finger_radius, 1e-3)?
+                        >= a.clearance,
+                )
             };
-            if clear(&at, &approach) {
+            if clear(&at, &approach)? {
                 moves.push((Phase::Transit, approach));
             } else {
                 let up = off(&at, -a.detour);
                 let down = off(&approach, -a.detour);
-                if clear(&at, &up) && clear(&up, &down) && clear(&down, &approach) {
+                if clear(&at, &up)? && clear(&up, &down)? && clear(&down, &approach)? {
                     moves.extend([
                         (Phase::Transit, up),
                         (Phase::Transit, down),
@@ -199,7 +201,7 @@ impl GripperAgent {
                 &p,
                 a.finger_radius,
                 1e-3,
-            ) < 0.0
+            )? < 0.0
             {
                 return Err(AgentError::ApproachBlocked { push: index });
             }

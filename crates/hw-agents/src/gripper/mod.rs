@@ -10,6 +10,7 @@ pub mod simulator;
 pub use agent::{GripperAgent, GripperArm, GripperCommand, Phase};
 pub use simulator::{GripperRun, GripperSimulator};
 
+use crate::error::AgentError;
 use graspless_core_types::Pose2;
 use graspless_geometry::{FingerSpacing, Part};
 use nalgebra::Vector2;
@@ -31,8 +32,14 @@ pub(crate) fn finger_clearance(
     }
 }
 
+/// The most clearance samples of one straight gripper move ([`sweep_clearance`]): 100 m of
+/// travel at the planner's 1 mm step, 50 m at the back end's 0.5 mm (a few tens of ms). A
+/// longer move is refused ([`AgentError::TooMuchWork`]) rather than sampled more coarsely.
+pub const MAX_SWEEP_SAMPLES: usize = 100_000;
+
 /// The smallest finger clearance along the straight move of the gripper frame from `a` to
-/// `b` (both fingers, sampled every `step` m of travel and every `step`-equivalent turn).
+/// `b` (both fingers, sampled every `step` m of travel and every `step`-equivalent turn), or
+/// [`AgentError::TooMuchWork`] when that takes more than [`MAX_SWEEP_SAMPLES`] samples.
 pub(crate) fn sweep_clearance(
     part: &Part,
     part_pose: &Pose2,
@@ -41,10 +48,18 @@ pub(crate) fn sweep_clearance(
     b: &Pose2,
     radius: f64,
     step: f64,
-) -> f64 {
+) -> Result<f64, AgentError> {
     let arm = spacing.x_a2.hypot(spacing.y_a2);
     let travel = (b.position() - a.position()).norm() + arm * (b.theta - a.theta).abs();
-    let n = ((travel / step).ceil() as usize).clamp(1, 100_000);
+    let samples = (travel / step).ceil();
+    if !(samples <= MAX_SWEEP_SAMPLES as f64) {
+        return Err(AgentError::TooMuchWork {
+            what: "gripper move clearance samples (travel / step)",
+            asked: samples,
+            limit: MAX_SWEEP_SAMPLES,
+        });
+    }
+    let n = (samples as usize).max(1);
     let mut worst = f64::INFINITY;
     for k in 0..=n {
         let s = k as f64 / n as f64;
@@ -60,5 +75,45 @@ pub(crate) fn sweep_clearance(
             worst = worst.min(finger_clearance(part, part_pose, f, radius));
         }
     }
-    worst
+    Ok(worst)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_move_beyond_the_sample_ceiling_is_refused_not_sampled_coarsely() {
+        let part =
+            Part::polygon(&[[0.0, 0.0], [0.06, 0.0], [0.06, 0.05], [0.0, 0.05]], 36.45).unwrap();
+        let spacing = FingerSpacing::new(0.1, 0.0).unwrap();
+        let far = |x: f64| Pose2::new(x, -0.2, 0.0);
+        let sweep = |b: &Pose2, step: f64| {
+            sweep_clearance(
+                &part,
+                &Pose2::IDENTITY,
+                &spacing,
+                &far(-1.0),
+                b,
+                0.005,
+                step,
+            )
+        };
+        // At the ceiling (100 m at 1 mm: exactly MAX_SWEEP_SAMPLES samples) it samples ...
+        let ceiling = MAX_SWEEP_SAMPLES as f64 * 1e-3;
+        assert!(sweep(&far(-1.0 + ceiling - 5e-4), 1e-3).unwrap() > 0.1);
+        // ... one step more is refused, and so is a non-finite or a zero step.
+        for (b, step) in [
+            (far(-1.0 + ceiling + 2e-3), 1e-3),
+            (far(1.0), 0.0),
+            (far(1.0), f64::NAN),
+        ] {
+            match sweep(&b, step) {
+                Err(AgentError::TooMuchWork { limit, .. }) => assert_eq!(limit, MAX_SWEEP_SAMPLES),
+                other => panic!("{b:?} at {step}: {other:?}"),
+            }
+        }
+        // A zero-length move is one sample (both ends).
+        assert!(sweep(&far(-1.0), 1e-3).unwrap() > 0.1);
+    }
 }

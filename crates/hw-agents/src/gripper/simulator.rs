@@ -145,7 +145,7 @@ impl Backend<GripperCommand> for GripperSimulator {
                                 &pose,
                                 a.finger_radius,
                                 5e-4,
-                            );
+                            )?;
                             if phase != Phase::Retreat {
                                 min_clearance = min_clearance.min(clearance);
                             }
