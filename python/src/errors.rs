@@ -1,6 +1,7 @@
 //! Rust errors to Python exceptions: each crate's typed error (as the command line labels it,
 //! [`CliError`]) maps to one class of `graspless._errors`, with the message the command line
-//! prints after `graspless:`. Panics become `graspless.InternalError`, never a crash.
+//! prints after `graspless:`; work beyond a documented ceiling, whichever crate refused it,
+//! is `graspless.TooMuchWorkError`. Panics become `graspless.InternalError`, never a crash.
 
 use graspless_cli::CliError;
 use pyo3::exceptions::PyRuntimeError;
@@ -30,6 +31,16 @@ pub fn raise(name: &str, message: impl Into<String>) -> PyErr {
     })
 }
 
+/// Work beyond the binding's documented `ceiling` for `what` (`graspless.TooMuchWorkError`,
+/// the command line's [`CliError::TooMuchWork`]).
+pub fn too_much(what: &str, value: f64, ceiling: f64) -> PyErr {
+    to_py(CliError::TooMuchWork {
+        what: what.to_string(),
+        value: Some(value),
+        ceiling,
+    })
+}
+
 /// A refused argument (`graspless.InputError`).
 pub fn input(message: impl Into<String>) -> PyErr {
     raise("InputError", message)
@@ -50,6 +61,7 @@ fn class_name(e: &CliError) -> &'static str {
     use graspless_transfer::TransferError;
     match e {
         CliError::Usage(_) => "InputError",
+        CliError::TooMuchWork { .. } => "TooMuchWorkError",
         CliError::Io { .. } => "FileError",
         CliError::Part { .. } | CliError::Argument { .. } => "GeometryError",
         CliError::StablePush(StablePushError::Geometry(_))

@@ -1,10 +1,18 @@
-//! The CLI's error type: every failure becomes one line on stderr and exit code 2 (a plan
-//! that ran but missed its goal: exit code 1, with its answer still printed).
+//! The CLI's error type: every failure becomes one line on stderr and exit code 2, work
+//! beyond a documented ceiling exit code 3 ([`CliError::TooMuchWork`], whichever crate
+//! refused it), a plan that ran but missed its goal exit code 1 (its answer still printed).
 
+use graspless_cooperative_control::ControlError;
 use graspless_geometry::GeometryError;
+use graspless_quasistatic_push::pusher::PushError;
 use graspless_quasistatic_push::stable_push::StablePushError;
+use graspless_quasistatic_push::virtual_fence::FenceError;
 use graspless_sliding_dynamics::SlidingError;
+use graspless_transfer::TransferError;
 use thiserror::Error;
+
+/// The exit code of [`CliError::TooMuchWork`] (`docs/cli.md`, "Work ceilings").
+pub const TOO_MUCH_WORK_EXIT_CODE: i32 = 3;
 
 /// Why a command failed, labelled by what was wrong.
 #[derive(Debug, Error)]
@@ -12,6 +20,21 @@ pub enum CliError {
     /// A malformed argument (vector with the wrong count, unparsable or non-finite number, ...).
     #[error("{0}")]
     Usage(String),
+    /// The input asks for more work than a documented ceiling (`docs/cli.md`, "Work
+    /// ceilings"): the command line's own ceilings and the crates' typed ceiling refusals
+    /// (`ControlError::TooMuchWork`, `PushError::Ceiling` / `StepBudget`,
+    /// `TransferError::TooMuchWork`, also inside a fence or transfer error). Exit code
+    /// [`TOO_MUCH_WORK_EXIT_CODE`].
+    #[error("too much work: {what}: {}", asked(.value, .ceiling))]
+    TooMuchWork {
+        /// What is counted (`"closed-loop ticks (duration × rate)"`, `"--finger-radius (m)"`).
+        what: String,
+        /// How much was asked, when known (a push's integration steps are counted only up
+        /// to the ceiling).
+        value: Option<f64>,
+        /// The ceiling.
+        ceiling: f64,
+    },
     /// A file could not be read.
     #[error("cannot read {path}: {source}")]
     Io {
@@ -41,24 +64,24 @@ pub enum CliError {
     StablePush(#[from] StablePushError),
     /// The virtual-fence planner or referee refused the task.
     #[error("virtual fence: {0}")]
-    Fence(#[from] graspless_quasistatic_push::virtual_fence::FenceError),
+    Fence(#[source] FenceError),
     /// The quasi-static pusher refused the push.
     #[error("push: {0}")]
-    Push(#[from] graspless_quasistatic_push::pusher::PushError),
+    Push(#[source] PushError),
     /// The cooperative-control scenario, design or closed loop was refused.
     #[error("cooperative control: {0}")]
-    Control(#[from] graspless_cooperative_control::ControlError),
+    Control(#[source] ControlError),
     /// A scenario file that does not describe a valid scenario.
     #[error("invalid scenario file {path}: {source}")]
     ScenarioFile {
         /// The path given.
         path: String,
         /// What is wrong with it.
-        source: graspless_cooperative_control::ControlError,
+        source: ControlError,
     },
     /// The transfer planner refused the task (the message names the task file).
     #[error("transfer: {0}")]
-    Transfer(#[from] graspless_transfer::TransferError),
+    Transfer(#[source] TransferError),
     /// The sliding simulator or planner refused the task.
     #[error("sliding: {0}")]
     Sliding(#[from] SlidingError),
@@ -80,4 +103,97 @@ pub enum CliError {
         /// Why the goal was not reached.
         message: String,
     },
+}
+
+fn asked(value: &Option<f64>, ceiling: &f64) -> String {
+    match value {
+        Some(v) => format!("{} asked, the ceiling is {ceiling}", number(*v)),
+        None => format!("more than the ceiling of {ceiling} needed"),
+    }
+}
+
+/// `v` as typed: plain below a million, else in exponent form (`1e300`, not 301 digits).
+fn number(v: f64) -> String {
+    if v.abs() < 1e6 {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+impl CliError {
+    /// The refusal of `value` above the command line's own `ceiling` for `what`.
+    pub(crate) fn too_much(what: impl Into<String>, value: f64, ceiling: f64) -> Self {
+        Self::TooMuchWork {
+            what: what.into(),
+            value: Some(value),
+            ceiling,
+        }
+    }
+
+    /// The [`CliError::TooMuchWork`] of a crate's ceiling refusal, if `self` is one (also
+    /// inside a fence or transfer error); else `self`.
+    pub(crate) fn ceilings_typed(self) -> Self {
+        let control = |e: &ControlError| match e {
+            ControlError::TooMuchWork { what, asked, limit } => Some(Self::TooMuchWork {
+                what: (*what).to_string(),
+                value: Some(*asked),
+                ceiling: *limit as f64,
+            }),
+            _ => None,
+        };
+        let push = |e: &PushError| match e {
+            PushError::Ceiling { what, max, got } => Some(Self::TooMuchWork {
+                what: (*what).to_string(),
+                value: Some(*got as f64),
+                ceiling: *max as f64,
+            }),
+            PushError::StepBudget { max_steps } => Some(Self::TooMuchWork {
+                what: "push integration steps".into(),
+                value: None,
+                ceiling: *max_steps as f64,
+            }),
+            _ => None,
+        };
+        let typed = match &self {
+            Self::Control(e) | Self::ScenarioFile { source: e, .. } => control(e),
+            Self::Push(e) | Self::Fence(FenceError::Push(e)) => push(e),
+            Self::Transfer(TransferError::Control(e)) => control(e),
+            Self::Transfer(TransferError::TooMuchWork {
+                what,
+                value,
+                ceiling,
+            }) => Some(Self::TooMuchWork {
+                what: (*what).to_string(),
+                value: Some(*value),
+                ceiling: *ceiling,
+            }),
+            _ => None,
+        };
+        typed.unwrap_or(self)
+    }
+}
+
+impl From<FenceError> for CliError {
+    fn from(e: FenceError) -> Self {
+        Self::Fence(e).ceilings_typed()
+    }
+}
+
+impl From<PushError> for CliError {
+    fn from(e: PushError) -> Self {
+        Self::Push(e).ceilings_typed()
+    }
+}
+
+impl From<ControlError> for CliError {
+    fn from(e: ControlError) -> Self {
+        Self::Control(e).ceilings_typed()
+    }
+}
+
+impl From<TransferError> for CliError {
+    fn from(e: TransferError) -> Self {
+        Self::Transfer(e).ceilings_typed()
+    }
 }

@@ -1,8 +1,9 @@
 //! # graspless — the command-line front end
 //!
 //! Every planner and simulator of the workspace from JSON part files, answering in JSON on
-//! stdout. Errors print one line on stderr and exit with code 2; a planner that runs but does
-//! not reach its goal prints its answer and a one-line reason on stderr and exits with code 1.
+//! stdout. Errors print one line on stderr and exit with code 2 (work beyond a documented
+//! ceiling: code 3, [`CliError::TooMuchWork`]); a planner that runs but does not reach its
+//! goal prints its answer and a one-line reason on stderr and exits with code 1.
 //! No answer ever contains a non-finite number (JSON `null` in its place): such inputs are
 //! refused with exit code 2. Vectors and poses are given as comma-separated numbers
 //! (`--goal -0.2,0.25,2.98`); poses are printed as `{x, y, theta}` and twists as
@@ -30,7 +31,7 @@ mod args;
 mod commands;
 mod error;
 
-pub use error::CliError;
+pub use error::{CliError, TOO_MUCH_WORK_EXIT_CODE};
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
@@ -85,7 +86,8 @@ fn dispatch(cli: &Cli) -> Result<serde_json::Value, CliError> {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Outcome {
     /// The exit code: 0 answered, 1 a plan that missed its goal (answer still printed),
-    /// 2 refused input or failure.
+    /// 2 refused input or failure, 3 work beyond a documented ceiling
+    /// ([`TOO_MUCH_WORK_EXIT_CODE`]).
     pub code: i32,
     /// What goes to stdout: pretty JSON and a newline (or the help text), or nothing.
     pub stdout: String,
@@ -159,6 +161,10 @@ where
                 stderr: format!("graspless: {}\n", one_line(&message)),
             },
             Err(o) => o,
+        },
+        Err(e @ CliError::TooMuchWork { .. }) => Outcome {
+            code: TOO_MUCH_WORK_EXIT_CODE,
+            ..Outcome::error(&e.to_string())
         },
         Err(e) => Outcome::error(&e.to_string()),
     }

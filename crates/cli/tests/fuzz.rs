@@ -2,14 +2,17 @@
 //! [`graspless_cli::run`] (no subprocess per case; a few hostile cases per subcommand also
 //! through the binary, where a panic is exit 101): arbitrary arguments, part, scenario and
 //! task files — huge (1e300), tiny (1e-300), zero, negative, non-numbers, missing and unknown
-//! keys, wrong types — must give exit 0 with finite JSON, 1 with a planner status, or 2 with
-//! one line on stderr: never a panic, a JSON `null` standing for a number, or an answer
-//! slower than [`WALL_CEILING`] (the commands' work ceilings are listed in `docs/cli.md`,
-//! "Work ceilings"). Inputs are drawn so that a case is cheap (the scenario files are cut to
-//! half a second, transfer tasks ask for no Monte Carlo runs, rates stay low): the 512 CI
-//! cases take about 30 s on two loaded cores. Also the specific inputs that once printed
-//! `null` answers with exit 0.
+//! keys, wrong types — must give exit 0 with finite JSON, 1 with a planner status, 2 with
+//! one line on stderr, or 3 (exactly the refusals of work beyond a ceiling, asserted where a
+//! drawn input certainly exceeds one): never a panic, a JSON `null` standing for a number, or
+//! an answer slower than [`WALL_CEILING`] (the commands' work ceilings are listed in
+//! `docs/cli.md`, "Work ceilings"). Inputs are drawn so that a case is cheap where the work
+//! is the user's to choose (the scenario files are cut to half a second, transfer tasks ask
+//! for at most one Monte Carlo run, rates stay low) but not where the command must bound it
+//! itself: transfer goals anywhere (within the reach too) and any reach. Also the specific
+//! inputs that once printed `null` answers with exit 0.
 
+use graspless_cli::TOO_MUCH_WORK_EXIT_CODE;
 use graspless_core_types::strategies::cases;
 use proptest::prelude::*;
 use serde_json::{json, Value};
@@ -246,50 +249,69 @@ fn scenario_file() -> impl Strategy<Value = String> {
 }
 
 /// Goals of a transfer task: near the shipped one (0.56 m from the start, beyond the 0.3 m
-/// reach), or hostile. (A goal within the reach costs 20–44 s on two loaded cores: the
-/// transfer's own gap, not bounded yet.)
+/// reach), anywhere within a metre (also within the reach, where the nearest releases leave
+/// slides of a fraction of a millimetre), far away, or hostile. Every one answers within the
+/// wall ceiling: the acceleration stage's duration has a ceiling (`MAX_ACCELERATION_TIME`).
 fn task_goal() -> impl Strategy<Value = String> {
     prop_oneof![
-        3 => (-0.05f64..0.05, -0.05f64..0.05, -0.5f64..0.5)
+        2 => (-0.05f64..0.05, -0.05f64..0.05, -0.5f64..0.5)
             .prop_map(|(x, y, t)| format!("{},{},{}", 0.55 + x, 0.12 + y, 1.2 + t)),
+        3 => (0.0f64..1.0, -3.2f64..3.2, -7.0f64..7.0).prop_map(|(r, a, t)| {
+            format!("{},{},{t}", r * a.cos(), r * a.sin())
+        }),
+        1 => (-40.0f64..40.0, -40.0f64..40.0, -40.0f64..40.0)
+            .prop_map(|(x, y, t)| format!("{x},{y},{t}")),
         1 => proptest::collection::vec(
-            prop::sample::select(vec!["1e300", "-1e300", "1e-300", "NaN", "x", "40"]),
+            prop::sample::select(vec!["1e300", "-1e300", "1e-300", "NaN", "x", "40", "0"]),
             3,
         )
         .prop_map(|v| v.join(",")),
     ]
 }
 
-/// Transfer task files: the shipped one without Monte Carlo runs, with one edit (a drawn
-/// `runs` count stays 0 or 1, or is beyond every ceiling: each run is a whole transfer).
+/// The reach of a transfer task (m): within the ceiling (`MAX_REACH` = 1 m), beyond it, or
+/// hostile.
+fn task_reach() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        3 => (1e-3f64..1.0).prop_map(Value::from),
+        1 => Just(json!(1.0)),
+        1 => prop::sample::select(vec![1.0 + 1e-9, 3.0, 1e300, 0.0, -0.3, 1e-300])
+            .prop_map(Value::from),
+    ]
+}
+
+/// Transfer task files: the shipped one without Monte Carlo runs, with any goal and reach
+/// and one edit (a drawn `runs` count stays 0 or 1, or is beyond every ceiling: each run is a
+/// whole transfer).
 fn task_file() -> impl Strategy<Value = String> {
-    (edit(), proptest::option::of(task_goal())).prop_map(|(e, goal)| {
-        let text = std::fs::read_to_string(data("tasks/rectangle_transfer.json")).unwrap();
-        let mut v: Value = serde_json::from_str(&text).unwrap();
-        v["part"] = json!(data("parts/rectangle.json"));
-        v["runs"] = json!(0);
-        if let Some(g) = goal {
-            let g: Vec<Value> = g
-                .split(',')
-                .map(|x| x.parse::<f64>().map_or(json!(x), Value::from))
-                .collect();
-            v["goal"] = Value::Array(g);
-        }
-        apply(&mut v, &e);
-        // `reach` sets the transfer's work without a ceiling yet (1 m: 16 s, 1e300: 30 s on
-        // two loaded cores; transfer's own gap): past the shipped 0.3 m, at most 0.5 m.
-        if let Some(r) = v["reach"].as_f64() {
-            if r > 0.5 {
-                v["reach"] = json!(0.5);
+    (
+        edit(),
+        proptest::option::of(task_goal()),
+        proptest::option::of(task_reach()),
+    )
+        .prop_map(|(e, goal, reach)| {
+            let text = std::fs::read_to_string(data("tasks/rectangle_transfer.json")).unwrap();
+            let mut v: Value = serde_json::from_str(&text).unwrap();
+            v["part"] = json!(data("parts/rectangle.json"));
+            v["runs"] = json!(0);
+            if let Some(g) = goal {
+                let g: Vec<Value> = g
+                    .split(',')
+                    .map(|x| x.parse::<f64>().map_or(json!(x), Value::from))
+                    .collect();
+                v["goal"] = Value::Array(g);
             }
-        }
-        if let Some(r) = v["runs"].as_f64() {
-            if (2.0..1e9).contains(&r) {
-                v["runs"] = json!(1);
+            if let Some(r) = reach {
+                v["reach"] = r;
             }
-        }
-        json_file("task", &v)
-    })
+            apply(&mut v, &e);
+            if let Some(r) = v["runs"].as_f64() {
+                if (2.0..1e9).contains(&r) {
+                    v["runs"] = json!(1);
+                }
+            }
+            json_file("task", &v)
+        })
 }
 
 fn opt(flag: &str, v: Option<String>) -> Vec<String> {
@@ -515,12 +537,79 @@ fn check(args: &[String]) {
                 assert!(out.stderr.is_empty(), "{args:?}: {}", out.stderr);
             }
         }
-        2 => {
+        2 | 3 => {
             assert!(out.stdout.is_empty(), "{args:?}");
             assert_eq!(out.stderr.lines().count(), 1, "{args:?}: {}", out.stderr);
             assert!(out.stderr.starts_with("graspless: "), "{args:?}");
+            // Exit 3 is exactly the refusals of work beyond a ceiling, whichever crate refused.
+            assert_eq!(
+                out.code == TOO_MUCH_WORK_EXIT_CODE,
+                out.stderr.starts_with("graspless: too much work: "),
+                "{args:?}: exit {}: {}",
+                out.code,
+                out.stderr
+            );
         }
         c => panic!("{args:?}: exit code {c}"),
+    }
+    // Where a ceiling is certainly exceeded, the refusal is the ceiling's.
+    if let Some(why) = beyond_a_ceiling(args) {
+        assert_eq!(
+            out.code, TOO_MUCH_WORK_EXIT_CODE,
+            "{args:?} ({why}): {}",
+            out.stderr
+        );
+    }
+}
+
+/// Why `args` certainly exceed a work ceiling, if they do: a built-in scenario at a rate
+/// whose ticks exceed `MAX_TICKS` whatever its duration (≥ 0.5 s), or an otherwise sane
+/// task file whose reach exceeds `MAX_REACH` or whose `runs` exceed `MAX_RUNS`.
+fn beyond_a_ceiling(args: &[String]) -> Option<&'static str> {
+    match args.first().map(String::as_str) {
+        Some("push-control") if args.get(1).map(String::as_str) == Some("--scenario") => {
+            let known = graspless_cooperative_control::SCENARIOS.contains(&args[2].as_str());
+            let rate = args
+                .iter()
+                .position(|a| a == "--rate")
+                .and_then(|i| args[i + 1].parse::<f64>().ok());
+            let max = graspless_cooperative_control::MAX_TICKS as f64;
+            match rate {
+                Some(r) if known && r.is_finite() && 0.5 * r > max => Some("ticks"),
+                _ => None,
+            }
+        }
+        Some("run") => {
+            let v: Value = serde_json::from_str(&std::fs::read_to_string(&args[1]).ok()?).ok()?;
+            let shipped: Value = serde_json::from_str(
+                &std::fs::read_to_string(data("tasks/rectangle_transfer.json")).unwrap(),
+            )
+            .unwrap();
+            let obj = v.as_object()?;
+            // Every key but goal, reach and runs as shipped (the part path aside), and a goal
+            // of three moderate numbers: nothing else can be refused first.
+            let same = obj.len() == shipped.as_object()?.len()
+                && obj.iter().all(|(k, x)| {
+                    matches!(k.as_str(), "goal" | "reach" | "runs" | "part") || shipped[k] == *x
+                })
+                && v["part"] == json!(data("parts/rectangle.json"));
+            let goal_ok = v["goal"].as_array().is_some_and(|g| {
+                g.len() == 3 && g.iter().all(|x| x.as_f64().is_some_and(|x| x.abs() <= 1e3))
+            });
+            let runs = v["runs"].as_u64()?;
+            if !(same && goal_ok) {
+                return None;
+            }
+            let reach = v["reach"].as_f64()?;
+            if reach > graspless_transfer::MAX_REACH {
+                Some("reach")
+            } else if reach > 0.0 && runs > graspless_transfer::MAX_RUNS as u64 {
+                Some("runs")
+            } else {
+                None
+            }
+        }
+        _ => None,
     }
 }
 
@@ -658,7 +747,7 @@ fn the_binary_answers_hostile_input_to_every_subcommand() {
         let code = out.status.code();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(
-            matches!(code, Some(0..=2)),
+            matches!(code, Some(0..=3)),
             "{args:?}: exit {code:?}: {stderr}"
         );
         if code != Some(0) {
@@ -669,7 +758,8 @@ fn the_binary_answers_hostile_input_to_every_subcommand() {
 }
 
 /// Every input that sets an amount of work has a ceiling with a typed refusal above it
-/// (the list: `docs/cli.md`, "Work ceilings"); each refusal comes at once.
+/// (the list: `docs/cli.md`, "Work ceilings"): exit code 3, `too much work`, naming the
+/// ceiling, whichever crate refused it; each refusal comes at once.
 #[test]
 fn work_beyond_the_ceilings_is_refused() {
     use graspless_cli::answers::{FENCE_MAX_FINGER_RADIUS, PUSH_MAX_STEPS, SLIDE_MAX_TURN};
@@ -679,10 +769,18 @@ fn work_beyond_the_ceilings_is_refused() {
         let started = Instant::now();
         let out = run(args);
         assert!(started.elapsed() < Duration::from_secs(5), "{args:?}");
-        assert_eq!(out.code, 2, "{args:?}: {out:?}");
+        assert_eq!(out.code, TOO_MUCH_WORK_EXIT_CODE, "{args:?}: {out:?}");
+        assert!(
+            out.stderr.starts_with("graspless: too much work: "),
+            "{args:?}: {}",
+            out.stderr
+        );
         assert!(out.stderr.contains(what), "{args:?}: {}", out.stderr);
+        assert_eq!(out.stderr.lines().count(), 1);
+        assert!(out.stdout.is_empty());
     };
-    // Closed-loop ticks (duration × rate): ch5-two-agent runs 10 s.
+    // Closed-loop ticks (duration × rate): ch5-two-agent runs 10 s (cooperative control's
+    // `ControlError::TooMuchWork`).
     refused(
         &[
             "push-control",
@@ -703,11 +801,20 @@ fn work_beyond_the_ceilings_is_refused() {
         ],
         "closed-loop ticks",
     );
-    // The slide planner's turn.
+    // ... also from a scenario file's own rate.
+    let text = std::fs::read_to_string(data("scenarios/ch5-two-agent.json")).unwrap();
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    v["settings"]["rate"] = json!(1e9);
+    let fast = json_file("fast-scenario", &v);
+    refused(
+        &["push-control", "--scenario-file", &fast],
+        "closed-loop ticks",
+    );
+    // The slide planner's turn (the command line's own ceiling).
     let turn = format!("0.1,0,{}", SLIDE_MAX_TURN * 1.01);
     refused(
         &["slide", "--part", &rect, "--goal", &turn, "--mu", "0.2"],
-        &format!("the ceiling is {SLIDE_MAX_TURN} rad"),
+        &format!("the ceiling is {SLIDE_MAX_TURN}"),
     );
     // ... which --modulo-2pi brings within reach.
     let out = run(&[
@@ -721,10 +828,11 @@ fn work_beyond_the_ceilings_is_refused() {
         "--modulo-2pi",
     ]);
     assert!(out.code == 0 || out.code == 1, "{out:?}");
-    // Pusher travel: 100 m of finger travel needs more than the push's step ceiling.
+    // Pusher travel: 100 m of finger travel needs more than the push's step ceiling (the
+    // pusher's `PushError::StepBudget`).
     refused(
         &["push", "--part", &tri, "--pusher", "-0.1,0:100,0"],
-        &format!("more than {PUSH_MAX_STEPS} integration steps"),
+        &format!("push integration steps: more than the ceiling of {PUSH_MAX_STEPS}"),
     );
     // The fence's finger (its referee pushes grow costly with it).
     let radius = format!("{}", FENCE_MAX_FINGER_RADIUS * 1.01);
@@ -738,14 +846,62 @@ fn work_beyond_the_ceilings_is_refused() {
             "--finger-radius",
             &radius,
         ],
-        &format!("the ceiling is {FENCE_MAX_FINGER_RADIUS} m"),
+        &format!("the ceiling is {FENCE_MAX_FINGER_RADIUS}"),
     );
     // Path points.
     let path = vec!["0,0"; 10_001].join(":");
     refused(
         &["push", "--part", &tri, "--pusher", &path],
-        "at most 10000 points",
+        "10001 asked, the ceiling is 10000",
     );
+    // The transfer's reach, Monte Carlo runs and settings (`TransferError::TooMuchWork`).
+    let task = |edit: &dyn Fn(&mut Value)| {
+        let text = std::fs::read_to_string(data("tasks/rectangle_transfer.json")).unwrap();
+        let mut v: Value = serde_json::from_str(&text).unwrap();
+        v["part"] = json!(rect);
+        edit(&mut v);
+        json_file("ceiling-task", &v)
+    };
+    let far = task(&|v| v["reach"] = json!(1.5));
+    refused(&["run", &far], "reach: 1.5 asked, the ceiling is 1");
+    let many = task(&|v| v["runs"] = json!(graspless_transfer::MAX_RUNS + 1));
+    refused(&["run", &many], "runs: 10001 asked");
+    let samples = task(&|v| v["settings"] = json!({"check_samples": 100_000_000}));
+    refused(
+        &["run", &samples],
+        "check_samples: 1e8 asked, the ceiling is 100000",
+    );
+    let camera = task(&|v| v["sensors"] = json!({"camera_rate": 1e9}));
+    refused(
+        &["run", &camera],
+        "sensors.camera_rate: 1e9 asked, the ceiling is 10000",
+    );
+}
+
+/// A goal within the reach (issue 15: once 387 s of simulated tracking, 13–44 s of wall
+/// time): reached, released at the goal's orientation, the acceleration stage within its
+/// ceiling (the answer's `acceleration_time` and `stages`).
+#[test]
+fn a_goal_within_the_reach_is_reached_in_bounded_time() {
+    let text = std::fs::read_to_string(data("tasks/rectangle_transfer.json")).unwrap();
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    v["part"] = json!(data("parts/rectangle.json"));
+    v["runs"] = json!(0);
+    v["goal"] = json!([0.21, 0.11, -1.84]);
+    let out = run(&["run", &json_file("within-reach", &v)]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let a: Value = serde_json::from_str(&out.stdout).unwrap();
+    assert_eq!(a["status"], "reached");
+    assert_eq!(a["release_orientation"], "goal");
+    let t = a["acceleration_time"].as_f64().unwrap();
+    assert!(
+        t > 0.0 && t <= graspless_transfer::MAX_ACCELERATION_TIME,
+        "{t}"
+    );
+    assert_eq!(a["stages"][0]["name"], "accelerate");
+    assert_eq!(a["stages"][0]["duration"].as_f64(), Some(t));
+    assert!(a["position_error"].as_f64().unwrap() <= 1e-3);
+    assert!(a["orientation_error"].as_f64().unwrap() <= 1e-2);
 }
 
 /// Error messages name the file and its kind.

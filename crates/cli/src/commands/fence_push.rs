@@ -55,7 +55,7 @@ struct FenceAnswer<'a> {
 /// The largest finger radius (m) `fence-push` plans with: the planner's referee pushes (the
 /// minimum push distances, the capture scan over spacings) grow costly with the finger, from
 /// ~3 s of one loaded core at 2 cm to ~13 s at 1 m on the ch. 3 triangle; larger radii are
-/// refused ([`CliError::Usage`] naming the ceiling).
+/// refused ([`CliError::TooMuchWork`]).
 pub const FENCE_MAX_FINGER_RADIUS: f64 = 0.05;
 
 /// How far (m) from the goal position the referee may end a plan that counts as reached.
@@ -86,9 +86,11 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
     };
     let finger_radius = args.finger.radius()?;
     if finger_radius > FENCE_MAX_FINGER_RADIUS {
-        return Err(CliError::Usage(format!(
-            "--finger-radius: {finger_radius} m, the ceiling is {FENCE_MAX_FINGER_RADIUS} m"
-        )));
+        return Err(CliError::too_much(
+            "--finger-radius (m)",
+            finger_radius,
+            FENCE_MAX_FINGER_RADIUS,
+        ));
     }
     let settings = FenceSettings {
         spacing,

@@ -64,11 +64,11 @@ fn parse_path(s: &str) -> Result<Vec<Vector2<f64>>, CliError> {
         )));
     }
     if pts.len() > Pusher::MAX_PATH_POINTS {
-        return Err(CliError::Usage(format!(
-            "--pusher takes at most {} points, got {}",
-            Pusher::MAX_PATH_POINTS,
-            pts.len()
-        )));
+        return Err(CliError::too_much(
+            "--pusher path points",
+            pts.len() as f64,
+            Pusher::MAX_PATH_POINTS as f64,
+        ));
     }
     pts.iter()
         .map(|p| parse_vec::<2>("--pusher", p).map(Vector2::from))

@@ -48,9 +48,12 @@ pub fn run(args: &Args) -> Result<serde_json::Value, CliError> {
                 path: format!("scenario file {path}"),
                 source,
             })?;
-            let s = Scenario::from_json_str(&text).map_err(|source| CliError::ScenarioFile {
-                path: path.clone(),
-                source,
+            let s = Scenario::from_json_str(&text).map_err(|source| {
+                CliError::ScenarioFile {
+                    path: path.clone(),
+                    source,
+                }
+                .ceilings_typed()
             })?;
             match gamma {
                 Some(g) => with_gamma(s, g)?,

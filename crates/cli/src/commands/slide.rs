@@ -54,8 +54,8 @@ pub struct SlideArgs {
 
 /// The largest turn (rad) from the start orientation to an exact goal orientation that
 /// `slide` plans for: the shooting's work grows with the turn (a 1000 rad goal takes up to
-/// ~3 s of one core, a 1e5 rad one ~20 s). Larger turns are refused ([`CliError::Usage`]
-/// naming the ceiling); `--modulo-2pi` reduces any goal orientation below it.
+/// ~3 s of one core, a 1e5 rad one ~20 s). Larger turns are refused
+/// ([`CliError::TooMuchWork`]); `--modulo-2pi` reduces any goal orientation below it.
 pub const SLIDE_MAX_TURN: f64 = 1000.0;
 
 /// The answer of `simulate-slide`: the crate's `Slide` and the support it slid on.
@@ -112,10 +112,11 @@ pub fn run_slide(args: &SlideArgs) -> Result<serde_json::Value, CliError> {
     };
     let turn = (goal.theta - start.theta).abs();
     if !args.modulo_2pi && turn > SLIDE_MAX_TURN {
-        return Err(CliError::Usage(format!(
-            "--goal: a turn of {turn} rad from the start orientation, the ceiling is \
-             {SLIDE_MAX_TURN} rad (or pass --modulo-2pi)"
-        )));
+        return Err(CliError::too_much(
+            "--goal: the turn from the start orientation (rad; --modulo-2pi reduces it)",
+            turn,
+            SLIDE_MAX_TURN,
+        ));
     }
     let support = args.support.model(&part)?;
     let settings = PlannerSettings {
