@@ -34,6 +34,7 @@ from ._errors import (
     PushError,
     SlidingError,
     StablePushError,
+    TooMuchWorkError,
     TransferError,
 )
 from ._graspless import (
@@ -41,6 +42,8 @@ from ._graspless import (
     DEFAULT_GRAVITY,
     FENCE_COLUMNS,
     HISTORY_COLUMNS,
+    MAX_OUTLINE_SAMPLES,
+    MAX_TRAJECTORY_SAMPLES,
     MONTE_CARLO_COLUMNS,
     PUSH_COLUMNS,
     PUSH_MODES,
@@ -88,6 +91,8 @@ __all__ = [
     "HISTORY_COLUMNS",
     "InputError",
     "InternalError",
+    "MAX_OUTLINE_SAMPLES",
+    "MAX_TRAJECTORY_SAMPLES",
     "MONTE_CARLO_COLUMNS",
     "OutOfRangeError",
     "PUSH_COLUMNS",
@@ -108,6 +113,7 @@ __all__ = [
     "Support",
     "SupportLoad",
     "TRANSFER_COLUMNS",
+    "TooMuchWorkError",
     "TransferError",
     "TransferResult",
     "Twist",

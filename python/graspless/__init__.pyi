@@ -11,6 +11,7 @@ from ._errors import (
     PushError as PushError,
     SlidingError as SlidingError,
     StablePushError as StablePushError,
+    TooMuchWorkError as TooMuchWorkError,
     TransferError as TransferError,
 )
 from ._graspless import *

@@ -56,6 +56,16 @@ class ControlError(Error):
     cannot hold the design, an unknown scenario, ...)."""
 
 
+class TooMuchWorkError(InputError):
+    """The call asks for more work than a documented ceiling (the command line's exit code
+    3; the ceilings are listed in ``docs/cli.md``, "Work ceilings"): closed-loop ticks,
+    push steps or path points, transfer Monte Carlo runs or reach, the finger radius of a
+    fence plan, the turn of an exact slide goal, ``Part.outline``'s ``n`` above
+    ``MAX_OUTLINE_SAMPLES``, ``plan_stable_push``'s ``samples`` above
+    ``MAX_TRAJECTORY_SAMPLES``. Whichever crate refused it; refused before any work, so it
+    is an ``InputError`` (and a ``ValueError``)."""
+
+
 class OutOfRangeError(Error, ArithmeticError):
     """The answer would hold a non-finite number: the inputs are beyond what f64 resolves
     for this call (the command line refuses the same inputs)."""
@@ -77,6 +87,7 @@ __all__ = [
     "TransferError",
     "PushError",
     "ControlError",
+    "TooMuchWorkError",
     "OutOfRangeError",
     "InternalError",
 ]

@@ -1,4 +1,9 @@
-"""Type stubs of the graspless extension module (re-exported by ``graspless``)."""
+"""Type stubs of the graspless extension module (re-exported by ``graspless``).
+
+Every call refuses work beyond a documented ceiling (``docs/cli.md``, "Work ceilings"; the
+sample counts ``MAX_OUTLINE_SAMPLES`` and ``MAX_TRAJECTORY_SAMPLES`` below) with
+``graspless.TooMuchWorkError``, never a silent clamp.
+"""
 
 import os
 from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
@@ -8,6 +13,10 @@ import numpy.typing as npt
 
 __version__: str
 DEFAULT_GRAVITY: float
+# The most boundary samples of ``Part.outline`` (more raise ``TooMuchWorkError``).
+MAX_OUTLINE_SAMPLES: int
+# The most trajectory rows of ``plan_stable_push`` (more raise ``TooMuchWorkError``).
+MAX_TRAJECTORY_SAMPLES: int
 SCENARIOS: List[str]
 SLIDE_COLUMNS: List[str]
 HISTORY_COLUMNS: List[str]

@@ -54,6 +54,11 @@ fn _graspless(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SCENARIOS", graspless_cooperative_control::SCENARIOS)?;
     m.add("HISTORY_COLUMNS", slide::HISTORY_COLUMNS)?;
     m.add("DEFAULT_GRAVITY", graspless_geometry::DEFAULT_GRAVITY)?;
+    m.add("MAX_OUTLINE_SAMPLES", part::MAX_OUTLINE_SAMPLES)?;
+    m.add(
+        "MAX_TRAJECTORY_SAMPLES",
+        stable_push::MAX_TRAJECTORY_SAMPLES,
+    )?;
     m.add_function(wrap_pyfunction!(slide::plan_slide, m)?)?;
     m.add_function(wrap_pyfunction!(slide::simulate_slide, m)?)?;
     m.add_function(wrap_pyfunction!(support_load, m)?)?;

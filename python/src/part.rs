@@ -14,6 +14,9 @@ use pyo3::prelude::*;
 use std::path::PathBuf;
 use std::sync::Arc;
 
+/// The most boundary samples `Part.outline` gives (`graspless.MAX_OUTLINE_SAMPLES`).
+pub const MAX_OUTLINE_SAMPLES: usize = 100_000;
+
 /// A validated convex part with its density field. Its body frame has the part file's axes
 /// and its origin at the centre of mass: a pose `(x, y, theta)` places it in the world.
 ///
@@ -340,10 +343,22 @@ impl PyPart {
     }
 
     /// `n` boundary samples plus every corner in the body frame (origin at the centre of
-    /// mass), as an `(m, 2)` array (m).
+    /// mass), as an `(m, 2)` array (m). `n` from 3 to 100 000 (`MAX_OUTLINE_SAMPLES`): fewer
+    /// raise `InputError`, more `TooMuchWorkError`.
     #[pyo3(signature = (n=256))]
     fn outline<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let n = n.clamp(3, 100_000);
+        if n < 3 {
+            return Err(crate::errors::input(format!(
+                "outline: n must be at least 3, got {n}"
+            )));
+        }
+        if n > MAX_OUTLINE_SAMPLES {
+            return Err(crate::errors::too_much(
+                "outline: n (boundary samples)",
+                n as f64,
+                MAX_OUTLINE_SAMPLES as f64,
+            ));
+        }
         let data: Vec<f64> = self
             .inner
             .outline(n)

@@ -14,6 +14,9 @@ use graspless_quasistatic_push::stable_push::{
 use numpy::PyArray2;
 use pyo3::prelude::*;
 
+/// The most trajectory rows `plan_stable_push` samples (`graspless.MAX_TRAJECTORY_SAMPLES`).
+pub const MAX_TRAJECTORY_SAMPLES: usize = 1_000_000;
+
 /// Columns of a stable-push trajectory.
 pub const STABLE_PUSH_COLUMNS: [&str; 4] = ["time", "x", "y", "theta"];
 
@@ -167,7 +170,8 @@ impl PyStablePushPlan {
 /// ch. 2, `graspless stable-push`): an R motion turns the part CCW on a circle of `radius`
 /// (m) at `omega` (rad/s), a P motion pushes it straight at `speed` (m/s); the optimum is
 /// an RPR or PRP sequence or one of their degenerate forms (Theorem 2.2). `samples` sets
-/// the trajectory's resolution. Raises `StablePushError` for non-finite poses or
+/// the trajectory's resolution (1 to 1 000 000, `MAX_TRAJECTORY_SAMPLES`: 0 raises
+/// `InputError`, more `TooMuchWorkError`). Raises `StablePushError` for non-finite poses or
 /// non-positive primitives.
 #[pyfunction]
 #[pyo3(signature = (goal, start=None, *, radius=1.0, omega=1.0, speed=1.0, samples=200))]
@@ -182,7 +186,16 @@ pub fn plan_stable_push(
 ) -> PyResult<PyStablePushPlan> {
     let goal = pose(goal, "goal")?;
     let start = pose_or_origin(start, "start")?;
-    let samples = samples.clamp(1, 1_000_000);
+    if samples == 0 {
+        return Err(crate::errors::input("samples: must be at least 1, got 0"));
+    }
+    if samples > MAX_TRAJECTORY_SAMPLES {
+        return Err(crate::errors::too_much(
+            "samples (trajectory rows)",
+            samples as f64,
+            MAX_TRAJECTORY_SAMPLES as f64,
+        ));
+    }
     let (plan, answer, rows) = without_gil(py, move || {
         let primitives = PushPrimitives::new(radius, omega, speed)?;
         let plan = StablePushPlanner::new(StablePushSettings::new(primitives))?

@@ -148,3 +148,31 @@ def test_refusals_carry_the_cli_messages(data, cli):
                         lambda m: "graspless: " + m.group(1).replace("-", "_") + ":",
                         stderr.strip())
         assert theirs == f"graspless: {e.value}", args
+
+
+def test_work_beyond_a_ceiling_is_too_much_work(data, cli):
+    # The command line's exit code 3 is graspless.TooMuchWorkError, whichever crate refused
+    # (here cooperative control's closed-loop ticks), with the same one-line message.
+    assert issubclass(graspless.TooMuchWorkError, graspless.InputError)
+    with pytest.raises(graspless.TooMuchWorkError) as e:
+        graspless.run_push_control("ch5-two-agent", rate=1e9)
+    assert str(e.value).startswith("too much work: closed-loop ticks"), str(e.value)
+    code, _, stderr = cli("push-control", "--scenario", "ch5-two-agent", "--rate", "1e9")
+    assert code == 3, (code, stderr)
+    assert stderr.strip() == f"graspless: {e.value}"
+
+
+def test_sample_counts_are_refused_beyond_their_ceilings_not_clamped():
+    part = graspless.Part.disk(0.05, 1.0)
+    assert part.outline(graspless.MAX_OUTLINE_SAMPLES).shape[0] >= graspless.MAX_OUTLINE_SAMPLES
+    with pytest.raises(graspless.TooMuchWorkError, match="the ceiling is 100000"):
+        part.outline(graspless.MAX_OUTLINE_SAMPLES + 1)
+    with pytest.raises(graspless.InputError):
+        part.outline(2)
+    plan = graspless.plan_stable_push((1.0, 0.5, 0.3), samples=1)
+    assert plan.trajectory.shape[0] == 2
+    with pytest.raises(graspless.TooMuchWorkError, match="the ceiling is 1000000"):
+        graspless.plan_stable_push((1.0, 0.5, 0.3),
+                                   samples=graspless.MAX_TRAJECTORY_SAMPLES + 1)
+    with pytest.raises(graspless.InputError):
+        graspless.plan_stable_push((1.0, 0.5, 0.3), samples=0)
