@@ -214,7 +214,7 @@ impl<'a> ReleaseCandidates<'a> {
     /// turn), except for a goal within the reach: there the nearest releases leave a slide
     /// of a fraction of a millimetre, which can do a turn only by a near-pure spin release
     /// (for the rectangle's goal (0.21, 0.11, −1.84) at reach 0.3: 1 mm/s and −12.8 rad/s, a
-    /// grid of 30 s to 10 min of acceleration), so the goal's orientation comes first and the
+    /// grid of 20 s to 7 min of acceleration), so the goal's orientation comes first and the
     /// pushers do the turn.
     pub(crate) fn release_options(
         &self,

@@ -10,7 +10,11 @@
 //! [`Feedback::IdentifyTilt`], the worst error in units of the tolerances ranks them: the
 //! tilt fixes the position, not the orientation). Without a Monte Carlo the
 //! choice is the shortest slide, known before planning, so the options are planned in that
-//! order until one is feasible. The choice is reported beside the
+//! order until one is feasible (at one distance the start's orientation first, the goal's
+//! for a goal within the reach: the nearest releases then leave sub-millimetre slides that
+//! turn only by a near-pure spin). A candidate whose acceleration stage would exceed
+//! [`crate::settings::MAX_ACCELERATION_TIME`] is refused, so no candidate costs more than a
+//! bounded tracking. The choice is reported beside the
 //! thesis's: the earliest release at the start's orientation, the slide doing the whole turn,
 //! as in Tables 4.1–4.3. A refused candidate is an outcome recorded on its summary
 //! ([`CandidateStatus`]); errors are for invalid input and faults of the crates below.

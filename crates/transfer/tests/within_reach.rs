@@ -39,7 +39,7 @@ fn a_goal_within_the_reach_is_reached_by_a_bounded_acceleration() {
     let t = out.chosen.trajectory.duration;
     assert!(t > 0.0 && t <= MAX_ACCELERATION_TIME, "{t}");
     // The start-orientation release at the same distance is the near-pure spin, refused by
-    // the ceiling (its shortest grid duration is minutes long, not just over it).
+    // the ceiling (its shortest grid duration, 20 s, is twice the ceiling: no borderline).
     let d = out.chosen.distance;
     match planner
         .candidate(&l.request, d, ReleaseOrientation::Start)
@@ -51,6 +51,14 @@ fn a_goal_within_the_reach_is_reached_by_a_bounded_acceleration() {
         }
         other => panic!("expected the acceleration ceiling's refusal, got {other:?}"),
     }
+    // The goal's orientation was planned first at that distance: the spin release was not
+    // even planned (without a Monte Carlo the first feasible option is the choice).
+    let spin = out
+        .candidates
+        .iter()
+        .find(|c| c.distance == d && c.orientation == ReleaseOrientation::Start)
+        .expect("the start-orientation option at the chosen distance");
+    assert_eq!(spin.status, CandidateStatus::Unplanned, "{spin:?}");
     // Each release option once: the fractions beyond the goal all release at 0.999 of the way.
     let mut seen = Vec::new();
     for c in &out.candidates {

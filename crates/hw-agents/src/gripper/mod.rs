@@ -32,9 +32,10 @@ pub(crate) fn finger_clearance(
     }
 }
 
-/// The most clearance samples of one straight gripper move ([`sweep_clearance`]): 100 m of
-/// travel at the planner's 1 mm step, 50 m at the back end's 0.5 mm (a few tens of ms). A
-/// longer move is refused ([`AgentError::TooMuchWork`]) rather than sampled more coarsely.
+/// The most clearance samples of one straight gripper move (the transits the agent plans and
+/// the back end checks): 100 m of travel at the planner's 1 mm step, 50 m at the back end's
+/// 0.5 mm (a few tens of ms). A longer move is refused ([`AgentError::TooMuchWork`]) rather
+/// than sampled more coarsely.
 pub const MAX_SWEEP_SAMPLES: usize = 100_000;
 
 /// The smallest finger clearance along the straight move of the gripper frame from `a` to
