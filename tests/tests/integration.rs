@@ -7,6 +7,7 @@ mod agents_mobile_robot;
 mod agents_thrower;
 mod closed_loop_reference;
 mod fence_reference;
+mod gripper_reference;
 mod reference_pusher;
 mod reference_slider;
 mod scenario_files;

@@ -1,7 +1,9 @@
 //! A deliberately independent quasi-static pusher: a part on its support pushed by one or
 //! more round (or point) fingers with friction that translate rigidly together, sharing no
 //! code with `graspless-quasistatic-push` or `graspless_geometry::{support, contact, query}`.
-//! It judges the virtual-fence plans (`tests/tests/fence_reference.rs`).
+//! It judges the virtual-fence plans (`tests/tests/fence_reference.rs`) and the gripper's
+//! execution of them, its finger paths replayed move by move (`gripper.rs`,
+//! `tests/tests/gripper_reference.rs`).
 //!
 //! - **Its own support.** The [`CellCloud`] of the part (built from [`Part::contains`] and
 //!   [`Part::density_at`] only) carries the support pressure: the weight of each cell
@@ -34,6 +36,7 @@
 //! the pressure-dependent travel of a push to the cloud's convergence (see that file).
 
 mod contact;
+mod gripper;
 mod power;
 
 use crate::cell_cloud::CellCloud;
@@ -42,6 +45,7 @@ pub use crate::outline::OutlineError;
 use contact::{assemble, Contact, Feature, Mode};
 use graspless_core_types::Pose2;
 use graspless_geometry::Part;
+pub use gripper::{GripperReplay, ReplayedMove, TRANSIT_SAMPLE};
 use nalgebra::{Vector2, Vector3};
 use power::{Power, Solved};
 
