@@ -18,6 +18,7 @@ mod stable_push_integration;
 mod stable_push_optimality;
 mod stable_push_stability;
 mod stage3_reference;
+mod thrower_swing_reference;
 mod tidy;
 mod transfer_slide;
 mod transfer_tracked;
