@@ -20,5 +20,6 @@ mod stable_push_stability;
 mod stage3_reference;
 mod thrower_swing_reference;
 mod tidy;
+mod transfer_corrected;
 mod transfer_slide;
 mod transfer_tracked;

@@ -360,18 +360,47 @@ impl PreparedTracking {
         support: &SupportModel,
         sensing: &Sensing<'_>,
     ) -> Result<SensedDelivery, TransferError> {
+        Ok(self.sensed_run(support, sensing, false)?.0)
+    }
+
+    /// [`PreparedTracking::track_sensed`] with every tick of the closed loop recorded (the
+    /// forces the pushers applied to the truth, before and after a correction), for a
+    /// referee to replay; the delivery is the same.
+    pub fn track_sensed_recorded(
+        &self,
+        support: &SupportModel,
+        sensing: &Sensing<'_>,
+    ) -> Result<(SensedDelivery, ClosedLoopRun), TransferError> {
+        self.sensed_run(support, sensing, true)
+    }
+
+    fn sensed_run(
+        &self,
+        support: &SupportModel,
+        sensing: &Sensing<'_>,
+        record: bool,
+    ) -> Result<(SensedDelivery, ClosedLoopRun), TransferError> {
         let tr = self.trajectory;
         let traj = CorrectableTrajectory::new(tr);
         let model = self.closed_loop.model();
         let truth = correction::truth(model, support)?;
-        correction::sensed(
+        let mut recording;
+        let closed_loop = if record {
+            recording = self.closed_loop.clone();
+            recording.set_record_every(1);
+            &recording
+        } else {
+            &self.closed_loop
+        };
+        let mut kept = None;
+        let sensed = correction::sensed(
             model.part(),
             model.support(),
             &tr,
             &traj,
             sensing,
             |observe| {
-                let run = self.closed_loop.run_observed(
+                let run = closed_loop.run_observed(
                     &truth,
                     &traj,
                     PlantState::at_rest(tr.start),
@@ -386,9 +415,14 @@ impl PreparedTracking {
                         })
                     },
                 )?;
-                Ok(self.delivered_of(&run))
+                let delivered = self.delivered_of(&run);
+                kept = Some(run);
+                Ok(delivered)
             },
-        )
+        )?;
+        // `sensed` runs the loop exactly once and returns its delivery only then.
+        let run = kept.expect("the sensed run ran the closed loop");
+        Ok((sensed, run))
     }
 }
 
