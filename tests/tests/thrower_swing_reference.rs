@@ -28,6 +28,17 @@ use std::f64::consts::FRAC_PI_2;
 // 4.4e-2 rad/s, so 1e-5 of it by a ten-thousandth of that. Reached on the six parts:
 // 7.7e-10 m, 4.2e-9 rad, 4.1e-9 m/s at release; 4.2e-9 rad, 1.7e-8 rad/s over the swing.
 
+/// Where the recorded speed stops or reverses within a servo period, the back end's
+/// fixed-step RK4 (`PivotedPart::advance`, four sub-steps a period) does not locate the stop:
+/// the friction's sign flips inside a sub-step, smeared over it, and the speed carries an
+/// error of up to the friction's deceleration `T_f / I` over a sub-step from then on (seen:
+/// 0.04–0.06 of it times a whole period, on CW throws whose encoder reads the first count
+/// backwards and kicks the fence the wrong way first). Each such tick is allowed this many
+/// times `T_f / I` times the servo period in speed, and what that makes by the release
+/// (times the release time in angle, times the lever in position). The Table 4.1 throws
+/// have none.
+const REVERSAL: f64 = 0.25;
+
 /// Release-state agreement in position (m).
 const RELEASE_POSITION: f64 = 2e-7;
 /// ... in orientation (rad).
@@ -162,16 +173,22 @@ struct Judged {
     position: f64,
     angle: f64,
     velocity: f64,
+    /// Servo ticks over which the recorded speed stopped or reversed.
+    reversals: usize,
+    /// The allowance for them in speed (rad/s; see [`REVERSAL`]), angle (rad), position
+    /// (m) and velocity (m/s).
+    allow: [f64; 4],
 }
 
 impl Judged {
     fn passes(&self) -> bool {
+        let [w, a, p, v] = self.allow;
         self.release_time.abs() <= self.period
-            && self.swing_angle <= SWING_ANGLE
-            && self.swing_speed <= SWING_SPEED
-            && self.position <= RELEASE_POSITION
-            && self.angle <= RELEASE_ANGLE
-            && self.velocity <= RELEASE_SPEED
+            && self.swing_angle <= SWING_ANGLE + a
+            && self.swing_speed <= SWING_SPEED + w
+            && self.position <= RELEASE_POSITION + p
+            && self.angle <= RELEASE_ANGLE + a
+            && self.velocity <= RELEASE_SPEED + v
     }
 }
 
@@ -228,6 +245,21 @@ fn judge(reference: &PivotedReference, s: &SetUp, run: &ThrowRun, radius: f64) -
     j.velocity = (v.vx - rv.vx)
         .hypot(v.vy - rv.vy)
         .max(radius * (v.omega - rv.omega).abs());
+    // Stops and reversals: a recorded speed that was moving and is at rest or turning the
+    // other way one tick later.
+    j.reversals = samples
+        .windows(2)
+        .filter(|w| w[0].speed != 0.0 && w[1].speed.signum() * w[0].speed.signum() <= 0.0)
+        .count();
+    let dw = REVERSAL * j.reversals as f64 * reference.friction_torque() / reference.inertia()
+        * j.period;
+    let lever = reference.mass_and_offset().1.norm();
+    j.allow = [
+        dw,
+        dw * run.release_time,
+        dw * run.release_time * lever,
+        dw * (lever + radius),
+    ];
     j
 }
 
@@ -259,6 +291,7 @@ fn thesis_swings_agree_with_the_reference() {
         );
         let j = judge(&reference, &s, &run, part.radius());
         eprintln!("{name}: {j:?}");
+        assert_eq!(j.reversals, 0, "{name}");
         assert!(j.passes(), "{name}: {j:?}");
         // Mutated models fail: 10 % more friction, no parallel-axis inertia.
         for (what, bad) in [
@@ -272,5 +305,43 @@ fn thesis_swings_agree_with_the_reference() {
             eprintln!("  {what}: {m:?}");
             assert!(!m.passes(), "{name}, {what}: {m:?}");
         }
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(
+        graspless_core_types::strategies::cases(12)
+    ))]
+
+    /// Random releases of every thesis part, either turn (as `agents_thrower.rs`'s
+    /// property), under the default loop: each throw the thrower accepts is judged by the
+    /// reference like the Table 4.1 throws.
+    #[test]
+    fn random_swings_agree_with_the_reference(
+        name in proptest::sample::select(thesis::PART_NAMES.to_vec()),
+        vx in 0.2f64..0.8, vy in -0.4f64..0.4,
+        w in proptest::prop_oneof![2.0f64..6.0, -6.0f64..-2.0],
+        theta in -3.0f64..3.0,
+    ) {
+        let hw = FenceThrower::default();
+        let part = thesis::part(name).unwrap().unwrap();
+        let agent =
+            FenceThrowerAgent::new(hw, PdLoop::default(), part.clone(), support()).unwrap();
+        let release = Pose2::new(0.1, -0.2, theta);
+        let Ok(setup) = agent.setup(&release, &Twist2::new(vx, vy, w), FRAC_PI_2) else {
+            // Refusals are `agents_thrower.rs`'s business (asserted there by kind).
+            return Ok(());
+        };
+        let stream = agent.commands(&setup, &release).unwrap();
+        let run = ThrowerSimulator::new(hw, PdLoop::default(), part.clone(), support())
+            .unwrap()
+            .execute(&stream)
+            .unwrap();
+        proptest::prop_assert_eq!(run.status, ThrowStatus::Released);
+        let s = set_up(&stream);
+        let reference =
+            PivotedReference::new(&part, &s.seat, hw.inertia, hw.viscous, thesis::MU, thesis::G);
+        let j = judge(&reference, &s, &run, part.radius());
+        proptest::prop_assert!(j.passes(), "{}: {:?}", name, j);
     }
 }
