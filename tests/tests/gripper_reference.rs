@@ -20,6 +20,7 @@ use graspless_hw_agents::backend::{Backend, CommandStream, Timed};
 use graspless_hw_agents::gripper::{
     GripperAgent, GripperArm, GripperCommand, GripperRun, GripperSimulator, Phase,
 };
+use graspless_hw_agents::AgentError;
 use graspless_quasistatic_push::virtual_fence::{
     FencePlanner, FenceRequest, FenceSettings, FenceStatus,
 };
@@ -27,6 +28,7 @@ use graspless_tests::quasi_static::{
     Fingers, GripperReplay, Pressure, PusherSettings, ReferencePusher, ReplayedMove,
 };
 use nalgebra::Vector2;
+use proptest::prelude::*;
 
 /// Agreement of the reference's settled pose with the back end's (m): about 70 times the worst
 /// seen on these polygon plans (1.5e-7 m; the crate referee's integration error, which the
@@ -100,17 +102,17 @@ struct Executed {
 }
 
 fn execute(p: &FencePlanner, goal: Pose2, arm: GripperArm) -> Executed {
-    let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal)).unwrap();
+    try_execute(p, goal, arm).unwrap()
+}
+
+/// The plan for `goal` from the identity, its stream and the back end's run (the planner's
+/// and the agent's refusals as errors).
+fn try_execute(p: &FencePlanner, goal: Pose2, arm: GripperArm) -> Result<Executed, AgentError> {
+    let plan = p.plan(&FenceRequest::new(Pose2::IDENTITY, goal))?;
     assert_eq!(plan.status, FenceStatus::Planned);
-    let stream = GripperAgent::new(arm, p.part().clone())
-        .unwrap()
-        .commands(&plan, &home())
-        .unwrap();
-    let run = GripperSimulator::new(arm, p.referee().clone())
-        .unwrap()
-        .execute(&stream)
-        .unwrap();
-    Executed { stream, run }
+    let stream = GripperAgent::new(arm, p.part().clone())?.commands(&plan, &home())?;
+    let run = GripperSimulator::new(arm, p.referee().clone())?.execute(&stream)?;
+    Ok(Executed { stream, run })
 }
 
 /// How the reference's replay compares with the run and the goal.
@@ -318,10 +320,11 @@ fn mutated_executions_fail_the_reference() {
         }
     }
     eprintln!("{failing} of {} dropped pushes fail", pushes.len());
-    // A detour's back-off dropped, wherever the agent detoured in the judged executions:
-    // the transit then goes straight.
+    // A detour's back-off dropped, wherever the agent detoured (in the judged executions of
+    // the pentagon and the slope-density part; the others go straight): the transit then
+    // goes straight.
     let mut detours = 0;
-    for (part, spacing, goal) in cases() {
+    for (part, spacing, goal) in cases().into_iter().skip(3) {
         let p = planner(part.clone(), spacing);
         let arm = GripperArm {
             reach: 2.0,
@@ -388,4 +391,32 @@ fn mutated_executions_fail_the_reference() {
     assert_eq!(j.touching.len(), 1, "{j:?}");
     assert_eq!(crate_run.sweeps.len(), 1);
     assert!(j.min_turn_clearance < 0.0);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(graspless_core_types::strategies::cases(4)))]
+
+    /// Random goals for the judged parts (as `agents_gripper.rs`'s property): every
+    /// execution the planner and the agent accept settles in the reference where the back
+    /// end says, at the goal. (Refusals are asserted by kind in `agents_gripper.rs`.)
+    #[test]
+    fn random_goals_settle_in_the_reference(
+        which in 0usize..5,
+        x in -0.3f64..0.3, y in -0.3f64..0.3, th in -3.0f64..3.0,
+    ) {
+        let (part, spacing, _) = cases().swap_remove(which);
+        let spacing = if which == 0 { spacing } else { None };
+        let p = planner(part.clone(), spacing);
+        let arm = GripperArm { reach: 2.0, ..GripperArm::default() };
+        match try_execute(&p, Pose2::new(x, y, th), arm) {
+            Ok(e) => {
+                let j = judge(&reference(&p, &arm), &part, &e.stream, &e.run);
+                prop_assert!(j.passes(), "{:?}", j);
+            }
+            Err(e) => prop_assert!(
+                matches!(e, AgentError::ApproachBlocked { .. } | AgentError::Fence(_)),
+                "{}", e
+            ),
+        }
+    }
 }
