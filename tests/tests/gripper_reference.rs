@@ -11,8 +11,9 @@
 //!   (the fence's bar) plus that agreement.
 //! - Only push moves move the part (by more than [`STILL`]); no turning transit may touch it.
 //! - Mutations fail: the fingers' spacing 10 % wider, one push dropped from the stream, a
-//!   detour's back-off dropped (the transit then cuts through the part), and a turning
-//!   transit that runs 0.2 mm inside the part's edge.
+//!   detour's back-off dropped (the transit then cuts through the part), a turning transit
+//!   that runs 0.2 mm inside the part's edge, and one that cuts a corner 70 µm deep between
+//!   two of the back end's sweep samples.
 
 use graspless_core_types::{angle::wrap_pi, Pose2};
 use graspless_geometry::{FingerSpacing, Part, SupportModel};
@@ -391,6 +392,50 @@ fn mutated_executions_fail_the_reference() {
     assert_eq!(j.touching.len(), 1, "{j:?}");
     assert_eq!(crate_run.sweeps.len(), 1);
     assert!(j.min_turn_clearance < 0.0);
+    // A turning transit whose finger A₁ cuts the right-angle corner 70 µm deep along a
+    // 0.2 mm chord, midway between two of the back end's sweep samples (0.2 m in 401 of
+    // them): the reference's proof finds the touch whatever the sampling.
+    let u = Vector2::new(1.0, -1.0) / 2f64.sqrt();
+    let mid = corner + Vector2::new(0.5, 0.5) * (2e-4 / 2f64.sqrt());
+    let (a, b) = (mid - u * 0.1, mid + u * 0.1);
+    let th = -0.75 * std::f64::consts::PI; // A₂ trails away from the part
+    let graze = CommandStream::new(
+        "two-finger-gripper",
+        Pose2::IDENTITY,
+        Pose2::IDENTITY,
+        vec![
+            Timed::new(
+                0.0,
+                GripperCommand::Spacing {
+                    x_a2: 0.06,
+                    y_a2: 0.0,
+                },
+            ),
+            Timed::new(
+                0.0,
+                GripperCommand::Move {
+                    phase: Phase::Transit,
+                    pose: Pose2::new(a.x, a.y, th),
+                },
+            ),
+            Timed::new(
+                1.0,
+                GripperCommand::Move {
+                    phase: Phase::Transit,
+                    pose: Pose2::new(b.x, b.y, th + 1e-7),
+                },
+            ),
+        ],
+    )
+    .unwrap();
+    let crate_run = sim.execute(&graze).unwrap();
+    let j = judge(&r, &part, &graze, &crate_run);
+    eprintln!(
+        "corner graze: reference {j:?}; back end {} sweeps, min clearance {:.2e} m",
+        crate_run.sweeps.len(),
+        crate_run.min_clearance
+    );
+    assert_eq!(j.touching.len(), 1, "{j:?}");
 }
 
 proptest! {
