@@ -1,13 +1,13 @@
 //! Forward sensitivities of the final pose (issue 17): they agree with internal numerical
 //! differentiation on the thesis's parts and on a support of two platforms whose boundary the
-//! slide crosses; the planner converges on them in few slides, and a warm start from a
-//! plan on another μ costs one slide.
+//! slide crosses; the planner converges on them in few slides (counted by kind), and a warm
+//! start from a plan on another μ costs one slide on one platform.
 
 use graspless_core_types::{Pose2, Twist2, Wrench2};
 use graspless_geometry::{MassProperties, Part};
 use graspless_sliding_dynamics::{
     PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, SlideSimulator, SlidingBody,
-    SupportModel,
+    SlidingError, SupportModel, WarmStart,
 };
 use graspless_thesis_data::ch4 as thesis;
 
@@ -103,34 +103,101 @@ fn forward_sensitivities_across_a_boundary_line() {
     assert!(p.distance(&goal) < 1e-8 && (p.theta - goal.theta).abs() < 1e-8);
 }
 
-/// The planner's work on the thesis parts: a loose Jacobian at the guess, one at the
-/// planner's tolerance, one or two plain slides (the verification reuses the last); a warm
-/// start from the plan on another μ — on one platform the slide of μ' is the slide of μ with
-/// the speed scaled by √(μ'/μ) — is one slide.
+/// The planner's work on the thesis parts, by kind of slide (`PlanWork`), each asserted as
+/// an upper bound at what the planner reaches: a loose sensitivity slide at the guess, a
+/// second one at the first trial (at the tolerance the chord step after it needs), and a
+/// plain slide for the chord step (the verification reuses it); the curved part's second
+/// step leaves 1e-7 (its quadratic rate is 1.4 there), so one more plain slide. Switching off
+/// the chord rule (the trial before the goal takes its own sensitivity slide) fails here:
+/// three sensitivity slides and no plain one.
 #[test]
-fn few_slides_per_plan_and_one_for_a_warm_start() {
-    for row in thesis::table_4_1() {
-        let part = thesis::part(&row.part).unwrap().unwrap();
-        let goal = Pose2::from(row.goal);
+fn slides_per_plan_by_kind() {
+    // (part, plain slides, sensitivity slides) at most.
+    let bounds = [
+        ("triangle", 1, 2),
+        ("rectangle", 1, 2),
+        ("pentagon", 1, 2),
+        ("curved", 2, 2),
+        ("step", 1, 2),
+        ("slope", 1, 2),
+    ];
+    for (name, plain, sensitivity) in bounds {
+        let part = thesis::part(name).unwrap().unwrap();
+        let goal = Pose2::from(thesis::table_4_1_row(name).unwrap().goal);
         let plan = ReleasePlanner::new(&part, support(), PlannerSettings::default())
             .unwrap()
             .plan(&PlanRequest::from_origin(goal))
             .unwrap();
-        assert_eq!(plan.status, PlanStatus::Converged, "{}", row.part);
-        assert!(plan.simulations <= 4, "{}: {}", row.part, plan.simulations);
-        let ratio: f64 = 1.07;
-        let other = support().with_mu(thesis::MU * ratio).unwrap();
-        let v = plan.release_velocity;
-        let c = ratio.sqrt();
-        let warm = ReleasePlanner::new(&part, other, PlannerSettings::default())
-            .unwrap()
-            .plan(&PlanRequest::from_origin(goal).with_guess(Twist2::new(
-                c * v.vx,
-                c * v.vy,
-                c * v.omega,
-            )))
-            .unwrap();
-        assert_eq!(warm.status, PlanStatus::Converged, "{}", row.part);
-        assert_eq!(warm.simulations, 1, "{}", row.part);
+        assert_eq!(plan.status, PlanStatus::Converged, "{name}");
+        let w = plan.work;
+        assert!(
+            w.slides <= plain && w.sensitivity_slides <= sensitivity,
+            "{name}: {w:?}"
+        );
+        // The last shot is a plain slide at the planner's tolerance (the chord rule), the
+        // first a loose sensitivity.
+        assert!(w.slides >= 1 && w.loose >= 1, "{name}: {w:?}");
+        assert_eq!(plan.simulations, w.total());
     }
+}
+
+/// A warm start from the plan on another μ (±10 %): on one platform the slide of μ' is the
+/// slide of μ with every speed scaled by √(μ'/μ), so `replan`'s first shot is the answer (one
+/// plain slide). On two platforms with only the first one's μ changed that shot misses and
+/// the previous Jacobian stands in for the first sensitivity slide: at most two sensitivity
+/// slides and four plain ones (what it reaches on the thesis parts; a cold plan takes three
+/// to four). Either way the plan is checked by simulation.
+#[test]
+fn warm_start_replans_on_a_changed_mu() {
+    for name in ["triangle", "curved", "slope"] {
+        let part = thesis::part(name).unwrap().unwrap();
+        let goal = Pose2::from(thesis::table_4_1_row(name).unwrap().goal);
+        let xb = 0.6 * goal.x;
+        let two = support()
+            .with_second_platform([[xb, 1.0], [xb, -1.0]], thesis::MU)
+            .unwrap();
+        for (platforms, nominal) in [(1, support()), (2, two)] {
+            let plan = ReleasePlanner::new(&part, nominal.clone(), PlannerSettings::default())
+                .unwrap()
+                .plan(&PlanRequest::from_origin(goal))
+                .unwrap();
+            assert!(plan.jacobian.is_some(), "{name}");
+            let warm = WarmStart::new(&plan, &nominal);
+            for ratio in [0.9, 1.1] {
+                let other = nominal.with_mu(thesis::MU * ratio).unwrap();
+                let re = ReleasePlanner::new(&part, other.clone(), PlannerSettings::default())
+                    .unwrap()
+                    .replan(&PlanRequest::from_origin(goal), &warm)
+                    .unwrap();
+                let what = format!("{name} on {platforms} platform(s), mu x{ratio}");
+                assert_eq!(re.status, PlanStatus::Converged, "{what}");
+                let (p, _) = SlideSimulator::new(&part, other)
+                    .unwrap()
+                    .final_pose(&Pose2::IDENTITY, &re.release_velocity)
+                    .unwrap();
+                assert!(
+                    p.distance(&goal) < 1e-8 && (p.theta - goal.theta).abs() < 1e-8,
+                    "{what}: {p:?}"
+                );
+                let w = re.work;
+                if platforms == 1 {
+                    assert_eq!((w.slides, w.sensitivity_slides), (1, 0), "{what}");
+                } else {
+                    assert!(w.slides <= 4 && w.sensitivity_slides <= 2, "{what}: {w:?}");
+                }
+            }
+        }
+    }
+    // A warm start that is not finite is a typed error.
+    let part = thesis::part("triangle").unwrap().unwrap();
+    let planner = ReleasePlanner::new(&part, support(), PlannerSettings::default()).unwrap();
+    let plan = planner
+        .plan(&PlanRequest::from_origin(Pose2::new(0.1, 0.05, 0.5)))
+        .unwrap();
+    let mut bad = WarmStart::new(&plan, &support());
+    bad.deceleration = f64::NAN;
+    assert!(matches!(
+        planner.replan(&PlanRequest::from_origin(Pose2::new(0.1, 0.05, 0.5)), &bad),
+        Err(SlidingError::InvalidSetting { .. })
+    ));
 }

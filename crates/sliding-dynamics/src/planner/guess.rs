@@ -109,9 +109,11 @@ fn fast_translation_turn(props: &BodyScales, psi: f64, theta0: f64, omega0: f64,
         let (s, c) = (psi - theta).sin_cos();
         (jxx * c * c + 2.0 * jxy * c * s + jyy * s * s) / props.inertia()
     };
-    // y = (θ − θ₀, ln(ω/ω₀)); RK4 in s on [0, 12], then the tail at a frozen ratio.
+    // y = (θ − θ₀, ln(ω/ω₀)); RK4 in s on [0, 12], then the tail at a frozen ratio. The
+    // step h = 0.2 leaves a relative error of about 1e-5 in the turn, far below the model's
+    // own (a few per cent at kω/|v| ≈ 0.15), at a hundredth of a slide's work.
     let f = |s: f64, y: [f64; 2]| [omega0 * y[1].exp() * t_f * (-s).exp(), -a(theta0 + y[0])];
-    let (h, n) = (0.1, 120);
+    let (h, n) = (0.2, 60);
     let mut y = [0.0, 0.0];
     for i in 0..n {
         let s = i as f64 * h;
@@ -149,7 +151,7 @@ fn fast_translation_spin(
     let mut w1 = 1.2 * w0;
     let (mut g0, mut g1) = (g(w0), g(w1));
     for _ in 0..40 {
-        if g1.abs() <= 1e-9 * dth.abs() {
+        if g1.abs() <= 1e-7 * dth.abs() {
             break;
         }
         let denom = g1 - g0;
@@ -237,15 +239,16 @@ mod tests {
     }
 
     /// For a constant ratio a = J_∥/I₀ the fast-translation model turns ω₀ T/(1 + a):
-    /// a uniform disk has a = 1/2.
+    /// a uniform disk has a = 1/2. The RK4 step 0.2 in s leaves about 3e-6 of it (relative;
+    /// the model itself is off by per cents on a real slide): 1e-5 relative is the bar.
     #[test]
     fn fast_translation_spin_of_a_disk() {
         let props = disk_props(0.05);
         let t_f = 0.6;
         let w = fast_translation_spin(&props, 0.3, 0.0, 1.2, t_f).unwrap();
-        assert!((w - 1.2 * 1.5 / t_f).abs() < 1e-6, "{w}");
+        assert!((w - 1.2 * 1.5 / t_f).abs() < 3e-5, "{w}");
         assert_eq!(fast_translation_spin(&props, 0.3, 0.0, 0.0, t_f), Some(0.0));
         let w = fast_translation_spin(&props, 0.3, 0.0, -1.2, t_f).unwrap();
-        assert!((w + 1.2 * 1.5 / t_f).abs() < 1e-6, "{w}");
+        assert!((w + 1.2 * 1.5 / t_f).abs() < 3e-5, "{w}");
     }
 }

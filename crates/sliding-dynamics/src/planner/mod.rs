@@ -262,6 +262,53 @@ pub struct PlanIterate {
     pub residual: f64,
 }
 
+/// The work a plan took, by kind of slide: what tests assert about a planner's cost
+/// (deterministic, unlike its time).
+///
+/// A plain slide integrates the release to its stop; a sensitivity slide integrates it with
+/// the final pose's Jacobian (by forward sensitivities on a part: about 1.4–1.6 plain slides
+/// of work at the same tolerance, see the crate's `sliding` bench; by internal differentiation
+/// on a body without load Jacobians: about 4). A slide at a looser step-control tolerance than
+/// the planner's own (an early shot of an inexact Newton step) takes fewer steps: `loose`
+/// counts those among both kinds. The thesis's methods count every shot of G(s) (4.31) and
+/// the T_f guess as plain slides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct PlanWork {
+    /// Plain slides (the pose at rest, or at a fixed time, of one release velocity).
+    pub slides: usize,
+    /// Slides with the final pose's Jacobian (one each).
+    pub sensitivity_slides: usize,
+    /// How many of the above ran at a looser tolerance than the planner's own.
+    pub loose: usize,
+}
+
+impl PlanWork {
+    /// All slides of either kind (what [`ReleasePlan::simulations`] reports).
+    pub fn total(&self) -> usize {
+        self.slides + self.sensitivity_slides
+    }
+
+    /// One plain slide, `loose` if at a looser tolerance than the planner's.
+    pub(crate) fn slide(&mut self, loose: bool) {
+        self.slides += 1;
+        self.loose += usize::from(loose);
+    }
+
+    /// One sensitivity slide, `loose` if at a looser tolerance than the planner's.
+    pub(crate) fn sensitivity(&mut self, loose: bool) {
+        self.sensitivity_slides += 1;
+        self.loose += usize::from(loose);
+    }
+}
+
+impl std::ops::AddAssign for PlanWork {
+    fn add_assign(&mut self, o: Self) {
+        self.slides += o.slides;
+        self.sensitivity_slides += o.sensitivity_slides;
+        self.loose += o.loose;
+    }
+}
+
 /// A planned release velocity and how it was found.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReleasePlan {
@@ -281,15 +328,26 @@ pub struct ReleasePlan {
     pub goal: Pose2,
     /// Iterations (updates of the unknowns).
     pub iterations: usize,
-    /// Slides simulated (a Jacobian by forward sensitivities or internal differentiation
-    /// counts as one; the verification reuses the solver's last slide when it can).
+    /// Slides simulated, `work.total()` (a Jacobian by forward sensitivities or internal
+    /// differentiation counts as one; the verification reuses the solver's last slide when it
+    /// can).
     pub simulations: usize,
+    /// The slides by kind (plain, with sensitivities, loose), over every guess and goal
+    /// branch tried.
+    #[serde(default)]
+    pub work: PlanWork,
     /// The initial guess.
     pub initial_guess: Twist2,
     /// For the thesis's methods, the last shooting residual G(s) of (4.31).
     pub shooting_residual: Option<[f64; 4]>,
     /// Iterates, starting with the initial guess (empty unless recorded).
     pub history: Vec<PlanIterate>,
+    /// Ours only: the final pose's Jacobian `∂(X, Y, θ)_f/∂(Ẋ, Ẏ, θ̇)` at the release
+    /// velocity as the solver last knew it (its last sensitivity slide, Broyden-updated by the
+    /// steps after it: accurate to the last step's size), row-major. What a
+    /// [`WarmStart`] carries to the next plan.
+    #[serde(default)]
+    pub jacobian: Option<[[f64; 3]; 3]>,
     /// Wall-clock time of the solve (s).
     pub solve_time: f64,
 }
@@ -311,17 +369,71 @@ impl ReleasePlan {
     }
 }
 
+/// A previous plan to re-plan from when the support changed a little (issue 17 §2: the
+/// release correction on an identified μ): its release velocity, its final pose's Jacobian
+/// and the deceleration μg of the support it was planned on.
+///
+/// [`ReleasePlanner::replan`] shoots the previous velocity scaled by `sqrt(μ'g'/(μg))` first:
+/// on a support whose friction field is scaled as a whole (one platform, or both platforms'
+/// μ by the same factor; same pressure shape) a slide of μ' is the slide of μ with every
+/// speed scaled so and the time by its inverse, so that shot is the answer. Otherwise (one of
+/// two platforms changed, a tilt) the scaled Jacobian `J/√(μ'g'/(μg))` stands in for the
+/// first sensitivity slide.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WarmStart {
+    /// The previous release velocity (world frame).
+    pub release_velocity: Twist2,
+    /// The previous goal (its branch, with [`GoalOrientation::Modulo2Pi`]).
+    pub goal: Pose2,
+    /// The deceleration μg of the previous support (m/s², [`SupportModel::deceleration`]).
+    pub deceleration: f64,
+    /// The previous plan's [`ReleasePlan::jacobian`] (`None`: the first Jacobian is computed).
+    pub jacobian: Option<[[f64; 3]; 3]>,
+}
+
+impl WarmStart {
+    /// The warm start from `plan`, planned on `support`.
+    pub fn new(plan: &ReleasePlan, support: &SupportModel) -> Self {
+        Self {
+            release_velocity: plan.release_velocity,
+            goal: plan.goal,
+            deceleration: support.deceleration(),
+            jacobian: plan.jacobian,
+        }
+    }
+
+    fn validate(&self) -> Result<(), SlidingError> {
+        crate::body::finite_twist("warm start velocity", &self.release_velocity)?;
+        self.goal.validate()?;
+        let finite = self
+            .jacobian
+            .is_none_or(|j| j.iter().flatten().all(|v| v.is_finite()));
+        if !(self.deceleration.is_finite() && self.deceleration > 0.0 && finite) {
+            return Err(SlidingError::setting(
+                "warm_start",
+                format!(
+                    "deceleration must be finite and positive and the Jacobian finite, got {} and {:?}",
+                    self.deceleration, self.jacobian
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// What a solver hands back before the common verification.
 pub(crate) struct SolverOutcome {
     pub status: PlanStatus,
     pub velocity: Twist2,
     pub iterations: usize,
-    pub simulations: usize,
+    pub work: PlanWork,
     pub shooting_residual: Option<[f64; 4]>,
     pub history: Vec<PlanIterate>,
     /// The pose at rest and travel time of `velocity` if the solver already simulated it
     /// with the planner's simulator (the verification then reuses it).
     pub simulated: Option<(Pose2, f64)>,
+    /// The pose's Jacobian at `velocity` as the solver last knew it (ours only).
+    pub jacobian: Option<nalgebra::Matrix3<f64>>,
 }
 
 /// Plans release velocities for one body on one support.
@@ -416,10 +528,10 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
             }
         };
         let mut best: Option<ReleasePlan> = None;
-        let mut simulations = 0;
+        let mut work = PlanWork::default();
         for goal in goals {
             let plan = self.plan_exact(&request.start, &goal, request.initial_guess)?;
-            simulations += plan.simulations;
+            work += plan.work;
             let better = match &best {
                 None => true,
                 Some(b) => match (plan.converged(), b.converged()) {
@@ -440,7 +552,75 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
         }
         let mut plan =
             best.ok_or_else(|| SlidingError::setting("orientation", "no goal branch"))?;
-        plan.simulations = simulations;
+        plan.work = work;
+        plan.simulations = work.total();
+        plan.solve_time = t0.elapsed().as_secs_f64();
+        Ok(plan)
+    }
+
+    /// Re-plans `request` from a previous plan on another support ([`WarmStart`]): the
+    /// previous velocity scaled by `c = sqrt(μ'g'/(μg))` (or `request.initial_guess`, if
+    /// given) is shot first, and if it misses, the trust region steps on the previous
+    /// Jacobian scaled by `1/c` instead of a first sensitivity slide. With
+    /// [`GoalOrientation::Modulo2Pi`] the goal's turn is the one nearest to the previous
+    /// goal's. A solve that does not converge so falls back to a cold plan from the default
+    /// guesses (its slides are added to the plan's). The thesis's methods plan from the
+    /// scaled velocity.
+    pub fn replan(
+        &self,
+        request: &PlanRequest,
+        from: &WarmStart,
+    ) -> Result<ReleasePlan, SlidingError> {
+        let t0 = std::time::Instant::now();
+        request.start.validate()?;
+        request.goal.validate()?;
+        from.validate()?;
+        let c = (self.sim.support().deceleration() / from.deceleration).sqrt();
+        let v = from.release_velocity;
+        let guess = match request.initial_guess {
+            Some(g) => {
+                crate::body::finite_twist("initial guess", &g)?;
+                g
+            }
+            None => Twist2::new(c * v.vx, c * v.vy, c * v.omega),
+        };
+        let mut goal = request.goal;
+        if self.settings.orientation == GoalOrientation::Modulo2Pi {
+            goal.theta = from.goal.theta + wrap_pi(goal.theta - from.goal.theta);
+        }
+        let fallback = PlanRequest {
+            start: request.start,
+            goal,
+            initial_guess: Some(guess),
+        };
+        if self.settings.method != Method::TrustRegion
+            || (request.start.x == goal.x
+                && request.start.y == goal.y
+                && request.start.theta == goal.theta)
+        {
+            return self.plan(&fallback);
+        }
+        let prior = from
+            .jacobian
+            .map(|j| nalgebra::Matrix3::from_fn(|r, k| j[r][k] / c));
+        let start = request.start;
+        let mut plan = self.verify(
+            &start,
+            &goal,
+            guess,
+            trust_region::solve(self, &start, &goal, guess, true, prior),
+        )?;
+        if !plan.converged() {
+            let retry = self.plan_exact(&start, &goal, None)?;
+            let work = {
+                let mut w = plan.work;
+                w += retry.work;
+                w
+            };
+            plan = retry;
+            plan.work = work;
+            plan.simulations = work.total();
+        }
         plan.solve_time = t0.elapsed().as_secs_f64();
         Ok(plan)
     }
@@ -456,15 +636,16 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
                 status: PlanStatus::Converged,
                 velocity: Twist2::ZERO,
                 iterations: 0,
-                simulations: 0,
+                work: PlanWork::default(),
                 shooting_residual: None,
                 history: Vec::new(),
                 simulated: None,
+                jacobian: None,
             };
             return self.verify(start, goal, guess.unwrap_or(Twist2::ZERO), outcome);
         }
         let solve = |g: Twist2, warm: bool| match self.settings.method {
-            Method::TrustRegion => trust_region::solve(self, start, goal, g, warm),
+            Method::TrustRegion => trust_region::solve(self, start, goal, g, warm, None),
             m => shooting::solve(self, m, start, goal, g),
         };
         if let Some(g) = guess {
@@ -474,10 +655,10 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
         // stationary point of ½|G|² away from the goal, e.g. for slender parts whose spin and
         // slide couple strongly), the energy-balance guess and half the bound box's corner.
         let mut plan: Option<ReleasePlan> = None;
-        let mut simulations = 0;
+        let mut work = PlanWork::default();
         for g in self.restart_guesses(start, goal) {
             let p = self.verify(start, goal, g, solve(g, false))?;
-            simulations += p.simulations;
+            work += p.work;
             let done = p.converged();
             // Stalled within a few tolerances of the goal: the slide's noise floor, which the
             // tighter slides below resolve (another guess would only find the same floor).
@@ -512,15 +693,16 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
                     start,
                     goal,
                     v,
-                    trust_region::solve(&tight, start, goal, v, true),
+                    trust_region::solve(&tight, start, goal, v, true, None),
                 )?;
-                simulations += p.simulations;
+                work += p.work;
                 if p.converged() {
                     plan = p;
                 }
             }
         }
-        plan.simulations = simulations;
+        plan.work = work;
+        plan.simulations = work.total();
         Ok(plan)
     }
 
@@ -559,10 +741,14 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
             goal_error: GoalError::exact(&final_pose, goal),
             goal: *goal,
             iterations: o.iterations,
-            simulations: o.simulations,
+            simulations: o.work.total(),
+            work: o.work,
             initial_guess,
             shooting_residual: o.shooting_residual,
             history: o.history,
+            jacobian: o
+                .jacobian
+                .map(|j| [0, 1, 2].map(|r| [j[(r, 0)], j[(r, 1)], j[(r, 2)]])),
             solve_time: 0.0,
         })
     }

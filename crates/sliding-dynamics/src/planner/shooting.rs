@@ -10,7 +10,9 @@
 //! interpolation down to α = 10⁻³, and if no step length gives a sufficient decrease we refresh
 //! the Broyden matrix by finite differences once before declaring a stationary point.
 
-use super::{broyden_update, Method, PlanIterate, PlanStatus, ReleasePlanner, SolverOutcome};
+use super::{
+    broyden_update, Method, PlanIterate, PlanStatus, PlanWork, ReleasePlanner, SolverOutcome,
+};
 use crate::SlidingBody;
 use graspless_core_types::{Pose2, Twist2};
 use nalgebra::{Matrix4, Vector4};
@@ -31,7 +33,7 @@ struct Shooter<'p, 'a, B: SlidingBody + ?Sized> {
     planner: &'p ReleasePlanner<'a, B>,
     start: Pose2,
     goal: Pose2,
-    simulations: usize,
+    work: PlanWork,
     history: Vec<PlanIterate>,
 }
 
@@ -49,7 +51,7 @@ impl<B: SlidingBody + ?Sized> Shooter<'_, '_, B> {
         {
             return None;
         }
-        self.simulations += 1;
+        self.work.slide(false);
         let st = self
             .planner
             .simulator()
@@ -121,10 +123,11 @@ impl<B: SlidingBody + ?Sized> Shooter<'_, '_, B> {
             status,
             velocity: Self::velocity(s),
             iterations: it,
-            simulations: self.simulations,
+            work: self.work,
             shooting_residual: g.map(|g| [g[0], g[1], g[2], g[3]]),
             history: self.history,
             simulated: None,
+            jacobian: None,
         }
     }
 }
@@ -144,12 +147,12 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
         planner,
         start: *start,
         goal: *goal,
-        simulations: 0,
+        work: PlanWork::default(),
         history: Vec::new(),
     };
     let max_it = planner.settings().max_iterations;
     // T_f guess: simulate the guessed velocity until v_f = ε (§4.2, after (4.65)).
-    sh.simulations += 1;
+    sh.work.slide(false);
     let t_guess = planner
         .simulator()
         .time_to_speed(start, &guess, planner.settings().epsilon)
