@@ -97,7 +97,12 @@ proptest! {
 /// Found by the hard-part strategies: a thin ellipse (a = 12.1 cm, b = 4.8 mm, turned
 /// 3.94 rad) slid with (−0.564, −0.413, 5.56) at μ = 0.2 rests at a goal the default
 /// planner, from its default guess, declares `GoalUnreachable`. The goal is reachable by
-/// construction. The fix belongs in sliding-dynamics/src (planner robustness).
+/// construction. The fix belongs in sliding-dynamics/src (planner robustness): its slides
+/// at the planner's tolerance leave a noise floor of a few 1e-9 rad, so the default guess
+/// stalls there, is stopped after two disappointing exact steps, and the retry on tighter
+/// slides converges (shrinking the trust radius away and restarting from the next guess
+/// cost 25 slides). This is the one copy of the ellipse (sliding-dynamics had a unit test of
+/// its own on the same data).
 #[test]
 fn thin_ellipse_goal_is_planned() {
     let part = Part::new(
@@ -117,4 +122,5 @@ fn thin_ellipse_goal_is_planned() {
     let planner = ReleasePlanner::new(&part, support, PlannerSettings::default()).unwrap();
     let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
     assert_eq!(plan.status, PlanStatus::Converged, "{plan:?}");
+    assert!(plan.simulations <= 14, "{:?}", plan.work);
 }

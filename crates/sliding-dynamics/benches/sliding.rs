@@ -1,13 +1,20 @@
 //! Criterion benchmarks of the speed targets: for each of the thesis's six parts one slide
 //! at its Table 4.1 velocity (the rectangle's target: median under 1 ms), one plan to its
 //! Table 4.1 goal from the default guess (issue 17: plan median ÷ slide median ≤ 3), a warm
-//! re-plan on a support 7 % rougher from the plan's velocity scaled by √1.07 (≤ 2 slides),
-//! and one Jacobian by forward sensitivities; for the rectangle also Algorithm 2.
+//! re-plan ([`ReleasePlanner::replan`]) on a support 7 % rougher (≤ 2 slides), the same on
+//! two platforms with only the first one 7 % rougher (where the scaled velocity is not the
+//! answer), and one slide with its Jacobian by forward sensitivities (sensitivity median ÷
+//! slide median: what a sensitivity slide costs in plain slides); for the rectangle also
+//! Algorithm 2.
+//!
+//! The "slides" of the issue's ratio are slide-equivalents of work (a loose early slide costs
+//! a fraction of one, a sensitivity slide more than one); the plan's own count by kind is
+//! [`graspless_sliding_dynamics::PlanWork`], which the tests assert.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use graspless_core_types::{Pose2, Twist2};
 use graspless_sliding_dynamics::{
-    Method, PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, SupportModel,
+    Method, PlanRequest, PlannerSettings, ReleasePlanner, SlideSimulator, SupportModel, WarmStart,
 };
 use graspless_thesis_data::ch4 as thesis;
 use std::hint::black_box;
@@ -49,14 +56,29 @@ fn benches(c: &mut Criterion) {
             },
         );
         let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
-        let k = 1.07f64.sqrt();
-        let p = plan.release_velocity;
-        let warm =
-            PlanRequest::from_origin(goal).with_guess(Twist2::new(k * p.vx, k * p.vy, k * p.omega));
+        let warm = WarmStart::new(&plan, &support);
+        let request = PlanRequest::from_origin(goal);
         let replanner = ReleasePlanner::new(&part, rougher.clone(), settings).unwrap();
         c.bench_function(&format!("warm re-plan {name} (mu + 7 %)"), |b| {
-            b.iter(|| replanner.plan(black_box(&warm)).unwrap())
+            b.iter(|| replanner.replan(black_box(&request), &warm).unwrap())
         });
+        // Two platforms, the boundary at 60 % of the way (the slide crosses it), the first
+        // platform 7 % rougher.
+        let xb = 0.6 * goal.x;
+        let two = support
+            .with_second_platform([[xb, 1.0], [xb, -1.0]], thesis::MU)
+            .unwrap();
+        let plan2 = ReleasePlanner::new(&part, two.clone(), settings)
+            .unwrap()
+            .plan(&request)
+            .unwrap();
+        let warm2 = WarmStart::new(&plan2, &two);
+        let replanner2 =
+            ReleasePlanner::new(&part, two.with_mu(1.07 * thesis::MU).unwrap(), settings).unwrap();
+        c.bench_function(
+            &format!("warm re-plan {name} (two platforms, first mu + 7 %)"),
+            |b| b.iter(|| replanner2.replan(black_box(&request), &warm2).unwrap()),
+        );
         if name == "rectangle" {
             let planner = ReleasePlanner::new(
                 &part,
