@@ -143,10 +143,12 @@ fn slides_per_plan_by_kind() {
 
 /// A warm start from the plan on another μ (±10 %): on one platform the slide of μ' is the
 /// slide of μ with every speed scaled by √(μ'/μ), so `replan`'s first shot is the answer (one
-/// plain slide). On two platforms with only the first one's μ changed that shot misses and
-/// the previous Jacobian stands in for the first sensitivity slide: at most two sensitivity
-/// slides and four plain ones (what it reaches on the thesis parts; a cold plan takes three
-/// to four). Either way the plan is checked by simulation.
+/// plain slide). On two platforms with only the first one's μ changed that shot misses (by
+/// 4–7e-2 rad at +7 %: the turn depends on how the friction work splits between the
+/// platforms), so it is shot loose and the previous Jacobian stands in for the first
+/// sensitivity slide: at most two sensitivity slides and four plain ones (what it reaches on
+/// these parts; not the issue's ≤ 2, and on average no cheaper than a cold plan there).
+/// Either way the plan is checked by simulation.
 #[test]
 fn warm_start_replans_on_a_changed_mu() {
     for name in ["triangle", "curved", "slope"] {
@@ -195,7 +197,7 @@ fn warm_start_replans_on_a_changed_mu() {
         .plan(&PlanRequest::from_origin(Pose2::new(0.1, 0.05, 0.5)))
         .unwrap();
     let mut bad = WarmStart::new(&plan, &support());
-    bad.deceleration = f64::NAN;
+    bad.jacobian = Some([[f64::NAN; 3]; 3]);
     assert!(matches!(
         planner.replan(&PlanRequest::from_origin(Pose2::new(0.1, 0.05, 0.5)), &bad),
         Err(SlidingError::InvalidSetting { .. })

@@ -376,17 +376,18 @@ impl ReleasePlan {
 /// [`ReleasePlanner::replan`] shoots the previous velocity scaled by `sqrt(μ'g'/(μg))` first:
 /// on a support whose friction field is scaled as a whole (one platform, or both platforms'
 /// μ by the same factor; same pressure shape) a slide of μ' is the slide of μ with every
-/// speed scaled so and the time by its inverse, so that shot is the answer. Otherwise (one of
-/// two platforms changed, a tilt) the scaled Jacobian `J/√(μ'g'/(μg))` stands in for the
-/// first sensitivity slide.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// speed scaled so and the time by its inverse, so that shot is the answer, taken at the
+/// planner's tolerance. Otherwise (one of two platforms changed, a tilt, another pressure
+/// shape) the shot is loose and the scaled Jacobian `J/√(μ'g'/(μg))` stands in for the first
+/// sensitivity slide.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WarmStart {
     /// The previous release velocity (world frame).
     pub release_velocity: Twist2,
     /// The previous goal (its branch, with [`GoalOrientation::Modulo2Pi`]).
     pub goal: Pose2,
-    /// The deceleration μg of the previous support (m/s², [`SupportModel::deceleration`]).
-    pub deceleration: f64,
+    /// The support the previous plan was made on.
+    pub support: SupportModel,
     /// The previous plan's [`ReleasePlan::jacobian`] (`None`: the first Jacobian is computed).
     pub jacobian: Option<[[f64; 3]; 3]>,
 }
@@ -397,7 +398,7 @@ impl WarmStart {
         Self {
             release_velocity: plan.release_velocity,
             goal: plan.goal,
-            deceleration: support.deceleration(),
+            support: support.clone(),
             jacobian: plan.jacobian,
         }
     }
@@ -408,16 +409,25 @@ impl WarmStart {
         let finite = self
             .jacobian
             .is_none_or(|j| j.iter().flatten().all(|v| v.is_finite()));
-        if !(self.deceleration.is_finite() && self.deceleration > 0.0 && finite) {
+        if !finite {
             return Err(SlidingError::setting(
                 "warm_start",
-                format!(
-                    "deceleration must be finite and positive and the Jacobian finite, got {} and {:?}",
-                    self.deceleration, self.jacobian
-                ),
+                format!("the Jacobian must be finite, got {:?}", self.jacobian),
             ));
         }
         Ok(())
+    }
+
+    /// Whether the slides on `support` are this support's slides with the speeds scaled
+    /// (one level platform each, the same pressure shape: only μ and g differ).
+    fn scales_exactly_to(&self, support: &SupportModel) -> bool {
+        self.support.is_uniform()
+            && support.is_uniform()
+            && self
+                .support
+                .with_mu(support.mu())
+                .and_then(|s| s.with_gravity(support.gravity()))
+                .is_ok_and(|s| &s == support)
     }
 }
 
@@ -560,7 +570,8 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
 
     /// Re-plans `request` from a previous plan on another support ([`WarmStart`]): the
     /// previous velocity scaled by `c = sqrt(μ'g'/(μg))` (or `request.initial_guess`, if
-    /// given) is shot first, and if it misses, the trust region steps on the previous
+    /// given) is shot first (at the planner's tolerance where the scaling is exact, see
+    /// [`WarmStart`], else loose), and if it misses, the trust region steps on the previous
     /// Jacobian scaled by `1/c` instead of a first sensitivity slide. With
     /// [`GoalOrientation::Modulo2Pi`] the goal's turn is the one nearest to the previous
     /// goal's. A solve that does not converge so falls back to a cold plan from the default
@@ -575,7 +586,7 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
         request.start.validate()?;
         request.goal.validate()?;
         from.validate()?;
-        let c = (self.sim.support().deceleration() / from.deceleration).sqrt();
+        let c = (self.sim.support().deceleration() / from.support.deceleration()).sqrt();
         let v = from.release_velocity;
         let guess = match request.initial_guess {
             Some(g) => {
@@ -608,7 +619,14 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
             &start,
             &goal,
             guess,
-            trust_region::solve(self, &start, &goal, guess, true, prior),
+            trust_region::solve(
+                self,
+                &start,
+                &goal,
+                guess,
+                true,
+                prior.map(|j| (j, from.scales_exactly_to(self.sim.support()))),
+            ),
         )?;
         if !plan.converged() {
             let retry = self.plan_exact(&start, &goal, None)?;

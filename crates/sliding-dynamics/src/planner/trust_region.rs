@@ -59,7 +59,7 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
     goal: &Pose2,
     guess: Twist2,
     warm: bool,
-    prior: Option<Matrix3<f64>>,
+    prior: Option<(Matrix3<f64>, bool)>,
 ) -> SolverOutcome {
     let set = planner.settings();
     let sim = planner.simulator();
@@ -183,16 +183,27 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
     // A caller's guess may already be the answer (a warm start): one shot at the planner's
     // tolerance first. A default guess is some millimetres off: its Jacobian at once, loose.
     // A previous plan's Jacobian (scaled to this support) stands in for the first one: the
-    // warm shot and a Newton step on it, no sensitivity slide.
-    let prior = prior
-        .map(|jv| to_w_jacobian(&jv, &x0, k))
-        .filter(|j| j.iter().all(|v| v.is_finite()));
+    // warm shot and a Newton step on it, no sensitivity slide. Where the scaled velocity is
+    // not expected to be the answer (`exact` false), the warm shot is loose: it only has to
+    // tell the first Newton step where to go.
+    let (prior, exact) = match prior {
+        Some((jv, exact)) => (
+            Some(to_w_jacobian(&jv, &x0, k)).filter(|j| j.iter().all(|v| v.is_finite())),
+            exact,
+        ),
+        None => (None, true),
+    };
+    let warm_tolerance = if prior.is_some() && !exact && forward {
+        LOOSEST.max(base)
+    } else {
+        base
+    };
     let mut start_point = None;
     let first = if warm {
-        let Some(p) = shoot(&x0, base, &mut simulations) else {
+        let Some(p) = shoot(&x0, warm_tolerance, &mut simulations) else {
             return diverged(&x0, 0, simulations, history);
         };
-        if converged(&p.r) {
+        if converged(&p.r) && p.full {
             record(0, &p, &mut history);
             return finish(
                 PlanStatus::Converged,
