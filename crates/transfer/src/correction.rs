@@ -5,13 +5,14 @@
 //! friction estimator of [`crate::identify`] (through the closed loop's observer hook). With a
 //! correction asked for, at a share `at` of the trajectory (default 0.75: most of the push's
 //! information is in, a quarter of the trajectory is left to change the velocity) the release
-//! velocity is re-planned on the support with the identified μ — the ch. 4 planner warm-started
-//! from the planned velocity scaled by √(μ̂/μ), which on one platform is the answer and on two
-//! a few slides from it — and the rest of the commanded trajectory becomes a quintic to the
-//! same release pose with the commanded release velocity moved by the re-planned change; the
-//! law's model plant takes the identified μ too (certainty equivalence: its feed-forward then
-//! cancels the friction the part meets, so the tracking lag is the nominal one that the
-//! commanded offsets were shot for). The tracking then delivers it.
+//! velocity is re-planned on the support with the identified μ — the ch. 4 planner's `replan`,
+//! warm-started from the planned velocity scaled by √(μ̂/μ), which on one platform is the
+//! answer and on two a few slides from it — and the rest of the commanded trajectory becomes
+//! a quintic to the same release pose with the commanded release velocity moved by the
+//! re-planned change; the law's model plant takes the identified μ too (certainty
+//! equivalence: its feed-forward then cancels the friction the part meets, so the tracking
+//! lag is the nominal one that the commanded offsets were shot for). The tracking then
+//! delivers it.
 
 use crate::error::TransferError;
 use crate::identify::{Identification, PushSensing};
@@ -21,7 +22,9 @@ use crate::trajectory::{AccelerationTrajectory, CorrectableTrajectory};
 use graspless_cooperative_control::{PlantState, PushedPlant};
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::{Part, SupportModel};
-use graspless_sliding_dynamics::{PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner};
+use graspless_sliding_dynamics::{
+    PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, WarmStart,
+};
 use serde::{Deserialize, Serialize};
 
 /// The default share of the acceleration trajectory at which the release is corrected.
@@ -102,13 +105,19 @@ pub(crate) fn replan(
     let mu = mu.clamp(0.2 * nominal_mu, 5.0 * nominal_mu);
     let support = r.nominal.with_mu(mu)?;
     let planner = ReleasePlanner::new(r.part, support, r.planner)?;
-    let c = (mu / nominal_mu).sqrt();
-    let guess = Twist2::new(c * r.planned.vx, c * r.planned.vy, c * r.planned.omega);
-    let plan = planner.plan(&PlanRequest {
+    // The planner's warm start scales the planned velocity by √(μ̂/μ) itself.
+    let warm = WarmStart {
+        release_velocity: r.planned,
+        goal: r.goal,
+        support: r.nominal.clone(),
+        jacobian: None,
+    };
+    let request = PlanRequest {
         start: r.release,
         goal: r.goal,
-        initial_guess: Some(guess),
-    })?;
+        initial_guess: None,
+    };
+    let plan = planner.replan(&request, &warm)?;
     Ok(ReleaseCorrection {
         at,
         mu,
