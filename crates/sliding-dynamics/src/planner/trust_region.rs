@@ -14,7 +14,10 @@
 //! 1e-5), so the first Jacobian and the first steps cost a fraction of a slide; the
 //! convergence test accepts only shots at the planner's own tolerance, and the plan's
 //! verification reuses the last of them. A caller's guess is shot first at the planner's
-//! tolerance (a warm start that is already the answer costs one slide). A trial whose
+//! tolerance (a warm start that is already the answer costs one slide); a re-plan
+//! ([`super::ReleasePlanner::replan`]) brings the previous plan's Jacobian, which stands in
+//! for the first sensitivity slide (its warm shot loose where the scaled velocity is not
+//! expected to be the answer). A trial whose
 //! chord step (on the fresh Jacobian it was stepped with, Broyden-updated) is predicted to
 //! reach the goal is a plain slide, not a sensitivity (≈ 1.4 slides at the planner's
 //! tolerance): on the Table 4.1 goals this takes 0.3–0.5 slides off a plan.
