@@ -25,8 +25,10 @@
 mod guess;
 mod shooting;
 mod trust_region;
+mod warm;
 
 pub use guess::VelocityBounds;
+pub use warm::WarmStart;
 
 use crate::simulator::SimulationSettings;
 use crate::{SlideSimulator, SlidingBody, SlidingError, SupportModel};
@@ -262,6 +264,53 @@ pub struct PlanIterate {
     pub residual: f64,
 }
 
+/// The work a plan took, by kind of slide: what tests assert about a planner's cost
+/// (deterministic, unlike its time).
+///
+/// A plain slide integrates the release to its stop; a sensitivity slide integrates it with
+/// the final pose's Jacobian (by forward sensitivities on a part: about 1.4–1.6 plain slides
+/// of work at the same tolerance, see the crate's `sliding` bench; by internal differentiation
+/// on a body without load Jacobians: about 4). A slide at a looser step-control tolerance than
+/// the planner's own (an early shot of an inexact Newton step) takes fewer steps: `loose`
+/// counts those among both kinds. The thesis's methods count every shot of G(s) (4.31) and
+/// the T_f guess as plain slides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct PlanWork {
+    /// Plain slides (the pose at rest, or at a fixed time, of one release velocity).
+    pub slides: usize,
+    /// Slides with the final pose's Jacobian (one each).
+    pub sensitivity_slides: usize,
+    /// How many of the above ran at a looser tolerance than the planner's own.
+    pub loose: usize,
+}
+
+impl PlanWork {
+    /// All slides of either kind (what [`ReleasePlan::simulations`] reports).
+    pub fn total(&self) -> usize {
+        self.slides + self.sensitivity_slides
+    }
+
+    /// One plain slide, `loose` if at a looser tolerance than the planner's.
+    pub(crate) fn slide(&mut self, loose: bool) {
+        self.slides += 1;
+        self.loose += usize::from(loose);
+    }
+
+    /// One sensitivity slide, `loose` if at a looser tolerance than the planner's.
+    pub(crate) fn sensitivity(&mut self, loose: bool) {
+        self.sensitivity_slides += 1;
+        self.loose += usize::from(loose);
+    }
+}
+
+impl std::ops::AddAssign for PlanWork {
+    fn add_assign(&mut self, o: Self) {
+        self.slides += o.slides;
+        self.sensitivity_slides += o.sensitivity_slides;
+        self.loose += o.loose;
+    }
+}
+
 /// A planned release velocity and how it was found.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReleasePlan {
@@ -281,15 +330,26 @@ pub struct ReleasePlan {
     pub goal: Pose2,
     /// Iterations (updates of the unknowns).
     pub iterations: usize,
-    /// Slides simulated (a Jacobian by forward sensitivities or internal differentiation
-    /// counts as one; the verification reuses the solver's last slide when it can).
+    /// Slides simulated, `work.total()` (a Jacobian by forward sensitivities or internal
+    /// differentiation counts as one; the verification reuses the solver's last slide when it
+    /// can).
     pub simulations: usize,
+    /// The slides by kind (plain, with sensitivities, loose), over every guess and goal
+    /// branch tried.
+    #[serde(default)]
+    pub work: PlanWork,
     /// The initial guess.
     pub initial_guess: Twist2,
     /// For the thesis's methods, the last shooting residual G(s) of (4.31).
     pub shooting_residual: Option<[f64; 4]>,
     /// Iterates, starting with the initial guess (empty unless recorded).
     pub history: Vec<PlanIterate>,
+    /// Ours only: the final pose's Jacobian `∂(X, Y, θ)_f/∂(Ẋ, Ẏ, θ̇)` at the release
+    /// velocity as the solver last knew it (its last sensitivity slide, Broyden-updated by the
+    /// steps after it: accurate to the last step's size), row-major. What a
+    /// [`WarmStart`] carries to the next plan.
+    #[serde(default)]
+    pub jacobian: Option<[[f64; 3]; 3]>,
     /// Wall-clock time of the solve (s).
     pub solve_time: f64,
 }
@@ -316,12 +376,14 @@ pub(crate) struct SolverOutcome {
     pub status: PlanStatus,
     pub velocity: Twist2,
     pub iterations: usize,
-    pub simulations: usize,
+    pub work: PlanWork,
     pub shooting_residual: Option<[f64; 4]>,
     pub history: Vec<PlanIterate>,
     /// The pose at rest and travel time of `velocity` if the solver already simulated it
     /// with the planner's simulator (the verification then reuses it).
     pub simulated: Option<(Pose2, f64)>,
+    /// The pose's Jacobian at `velocity` as the solver last knew it (ours only).
+    pub jacobian: Option<nalgebra::Matrix3<f64>>,
 }
 
 /// Plans release velocities for one body on one support.
@@ -416,10 +478,10 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
             }
         };
         let mut best: Option<ReleasePlan> = None;
-        let mut simulations = 0;
+        let mut work = PlanWork::default();
         for goal in goals {
             let plan = self.plan_exact(&request.start, &goal, request.initial_guess)?;
-            simulations += plan.simulations;
+            work += plan.work;
             let better = match &best {
                 None => true,
                 Some(b) => match (plan.converged(), b.converged()) {
@@ -440,7 +502,8 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
         }
         let mut plan =
             best.ok_or_else(|| SlidingError::setting("orientation", "no goal branch"))?;
-        plan.simulations = simulations;
+        plan.work = work;
+        plan.simulations = work.total();
         plan.solve_time = t0.elapsed().as_secs_f64();
         Ok(plan)
     }
@@ -456,15 +519,16 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
                 status: PlanStatus::Converged,
                 velocity: Twist2::ZERO,
                 iterations: 0,
-                simulations: 0,
+                work: PlanWork::default(),
                 shooting_residual: None,
                 history: Vec::new(),
                 simulated: None,
+                jacobian: None,
             };
             return self.verify(start, goal, guess.unwrap_or(Twist2::ZERO), outcome);
         }
         let solve = |g: Twist2, warm: bool| match self.settings.method {
-            Method::TrustRegion => trust_region::solve(self, start, goal, g, warm),
+            Method::TrustRegion => trust_region::solve(self, start, goal, g, warm, None),
             m => shooting::solve(self, m, start, goal, g),
         };
         if let Some(g) = guess {
@@ -474,10 +538,10 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
         // stationary point of ½|G|² away from the goal, e.g. for slender parts whose spin and
         // slide couple strongly), the energy-balance guess and half the bound box's corner.
         let mut plan: Option<ReleasePlan> = None;
-        let mut simulations = 0;
+        let mut work = PlanWork::default();
         for g in self.restart_guesses(start, goal) {
             let p = self.verify(start, goal, g, solve(g, false))?;
-            simulations += p.simulations;
+            work += p.work;
             let done = p.converged();
             // Stalled within a few tolerances of the goal: the slide's noise floor, which the
             // tighter slides below resolve (another guess would only find the same floor).
@@ -512,15 +576,16 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
                     start,
                     goal,
                     v,
-                    trust_region::solve(&tight, start, goal, v, true),
+                    trust_region::solve(&tight, start, goal, v, true, None),
                 )?;
-                simulations += p.simulations;
+                work += p.work;
                 if p.converged() {
                     plan = p;
                 }
             }
         }
-        plan.simulations = simulations;
+        plan.work = work;
+        plan.simulations = work.total();
         Ok(plan)
     }
 
@@ -559,10 +624,14 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
             goal_error: GoalError::exact(&final_pose, goal),
             goal: *goal,
             iterations: o.iterations,
-            simulations: o.simulations,
+            simulations: o.work.total(),
+            work: o.work,
             initial_guess,
             shooting_residual: o.shooting_residual,
             history: o.history,
+            jacobian: o
+                .jacobian
+                .map(|j| [0, 1, 2].map(|r| [j[(r, 0)], j[(r, 1)], j[(r, 2)]])),
             solve_time: 0.0,
         })
     }
