@@ -149,7 +149,12 @@ impl ScalarField {
 }
 
 /// A convex region with a linear field `a + b · p` on it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// A region used more than once (a part's own regions, a pressure's) keeps the nodes of its
+/// smooth friction rule after the second use (see `support::on_part`): they depend only on
+/// the boundary and the field, which the cache checks on every use, so a changed field is
+/// never served stale nodes.
+#[derive(Clone, Serialize, Deserialize)]
 pub struct Region {
     /// The region's boundary.
     pub boundary: Boundary,
@@ -157,12 +162,104 @@ pub struct Region {
     pub a: f64,
     /// Field gradient.
     pub b: Vector2<f64>,
+    /// The smooth friction rule's nodes, built on the second use.
+    #[serde(skip)]
+    fan: FanCache,
+}
+
+impl PartialEq for Region {
+    /// The boundary and the field (the node cache is not part of the value).
+    fn eq(&self, o: &Self) -> bool {
+        self.boundary == o.boundary && self.a == o.a && self.b == o.b
+    }
+}
+
+impl std::fmt::Debug for Region {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Region")
+            .field("boundary", &self.boundary)
+            .field("a", &self.a)
+            .field("b", &self.b)
+            .finish()
+    }
+}
+
+/// The nodes `pᵢ` and weights `wᵢ` (the field folded in) of a fan rule over a region:
+/// `∫ g ρ dA ≈ Σ wᵢ g(pᵢ)`, in the order the rule visits them.
+#[derive(Debug, Default)]
+pub(crate) struct FanNodes {
+    /// The nodes `(x, y)`.
+    pub(crate) points: Vec<Vector2<f64>>,
+    /// Their weights (field included).
+    pub(crate) weights: Vec<f64>,
+}
+
+/// What a [`Region`] keeps of its smooth friction rule: the nodes and the region they were
+/// built for (boundary pieces and field), and how often the rule was asked for.
+#[derive(Default)]
+struct FanCache {
+    uses: std::sync::atomic::AtomicU32,
+    nodes: std::sync::OnceLock<std::sync::Arc<(Region0, FanNodes)>>,
+}
+
+/// The values a [`FanNodes`] was built from.
+#[derive(PartialEq)]
+struct Region0 {
+    pieces: Vec<crate::boundary::Piece>,
+    a: f64,
+    b: Vector2<f64>,
+}
+
+impl Clone for FanCache {
+    fn clone(&self) -> Self {
+        Self {
+            uses: std::sync::atomic::AtomicU32::new(
+                self.uses.load(std::sync::atomic::Ordering::Relaxed),
+            ),
+            nodes: self.nodes.clone(),
+        }
+    }
 }
 
 impl Region {
     /// A region with field `a + b · p`.
     pub fn new(boundary: Boundary, a: f64, b: Vector2<f64>) -> Self {
-        Self { boundary, a, b }
+        Self {
+            boundary,
+            a,
+            b,
+            fan: FanCache::default(),
+        }
+    }
+
+    /// The nodes `build` makes for this region, kept from the second call on: `None` on the
+    /// first call (a cut region used once evaluates its rule directly and pays no copy) and
+    /// when the region changed since the nodes were built. `build` must depend on the boundary
+    /// and the field only, and evaluate the rule exactly as the caller does without nodes.
+    pub(crate) fn kept_fan_nodes(
+        &self,
+        build: impl FnOnce(&Region) -> FanNodes,
+    ) -> Option<&FanNodes> {
+        use std::sync::atomic::Ordering;
+        let kept = match self.fan.nodes.get() {
+            Some(kept) => kept,
+            None => {
+                if self.fan.uses.fetch_add(1, Ordering::Relaxed) == 0 {
+                    return None;
+                }
+                self.fan.nodes.get_or_init(|| {
+                    let key = Region0 {
+                        pieces: self.boundary.pieces().to_vec(),
+                        a: self.a,
+                        b: self.b,
+                    };
+                    std::sync::Arc::new((key, build(self)))
+                })
+            }
+        };
+        let k = &kept.0;
+        (k.a == self.a && k.b == self.b && k.pieces.as_slice() == self.boundary.pieces())
+            .then_some(&kept.1)
     }
 
     /// The field at `p`.
@@ -194,10 +291,10 @@ impl Region {
 
     /// The same region with coordinates shifted so that the point `origin` becomes 0.
     pub fn recentred(&self, origin: Vector2<f64>) -> Self {
-        Self {
-            boundary: self.boundary.translated(-origin),
-            a: self.a + self.b.dot(&origin),
-            b: self.b,
-        }
+        Self::new(
+            self.boundary.translated(-origin),
+            self.a + self.b.dot(&origin),
+            self.b,
+        )
     }
 }

@@ -16,13 +16,11 @@
 //! Since `n̂·b_j = (n̂, r × n̂)_j`, every node adds a symmetric `k v vᵀ` (the Jacobian of a
 //! gradient: the load is `−∇_ξ` of the dissipated power).
 
-use super::on_part::cor_fan_with;
+use super::on_part::{cor_fan_with, smooth_nodes};
 use super::{Footprint, SupportModel, COR_FAN_RANGE};
 use crate::density::Region;
-use crate::mass::for_each_fan_ray;
 use crate::math::{cross, perp};
 use crate::part::Part;
-use crate::quadrature::gauss8;
 use graspless_core_types::{Pose2, Twist2, Wrench2};
 use nalgebra::{Matrix3, Vector2, Vector3};
 
@@ -168,33 +166,26 @@ fn full(j: &[f64; 6]) -> Matrix3<f64> {
     Matrix3::new(j[0], j[1], j[2], j[1], j[3], j[4], j[2], j[4], j[5])
 }
 
-/// The smooth fan rule (centre of rotation far away): load and Jacobian node by node.
+/// The smooth fan rule (centre of rotation far away): load and Jacobian node by node, on
+/// the load's own nodes (`on_part::smooth_nodes`).
 fn smooth_fan_jacobian(region: &Region, twist: &Twist2) -> (Wrench2, Matrix3<f64>) {
-    let centre = region.boundary.interior_point();
-    let rs = gauss8();
-    let mut w = Wrench2::ZERO;
+    let (vx, vy, om) = (twist.vx, twist.vy, twist.omega);
+    let (mut fx, mut fy, mut t) = (0.0, 0.0, 0.0);
     let mut jac = [0.0; 6];
-    for_each_fan_ray(
-        region,
-        centre,
-        gauss8(),
-        std::f64::consts::FRAC_PI_4,
-        |d, wz| {
-            for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
-                let p = centre + d * *sn;
-                let v = twist.point_velocity(p);
-                let n = v.norm();
-                if n > 0.0 {
-                    // The load exactly as `on_part::smooth_fan` sums it.
-                    let k = -(wz * sw * sn * region.value(p)) / n;
-                    w += Wrench2::new(v.x * k, v.y * k, cross(p, v) * k);
-                    let nh = perp(v / n);
-                    add_outer(&mut jac, Vector3::new(nh.x, nh.y, cross(p, nh)), k);
-                }
-            }
-        },
-    );
-    (w, full(&jac))
+    smooth_nodes(region, |p, q| {
+        let v = Vector2::new(vx - om * p.y, vy + om * p.x);
+        let n = v.norm();
+        if n > 0.0 {
+            // The load exactly as `on_part::smooth_fan` sums it.
+            let k = -q / n;
+            fx += v.x * k;
+            fy += v.y * k;
+            t += cross(p, v) * k;
+            let nh = perp(v / n);
+            add_outer(&mut jac, Vector3::new(nh.x, nh.y, cross(p, nh)), k);
+        }
+    });
+    (Wrench2::new(fx, fy, t), full(&jac))
 }
 
 /// The load and its Jacobian on the fan from the centre of rotation `c` (spin `omega`), in

@@ -4,11 +4,11 @@
 
 use super::{SupportModel, SupportPressure, COR_FAN_RANGE};
 use crate::boundary::Piece;
-use crate::density::{Region, ScalarField};
+use crate::density::{FanNodes, Region, ScalarField};
 use crate::mass::for_each_fan_ray;
 use crate::math::{cross, perp};
 use crate::part::Part;
-use crate::quadrature::{gauss12, gauss6, gauss8};
+use crate::quadrature::{gauss12, gauss6, gauss8, GaussRule};
 use crate::GeometryError;
 use graspless_core_types::{Positive, Twist2, Wrench2};
 use nalgebra::Vector2;
@@ -88,11 +88,30 @@ pub(crate) fn friction_wrench(regions: &[Region], twist: &Twist2, scale: f64) ->
 
 /// The plain fan rule from an interior point, for a centre of rotation far away (or a pure
 /// translation): the direction field is smooth over the part. One pass for all three
-/// components.
+/// components, over the region's kept nodes ([`smooth_nodes`]).
 fn smooth_fan(region: &Region, twist: &Twist2) -> Wrench2 {
+    let (vx, vy, om) = (twist.vx, twist.vy, twist.omega);
+    let (mut fx, mut fy, mut t) = (0.0, 0.0, 0.0);
+    smooth_nodes(region, |p, q| {
+        // v + ω × p, as `Twist2::point_velocity`.
+        let v = Vector2::new(vx - om * p.y, vy + om * p.x);
+        let n = v.norm();
+        if n > 0.0 {
+            let k = -q / n;
+            fx += v.x * k;
+            fy += v.y * k;
+            t += cross(p, v) * k;
+        }
+    });
+    Wrench2::new(fx, fy, t)
+}
+
+/// Visits the nodes of the smooth fan rule over `region` — 8 × 8 Gauss points on the fan
+/// from its interior point, pieces cut to π/4 — with their weights, the field folded in:
+/// `f(p, w)` with `∫ g ρ dA ≈ Σ w g(p)`.
+fn for_each_smooth_node(region: &Region, mut f: impl FnMut(Vector2<f64>, f64)) {
     let centre = region.boundary.interior_point();
     let rs = gauss8();
-    let mut w = Wrench2::ZERO;
     for_each_fan_ray(
         region,
         centre,
@@ -101,16 +120,31 @@ fn smooth_fan(region: &Region, twist: &Twist2) -> Wrench2 {
         |d, wz| {
             for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
                 let p = centre + d * *sn;
-                let v = twist.point_velocity(p);
-                let n = v.norm();
-                if n > 0.0 {
-                    let k = -(wz * sw * sn * region.value(p)) / n;
-                    w += Wrench2::new(v.x * k, v.y * k, cross(p, v) * k);
-                }
+                f(p, wz * sw * sn * region.value(p));
             }
         },
     );
-    w
+}
+
+/// [`for_each_smooth_node`] from the nodes the region keeps after its first use (the same
+/// numbers in the same order, so the sums are bit-identical; see [`Region::kept_fan_nodes`]).
+pub(super) fn smooth_nodes(region: &Region, mut f: impl FnMut(Vector2<f64>, f64)) {
+    let kept = region.kept_fan_nodes(|r| {
+        let mut nodes = FanNodes::default();
+        for_each_smooth_node(r, |p, w| {
+            nodes.points.push(p);
+            nodes.weights.push(w);
+        });
+        nodes
+    });
+    match kept {
+        Some(nodes) => {
+            for (p, w) in nodes.points.iter().zip(&nodes.weights) {
+                f(*p, *w);
+            }
+        }
+        None => for_each_smooth_node(region, f),
+    }
 }
 
 /// The fan from the centre of rotation `c` over one region; `sign` is the sign of ω.
@@ -153,12 +187,12 @@ pub(super) fn cor_fan_with(
             node(d, dn, jac * wt, rho_c + beta / 2.0);
         };
         for (a, b) in piece.intervals(std::f64::consts::FRAC_PI_8) {
-            for (lo, hi, rule) in graded(a, b, u_star, h, piece, scale) {
+            for_each_graded(a, b, u_star, h, piece, scale, |lo, hi, rule| {
                 let len = hi - lo;
                 for (zn, zw) in rule.nodes.iter().zip(&rule.weights) {
                     add(lo + len * zn, zw * len);
                 }
-            }
+            });
         }
     }
     Wrench2::new(f.x, f.y, t)
@@ -166,42 +200,190 @@ pub(super) fn cor_fan_with(
 
 /// Cuts `[a, b]` into intervals graded geometrically toward `u_star` (the parameter nearest
 /// to the centre of rotation, at distance `h`), so that each interval sees a smooth
-/// direction field.
-pub(super) fn graded(
+/// direction field, and calls `f(lo, hi, rule)` on each in increasing order: one 12-point
+/// interval when the centre is far from the piece, else 6-point intervals between the cuts
+/// `u* ± δ₀ 2.5ʲ` (and `u*`). The cuts are made in order on the stack (no sort, no
+/// allocation up to 64 grading steps, which covers every ratio `len / h` below 10²⁵).
+pub(super) fn for_each_graded(
     a: f64,
     b: f64,
     u_star: f64,
     h: f64,
     piece: &Piece,
     scale: f64,
-) -> Vec<(f64, f64, &'static crate::quadrature::GaussRule)> {
+    mut f: impl FnMut(f64, f64, &'static GaussRule),
+) {
     let speed = piece
         .derivative(u_star.clamp(a, b))
         .norm()
         .max(f64::MIN_POSITIVE);
     let len = (b - a) * speed;
     if h >= 0.5 * len {
-        return vec![(a, b, gauss12())];
+        f(a, b, gauss12());
+        return;
     }
     let delta0 = h.max(1e-10 * scale) / speed;
     let centre = u_star.clamp(a, b);
-    let mut cuts = vec![a, b];
+    // The grading steps δ₀ 2.5ʲ < b − a.
+    let mut steps = 0;
     let mut k = delta0;
     while k < (b - a) {
-        for s in [centre - k, centre + k] {
-            if s > a && s < b {
-                cuts.push(s);
-            }
-        }
+        steps += 1;
         k *= 2.5;
     }
-    if centre > a && centre < b {
-        cuts.push(centre);
+    const STACK: usize = 64;
+    let (mut ks_stack, mut cuts_stack) = ([0.0; STACK], [0.0; 2 * STACK + 3]);
+    let (mut ks_heap, mut cuts_heap);
+    let (ks, cuts): (&mut [f64], &mut [f64]) = if steps <= STACK {
+        (&mut ks_stack[..steps], &mut cuts_stack[..])
+    } else {
+        ks_heap = vec![0.0; steps];
+        cuts_heap = vec![0.0; 2 * steps + 3];
+        (&mut ks_heap[..], &mut cuts_heap[..])
+    };
+    let mut k = delta0;
+    for s in ks.iter_mut() {
+        *s = k;
+        k *= 2.5;
     }
-    cuts.sort_by(f64::total_cmp);
-    cuts.dedup();
-    cuts.windows(2)
-        .filter(|w| w[1] > w[0])
-        .map(|w| (w[0], w[1], gauss6()))
-        .collect()
+    // a, then u* − k from the largest step down, u*, u* + k up, b: already in increasing
+    // order (u* − k falls and u* + k rises with k), repeats dropped as they come.
+    let mut n = 0;
+    let mut push = |s: f64| {
+        if n == 0 || cuts[n - 1] != s {
+            cuts[n] = s;
+            n += 1;
+        }
+    };
+    push(a);
+    for k in ks.iter().rev() {
+        let s = centre - k;
+        if s > a && s < b {
+            push(s);
+        }
+    }
+    if centre > a && centre < b {
+        push(centre);
+    }
+    for k in ks.iter() {
+        let s = centre + k;
+        if s > a && s < b {
+            push(s);
+        }
+    }
+    push(b);
+    for w in cuts[..n].windows(2) {
+        if w[1] > w[0] {
+            f(w[0], w[1], gauss6());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sort-based grading `for_each_graded` replaced (cuts collected, sorted, deduplicated):
+    /// the reference its in-order cuts must reproduce exactly.
+    fn graded_by_sorting(
+        a: f64,
+        b: f64,
+        u_star: f64,
+        h: f64,
+        piece: &Piece,
+        scale: f64,
+    ) -> Vec<(f64, f64, usize)> {
+        let speed = piece
+            .derivative(u_star.clamp(a, b))
+            .norm()
+            .max(f64::MIN_POSITIVE);
+        if h >= 0.5 * (b - a) * speed {
+            return vec![(a, b, 12)];
+        }
+        let delta0 = h.max(1e-10 * scale) / speed;
+        let centre = u_star.clamp(a, b);
+        let mut cuts = vec![a, b];
+        let mut k = delta0;
+        while k < (b - a) {
+            for s in [centre - k, centre + k] {
+                if s > a && s < b {
+                    cuts.push(s);
+                }
+            }
+            k *= 2.5;
+        }
+        if centre > a && centre < b {
+            cuts.push(centre);
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        cuts.windows(2)
+            .filter(|w| w[1] > w[0])
+            .map(|w| (w[0], w[1], 6))
+            .collect()
+    }
+
+    #[test]
+    fn in_order_grading_equals_sorted_cuts() {
+        let seg = Piece::Segment {
+            a: Vector2::new(0.0, 0.0),
+            b: Vector2::new(0.07, 0.01),
+        };
+        let arc = Part::disk(0.04, 10.0).unwrap().boundary().pieces()[0];
+        let mut count = 0;
+        for piece in [&seg, &arc] {
+            let (u0, u1) = piece.range();
+            for (a, b) in [(u0, u1), (u0, 0.5 * (u0 + u1))] {
+                for t in [-0.3, 0.0, 1e-17, 0.2, 0.5, 0.999_999, 1.0, 1.7] {
+                    for h in [0.0, 1e-300, 1e-14, 1e-9, 1e-5, 3e-3, 0.02, 1.0] {
+                        let u = a + t * (b - a);
+                        let mut got = Vec::new();
+                        for_each_graded(a, b, u, h, piece, 0.04, |lo, hi, r| {
+                            got.push((lo, hi, r.nodes.len()))
+                        });
+                        assert_eq!(got, graded_by_sorting(a, b, u, h, piece, 0.04));
+                        count += got.len();
+                    }
+                }
+            }
+        }
+        assert!(count > 1000, "{count}");
+    }
+
+    /// The kept nodes give the same bits as the direct rule (first call), and a region
+    /// changed after its nodes were kept is integrated as a fresh one.
+    #[test]
+    fn kept_nodes_are_bit_identical_and_never_stale() {
+        let json = r#"{"polygon": [[0,0],[0.072,0],[0.072,0.042],[0,0.042]], "areal_density": {"linear": {"at_origin": 13.5, "gradient": [700, 0]}}}"#;
+        let part = Part::from_json_str(json).unwrap();
+        let twists = [
+            Twist2::new(0.3, 0.1, 0.0),
+            Twist2::new(0.3, -0.2, 0.5),
+            Twist2::new(0.0, 0.0, -1.5),
+            Twist2::new(0.01, 0.02, 3.0),
+        ];
+        let fresh = || part.regions().to_vec();
+        for xi in &twists {
+            let regions = fresh();
+            let first = friction_wrench(&regions, xi, part.radius());
+            for _ in 0..3 {
+                assert_eq!(friction_wrench(&regions, xi, part.radius()), first);
+            }
+            let (jw, _) =
+                super::super::jacobian::friction_wrench_jacobian(&regions, xi, part.radius());
+            assert_eq!(jw, first);
+        }
+        let mut regions = fresh();
+        let xi = twists[0];
+        friction_wrench(&regions, &xi, part.radius());
+        friction_wrench(&regions, &xi, part.radius());
+        regions[0].a *= 2.0;
+        regions[0].b.x += 50.0;
+        let changed = friction_wrench(&regions, &xi, part.radius());
+        let mut again = fresh();
+        again[0].a *= 2.0;
+        again[0].b.x += 50.0;
+        assert_eq!(changed, friction_wrench(&again, &xi, part.radius()));
+        assert_ne!(changed, friction_wrench(&fresh(), &xi, part.radius()));
+    }
 }
