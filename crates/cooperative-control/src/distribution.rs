@@ -26,6 +26,13 @@
 //! radius), found by a first QP on the violation; a second problem then applies the objective
 //! among the forces producing that nearest wrench. The violation is reported, never hidden.
 //!
+//! # Two agents in closed form
+//!
+//! With two agents and the quadratic objective the forces producing the wrench lie on a line
+//! and (5.20) is a parabola on an interval: its optimum is computed in closed form (module
+//! `line`), checked against every row, and clarabel solves only the ticks where that is not
+//! clear (an infeasible or barely feasible wrench, degenerate contacts).
+//!
 //! # One solver per distributor
 //!
 //! The problem (5.20)/(6.32) has the same sparsity on every tick, so a [`ForceDistributor`]
@@ -37,6 +44,7 @@
 //! keeps `&self`: the solver sits behind a mutex, and a call that finds it busy (another
 //! thread) solves on a fresh one. A clone builds its own solver on first use.
 
+mod line;
 mod program;
 mod settings;
 
@@ -425,6 +433,13 @@ impl ForceDistributor {
         let (p_diag, q) = self.objective(previous);
         let nx = q.len();
         let solved = match nearest {
+            None if nx == 4 && !matches!(self.settings.objective, Objective::MinMax) => {
+                let (a, b, _) = self.constraints(wrench, nx, None, None);
+                match line::solve(&p_diag, &q, &a, &b) {
+                    Some(u) => Solve::Solved(u),
+                    None => self.solve_tick(wrench, &p_diag, q)?,
+                }
+            }
             None => self.solve_tick(wrench, &p_diag, q)?,
             Some(t) => {
                 let p = self.p_matrix(&p_diag, nx);

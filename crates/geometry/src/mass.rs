@@ -81,6 +81,36 @@ pub fn integrate_regions(regions: &[Region], mut f: impl FnMut(Vector2<f64>) -> 
         .sum()
 }
 
+/// The zeroth and first moments `[∫ ρ dA, ∫ x ρ dA, ∫ y ρ dA]` over several regions in one
+/// pass: the same numbers, bit for bit, as three calls of [`integrate_regions`] with `1`,
+/// `x` and `y` (the same nodes, products and sums in the same order).
+pub(crate) fn moments(regions: &[Region]) -> [f64; 3] {
+    let per_region: Vec<[f64; 3]> = regions
+        .iter()
+        .map(|r| {
+            let centre = r.boundary.interior_point();
+            let (rs, rz) = (gauss8(), gauss8());
+            let mut total = [0.0; 3];
+            for_each_fan_ray(r, centre, rz, std::f64::consts::FRAC_PI_8, |d, w| {
+                let mut inner = [0.0; 3];
+                for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
+                    let p = centre + d * *sn;
+                    let rho = r.value(p);
+                    // `sw * 1.0 * ρ * sn` in `fan_integrate`: the factor 1 is exact.
+                    inner[0] += sw * rho * sn;
+                    inner[1] += sw * p.x * rho * sn;
+                    inner[2] += sw * p.y * rho * sn;
+                }
+                for (t, i) in total.iter_mut().zip(inner) {
+                    *t += w * i;
+                }
+            });
+            total
+        })
+        .collect();
+    std::array::from_fn(|k| per_region.iter().map(|m| m[k]).sum())
+}
+
 /// Mass properties of a part made of `regions` (file coordinates).
 pub fn mass_properties(regions: &[Region]) -> MassProperties {
     let mass = integrate_regions(regions, |_| 1.0);
@@ -89,4 +119,28 @@ pub fn mass_properties(regions: &[Region]) -> MassProperties {
     let com = Vector2::new(mx, my) / mass;
     let inertia = integrate_regions(regions, |p| (p - com).norm_squared());
     MassProperties { mass, com, inertia }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Part;
+
+    /// One pass gives the three integrals' exact bits (a step part: two regions).
+    #[test]
+    fn moments_equal_three_integrals() {
+        let part = Part::from_json_str(
+            r#"{"polygon": [[0,0],[0.072,0],[0.072,0.042],[0,0.042]], "areal_density": {"step": {"normal": [1, 0.3], "offset": 0.036, "below": 27, "above": 54}}}"#,
+        )
+        .unwrap();
+        let regions = part.regions();
+        assert_eq!(regions.len(), 2);
+        let three = [
+            integrate_regions(regions, |_| 1.0),
+            integrate_regions(regions, |p| p.x),
+            integrate_regions(regions, |p| p.y),
+        ];
+        assert_eq!(moments(regions), three);
+        assert!((three[0] - part.mass()).abs() < 1e-12 && three[1].abs() < 1e-14);
+    }
 }

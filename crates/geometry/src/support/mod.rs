@@ -12,7 +12,10 @@
 //! form (the field is linear on each region), and along the boundary a Gauss rule is
 //! refined geometrically toward the point nearest to `c` (where the direction turns
 //! fastest). When `c` is more than five part radii away (or for a pure translation) the integrand is smooth and a
-//! plain fan rule from an interior point is exact to rounding.
+//! plain fan rule from an interior point is exact to rounding. Its nodes and weights (the
+//! field folded in) depend on the region only, so a region keeps them from its second use on
+//! (a part's regions, a pressure's; not the cuts of a part straddling two platforms, used
+//! once) and a call only evaluates the direction field there — the same sums, bit for bit.
 //!
 //! This module holds the model itself ([`SupportModel`], [`SupportPressure`]: values, serde
 //! form, validation) and knows nothing of parts; what the support does to a part (the load,

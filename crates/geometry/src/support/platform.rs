@@ -38,7 +38,7 @@
 
 use super::SupportModel;
 use crate::density::Region;
-use crate::mass::integrate_regions;
+use crate::mass::moments;
 use crate::part::Part;
 use crate::GeometryError;
 use graspless_core_types::{ensure_length, FrictionCoefficient, Pose2, Twist2, Wrench2};
@@ -376,9 +376,7 @@ impl SupportModel {
                         _ => Vec::new(),
                     }
                 };
-                let m2 = integrate_regions(&beyond, |_| 1.0);
-                let mx = integrate_regions(&beyond, |p| p.x);
-                let my = integrate_regions(&beyond, |p| p.y);
+                let [m2, mx, my] = moments(&beyond);
                 let r = Vector2::new(cs * mx - sn * my, sn * mx + cs * my);
                 Wrench2::new(m2 * gt.x, m2 * gt.y, r.x * gt.y - r.y * gt.x)
             }
