@@ -1,10 +1,12 @@
 //! Criterion benchmarks of stage 3 (issue 17) on the example task with a second platform
 //! (`docs/data/tasks/rectangle_two_platforms.json`): one prepared transfer with
-//! identify + tilt (target < 200 ms), 100 Monte Carlo runs with it (the issue's target is
-//! 1000 runs < 10 s on two cores: the runs are independent, so 1000 take ten times 100; 100
-//! keep the bench's ten samples to minutes), and the whole `graspless run` of the task (load,
-//! plan with its screening and its Monte Carlo of `runs` = 20 for ours and the thesis's
-//! choice; target < 3 s).
+//! identify + tilt (target < 200 ms), 100 Monte Carlo runs with it (the runs are
+//! independent, so 1000 take about ten times 100), and the whole `graspless run` of the task
+//! (load, plan with its screening and its Monte Carlo of `runs` = 20 for ours and the
+//! thesis's choice; target < 3 s). The issue's target itself, 1000 runs < 10 s on two cores,
+//! is the group `stage3-1000` (ten samples of the full 1000 runs, minutes: run it alone,
+//! `cargo bench -p graspless-transfer --bench stage3 -- stage3-1000`); rayon uses every core
+//! unless `RAYON_NUM_THREADS` says otherwise.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use graspless_transfer::{
@@ -84,6 +86,17 @@ fn benches(c: &mut Criterion) {
         })
     });
     group.finish();
+    let mut full = c.benchmark_group("stage3-1000");
+    full.sample_size(10);
+    full.measurement_time(std::time::Duration::from_secs(90));
+    full.bench_function("1000 Monte Carlo runs, identify + tilt", |b| {
+        b.iter(|| {
+            black_box(
+                monte_carlo_with(&request.part, &cand, &prepared, &mode, 0.1, 1000, 7).unwrap(),
+            )
+        })
+    });
+    full.finish();
 }
 
 criterion_group!(stage3, benches);
