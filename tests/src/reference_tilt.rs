@@ -14,7 +14,7 @@
 //! - **Force sum.** Every mass point of the cloud takes the platform under its own world
 //!   position: on the first `−μ₁ g m_i v̂_i`, on the second `−μ₂ N_i v̂_i + m_i g_t` with
 //!   `N_i = m_i g cos α cos β` (clamped at 0). Force and torque are plain sums.
-//! - **The neglected terms, as an option** ([`TiltedReference::with_platform_motion`]): in
+//! - **The platform's motion, as an option** ([`TiltedReference::with_platform_motion`]): in
 //!   the second platform's rotating frame (angular velocity `Ω = (α̇ cos β, β̇, α̇ sin β)` in
 //!   its own axes, from `R = R_x(α) R_y(β)`, and its derivative), each point on it at `r`
 //!   from the tilt axes' crossing (the pivot) moving at `v` feels
@@ -83,11 +83,25 @@ impl<F: Fn(f64) -> TiltState> TiltSchedule for F {
 
 /// A tilt sampled at times (e.g. the commands a controller applied, or a tilt platform's
 /// ticks): angles linear between samples (held outside), the rate their slope, and the
-/// acceleration that of the rate taken as linear between the intervals' mid-points (a
-/// smoothing of the kinks: what the rotating-frame terms see).
+/// acceleration spread as [`RateChange`] says (a smoothing of the kinks: what the
+/// rotating-frame terms see).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SampledTilt {
     samples: Vec<(f64, f64, f64)>,
+    change: RateChange,
+}
+
+/// Where a sampled tilt's rate changes (its slopes jump at the samples; the rotating-frame
+/// terms see the jump spread over time).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RateChange {
+    /// The rate linear between the intervals' mid-points (centred on each sample).
+    #[default]
+    AroundTheSample,
+    /// Each jump spread over the interval that follows the sample (the rate before the first
+    /// sample zero: from rest), as the stage-3 loop holds its actuators' rate change over
+    /// the tick.
+    OverTheNextInterval,
 }
 
 impl SampledTilt {
@@ -98,7 +112,16 @@ impl SampledTilt {
             samples.windows(2).all(|w| w[1].0 > w[0].0),
             "sample times must increase"
         );
-        Self { samples }
+        Self {
+            samples,
+            change: RateChange::default(),
+        }
+    }
+
+    /// The same samples with the rate changes spread as `change`.
+    pub fn with_rate_change(mut self, change: RateChange) -> Self {
+        self.change = change;
+        self
     }
 
     fn slope(&self, k: usize) -> [f64; 2] {
@@ -120,6 +143,20 @@ impl TiltSchedule for SampledTilt {
         let (a, b) = (s[i], s[k]);
         let w = (t - a.0) / (b.0 - a.0);
         let rate = self.slope(i);
+        if self.change == RateChange::OverTheNextInterval {
+            let before = if i == 0 {
+                [0.0, 0.0]
+            } else {
+                self.slope(i - 1)
+            };
+            let h = b.0 - a.0;
+            return TiltState {
+                alpha: a.1 + w * (b.1 - a.1),
+                beta: a.2 + w * (b.2 - a.2),
+                rate,
+                acceleration: [(rate[0] - before[0]) / h, (rate[1] - before[1]) / h],
+            };
+        }
         // The rate's change towards the neighbouring interval nearer to t.
         let mid = 0.5 * (a.0 + b.0);
         let (j, other) = if t < mid {

@@ -2,17 +2,19 @@
 //! tilted reference slider (`graspless_tests::reference_tilt`), not by the plant the
 //! controller runs on: each run's release state and the tilt the controller actually applied
 //! (its ticks' tilts, linear over each tick as the loop holds them) are replayed open loop in
-//! the reference, which must end within 10 µm and 10 µrad of the crate's final pose (1.4 µm
-//! and 1.1 µrad seen at worst) and
+//! the reference **with its platform-motion terms on** (Coriolis, centrifugal, Euler about
+//! the truth's tilt axes, the rate change of each tick spread over the tick as the loop's
+//! truth takes it), which must end within 10 µm and 10 µrad of the crate's final pose and
 //! within the transfer's 1 mm and 0.01 rad of the goal. Runs: nominal, a goal off the
 //! release line, and seeded runs with each platform's μ drawn ±10 % off the model's.
 //!
-//! The neglected terms (geometry's `support::platform`: the platform's angular velocity and
-//! acceleration — Coriolis, centrifugal, Euler) are added to the reference as its option and
-//! their effect on the final pose is bounded, with the tilt axes crossing at the goal and,
-//! the worst lever, on the boundary line.
+//! What the plant still neglects of the platform's motion — how an actuator's rate change is
+//! spread in time (the loop's truth: over the tick that follows it) — is bounded against the
+//! reference with other spreads: centred on the tick, and the hw-agents platform's own 1 ms
+//! ticks; the tilt axes crossing on the boundary line (the support's default pivot) and at
+//! the goal.
 
-use graspless_cooperative_control::PlantState;
+use graspless_cooperative_control::{PlantState, PushedPlant};
 use graspless_core_types::noise::GaussianNoise;
 use graspless_core_types::{angle::wrap_pi, Pose2, Twist2};
 use graspless_geometry::support::Tilt;
@@ -21,7 +23,8 @@ use graspless_hw_agents::backend::Backend;
 use graspless_hw_agents::tilt_platform::{
     TiltLimits as PlatformLimits, TiltPlatformAgent, TiltPlatformSimulator,
 };
-use graspless_tests::reference_tilt::{SampledTilt, TiltedReference, TwoPlatforms};
+use graspless_sliding_dynamics::SimulationSettings;
+use graspless_tests::reference_tilt::{RateChange, SampledTilt, TiltedReference, TwoPlatforms};
 use graspless_transfer::sensors::SensorSettings;
 use graspless_transfer::stage3::{
     TiltController, TiltRequest, TiltRun, TiltSettings, TiltStatus, MAX_TILT_ACCEL,
@@ -129,7 +132,8 @@ fn run(part: &Part, m: &SupportModel, c: &Case) -> TiltRun {
         .unwrap()
 }
 
-/// The tilt the controller applied: its ticks' tilts (each held linear over its tick).
+/// The tilt the controller applied: its ticks' tilts (each held linear over its tick), the
+/// rate change at each tick spread over it (as the loop's truth takes it).
 fn applied(run: &TiltRun) -> SampledTilt {
     SampledTilt::new(
         run.samples
@@ -137,9 +141,31 @@ fn applied(run: &TiltRun) -> SampledTilt {
             .map(|s| (s.t, s.tilt.alpha, s.tilt.beta))
             .collect(),
     )
+    .with_rate_change(RateChange::OverTheNextInterval)
 }
 
+/// Where the truth's tilt axes cross.
+fn pivot(truth: &SupportModel) -> [f64; 2] {
+    let p = truth.second_platform().unwrap().pivot();
+    [p.x, p.y]
+}
+
+/// The independent reference of `truth`, with the platform's motion about its pivot.
 fn reference(part: &Part, truth: &SupportModel) -> TiltedReference {
+    TiltedReference::new(
+        part,
+        TwoPlatforms {
+            boundary: LINE,
+            mu1: truth.mu(),
+            mu2: truth.second_platform().unwrap().mu(),
+            g: truth.gravity(),
+        },
+    )
+    .with_platform_motion(pivot(truth))
+}
+
+/// The reference without the platform's motion (the terms the plant neglected before).
+fn still_reference(part: &Part, truth: &SupportModel) -> TiltedReference {
     TiltedReference::new(
         part,
         TwoPlatforms {
@@ -151,10 +177,22 @@ fn reference(part: &Part, truth: &SupportModel) -> TiltedReference {
     )
 }
 
+fn apart(a: &Pose2, b: &Pose2) -> (f64, f64) {
+    (
+        (a.position() - b.position()).norm(),
+        wrap_pi(a.theta - b.theta).abs(),
+    )
+}
+
+/// Every run replayed in the reference with the motion terms lands where the crate's truth
+/// did (10 µm, 10 µrad; 2.5 µm and 3.0 µrad seen at worst) and within 1 mm and 0.01 rad of
+/// the goal. The reference without the terms ends up to 0.58 mm and 1.5 mrad from the
+/// crate (asserted > 0.05 mm in some run): a plant that dropped them fails the agreement.
 #[test]
 fn stage3_runs_replayed_in_the_reference_land() {
     let (part, m) = (plate(), model());
     let (mut worst_dp, mut worst_dth) = (0.0f64, 0.0f64);
+    let (mut neglect_dp, mut neglect_dth) = (0.0f64, 0.0f64);
     for c in cases() {
         let r = run(&part, &m, &c);
         assert_eq!(
@@ -166,30 +204,49 @@ fn stage3_runs_replayed_in_the_reference_land() {
         );
         assert!(r.peak_tilt > 1e-3, "{}: the tilt was not used", c.name);
         let tilt = applied(&r);
-        let reference = reference(&part, &c.truth);
-        let end = reference.simulate(&c.release.pose, &c.release.twist, r.duration, &tilt);
-        let dp = (end.final_pose.position() - r.final_pose.position()).norm();
-        let dth = wrap_pi(end.final_pose.theta - r.final_pose.theta).abs();
-        let gp = (end.final_pose.position() - c.goal.position()).norm();
-        let gth = wrap_pi(end.final_pose.theta - c.goal.theta).abs();
+        let end = reference(&part, &c.truth).simulate(
+            &c.release.pose,
+            &c.release.twist,
+            r.duration,
+            &tilt,
+        );
+        let (dp, dth) = apart(&end.final_pose, &r.final_pose);
+        let (gp, gth) = apart(&end.final_pose, &c.goal);
+        let still = still_reference(&part, &c.truth).simulate(
+            &c.release.pose,
+            &c.release.twist,
+            r.duration,
+            &tilt,
+        );
+        let (sp, sth) = apart(&still.final_pose, &r.final_pose);
         eprintln!(
             "{}: crate {:?}, reference {:?}: {dp:.2e} m {dth:.2e} rad from the crate, \
-             {gp:.2e} m {gth:.2e} rad from the goal (peak tilt {:.4}, {:.2} s)",
-            c.name, r.final_pose, end.final_pose, r.peak_tilt, r.duration
+             {gp:.2e} m {gth:.2e} rad from the goal (peak tilt {:.4}, {:.2} s, normal ≥ {:.3} g; \
+             without the motion terms {sp:.2e} m {sth:.2e} rad from the crate)",
+            c.name, r.final_pose, end.final_pose, r.peak_tilt, r.duration, end.min_normal_share
         );
         assert!(end.at_rest, "{}: the reference part still moves", c.name);
         assert!(dp < 1e-5 && dth < 1e-5, "{}: {dp} m, {dth} rad", c.name);
         assert!(gp < 1e-3 && gth < 1e-2, "{}: {gp} m, {gth} rad", c.name);
         worst_dp = worst_dp.max(dp);
         worst_dth = worst_dth.max(dth);
+        neglect_dp = neglect_dp.max(sp);
+        neglect_dth = neglect_dth.max(sth);
     }
-    eprintln!("worst: {worst_dp:.2e} m, {worst_dth:.2e} rad");
+    eprintln!(
+        "worst: {worst_dp:.2e} m, {worst_dth:.2e} rad; without the motion terms {neglect_dp:.2e} m, \
+         {neglect_dth:.2e} rad"
+    );
+    assert!(
+        neglect_dp > 5e-5,
+        "the motion terms do not act: {neglect_dp}"
+    );
 }
 
 /// The controller's tilts (one per 10 ms tick) played as set-points by the hw-agents tilt
 /// platform with the controller's angle and rate limits and its acceleration limit (10 rad/s²):
 /// the tilt a real platform reaches (its 1 ms ticks).
-fn through_the_platform(run: &TiltRun) -> SampledTilt {
+fn through_the_platform(run: &TiltRun) -> graspless_hw_agents::tilt_platform::TiltRun {
     let limits = PlatformLimits {
         actuators: TiltSettings::default().limits,
         ..PlatformLimits::default()
@@ -205,82 +262,124 @@ fn through_the_platform(run: &TiltRun) -> SampledTilt {
         .execute(&plan.stream)
         .unwrap();
     assert!(platform.max_acceleration <= limits.actuators.max_tilt_accel * (1.0 + 1e-9));
-    SampledTilt::new(
-        platform
-            .samples
-            .iter()
-            .map(|s| (s.t, s.tilt.alpha, s.tilt.beta))
-            .collect(),
-    )
+    platform
 }
 
-/// The neglected terms at the rate and acceleration limits: on the tilt the hw-agents
-/// platform reaches from the controller's tilts (the default 0.2 rad/s, 10 rad/s², at its
-/// 1 ms tick), adding the platform's motion (Coriolis, centrifugal, Euler) to the reference
-/// leaves at least 70 % of the weight on the platform (72 % seen: the Euler term `|Ω̇||r|`
-/// is 2 m/s² at 10 rad/s² and 0.2 m, briefly, while the rate changes) and moves the
-/// open-loop final pose by less than 1.5 mm and 1.5 mrad (0.75 mm and 0.53 mrad seen in
-/// CI's two runs and both pivots), whether the tilt axes cross at the goal or on the
-/// boundary line 20 cm before it. That is **not** small against the transfer's 1 mm: open
-/// loop, a few per cent of the friction over a 20 cm slide is a fraction of a millimetre;
-/// the closed loop sees the motion it causes, but its model neglects the terms.
+/// What the plant still neglects of the platform's motion is small at the limits (0.2 rad/s,
+/// 10 rad/s²): how the actuators' rate changes are spread in time (the loop's truth spreads
+/// each over the 10 ms tick after it).
 ///
-/// With `GRASPLESS_HEAVY=1` all six runs, and also the controller's own tilt at its 10 ms
-/// tick (printed, not asserted). The platform's lag behind the loop's tilt moves the
-/// open-loop end (printed).
-/// CI: the first two runs.
+/// 1. Through the platform: the tilt the hw-agents platform reaches from the controller's
+///    tilts (its own 1 ms ticks, its lag behind the loop's tilt included) replayed open loop
+///    both in the crate's plant (the platform's `motion_at`) and in the reference (rate
+///    changes centred on its ticks): within 0.05 mm and 0.05 mrad of each other (8 µm and
+///    19 µrad seen), while the motion terms move the reference's end by more than that
+///    (0.27 mm seen; asserted > 0.05 mm) and leave at least 70 % of the weight on the
+///    platform (73 % seen).
+/// 2. At the loop's own 10 ms tick: the controller's applied tilt with each rate change
+///    centred on its tick instead of after it, in the reference, ends within 0.1 mm and
+///    0.3 mrad of the crate (58 µm and 0.13 mrad seen: the spread's timing is what is
+///    left, small against the transfer's 1 mm and 10 mrad).
+///
+/// Pivots: the truth's default (the boundary segment's midpoint, on the line 20 cm before
+/// the goal) and the goal. CI: the first run (two closed loops); with `GRASPLESS_HEAVY=1`
+/// all six.
 #[test]
-fn the_neglected_platform_motion_at_the_limits() {
+fn what_the_plant_neglects_of_the_platform_motion_is_small() {
     let heavy = std::env::var("GRASPLESS_HEAVY").is_ok_and(|v| v == "1");
     let (part, m) = (plate(), model());
     let (mut worst_dp, mut worst_dth, mut least_normal) = (0.0f64, 0.0f64, f64::INFINITY);
+    let mut terms_dp = 0.0f64;
     let all = cases();
-    let count = if heavy { all.len() } else { 2 };
+    let count = if heavy { all.len() } else { 1 };
+    let (mut tick_dp, mut tick_dth) = (0.0f64, 0.0f64);
     for c in &all[..count] {
-        let r = run(&part, &m, c);
-        let mut tilts = vec![(true, through_the_platform(&r))];
-        if heavy {
-            tilts.push((false, applied(&r)));
-        }
-        for (limited, tilt) in tilts {
-            let reference = reference(&part, &c.truth);
-            // The platform lags the controller's tilt: give the slide time to end.
-            let t = r.duration + 0.5;
-            let still = reference.simulate(&c.release.pose, &c.release.twist, t, &tilt);
-            for pivot in [[c.goal.x, c.goal.y], [0.2, 0.0]] {
-                let moving = reference.clone().with_platform_motion(pivot).simulate(
-                    &c.release.pose,
-                    &c.release.twist,
+        for at_goal in [false, true] {
+            let truth = if at_goal {
+                c.truth.with_platform_pivot([c.goal.x, c.goal.y]).unwrap()
+            } else {
+                c.truth.clone()
+            };
+            let case = Case {
+                name: c.name.clone(),
+                truth: truth.clone(),
+                goal: c.goal,
+                release: c.release,
+                seed: c.seed,
+            };
+            let r = run(&part, &m, &case);
+            // (1) The rate changes centred on the ticks.
+            let centred = applied(&r).with_rate_change(RateChange::AroundTheSample);
+            let end = reference(&part, &truth).simulate(
+                &c.release.pose,
+                &c.release.twist,
+                r.duration,
+                &centred,
+            );
+            let (dp1, dth1) = apart(&end.final_pose, &r.final_pose);
+            // (2) Through the platform, open loop in both.
+            let platform = through_the_platform(&r);
+            let t = r.duration + 0.5; // the platform lags: give the slide time to end
+            let plant =
+                PushedPlant::new(part.clone(), truth.clone(), SimulationSettings::default())
+                    .unwrap();
+            let crate_end = plant
+                .advance_moving(
+                    &c.release,
+                    0.0,
                     t,
-                    &tilt,
-                );
-                let dp = (moving.final_pose.position() - still.final_pose.position()).norm();
-                let dth = wrap_pi(moving.final_pose.theta - still.final_pose.theta).abs();
-                let lag = (still.final_pose.position() - r.final_pose.position()).norm();
-                eprintln!(
-                    "{} ({}) pivot {pivot:?}: moved {dp:.2e} m {dth:.2e} rad, normal ≥ \
-                     {:.4} g (open loop, the platform's lag alone: {lag:.2e} m)",
-                    c.name,
-                    if limited { "platform" } else { "as applied" },
-                    moving.min_normal_share
-                );
-                if limited {
-                    assert!(still.at_rest && moving.at_rest, "{}", c.name);
-                    worst_dp = worst_dp.max(dp);
-                    worst_dth = worst_dth.max(dth);
-                    least_normal = least_normal.min(moving.min_normal_share);
-                }
-            }
+                    |tau| platform.motion_at(tau),
+                    |_, _| graspless_core_types::Wrench2::ZERO,
+                )
+                .unwrap();
+            let samples: Vec<(f64, f64, f64)> = platform
+                .samples
+                .iter()
+                .map(|s| (s.t, s.tilt.alpha, s.tilt.beta))
+                .collect();
+            let tilt = SampledTilt::new(samples);
+            let moving =
+                reference(&part, &truth).simulate(&c.release.pose, &c.release.twist, t, &tilt);
+            let still = still_reference(&part, &truth).simulate(
+                &c.release.pose,
+                &c.release.twist,
+                t,
+                &tilt,
+            );
+            let (dp2, dth2) = apart(&moving.final_pose, &crate_end.pose);
+            let (tp, _) = apart(&moving.final_pose, &still.final_pose);
+            eprintln!(
+                "{} pivot {:?}: centred rate changes {dp1:.2e} m {dth1:.2e} rad from the crate; \
+                 through the platform, plant vs reference {dp2:.2e} m {dth2:.2e} rad (the motion \
+                 terms move the reference by {tp:.2e} m; normal ≥ {:.4} g)",
+                c.name,
+                pivot(&truth),
+                moving.min_normal_share
+            );
+            assert!(
+                end.at_rest && moving.at_rest && crate_end.twist == Twist2::ZERO,
+                "{}",
+                c.name
+            );
+            tick_dp = tick_dp.max(dp1);
+            tick_dth = tick_dth.max(dth1);
+            worst_dp = worst_dp.max(dp2);
+            worst_dth = worst_dth.max(dth2);
+            least_normal = least_normal.min(moving.min_normal_share);
+            terms_dp = terms_dp.max(tp);
         }
     }
     eprintln!(
-        "worst through the platform: {worst_dp:.2e} m, {worst_dth:.2e} rad, normal ≥ {least_normal:.4} g"
+        "worst through the platform: {worst_dp:.2e} m, {worst_dth:.2e} rad, normal ≥ \
+         {least_normal:.4} g; the terms move the reference by up to {terms_dp:.2e} m; centred \
+         rate changes at the loop's tick: {tick_dp:.2e} m, {tick_dth:.2e} rad"
     );
     assert!(
-        worst_dp < 1.5e-3 && worst_dth < 1.5e-3,
+        worst_dp < 5e-5 && worst_dth < 5e-5,
         "{worst_dp} {worst_dth}"
     );
+    assert!(tick_dp < 1e-4 && tick_dth < 3e-4, "{tick_dp} {tick_dth}");
     assert!(least_normal > 0.70, "{least_normal}");
-    // Not vacuous: the terms act.
-    assert!(worst_dp > 1e-5, "{worst_dp}");
+    // Not vacuous: the terms act, more than what is left.
+    assert!(terms_dp > 5e-5, "{terms_dp}");
 }

@@ -4,8 +4,9 @@
 //! controller reads the truth's state and says what it holds over the tick
 //! ([`HeldInput`]): the agents' wrench, fixed in the part's frame as pushers in contact apply
 //! it; an optional disturbance of the truth's friction; and the tilt of the support's second
-//! platform, ramped linearly over the tick from where it was to where the actuators bring it.
-//! The truth then advances over the tick ([`PushedPlant::advance_tilted`]) and the controller
+//! platform, ramped linearly over the tick from where it was to where the actuators bring it
+//! (its rate the ramp's slope, its angular acceleration the one held). The truth then
+//! advances over the tick ([`PushedPlant::advance_moving`]: the platform's motion too) and the controller
 //! sees the new state. The pushers' closed loop ([`crate::ClosedLoop`], ch. 5–6) and the
 //! transfer's stage-3 tilt feedback are controllers of this one loop.
 
@@ -13,7 +14,7 @@ use crate::closed_loop::TickRule;
 use crate::error::ControlError;
 use crate::{PlantState, PushedPlant};
 use graspless_core_types::Wrench2;
-use graspless_geometry::support::Tilt;
+use graspless_geometry::support::{PlatformMotion, Tilt};
 use nalgebra::Vector3;
 
 /// What a controller holds over one tick.
@@ -27,6 +28,9 @@ pub struct HeldInput {
     pub disturbance: Vector3<f64>,
     /// The second platform's tilt at the start and at the end of the tick (linear between).
     pub tilt: (Tilt, Tilt),
+    /// The second platform's angular acceleration `(α̈, β̈)` over the tick (rad/s²; zero: the
+    /// rate changes between ticks only, and its change acts on the truth nowhere).
+    pub tilt_acceleration: [f64; 2],
 }
 
 impl HeldInput {
@@ -36,6 +40,7 @@ impl HeldInput {
             body_wrench,
             disturbance: Vector3::zeros(),
             tilt: (Tilt::LEVEL, Tilt::LEVEL),
+            tilt_acceleration: [0.0, 0.0],
         }
     }
 
@@ -45,6 +50,15 @@ impl HeldInput {
             body_wrench: Wrench2::ZERO,
             disturbance: Vector3::zeros(),
             tilt: (from, to),
+            tilt_acceleration: [0.0, 0.0],
+        }
+    }
+
+    /// [`HeldInput::tilt`] with the platform's angular acceleration `(α̈, β̈)` over the tick.
+    pub fn tilt_moving(from: Tilt, to: Tilt, acceleration: [f64; 2]) -> Self {
+        Self {
+            tilt_acceleration: acceleration,
+            ..Self::tilt(from, to)
         }
     }
 }
@@ -90,23 +104,34 @@ pub fn run_sampled(
         let (t, h) = (rule.time(k), rule.step(k));
         let held = controller.command(k, t, h, &state)?;
         let (a, b) = held.tilt;
-        let moving = a != b;
+        let moving = a != b && h > 0.0;
+        let rate = if moving {
+            [(b.alpha - a.alpha) / h, (b.beta - a.beta) / h]
+        } else {
+            [0.0, 0.0]
+        };
         let ramp = |tau: f64| {
-            if !moving || h <= 0.0 {
-                return b;
-            }
-            let s = ((tau - t) / h).clamp(0.0, 1.0);
-            Tilt {
-                alpha: a.alpha + s * (b.alpha - a.alpha),
-                beta: a.beta + s * (b.beta - a.beta),
+            let tilt = if moving {
+                let s = ((tau - t) / h).clamp(0.0, 1.0);
+                Tilt {
+                    alpha: a.alpha + s * (b.alpha - a.alpha),
+                    beta: a.beta + s * (b.beta - a.beta),
+                }
+            } else {
+                b
+            };
+            PlatformMotion {
+                tilt,
+                rate,
+                acceleration: held.tilt_acceleration,
             }
         };
         let xi = held.disturbance;
         let disturbed = xi != Vector3::zeros();
-        state = truth.advance_tilted(&state, t, h, ramp, |tau, st| {
+        state = truth.advance_moving(&state, t, h, ramp, |tau, st| {
             let mut w = held.body_wrench.body_to_world(&st.pose);
             if disturbed {
-                let fr = truth.support_wrench_tilted(st, &ramp(tau));
+                let fr = truth.support_wrench_moving(st, &ramp(tau));
                 w += Wrench2::new(xi[0] * fr.fx, xi[1] * fr.fy, xi[2] * fr.torque);
             }
             w

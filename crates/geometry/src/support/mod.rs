@@ -24,7 +24,7 @@ mod platform;
 // The friction integral, for the limit surfaces of `crate::limit_surface`.
 pub use jacobian::LoadJacobian;
 pub(crate) use on_part::friction_wrench;
-pub use platform::{Footprint, SecondPlatform, Tilt};
+pub use platform::{Footprint, PlatformMotion, SecondPlatform, Tilt};
 
 use crate::density::Region;
 use crate::mass::integrate_regions;

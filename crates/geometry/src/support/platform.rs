@@ -17,20 +17,33 @@
 //! says. The in-plane pull of the cells beyond the line then has a torque about the centre of
 //! mass; once the part lies wholly on one platform the pull acts at the centre of mass.
 //!
+//! # The platform's motion
+//!
+//! While the actuators move, the platform turns about its tilt axes, which cross at its
+//! [pivot](SecondPlatform::pivot): a part on it feels the rotating-frame terms
+//! `−2 Ω × v − Ω × (Ω × r) − Ω̇ × r` (module `motion`, [`PlatformMotion`]). Ω lies nearly in
+//! the plane, so the Coriolis and Euler terms change each cell's normal load (the Euler term
+//! linearly across the footprint, hence a friction torque too) and the rest pulls along the
+//! plane. They are **not small against a 1 mm goal** and are modelled
+//! ([`SupportModel::load_moving`], [`SupportModel::pull_moving`]): at the default limits
+//! (0.2 rad/s, 10 rad/s²) the Euler term `|Ω̇||r|` leaves at times only 73 % of the weight
+//! on the platform, and leaving the terms out moves a stage-3 run's end by up to 0.58 mm and
+//! 1.5 mrad (`tests/tests/stage3_reference.rs`, against the independent tilted reference
+//! with its terms on, which agrees with the crate's plant with them to 2.5 µm and 3 µrad).
+//!
 //! # What is neglected
 //!
-//! - The platform's motion: its angular velocity Ω and acceleration Ω̇ (rate-limited tilts)
-//!   add the rotating-frame terms `−2 Ω × v`, `−Ω × (Ω × r)` and `−Ω̇ × r` (r from the tilt
-//!   axes). Ω lies in the plane, so the Coriolis and Euler terms are normal to it and change
-//!   the normal load by `2|Ω||v| + |Ω̇||r|` per unit mass; the centrifugal term pulls along
-//!   the plane by at most `|Ω|²|r|`. They are **not negligible against a
-//!   1 mm goal**: at 0.2 rad/s and 1 m/s the Coriolis term alone is 2|Ω||v| ≈ 0.4 m/s², 4–6 %
-//!   of the normal load. `tests/tests/stage3_reference.rs` measures them in the independent
-//!   tilted reference (tilt commands of the stage-3 controller followed by the hw-agents
-//!   platform at 0.2 rad/s, 10 rad/s²): the Euler term `|Ω̇||r|` leaves at times only 72 % of
-//!   the weight on the platform (2 rad/s²: 94 %), and the open-loop final pose moves by up to
-//!   0.75 mm and 0.53 mrad (2 rad/s²: 0.94 mm, 1.07 mrad, the lag acting longer). A closed
-//!   loop corrects part of that; the model does not include them.
+//! - How an actuator's rate change is spread in time: a schedule's `(α̈, β̈)` is taken as
+//!   given (the stage-3 loop spreads each tick's rate change over that tick). Centring the
+//!   changes on the 10 ms ticks instead moves a run's end by 58 µm and 0.13 mrad; the
+//!   hw-agents platform's 1 ms profile played in the plant and in the reference agree to
+//!   8 µm and 19 µrad (`stage3_reference.rs`).
+//! - The part's height above the plane: the in-plane pulls (gravity's along the plane and
+//!   the motion's) act at the centre of mass, at a height h, and tip the load across the
+//!   footprint, by about `6 a_t h / (g L)` of it at the edges of a footprint of length L
+//!   (an estimate, not measured; the tilted reference neglects it too).
+//! - For a graded density the product of its gradient and the normal load's (module
+//!   `motion`); exact for uniform parts.
 //! - The projection of the tilted plane on the horizontal: poses are the part's coordinates
 //!   in its platform's plane (the horizontal distance differs by `1 − cos` ≤ 0.4 % at 5°).
 //! - The height step the two platforms make at the boundary when the second is tilted (the
@@ -44,6 +57,9 @@ use crate::GeometryError;
 use graspless_core_types::{ensure_length, FrictionCoefficient, Pose2, Twist2, Wrench2};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
+
+mod motion;
+pub use motion::PlatformMotion;
 
 /// The tilt of the second platform (rad): β about the world y axis, then α about the world
 /// x axis (`R_x(α) R_y(β)`). Level is `(0, 0)`.
@@ -127,6 +143,8 @@ impl Tilt {
 pub struct SecondPlatform {
     boundary: [[f64; 2]; 2],
     mu: FrictionCoefficient,
+    /// Where the two tilt axes cross (world, in the plane), if given.
+    pivot: Option<[f64; 2]>,
     /// Unit normal pointing into the second platform.
     normal: Vector2<f64>,
     /// `normal · p` on the line.
@@ -138,12 +156,18 @@ pub struct SecondPlatform {
 struct SecondPlatformSpec {
     boundary: [[f64; 2]; 2],
     mu: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pivot: Option<[f64; 2]>,
 }
 
 impl TryFrom<SecondPlatformSpec> for SecondPlatform {
     type Error = GeometryError;
     fn try_from(s: SecondPlatformSpec) -> Result<Self, Self::Error> {
-        Self::new(s.boundary, s.mu)
+        let p = Self::new(s.boundary, s.mu)?;
+        match s.pivot {
+            None => Ok(p),
+            Some(q) => p.with_pivot(q),
+        }
     }
 }
 
@@ -152,6 +176,7 @@ impl From<SecondPlatform> for SecondPlatformSpec {
         Self {
             boundary: p.boundary,
             mu: p.mu.get(),
+            pivot: p.pivot,
         }
     }
 }
@@ -176,9 +201,33 @@ impl SecondPlatform {
         Ok(Self {
             boundary,
             mu: FrictionCoefficient::new(mu)?,
+            pivot: None,
             normal,
             offset: normal.dot(&a),
         })
+    }
+
+    /// The same platform with its tilt axes crossing at `pivot` (world, finite; serde key
+    /// `pivot`). See [`SecondPlatform::pivot`].
+    pub fn with_pivot(mut self, pivot: [f64; 2]) -> Result<Self, GeometryError> {
+        for p in pivot {
+            ensure_length("platform pivot", p)?;
+        }
+        self.pivot = Some(pivot);
+        Ok(self)
+    }
+
+    /// Where the platform's two tilt axes cross (world, in the plane): the α axis is the
+    /// world x direction through it, the β axis the world y direction. The point of the
+    /// platform that does not move when it tilts, from which the rotating-frame terms of its
+    /// motion take their lever ([`PlatformMotion`]). Default: the midpoint of the boundary's
+    /// two points, on the line (an axis along the line tilts the platform without a step
+    /// at the boundary).
+    pub fn pivot(&self) -> Vector2<f64> {
+        match self.pivot {
+            Some(p) => Vector2::from(p),
+            None => 0.5 * (Vector2::from(self.boundary[0]) + Vector2::from(self.boundary[1])),
+        }
     }
 
     /// The boundary line's two points (world).
@@ -249,6 +298,19 @@ impl SupportModel {
                 mu: FrictionCoefficient::new(mu)?,
                 ..second.clone()
             }),
+            ..self.clone()
+        })
+    }
+
+    /// The same support with the second platform's tilt axes crossing at `pivot` (refused
+    /// without a second platform; see [`SecondPlatform::pivot`]).
+    pub fn with_platform_pivot(&self, pivot: [f64; 2]) -> Result<Self, GeometryError> {
+        let second = self
+            .second
+            .as_ref()
+            .ok_or_else(|| GeometryError::Format("the support has no second platform".into()))?;
+        Ok(Self {
+            second: Some(second.clone().with_pivot(pivot)?),
             ..self.clone()
         })
     }
@@ -355,32 +417,37 @@ impl SupportModel {
             return Wrench2::ZERO;
         }
         let gt = tilt.in_plane_gravity(self.gravity);
-        match self.footprint(part, pose) {
-            Footprint::First => Wrench2::ZERO,
-            Footprint::Second => Wrench2::new(part.mass() * gt.x, part.mass() * gt.y, 0.0),
-            Footprint::Straddling { second, .. } => {
-                // The mass beyond the line and its first moment (body frame): the part's
-                // density regions, not the pressure's.
-                let (sn, cs) = pose.theta.sin_cos();
-                let s = self.second.as_ref().expect("checked");
-                let nb = Vector2::new(
-                    cs * s.normal.x + sn * s.normal.y,
-                    -sn * s.normal.x + cs * s.normal.y,
-                );
-                let beyond = if self.pressure.is_none() {
-                    second
-                } else {
-                    match cut(part.regions(), nb, -s.distance(pose.position())) {
-                        Footprint::Straddling { second, .. } => second,
-                        Footprint::Second => part.regions().to_vec(),
-                        _ => Vec::new(),
-                    }
-                };
+        match self.mass_beyond(part, pose) {
+            Beyond::None => Wrench2::ZERO,
+            Beyond::All => Wrench2::new(part.mass() * gt.x, part.mass() * gt.y, 0.0),
+            Beyond::Cut(beyond) => {
+                // The mass beyond the line and its first moment (body frame).
                 let m2 = integrate_regions(&beyond, |_| 1.0);
                 let mx = integrate_regions(&beyond, |p| p.x);
                 let my = integrate_regions(&beyond, |p| p.y);
-                let r = Vector2::new(cs * mx - sn * my, sn * mx + cs * my);
+                let r = Pose2::new(0.0, 0.0, pose.theta).rotate(Vector2::new(mx, my));
                 Wrench2::new(m2 * gt.x, m2 * gt.y, r.x * gt.y - r.y * gt.x)
+            }
+        }
+    }
+
+    /// The part's mass (its density regions, not the pressure's) on the second platform at
+    /// `pose`: none, all, or the regions beyond the line (body frame).
+    pub(crate) fn mass_beyond(&self, part: &Part, pose: &Pose2) -> Beyond {
+        let Some(s) = &self.second else {
+            return Beyond::None;
+        };
+        match self.footprint(part, pose) {
+            Footprint::First => Beyond::None,
+            Footprint::Second => Beyond::All,
+            Footprint::Straddling { second, .. } if self.pressure.is_none() => Beyond::Cut(second),
+            Footprint::Straddling { .. } => {
+                let nb = Pose2::new(0.0, 0.0, pose.theta).inverse_rotate(s.normal);
+                match cut(part.regions(), nb, -s.distance(pose.position())) {
+                    Footprint::Straddling { second, .. } => Beyond::Cut(second),
+                    Footprint::Second => Beyond::All,
+                    Footprint::First => Beyond::None,
+                }
             }
         }
     }
@@ -402,6 +469,16 @@ impl SupportModel {
             Some(p) => &p.regions,
         }
     }
+}
+
+/// Where a part's mass lies on the second platform.
+pub(crate) enum Beyond {
+    /// Wholly on the first platform.
+    None,
+    /// Wholly on the second.
+    All,
+    /// The density regions beyond the line (body frame).
+    Cut(Vec<Region>),
 }
 
 /// Cuts body-frame regions along `nb · p = db`: the side `≤` is the first platform.

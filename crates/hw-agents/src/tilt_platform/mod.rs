@@ -1,6 +1,10 @@
 //! The second platform's two tilt actuators (Fig. 1.2 stage 3, §1.1, §7.2): one turns the
-//! platform by α about the world x axis, the other by β about the world y axis (the
-//! [`Tilt`](graspless_geometry::support::Tilt) convention of geometry's `support::platform`).
+//! platform by α about the world x direction, the other by β about the world y direction,
+//! both axes through the platform's pivot (the
+//! [`Tilt`](graspless_geometry::support::Tilt) convention of geometry's `support::platform`;
+//! the pivot is `SecondPlatform::pivot`, by default the midpoint of the boundary's two points).
+//! A run's [`TiltRun::motion_at`] gives the platform's motion (tilt, rates, accelerations)
+//! whose rotating-frame terms the sliding plant takes.
 //!
 //! - [`agent`]: the [`TiltLimits`] (angle, rate and acceleration of each actuator — the one
 //!   actuator model, transfer's `stage3::actuators` — and the control tick), and the [`TiltPlatformAgent`] that turns a controller's tilt set-points into a

@@ -10,7 +10,7 @@
 use super::agent::{TiltCommand, TiltLimits, AGENT};
 use crate::backend::{Backend, CommandStream};
 use crate::AgentError;
-use graspless_geometry::support::Tilt;
+use graspless_geometry::support::{PlatformMotion, Tilt};
 use graspless_transfer::stage3::actuators::Actuator;
 use serde::{Deserialize, Serialize};
 
@@ -72,6 +72,29 @@ impl TiltRun {
         match self.interval(t) {
             (Some(k), _) => self.samples[k + 1].rate,
             (None, _) => [0.0, 0.0],
+        }
+    }
+
+    /// The platform's motion at time `t` (geometry's `PlatformMotion`, about the axes of the
+    /// support's second platform, which cross at its pivot): the tilt and rate as
+    /// [`TiltRun::tilt_at`] and [`TiltRun::rate_at`], and the acceleration each tick's rate
+    /// change spread over that tick (the convention of the stage-3 loop's truth; zero
+    /// outside the run).
+    pub fn motion_at(&self, t: f64) -> PlatformMotion {
+        let (k, _) = self.interval(t);
+        let acceleration = match k {
+            Some(k) => {
+                let (a, b) = (self.samples[k], self.samples[k + 1]);
+                let before = if k == 0 { [0.0, 0.0] } else { a.rate };
+                let h = b.t - a.t;
+                [(b.rate[0] - before[0]) / h, (b.rate[1] - before[1]) / h]
+            }
+            None => [0.0, 0.0],
+        };
+        PlatformMotion {
+            tilt: self.tilt_at(t),
+            rate: self.rate_at(t),
+            acceleration,
         }
     }
 

@@ -5,7 +5,7 @@ use super::{PlantState, PushedPlant};
 use crate::ode::{step_factor, Dopri5};
 use crate::{IntegrationStats, SlidingError};
 use graspless_core_types::{Pose2, Twist2, Wrench2};
-use graspless_geometry::support::Tilt;
+use graspless_geometry::support::PlatformMotion;
 
 /// Scaled state: `[X/L, Y/L, kθ/L, vx/V, vy/V, kω/V, W/E, D/E, t V/L]` with `W` the
 /// external work and `D` the dissipated energy in units of `E = m V²`.
@@ -73,8 +73,8 @@ impl Run {
     }
 }
 
-/// One integration of the plant under one wrench function and one tilt schedule of the
-/// support's second platform.
+/// One integration of the plant under one wrench function and one motion schedule of the
+/// support's second platform (its tilt, rates and accelerations).
 pub(super) struct Integration<'a, W, T> {
     plant: &'a PushedPlant,
     wrench: W,
@@ -88,7 +88,9 @@ fn norm3(q: &[f64]) -> f64 {
     (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt()
 }
 
-impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> Tilt> Integration<'a, W, T> {
+impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
+    Integration<'a, W, T>
+{
     pub(super) fn new(plant: &'a PushedPlant, wrench: W, tilt: T) -> Self {
         Self {
             plant,
@@ -123,12 +125,20 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> Tilt> Integration<
         }
     }
 
-    /// The external wrench at scaled time `tau` (the agents' and the pull of gravity along a
-    /// tilted second platform), checked finite.
+    /// The external wrench at scaled time `tau` (the agents' and the in-plane pull of a tilted
+    /// second platform: gravity's and its motion's, geometry's `SupportModel::pull_moving`),
+    /// checked finite.
     fn external(&mut self, tau: f64, s: &PlantState) -> Wrench2 {
         let t = tau * self.sc.time;
         let p = &self.plant;
-        let w = (self.wrench)(t, s) + p.support.gravity_at(&p.part, &s.pose, &(self.tilt)(t));
+        let motion = (self.tilt)(t);
+        let pull = if motion.is_still() {
+            p.support.gravity_at(&p.part, &s.pose, &motion.tilt)
+        } else {
+            let body = s.twist.world_to_body(&s.pose);
+            p.support.pull_moving(&p.part, &s.pose, &motion, &body)
+        };
+        let w = (self.wrench)(t, s) + pull;
         if !(w.fx.is_finite() && w.fy.is_finite() && w.torque.is_finite()) && self.bad.is_none() {
             self.bad = Some(SlidingError::NonFiniteWrench {
                 t: tau * self.sc.time,
@@ -142,18 +152,26 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> Tilt> Integration<
 
     /// Scaled support wrench `(F/(mV²/L), τ/(k mV²/L))` in the world frame for the scaled
     /// world twist direction `q` at `pose` and scaled time `tau` (the friction under each
-    /// cell, with the second platform's tilt then).
-    fn support_scaled(&mut self, q: &[f64], pose: &Pose2, tau: f64) -> [f64; 3] {
+    /// cell, with the second platform's tilt and motion then; `moving` the scaled world
+    /// twist the part actually has, for the Coriolis term).
+    fn support_scaled(&mut self, q: &[f64], moving: &[f64], pose: &Pose2, tau: f64) -> [f64; 3] {
         let (v, k) = (self.sc.speed, self.sc.k);
         let rot = Pose2::new(0.0, 0.0, pose.theta);
         let body = Twist2::new(q[0] * v, q[1] * v, q[2] * v / k).world_to_body(&rot);
         self.loads += 1;
-        let tilt = (self.tilt)(tau * self.sc.time);
-        let w = self
-            .plant
-            .support
-            .load_at(&self.plant.part, pose, &body, &tilt)
-            .body_to_world(&rot);
+        let motion = (self.tilt)(tau * self.sc.time);
+        let w = if motion.is_still() {
+            self.plant
+                .support
+                .load_at(&self.plant.part, pose, &body, &motion.tilt)
+        } else {
+            let actual =
+                Twist2::new(moving[0] * v, moving[1] * v, moving[2] * v / k).world_to_body(&rot);
+            self.plant
+                .support
+                .load_moving(&self.plant.part, pose, &body, &motion, &actual)
+        }
+        .body_to_world(&rot);
         if !(w.fx.is_finite() && w.fy.is_finite() && w.torque.is_finite()) && self.bad.is_none() {
             self.bad = Some(SlidingError::NonFiniteLoad {
                 vx: body.vx,
@@ -180,12 +198,12 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> Tilt> Integration<
         let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
         let (sup, acc) = match frozen {
             Some(u) => {
-                let sup = self.support_scaled(&u, &s.pose, tau);
+                let sup = self.support_scaled(&u, &q, &s.pose, tau);
                 let along = dot(&ext, &u) + dot(&sup, &u);
                 (sup, [u[0] * along, u[1] * along, u[2] * along])
             }
             None if norm3(&q) > 0.0 => {
-                let sup = self.support_scaled(&q, &s.pose, tau);
+                let sup = self.support_scaled(&q, &q, &s.pose, tau);
                 (sup, [ext[0] + sup[0], ext[1] + sup[1], ext[2] + sup[2]])
             }
             None => ([0.0; 3], ext),
@@ -223,11 +241,15 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> Tilt> Integration<
             let (v, k) = (this.sc.speed, this.sc.k);
             let body = Twist2::new(xi[0] * v, xi[1] * v, xi[2] * v / k);
             this.loads += 1;
-            let tilt = (this.tilt)(tau * this.sc.time);
-            let w = this
-                .plant
-                .support
-                .load_at(&this.plant.part, &here, &body, &tilt);
+            // At rest: the Coriolis term is off.
+            let motion = (this.tilt)(tau * this.sc.time);
+            let w = this.plant.support.load_moving(
+                &this.plant.part,
+                &here,
+                &body,
+                &motion,
+                &Twist2::ZERO,
+            );
             this.scale_wrench(&w)
         };
         // g(ξ) = w·ξ − P(ξ) = (w + F_s(ξ))·ξ, concave, maximised over the unit ball.

@@ -56,7 +56,7 @@ pub mod pivot;
 use crate::body::{finite_twist, BodyScales};
 use crate::{IntegrationStats, SimulationSettings, SlidingError};
 use graspless_core_types::{Pose2, Twist2, Wrench2};
-use graspless_geometry::support::Tilt;
+use graspless_geometry::support::{PlatformMotion, Tilt};
 use graspless_geometry::{Part, SupportModel};
 use serde::{Deserialize, Serialize};
 
@@ -173,12 +173,20 @@ impl PushedPlant {
     /// (each cell under the part with its own platform's μ and normal load; see geometry's
     /// `support::platform`).
     pub fn support_wrench_tilted(&self, state: &PlantState, tilt: &Tilt) -> Wrench2 {
+        self.support_wrench_moving(state, &PlatformMotion::still(*tilt))
+    }
+
+    /// [`PushedPlant::support_wrench_tilted`] with the second platform in `motion`: each
+    /// cell on it with the normal load its rotating-frame terms leave (Euler from the
+    /// platform's angular acceleration, Coriolis from the cell's velocity; geometry's
+    /// `SupportModel::load_moving`).
+    pub fn support_wrench_moving(&self, state: &PlantState, motion: &PlatformMotion) -> Wrench2 {
         let body = state.twist.world_to_body(&state.pose);
         if body.vx == 0.0 && body.vy == 0.0 && body.omega == 0.0 {
             return Wrench2::ZERO;
         }
         self.support
-            .load_at(&self.part, &state.pose, &body, tilt)
+            .load_moving(&self.part, &state.pose, &body, motion, &body)
             .body_to_world(&state.pose)
     }
 
@@ -186,6 +194,15 @@ impl PushedPlant {
     /// force and torque about the centre of mass; zero on a level or single platform).
     pub fn gravity_wrench(&self, pose: &Pose2, tilt: &Tilt) -> Wrench2 {
         self.support.gravity_at(&self.part, pose, tilt)
+    }
+
+    /// The in-plane pull on the part in `state` of the second platform in `motion`: gravity's
+    /// and the in-plane rotating-frame terms' (centrifugal, Euler, Coriolis; geometry's
+    /// `SupportModel::pull_moving`), world force and torque about the centre of mass.
+    pub fn pull_wrench(&self, state: &PlantState, motion: &PlatformMotion) -> Wrench2 {
+        let body = state.twist.world_to_body(&state.pose);
+        self.support
+            .pull_moving(&self.part, &state.pose, motion, &body)
     }
 
     /// Inverse dynamics, eq. (5.1) solved for the input: the external world-frame wrench
@@ -230,10 +247,10 @@ impl PushedPlant {
         self.advance_tilted(state, t0, dt, |_| Tilt::LEVEL, wrench)
     }
 
-    /// [`PushedPlant::advance`] with the support's second platform tilted by `tilt(t)`: its
-    /// in-plane pull of gravity joins the external wrench and its normal load is reduced by
-    /// the cosine (per cell while the part straddles the boundary line). The neglected terms
-    /// (the platform's own motion) are stated in geometry's `support::platform`.
+    /// [`PushedPlant::advance`] with the support's second platform tilted by `tilt(t)`, held
+    /// still at each instant: its in-plane pull of gravity joins the external wrench and its
+    /// normal load is reduced by the cosine (per cell while the part straddles the boundary
+    /// line). Without the platform's own motion: see [`PushedPlant::advance_moving`].
     pub fn advance_tilted(
         &self,
         state: &PlantState,
@@ -242,7 +259,23 @@ impl PushedPlant {
         tilt: impl Fn(f64) -> Tilt,
         wrench: impl FnMut(f64, &PlantState) -> Wrench2,
     ) -> Result<PlantState, SlidingError> {
-        let run = self.integrate(state, t0, dt, wrench, tilt, |_, _| {})?;
+        self.advance_moving(state, t0, dt, |t| PlatformMotion::still(tilt(t)), wrench)
+    }
+
+    /// [`PushedPlant::advance_tilted`] with the second platform in `motion(t)` (its tilt, rates
+    /// and accelerations): the rotating-frame terms of its motion about its tilt axes
+    /// (geometry's `support::platform`: Euler and Coriolis change each cell's normal load,
+    /// the in-plane centrifugal, Euler and Coriolis terms join the pull). The schedule's
+    /// rates and accelerations are taken as given (not checked against its angles).
+    pub fn advance_moving(
+        &self,
+        state: &PlantState,
+        t0: f64,
+        dt: f64,
+        motion: impl Fn(f64) -> PlatformMotion,
+        wrench: impl FnMut(f64, &PlantState) -> Wrench2,
+    ) -> Result<PlantState, SlidingError> {
+        let run = self.integrate(state, t0, dt, wrench, motion, |_, _| {})?;
         Ok(run.state)
     }
 
@@ -263,7 +296,7 @@ impl PushedPlant {
                 0.0,
                 duration,
                 &mut wrench,
-                |_| Tilt::LEVEL,
+                |_| PlatformMotion::default(),
                 |time, s| samples.push(PlantSample { time, state: *s }),
             )?,
             Some(h) => {
@@ -279,7 +312,7 @@ impl PushedPlant {
                         a,
                         b - a,
                         &mut wrench,
-                        |_| Tilt::LEVEL,
+                        |_| PlatformMotion::default(),
                         |_, _| {},
                     )?;
                     total.add(&r);
@@ -312,7 +345,7 @@ impl PushedPlant {
         t0: f64,
         dt: f64,
         wrench: impl FnMut(f64, &PlantState) -> Wrench2,
-        tilt: impl Fn(f64) -> Tilt,
+        motion: impl Fn(f64) -> PlatformMotion,
         observe: impl FnMut(f64, &PlantState),
     ) -> Result<dynamics::Run, SlidingError> {
         state.pose.validate()?;
@@ -324,6 +357,72 @@ impl PushedPlant {
                 format!("must be finite and non-negative, got {dt}"),
             ));
         }
-        dynamics::Integration::new(self, wrench, tilt).run(state, t0, dt, observe)
+        dynamics::Integration::new(self, wrench, motion).run(state, t0, dt, observe)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A plate translating along x wholly on the second platform (level, μ₂ = 0.2) while the
+    /// platform turns about the y axis through `x_p` at the rate β̇ and accelerates by β̈
+    /// (the schedule's angles held at zero: only the rotating-frame terms act). Per unit mass
+    /// the normal load is `g − 2 β̇ ẋ − β̈ (x − x_p)` (Coriolis and Euler) and the in-plane
+    /// centrifugal pull `β̇² (x − x_p)`, so `ẍ = −μ₂ (g − 2 β̇ ẋ − β̈ (x − x_p)) + β̇² (x − x_p)`
+    /// until the stop: against a fine RK4 of that equation.
+    #[test]
+    fn a_translation_on_a_turning_platform_follows_the_rotating_frame_terms() {
+        let part = Part::polygon(
+            &[[-0.03, -0.02], [0.03, -0.02], [0.03, 0.02], [-0.03, 0.02]],
+            36.45,
+        )
+        .unwrap();
+        let (mu2, g, xp) = (0.2, 9.8, 0.4);
+        let support = SupportModel::new(0.1, g)
+            .unwrap()
+            .with_second_platform([[0.2, 1.0], [0.2, -1.0]], mu2)
+            .unwrap()
+            .with_platform_pivot([xp, 0.0])
+            .unwrap();
+        let plant = PushedPlant::new(part, support, SimulationSettings::default()).unwrap();
+        let (db, ddb) = (0.2, 5.0);
+        let motion = PlatformMotion {
+            rate: [0.0, db],
+            acceleration: [0.0, ddb],
+            ..PlatformMotion::default()
+        };
+        let start = PlantState {
+            pose: Pose2::new(0.3, 0.0, 0.0),
+            twist: Twist2::new(0.5, 0.0, 0.0),
+        };
+        let t = 0.2;
+        let end = plant
+            .advance_moving(&start, 0.0, t, |_| motion, |_, _| Wrench2::ZERO)
+            .unwrap();
+        let acc = |x: f64, v: f64| -mu2 * (g - 2.0 * db * v - ddb * (x - xp)) + db * db * (x - xp);
+        let (mut x, mut v) = (0.3, 0.5);
+        let n = 20_000;
+        let h = t / n as f64;
+        for _ in 0..n {
+            let (k1x, k1v) = (v, acc(x, v));
+            let (k2x, k2v) = (v + 0.5 * h * k1v, acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v));
+            let (k3x, k3v) = (v + 0.5 * h * k2v, acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v));
+            let (k4x, k4v) = (v + h * k3v, acc(x + h * k3x, v + h * k3v));
+            x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+            v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        }
+        assert!(v > 0.0, "still moving at the end: {v}");
+        assert!((end.pose.x - x).abs() < 1e-8, "{} vs {x}", end.pose.x);
+        assert!((end.twist.vx - v).abs() < 1e-8, "{} vs {v}", end.twist.vx);
+        assert!(
+            end.pose.y.abs() < 1e-12 && end.pose.theta.abs() < 1e-12,
+            "{end:?}"
+        );
+        // The terms act: the still platform ends elsewhere (by more than 0.1 mm).
+        let still = plant
+            .advance_tilted(&start, 0.0, t, |_| Tilt::LEVEL, |_, _| Wrench2::ZERO)
+            .unwrap();
+        assert!((still.pose.x - x).abs() > 1e-4, "{} vs {x}", still.pose.x);
     }
 }

@@ -16,12 +16,14 @@ use serde::{Deserialize, Serialize};
 /// The largest tilt the platform model accepts (rad, 10°): the small-angle model of
 /// geometry's `support::platform` and its neglected terms are stated up to here.
 pub const MAX_TILT: f64 = 0.175;
-/// The largest tilt rate accepted (rad/s): the rotating-frame terms the model neglects grow
-/// with it (see geometry's `support::platform`).
+/// The largest tilt rate accepted (rad/s): the rotating-frame terms of the platform's motion
+/// grow with it (modelled in the truth, neglected by the controller's point-mass model; see
+/// geometry's `support::platform`).
 pub const MAX_TILT_RATE: f64 = 0.5;
-/// The largest tilt acceleration accepted (rad/s²): the platform's angular acceleration is
-/// a term the model neglects (geometry's `support::platform`); at this ceiling a point
-/// 0.1 m from the axis is pushed by 1 m/s², about the friction deceleration of μ = 0.1.
+/// The largest tilt acceleration accepted (rad/s²): the platform's angular acceleration
+/// loads each cell by its lever (the Euler term of geometry's `support::platform`, in the
+/// truth; the controller's model neglects it); at this ceiling a point 0.1 m from the axis is
+/// pushed by 1 m/s², about the friction deceleration of μ = 0.1.
 pub const MAX_TILT_ACCEL: f64 = 10.0;
 
 /// A part in 10⁹ taken off the rate and acceleration limits, so that the rate and the

@@ -3,7 +3,7 @@
 //! [`crate::stage3`]).
 
 use super::{TiltActuators, TiltLimits};
-use graspless_geometry::support::Tilt;
+use graspless_geometry::support::{PlatformMotion, Tilt};
 use nalgebra::{Matrix2, Vector2};
 
 /// The controller's point-mass model of the slide from the estimated state.
@@ -26,6 +26,9 @@ pub(crate) struct SlideModel {
     pub limits: TiltLimits,
     /// The largest pull as a share of μ₂ g.
     pub pull_share: f64,
+    /// Where the second platform's tilt axes cross (world): the lever of its motion's
+    /// rotating-frame terms.
+    pub pivot: Vector2<f64>,
 }
 
 /// The model's time step (s).
@@ -96,8 +99,30 @@ impl SlideModel {
                 return Some(p);
             }
             let f = self.share(p);
-            let mu = self.mu1 * (1.0 - f) + self.mu2 * f * tilt.normal_factor();
-            let a = self.pull(&tilt, f) - v * (self.g * mu / speed);
+            // The actuators head for what the controller applies: before the line and
+            // while straddling only the target's pull along the normal (see `applied`).
+            let heading = if f >= 1.0 { target } else { normal_part };
+            let before = actuators.rates();
+            let next = actuators.step(&heading, &self.limits, STEP);
+            let (mut mu, mut pull) = (self.mu1 * (1.0 - f), self.pull(&tilt, f));
+            if f > 0.0 {
+                // The platform's motion over the step (the actuators' rate and its change)
+                // at the centre of mass: its normal load and in-plane terms on the share f.
+                let after = actuators.rates();
+                let motion = PlatformMotion {
+                    tilt,
+                    rate: after,
+                    acceleration: [(after[0] - before[0]) / STEP, (after[1] - before[1]) / STEP],
+                };
+                if motion.is_still() {
+                    mu += self.mu2 * f * tilt.normal_factor();
+                } else {
+                    let (on, normal) = motion.on_point(p - self.pivot, v, self.g);
+                    mu += self.mu2 * f * normal.max(0.0);
+                    pull += (on - tilt.in_plane_gravity(self.g)) * f;
+                }
+            }
+            let a = pull - v * (self.g * mu / speed);
             // Stops within the step (friction beats the pull along the motion): close it.
             let along = a.dot(&v) / speed;
             if along < 0.0 && speed <= -along * STEP {
@@ -105,10 +130,7 @@ impl SlideModel {
             }
             p += v * STEP + a * (0.5 * STEP * STEP);
             v += a * STEP;
-            // The actuators head for what the controller applies: before the line and
-            // while straddling only the target's pull along the normal (see `applied`).
-            let heading = if f >= 1.0 { target } else { normal_part };
-            tilt = actuators.step(&heading, &self.limits, STEP);
+            tilt = next;
         }
         None
     }
@@ -200,10 +222,11 @@ mod tests {
             extent: (-0.03, 0.03),
             limits: TiltLimits {
                 max_tilt,
-                max_tilt_rate: 10.0,
-                max_tilt_accel: 1e3,
+                ..TiltLimits::default()
             },
             pull_share: 0.8,
+            // The tilt axes cross halfway along the slide: the platform's motion acts.
+            pivot: Vector2::new(0.07, 0.0),
         }
     }
 

@@ -8,8 +8,11 @@
 //! [`TiltStatus`]. The request holds the part, the controller's **model** support (both
 //! platforms: the first's μ as identified while pushing, the second's nominal, which the run
 //! identifies), the **truth** support the slide is simulated on (the sliding-dynamics
-//! pushed-body plant on two tilted platforms, [`PushedPlant::advance_tilted`] through the
-//! workspace's one tick loop, `cooperative_control::run_sampled`), the goal, the true release
+//! pushed-body plant on two tilted platforms, [`PushedPlant::advance_moving`] through the
+//! workspace's one tick loop, `cooperative_control::run_sampled`: the truth takes the
+//! platform's motion too — the rotating-frame terms about its tilt axes, with the actuators'
+//! rate and the rate change of each tick spread over it; the controller's models neglect
+//! them), the goal, the true release
 //! state, the velocity the controller believes was released, the sensors and a seed. The
 //! run refuses with a typed error: no second platform in the model or the truth, a goal not
 //! beyond the boundary line, bad settings, more than [`MAX_TICKS`] ticks.
@@ -79,14 +82,21 @@
 //! Every camera frame (the control rate is the camera's):
 //! 1. **Estimate.** A Kalman filter ([`crate::identify::FrictionEstimator`] on the second
 //!    platform, the first's μ taken as identified) corrects the state and μ₂ with the frame
-//!    and predicts over the tick under the known pull of the tilt.
+//!    and predicts over the tick under the known pull of the tilt and, while the platform
+//!    moves, what its motion adds: the in-plane rotating-frame terms and the change of the
+//!    second platform's friction with the normal load (at the estimated μ₂).
 //! 2. **Guide.** A receding-horizon choice of the target tilt (α, β): the tilt to move
 //!    to through the actuators' profile and then hold such that a point-mass model of the slide stops the
 //!    centre of mass at the goal. The model integrates (10 ms steps)
-//!    `v̇ = p_f − g (μ₁(1 − f) + μ̂₂ f cos α cos β) v̂`, f the share of the footprint beyond the
+//!    `v̇ = p_f − g (μ₁(1 − f) + μ̂₂ f n) v̂`, f the share of the footprint beyond the
 //!    line (linear in the distance of the centre of mass over the footprint's extent), the
 //!    pull `p_f = g_t` wholly beyond and its component along the line's normal, times f,
-//!    while straddling; two damped Gauss–Newton steps a tick on the two angles (finite
+//!    while straddling, and `n` the normal load's share of the weight at the centre of mass:
+//!    `cos α cos β` on a still platform, less the Euler and Coriolis terms of its motion
+//!    (geometry's `PlatformMotion::on_point`, from the actuators' predicted rate and
+//!    acceleration; its in-plane terms join the pull, times f). Without the motion in the
+//!    model and the estimator the Monte Carlo's share within 1 mm fell from 100 % to
+//!    91–95 % (200 runs); two damped Gauss–Newton steps a tick on the two angles (finite
 //!    differences, backtracking), warm-started from the last tick, projected on the limits:
 //!    each angle within `max_tilt` and the pull at most [`TiltSettings::pull_share`] of
 //!    μ̂₂ g (so the part always stops and, stopped, stays). Re-planned every tick, so the

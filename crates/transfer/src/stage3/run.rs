@@ -14,8 +14,8 @@ use graspless_cooperative_control::{
     run_sampled, ControlError, HeldInput, PlantState, PushedPlant, SampledController, TickRule,
 };
 use graspless_core_types::noise::GaussianNoise;
-use graspless_core_types::{angle::wrap_pi, Twist2};
-use graspless_geometry::support::{Footprint, Tilt};
+use graspless_core_types::{angle::wrap_pi, Twist2, Wrench2};
+use graspless_geometry::support::{Footprint, PlatformMotion, Tilt};
 use graspless_geometry::{Part, SupportModel};
 use graspless_sliding_dynamics::SimulationSettings;
 use nalgebra::{Matrix3, Vector2};
@@ -134,6 +134,14 @@ impl SampledController for TiltFeedback<'_> {
         let applied = model.applied(&self.target, lever);
         let before = self.actuators.rates();
         let next = self.actuators.step(&applied, &self.limits, h);
+        let after = self.actuators.rates();
+        // The platform's angular acceleration over the tick: the actuators' rate change at
+        // its start spread over it (the truth's; the controller's models neglect it).
+        let accel = if h > 0.0 {
+            [(after[0] - before[0]) / h, (after[1] - before[1]) / h]
+        } else {
+            [0.0, 0.0]
+        };
         if self.detail {
             self.samples.push(TiltSample {
                 t,
@@ -152,21 +160,46 @@ impl SampledController for TiltFeedback<'_> {
                 .max((next.beta - self.tilt.beta).abs())
                 / h;
             self.peak_rate = self.peak_rate.max(rate);
-            let after = self.actuators.rates();
-            let accel = (after[0] - before[0])
-                .abs()
-                .max((after[1] - before[1]).abs())
-                / h;
-            self.peak_accel = self.peak_accel.max(accel);
+            self.peak_accel = self.peak_accel.max(accel[0].abs().max(accel[1].abs()));
         }
-        // The estimator's prediction under the pull it knows (the tilt at mid-tick).
+        // The estimator's prediction under the pull it knows (the tilt at mid-tick) and, with
+        // the platform moving, what its motion changes: the in-plane rotating-frame terms and
+        // the change of the second platform's friction with the normal load (at the
+        // estimated μ₂; the estimator's own load is the still platform's).
         let mid = Tilt {
             alpha: 0.5 * (self.tilt.alpha + next.alpha),
             beta: 0.5 * (self.tilt.beta + next.beta),
         };
-        let pull = self.model.gravity_at(self.part, &est.pose, &mid);
-        self.estimator.predict(h, &pull, &Matrix3::zeros(), &mid);
-        let held = HeldInput::tilt(self.tilt, next);
+        let motion = PlatformMotion {
+            tilt: mid,
+            rate: if h > 0.0 {
+                [
+                    (next.alpha - self.tilt.alpha) / h,
+                    (next.beta - self.tilt.beta) / h,
+                ]
+            } else {
+                [0.0, 0.0]
+            },
+            acceleration: accel,
+        };
+        let known = if motion.is_still() {
+            self.model.gravity_at(self.part, &est.pose, &mid)
+        } else {
+            let body = est.twist.world_to_body(&est.pose);
+            let pull = self.model.pull_moving(self.part, &est.pose, &motion, &body);
+            let change = if body == Twist2::ZERO {
+                Wrench2::ZERO
+            } else {
+                let [_, still] = self.model.platform_loads(self.part, &est.pose, &body, &mid);
+                let [_, moving] = self
+                    .model
+                    .platform_loads_moving(self.part, &est.pose, &body, &motion, &body);
+                (moving - still).body_to_world(&est.pose) * (self.estimator.mu() / self.slide.mu2)
+            };
+            pull + change
+        };
+        self.estimator.predict(h, &known, &Matrix3::zeros(), &mid);
+        let held = HeldInput::tilt_moving(self.tilt, next, accel);
         self.tilt = next;
         Ok(held)
     }
@@ -248,6 +281,7 @@ pub(super) fn run(
             extent: extent(request.part, request.release.pose.theta, second.normal()),
             limits: settings.limits,
             pull_share: settings.pull_share,
+            pivot: second.pivot(),
         },
         g: request.model.gravity(),
         normal: second.normal(),
