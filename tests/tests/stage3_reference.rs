@@ -152,16 +152,7 @@ fn pivot(truth: &SupportModel) -> [f64; 2] {
 
 /// The independent reference of `truth`, with the platform's motion about its pivot.
 fn reference(part: &Part, truth: &SupportModel) -> TiltedReference {
-    TiltedReference::new(
-        part,
-        TwoPlatforms {
-            boundary: LINE,
-            mu1: truth.mu(),
-            mu2: truth.second_platform().unwrap().mu(),
-            g: truth.gravity(),
-        },
-    )
-    .with_platform_motion(pivot(truth))
+    still_reference(part, truth).with_platform_motion(pivot(truth))
 }
 
 /// The reference without the platform's motion (the terms the plant neglected before).

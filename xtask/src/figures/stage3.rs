@@ -88,7 +88,7 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
     }
     let tilt = &sets[2].1;
     let note = format!(
-        "issue 17's goal (the thesis builds no stage 3): {} seeded runs on a fresh seed, each platform's μ uniform in ±10 %, sensor noise on; release at 0.3 m at the goal's orientation; stage 3 on the sliding-dynamics plant of the true support; figures fails below the goal",
+        "issue 17's goal (the thesis builds no stage 3): {} seeded runs on a fresh seed, each platform's μ uniform in ±10 %, sensor noise on; release at 0.3 m at the goal's orientation; stage 3 on the sliding-dynamics plant of the true support, the platform's motion (its rotating-frame terms) included; figures fails below the goal",
         tilt.runs
     );
     report.checks_at_most(

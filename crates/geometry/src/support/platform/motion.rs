@@ -143,8 +143,7 @@ impl SecondPlatform {
         let rot = Pose2::new(0.0, 0.0, pose.theta);
         let at = |p: Vector2<f64>| {
             let d = rot.rotate(p);
-            let v = world.linear() + world.omega * Vector2::new(-d.y, d.x);
-            self.normal_share(pose.position() + d, v, motion, g)
+            self.normal_share(pose.position() + d, world.point_velocity(d), motion, g)
         };
         let s0 = at(Vector2::zeros());
         (
@@ -270,10 +269,8 @@ impl SupportModel {
         // The in-plane term at the COM and its (exact, affine) Jacobian in world axes.
         let world = moving.body_to_world(pose);
         let at = |d: Vector2<f64>| {
-            let v = world.linear() + world.omega * Vector2::new(-d.y, d.x);
-            motion
-                .frame_acceleration(pose.position() + d - s.pivot(), v)
-                .0
+            let r = pose.position() + d - s.pivot();
+            motion.frame_acceleration(r, world.point_velocity(d)).0
         };
         let a0 = at(Vector2::zeros());
         let (j0, j1) = (at(Vector2::x()) - a0, at(Vector2::y()) - a0);
@@ -429,7 +426,7 @@ mod tests {
                     -0.02 + 0.04 * (j as f64 + 0.5) / n as f64,
                 );
                 let d = rot.rotate(p);
-                let v = world.linear() + world.omega * Vector2::new(-d.y, d.x);
+                let v = world.linear() + world.omega * Vector2::new(-d.y, d.x); // v + ω × d
                 let (a, _) =
                     motion.frame_acceleration(pose.position() + d - Vector2::new(0.6, -0.1), v);
                 f += a * cell;
