@@ -32,9 +32,10 @@
 
 use super::{Beyond, Footprint, SecondPlatform, Tilt};
 use crate::density::Region;
-use crate::mass::integrate_regions;
+use crate::mass::for_each_fan_ray;
 use crate::math::cross;
 use crate::part::Part;
+use crate::quadrature::gauss8;
 use crate::support::SupportModel;
 use graspless_core_types::{Pose2, Twist2, Wrench2};
 use nalgebra::{Vector2, Vector3};
@@ -181,6 +182,30 @@ fn weighted(region: &Region, s0: f64, s1: Vector2<f64>) -> Option<Region> {
     Some(Region::new(boundary, a2, b2))
 }
 
+/// `∫ ρ (1, x, y, x², x y, y²) dA` over `regions` in one pass of the fan rule of
+/// [`crate::mass::integrate_regions`] (the same nodes and weights).
+fn moments(regions: &[Region]) -> [f64; 6] {
+    let rs = gauss8();
+    let mut m = [0.0; 6];
+    for r in regions {
+        let c = r.boundary.interior_point();
+        for_each_fan_ray(r, c, gauss8(), std::f64::consts::FRAC_PI_8, |d, w| {
+            for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
+                let p = c + d * *sn;
+                let k = w * sw * sn * r.value(p);
+                let (kx, ky) = (k * p.x, k * p.y);
+                m[0] += k;
+                m[1] += kx;
+                m[2] += ky;
+                m[3] += kx * p.x;
+                m[4] += kx * p.y;
+                m[5] += ky * p.y;
+            }
+        });
+    }
+    m
+}
+
 impl SupportModel {
     /// [`SupportModel::load_at`] on a second platform in `motion`: each cell on it presses
     /// with its own normal load ([`SecondPlatform::normal_share`], the Coriolis term from the
@@ -256,16 +281,8 @@ impl SupportModel {
             }
         };
         // Mass, first and second moments of the cells beyond (body frame, about the COM).
-        let m = integrate_regions(regions, |_| 1.0);
-        let f = Vector2::new(
-            integrate_regions(regions, |p| p.x),
-            integrate_regions(regions, |p| p.y),
-        );
-        let (sxx, sxy, syy) = (
-            integrate_regions(regions, |p| p.x * p.x),
-            integrate_regions(regions, |p| p.x * p.y),
-            integrate_regions(regions, |p| p.y * p.y),
-        );
+        let [m, fx, fy, sxx, sxy, syy] = moments(regions);
+        let f = Vector2::new(fx, fy);
         // The in-plane term at the COM and its (exact, affine) Jacobian in world axes.
         let world = moving.body_to_world(pose);
         let at = |d: Vector2<f64>| {
@@ -394,6 +411,29 @@ mod tests {
             s.load_moving(&part, &home, &v, &accelerating(9.0, 9.0), &v),
             s.load(&part, &v)
         );
+    }
+
+    /// The one-pass moments are the plain integrals.
+    #[test]
+    fn moments_in_one_pass() {
+        let part = Part::polygon(&[[0.0, 0.0], [0.05, 0.01], [0.03, 0.04]], 20.0).unwrap();
+        let m = moments(part.regions());
+        let plain: [fn(Vector2<f64>) -> f64; 6] = [
+            |_| 1.0,
+            |p| p.x,
+            |p| p.y,
+            |p| p.x * p.x,
+            |p| p.x * p.y,
+            |p| p.y * p.y,
+        ];
+        for (k, f) in plain.iter().enumerate() {
+            let v = crate::mass::integrate_regions(part.regions(), f);
+            assert!(
+                (m[k] - v).abs() <= 1e-15 * part.mass(),
+                "{k}: {} vs {v}",
+                m[k]
+            );
+        }
     }
 
     /// The in-plane pull of the rotating frame on a part wholly beyond the line: the force
