@@ -216,8 +216,8 @@ fn stage3_runs_replayed_in_the_reference_land() {
              without the motion terms {sp:.2e} m {sth:.2e} rad from the crate)",
             c.name, r.final_pose, end.final_pose, r.peak_tilt, r.duration, end.min_normal_share
         );
-        assert!(end.at_rest, "{}: the reference part still moves", c.name);
         assert!(dp < 1e-5 && dth < 1e-5, "{}: {dp} m, {dth} rad", c.name);
+        assert!(end.at_rest, "{}: the reference part still moves", c.name);
         assert!(gp < 1e-3 && gth < 1e-2, "{}: {gp} m, {gth} rad", c.name);
         worst_dp = worst_dp.max(dp);
         worst_dth = worst_dth.max(dth);
