@@ -19,7 +19,7 @@ pub const AGENT: &str = "tilt-platform";
 pub struct TiltLimits {
     /// Angle, rate and acceleration limits (default [`ActuatorLimits::default`]: 5° =
     /// 0.0873 rad, issue 17's bound; 0.2 rad/s, the rate geometry's `support::platform`
-    /// states its neglected terms at; 10 rad/s², a servo-driven platform).
+    /// measures its platform-motion terms at; 10 rad/s², a servo-driven platform).
     pub actuators: ActuatorLimits,
     /// Control tick of the actuators (s, > 0; default 1 ms).
     pub tick: f64,

@@ -75,13 +75,13 @@ impl TiltLimits {
                 "platform2.max_tilt_rate",
                 self.max_tilt_rate,
                 MAX_TILT_RATE,
-                "rad/s (the neglected terms)",
+                "rad/s (the platform-motion terms)",
             ),
             (
                 "platform2.max_tilt_accel",
                 self.max_tilt_accel,
                 MAX_TILT_ACCEL,
-                "rad/s² (the neglected terms)",
+                "rad/s² (the platform-motion terms)",
             ),
         ] {
             positive(key, value)?;
