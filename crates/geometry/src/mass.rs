@@ -111,6 +111,31 @@ pub(crate) fn moments(regions: &[Region]) -> [f64; 3] {
     std::array::from_fn(|k| per_region.iter().map(|m| m[k]).sum())
 }
 
+/// `∫ ρ (1, x, y, x², x y, y²) dA` over `regions` in one pass of the fan rule of
+/// [`integrate_regions`] (the same nodes and weights; unlike [`moments`], not bit for bit
+/// the same sums: the platform motion's pull needs the second moments too).
+pub(crate) fn second_moments(regions: &[Region]) -> [f64; 6] {
+    let rs = gauss8();
+    let mut m = [0.0; 6];
+    for r in regions {
+        let c = r.boundary.interior_point();
+        for_each_fan_ray(r, c, gauss8(), std::f64::consts::FRAC_PI_8, |d, w| {
+            for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
+                let p = c + d * *sn;
+                let k = w * sw * sn * r.value(p);
+                let (kx, ky) = (k * p.x, k * p.y);
+                m[0] += k;
+                m[1] += kx;
+                m[2] += ky;
+                m[3] += kx * p.x;
+                m[4] += kx * p.y;
+                m[5] += ky * p.y;
+            }
+        });
+    }
+    m
+}
+
 /// Mass properties of a part made of `regions` (file coordinates).
 pub fn mass_properties(regions: &[Region]) -> MassProperties {
     let mass = integrate_regions(regions, |_| 1.0);
