@@ -482,11 +482,13 @@ fn nulls(v: &serde_json::Value, path: &str, out: &mut Vec<String>) {
 }
 
 /// Fields that are `Option`s in the answer types (a `null` there means "none").
-const OPTIONAL: [&str; 20] = [
+const OPTIONAL: [&str; 21] = [
     "support",
     "centre_of_rotation",
     "speed_ratio",
     "shooting_residual",
+    // `slide`: the final pose's Jacobian, ours only (null for the thesis's methods).
+    "jacobian",
     "family",
     "pressure",
     // `run` (the transfer's optional results: no runs asked, no feedback, no thesis choice).
