@@ -174,7 +174,7 @@ impl Actuator {
             let mut x = guess.clamp(lo, hi);
             for _ in 0..4 {
                 if x > lo && travel(x) > e {
-                    x = x.next_down();
+                    x = next_down(x);
                 } else {
                     break;
                 }
@@ -195,6 +195,18 @@ impl Actuator {
         if (target - self.angle).abs() < 1e-15 && self.rate.abs() <= a * h {
             self.angle = target;
         }
+    }
+}
+
+/// The largest float below a finite `x` (`f64::next_down`, stable only after the workspace's
+/// MSRV 1.85).
+fn next_down(x: f64) -> f64 {
+    if x > 0.0 {
+        f64::from_bits(x.to_bits() - 1)
+    } else if x == 0.0 {
+        -f64::from_bits(1)
+    } else {
+        f64::from_bits(x.to_bits() + 1)
     }
 }
 
