@@ -143,6 +143,34 @@ impl Judged {
     }
 }
 
+/// A stream of the gripper at the fingers' 6 cm spacing making only transit moves, each
+/// `(time, pose)`.
+fn transits(moves: &[(f64, Pose2)]) -> CommandStream<GripperCommand> {
+    let spacing = Timed::new(
+        0.0,
+        GripperCommand::Spacing {
+            x_a2: 0.06,
+            y_a2: 0.0,
+        },
+    );
+    let moves = moves.iter().map(|&(t, pose)| {
+        Timed::new(
+            t,
+            GripperCommand::Move {
+                phase: Phase::Transit,
+                pose,
+            },
+        )
+    });
+    CommandStream::new(
+        "two-finger-gripper",
+        Pose2::IDENTITY,
+        Pose2::IDENTITY,
+        std::iter::once(spacing).chain(moves).collect(),
+    )
+    .unwrap()
+}
+
 /// Replays `stream` in `reference` and compares it with `run` (the back end's account of the
 /// unmutated stream) and the stream's goal.
 fn judge(
@@ -354,35 +382,10 @@ fn mutated_executions_fail_the_reference() {
     let mut sim = GripperSimulator::new(arm, p.referee().clone()).unwrap();
     // The right-angle corner in the body frame (the part at the identity: also the world).
     let corner = -part.com();
-    let clip = CommandStream::new(
-        "two-finger-gripper",
-        Pose2::IDENTITY,
-        Pose2::IDENTITY,
-        vec![
-            Timed::new(
-                0.0,
-                GripperCommand::Spacing {
-                    x_a2: 0.06,
-                    y_a2: 0.0,
-                },
-            ),
-            Timed::new(
-                0.0,
-                GripperCommand::Move {
-                    phase: Phase::Transit,
-                    pose: Pose2::new(corner.x + 2e-4, corner.y - 0.1, -0.02),
-                },
-            ),
-            Timed::new(
-                1.0,
-                GripperCommand::Move {
-                    phase: Phase::Transit,
-                    pose: Pose2::new(corner.x + 2e-4, corner.y + 0.1, 0.02),
-                },
-            ),
-        ],
-    )
-    .unwrap();
+    let clip = transits(&[
+        (0.0, Pose2::new(corner.x + 2e-4, corner.y - 0.1, -0.02)),
+        (1.0, Pose2::new(corner.x + 2e-4, corner.y + 0.1, 0.02)),
+    ]);
     let crate_run = sim.execute(&clip).unwrap();
     let j = judge(&r, &part, &clip, &crate_run);
     eprintln!(
@@ -399,35 +402,10 @@ fn mutated_executions_fail_the_reference() {
     let mid = corner + Vector2::new(0.5, 0.5) * (2e-4 / 2f64.sqrt());
     let (a, b) = (mid - u * 0.1, mid + u * 0.1);
     let th = -0.75 * std::f64::consts::PI; // A₂ trails away from the part
-    let graze = CommandStream::new(
-        "two-finger-gripper",
-        Pose2::IDENTITY,
-        Pose2::IDENTITY,
-        vec![
-            Timed::new(
-                0.0,
-                GripperCommand::Spacing {
-                    x_a2: 0.06,
-                    y_a2: 0.0,
-                },
-            ),
-            Timed::new(
-                0.0,
-                GripperCommand::Move {
-                    phase: Phase::Transit,
-                    pose: Pose2::new(a.x, a.y, th),
-                },
-            ),
-            Timed::new(
-                1.0,
-                GripperCommand::Move {
-                    phase: Phase::Transit,
-                    pose: Pose2::new(b.x, b.y, th + 1e-7),
-                },
-            ),
-        ],
-    )
-    .unwrap();
+    let graze = transits(&[
+        (0.0, Pose2::new(a.x, a.y, th)),
+        (1.0, Pose2::new(b.x, b.y, th + 1e-7)),
+    ]);
     let crate_run = sim.execute(&graze).unwrap();
     let j = judge(&r, &part, &graze, &crate_run);
     eprintln!(
