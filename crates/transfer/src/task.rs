@@ -92,6 +92,11 @@ pub struct Platform2 {
     /// [`crate::stage3::MAX_TILT_ACCEL`]).
     #[serde(default = "default_max_tilt_accel")]
     pub max_tilt_accel: f64,
+    /// Where the platform's two tilt axes cross (world, m; optional, default the midpoint of
+    /// the boundary's two points: `graspless_geometry::SecondPlatform::pivot`): the point
+    /// that does not move when it tilts, the lever of its motion's rotating-frame terms.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pivot: Option<[f64; 2]>,
 }
 
 fn default_max_tilt() -> f64 {
@@ -177,6 +182,9 @@ impl TransferTask {
             tilt.limits = p2.limits()?;
             positive("platform2.friction", p2.friction)?;
             support = support.with_second_platform(p2.boundary, p2.friction)?;
+            if let Some(pivot) = p2.pivot {
+                support = support.with_platform_pivot(pivot)?;
+            }
         }
         let monte_carlo = match self.runs {
             Some(runs) if runs > 0 => Some(MonteCarloRequest {
@@ -207,5 +215,99 @@ impl TransferTask {
             request,
             settings: self.settings.unwrap_or_default().validate()?,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stage3::{TiltController, TiltRequest};
+    use graspless_cooperative_control::PlantState;
+    use graspless_core_types::Twist2;
+
+    /// An inline task with a second platform whose keys end in `extra`.
+    fn task(extra: &str) -> TransferTask {
+        serde_json::from_str(&format!(
+            r#"{{"part": {{"polygon": [[-0.03,-0.02],[0.03,-0.02],[0.03,0.02],[-0.03,0.02]],
+                 "areal_density": 36.45}},
+                "support": {{"mu": 0.1}},
+                "goal": {{"x": 0.4, "y": 0.02, "theta": 0.0}}, "reach": 0.1,
+                "pushers": {{"count": 2, "friction": 0.3, "max_force": 2.0}},
+                "controller": "backstepping", "feedback": "identify+tilt",
+                "platform2": {{"boundary": [[0.2, 1], [0.2, -1]], "friction": 0.12{extra}}}}}"#
+        ))
+        .unwrap()
+    }
+
+    /// `platform2.pivot`: optional (absent, the boundary's midpoint, as before the key), read
+    /// into the support, written back only when given, and the support's own serde form
+    /// carries it (`platform2.pivot` of the support form) through a round trip.
+    #[test]
+    fn the_pivot_key_reads_defaults_and_round_trips() {
+        let plain = task("");
+        assert_eq!(plain.platform2.unwrap().pivot, None);
+        let written = serde_json::to_string(&plain).unwrap();
+        assert!(!written.contains("pivot"), "{written}");
+        let loaded = plain.clone().resolve(Path::new(".")).unwrap();
+        let second = loaded.request.support.second_platform().unwrap();
+        assert_eq!(second.pivot(), nalgebra::Vector2::new(0.2, 0.0));
+
+        let given = task(r#", "pivot": [0.4, 0.02]"#);
+        assert_eq!(given.platform2.unwrap().pivot, Some([0.4, 0.02]));
+        let back: TransferTask =
+            serde_json::from_str(&serde_json::to_string(&given).unwrap()).unwrap();
+        assert_eq!(back, given);
+        let support = given.resolve(Path::new(".")).unwrap().request.support;
+        assert_eq!(
+            support.second_platform().unwrap().pivot(),
+            nalgebra::Vector2::new(0.4, 0.02)
+        );
+        let text = serde_json::to_string(&support).unwrap();
+        assert!(text.contains(r#""pivot":[0.4,0.02]"#), "{text}");
+        let again: SupportModel = serde_json::from_str(&text).unwrap();
+        assert_eq!(again, support);
+        // A non-finite pivot is refused (the parser refuses NaN; a huge one by its check).
+        let e = task(r#", "pivot": [1e300, 0]"#).resolve(Path::new("."));
+        assert!(e.is_err(), "{e:?}");
+    }
+
+    /// A given pivot changes the run: the platform's motion takes its lever from it, so the
+    /// same stage-3 run with the pivot at the goal instead of on the line (20 cm away) ends
+    /// elsewhere (by more than the noise-free run's rounding; both still land).
+    #[test]
+    fn a_given_pivot_changes_the_stage3_run() {
+        let runs: Vec<_> = ["", r#", "pivot": [0.4, 0.02]"#]
+            .into_iter()
+            .map(|extra| {
+                let loaded = task(extra).resolve(Path::new(".")).unwrap();
+                let r = &loaded.request;
+                let release = PlantState {
+                    pose: Pose2::IDENTITY,
+                    twist: Twist2::new(0.93, 0.0, 0.0),
+                };
+                TiltController::new(r.feedback.tilt)
+                    .unwrap()
+                    .run(
+                        &TiltRequest {
+                            part: &r.part,
+                            model: &r.support,
+                            truth: &r.support.with_second_mu(0.11).unwrap(),
+                            goal: r.goal,
+                            release,
+                            believed_velocity: release.twist,
+                            sensors: r.feedback.sensors,
+                            seed: 5,
+                        },
+                        false,
+                    )
+                    .unwrap()
+            })
+            .collect();
+        let moved = (runs[0].final_pose.position() - runs[1].final_pose.position()).norm();
+        eprintln!("the pivot at the goal moves the end by {moved:.3e} m");
+        assert!(moved > 1e-7, "{moved}");
+        for r in &runs {
+            assert!(r.position_error < 1e-3, "{:?}", r.final_pose);
+        }
     }
 }

@@ -112,12 +112,28 @@
 //!    over the tick. The guidance predicts with the same profile from the actuators' angle
 //!    and rate.
 //!
-//! The run ends when the truth is at rest, or at [`TiltSettings::duration`] (status
-//! [`TiltStatus::Moving`]).
+//! # After the stop
+//!
+//! When the part comes to rest (the truth's stop stands for a rest detector: an
+//! idealisation, a camera would see the stop some frames later) the platform may still be
+//! moving, and it must be level again for the next part. What the hardware does:
+//! the actuators finish the last set-point and come to rest, then the controller sets the
+//! platform level, at the rate limit and at an acceleration bounded by the stick condition
+//! on its model: the tilt's pull only falls as the platform levels, and the Euler term of the
+//! angular acceleration `a` changes the normal load at the centre of mass by at most
+//! `a (|ρ_x| + |ρ_y|)` (ρ from the pivot), so the part stays while
+//! `|p| + 2 r² |ρ| ≤ μ₂⁻ (g cos α cos β − a (|ρ_x| + |ρ_y|))`, p the pull per unit mass at the
+//! held tilt, r the rate limit (the centrifugal pull), μ₂⁻ the estimate less two standard
+//! deviations; the controller spends [`TiltSettings::level_share`] of that margin. The truth
+//! keeps running throughout: at rest each tick it checks the stick (the pushed-body
+//! plant's friction-limit test with the platform's pull and motion load), and a part that
+//! breaks away slides again until it stops ([`TiltRun::restarts`], [`TiltRun::creep`]).
+//! The run ends when the part rests on the level, still platform, or at
+//! [`TiltSettings::duration`] (status [`TiltStatus::Moving`]).
 
 pub mod actuators;
 mod guidance;
-mod run;
+pub(crate) mod run;
 
 pub use actuators::{TiltActuators, TiltLimits, MAX_TILT, MAX_TILT_ACCEL, MAX_TILT_RATE};
 
@@ -158,6 +174,10 @@ pub struct TiltSettings {
     /// The estimator's model noise on the acceleration (m/s²; default 0.05, about what the
     /// first platform's μ known to 5 % leaves unexplained).
     pub model_noise: f64,
+    /// The share of the stick margin the leveling after the stop may spend on the Euler
+    /// load of the platform's angular acceleration (in (0, 1]; default 0.5; see
+    /// [the module docs](self#after-the-stop)).
+    pub level_share: f64,
 }
 
 impl Default for TiltSettings {
@@ -170,6 +190,7 @@ impl Default for TiltSettings {
             speed_sigma: 0.02,
             spin_sigma: 0.2,
             model_noise: 0.05,
+            level_share: 0.5,
         }
     }
 }
@@ -196,6 +217,13 @@ impl TiltSettings {
         positive("stage3.speed_sigma", self.speed_sigma)?;
         positive("stage3.spin_sigma", self.spin_sigma)?;
         positive("stage3.model_noise", self.model_noise)?;
+        positive("stage3.level_share", self.level_share)?;
+        if self.level_share > 1.0 {
+            return Err(TransferError::setting(
+                "stage3.level_share",
+                "must be at most 1 (the whole stick margin)",
+            ));
+        }
         Ok(*self)
     }
 }
@@ -268,14 +296,25 @@ pub struct StageMark {
 pub struct TiltRun {
     /// How it ended.
     pub status: TiltStatus,
-    /// Where the part stopped (or was at the duration).
+    /// Where the part rests at the end, the platform level and still (or where it was at
+    /// the duration).
     pub final_pose: Pose2,
     /// Distance to the goal (m).
     pub position_error: f64,
     /// Orientation error wrapped to [0, π] (rad).
     pub orientation_error: f64,
-    /// Time from release to the end (s).
+    /// Time from release to the end (s): the part at rest on the level, still platform.
     pub duration: f64,
+    /// When and where the part first came to rest (`None`: it never did).
+    pub stop: Option<StageMark>,
+    /// How often the part started sliding again after a stop (the platform's leveling
+    /// beat the static friction).
+    pub restarts: usize,
+    /// How far the centre of mass moved from the first stop to the end (m).
+    pub creep: f64,
+    /// The acceleration the platform was levelled with after the stop (rad/s²; 0 if the
+    /// run did not get to level it).
+    pub level_accel: f64,
     /// When the footprint first reached the second platform (`None`: never).
     pub entry: Option<StageMark>,
     /// The largest |α|, |β| the actuators reached (rad).

@@ -37,6 +37,48 @@ fn extent(part: &Part, theta: f64, n: Vector2<f64>) -> (f64, f64) {
 /// A probe tilt (rad) whose pull measures the share of the weight beyond the line.
 const PROBE: f64 = 0.01;
 
+/// The slowest leveling acceleration (rad/s²): 1.3 s to level from 5° (its Euler load at
+/// 0.3 m from the pivot, 0.15 m/s², is 1.5 % of the weight).
+const LEVEL_ACCEL_MIN: f64 = 0.5;
+
+/// What the loop does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    /// Steering the sliding part.
+    Steer,
+    /// The part stopped: the actuators finish their last command and come to rest.
+    Settle,
+    /// The platform back to level, at the leveling limits.
+    Level,
+}
+
+/// The leveling acceleration (rad/s²) of [`TiltFeedback::leveling_limits`] for a part at
+/// rest at `rho` from the pivot under the pull `pull` (m/s², per unit mass) of `tilt`, with
+/// the friction coefficient `mu`: `share` of the stick margin, within
+/// [[`LEVEL_ACCEL_MIN`], the actuators' limit].
+pub(crate) fn leveling_accel(
+    limits: &TiltLimits,
+    share: f64,
+    g: f64,
+    tilt: &Tilt,
+    pull: f64,
+    rho: Vector2<f64>,
+    mu: f64,
+) -> f64 {
+    let lever = rho.x.abs() + rho.y.abs();
+    let r = limits.max_tilt_rate;
+    let spare = g * tilt.normal_factor() - (pull + 2.0 * r * r * rho.norm()) / mu;
+    let accel = if lever > 0.0 {
+        share * spare / lever
+    } else {
+        f64::INFINITY
+    };
+    accel.clamp(
+        LEVEL_ACCEL_MIN.min(limits.max_tilt_accel),
+        limits.max_tilt_accel,
+    )
+}
+
 struct TiltFeedback<'a> {
     part: &'a Part,
     model: &'a SupportModel,
@@ -60,9 +102,101 @@ struct TiltFeedback<'a> {
     peak_accel: f64,
     entry: Option<StageMark>,
     stopped: bool,
+    /// The last tilt applied while steering (what the actuators finish after the stop).
+    applied: Tilt,
+    phase: Phase,
+    /// The leveling limits (chosen when the actuators have come to rest after the stop).
+    level: TiltLimits,
+    /// The share of the stick margin the leveling may use.
+    level_share: f64,
+    /// The first stop.
+    stop: Option<StageMark>,
+    /// How often the part started moving again after a stop.
+    restarts: usize,
+    /// Whether the truth was at rest after the last tick.
+    resting: bool,
 }
 
 impl TiltFeedback<'_> {
+    /// One tick of the actuators towards `applied` within `limits`, the peaks and the
+    /// sample (`command` the law's target): the tick's held input.
+    #[allow(clippy::too_many_arguments)]
+    fn actuate(
+        &mut self,
+        t: f64,
+        h: f64,
+        state: &PlantState,
+        estimate: graspless_core_types::Pose2,
+        command: Tilt,
+        applied: Tilt,
+        limits: TiltLimits,
+    ) -> (Tilt, [f64; 2]) {
+        let before = self.actuators.rates();
+        let next = self.actuators.step(&applied, &limits, h);
+        let after = self.actuators.rates();
+        // The platform's angular acceleration over the tick: the actuators' rate change at
+        // its start spread over it (the truth's; the controller's models neglect it).
+        let accel = if h > 0.0 {
+            [(after[0] - before[0]) / h, (after[1] - before[1]) / h]
+        } else {
+            [0.0, 0.0]
+        };
+        if self.detail {
+            self.samples.push(TiltSample {
+                t,
+                pose: state.pose,
+                estimate,
+                tilt: self.tilt,
+                command,
+                mu: self.estimator.mu(),
+                sigma: self.estimator.sigma(),
+            });
+        }
+        self.peak_tilt = self.peak_tilt.max(next.magnitude());
+        if h > 0.0 {
+            let rate = (next.alpha - self.tilt.alpha)
+                .abs()
+                .max((next.beta - self.tilt.beta).abs())
+                / h;
+            self.peak_rate = self.peak_rate.max(rate);
+            self.peak_accel = self.peak_accel.max(accel[0].abs().max(accel[1].abs()));
+        }
+        (next, accel)
+    }
+
+    /// The limits to level the platform with from its tilt now, the part at rest at the
+    /// estimated pose: the acceleration whose Euler load keeps the stick condition on the
+    /// controller's model with [`TiltSettings::level_share`] of its margin,
+    /// `|p| + 2 r² |ρ| ≤ μ₂⁻ (g cos α cos β − a (|ρ_x| + |ρ_y|))` (p the tilt's pull per unit
+    /// mass on the part, which only falls as the platform levels; r the rate limit, whose
+    /// centrifugal pull is at most `2 r² |ρ|`; ρ the centre of mass from the pivot, `a` the
+    /// acceleration, whose Euler term changes the normal load by at most `a (|ρ_x| + |ρ_y|)`;
+    /// μ₂⁻ the estimate less two standard deviations), within
+    /// [[`LEVEL_ACCEL_MIN`], the actuators' limit].
+    fn leveling_limits(&self) -> TiltLimits {
+        let tilt = self.actuators.tilt();
+        let Some(second) = self.model.second_platform() else {
+            return self.limits;
+        };
+        let pose = self.estimator.state().pose;
+        let pull = self.model.gravity_at(self.part, &pose, &tilt);
+        let pull = Vector2::new(pull.fx, pull.fy).norm() / self.part.mass();
+        let mu = self.estimator.mu();
+        let mu_lo = (mu - 2.0 * self.estimator.sigma()).max(0.5 * mu).max(1e-6);
+        TiltLimits {
+            max_tilt_accel: leveling_accel(
+                &self.limits,
+                self.level_share,
+                self.g,
+                &tilt,
+                pull,
+                pose.position() - second.pivot(),
+                mu_lo,
+            ),
+            ..self.limits
+        }
+    }
+
     /// The share of the part's weight on the second platform at the estimated pose, and the
     /// direction of a pull without torque ([`Situation::lever`]).
     fn share(&self, pose: &graspless_core_types::Pose2) -> (f64, Option<Vector2<f64>>) {
@@ -105,6 +239,19 @@ impl SampledController for TiltFeedback<'_> {
         h: f64,
         state: &PlantState,
     ) -> Result<HeldInput, ControlError> {
+        if self.phase != Phase::Steer {
+            // The part is at rest: the actuators finish the last command, then level the
+            // platform (the law and the estimator rest; the truth checks the stick).
+            let (target, limits) = match self.phase {
+                Phase::Level => (Tilt::LEVEL, self.level),
+                _ => (self.applied, self.limits),
+            };
+            let estimate = self.estimator.state().pose;
+            let (next, accel) = self.actuate(t, h, state, estimate, target, target, limits);
+            let held = HeldInput::tilt_moving(self.tilt, next, accel);
+            self.tilt = next;
+            return Ok(held);
+        }
         let camera = self.sensors.pose_noise;
         let seen = camera.measure(&state.pose, &mut self.noise);
         self.estimator.update(t, &seen, &camera);
@@ -132,36 +279,8 @@ impl SampledController for TiltFeedback<'_> {
             );
         }
         let applied = model.applied(&self.target, lever);
-        let before = self.actuators.rates();
-        let next = self.actuators.step(&applied, &self.limits, h);
-        let after = self.actuators.rates();
-        // The platform's angular acceleration over the tick: the actuators' rate change at
-        // its start spread over it (the truth's; the controller's models neglect it).
-        let accel = if h > 0.0 {
-            [(after[0] - before[0]) / h, (after[1] - before[1]) / h]
-        } else {
-            [0.0, 0.0]
-        };
-        if self.detail {
-            self.samples.push(TiltSample {
-                t,
-                pose: state.pose,
-                estimate: est.pose,
-                tilt: self.tilt,
-                command: self.target,
-                mu: self.estimator.mu(),
-                sigma: self.estimator.sigma(),
-            });
-        }
-        self.peak_tilt = self.peak_tilt.max(next.magnitude());
-        if h > 0.0 {
-            let rate = (next.alpha - self.tilt.alpha)
-                .abs()
-                .max((next.beta - self.tilt.beta).abs())
-                / h;
-            self.peak_rate = self.peak_rate.max(rate);
-            self.peak_accel = self.peak_accel.max(accel[0].abs().max(accel[1].abs()));
-        }
+        self.applied = applied;
+        let (next, accel) = self.actuate(t, h, state, est.pose, self.target, applied, self.limits);
         // The estimator's prediction under the pull it knows (the tilt at mid-tick) and, with
         // the platform moving, what its motion changes: the in-plane rotating-frame terms and
         // the change of the second platform's friction with the normal load (at the
@@ -204,8 +323,26 @@ impl SampledController for TiltFeedback<'_> {
         Ok(held)
     }
 
-    fn after(&mut self, _k: usize, _t: f64, _h: f64, state: &PlantState) -> bool {
-        if state.twist == Twist2::ZERO {
+    fn after(&mut self, _k: usize, t: f64, h: f64, state: &PlantState) -> bool {
+        let rest = state.twist == Twist2::ZERO;
+        if self.phase == Phase::Steer {
+            if rest {
+                self.stop = Some(StageMark {
+                    t: t + h,
+                    pose: state.pose,
+                });
+                self.phase = Phase::Settle;
+            }
+        } else if self.resting && !rest {
+            self.restarts += 1;
+        }
+        self.resting = rest;
+        let still = self.actuators.rates() == [0.0, 0.0];
+        if self.phase == Phase::Settle && still {
+            self.level = self.leveling_limits();
+            self.phase = Phase::Level;
+        }
+        if self.phase == Phase::Level && rest && still && self.tilt.is_level() {
             self.stopped = true;
             return false;
         }
@@ -298,6 +435,13 @@ pub(super) fn run(
         peak_accel: 0.0,
         entry: None,
         stopped: false,
+        applied: Tilt::LEVEL,
+        phase: Phase::Steer,
+        level: settings.limits,
+        level_share: settings.level_share,
+        stop: None,
+        restarts: 0,
+        resting: false,
     };
     let rule = TickRule::new(settings.duration, sensors.camera_rate)?;
     let end = run_sampled(&truth, &rule, request.release, &mut fb)?;
@@ -326,6 +470,16 @@ pub(super) fn run(
         peak_tilt: fb.peak_tilt,
         peak_rate: fb.peak_rate,
         peak_accel: fb.peak_accel,
+        stop: fb.stop,
+        restarts: fb.restarts,
+        creep: fb
+            .stop
+            .map_or(0.0, |s| (final_pose.position() - s.pose.position()).norm()),
+        level_accel: if fb.phase == Phase::Level {
+            fb.level.max_tilt_accel
+        } else {
+            0.0
+        },
         identification,
         samples: fb.samples,
     })

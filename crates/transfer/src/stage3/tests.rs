@@ -248,3 +248,187 @@ fn bad_settings_and_requests_are_typed_errors() {
     q.sensors.pose_noise = PoseNoise::NONE;
     assert!(controller().run(&q, false).is_ok());
 }
+
+/// Closed form of the restart: a part at rest wholly on the second platform tilted by β
+/// (pull along +x) with `tan β > μ₂` breaks away and accelerates at `g (sin β − μ₂ cos β)`
+/// (x = a t²/2 after the plant's opening from rest); with `tan β < μ₂` it stays put. The
+/// stick test is the pushed-body plant's, the one the stage-3 truth runs after the stop.
+#[test]
+fn a_part_at_rest_restarts_past_the_friction_angle_and_stays_below() {
+    use graspless_sliding_dynamics::SimulationSettings;
+    let part = plate();
+    let mu2 = 0.05;
+    let support = model().with_second_mu(mu2).unwrap();
+    let plant = graspless_cooperative_control::PushedPlant::new(
+        part,
+        support.clone(),
+        SimulationSettings::default(),
+    )
+    .unwrap();
+    let g = support.gravity();
+    let rest = PlantState {
+        pose: Pose2::new(0.5, 0.1, 0.3),
+        twist: Twist2::ZERO,
+    };
+    let t = 0.5;
+    let slide = |beta: f64| {
+        plant
+            .advance_tilted(
+                &rest,
+                0.0,
+                t,
+                |_| Tilt { alpha: 0.0, beta },
+                |_, _| graspless_core_types::Wrench2::ZERO,
+            )
+            .unwrap()
+    };
+    let angle = mu2.atan();
+    // Past the friction angle: the closed form (to 0.1 %; the plant opens the motion from
+    // rest with a tiny speed along the break-away direction).
+    let beta = angle + 0.02;
+    let a = g * (beta.sin() - mu2 * beta.cos());
+    let end = slide(beta);
+    let dx = end.pose.x - rest.pose.x;
+    assert!(
+        (dx - 0.5 * a * t * t).abs() < 1e-3 * dx,
+        "{dx} vs {}",
+        0.5 * a * t * t
+    );
+    assert!(
+        (end.twist.vx - a * t).abs() < 1e-3 * a * t,
+        "{:?}",
+        end.twist
+    );
+    assert!((end.pose.y - rest.pose.y).abs() < 1e-9 && (end.pose.theta - 0.3).abs() < 1e-9);
+    // Below it: at rest.
+    assert_eq!(slide(angle - 0.005), rest);
+}
+
+/// A tick loop that only levels the platform from `from` (at rest) at `limits`, the part at
+/// rest at `at` on it: the truth's final state.
+fn level_from(
+    support: &SupportModel,
+    at: Pose2,
+    from: Tilt,
+    limits: TiltLimits,
+) -> graspless_cooperative_control::SampledEnd {
+    use graspless_cooperative_control::{
+        run_sampled, ControlError, HeldInput, PushedPlant, SampledController, TickRule,
+    };
+    struct Leveler {
+        actuators: TiltActuators,
+        limits: TiltLimits,
+    }
+    impl SampledController for Leveler {
+        fn command(
+            &mut self,
+            _k: usize,
+            _t: f64,
+            h: f64,
+            _state: &PlantState,
+        ) -> Result<HeldInput, ControlError> {
+            let (from, before) = (self.actuators.tilt(), self.actuators.rates());
+            let to = self.actuators.step(&Tilt::LEVEL, &self.limits, h);
+            let after = self.actuators.rates();
+            let accel = [(after[0] - before[0]) / h, (after[1] - before[1]) / h];
+            Ok(HeldInput::tilt_moving(from, to, accel))
+        }
+        fn after(&mut self, _k: usize, _t: f64, _h: f64, state: &PlantState) -> bool {
+            let level = self.actuators.tilt().is_level() && self.actuators.rates() == [0.0; 2];
+            !(level && state.twist == Twist2::ZERO)
+        }
+    }
+    let truth = PushedPlant::new(
+        plate(),
+        support.clone(),
+        graspless_sliding_dynamics::SimulationSettings::default(),
+    )
+    .unwrap();
+    let rule = TickRule::new(5.0, 100.0).unwrap();
+    let mut leveler = Leveler {
+        actuators: TiltActuators::at_rest(from),
+        limits,
+    };
+    run_sampled(&truth, &rule, PlantState::at_rest(at), &mut leveler).unwrap()
+}
+
+/// The leveling after the stop, bounded by the stick condition: a part at rest under a pull
+/// of 0.76 μ₂ g, 0.39 m from the pivot on the side where the leveling's first acceleration
+/// lightens it, breaks away when the platform is levelled at the actuators' 10 rad/s² (the
+/// Euler term takes over half the weight off it; 0.15 mm seen) and stays put at the acceleration
+/// `leveling_accel` allows (1.9 rad/s² here).
+#[test]
+fn leveling_at_the_stick_bound_keeps_the_part_where_the_full_acceleration_moves_it() {
+    let support = model().with_platform_pivot([0.8, 0.5]).unwrap();
+    let mu2 = support.second_platform().unwrap().mu();
+    let at = Pose2::new(0.5, 0.25, 0.0);
+    let tilt = Tilt {
+        alpha: -0.06,
+        beta: 0.068,
+    };
+    let part = plate();
+    let pull = support.gravity_at(&part, &at, &tilt);
+    let pull = (pull.fx.hypot(pull.fy)) / part.mass();
+    assert!(pull < 0.8 * mu2 * support.gravity(), "{pull}");
+    let full = TiltLimits::default();
+    let rho = at.position() - support.second_platform().unwrap().pivot();
+    let bounded = super::run::leveling_accel(
+        &full,
+        TiltSettings::default().level_share,
+        support.gravity(),
+        &tilt,
+        pull,
+        rho,
+        mu2,
+    );
+    assert!(bounded > 1.0 && bounded < 3.0, "{bounded}");
+    let fast = level_from(&support, at, tilt, full);
+    let moved = (fast.state.pose.position() - at.position()).norm();
+    eprintln!("levelled at 10 rad/s²: moved {moved:.3e} m; the bound {bounded:.3} rad/s²");
+    assert!(fast.stopped && moved > 5e-5, "{moved}");
+    let slow = level_from(
+        &support,
+        at,
+        tilt,
+        TiltLimits {
+            max_tilt_accel: bounded,
+            ..full
+        },
+    );
+    assert!(slow.stopped);
+    assert_eq!(slow.state.pose, at);
+}
+
+/// After the stop the run goes on until the platform is level and still: the nominal run
+/// ends on a level platform with the part where it stopped (no restart), and its samples
+/// end with the leveling.
+#[test]
+fn the_run_ends_with_the_platform_level_and_the_part_at_rest() {
+    let (part, m) = (plate(), model());
+    let goal = Pose2::new(0.4, 0.02, 0.0);
+    let rel = release(nominal_speed(0.4, 0.1, 0.12), 0.0);
+    let truth = m.with_mu(0.11).unwrap().with_second_mu(0.108).unwrap();
+    let run = controller()
+        .run(&request(&part, &m, &truth, rel, goal, 4), true)
+        .unwrap();
+    assert_eq!(run.status, TiltStatus::Reached, "{:?}", run.final_pose);
+    let stop = run.stop.expect("it stopped");
+    assert!(stop.t < run.duration, "{} {}", stop.t, run.duration);
+    assert_eq!(run.restarts, 0);
+    assert_eq!(run.creep, 0.0);
+    assert_eq!(stop.pose, run.final_pose);
+    // The platform was tilted at the stop and levelled after it.
+    let at_stop = run
+        .samples
+        .iter()
+        .find(|s| s.t >= stop.t - 1e-9)
+        .expect("ticks after the stop");
+    eprintln!(
+        "stop at {:.3} s, tilt {:?}, levelled at {:.3} rad/s², end at {:.3} s",
+        stop.t, at_stop.tilt, run.level_accel, run.duration
+    );
+    assert!(at_stop.tilt.magnitude() > 1e-3, "{:?}", at_stop.tilt);
+    assert!(run.level_accel > 0.0 && run.level_accel <= MAX_TILT_ACCEL);
+    let last = run.samples.last().unwrap();
+    assert!(last.tilt.magnitude() < at_stop.tilt.magnitude());
+}
