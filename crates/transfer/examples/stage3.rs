@@ -5,14 +5,39 @@
 //! at the start's orientation (the slide does the turn), whose orientation the tilt cannot
 //! fix (see `graspless_transfer::stage3`).
 //!
-//! `cargo run --release -p graspless-transfer --example stage3 -- [RUNS]` (default 10 runs;
-//! the table used 1000).
+//! `cargo run --release -p graspless-transfer --example stage3 -- [RUNS] [--max-tilt-accel A]
+//! [--only-tilt]` (default 10 runs, the table used 1000; `--max-tilt-accel` the
+//! actuators' acceleration limit in rad/s² instead of the task's; `--only-tilt`, or the
+//! environment variable `STAGE3_ONLY_TILT`, only the identify + tilt rows). The tilt rows
+//! also say what happened after the stop: the runs whose part restarted while the platform
+//! levelled, and how far it moved.
 
 use graspless_transfer::{
     monte_carlo_with, Feedback, MonteCarlo, MonteCarloRequest, ReleaseOrientation, RunMode,
     TrackedRelease, TransferCandidate, TransferPlanner, TransferTask,
 };
 use std::time::Instant;
+
+/// After the stop (stage 3): how many runs restarted, how often, and how far the part moved.
+fn after_stop(m: &MonteCarlo) {
+    let runs: Vec<_> = m.samples.iter().filter_map(|s| s.stage3.as_ref()).collect();
+    if runs.is_empty() {
+        return;
+    }
+    let restarted = runs.iter().filter(|r| r.restarts > 0).count();
+    let restarts: usize = runs.iter().map(|r| r.restarts).sum();
+    let creep = runs.iter().map(|r| r.creep).fold(0.0f64, f64::max);
+    let mut accel: Vec<f64> = runs.iter().map(|r| r.level_accel).collect();
+    accel.sort_by(f64::total_cmp);
+    println!(
+        "{:16} after the stop: {restarted} of {} runs restarted ({restarts} restarts), largest move {:.4} mm; leveling acceleration median {:.2} rad/s² (min {:.2})",
+        "",
+        runs.len(),
+        1e3 * creep,
+        accel[accel.len() / 2],
+        accel[0],
+    );
+}
 
 fn row(name: &str, c: &TransferCandidate, m: &MonteCarlo, seconds: f64) {
     println!(
@@ -30,14 +55,35 @@ fn row(name: &str, c: &TransferCandidate, m: &MonteCarlo, seconds: f64) {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let runs: usize = std::env::args().nth(1).map_or(Ok(10), |a| a.parse())?;
+    let mut runs = 10usize;
+    let mut accel: Option<f64> = None;
+    let mut only_tilt = std::env::var_os("STAGE3_ONLY_TILT").is_some();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--max-tilt-accel" => {
+                accel = Some(
+                    args.next()
+                        .ok_or("--max-tilt-accel needs a value")?
+                        .parse()?,
+                )
+            }
+            "--only-tilt" => only_tilt = true,
+            n => runs = n.parse()?,
+        }
+    }
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../docs/data/tasks/rectangle_two_platforms.json"
     );
     let loaded = TransferTask::load(path)?;
     let planner = TransferPlanner::new(loaded.settings.clone())?;
-    let base = &loaded.request;
+    let mut base = loaded.request.clone();
+    if let Some(a) = accel {
+        base.feedback.tilt.limits.max_tilt_accel = a;
+        base.feedback.tilt.limits.validate()?;
+    }
+    let base = &base;
     let stage = TrackedRelease::new(
         base.controller,
         base.pushers,
@@ -45,11 +91,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         loaded.settings.tracking,
     )?;
     println!(
-        "{runs} runs, seed 7, μ₁ = {} and μ₂ = {} each uniform in ±10 %",
+        "{runs} runs, seed 7, μ₁ = {} and μ₂ = {} each uniform in ±10 %, actuators {:.1} rad/s²",
         base.support.mu(),
-        base.support.second_platform().map_or(f64::NAN, |s| s.mu())
+        base.support.second_platform().map_or(f64::NAN, |s| s.mu()),
+        base.feedback.tilt.limits.max_tilt_accel,
     );
-    let only_tilt = std::env::var_os("STAGE3_ONLY_TILT").is_some();
     for feedback in [Feedback::None, Feedback::Identify, Feedback::IdentifyTilt] {
         if only_tilt && feedback != Feedback::IdentifyTilt {
             continue;
@@ -82,6 +128,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let t = Instant::now();
             let m = monte_carlo_with(&r.part, c, &prepared, mode, 0.1, runs, 7)?;
             row(name, c, &m, t.elapsed().as_secs_f64());
+            after_stop(&m);
             Ok(())
         };
         show(feedback.name(), &out.chosen, &mode)?;

@@ -116,19 +116,22 @@
 //!
 //! When the part comes to rest (the truth's stop stands for a rest detector: an
 //! idealisation, a camera would see the stop some frames later) the platform may still be
-//! moving, and it must be level again for the next part. What the hardware does:
-//! the actuators finish the last set-point and come to rest, then the controller sets the
-//! platform level, at the rate limit and at an acceleration bounded by the stick condition
-//! on its model: the tilt's pull only falls as the platform levels, and the Euler term of the
-//! angular acceleration `a` changes the normal load at the centre of mass by at most
-//! `a (|ρ_x| + |ρ_y|)` (ρ from the pivot), so the part stays while
+//! moving, and it must be level again for the next part. What the controller does: it sets
+//! the platform level at once, at the rate limit and at an acceleration bounded by the stick
+//! condition on its model. As the platform levels the tilt's pull falls (after an axis
+//! moving away from level has braked), and the Euler term of the angular acceleration `a`
+//! changes the normal load at the centre of mass by at most `a (|ρ_x| + |ρ_y|)` (ρ from the
+//! pivot), so the part stays while
 //! `|p| + 2 r² |ρ| ≤ μ₂⁻ (g cos α cos β − a (|ρ_x| + |ρ_y|))`, p the pull per unit mass at the
-//! held tilt, r the rate limit (the centrifugal pull), μ₂⁻ the estimate less two standard
-//! deviations; the controller spends [`TiltSettings::level_share`] of that margin. The truth
-//! keeps running throughout: at rest each tick it checks the stick (the pushed-body
-//! plant's friction-limit test with the platform's pull and motion load), and a part that
-//! breaks away slides again until it stops ([`TiltRun::restarts`], [`TiltRun::creep`]).
-//! The run ends when the part rests on the level, still platform, or at
+//! largest tilt of the move (braking included), r the rate limit (the centrifugal pull), μ₂⁻
+//! the estimate less two standard deviations; the controller spends
+//! [`TiltSettings::level_share`] of that margin. (Finishing the last set-point first, the
+//! other choice, braked at the full acceleration with the pull near its cap and restarted
+//! parts in the screening of the example task.) The truth keeps running throughout: at rest
+//! each tick the pushed-body plant checks the stick (its friction-limit test with the
+//! platform's pull and motion load), and a part that breaks away slides again until it
+//! stops ([`TiltRun::restarts`], [`TiltRun::creep`]). The run ends when the part rests on the
+//! level, still platform, or at
 //! [`TiltSettings::duration`] (status [`TiltStatus::Moving`]).
 
 pub mod actuators;

@@ -46,9 +46,7 @@ const LEVEL_ACCEL_MIN: f64 = 0.5;
 enum Phase {
     /// Steering the sliding part.
     Steer,
-    /// The part stopped: the actuators finish their last command and come to rest.
-    Settle,
-    /// The platform back to level, at the leveling limits.
+    /// The part stopped: the platform back to level, at the leveling limits.
     Level,
 }
 
@@ -102,8 +100,6 @@ struct TiltFeedback<'a> {
     peak_accel: f64,
     entry: Option<StageMark>,
     stopped: bool,
-    /// The last tilt applied while steering (what the actuators finish after the stop).
-    applied: Tilt,
     phase: Phase,
     /// The leveling limits (chosen when the actuators have come to rest after the stop).
     level: TiltLimits,
@@ -164,35 +160,49 @@ impl TiltFeedback<'_> {
         (next, accel)
     }
 
-    /// The limits to level the platform with from its tilt now, the part at rest at the
-    /// estimated pose: the acceleration whose Euler load keeps the stick condition on the
-    /// controller's model with [`TiltSettings::level_share`] of its margin,
-    /// `|p| + 2 r² |ρ| ≤ μ₂⁻ (g cos α cos β − a (|ρ_x| + |ρ_y|))` (p the tilt's pull per unit
-    /// mass on the part, which only falls as the platform levels; r the rate limit, whose
-    /// centrifugal pull is at most `2 r² |ρ|`; ρ the centre of mass from the pivot, `a` the
-    /// acceleration, whose Euler term changes the normal load by at most `a (|ρ_x| + |ρ_y|)`;
-    /// μ₂⁻ the estimate less two standard deviations), within
-    /// [[`LEVEL_ACCEL_MIN`], the actuators' limit].
+    /// The limits to level the platform with from the actuators' state now, the part at rest
+    /// at the estimated pose: the acceleration [`leveling_accel`] allows at the largest tilt
+    /// of the move (the tilt now, or where an axis moving away from level stops braking at
+    /// that acceleration: a few fixed-point passes), μ₂⁻ the estimate less two standard
+    /// deviations.
     fn leveling_limits(&self) -> TiltLimits {
-        let tilt = self.actuators.tilt();
         let Some(second) = self.model.second_platform() else {
             return self.limits;
         };
         let pose = self.estimator.state().pose;
-        let pull = self.model.gravity_at(self.part, &pose, &tilt);
-        let pull = Vector2::new(pull.fx, pull.fy).norm() / self.part.mass();
         let mu = self.estimator.mu();
         let mu_lo = (mu - 2.0 * self.estimator.sigma()).max(0.5 * mu).max(1e-6);
-        TiltLimits {
-            max_tilt_accel: leveling_accel(
+        let rho = pose.position() - second.pivot();
+        let worst = |a: f64| {
+            let far = |x: &super::actuators::Actuator| {
+                if x.angle * x.rate > 0.0 {
+                    x.angle + x.rate * x.rate.abs() / (2.0 * a)
+                } else {
+                    x.angle
+                }
+            };
+            Tilt {
+                alpha: far(&self.actuators.alpha),
+                beta: far(&self.actuators.beta),
+            }
+        };
+        let mut accel = self.limits.max_tilt_accel;
+        for _ in 0..4 {
+            let tilt = worst(accel);
+            let pull = self.model.gravity_at(self.part, &pose, &tilt);
+            let pull = Vector2::new(pull.fx, pull.fy).norm() / self.part.mass();
+            accel = accel.min(leveling_accel(
                 &self.limits,
                 self.level_share,
                 self.g,
                 &tilt,
                 pull,
-                pose.position() - second.pivot(),
+                rho,
                 mu_lo,
-            ),
+            ));
+        }
+        TiltLimits {
+            max_tilt_accel: accel,
             ..self.limits
         }
     }
@@ -240,14 +250,11 @@ impl SampledController for TiltFeedback<'_> {
         state: &PlantState,
     ) -> Result<HeldInput, ControlError> {
         if self.phase != Phase::Steer {
-            // The part is at rest: the actuators finish the last command, then level the
-            // platform (the law and the estimator rest; the truth checks the stick).
-            let (target, limits) = match self.phase {
-                Phase::Level => (Tilt::LEVEL, self.level),
-                _ => (self.applied, self.limits),
-            };
+            // The part is at rest: the platform back to level (the law and the estimator
+            // rest; the truth checks the stick).
             let estimate = self.estimator.state().pose;
-            let (next, accel) = self.actuate(t, h, state, estimate, target, target, limits);
+            let level = Tilt::LEVEL;
+            let (next, accel) = self.actuate(t, h, state, estimate, level, level, self.level);
             let held = HeldInput::tilt_moving(self.tilt, next, accel);
             self.tilt = next;
             return Ok(held);
@@ -279,7 +286,6 @@ impl SampledController for TiltFeedback<'_> {
             );
         }
         let applied = model.applied(&self.target, lever);
-        self.applied = applied;
         let (next, accel) = self.actuate(t, h, state, est.pose, self.target, applied, self.limits);
         // The estimator's prediction under the pull it knows (the tilt at mid-tick) and, with
         // the platform moving, what its motion changes: the in-plane rotating-frame terms and
@@ -331,17 +337,14 @@ impl SampledController for TiltFeedback<'_> {
                     t: t + h,
                     pose: state.pose,
                 });
-                self.phase = Phase::Settle;
+                self.level = self.leveling_limits();
+                self.phase = Phase::Level;
             }
         } else if self.resting && !rest {
             self.restarts += 1;
         }
         self.resting = rest;
         let still = self.actuators.rates() == [0.0, 0.0];
-        if self.phase == Phase::Settle && still {
-            self.level = self.leveling_limits();
-            self.phase = Phase::Level;
-        }
         if self.phase == Phase::Level && rest && still && self.tilt.is_level() {
             self.stopped = true;
             return false;
@@ -435,7 +438,6 @@ pub(super) fn run(
         peak_accel: 0.0,
         entry: None,
         stopped: false,
-        applied: Tilt::LEVEL,
         phase: Phase::Steer,
         level: settings.limits,
         level_share: settings.level_share,

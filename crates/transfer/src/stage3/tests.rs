@@ -428,7 +428,8 @@ fn the_run_ends_with_the_platform_level_and_the_part_at_rest() {
         stop.t, at_stop.tilt, run.level_accel, run.duration
     );
     assert!(at_stop.tilt.magnitude() > 1e-3, "{:?}", at_stop.tilt);
-    assert!(run.level_accel > 0.0 && run.level_accel <= MAX_TILT_ACCEL);
+    // Levelled below the actuators' limit: the stick bound acts (8.7 rad/s² seen).
+    assert!(run.level_accel > 0.0 && run.level_accel < MAX_TILT_ACCEL);
     let last = run.samples.last().unwrap();
     assert!(last.tilt.magnitude() < at_stop.tilt.magnitude());
 }
