@@ -99,6 +99,24 @@ pub fn run(out: &Path, report: &mut Report) -> DynResult<()> {
         "",
         &note,
     );
+    // After the stop the platform levels with the part on it: restarts are rare by design
+    // (the leveling's acceleration is bounded by the stick condition).
+    let restarted = tilt
+        .samples
+        .iter()
+        .filter(|s| s.stage3.as_ref().is_some_and(|r| r.restarts > 0))
+        .count();
+    report.checks_at_most(
+        "issue 17 §3",
+        "identify + tilt: share of runs whose part restarted while the platform levelled after the stop",
+        0.01,
+        restarted as f64 / tilt.runs as f64,
+        "",
+        &format!(
+            "ours only: {} runs as above; the truth (the pushed-body plant's stick test under the platform's pull and motion load) runs on until the platform is level and still; figures fails above 1 %",
+            tilt.runs
+        ),
+    );
     // One run for the figure: both platforms 8 % more slippery than the nominal.
     let truth = r
         .support
