@@ -3,7 +3,8 @@
 //! Table 4.1 goal from the default guess (issue 17: plan median ÷ slide median ≤ 3), a warm
 //! re-plan ([`ReleasePlanner::replan`]) on a support 7 % rougher (≤ 2 slides), the same on
 //! two platforms with only the first one 7 % rougher (where the scaled velocity is not the
-//! answer), and one slide with its Jacobian by forward sensitivities (sensitivity median ÷
+//! answer; from [`ReleasePlanner::warm_start`], divided by the slide on that support, also
+//! benched), and one slide with its Jacobian by forward sensitivities (sensitivity median ÷
 //! slide median: what a sensitivity slide costs in plain slides); for the rectangle also
 //! Algorithm 2.
 //!
@@ -72,12 +73,27 @@ fn benches(c: &mut Criterion) {
             .unwrap()
             .plan(&request)
             .unwrap();
-        let warm2 = WarmStart::new(&plan2, &two);
-        let replanner2 =
-            ReleasePlanner::new(&part, two.with_mu(1.07 * thesis::MU).unwrap(), settings).unwrap();
+        let (warm2, _) = ReleasePlanner::new(&part, two.clone(), settings)
+            .unwrap()
+            .warm_start(&Pose2::IDENTITY, &plan2)
+            .unwrap();
+        let rougher2 = two.with_mu(1.07 * thesis::MU).unwrap();
+        let replanner2 = ReleasePlanner::new(&part, rougher2.clone(), settings).unwrap();
         c.bench_function(
             &format!("warm re-plan {name} (two platforms, first mu + 7 %)"),
             |b| b.iter(|| replanner2.replan(black_box(&request), &warm2).unwrap()),
+        );
+        // The re-plan's own slide-equivalent: a slide on that support (the straddle of two
+        // platforms of different μ makes it dearer than the one-platform slide).
+        let sim2 = SlideSimulator::new(&part, rougher2).unwrap();
+        c.bench_function(
+            &format!("slide {name} (two platforms, first mu + 7 %)"),
+            |b| {
+                b.iter(|| {
+                    sim2.final_pose(black_box(&Pose2::IDENTITY), black_box(&v))
+                        .unwrap()
+                })
+            },
         );
         if name == "rectangle" {
             let planner = ReleasePlanner::new(

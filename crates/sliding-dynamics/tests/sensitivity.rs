@@ -143,12 +143,16 @@ fn slides_per_plan_by_kind() {
 
 /// A warm start from the plan on another μ (±10 %): on one platform the slide of μ' is the
 /// slide of μ with every speed scaled by √(μ'/μ), so `replan`'s first shot is the answer (one
-/// plain slide). On two platforms with only the first one's μ changed that shot misses (by
-/// 4–7e-2 rad at +7 %: the turn depends on how the friction work splits between the
-/// platforms), so it is shot loose and the previous Jacobian stands in for the first
-/// sensitivity slide: at most two sensitivity slides and four plain ones (what it reaches on
-/// these parts; not the issue's ≤ 2, and on average no cheaper than a cold plan there).
-/// Either way the plan is checked by simulation.
+/// plain slide, and `warm_start` takes none). On two platforms with only the first one's μ
+/// changed that shot misses by 7–11e-2 rad (the turn depends on how the friction work splits
+/// between the platforms): `warm_start` adds the final pose's sensitivity to the μ ratio (one
+/// plain slide, before the re-plan), the re-plan's first shot is the linear prediction
+/// (missing by the change's second order, about 2–3e-3 rad) and it goes on with Broyden
+/// updates on plain slides, no sensitivity slide (one costs about four plain slides there):
+/// at most five plain slides (what it reaches; not the issue's ≤ 2, which a first-order
+/// prediction cannot reach at the planner's 1e-9 tolerance). Without the prediction
+/// (`friction_sensitivity: None`) the triangle and the curved part take six. Either way the
+/// plan is checked by simulation.
 #[test]
 fn warm_start_replans_on_a_changed_mu() {
     for name in ["triangle", "curved", "slope"] {
@@ -159,12 +163,21 @@ fn warm_start_replans_on_a_changed_mu() {
             .with_second_platform([[xb, 1.0], [xb, -1.0]], thesis::MU)
             .unwrap();
         for (platforms, nominal) in [(1, support()), (2, two)] {
-            let plan = ReleasePlanner::new(&part, nominal.clone(), PlannerSettings::default())
-                .unwrap()
-                .plan(&PlanRequest::from_origin(goal))
-                .unwrap();
+            let planner =
+                ReleasePlanner::new(&part, nominal.clone(), PlannerSettings::default()).unwrap();
+            let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
             assert!(plan.jacobian.is_some(), "{name}");
-            let warm = WarmStart::new(&plan, &nominal);
+            let (warm, prep) = planner.warm_start(&Pose2::IDENTITY, &plan).unwrap();
+            assert_eq!(
+                (prep.slides, prep.sensitivity_slides),
+                (platforms - 1, 0),
+                "{name}"
+            );
+            assert_eq!(
+                warm.friction_sensitivity.is_some(),
+                platforms == 2,
+                "{name}"
+            );
             for ratio in [0.9, 1.1] {
                 let other = nominal.with_mu(thesis::MU * ratio).unwrap();
                 let re = ReleasePlanner::new(&part, other.clone(), PlannerSettings::default())
@@ -185,7 +198,7 @@ fn warm_start_replans_on_a_changed_mu() {
                 if platforms == 1 {
                     assert_eq!((w.slides, w.sensitivity_slides), (1, 0), "{what}");
                 } else {
-                    assert!(w.slides <= 4 && w.sensitivity_slides <= 2, "{what}: {w:?}");
+                    assert!(w.slides <= 5 && w.sensitivity_slides == 0, "{what}: {w:?}");
                 }
             }
         }
@@ -202,4 +215,13 @@ fn warm_start_replans_on_a_changed_mu() {
         planner.replan(&PlanRequest::from_origin(Pose2::new(0.1, 0.05, 0.5)), &bad),
         Err(SlidingError::InvalidSetting { .. })
     ));
+    let mut bad = WarmStart::new(&plan, &support());
+    bad.friction_sensitivity = Some([0.0, f64::INFINITY, 0.0]);
+    assert!(matches!(
+        planner.replan(&PlanRequest::from_origin(Pose2::new(0.1, 0.05, 0.5)), &bad),
+        Err(SlidingError::InvalidSetting { .. })
+    ));
+    assert!(planner
+        .warm_start(&Pose2::new(f64::NAN, 0.0, 0.0), &plan)
+        .is_err());
 }

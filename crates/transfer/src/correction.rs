@@ -111,6 +111,7 @@ pub(crate) fn replan(
         goal: r.goal,
         support: r.nominal.clone(),
         jacobian: None,
+        friction_sensitivity: None,
     };
     let request = PlanRequest {
         start: r.release,

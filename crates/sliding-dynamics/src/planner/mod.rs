@@ -181,7 +181,7 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
             return self.verify(start, goal, guess.unwrap_or(Twist2::ZERO), outcome);
         }
         let solve = |g: Twist2, warm: bool| match self.settings.method {
-            Method::TrustRegion => trust_region::solve(self, start, goal, g, warm, None),
+            Method::TrustRegion => trust_region::solve(self, start, goal, g, warm, None, false),
             m => shooting::solve(self, m, start, goal, g),
         };
         if let Some(g) = guess {
@@ -229,7 +229,7 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
                     start,
                     goal,
                     v,
-                    trust_region::solve(&tight, start, goal, v, true, None),
+                    trust_region::solve(&tight, start, goal, v, true, None, false),
                 )?;
                 work += p.work;
                 if p.converged() {

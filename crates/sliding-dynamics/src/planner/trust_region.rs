@@ -17,9 +17,10 @@
 //! tolerance (a warm start that is already the answer costs one slide); a re-plan
 //! ([`super::ReleasePlanner::replan`]) brings the previous plan's Jacobian, which stands in
 //! for the first sensitivity slide (its warm shot loose where the scaled velocity is not
-//! expected to be the answer). A trial whose
+//! expected to be the answer; on two platforms, where a sensitivity slide costs about four
+//! plain ones, the re-plan runs on secant updates and plain slides only). A trial whose
 //! chord step (on the fresh Jacobian it was stepped with, Broyden-updated) is predicted to
-//! reach the goal is a plain slide, not a sensitivity (≈ 1.4 slides at the planner's
+//! reach the goal is a plain slide, not a sensitivity (≈ 1.7 slides at the planner's
 //! tolerance): on the Table 4.1 goals this takes 0.3–0.5 slides off a plan.
 //! Within `NOISE_FLOOR` (30) goal tolerances, two trials at the planner's tolerance, stepped
 //! on a fresh Jacobian, that still disappoint meet the slide's own step-control noise: the
@@ -63,14 +64,17 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
     guess: Twist2,
     warm: bool,
     prior: Option<(Matrix3<f64>, bool)>,
+    secant: bool,
 ) -> SolverOutcome {
     let set = planner.settings();
     let sim = planner.simulator();
     let base = set.simulation.tolerance;
-    // Forward sensitivities make a Jacobian cost about 1.5 slides: exact Newton steps and
-    // loose early shots pay. Without them (4 slides a Jacobian) every shot is at `base` and
-    // the Jacobian is kept up to date by Broyden's update.
-    let forward = sim.has_forward_sensitivities();
+    // Forward sensitivities make a Jacobian cost about 1.7 slides on one platform: exact
+    // Newton steps and loose early shots pay. Without them (internal differentiation, 4 slides
+    // a Jacobian), or where a Jacobian costs as much (`secant`: a re-plan on two platforms,
+    // where the straddle makes a sensitivity slide 3.7–4.7 plain ones), every shot is at
+    // `base` and the Jacobian is kept up to date by Broyden's update.
+    let forward = sim.has_forward_sensitivities() && !secant;
     let goal_tolerance = set.position_tolerance.min(set.angle_tolerance);
     let k = sim.mass_properties().gyration_radius;
     let velocity_of = |x: &Vector3<f64>| {
@@ -115,7 +119,7 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
             full: tol <= base,
         })
     };
-    // The residual and its Jacobian at x (forward sensitivities: about 1.5 slides; internal
+    // The residual and its Jacobian at x (forward sensitivities: about 1.7 slides; internal
     // differentiation: 4).
     let jacobian =
         |x: &Vector3<f64>, tol: f64, sims: &mut PlanWork| -> Option<(Point, Matrix3<f64>)> {
