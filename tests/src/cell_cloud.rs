@@ -9,7 +9,8 @@
 //! kept if their centre is inside ([`CellCloud::new`]). [`CellCloud::clipped`] instead clips
 //! a cell that the boundary cuts exactly to the outline polygon, one point of the clipped
 //! area at the clipped centroid (split only where a density jump cuts it): area and centre
-//! of mass exact for a uniform density, whatever the grid. The cloud's own
+//! of mass exact for a uniform density, whatever the grid; [`CellCloud::clipped_cells`]
+//! does the same on cells of a given side over the outline's bounding box. The cloud's own
 //! mass, centre of mass and moment of inertia are used, not geometry's.
 
 use crate::outline::Outline;
@@ -32,11 +33,14 @@ pub struct CellCloud {
     pub com: Vector2<f64>,
     /// Total mass (kg).
     pub mass: f64,
+    /// The side of the largest piece's square, `√(max area)` (m).
+    pub cell: f64,
     /// Moment of inertia about the cloud's centre of mass (kg·m²).
     pub inertia: f64,
-    /// Whether [`CellCloud::resolved`] met its convergence test before its grid cap (always
-    /// `true` for a cloud built by [`CellCloud::new`], whose resolution the caller chose).
-    /// A slide on an unresolved cloud is not a reference.
+    /// Whether the cloud resolves the part (always `true` from the constructors here, whose
+    /// resolution the caller chose; the reference slider's default cloud clears it when the
+    /// part would need more points than its cap). A slide on an unresolved cloud is not a
+    /// reference.
     pub converged: bool,
 }
 
@@ -76,6 +80,49 @@ impl CellCloud {
         Self::from_cells(cells)
     }
 
+    /// Like [`CellCloud::clipped`], but on square cells of side `h` over the outline's
+    /// bounding box (cells scaled to the part, not to its radius: a sliver gets as many
+    /// points as a disk of its area). A cell wholly outside the outline (its centre farther
+    /// than half its diagonal) is skipped without clipping.
+    pub fn clipped_cells(part: &Part, outline: &Outline, h: f64, depth: u32) -> Self {
+        let poly: Vec<Vector2<f64>> = (0..outline.len()).map(|k| outline.vertex(k)).collect();
+        let half_diagonal = h * std::f64::consts::FRAC_1_SQRT_2;
+        Self::clipped_grid(part, &poly, h, depth, |c| {
+            outline.nearest(c).distance > half_diagonal
+        })
+    }
+
+    fn clipped_grid(
+        part: &Part,
+        poly: &[Vector2<f64>],
+        h: f64,
+        depth: u32,
+        outside: impl Fn(Vector2<f64>) -> bool,
+    ) -> Self {
+        let (lo, hi) = poly.iter().fold(
+            (
+                Vector2::repeat(f64::INFINITY),
+                Vector2::repeat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+        );
+        let count = |a: f64, b: f64| ((b - a) / h).ceil().max(1.0) as usize;
+        let (nx, ny) = (count(lo.x, hi.x), count(lo.y, hi.y));
+        // The grid centred on the box.
+        let lo = (lo + hi) / 2.0 - Vector2::new(nx as f64, ny as f64) * (h / 2.0);
+        let mut cells = Cells::default();
+        for i in 0..nx {
+            for j in 0..ny {
+                let c0 = lo + Vector2::new(i as f64 * h, j as f64 * h);
+                if outside(c0 + Vector2::new(h / 2.0, h / 2.0)) {
+                    continue;
+                }
+                refine(part, Some(poly), c0, h, depth, &mut cells);
+            }
+        }
+        Self::from_cells(cells)
+    }
+
     fn from_cells(cells: Cells) -> Self {
         let Cells {
             pts,
@@ -96,9 +143,11 @@ impl CellCloud {
             .zip(&spreads)
             .map(|((p, m), sp)| m * (p.norm_squared() + 2.0 * sp))
             .sum();
+        let cell = areas.iter().fold(0.0f64, |a, b| a.max(*b)).sqrt();
         Self {
             points,
             masses: ms,
+            cell,
             areas,
             spreads,
             com,
@@ -108,40 +157,19 @@ impl CellCloud {
         }
     }
 
-    /// A cloud that resolves the part: starting at 100 × 100 cells refined 5 times, the top
-    /// grid is doubled (with the same refinement depth, so that the finest cells halve too)
-    /// until the cloud's own mass and centre of mass change by less than 1e-4 (of the mass
-    /// and of the radius) — thin slivers, whose tips slip between the
-    /// corners of coarse cells, need a finer grid. At most 1600 × 1600.
-    ///
-    /// (Keeping the finest cell size fixed while doubling the top grid, as an earlier version
-    /// did, converged to a wrong mass on a 1 mm × 0.6 m sliver: 23 % of it missing.)
-    pub fn resolved(part: &Part) -> Self {
-        let mut n = 100;
-        let depth = 5;
-        let mut cloud = Self::new(part, n, depth);
-        cloud.converged = false;
-        while n < 1600 {
-            n *= 2;
-            let finer = Self::new(part, n, depth);
-            let dm = (finer.mass - cloud.mass).abs() / finer.mass;
-            let dc = (finer.com - cloud.com).norm() / part.radius();
-            cloud = finer;
-            cloud.converged = dm < 1e-4 && dc < 1e-4;
-            if cloud.converged {
-                break;
-            }
-        }
-        cloud
-    }
-
     /// Support friction per unit μg on the cloud moving with `v` (COM velocity) and spin `w`,
     /// all in the cloud's axes: `(F, T, Σ m_i |v_i|)`.
+    ///
+    /// A piece whose point moves slower than `1.5 |w|` times the largest cell's side may
+    /// hold the centre of rotation, about which the sliding direction turns through every
+    /// angle: one point would give it the full force of its mass in an arbitrary direction
+    /// (a point at the centre of a spinning disk pushes it by 6e-5 of μmg). Its friction is
+    /// the mean over 4 × 4 points on a square of its own spread instead.
     pub fn friction(&self, v: Vector2<f64>, w: f64) -> (Vector2<f64>, f64, f64) {
         let mut f = Vector2::zeros();
         let mut t = 0.0;
         let mut p = 0.0;
-        for (r, m) in self.points.iter().zip(&self.masses) {
+        let mut add = |r: Vector2<f64>, m: f64| {
             let vi = Vector2::new(v.x - w * r.y, v.y + w * r.x);
             let n = vi.norm();
             if n > 0.0 {
@@ -149,6 +177,23 @@ impl CellCloud {
                 f += fi;
                 t += r.x * fi.y - r.y * fi.x;
                 p += m * n;
+            }
+        };
+        // (1.5: beyond the diagonal √2, off the lattice's distances.)
+        let near = 1.5 * w.abs() * self.cell;
+        for ((r, m), spread) in self.points.iter().zip(&self.masses).zip(&self.spreads) {
+            let vi = Vector2::new(v.x - w * r.y, v.y + w * r.x);
+            if vi.norm() >= near {
+                add(*r, *m);
+                continue;
+            }
+            let side = (12.0 * spread).sqrt();
+            for a in 0..4 {
+                for b in 0..4 {
+                    let d =
+                        Vector2::new(a as f64 + 0.5, b as f64 + 0.5) / 4.0 - Vector2::new(0.5, 0.5);
+                    add(r + d * side, m / 16.0);
+                }
             }
         }
         (f, t, p)

@@ -1,15 +1,25 @@
 //! A deliberately simple reference slider for chapter 4, sharing no code with
 //! `graspless-sliding-dynamics` or `graspless_geometry::support`.
 //!
-//! - **Its own cell cloud.** The square `[−R, R]²` around the part's centre of mass (R the
-//!   part's radius) is cut into `n × n` cells. A cell whose four corners and centre are all
-//!   inside the part is one mass point at its centre; a cell that the boundary cuts is split
-//!   into `k × k` sub-cells, each kept if its centre is inside. The only questions asked of
-//!   the part are [`Part::contains`] and [`Part::density_at`]. The cloud's own mass, centre
-//!   of mass and moment of inertia are used, not geometry's.
+//! - **Its own cell cloud.** The part's own outline ([`Outline`], from the part file's shape:
+//!   a polygon's vertices, curves sampled) is covered by square cells scaled to the part —
+//!   side `min(√(A/16 000), w/8)` for area `A` and least width `w`, so that a sliver is
+//!   resolved across its width as a disk is. A cell inside the part with a linear density
+//!   is one mass point at its mass centroid; a cell that the boundary cuts is clipped to the
+//!   outline, one point of the clipped area at its mass centroid; a cell that a density
+//!   jump crosses is split along it ([`CellCloud::clipped_cells`]). Area, mass and centre of
+//!   mass are then exact for uniform, linear and step densities whatever the cell size; the
+//!   friction sum is the midpoint rule on each piece, second order in the cell side. (A
+//!   part whose arc edge meets a straight one at a reflex turn, which the outline refuses,
+//!   gets [`CellCloud::new`]'s cells of its radius's square, 400 × 400, refined 5 times.) The
+//!   only questions asked of the part are its shape, [`Part::contains`] and
+//!   [`Part::density_at`]. The cloud's own mass, centre of mass and moment of inertia are
+//!   used, not geometry's.
 //! - **Its own Coulomb force sum.** Every mass point `m_i` at `r_i` (from the cloud's centre
 //!   of mass) moving at `v_i = v + ω × r_i` is braked by `−μ g m_i v_i/|v_i|`; the force is
-//!   the sum and the torque the sum of `r_i × f_i` (eqs. (4.1)–(4.17) as a plain sum).
+//!   the sum and the torque the sum of `r_i × f_i` (eqs. (4.1)–(4.17) as a plain sum); a
+//!   piece that may hold the centre of rotation is summed over 4 × 4 points instead
+//!   ([`CellCloud::friction`]).
 //! - **Its own fixed-step integrator.** Classical Runge–Kutta 4 on the world-frame state
 //!   `(X, Y, θ, Ẋ, Ẏ, θ̇)` with a fixed step `dt`. The stop: with `s = √(v² + k²ω²)` the
 //!   scaled speed (k the radius of gyration) and `ṡ = P/(m s) < 0` from the dissipated power
@@ -20,10 +30,20 @@
 //! Accuracy (checked in `tests/tests/reference_slider.rs` against closed forms): pure
 //! translation `v²/(2μg)` to rounding (the cloud's torque vanishes about its own centre of
 //! mass, and RK4 is exact for constant deceleration); a spinning disk's `3ω²R/(8μg)` to the
-//! cloud's quadrature error (≈ 1e-4 relative at the default resolution); Farkas et al.'s
-//! final `v/(Rω) → 0.653` for a disk to ±0.005.
+//! midpoint rule's `h²/(8R²)` (2.4e-5 relative at the default cells, h = R/71); Farkas et
+//! al.'s final `v/(Rω) → 0.653` for a disk to ±0.005. On long spins at low friction the
+//! turn's error is the quadrature's, second order in the cell side: on issue 15's hunt
+//! (slivers at μ < 0.1 turning 16–55 rad, `tests/tests/sliding_reference_hunt.rs`) it
+//! halves fourfold per halving of the cells onto the simulator's answer, and is ≤ 1e-5 of
+//! the turn at the default cells; the step `dt` contributes < 1e-6 rad there (2 ms against
+//! 0.5 ms).
+//!
+//! (An earlier cloud, cells of the radius's square `[−R, R]²` kept by their centres, erred
+//! by up to 8e-4 of the turn on such slivers and not monotonically in the grid: its
+//! boundary and density-jump cells were counted by their centres.)
 
 pub use crate::cell_cloud::CellCloud;
+use crate::outline::Outline;
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::Part;
 use nalgebra::Vector2;
@@ -53,19 +73,61 @@ pub struct ReferenceSlide {
 type State = [f64; 6];
 
 impl ReferenceSlider {
-    /// The default accuracy: a [`CellCloud::resolved`] cloud, `dt = 2 ms`.
+    /// The default cloud's number of points: cells of side `√(A / POINTS)` for a part of
+    /// area `A`.
+    pub const POINTS: f64 = 16_000.0;
+    /// The default cloud's cells across the part's least width, at least.
+    pub const ACROSS: f64 = 8.0;
+    /// The most points the default cloud may have: a part that would need more (a sliver
+    /// thinner than `ACROSS² · POINTS / MAX_POINTS` = 1/390 of its length) is built at this
+    /// count and marked unconverged.
+    pub const MAX_POINTS: f64 = 400_000.0;
+
+    /// The default accuracy: the part's cells clipped to its own outline
+    /// ([`CellCloud::clipped_cells`]), of side `min(√(A / POINTS), w / ACROSS)` for area `A`
+    /// and least width `w`; `dt = 2 ms`.
     pub fn new(part: &Part, mu: f64, g: f64) -> Self {
-        Self {
-            cloud: CellCloud::resolved(part),
-            mu_g: mu * g,
-            dt: 2e-3,
-        }
+        Self::with_cloud(Self::default_cloud(part), mu, g, 2e-3)
+    }
+
+    /// The cloud [`ReferenceSlider::new`] slides (see there).
+    pub fn default_cloud(part: &Part) -> CellCloud {
+        let Ok(outline) = Outline::new(part, 0.0) else {
+            // The part file allows an arc edge that meets a straight one at a reflex turn,
+            // which the outline refuses: cells of the radius's square kept by their centres
+            // (`Part::contains`), 400 × 400 refined 5 times.
+            return CellCloud::new(part, 400, 5);
+        };
+        let n = outline.len();
+        let area = (0..n)
+            .map(|k| {
+                let (p, q) = (outline.vertex(k), outline.vertex(k + 1));
+                p.x * q.y - q.x * p.y
+            })
+            .sum::<f64>()
+            / 2.0;
+        let h = (area / Self::POINTS)
+            .sqrt()
+            .min(outline.min_width() / Self::ACROSS);
+        let floor = (area / Self::MAX_POINTS).sqrt();
+        let mut cloud = CellCloud::clipped_cells(part, &outline, h.max(floor), 5);
+        cloud.converged = h >= floor;
+        cloud
     }
 
     /// A chosen resolution: `n × n` cells refined `depth` times, time step `dt` (s).
     pub fn with_resolution(part: &Part, mu: f64, g: f64, n: usize, depth: u32, dt: f64) -> Self {
         Self {
             cloud: CellCloud::new(part, n, depth),
+            mu_g: mu * g,
+            dt,
+        }
+    }
+
+    /// A given cloud (its own resolution), time step `dt` (s).
+    pub fn with_cloud(cloud: CellCloud, mu: f64, g: f64, dt: f64) -> Self {
+        Self {
+            cloud,
             mu_g: mu * g,
             dt,
         }

@@ -14,6 +14,7 @@ mod scenario_files;
 mod sliding_errata;
 mod sliding_random_parts;
 mod sliding_reference;
+mod sliding_reference_hunt;
 mod stable_push_integration;
 mod stable_push_optimality;
 mod stable_push_stability;

@@ -6,11 +6,12 @@
 //!
 //! Agreement required: 0.1 mm and 1 mrad per metre of slide (and per radian of turn), at
 //! least 0.1 mm and 1 mrad — the issue's bar for a 1 m-scale slide — plus 3e-4 of the
-//! part's radius per radian turned in position. Reached over the 44 fixed comparisons (the
+//! part's radius per radian turned in position. Reached over the 52 fixed comparisons (the
 //! six thesis parts from Table 4.1's velocities and from 1 m-scale releases, an ellipse and
-//! an arc-edged step part, every planner test's plan, the methods rotating): ≤ 1.8e-5 m and
-//! ≤ 4.2e-4 rad (printed with `--nocapture`). The angle is the reference's: its cloud's
-//! quadrature error on the thesis parts' long spins (≈ 1e-4 relative).
+//! an arc-edged step part, every planner test's plan, the methods rotating): ≤ 3.4e-7 m and
+//! ≤ 2.2e-4 rad (printed with `--nocapture`; the angle on the arc-edged step part at
+//! 15 rad/s, then 1.8e-4 rad on the slope part's 1 m-scale spin). Issue 15's hunt and its
+//! failures are in `sliding_reference_hunt.rs`.
 //! `GRASPLESS_HEAVY=1` (`cargo xtask proptest`) re-simulates every method's plans too.
 
 use graspless_core_types::strategies::cases;
@@ -40,7 +41,7 @@ fn part(name: &str) -> Part {
 /// metre travelled (at least 0.1 mm) plus, in position, 3e-4 of the part's radius per
 /// radian turned (the cloud's centre of mass is off by ~1e-5 R, and a part spinning about a
 /// slightly wrong centre drifts), and 1 mrad per radian turned (at least 1 mrad).
-fn tolerance(radius: f64, start: &Pose2, end: &Pose2) -> (f64, f64) {
+pub(crate) fn tolerance(radius: f64, start: &Pose2, end: &Pose2) -> (f64, f64) {
     let travel = (end.position() - start.position()).norm();
     let turn = (end.theta - start.theta).abs();
     (
@@ -51,7 +52,7 @@ fn tolerance(radius: f64, start: &Pose2, end: &Pose2) -> (f64, f64) {
 
 /// Where the reference slider brings `part` from `start` with `v`, and its distance from
 /// `expected` (position, angle).
-fn reference_error(
+pub(crate) fn reference_error(
     reference: &ReferenceSlider,
     start: &Pose2,
     v: &Twist2,
@@ -68,11 +69,10 @@ fn reference_error(
     )
 }
 
-/// Whether the reference judges `part`. It declines only a sliver, and says so: its cloud
-/// did not converge below [`graspless_tests::cell_cloud::CellCloud::resolved`]'s grid cap,
-/// and the part's area is below a tenth of its radius squared (over 300 random parts of
-/// `part_of_size` and `convex_polygon`, every declined part was below 0.07 R², 15 % of the
-/// draws). Anything else it declines fails the test.
+/// Whether the reference judges `part`. It declines only a sliver, and says so: its
+/// default cloud would need more than [`ReferenceSlider::MAX_POINTS`] points (a part
+/// thinner than 1/390 of its length), and the part's area is below a tenth of its radius
+/// squared. Anything else it declines fails the test.
 fn resolves(reference: &ReferenceSlider, part: &Part) -> Result<bool, TestCaseError> {
     if reference.cloud().converged {
         return Ok(true);
@@ -86,7 +86,13 @@ fn resolves(reference: &ReferenceSlider, part: &Part) -> Result<bool, TestCaseEr
     Ok(false)
 }
 
-fn assert_within(part: &Part, start: &Pose2, expected: &Pose2, err: (f64, f64), what: &str) {
+pub(crate) fn assert_within(
+    part: &Part,
+    start: &Pose2,
+    expected: &Pose2,
+    err: (f64, f64),
+    what: &str,
+) {
     let (tp, ta) = tolerance(part.radius(), start, expected);
     eprintln!(
         "{what}: reference differs by {:.2e} m, {:.2e} rad",
@@ -326,6 +332,8 @@ proptest! {
         }
         let err = reference_error(&reference, &start, &v, &ours);
         let (tp, ta) = tolerance(p.radius(), &start, &ours);
+        eprintln!("error ÷ bar {:.4} ({:.2e} m / {tp:.1e}, {:.2e} rad / {ta:.1e}), R {:.3}, μ {mu:.3}, v {v:?}",
+            (err.0 / tp).max(err.1 / ta), err.0, err.1, p.radius());
         prop_assert!(err.0 <= tp && err.1 <= ta,
             "reference differs by {:.3e} m (tol {tp:.1e}), {:.3e} rad (tol {ta:.1e})", err.0, err.1);
     }
