@@ -13,7 +13,7 @@
 //! - Mutations fail: the fingers' spacing 10 % wider, one push dropped from the stream, a
 //!   detour's back-off dropped (the transit then cuts through the part), a turning transit
 //!   that runs 0.2 mm inside the part's edge, and one that cuts a corner 70 µm deep between
-//!   two of the back end's sweep samples.
+//!   two of the back end's sweep samples (which the back end now flags too).
 
 use graspless_core_types::{angle::wrap_pi, Pose2};
 use graspless_geometry::{FingerSpacing, Part, SupportModel};
@@ -397,7 +397,8 @@ fn mutated_executions_fail_the_reference() {
     assert!(j.min_turn_clearance < 0.0);
     // A turning transit whose finger A₁ cuts the right-angle corner 70 µm deep along a
     // 0.2 mm chord, midway between two of the back end's sweep samples (0.2 m in 401 of
-    // them): the reference's proof finds the touch whatever the sampling.
+    // them): the reference's proof finds the touch whatever the sampling, and the back end
+    // too (its sweep check halves a piece wherever the finger's travel could hide a cut).
     let u = Vector2::new(1.0, -1.0) / 2f64.sqrt();
     let mid = corner + Vector2::new(0.5, 0.5) * (2e-4 / 2f64.sqrt());
     let (a, b) = (mid - u * 0.1, mid + u * 0.1);
@@ -414,6 +415,12 @@ fn mutated_executions_fail_the_reference() {
         crate_run.min_clearance
     );
     assert_eq!(j.touching.len(), 1, "{j:?}");
+    assert_eq!(crate_run.sweeps.len(), 1);
+    assert!(
+        crate_run.min_clearance < -7e-5,
+        "{}",
+        crate_run.min_clearance
+    );
 }
 
 proptest! {
