@@ -341,8 +341,9 @@ proptest! {
 }
 
 proptest! {
-    // Each case slides the reference twice and plans (0.3 s to 16 s: the slope part's cloud
-    // has a million points): 16 in CI on the five other parts (the slope part is judged by
+    // Each case slides the reference twice and plans (about 2 s: 37 s for the 16 in the
+    // test profile on a loaded machine; the slope part's former cloud had a million points,
+    // the clipped one 16 000): 16 in CI on the five other parts (the slope part is judged by
     // the reference in the fixed tests above), `cargo xtask proptest` runs up to 100 on all
     // six.
     #![proptest_config(ProptestConfig { cases: cases(16).min(100), ..ProptestConfig::default() })]
