@@ -192,6 +192,9 @@ pub(crate) struct FanNodes {
     pub(crate) points: Vec<Vector2<f64>>,
     /// Their weights (field included).
     pub(crate) weights: Vec<f64>,
+    /// Their weights without the field (the rule's own; `weights = geometric · field`, in
+    /// that order): what a region with the same boundary and another field can use.
+    pub(crate) geometric: Vec<f64>,
 }
 
 /// What a [`Region`] keeps of its smooth friction rule: the nodes and the region they were
@@ -200,6 +203,12 @@ pub(crate) struct FanNodes {
 struct FanCache {
     uses: std::sync::atomic::AtomicU32,
     nodes: std::sync::OnceLock<std::sync::Arc<(Region0, FanNodes)>>,
+    /// The nodes of the region this one was made from with another field
+    /// ([`Region::with_field`]): their points and geometric weights serve while the boundary
+    /// is the same.
+    borrowed: Option<std::sync::Arc<(Region0, FanNodes)>>,
+    /// On the first region of a slice: the slice's second moments ([`kept_moments`]).
+    moments: std::sync::OnceLock<std::sync::Arc<(Vec<Region0>, [f64; 6])>>,
 }
 
 /// The values a [`FanNodes`] was built from.
@@ -210,6 +219,43 @@ struct Region0 {
     b: Vector2<f64>,
 }
 
+impl Region0 {
+    fn of(r: &Region) -> Self {
+        Self {
+            pieces: r.boundary.pieces().to_vec(),
+            a: r.a,
+            b: r.b,
+        }
+    }
+
+    /// Whether `r` is still the region this was taken of.
+    fn is(&self, r: &Region) -> bool {
+        self.a == r.a && self.b == r.b && self.pieces.as_slice() == r.boundary.pieces()
+    }
+}
+
+/// The moments `compute` gives for `regions`, kept on the first region after its first use
+/// (for a part's own regions, whose moments every step of a slide on the moving platform
+/// asks for): the same numbers, bit for bit, and computed afresh when any region of the
+/// slice changed since. `compute` must depend on the regions' boundaries and fields only.
+pub(crate) fn kept_moments(
+    regions: &[Region],
+    compute: impl Fn(&[Region]) -> [f64; 6],
+) -> [f64; 6] {
+    let Some(first) = regions.first() else {
+        return compute(regions);
+    };
+    let kept = first.fan.moments.get_or_init(|| {
+        std::sync::Arc::new((regions.iter().map(Region0::of).collect(), compute(regions)))
+    });
+    let same = kept.0.len() == regions.len() && kept.0.iter().zip(regions).all(|(k, r)| k.is(r));
+    if same {
+        kept.1
+    } else {
+        compute(regions)
+    }
+}
+
 impl Clone for FanCache {
     fn clone(&self) -> Self {
         Self {
@@ -217,6 +263,8 @@ impl Clone for FanCache {
                 self.uses.load(std::sync::atomic::Ordering::Relaxed),
             ),
             nodes: self.nodes.clone(),
+            borrowed: self.borrowed.clone(),
+            moments: self.moments.clone(),
         }
     }
 }
@@ -247,19 +295,40 @@ impl Region {
                 if self.fan.uses.fetch_add(1, Ordering::Relaxed) == 0 {
                     return None;
                 }
-                self.fan.nodes.get_or_init(|| {
-                    let key = Region0 {
-                        pieces: self.boundary.pieces().to_vec(),
-                        a: self.a,
-                        b: self.b,
-                    };
-                    std::sync::Arc::new((key, build(self)))
-                })
+                self.fan
+                    .nodes
+                    .get_or_init(|| std::sync::Arc::new((Region0::of(self), build(self))))
             }
         };
-        let k = &kept.0;
-        (k.a == self.a && k.b == self.b && k.pieces.as_slice() == self.boundary.pieces())
-            .then_some(&kept.1)
+        kept.0.is(self).then_some(&kept.1)
+    }
+
+    /// The same boundary with the field `a + b · p`: a fresh region that uses this one's
+    /// node points and geometric weights ([`Region::borrowed_fan_nodes`]), kept here now
+    /// (`build` as for [`Region::kept_fan_nodes`]) unless kept already.
+    pub(crate) fn with_field(
+        &self,
+        a: f64,
+        b: Vector2<f64>,
+        build: impl FnOnce(&Region) -> FanNodes,
+    ) -> Self {
+        let kept = self
+            .fan
+            .nodes
+            .get_or_init(|| std::sync::Arc::new((Region0::of(self), build(self))));
+        let mut r = Self::new(self.boundary.clone(), a, b);
+        if kept.0.is(self) {
+            r.fan.borrowed = Some(kept.clone());
+        }
+        r
+    }
+
+    /// The node points and geometric weights of the region this one was made from with
+    /// another field ([`Region::with_field`]), if it kept them and the boundary is still
+    /// theirs.
+    pub(crate) fn borrowed_fan_nodes(&self) -> Option<&FanNodes> {
+        let b = self.fan.borrowed.as_ref()?;
+        (b.0.pieces.as_slice() == self.boundary.pieces()).then_some(&b.1)
     }
 
     /// The field at `p`.

@@ -85,13 +85,28 @@ pub fn integrate_regions(regions: &[Region], mut f: impl FnMut(Vector2<f64>) -> 
 /// pass: the same numbers, bit for bit, as three calls of [`integrate_regions`] with `1`,
 /// `x` and `y` (the same nodes, products and sums in the same order).
 pub(crate) fn moments(regions: &[Region]) -> [f64; 3] {
+    moments_and_second(regions).0
+}
+
+/// `∫ ρ (1, x, y, x², x y, y²) dA` over `regions` in one pass of the fan rule of
+/// [`integrate_regions`] (the same nodes and weights; unlike [`moments`], not bit for bit
+/// the same sums: the platform motion's pull needs the second moments too).
+pub(crate) fn second_moments(regions: &[Region]) -> [f64; 6] {
+    moments_and_second(regions).1
+}
+
+/// [`moments`] and [`second_moments`] from one walk over the fan rule's nodes (each with its
+/// own sums, so both keep their bits): what a pull needs of the cells beyond a line, whose
+/// nodes are not kept.
+pub(crate) fn moments_and_second(regions: &[Region]) -> ([f64; 3], [f64; 6]) {
+    let rs = gauss8();
+    let mut m = [0.0; 6];
     let per_region: Vec<[f64; 3]> = regions
         .iter()
         .map(|r| {
             let centre = r.boundary.interior_point();
-            let (rs, rz) = (gauss8(), gauss8());
             let mut total = [0.0; 3];
-            for_each_fan_ray(r, centre, rz, std::f64::consts::FRAC_PI_8, |d, w| {
+            for_each_fan_ray(r, centre, gauss8(), std::f64::consts::FRAC_PI_8, |d, w| {
                 let mut inner = [0.0; 3];
                 for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
                     let p = centre + d * *sn;
@@ -100,6 +115,14 @@ pub(crate) fn moments(regions: &[Region]) -> [f64; 3] {
                     inner[0] += sw * rho * sn;
                     inner[1] += sw * p.x * rho * sn;
                     inner[2] += sw * p.y * rho * sn;
+                    let k = w * sw * sn * rho;
+                    let (kx, ky) = (k * p.x, k * p.y);
+                    m[0] += k;
+                    m[1] += kx;
+                    m[2] += ky;
+                    m[3] += kx * p.x;
+                    m[4] += kx * p.y;
+                    m[5] += ky * p.y;
                 }
                 for (t, i) in total.iter_mut().zip(inner) {
                     *t += w * i;
@@ -108,32 +131,10 @@ pub(crate) fn moments(regions: &[Region]) -> [f64; 3] {
             total
         })
         .collect();
-    std::array::from_fn(|k| per_region.iter().map(|m| m[k]).sum())
-}
-
-/// `∫ ρ (1, x, y, x², x y, y²) dA` over `regions` in one pass of the fan rule of
-/// [`integrate_regions`] (the same nodes and weights; unlike [`moments`], not bit for bit
-/// the same sums: the platform motion's pull needs the second moments too).
-pub(crate) fn second_moments(regions: &[Region]) -> [f64; 6] {
-    let rs = gauss8();
-    let mut m = [0.0; 6];
-    for r in regions {
-        let c = r.boundary.interior_point();
-        for_each_fan_ray(r, c, gauss8(), std::f64::consts::FRAC_PI_8, |d, w| {
-            for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
-                let p = c + d * *sn;
-                let k = w * sw * sn * r.value(p);
-                let (kx, ky) = (k * p.x, k * p.y);
-                m[0] += k;
-                m[1] += kx;
-                m[2] += ky;
-                m[3] += kx * p.x;
-                m[4] += kx * p.y;
-                m[5] += ky * p.y;
-            }
-        });
-    }
-    m
+    (
+        std::array::from_fn(|k| per_region.iter().map(|m| m[k]).sum()),
+        m,
+    )
 }
 
 /// Mass properties of a part made of `regions` (file coordinates).
@@ -167,5 +168,45 @@ mod tests {
         ];
         assert_eq!(moments(regions), three);
         assert!((three[0] - part.mass()).abs() < 1e-12 && three[1].abs() < 1e-14);
+    }
+
+    /// The second moments `moments_and_second` sums beside the first: the bits of the
+    /// walk of their own it replaced (kept here as the reference), on a step part (two
+    /// regions) and a disk (arcs).
+    #[test]
+    fn second_moments_keep_their_bits() {
+        fn alone(regions: &[Region]) -> [f64; 6] {
+            let rs = gauss8();
+            let mut m = [0.0; 6];
+            for r in regions {
+                let c = r.boundary.interior_point();
+                for_each_fan_ray(r, c, gauss8(), std::f64::consts::FRAC_PI_8, |d, w| {
+                    for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
+                        let p = c + d * *sn;
+                        let k = w * sw * sn * r.value(p);
+                        let (kx, ky) = (k * p.x, k * p.y);
+                        m[0] += k;
+                        m[1] += kx;
+                        m[2] += ky;
+                        m[3] += kx * p.x;
+                        m[4] += kx * p.y;
+                        m[5] += ky * p.y;
+                    }
+                });
+            }
+            m
+        }
+        let step = Part::from_json_str(
+            r#"{"polygon": [[0,0],[0.072,0],[0.072,0.042],[0,0.042]], "areal_density": {"step": {"normal": [1, 0.3], "offset": 0.036, "below": 27, "above": 54}}}"#,
+        )
+        .unwrap();
+        let disk = Part::disk(0.04, 20.0).unwrap();
+        for part in [&step, &disk] {
+            let (first, second) = moments_and_second(part.regions());
+            assert_eq!(second, alone(part.regions()));
+            assert_eq!(second, second_moments(part.regions()));
+            assert_eq!(first, moments(part.regions()));
+            assert!(second[3] > 0.0 && second[5] > 0.0);
+        }
     }
 }

@@ -107,9 +107,9 @@ fn smooth_fan(region: &Region, twist: &Twist2) -> Wrench2 {
 }
 
 /// Visits the nodes of the smooth fan rule over `region` — 8 × 8 Gauss points on the fan
-/// from its interior point, pieces cut to π/4 — with their weights, the field folded in:
-/// `f(p, w)` with `∫ g ρ dA ≈ Σ w g(p)`.
-fn for_each_smooth_node(region: &Region, mut f: impl FnMut(Vector2<f64>, f64)) {
+/// from its interior point, pieces cut to π/4 — with their weights, the field folded in, and
+/// the rule's own weights: `f(p, w, g)` with `∫ h ρ dA ≈ Σ w h(p)`, `w = g ρ(p)`.
+fn for_each_smooth_node(region: &Region, mut f: impl FnMut(Vector2<f64>, f64, f64)) {
     let centre = region.boundary.interior_point();
     let rs = gauss8();
     for_each_fan_ray(
@@ -120,31 +120,43 @@ fn for_each_smooth_node(region: &Region, mut f: impl FnMut(Vector2<f64>, f64)) {
         |d, wz| {
             for (sn, sw) in rs.nodes.iter().zip(&rs.weights) {
                 let p = centre + d * *sn;
-                f(p, wz * sw * sn * region.value(p));
+                let g = wz * sw * sn;
+                f(p, g * region.value(p), g);
             }
         },
     );
 }
 
-/// [`for_each_smooth_node`] from the nodes the region keeps after its first use (the same
-/// numbers in the same order, so the sums are bit-identical; see [`Region::kept_fan_nodes`]).
+/// [`for_each_smooth_node`] from the nodes the region keeps after its first use, or from the
+/// points and geometric weights of the region it was made from with another field (the
+/// platform's moving load: [`Region::with_field`]) — the same numbers in the same order, so
+/// the sums are bit-identical; see [`Region::kept_fan_nodes`].
 pub(super) fn smooth_nodes(region: &Region, mut f: impl FnMut(Vector2<f64>, f64)) {
-    let kept = region.kept_fan_nodes(|r| {
-        let mut nodes = FanNodes::default();
-        for_each_smooth_node(r, |p, w| {
-            nodes.points.push(p);
-            nodes.weights.push(w);
-        });
-        nodes
-    });
-    match kept {
-        Some(nodes) => {
+    let kept = region.kept_fan_nodes(smooth_rule_nodes);
+    match (kept, region.borrowed_fan_nodes()) {
+        (Some(nodes), _) => {
             for (p, w) in nodes.points.iter().zip(&nodes.weights) {
                 f(*p, *w);
             }
         }
-        None => for_each_smooth_node(region, f),
+        (None, Some(nodes)) => {
+            for (p, g) in nodes.points.iter().zip(&nodes.geometric) {
+                f(*p, g * region.value(*p));
+            }
+        }
+        (None, None) => for_each_smooth_node(region, |p, w, _| f(p, w)),
     }
+}
+
+/// The nodes of [`for_each_smooth_node`] over `region`, to keep.
+pub(super) fn smooth_rule_nodes(region: &Region) -> FanNodes {
+    let mut nodes = FanNodes::default();
+    for_each_smooth_node(region, |p, w, g| {
+        nodes.points.push(p);
+        nodes.weights.push(w);
+        nodes.geometric.push(g);
+    });
+    nodes
 }
 
 /// The fan from the centre of rotation `c` over one region; `sign` is the sign of ω.
@@ -385,5 +397,49 @@ mod tests {
         again[0].b.x += 50.0;
         assert_eq!(changed, friction_wrench(&again, &xi, part.radius()));
         assert_ne!(changed, friction_wrench(&fresh(), &xi, part.radius()));
+    }
+
+    /// A region made from a kept one with another field (`Region::with_field`, the moving
+    /// platform's load) integrates to the bits of a fresh region with that boundary and
+    /// field, on uniform and graded fields; once its boundary changes it no longer uses the
+    /// borrowed nodes.
+    #[test]
+    fn borrowed_nodes_are_bit_identical_and_never_stale() {
+        let json = r#"{"polygon": [[0,0],[0.072,0],[0.072,0.042],[0,0.042]], "areal_density": {"linear": {"at_origin": 13.5, "gradient": [700, 0]}}}"#;
+        let graded = Part::from_json_str(json).unwrap();
+        let disk = Part::disk(0.04, 20.0).unwrap();
+        // Far (smooth rule) and near (fan from the centre of rotation) twists.
+        let twists = [
+            Twist2::new(0.3, 0.1, 0.0),
+            Twist2::new(0.3, -0.2, 0.5),
+            Twist2::new(0.01, 0.02, 3.0),
+        ];
+        let mut borrowed_uses = 0;
+        for part in [&graded, &disk] {
+            let r0 = &part.regions()[0];
+            for (a, b) in [(20.0, Vector2::zeros()), (9.0, Vector2::new(-80.0, 150.0))] {
+                let made = [r0.with_field(a, b, smooth_rule_nodes)];
+                assert!(made[0].borrowed_fan_nodes().is_some());
+                borrowed_uses += 1;
+                let fresh = [Region::new(r0.boundary.clone(), a, b)];
+                for xi in &twists {
+                    assert_eq!(
+                        friction_wrench(&made, xi, part.radius()),
+                        friction_wrench(&fresh, xi, part.radius())
+                    );
+                }
+                // A changed boundary integrates as a fresh region.
+                let mut moved = made.clone();
+                let other = Part::disk(0.03, 20.0).unwrap();
+                moved[0].boundary = other.regions()[0].boundary.clone();
+                assert!(moved[0].borrowed_fan_nodes().is_none());
+                let fresh = [Region::new(moved[0].boundary.clone(), a, b)];
+                assert_eq!(
+                    friction_wrench(&moved, &twists[0], part.radius()),
+                    friction_wrench(&fresh, &twists[0], part.radius())
+                );
+            }
+        }
+        assert_eq!(borrowed_uses, 4);
     }
 }

@@ -416,13 +416,26 @@ impl SupportModel {
         if self.second.is_none() || tilt.is_level() {
             return Wrench2::ZERO;
         }
-        let gt = tilt.in_plane_gravity(self.gravity);
         match self.mass_beyond(part, pose) {
             Beyond::None => Wrench2::ZERO,
-            Beyond::All => Wrench2::new(part.mass() * gt.x, part.mass() * gt.y, 0.0),
-            Beyond::Cut(beyond) => {
-                // The mass beyond the line and its first moment (body frame).
-                let [m2, mx, my] = moments(&beyond);
+            Beyond::All => self.gravity_beyond(part, pose, tilt, None),
+            Beyond::Cut(beyond) => self.gravity_beyond(part, pose, tilt, Some(moments(&beyond))),
+        }
+    }
+
+    /// [`SupportModel::gravity_at`] on a tilted platform from what lies beyond the line: all
+    /// of the part (`None`) or the cells of mass and first moment `[m, m x, m y]` (body frame).
+    pub(crate) fn gravity_beyond(
+        &self,
+        part: &Part,
+        pose: &Pose2,
+        tilt: &Tilt,
+        cut: Option<[f64; 3]>,
+    ) -> Wrench2 {
+        let gt = tilt.in_plane_gravity(self.gravity);
+        match cut {
+            None => Wrench2::new(part.mass() * gt.x, part.mass() * gt.y, 0.0),
+            Some([m2, mx, my]) => {
                 let r = Pose2::new(0.0, 0.0, pose.theta).rotate(Vector2::new(mx, my));
                 Wrench2::new(m2 * gt.x, m2 * gt.y, r.x * gt.y - r.y * gt.x)
             }

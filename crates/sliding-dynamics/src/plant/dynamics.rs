@@ -82,6 +82,11 @@ pub(super) struct Integration<'a, W, T> {
     sc: Scales,
     loads: usize,
     bad: Option<SlidingError>,
+    /// The last stick test's inputs (the scaled body wrench, the resting pose and the
+    /// platform's motion, as bits) and its answer: the test is a function of them alone, so
+    /// the same inputs again (a held wrench on a still platform, tested at the start and the
+    /// end of a rest step) take the same answer without the ascent.
+    last_rest: Option<([u64; 12], Option<[f64; 3]>)>,
 }
 
 fn norm3(q: &[f64]) -> f64 {
@@ -99,6 +104,7 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
             sc: plant.scales,
             loads: 0,
             bad: None,
+            last_rest: None,
         }
     }
 
@@ -236,6 +242,43 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
         }
         // The part in its own frame (body twists and wrenches), where it rests.
         let here = st.pose;
+        let motion = (self.tilt)(tau * self.sc.time);
+        let key = [
+            w[0],
+            w[1],
+            w[2],
+            here.x,
+            here.y,
+            here.theta,
+            motion.tilt.alpha,
+            motion.tilt.beta,
+            motion.rate[0],
+            motion.rate[1],
+            motion.acceleration[0],
+            motion.acceleration[1],
+        ]
+        .map(f64::to_bits);
+        if let Some((k, answer)) = self.last_rest {
+            if k == key {
+                return Ok(answer);
+            }
+        }
+        let answer = self.stick_test(tau, &here, w, wn)?;
+        self.last_rest = Some((key, answer));
+        Ok(answer)
+    }
+
+    /// [`Self::breakaway`]'s ascent for the scaled body wrench `w` (norm `wn > 0`) at the
+    /// resting pose `here`.
+    fn stick_test(
+        &mut self,
+        tau: f64,
+        here: &Pose2,
+        w: [f64; 3],
+        wn: f64,
+    ) -> Result<Option<[f64; 3]>, SlidingError> {
+        let here = *here;
+        let pose = Pose2::new(0.0, 0.0, here.theta);
         let at_rest = |this: &mut Self, xi: &[f64; 3]| {
             // A body-frame twist direction: the load at the resting pose, in body axes.
             let (v, k) = (this.sc.speed, this.sc.k);

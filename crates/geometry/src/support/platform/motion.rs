@@ -31,10 +31,11 @@
 //! the region's size; exact for uniform density, which the stage-3 parts have).
 
 use super::{Beyond, Footprint, SecondPlatform, Tilt};
-use crate::density::Region;
-use crate::mass::second_moments;
+use crate::density::{kept_moments, Region};
+use crate::mass::{moments_and_second, second_moments};
 use crate::math::cross;
 use crate::part::Part;
+use crate::support::on_part::smooth_rule_nodes;
 use crate::support::SupportModel;
 use graspless_core_types::{Pose2, Twist2, Wrench2};
 use nalgebra::{Vector2, Vector3};
@@ -155,20 +156,21 @@ impl SecondPlatform {
 
 /// The field `(a + b · p)(s₀ + s₁ · p)` of `region` as an affine one (exact for `b = 0`; the
 /// product term by its tangent at the region's interior point otherwise), clipped to where
-/// the share is non-negative.
-fn weighted(region: &Region, s0: f64, s1: Vector2<f64>) -> Option<Region> {
+/// the share is non-negative. With `keep` (a region used again, a part's own), an unclipped
+/// result integrates on the nodes `region` keeps ([`Region::with_field`]).
+fn weighted(region: &Region, s0: f64, s1: Vector2<f64>, keep: bool) -> Option<Region> {
     let lowest = if s1 == Vector2::zeros() {
         s0
     } else {
         s0 + s1.dot(&region.boundary.support(-s1).1)
     };
     let boundary = if lowest >= 0.0 {
-        region.boundary.clone()
+        None
     } else if s1 == Vector2::zeros() {
         return None;
     } else {
         // Keep `s₀ + s₁ · p ≥ 0`: the cells that still press on the platform.
-        region.boundary.clip(-s1, s0)?
+        Some(region.boundary.clip(-s1, s0)?)
     };
     let (a, b) = (region.a, region.b);
     let (a2, b2) = if b == Vector2::zeros() {
@@ -178,7 +180,12 @@ fn weighted(region: &Region, s0: f64, s1: Vector2<f64>) -> Option<Region> {
         let (bq, sq) = (b.dot(&q), s1.dot(&q));
         (a * s0 - bq * sq, s1 * a + b * s0 + b * sq + s1 * bq)
     };
-    Some(Region::new(boundary, a2, b2))
+    Some(match boundary {
+        // The whole region: its boundary's fan nodes serve the new field.
+        None if keep => region.with_field(a2, b2, smooth_rule_nodes),
+        None => Region::new(region.boundary.clone(), a2, b2),
+        Some(boundary) => Region::new(boundary, a2, b2),
+    })
 }
 
 impl SupportModel {
@@ -213,17 +220,25 @@ impl SupportModel {
         };
         let fw = super::super::on_part::friction_wrench;
         let unit = self.load_unit();
-        let (first, beyond) = match self.footprint(part, pose) {
+        let cut;
+        let (first, beyond, keep) = match self.footprint(part, pose) {
             Footprint::First => return [self.load(part, body_twist), Wrench2::ZERO],
-            Footprint::Second => (Wrench2::ZERO, self.regions_of(part).to_vec()),
-            Footprint::Straddling { first, second } => (
-                fw(&first, body_twist, part.radius()) * (self.mu() * unit),
-                second,
-            ),
+            Footprint::Second => (Wrench2::ZERO, self.regions_of(part), true),
+            Footprint::Straddling { first, second } => {
+                cut = second;
+                (
+                    fw(&first, body_twist, part.radius()) * (self.mu() * unit),
+                    &cut[..],
+                    false,
+                )
+            }
         };
         // The share of g as a share of the level load: the pressure is the level one.
         let (s0, s1) = s.share_field(pose, moving, motion, self.gravity);
-        let cells: Vec<Region> = beyond.iter().filter_map(|r| weighted(r, s0, s1)).collect();
+        let cells: Vec<Region> = beyond
+            .iter()
+            .filter_map(|r| weighted(r, s0, s1, keep))
+            .collect();
         [
             first,
             fw(&cells, body_twist, part.radius()) * (s.mu() * unit),
@@ -242,21 +257,50 @@ impl SupportModel {
         motion: &PlatformMotion,
         moving: &Twist2,
     ) -> Wrench2 {
-        let gravity = self.gravity_at(part, pose, &motion.tilt);
         let Some(s) = self.second.as_ref().filter(|_| !motion.is_still()) else {
-            return gravity;
+            return self.gravity_at(part, pose, &motion.tilt);
         };
-        let owned;
-        let regions: &[Region] = match self.mass_beyond(part, pose) {
-            Beyond::None => return gravity,
-            Beyond::All => part.regions(),
+        // One cut and one walk over its nodes for gravity's pull and the motion's (the same
+        // numbers as `gravity_at` and `second_moments` each on its own).
+        let level = motion.tilt.is_level();
+        let (gravity, moments) = match self.mass_beyond(part, pose) {
+            Beyond::None => return Wrench2::ZERO,
+            Beyond::All => (
+                if level {
+                    Wrench2::ZERO
+                } else {
+                    self.gravity_beyond(part, pose, &motion.tilt, None)
+                },
+                kept_moments(part.regions(), second_moments),
+            ),
             Beyond::Cut(r) => {
-                owned = r;
-                &owned
+                let (first, second) = moments_and_second(&r);
+                (
+                    if level {
+                        Wrench2::ZERO
+                    } else {
+                        self.gravity_beyond(part, pose, &motion.tilt, Some(first))
+                    },
+                    second,
+                )
             }
         };
-        // Mass, first and second moments of the cells beyond (body frame, about the COM).
-        let [m, fx, fy, sxx, sxy, syy] = second_moments(regions);
+        gravity + s.motion_pull(pose, motion, moving, moments)
+    }
+}
+
+impl SecondPlatform {
+    /// The in-plane rotating-frame pull of [`SupportModel::pull_moving`] on cells of mass,
+    /// first and second moments `[m, m x, m y, m x², m x y, m y²]` (body frame, about the
+    /// centre of mass) of a part at `pose` moving with the body twist `moving`.
+    fn motion_pull(
+        &self,
+        pose: &Pose2,
+        motion: &PlatformMotion,
+        moving: &Twist2,
+        [m, fx, fy, sxx, sxy, syy]: [f64; 6],
+    ) -> Wrench2 {
+        let s = self;
         let f = Vector2::new(fx, fy);
         // The in-plane term at the COM and its (exact, affine) Jacobian in world axes.
         let world = moving.body_to_world(pose);
@@ -276,7 +320,7 @@ impl SupportModel {
         // Force ∫ρ (a₀ + J d) = m a₀ + J f; torque ∫ρ d × (a₀ + J d).
         let force = a0 * m + j0 * fw.x + j1 * fw.y;
         let torque = cross(fw, a0) + j0.y * mxx + (j1.y - j0.x) * mxy - j1.x * myy;
-        gravity + Wrench2::new(force.x, force.y, torque)
+        Wrench2::new(force.x, force.y, torque)
     }
 }
 
@@ -409,6 +453,56 @@ mod tests {
                 m[k]
             );
         }
+    }
+
+    /// `pull_moving` with one cut and one walk over its nodes (and the part's own moments
+    /// kept): the bits of gravity's pull plus the motion's from the separate walks
+    /// (`gravity_at`, `second_moments` of the cells beyond), wholly beyond, straddling and
+    /// before the line, on repeated calls; kept moments are never stale.
+    #[test]
+    fn the_pull_in_one_walk_keeps_its_bits() {
+        let part = plate();
+        let s = two([0.6, -0.1]);
+        let p = s.second_platform().unwrap();
+        let body = Twist2::new(0.3, -0.1, 2.0);
+        let tilted = PlatformMotion {
+            tilt: Tilt::new(0.08, 0.05).unwrap(),
+            rate: [0.2, -0.15],
+            acceleration: [10.0, -6.0],
+        };
+        let level = PlatformMotion {
+            tilt: Tilt::LEVEL,
+            ..tilted
+        };
+        let mut cases = 0;
+        for motion in [tilted, level] {
+            for pose in [
+                Pose2::new(0.9, 0.1, 0.7),
+                Pose2::new(0.51, 0.0, 0.3),
+                Pose2::new(0.2, 0.0, 0.0),
+            ] {
+                let moments = match s.mass_beyond(&part, &pose) {
+                    Beyond::None => None,
+                    Beyond::All => Some(second_moments(part.regions())),
+                    Beyond::Cut(r) => Some(second_moments(&r)),
+                };
+                let reference = s.gravity_at(&part, &pose, &motion.tilt)
+                    + moments.map_or(Wrench2::ZERO, |m| p.motion_pull(&pose, &motion, &body, m));
+                for _ in 0..3 {
+                    assert_eq!(s.pull_moving(&part, &pose, &motion, &body), reference);
+                }
+                cases += usize::from(moments.is_some());
+            }
+        }
+        assert_eq!(cases, 4);
+        // Kept moments follow a changed region.
+        let mut regions = part.regions().to_vec();
+        let first = kept_moments(&regions, second_moments);
+        assert_eq!(first, second_moments(&regions));
+        regions[0].a *= 2.0;
+        let changed = kept_moments(&regions, second_moments);
+        assert_eq!(changed, second_moments(&regions));
+        assert_ne!(changed, first);
     }
 
     /// The in-plane pull of the rotating frame on a part wholly beyond the line: the force
