@@ -194,6 +194,8 @@ class SlidePlan:
     start: Pose
     iterations: int
     simulations: int
+    work: Dict[str, int]
+    jacobian: Optional[Array]
     initial_guess: Twist
     solve_time: float
     support: Support

@@ -168,10 +168,13 @@ fn scenario_arg(obj: &Bound<'_, PyAny>, gamma: Option<f64>) -> PyResult<Scenario
         })
     })?;
     let s = Scenario::from_json_str(&text).map_err(|source| {
-        to_py(CliError::ScenarioFile {
-            path: shown.clone(),
-            source,
-        })
+        to_py(
+            CliError::ScenarioFile {
+                path: shown.clone(),
+                source,
+            }
+            .ceilings_typed(),
+        )
     })?;
     match gamma {
         Some(g) => with_gamma(s, g).map_err(to_py),

@@ -184,6 +184,27 @@ impl SlidePlan {
         self.plan.simulations
     }
 
+    /// The slides the plan took, by kind: a dict `{"slides", "sensitivity_slides", "loose"}`
+    /// (plain slides, slides with the final pose's Jacobian, and how many of either ran at a
+    /// looser tolerance than the planner's own); `simulations` is the first two summed.
+    /// The command line's `work`.
+    #[getter]
+    fn work<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &self.answer["work"])
+    }
+
+    /// The final pose's Jacobian `∂(x, y, theta)_f / ∂(vx, vy, omega)` at the release
+    /// velocity as the solver last knew it: a read-only `(3, 3)` array (row i: final pose
+    /// component i), or `None` for the thesis's methods, which do not form it. The command
+    /// line's `jacobian`.
+    #[getter]
+    fn jacobian<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
+        self.plan
+            .jacobian
+            .map(|j| table(py, 3, j.iter().flatten().copied().collect()))
+            .transpose()
+    }
+
     /// The initial guess the solver started from.
     #[getter]
     fn initial_guess(&self) -> PyTwist {

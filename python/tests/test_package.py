@@ -2,6 +2,7 @@
 name, and the GIL released during long calls."""
 
 import inspect
+import json
 import re
 import threading
 import time
@@ -160,6 +161,28 @@ def test_work_beyond_a_ceiling_is_too_much_work(data, cli):
     code, _, stderr = cli("push-control", "--scenario", "ch5-two-agent", "--rate", "1e9")
     assert code == 3, (code, stderr)
     assert stderr.strip() == f"graspless: {e.value}"
+
+
+def test_the_sliding_crates_ceilings_are_too_much_work(data, cli, tmp_path):
+    # A ceiling of the sliding crate inside a transfer task (once a generic setting error)
+    # and inside a scenario file's plant: TooMuchWorkError, the command line's exit 3.
+    task = json.loads((data / "tasks" / "rectangle_transfer.json").read_text())
+    task["part"] = str(data / "parts" / "rectangle.json")
+    task["runs"] = 0
+    task["settings"] = {"planner": {"max_iterations": 10001}}
+    with pytest.raises(graspless.TooMuchWorkError) as e:
+        graspless.run_transfer(task)
+    assert str(e.value) == "too much work: max_iterations: 10001 asked, the ceiling is 10000"
+    f = tmp_path / "task.json"
+    f.write_text(json.dumps(task))
+    code, _, stderr = cli("run", f)
+    assert code == 3 and stderr.strip() == f"graspless: {e.value}", (code, stderr)
+    scenario = json.loads((data / "scenarios" / "ch5-two-agent.json").read_text())
+    scenario["plant"] = {"max_steps": 1000001}
+    s = tmp_path / "scenario.json"
+    s.write_text(json.dumps(scenario))
+    with pytest.raises(graspless.TooMuchWorkError, match="max_steps: 1.000001e6 asked"):
+        graspless.run_push_control(s, rate=100)
 
 
 def test_sample_counts_are_refused_beyond_their_ceilings_not_clamped():

@@ -104,3 +104,28 @@ def test_refusals(disk):
         graspless.plan_slide(bare, goal=(0.1, 0, 0))
     with pytest.raises(graspless.SlidingError):
         graspless.simulate_slide(disk, (2e6, 0, 0))
+
+
+def test_plan_work_and_jacobian_are_the_answers(data):
+    part = graspless.Part.from_file(data / "parts" / "rectangle.json")
+    plan = graspless.plan_slide(part, goal=(0.3, 0.1, 1.0))
+    answer = plan.to_dict()
+    assert plan.work == answer["work"]
+    assert plan.work["slides"] + plan.work["sensitivity_slides"] == plan.simulations
+    j = plan.jacobian
+    assert j.shape == (3, 3) and not j.flags.writeable
+    assert np.array_equal(j, np.array(answer["jacobian"]))
+    # The Jacobian predicts the simulator's answer to a small change of the release velocity
+    # (central differences of two independent slides; the plan's Jacobian is accurate to its
+    # last step, far below this step's 1e-4 relative error).
+    v = np.array(list(plan.release_velocity))
+    for k in range(3):
+        dv = np.zeros(3)
+        dv[k] = 1e-5 * max(abs(v[k]), 1.0)
+        ends = [np.array(list(graspless.simulate_slide(part, tuple(v + s * dv)).final_pose))
+                for s in (1.0, -1.0)]
+        assert np.allclose((ends[0] - ends[1]) / (2 * dv[k]), j[:, k], rtol=1e-3, atol=1e-6), k
+    # The thesis's methods do not form the Jacobian.
+    thesis = graspless.plan_slide(part, goal=(0.3, 0.1, 1.0), method="basic-shooting")
+    assert thesis.jacobian is None and thesis.to_dict()["jacobian"] is None
+    assert thesis.work == thesis.to_dict()["work"]

@@ -69,3 +69,17 @@ def test_refusals(task, data):
         graspless.run_transfer(dict(task, colour="red"))
     with pytest.raises(graspless.InputError):
         graspless.run_transfer(dict(task, reach=float("nan")))
+
+
+def test_a_goal_at_the_start_is_refused_as_such(task, tmp_path, cli):
+    # Turned or not, a goal at the start position is a TransferError naming it (the command
+    # line's exit 2 and message), not an error about a release distance.
+    for goal in [task["start"], [task["start"][0], task["start"][1], 1.0]]:
+        at_start = dict(task, goal=goal, runs=0)
+        with pytest.raises(graspless.TransferError,
+                           match="the goal position is the start position") as e:
+            graspless.run_transfer(at_start)
+        f = tmp_path / "at-start.json"
+        f.write_text(json.dumps(at_start))
+        code, _, stderr = cli("run", f)
+        assert code == 2 and stderr.strip() == f"graspless: {e.value}", stderr

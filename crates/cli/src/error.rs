@@ -3,6 +3,7 @@
 //! refused it), a plan that ran but missed its goal exit code 1 (its answer still printed).
 
 use graspless_cooperative_control::ControlError;
+use graspless_core_types::WorkCeiling;
 use graspless_geometry::GeometryError;
 use graspless_quasistatic_push::pusher::PushError;
 use graspless_quasistatic_push::stable_push::StablePushError;
@@ -21,10 +22,12 @@ pub enum CliError {
     #[error("{0}")]
     Usage(String),
     /// The input asks for more work than a documented ceiling (`docs/cli.md`, "Work
-    /// ceilings"): the command line's own ceilings and the crates' typed ceiling refusals
-    /// (`ControlError::TooMuchWork`, `PushError::Ceiling` / `StepBudget`,
-    /// `TransferError::TooMuchWork`, also inside a fence or transfer error). Exit code
-    /// [`TOO_MUCH_WORK_EXIT_CODE`].
+    /// ceilings"): the command line's own ceilings and every crate's typed ceiling refusal
+    /// (what its error's `work_ceiling()` reports: `SlidingError::TooMuchWork` /
+    /// `DidNotStop`, `PushError::Ceiling` / `StepBudget`, `FenceError::TooMuchWork` /
+    /// `StepBudget`, `LimitSurfaceError::TooMuchWork`, `ControlError::TooMuchWork`, a
+    /// Lyapunov order beyond its ceiling, `TransferError::TooMuchWork`, also inside another
+    /// crate's error). Exit code [`TOO_MUCH_WORK_EXIT_CODE`].
     #[error("too much work: {what}: {}", asked(.value, .ceiling))]
     TooMuchWork {
         /// What is counted (`"closed-loop ticks (duration × rate)"`, `"--finger-radius (m)"`).
@@ -84,7 +87,7 @@ pub enum CliError {
     Transfer(#[source] TransferError),
     /// The sliding simulator or planner refused the task.
     #[error("sliding: {0}")]
-    Sliding(#[from] SlidingError),
+    Sliding(#[source] SlidingError),
     /// The answer would contain a non-finite number: the inputs are beyond what `f64` can
     /// resolve for this command.
     #[error("the inputs are out of range: the answer's `{field}` is not finite")]
@@ -132,45 +135,28 @@ impl CliError {
     }
 
     /// The [`CliError::TooMuchWork`] of a crate's ceiling refusal, if `self` is one (also
-    /// inside a fence or transfer error); else `self`.
-    pub(crate) fn ceilings_typed(self) -> Self {
-        let control = |e: &ControlError| match e {
-            ControlError::TooMuchWork { what, asked, limit } => Some(Self::TooMuchWork {
-                what: (*what).to_string(),
-                value: Some(*asked),
-                ceiling: *limit as f64,
-            }),
+    /// inside another crate's error: each crate's `work_ceiling()`); else `self`.
+    pub fn ceilings_typed(self) -> Self {
+        let ceiling = match &self {
+            Self::Control(e) | Self::ScenarioFile { source: e, .. } => e.work_ceiling(),
+            Self::Push(e) => e.work_ceiling(),
+            Self::Fence(e) => e.work_ceiling(),
+            Self::Transfer(e) => e.work_ceiling(),
+            Self::Sliding(e) => e.work_ceiling(),
             _ => None,
         };
-        let push = |e: &PushError| match e {
-            PushError::Ceiling { what, max, got } => Some(Self::TooMuchWork {
-                what: (*what).to_string(),
-                value: Some(*got as f64),
-                ceiling: *max as f64,
-            }),
-            PushError::StepBudget { max_steps } => Some(Self::TooMuchWork {
-                what: "push integration steps".into(),
-                value: None,
-                ceiling: *max_steps as f64,
-            }),
-            _ => None,
-        };
-        let typed = match &self {
-            Self::Control(e) | Self::ScenarioFile { source: e, .. } => control(e),
-            Self::Push(e) | Self::Fence(FenceError::Push(e)) => push(e),
-            Self::Transfer(TransferError::Control(e)) => control(e),
-            Self::Transfer(TransferError::TooMuchWork {
+        match ceiling {
+            Some(WorkCeiling {
                 what,
                 value,
                 ceiling,
-            }) => Some(Self::TooMuchWork {
-                what: (*what).to_string(),
-                value: Some(*value),
-                ceiling: *ceiling,
-            }),
-            _ => None,
-        };
-        typed.unwrap_or(self)
+            }) => Self::TooMuchWork {
+                what: what.to_string(),
+                value,
+                ceiling,
+            },
+            None => self,
+        }
     }
 }
 
@@ -189,6 +175,12 @@ impl From<PushError> for CliError {
 impl From<ControlError> for CliError {
     fn from(e: ControlError) -> Self {
         Self::Control(e).ceilings_typed()
+    }
+}
+
+impl From<SlidingError> for CliError {
+    fn from(e: SlidingError) -> Self {
+        Self::Sliding(e).ceilings_typed()
     }
 }
 

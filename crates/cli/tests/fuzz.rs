@@ -222,17 +222,36 @@ fn json_file(stem: &str, v: &Value) -> String {
     temp_file(&format!("{stem}.json"), &serde_json::to_string(v).unwrap())
 }
 
-/// Scenario files: a shipped one cut to half a second, with one edit.
+/// The plant's step budget beyond its ceiling (`SimulationSettings::MAX_STEPS`): a scenario
+/// file's `plant`, a task file's `settings.planner.simulation`.
+fn steps_beyond_the_ceiling() -> Value {
+    json!({ "max_steps": graspless_sliding_dynamics::SimulationSettings::MAX_STEPS + 1 })
+}
+
+/// A shipped scenario as the fuzz cuts it (half a second).
+fn shipped_scenario(name: &str) -> Value {
+    let text = std::fs::read_to_string(data(&format!("scenarios/{name}.json"))).unwrap();
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    v["settings"]["duration"] = json!(0.5);
+    v
+}
+
+const FUZZED_SCENARIOS: [&str; 3] = ["ch5-two-agent", "ch5-three-agent", "ch6-three-agent"];
+
+/// Scenario files: a shipped one cut to half a second, with one edit, and one time in five
+/// a plant step budget beyond its ceiling.
 fn scenario_file() -> impl Strategy<Value = String> {
     (
-        prop::sample::select(vec!["ch5-two-agent", "ch5-three-agent", "ch6-three-agent"]),
+        prop::sample::select(FUZZED_SCENARIOS.to_vec()),
         edit(),
+        prop::bool::weighted(0.2),
     )
-        .prop_map(|(name, e)| {
-            let text = std::fs::read_to_string(data(&format!("scenarios/{name}.json"))).unwrap();
-            let mut v: Value = serde_json::from_str(&text).unwrap();
-            v["settings"]["duration"] = json!(0.5);
+        .prop_map(|(name, e, beyond)| {
+            let mut v = shipped_scenario(name);
             apply(&mut v, &e);
+            if beyond && v.is_object() {
+                v["plant"] = steps_beyond_the_ceiling();
+            }
             // Keep a case cheap: at most 0.5 s of simulated time, at most 5 kHz (2 500 ticks).
             if let Some(d) = v["settings"]["duration"].as_f64() {
                 if d > 0.5 {
@@ -280,16 +299,30 @@ fn task_reach() -> impl Strategy<Value = Value> {
     ]
 }
 
-/// Transfer task files: the shipped one without Monte Carlo runs, with any goal and reach
-/// and one edit (a drawn `runs` count stays 0 or 1, or is beyond every ceiling: each run is a
-/// whole transfer).
+/// Planner settings of a task file beyond a ceiling of the sliding crate: the release
+/// planner's iterations (`MAX_PLANNER_ITERATIONS`) or the simulator's step budget.
+fn task_settings_beyond_a_ceiling() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        prop::sample::select(vec![
+            graspless_sliding_dynamics::MAX_PLANNER_ITERATIONS as u64 + 1,
+            1_000_000_000
+        ])
+        .prop_map(|n| json!({ "planner": { "max_iterations": n } })),
+        Just(json!({ "planner": { "simulation": steps_beyond_the_ceiling() } })),
+    ]
+}
+
+/// Transfer task files: the shipped one without Monte Carlo runs, with any goal and reach,
+/// one edit, and one time in five planner settings beyond a ceiling (a drawn `runs` count
+/// stays 0 or 1, or is beyond every ceiling: each run is a whole transfer).
 fn task_file() -> impl Strategy<Value = String> {
     (
         edit(),
         proptest::option::of(task_goal()),
         proptest::option::of(task_reach()),
+        prop_oneof![4 => Just(None), 1 => task_settings_beyond_a_ceiling().prop_map(Some)],
     )
-        .prop_map(|(e, goal, reach)| {
+        .prop_map(|(e, goal, reach, settings)| {
             let text = std::fs::read_to_string(data("tasks/rectangle_transfer.json")).unwrap();
             let mut v: Value = serde_json::from_str(&text).unwrap();
             v["part"] = json!(data("parts/rectangle.json"));
@@ -305,6 +338,9 @@ fn task_file() -> impl Strategy<Value = String> {
                 v["reach"] = r;
             }
             apply(&mut v, &e);
+            if let (Some(x), true) = (settings, v.is_object()) {
+                v["settings"] = x;
+            }
             if let Some(r) = v["runs"].as_f64() {
                 if (2.0..1e9).contains(&r) {
                     v["runs"] = json!(1);
@@ -564,11 +600,34 @@ fn check(args: &[String]) {
     }
 }
 
-/// Why `args` certainly exceed a work ceiling, if they do: a built-in scenario at a rate
-/// whose ticks exceed `MAX_TICKS` whatever its duration (≥ 0.5 s), or an otherwise sane
-/// task file whose reach exceeds `MAX_REACH` or whose `runs` exceed `MAX_RUNS`.
+/// Why `args` certainly exceed a work ceiling, if they do: a built-in scenario without
+/// `--gamma` at a rate whose ticks exceed `MAX_TICKS` whatever its duration (≥ 0.5 s); a scenario file as
+/// shipped but for a plant step budget beyond its ceiling, at a rate that parses (the plant
+/// is built before the rate is used); or an otherwise sane task file whose reach exceeds
+/// `MAX_REACH`, whose `runs` exceed `MAX_RUNS`, or whose planner settings exceed a ceiling
+/// of the sliding crate (checked after the request: only with a valid reach and a goal away
+/// from the start).
 fn beyond_a_ceiling(args: &[String]) -> Option<&'static str> {
     match args.first().map(String::as_str) {
+        Some("push-control") if args.get(1).map(String::as_str) == Some("--scenario-file") => {
+            let v: Value = serde_json::from_str(&std::fs::read_to_string(&args[2]).ok()?).ok()?;
+            let rate = args
+                .iter()
+                .position(|a| a == "--rate")
+                .and_then(|i| args[i + 1].parse::<f64>().ok());
+            let gamma = args.iter().any(|a| a == "--gamma");
+            let mut rest = v.clone();
+            rest.as_object_mut()?.remove("plant");
+            let as_shipped = FUZZED_SCENARIOS.iter().any(|n| {
+                let mut shipped = shipped_scenario(n);
+                shipped.as_object_mut().unwrap().remove("plant");
+                shipped == rest
+            });
+            let steps = v["plant"]["max_steps"].as_u64()?;
+            let beyond = steps > graspless_sliding_dynamics::SimulationSettings::MAX_STEPS as u64;
+            (as_shipped && beyond && !gamma && rate.is_some_and(f64::is_finite))
+                .then_some("plant steps")
+        }
         Some("push-control") if args.get(1).map(String::as_str) == Some("--scenario") => {
             let known = graspless_cooperative_control::SCENARIOS.contains(&args[2].as_str());
             let rate = args
@@ -576,8 +635,10 @@ fn beyond_a_ceiling(args: &[String]) -> Option<&'static str> {
                 .position(|a| a == "--rate")
                 .and_then(|i| args[i + 1].parse::<f64>().ok());
             let max = graspless_cooperative_control::MAX_TICKS as f64;
+            // A `--gamma` is refused first on a backstepping (ch. 5) scenario.
+            let gamma = args.iter().any(|a| a == "--gamma");
             match rate {
-                Some(r) if known && r.is_finite() && 0.5 * r > max => Some("ticks"),
+                Some(r) if known && !gamma && r.is_finite() && 0.5 * r > max => Some("ticks"),
                 _ => None,
             }
         }
@@ -590,13 +651,19 @@ fn beyond_a_ceiling(args: &[String]) -> Option<&'static str> {
             let obj = v.as_object()?;
             // Every key but goal, reach and runs as shipped (the part path aside), and a goal
             // of three moderate numbers: nothing else can be refused first.
-            let same = obj.len() == shipped.as_object()?.len()
+            let settings = obj.get("settings");
+            let same = obj.len() == shipped.as_object()?.len() + usize::from(settings.is_some())
                 && obj.iter().all(|(k, x)| {
-                    matches!(k.as_str(), "goal" | "reach" | "runs" | "part") || shipped[k] == *x
+                    matches!(k.as_str(), "goal" | "reach" | "runs" | "part" | "settings")
+                        || shipped[k] == *x
                 })
                 && v["part"] == json!(data("parts/rectangle.json"));
+            // Moderate numbers, and away from the start (0, 0): not `GoalAtStart`.
             let goal_ok = v["goal"].as_array().is_some_and(|g| {
-                g.len() == 3 && g.iter().all(|x| x.as_f64().is_some_and(|x| x.abs() <= 1e3))
+                g.len() == 3
+                    && g.iter().all(|x| x.as_f64().is_some_and(|x| x.abs() <= 1e3))
+                    && g[0].as_f64().unwrap().hypot(g[1].as_f64().unwrap())
+                        >= graspless_transfer::MIN_TRANSFER_DISTANCE
             });
             let runs = v["runs"].as_u64()?;
             if !(same && goal_ok) {
@@ -607,6 +674,9 @@ fn beyond_a_ceiling(args: &[String]) -> Option<&'static str> {
                 Some("reach")
             } else if reach > 0.0 && runs > graspless_transfer::MAX_RUNS as u64 {
                 Some("runs")
+            } else if reach > 0.0 && settings.is_some() {
+                // Only the drawn planner settings beyond a ceiling are ever added.
+                Some("planner settings")
             } else {
                 None
             }
@@ -878,6 +948,53 @@ fn work_beyond_the_ceilings_is_refused() {
         &["run", &camera],
         "sensors.camera_rate: 1e9 asked, the ceiling is 10000",
     );
+    // The sliding crate's ceilings inside a transfer error (`SlidingError::TooMuchWork`,
+    // once a generic setting error with exit 2).
+    let iterations = task(&|v| v["settings"] = json!({"planner": {"max_iterations": 10_001}}));
+    refused(
+        &["run", &iterations],
+        "max_iterations: 10001 asked, the ceiling is 10000",
+    );
+    let steps =
+        task(&|v| v["settings"] = json!({"planner": {"simulation": steps_beyond_the_ceiling()}}));
+    refused(
+        &["run", &steps],
+        "max_steps: 1.000001e6 asked, the ceiling is 1000000",
+    );
+    // ... and inside a control error: a scenario's plant step budget.
+    let mut v = shipped_scenario("ch5-two-agent");
+    v["plant"] = steps_beyond_the_ceiling();
+    let plant = json_file("plant-steps-scenario", &v);
+    refused(
+        &["push-control", "--scenario-file", &plant, "--rate", "100"],
+        "max_steps: 1.000001e6 asked, the ceiling is 1000000",
+    );
+}
+
+/// A goal at the start position (turned or not) is refused as such, exit 2, naming it; it
+/// was a setting error about a release `distance` the task never gives.
+#[test]
+fn a_goal_at_the_start_is_refused_as_such() {
+    let text = std::fs::read_to_string(data("tasks/rectangle_transfer.json")).unwrap();
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    v["part"] = json!(data("parts/rectangle.json"));
+    v["runs"] = json!(0);
+    for goal in [
+        json!([0.0, 0.0, 0.0]),
+        json!([0.0, 0.0, 1.0]),
+        json!([1e-300, 0.0, 0.0]),
+    ] {
+        v["goal"] = goal.clone();
+        let out = run(&["run", &json_file("at-start-task", &v)]);
+        assert_eq!(out.code, 2, "{goal}: {out:?}");
+        assert!(
+            out.stderr
+                .starts_with("graspless: transfer: the goal position is the start position"),
+            "{goal}: {}",
+            out.stderr
+        );
+        assert_eq!(out.stderr.lines().count(), 1);
+    }
 }
 
 /// A goal within the reach (issue 15: once 387 s of simulated tracking, 13–44 s of wall

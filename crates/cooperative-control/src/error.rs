@@ -3,8 +3,8 @@
 //! Outcomes of a closed-loop run (tracked, saturated, lost contact) are not errors: they are
 //! recorded on [`crate::ClosedLoopRun::status`].
 
-use crate::riccati::RiccatiError;
-use graspless_core_types::QuantityError;
+use crate::riccati::{RiccatiError, MAX_LYAPUNOV_ORDER};
+use graspless_core_types::{QuantityError, WorkCeiling};
 use graspless_geometry::GeometryError;
 use graspless_sliding_dynamics::SlidingError;
 use serde::{Deserialize, Serialize};
@@ -99,10 +99,151 @@ impl std::fmt::Display for SolverOutcome {
 }
 
 impl ControlError {
+    /// The refusal of work beyond a ceiling, if `self` is one: [`ControlError::TooMuchWork`],
+    /// a Lyapunov order above [`MAX_LYAPUNOV_ORDER`] ([`RiccatiError::TooLarge`]) and the
+    /// plant's ceilings ([`SlidingError::work_ceiling`]).
+    pub fn work_ceiling(&self) -> Option<WorkCeiling> {
+        match self {
+            Self::TooMuchWork { what, asked, limit } => {
+                Some(WorkCeiling::asked(what, *asked, *limit as f64))
+            }
+            Self::Riccati(RiccatiError::TooLarge(n)) => Some(WorkCeiling::asked(
+                "Lyapunov equation order",
+                *n as f64,
+                MAX_LYAPUNOV_ORDER as f64,
+            )),
+            Self::Sliding(e) => e.work_ceiling(),
+            _ => None,
+        }
+    }
+
+    /// `Ok` when the count `value` of `name` lies in `min ..= ceiling`: below the minimum an
+    /// [`ControlError::InvalidSetting`], above the ceiling [`ControlError::TooMuchWork`].
+    pub(crate) fn count(
+        name: &'static str,
+        value: usize,
+        min: usize,
+        ceiling: usize,
+    ) -> Result<(), Self> {
+        if value < min {
+            Err(Self::setting(
+                name,
+                format!("must be at least {min}, got {value}"),
+            ))
+        } else if value > ceiling {
+            Err(Self::TooMuchWork {
+                what: name,
+                asked: value as f64,
+                limit: ceiling,
+            })
+        } else {
+            Ok(())
+        }
+    }
+
     pub(crate) fn setting(name: &'static str, reason: impl Into<String>) -> Self {
         ControlError::InvalidSetting {
             name,
             reason: reason.into(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::placement::{
+        PlacementSettings, MAX_PLACEMENT_SAMPLES, MAX_REFINED_SUBSETS, MAX_REFINE_EVALUATIONS,
+    };
+    use crate::riccati::solve_lyapunov;
+    use nalgebra::DMatrix;
+
+    /// Each placement ceiling: accepted at it, `TooMuchWork` naming the field above it.
+    #[test]
+    fn placement_ceilings_are_too_much_work() {
+        let base = PlacementSettings::default();
+        let over = [
+            (
+                PlacementSettings {
+                    samples: MAX_PLACEMENT_SAMPLES + 1,
+                    ..base
+                },
+                "samples",
+                MAX_PLACEMENT_SAMPLES,
+            ),
+            (
+                PlacementSettings {
+                    refine_subsets: MAX_REFINED_SUBSETS + 1,
+                    ..base
+                },
+                "refine_subsets",
+                MAX_REFINED_SUBSETS,
+            ),
+            (
+                PlacementSettings {
+                    refine_evaluations: MAX_REFINE_EVALUATIONS + 1,
+                    ..base
+                },
+                "refine_evaluations",
+                MAX_REFINE_EVALUATIONS,
+            ),
+        ];
+        for (s, field, limit) in over {
+            let e = s.validate().unwrap_err();
+            assert_eq!(
+                e,
+                ControlError::TooMuchWork {
+                    what: field,
+                    asked: (limit + 1) as f64,
+                    limit,
+                }
+            );
+            assert_eq!(
+                e.work_ceiling(),
+                Some(WorkCeiling::asked(field, (limit + 1) as f64, limit as f64))
+            );
+        }
+        let at = PlacementSettings {
+            samples: MAX_PLACEMENT_SAMPLES,
+            refine_subsets: MAX_REFINED_SUBSETS,
+            refine_evaluations: MAX_REFINE_EVALUATIONS,
+            ..base
+        };
+        assert!(at.validate().is_ok());
+        let none = PlacementSettings { samples: 0, ..base }
+            .validate()
+            .unwrap_err();
+        assert!(
+            matches!(none, ControlError::InvalidSetting { .. }),
+            "{none:?}"
+        );
+        assert_eq!(none.work_ceiling(), None);
+    }
+
+    /// A Lyapunov equation above the solver's order is refused before the n² × n² system is
+    /// built, and counts as a work ceiling.
+    #[test]
+    fn lyapunov_order_above_its_ceiling_is_a_work_ceiling() {
+        let n = MAX_LYAPUNOV_ORDER + 1;
+        let a = -DMatrix::<f64>::identity(n, n);
+        let e = ControlError::from(solve_lyapunov(&a, &DMatrix::identity(n, n)).unwrap_err());
+        assert_eq!(e, ControlError::Riccati(RiccatiError::TooLarge(n)));
+        assert_eq!(
+            e.work_ceiling(),
+            Some(WorkCeiling::asked(
+                "Lyapunov equation order",
+                n as f64,
+                MAX_LYAPUNOV_ORDER as f64
+            ))
+        );
+        let a = -DMatrix::<f64>::identity(3, 3);
+        assert!(solve_lyapunov(&a, &DMatrix::identity(3, 3)).is_ok());
+    }
+
+    /// The plant's step budget inside a control error is a work ceiling.
+    #[test]
+    fn the_plants_ceilings_pass_through() {
+        let e = ControlError::from(SlidingError::DidNotStop { max_steps: 9 });
+        assert_eq!(e.work_ceiling().map(|w| w.ceiling), Some(9.0));
     }
 }

@@ -72,33 +72,25 @@ impl PlacementSettings {
                 format!("must be 2 or 3, got {}", self.agents),
             ));
         }
-        if !(1..=MAX_PLACEMENT_SAMPLES).contains(&self.samples) {
-            return Err(ControlError::setting(
-                "samples",
-                format!(
-                    "must be in 1..={MAX_PLACEMENT_SAMPLES}, got {}",
-                    self.samples
-                ),
-            ));
-        }
+        ControlError::count("samples", self.samples, 1, MAX_PLACEMENT_SAMPLES)?;
         if !(self.duration.is_finite() && self.duration > 0.0) {
             return Err(ControlError::setting(
                 "duration",
                 "must be finite and positive",
             ));
         }
-        if self.refine_subsets > MAX_REFINED_SUBSETS {
-            return Err(ControlError::setting(
-                "refine_subsets",
-                format!("must be at most {MAX_REFINED_SUBSETS}"),
-            ));
-        }
-        if self.refine_evaluations > MAX_REFINE_EVALUATIONS {
-            return Err(ControlError::setting(
-                "refine_evaluations",
-                format!("must be at most {MAX_REFINE_EVALUATIONS}"),
-            ));
-        }
+        ControlError::count(
+            "refine_subsets",
+            self.refine_subsets,
+            0,
+            MAX_REFINED_SUBSETS,
+        )?;
+        ControlError::count(
+            "refine_evaluations",
+            self.refine_evaluations,
+            0,
+            MAX_REFINE_EVALUATIONS,
+        )?;
         Ok(*self)
     }
 }

@@ -40,3 +40,29 @@ pub enum QuantityError {
         max: f64,
     },
 }
+
+/// A refusal of work beyond a documented ceiling, in the same words in every crate: what is
+/// counted, how much was asked (when known: a step budget is counted only up to its
+/// ceiling) and the ceiling. Each crate's error reports its own ceiling refusals, and those
+/// of the errors it wraps, through its `work_ceiling()`; the command line turns every one
+/// into exit code 3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorkCeiling {
+    /// What is counted (the setting's name, or `"slide integration steps"`).
+    pub what: &'static str,
+    /// How much was asked, when known.
+    pub value: Option<f64>,
+    /// The ceiling.
+    pub ceiling: f64,
+}
+
+impl WorkCeiling {
+    /// The refusal of `value` above `ceiling` for `what`.
+    pub fn asked(what: &'static str, value: f64, ceiling: f64) -> Self {
+        Self {
+            what,
+            value: Some(value),
+            ceiling,
+        }
+    }
+}

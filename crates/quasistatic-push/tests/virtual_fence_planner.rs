@@ -183,7 +183,7 @@ fn typed_errors() {
         FencePlanner::new(triangle(), support(), bad),
         Err(FenceError::InvalidSetting { .. })
     ));
-    // The search's sizes have ceilings: one above each is refused, naming the field.
+    // The search's sizes have ceilings: one above each is too much work, naming the field.
     let at = SearchSettings {
         extra_pushes: SearchSettings::MAX_EXTRA_PUSHES,
         max_reversals: SearchSettings::MAX_REVERSALS,
@@ -226,8 +226,13 @@ fn typed_errors() {
             ..FenceSettings::default()
         };
         match FencePlanner::new(triangle(), support(), settings) {
-            Err(FenceError::InvalidSetting { name, .. }) => assert_eq!(name, field),
-            other => panic!("{field}: expected InvalidSetting, got {other:?}"),
+            Err(e @ FenceError::TooMuchWork { what, value, .. }) => {
+                assert_eq!(
+                    (what, value),
+                    (field, e.work_ceiling().unwrap().value.unwrap())
+                );
+            }
+            other => panic!("{field}: expected TooMuchWork, got {other:?}"),
         }
     }
 }

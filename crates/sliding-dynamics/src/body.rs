@@ -92,13 +92,13 @@ impl BodyScales {
         let i = mass_properties.inertia;
         let r = body.radial_moment();
         let bad = |what: &'static str, value: f64| SlidingError::InvalidBody { what, value };
-        if !(m.is_finite() && m > 0.0) {
+        if !(m.is_normal() && m > 0.0) {
             return Err(bad("mass", m));
         }
-        if !(i.is_finite() && i > 0.0) {
+        if !(i.is_normal() && i > 0.0) {
             return Err(bad("inertia", i));
         }
-        if !(r.is_finite() && r > 0.0) {
+        if !(r.is_normal() && r > 0.0) {
             return Err(bad("radial moment", r));
         }
         let j = body.second_moments();

@@ -459,10 +459,6 @@ fn bad_input_is_a_typed_error() {
             ..Default::default()
         },
         SimulationSettings {
-            max_steps: SimulationSettings::MAX_STEPS + 1,
-            ..Default::default()
-        },
-        SimulationSettings {
             sample_interval: Some(0.0),
             ..Default::default()
         },
@@ -492,9 +488,16 @@ fn bad_input_is_a_typed_error() {
             })
             .unwrap();
         match fine.simulate(&o, &Twist2::new(0.1, 0.0, 0.0)) {
-            Err(SlidingError::InvalidSetting { name, reason }) => {
-                assert_eq!(name, "sample_interval");
-                assert!(reason.contains("samples"), "{reason}");
+            Err(SlidingError::TooMuchWork {
+                what,
+                value,
+                ceiling,
+            }) => {
+                assert!(what.contains("sample_interval"), "{what}");
+                assert_eq!(
+                    (value, ceiling),
+                    (None, SimulationSettings::MAX_SAMPLES as f64)
+                );
             }
             other => panic!("sample interval {dt}: {other:?}"),
         }

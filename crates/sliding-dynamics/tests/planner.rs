@@ -279,10 +279,6 @@ fn bad_input_is_a_typed_error() {
             ..Default::default()
         },
         PlannerSettings {
-            max_iterations: graspless_sliding_dynamics::MAX_PLANNER_ITERATIONS + 1,
-            ..Default::default()
-        },
-        PlannerSettings {
             position_tolerance: 0.0,
             ..Default::default()
         },

@@ -2,7 +2,7 @@
 //! and the typed reasons a release candidate is refused (outcomes, recorded on the candidate).
 
 use graspless_cooperative_control::ControlError;
-use graspless_core_types::{Pose2, QuantityError};
+use graspless_core_types::{Pose2, QuantityError, WorkCeiling};
 use graspless_geometry::GeometryError;
 use graspless_sliding_dynamics::{PlanStatus, SlidingError};
 use serde::{Deserialize, Serialize};
@@ -42,6 +42,19 @@ pub enum TransferError {
         /// The ceiling.
         ceiling: f64,
     },
+    /// The goal position is the start position (closer than
+    /// [`crate::request::MIN_TRANSFER_DISTANCE`]): the transfer pushes the part along the
+    /// line from the start to the goal and lets it slide on, so there is no transfer to
+    /// plan (and a turn in place is not one: its orientation can only change on the way).
+    #[error("the goal position is the start position ({distance:e} m apart, within {min:e} m): a transfer pushes and slides the part along the line from start to goal, there is nothing to transfer (a turn of {turn} rad in place is not a transfer)")]
+    GoalAtStart {
+        /// Distance from the start position to the goal position (m).
+        distance: f64,
+        /// The smallest transfer distance (m).
+        min: f64,
+        /// The goal orientation minus the start's (rad).
+        turn: f64,
+    },
     /// A task file could not be read.
     #[error("cannot read the task file {path}: {source}")]
     Io {
@@ -79,6 +92,42 @@ fn list(refusals: &[Refusal]) -> String {
 }
 
 impl TransferError {
+    /// The refusal of work beyond a ceiling, if `self` is one: [`TransferError::TooMuchWork`],
+    /// no feasible release because every candidate's acceleration stage is beyond
+    /// [`crate::settings::MAX_ACCELERATION_TIME`] ([`Refusal::AccelerationTooLong`]), and
+    /// the ceilings of the sliding simulator and planner
+    /// ([`SlidingError::work_ceiling`]) and of the closed loop
+    /// ([`ControlError::work_ceiling`]) inside it.
+    pub fn work_ceiling(&self) -> Option<WorkCeiling> {
+        match self {
+            Self::TooMuchWork {
+                what,
+                value,
+                ceiling,
+            } => Some(WorkCeiling::asked(what, *value, *ceiling)),
+            Self::Sliding(e) => e.work_ceiling(),
+            Self::Control(e) => e.work_ceiling(),
+            Self::NoFeasibleRelease { refusals } => {
+                // Refused by the acceleration stage's ceiling alone.
+                let mut shortest = refusals.iter().map(|r| match r {
+                    Refusal::AccelerationTooLong { shortest, ceiling } => {
+                        Some((*shortest, *ceiling))
+                    }
+                    _ => None,
+                });
+                let first = shortest.next()??;
+                let (value, ceiling) =
+                    shortest.try_fold(first, |(v, c), r| r.map(|(s, _)| (v.min(s), c)))?;
+                Some(WorkCeiling::asked(
+                    "acceleration stage (s of simulated tracking)",
+                    value,
+                    ceiling,
+                ))
+            }
+            _ => None,
+        }
+    }
+
     /// `Err(TooMuchWork)` when `value` exceeds `ceiling`.
     pub(crate) fn at_most(what: &'static str, value: f64, ceiling: f64) -> Result<(), Self> {
         if value > ceiling {
@@ -192,4 +241,112 @@ pub enum Refusal {
         /// The pushers' force limit (N).
         max: f64,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::request::{MAX_REACH, MIN_TRANSFER_DISTANCE};
+    use crate::{ControllerChoice, Pushers, StageChoice, TransferPlanner, TransferRequest};
+    use graspless_geometry::{Part, SupportModel};
+
+    fn request(goal: Pose2) -> TransferRequest {
+        TransferRequest {
+            part: Part::polygon(&[[0.0, 0.0], [0.06, 0.0], [0.06, 0.05], [0.0, 0.05]], 36.45)
+                .unwrap(),
+            support: SupportModel::with_friction(0.11).unwrap(),
+            start: Pose2::new(0.1, -0.2, 0.3),
+            goal,
+            reach: 0.3,
+            pushers: Pushers {
+                count: 2,
+                friction: 0.3,
+                max_force: 2.0,
+            },
+            controller: ControllerChoice::Backstepping,
+            stage: StageChoice::Tracking,
+            monte_carlo: None,
+            feedback: Default::default(),
+        }
+    }
+
+    /// A goal at the start position, turned or not, is `GoalAtStart` (was a setting error
+    /// about a release `distance` the user never gave), from `validate` and from `plan`.
+    #[test]
+    fn a_goal_at_the_start_is_refused_as_such() {
+        for turn in [0.0, 1.0] {
+            let r = request(Pose2::new(0.1, -0.2, 0.3 + turn));
+            match r.validate() {
+                Err(TransferError::GoalAtStart {
+                    distance,
+                    min,
+                    turn: t,
+                }) => {
+                    assert_eq!((distance, min, t), (0.0, MIN_TRANSFER_DISTANCE, turn));
+                }
+                other => panic!("turn {turn}: {other:?}"),
+            }
+            let planned = TransferPlanner::new(Default::default()).unwrap().plan(&r);
+            assert!(
+                matches!(planned, Err(TransferError::GoalAtStart { .. })),
+                "{planned:?}"
+            );
+        }
+        // Just beyond the smallest distance: no longer at the start.
+        let r = request(Pose2::new(0.1 + 2.0 * MIN_TRANSFER_DISTANCE, -0.2, 0.3));
+        assert!(r.validate().is_ok());
+        assert_eq!(
+            request(Pose2::new(0.1, -0.2, 0.3))
+                .validate()
+                .unwrap_err()
+                .work_ceiling(),
+            None
+        );
+    }
+
+    /// The transfer's own ceilings and the crates' below it are work ceilings.
+    #[test]
+    fn ceilings_inside_a_transfer_error_are_work_ceilings() {
+        let r = TransferRequest {
+            reach: 2.0 * MAX_REACH,
+            ..request(Pose2::new(0.5, 0.1, 0.6))
+        };
+        let e = r.validate().unwrap_err();
+        assert_eq!(
+            e.work_ceiling(),
+            Some(WorkCeiling::asked("reach", 2.0 * MAX_REACH, MAX_REACH))
+        );
+        let too_long = |shortest| Refusal::AccelerationTooLong {
+            shortest,
+            ceiling: 10.0,
+        };
+        let all = TransferError::NoFeasibleRelease {
+            refusals: vec![too_long(30.0), too_long(12.0)],
+        };
+        assert_eq!(
+            all.work_ceiling(),
+            Some(WorkCeiling::asked(
+                "acceleration stage (s of simulated tracking)",
+                12.0,
+                10.0
+            ))
+        );
+        let mixed = TransferError::NoFeasibleRelease {
+            refusals: vec![too_long(30.0), Refusal::LeavesReach],
+        };
+        assert_eq!(mixed.work_ceiling(), None);
+        let none = TransferError::NoFeasibleRelease { refusals: vec![] };
+        assert_eq!(none.work_ceiling(), None);
+        let s = TransferError::from(SlidingError::DidNotStop { max_steps: 5 });
+        assert_eq!(s.work_ceiling().map(|w| w.ceiling), Some(5.0));
+        let c = TransferError::from(ControlError::TooMuchWork {
+            what: "ticks",
+            asked: 2e5,
+            limit: 100_000,
+        });
+        assert_eq!(
+            c.work_ceiling(),
+            Some(WorkCeiling::asked("ticks", 2e5, 1e5))
+        );
+    }
 }

@@ -85,7 +85,7 @@ pub use planner::{
 };
 pub use request::{
     ControllerChoice, Feedback, FeedbackRequest, MonteCarloRequest, Pushers, StageChoice,
-    TransferRequest, MAX_REACH,
+    TransferRequest, MAX_REACH, MIN_TRANSFER_DISTANCE,
 };
 pub use settings::{
     TrackingSettings, TransferSettings, MAX_ACCELERATION_TIME, MAX_CHECK_SAMPLES,

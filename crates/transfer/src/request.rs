@@ -129,6 +129,12 @@ pub struct MonteCarloRequest {
 /// [`crate::settings::MAX_ACCELERATION_TIME`].
 pub const MAX_REACH: f64 = 1.0;
 
+/// The shortest distance (m) from the start position to the goal position a request may
+/// ask for; closer, the goal is at the start ([`TransferError::GoalAtStart`]). A nanometre:
+/// far below the transfer's accuracy (1 mm), yet above f64's resolution of positions up to
+/// kilometres, so that the line from the start to the goal has a direction.
+pub const MIN_TRANSFER_DISTANCE: f64 = 1e-9;
+
 /// What to transfer: the part on its nominal support from rest at `start` to `goal`, with
 /// the pushers, their controller and the acceleration stage, and optionally a Monte Carlo
 /// under friction error.
@@ -161,6 +167,14 @@ impl TransferRequest {
     pub fn validate(&self) -> Result<(), TransferError> {
         self.start.validate()?;
         self.goal.validate()?;
+        let distance = self.start.distance(&self.goal);
+        if !(distance >= MIN_TRANSFER_DISTANCE) {
+            return Err(TransferError::GoalAtStart {
+                distance,
+                min: MIN_TRANSFER_DISTANCE,
+                turn: self.goal.theta - self.start.theta,
+            });
+        }
         positive("reach", self.reach)?;
         TransferError::at_most("reach", self.reach, MAX_REACH)?;
         self.pushers.validate()?;

@@ -23,13 +23,7 @@ impl EllipsoidLimitSurface {
     /// Fits the ellipsoid to `surface` on `samples²` twist directions (`samples` ≥ 3,
     /// ≤ 100) and measures its largest deviation from `surface` on those directions.
     pub fn fit(surface: &dyn LimitSurface, samples: usize) -> Result<Self, LimitSurfaceError> {
-        if !(3..=100).contains(&samples) {
-            return Err(LimitSurfaceError::Resolution {
-                min: 3,
-                max: 100,
-                got: samples,
-            });
-        }
+        LimitSurfaceError::count("ellipsoid fit samples", samples, 3, 100)?;
         let dirs = half_sphere_directions(samples * samples);
         let ws: Vec<Vector3<f64>> = dirs.iter().map(|d| -surface.scaled_load(d)).collect();
         if ws.iter().any(|w| !w.iter().all(|v| v.is_finite())) {

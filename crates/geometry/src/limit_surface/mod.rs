@@ -108,6 +108,18 @@ pub enum LimitSurfaceError {
         /// Given.
         got: usize,
     },
+    /// A table resolution or fit sample count above its ceiling
+    /// ([`TabulatedLimitSurface::MAX_RESOLUTION`], 100 for the ellipsoid fit); below the
+    /// minimum it is [`LimitSurfaceError::Resolution`].
+    #[error("too much work: `{what}` is {value}, the ceiling is {ceiling}")]
+    TooMuchWork {
+        /// What is counted (`"limit-surface table resolution"`).
+        what: &'static str,
+        /// Asked.
+        value: f64,
+        /// The ceiling.
+        ceiling: f64,
+    },
     /// Surfaces combined that do not share a length scale and resolution, or no surface.
     #[error("cannot combine these tables: {0}")]
     Combine(&'static str),
@@ -118,6 +130,44 @@ pub enum LimitSurfaceError {
     /// A given pressure region is refused (non-finite or not positive).
     #[error(transparent)]
     Geometry(#[from] Box<crate::GeometryError>),
+}
+
+impl LimitSurfaceError {
+    /// The refusal of work beyond a ceiling, if `self` is one
+    /// ([`LimitSurfaceError::TooMuchWork`]).
+    pub fn work_ceiling(&self) -> Option<graspless_core_types::WorkCeiling> {
+        match self {
+            Self::TooMuchWork {
+                what,
+                value,
+                ceiling,
+            } => Some(graspless_core_types::WorkCeiling::asked(
+                what, *value, *ceiling,
+            )),
+            _ => None,
+        }
+    }
+
+    /// `Ok` when `got` lies in `min ..= max`: below, [`LimitSurfaceError::Resolution`];
+    /// above, [`LimitSurfaceError::TooMuchWork`] for `what`.
+    pub(crate) fn count(
+        what: &'static str,
+        got: usize,
+        min: usize,
+        max: usize,
+    ) -> Result<(), Self> {
+        if got > max {
+            Err(Self::TooMuchWork {
+                what,
+                value: got as f64,
+                ceiling: max as f64,
+            })
+        } else if got < min {
+            Err(Self::Resolution { min, max, got })
+        } else {
+            Ok(())
+        }
+    }
 }
 
 impl From<crate::GeometryError> for LimitSurfaceError {

@@ -51,13 +51,12 @@ impl TabulatedLimitSurface {
     /// Samples `surface` on a table of `resolution` cells per face side and measures the
     /// interpolation error on 1500 directions spread over the sphere.
     pub fn new(surface: &dyn LimitSurface, resolution: usize) -> Result<Self, LimitSurfaceError> {
-        if !(Self::MIN_RESOLUTION..=Self::MAX_RESOLUTION).contains(&resolution) {
-            return Err(LimitSurfaceError::Resolution {
-                min: Self::MIN_RESOLUTION,
-                max: Self::MAX_RESOLUTION,
-                got: resolution,
-            });
-        }
+        LimitSurfaceError::count(
+            "limit-surface table resolution",
+            resolution,
+            Self::MIN_RESOLUTION,
+            Self::MAX_RESOLUTION,
+        )?;
         let n = resolution;
         let side = n + 3;
         let h = 2.0 / n as f64;

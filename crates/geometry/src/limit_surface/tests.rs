@@ -143,3 +143,36 @@ fn refusals() {
         Err(LimitSurfaceError::Degenerate(_))
     ));
 }
+
+/// A table resolution or an ellipsoid sample count above its ceiling is too much work
+/// (refused before any sampling); below its minimum, a resolution error.
+#[test]
+fn resolutions_above_their_ceilings_are_too_much_work() {
+    let e = exact(&rectangle());
+    let over = TabulatedLimitSurface::MAX_RESOLUTION + 1;
+    let t = TabulatedLimitSurface::new(&e, over).unwrap_err();
+    assert_eq!(
+        t,
+        LimitSurfaceError::TooMuchWork {
+            what: "limit-surface table resolution",
+            value: over as f64,
+            ceiling: TabulatedLimitSurface::MAX_RESOLUTION as f64,
+        }
+    );
+    assert_eq!(
+        t.work_ceiling(),
+        Some(graspless_core_types::WorkCeiling::asked(
+            "limit-surface table resolution",
+            513.0,
+            512.0
+        ))
+    );
+    let f = EllipsoidLimitSurface::fit(&e, 101).unwrap_err();
+    assert!(
+        matches!(f, LimitSurfaceError::TooMuchWork { value, ceiling, .. } if (value, ceiling) == (101.0, 100.0)),
+        "{f:?}"
+    );
+    let below = EllipsoidLimitSurface::fit(&e, 2).unwrap_err();
+    assert!(matches!(below, LimitSurfaceError::Resolution { .. }));
+    assert_eq!(below.work_ceiling(), None);
+}

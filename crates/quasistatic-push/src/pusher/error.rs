@@ -1,6 +1,6 @@
 //! The pusher simulator's error type: refused inputs, solver faults and work ceilings.
 
-use graspless_core_types::QuantityError;
+use graspless_core_types::{QuantityError, WorkCeiling};
 use graspless_geometry::limit_surface::LimitSurfaceError;
 use graspless_geometry::GeometryError;
 use thiserror::Error;
@@ -57,6 +57,23 @@ pub enum PushError {
 }
 
 impl PushError {
+    /// The refusal of work beyond a ceiling, if `self` is one: [`PushError::Ceiling`],
+    /// [`PushError::StepBudget`] and a limit-surface table beyond its resolution ceiling.
+    pub fn work_ceiling(&self) -> Option<WorkCeiling> {
+        match self {
+            Self::Ceiling { what, max, got } => {
+                Some(WorkCeiling::asked(what, *got as f64, *max as f64))
+            }
+            Self::StepBudget { max_steps } => Some(WorkCeiling {
+                what: "push integration steps",
+                value: None,
+                ceiling: *max_steps as f64,
+            }),
+            Self::LimitSurface(e) => e.work_ceiling(),
+            _ => None,
+        }
+    }
+
     pub(crate) fn setting(name: &'static str, reason: String) -> Self {
         Self::InvalidSetting { name, reason }
     }

@@ -3,7 +3,7 @@
 //! A goal that the chosen push sequences cannot reach is not an error: the plan's status says
 //! so ([`super::FenceStatus::Infeasible`]).
 
-use graspless_core_types::QuantityError;
+use graspless_core_types::{QuantityError, WorkCeiling};
 use graspless_geometry::GeometryError;
 use thiserror::Error;
 
@@ -23,6 +23,18 @@ pub enum FenceError {
         name: &'static str,
         /// What is wrong.
         reason: String,
+    },
+    /// A setting asks for more work than its documented ceiling (the search sizes of
+    /// [`super::SearchSettings`], the capture scan of [`super::SingleFingerSettings`]); below
+    /// its minimum it is [`FenceError::InvalidSetting`].
+    #[error("too much work: `{what}` is {value}, the ceiling is {ceiling}")]
+    TooMuchWork {
+        /// The setting's field name (or what is counted).
+        what: &'static str,
+        /// The value asked for.
+        value: f64,
+        /// The ceiling.
+        ceiling: f64,
     },
     /// The goal (or start) pose has a NaN or infinite component.
     #[error("{which} pose is not finite: ({x}, {y}, {theta})")]
@@ -91,6 +103,50 @@ pub enum FenceError {
 }
 
 impl FenceError {
+    /// The refusal of work beyond a ceiling, if `self` is one: [`FenceError::TooMuchWork`],
+    /// the referee's step budget ([`FenceError::StepBudget`]) and the pusher's ceilings
+    /// ([`crate::pusher::PushError::work_ceiling`]).
+    pub fn work_ceiling(&self) -> Option<WorkCeiling> {
+        match self {
+            Self::TooMuchWork {
+                what,
+                value,
+                ceiling,
+            } => Some(WorkCeiling::asked(what, *value, *ceiling)),
+            Self::StepBudget { max_steps } => Some(WorkCeiling {
+                what: "referee push integration steps",
+                value: None,
+                ceiling: *max_steps as f64,
+            }),
+            Self::Push(e) => e.work_ceiling(),
+            _ => None,
+        }
+    }
+
+    /// `Ok` when the count `value` of `name` lies in `min ..= ceiling`: below the minimum an
+    /// [`FenceError::InvalidSetting`], above the ceiling [`FenceError::TooMuchWork`].
+    pub(crate) fn count(
+        name: &'static str,
+        value: usize,
+        min: usize,
+        ceiling: usize,
+    ) -> Result<(), Self> {
+        if value < min {
+            Err(Self::setting(
+                name,
+                format!("must be at least {min}, got {value}"),
+            ))
+        } else if value > ceiling {
+            Err(Self::TooMuchWork {
+                what: name,
+                value: value as f64,
+                ceiling: ceiling as f64,
+            })
+        } else {
+            Ok(())
+        }
+    }
+
     pub(crate) fn setting(name: &'static str, reason: impl Into<String>) -> Self {
         FenceError::InvalidSetting {
             name,
@@ -113,5 +169,87 @@ pub(crate) fn finite_pose(
             y: p.y,
             theta: p.theta,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pusher::PushError;
+    use crate::virtual_fence::{SearchSettings, SingleFingerSettings};
+
+    /// The capture scan's two ceilings are `TooMuchWork`; below the minimum, `InvalidSetting`.
+    #[test]
+    fn capture_scan_ceilings_are_too_much_work() {
+        let cells = |lateral_cells| {
+            SingleFingerSettings {
+                lateral_cells,
+                ..Default::default()
+            }
+            .validate()
+        };
+        assert!(cells(64).is_ok());
+        assert_eq!(
+            cells(65).unwrap_err(),
+            FenceError::TooMuchWork {
+                what: "single_finger.lateral_cells",
+                value: 65.0,
+                ceiling: 64.0,
+            }
+        );
+        assert!(matches!(cells(2), Err(FenceError::InvalidSetting { .. })));
+        let scan = SingleFingerSettings {
+            scan_step: 1e-3,
+            max_turn: 2.0,
+            ..Default::default()
+        };
+        match scan.validate() {
+            Err(e @ FenceError::TooMuchWork { value, ceiling, .. }) => {
+                assert_eq!((value, ceiling), (2000.0, 1000.0));
+                assert!(e.work_ceiling().is_some());
+            }
+            other => panic!("expected TooMuchWork, got {other:?}"),
+        }
+        assert!(SingleFingerSettings {
+            scan_step: 2.5e-3,
+            ..scan
+        }
+        .validate()
+        .is_ok());
+    }
+
+    /// A search size below its minimum stays a setting error (the ceilings are in
+    /// `tests/virtual_fence_planner.rs`).
+    #[test]
+    fn search_sizes_below_their_minimum_are_setting_errors() {
+        let e = SearchSettings {
+            angle_grid: 1,
+            ..Default::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert!(matches!(e, FenceError::InvalidSetting { .. }), "{e:?}");
+        assert_eq!(e.work_ceiling(), None);
+    }
+
+    /// The referee's step budget and the pusher's ceilings inside a fence error are work
+    /// ceilings too.
+    #[test]
+    fn budgets_inside_a_fence_error_are_work_ceilings() {
+        let e = FenceError::from(PushError::StepBudget { max_steps: 7 });
+        assert_eq!(e, FenceError::StepBudget { max_steps: 7 });
+        assert_eq!(
+            e.work_ceiling().map(|w| (w.value, w.ceiling)),
+            Some((None, 7.0))
+        );
+        let c = FenceError::from(PushError::Ceiling {
+            what: "fingers",
+            max: 4,
+            got: 5,
+        });
+        assert_eq!(
+            c.work_ceiling(),
+            Some(WorkCeiling::asked("fingers", 5.0, 4.0))
+        );
     }
 }

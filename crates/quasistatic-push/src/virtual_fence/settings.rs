@@ -204,12 +204,7 @@ impl SearchSettings {
                 Self::MAX_REFINE_SWEEPS,
             ),
         ] {
-            if !(lo..=hi).contains(&v) {
-                return Err(FenceError::setting(
-                    name,
-                    format!("must be in {lo} ..= {hi} (the search's work ceiling), got {v}"),
-                ));
-            }
+            FenceError::count(name, v, lo, hi)?;
         }
         Ok(*self)
     }
@@ -254,12 +249,7 @@ impl SingleFingerSettings {
                 format!("must be finite and > 0, got {}", self.scan_step),
             ));
         }
-        if !(3..=64).contains(&self.lateral_cells) {
-            return Err(FenceError::setting(
-                "single_finger.lateral_cells",
-                format!("must be in 3 ..= 64, got {}", self.lateral_cells),
-            ));
-        }
+        FenceError::count("single_finger.lateral_cells", self.lateral_cells, 3, 64)?;
         if !(self.max_turn > 0.0 && self.max_turn <= std::f64::consts::PI) {
             return Err(FenceError::setting(
                 "single_finger.max_turn",
@@ -267,10 +257,11 @@ impl SingleFingerSettings {
             ));
         }
         if self.max_turn / self.scan_step > 1000.0 {
-            return Err(FenceError::setting(
-                "single_finger.scan_step",
-                "at most 1000 scanned reorientations (max_turn / scan_step)",
-            ));
+            return Err(FenceError::TooMuchWork {
+                what: "single_finger scanned reorientations (max_turn / scan_step)",
+                value: self.max_turn / self.scan_step,
+                ceiling: 1000.0,
+            });
         }
         Ok(*self)
     }

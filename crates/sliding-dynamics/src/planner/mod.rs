@@ -185,15 +185,7 @@ impl PlannerSettings {
                 ))
             }
         };
-        if !(1..=MAX_ITERATIONS).contains(&self.max_iterations) {
-            return Err(SlidingError::setting(
-                "max_iterations",
-                format!(
-                    "must be in 1..={MAX_ITERATIONS} (the work ceiling), got {}",
-                    self.max_iterations
-                ),
-            ));
-        }
+        SlidingError::count("max_iterations", self.max_iterations, 1, MAX_ITERATIONS)?;
         pos("position_tolerance", self.position_tolerance, 1.0)?;
         pos("angle_tolerance", self.angle_tolerance, 1.0)?;
         pos("epsilon", self.epsilon, 1.0)?;

@@ -195,13 +195,11 @@ impl<'a, B: SlidingBody + ?Sized> SlideSimulator<'a, B> {
             false
         })?;
         if too_many {
-            return Err(SlidingError::setting(
-                "sample_interval",
-                format!(
-                    "the slide would record more than {} samples (the work ceiling)",
-                    SimulationSettings::MAX_SAMPLES
-                ),
-            ));
+            return Err(SlidingError::TooMuchWork {
+                what: "slide samples (duration / sample_interval)",
+                value: None,
+                ceiling: SimulationSettings::MAX_SAMPLES as f64,
+            });
         }
         let (pose, time) = self.close(&sc, &end.y[..M], &end.f[..M]);
         check_finite_pose(&pose)?;

@@ -69,16 +69,7 @@ impl SimulationSettings {
                 format!("must be in (0, 1e-3], got {}", self.closing_speed_ratio),
             ));
         }
-        if !(1..=Self::MAX_STEPS).contains(&self.max_steps) {
-            return Err(SlidingError::setting(
-                "max_steps",
-                format!(
-                    "must be in 1 ..= {} (the work ceiling), got {}",
-                    Self::MAX_STEPS,
-                    self.max_steps
-                ),
-            ));
-        }
+        SlidingError::count("max_steps", self.max_steps, 1, Self::MAX_STEPS)?;
         if let Some(dt) = self.sample_interval {
             if !(dt.is_finite() && dt > 0.0) {
                 return Err(SlidingError::setting(
