@@ -128,6 +128,14 @@ fn an_impossible_task_is_a_status_and_bad_settings_are_typed() {
             duration: f64::NAN,
             ..settings
         },
+    ] {
+        assert!(matches!(
+            choose_contacts(&model, &samples(6), &thesis::trajectory_circle(), &bad),
+            Err(ControlError::InvalidSetting { .. })
+        ));
+    }
+    // Above a ceiling: too much work, not a setting error.
+    for over in [
         PlacementSettings {
             refine_subsets: 1000,
             ..settings
@@ -138,8 +146,8 @@ fn an_impossible_task_is_a_status_and_bad_settings_are_typed() {
         },
     ] {
         assert!(matches!(
-            choose_contacts(&model, &samples(6), &thesis::trajectory_circle(), &bad),
-            Err(ControlError::InvalidSetting { .. })
+            choose_contacts(&model, &samples(6), &thesis::trajectory_circle(), &over),
+            Err(ControlError::TooMuchWork { .. })
         ));
     }
     assert!(matches!(
