@@ -301,6 +301,41 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
             let grad = [w[0] + sup[0], w[1] + sup[1], w[2] + sup[2]];
             (grad[0] * xi[0] + grad[1] * xi[1] + grad[2] * xi[2], grad)
         };
+        // A sufficient condition first (three loads instead of the ascent's dozens): if it
+        // holds, the maximum of g is below zero and the ascent would answer "stick" too
+        // (checked against the ascent in builds with debug assertions).
+        if surely_sticks(w, |xi| at_rest(self, xi)) {
+            if let Some(e) = self.bad.take() {
+                return Err(e);
+            }
+            if cfg!(debug_assertions) {
+                let ascent = self.ascend(w, wn, &mut |xi, this| g(xi, this))?;
+                debug_assert!(
+                    ascent.0 <= STICK_TOLERANCE,
+                    "the stick bound said stick, the ascent found {}",
+                    ascent.0
+                );
+            }
+            return Ok(None);
+        }
+        let (val, xi) = self.ascend(w, wn, &mut |xi, this| g(xi, this))?;
+        if val <= STICK_TOLERANCE {
+            return Ok(None);
+        }
+        let n = norm3(&xi);
+        // Back to the world frame.
+        let v = pose.rotate(nalgebra::Vector2::new(xi[0] / n, xi[1] / n));
+        Ok(Some([v.x, v.y, xi[2] / n]))
+    }
+
+    /// The projected ascent of the concave `g` over the unit ball from `w`'s direction: the
+    /// largest value found and where.
+    fn ascend(
+        &mut self,
+        w: [f64; 3],
+        wn: f64,
+        g: &mut impl FnMut(&[f64; 3], &mut Self) -> (f64, [f64; 3]),
+    ) -> Result<(f64, [f64; 3]), SlidingError> {
         let mut xi = [w[0] / wn, w[1] / wn, w[2] / wn];
         let (mut val, mut grad) = g(&xi, self);
         let mut alpha = 0.5;
@@ -334,13 +369,7 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
         if let Some(e) = self.bad.take() {
             return Err(e);
         }
-        if val <= STICK_TOLERANCE {
-            return Ok(None);
-        }
-        let n = norm3(&xi);
-        // Back to the world frame.
-        let v = pose.rotate(nalgebra::Vector2::new(xi[0] / n, xi[1] / n));
-        Ok(Some([v.x, v.y, xi[2] / n]))
+        Ok((val, xi))
     }
 
     /// Integrates from `state` at `t0` for `dt` seconds.
@@ -484,5 +513,126 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
             dissipated_energy: z[7] * energy,
             stats,
         })
+    }
+}
+
+/// A sufficient condition for `w·ξ ≤ P(ξ)` over every scaled twist direction ξ, with
+/// `P(ξ) = −load(ξ)·ξ = Σ m_i |v_i|` the dissipated power (`m_i ≥ 0` the cells' friction
+/// loads, `v_i = ξ_l + ξ_ω r_i⊥` in scaled units), from three loads: translations along
+/// x and y give the total `M = Σ m_i` and the friction centroid `c`, the spin about `c`
+/// gives `S = |Σ m_i û_i|` (`û_i = (r_i − c)⊥/|r_i − c|`) and `R = Σ m_i |r_i − c|`.
+/// With `q = ξ_l + ξ_ω c⊥`, `a = |q|`, `b = |ξ_ω|`: `Σ m_i v_i = M q` gives `P ≥ M a`, and
+/// `v_i·(sign ξ_ω û_i)` gives `P ≥ R b − S a`; while `w·ξ ≤ |w_l| a + |τ'| b` with
+/// `τ' = w_ω − w_l·c⊥`. The linear left side stays under the convex right side on the
+/// quadrant `a, b ≥ 0` if it does on the rays `b = 0`, `a = 0` and where the two bounds
+/// cross: `|τ'| ≤ R` and `|w_l| + |τ'| (M + S)/R ≤ M`, here with a relative margin of
+/// 1e-6 for the quadrature's error.
+pub(super) fn surely_sticks(w: [f64; 3], mut load: impl FnMut(&[f64; 3]) -> [f64; 3]) -> bool {
+    const MARGIN: f64 = 1e-6;
+    let tx = load(&[1.0, 0.0, 0.0]);
+    let ty = load(&[0.0, 1.0, 0.0]);
+    let m = -tx[0];
+    if !(m > 0.0) || !m.is_finite() {
+        return false;
+    }
+    // sup(e_x) = −M (1, 0, −c_y), sup(e_y) = −M (0, 1, c_x).
+    let c = [-ty[2] / m, tx[2] / m];
+    // The spin about c: ξ = (−c⊥, 1) = (c_y, −c_x, 1).
+    let sp = load(&[c[1], -c[0], 1.0]);
+    let s = (sp[0] * sp[0] + sp[1] * sp[1]).sqrt();
+    // sup[2] = c × F_s − R.
+    let r = c[0] * sp[1] - c[1] * sp[0] - sp[2];
+    if !(r > 0.0) || !s.is_finite() || !r.is_finite() {
+        return false;
+    }
+    let wl = (w[0] * w[0] + w[1] * w[1]).sqrt();
+    // w_l·c⊥ with c⊥ = (−c_y, c_x).
+    let tau = (w[2] - (-w[0] * c[1] + w[1] * c[0])).abs();
+    let slack = 1.0 + MARGIN;
+    tau * slack <= r && (wl + tau * (m + s) / r) * slack <= m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::surely_sticks;
+
+    /// An independent load: a 9 × 5 cloud of cells with uneven friction loads, `−Σ m_i
+    /// (v̂_i, r_i × v̂_i)` for the scaled twist ξ.
+    fn cloud() -> Vec<([f64; 2], f64)> {
+        let mut cells = Vec::new();
+        for i in 0..9 {
+            for j in 0..5 {
+                let r = [-0.7 + 0.2 * i as f64, -0.3 + 0.15 * j as f64];
+                cells.push((r, 1.0 + 0.8 * r[0] + 0.3 * r[1] * r[1]));
+            }
+        }
+        cells
+    }
+
+    fn load(cells: &[([f64; 2], f64)], xi: &[f64; 3]) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        for (r, m) in cells {
+            let v = [xi[0] - xi[2] * r[1], xi[1] + xi[2] * r[0]];
+            let n = (v[0] * v[0] + v[1] * v[1]).sqrt();
+            if n > 0.0 {
+                let u = [v[0] / n, v[1] / n];
+                out[0] -= m * u[0];
+                out[1] -= m * u[1];
+                out[2] -= m * (r[0] * u[1] - r[1] * u[0]);
+            }
+        }
+        out
+    }
+
+    /// The largest `w·ξ − P(ξ)` over a fine grid of unit twist directions.
+    fn worst(cells: &[([f64; 2], f64)], w: &[f64; 3]) -> f64 {
+        let mut best = f64::NEG_INFINITY;
+        let n = 60;
+        for i in 0..=n {
+            let z = -1.0 + 2.0 * i as f64 / n as f64;
+            let rho = (1.0 - z * z).max(0.0).sqrt();
+            for j in 0..2 * n {
+                let phi = std::f64::consts::PI * j as f64 / n as f64;
+                let xi = [rho * phi.cos(), rho * phi.sin(), z];
+                let l = load(cells, &xi);
+                let p = -(l[0] * xi[0] + l[1] * xi[1] + l[2] * xi[2]);
+                best = best.max(w[0] * xi[0] + w[1] * xi[1] + w[2] * xi[2] - p);
+            }
+        }
+        best
+    }
+
+    /// Whenever the bound says "stick", no twist direction dissipates less than the wrench
+    /// would do work; and it does say so for wrenches well inside the limit set (force and
+    /// torque together), so it saves the ascent in the common case.
+    #[test]
+    fn the_stick_bound_never_claims_a_wrench_that_moves_the_part() {
+        let cells = cloud();
+        let m: f64 = cells.iter().map(|c| c.1).sum();
+        let mut claimed = 0;
+        let mut inside = 0;
+        for k in 0..200 {
+            let a = k as f64 * 2.399_963;
+            let size = 0.05 + 0.95 * ((k * 37) % 100) as f64 / 100.0;
+            let w = [
+                size * m * a.cos() * 0.8,
+                size * m * a.sin() * 0.8,
+                size * m * 0.3 * (1.7 * a).sin(),
+            ];
+            let sticks = worst(&cells, &w) <= 0.0;
+            if surely_sticks(w, |xi| load(&cells, xi)) {
+                claimed += 1;
+                assert!(
+                    sticks,
+                    "claimed stick for {w:?}, worst {}",
+                    worst(&cells, &w)
+                );
+            }
+            inside += sticks as usize;
+        }
+        // The bound is not vacuous: it claims a good share of the sticking wrenches.
+        assert!(inside > 50, "{inside} sticking wrenches");
+        eprintln!("{claimed} of {inside} sticking wrenches claimed");
+        assert!(claimed * 3 >= inside, "{claimed} of {inside} claimed");
     }
 }
