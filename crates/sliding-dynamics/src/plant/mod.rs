@@ -25,7 +25,10 @@
 //!   and its maximiser is the direction the part starts moving in, with the speed
 //!   `closing_speed_ratio · V`. A wrench that changes while the part rests is checked at
 //!   steps of one time unit `L/V` (or to the end of the interval), and a break-away inside
-//!   a step is located by bisection on time.
+//!   a step is located by bisection on time. Before the ascent a sufficient condition from
+//!   three loads (translations along x and y, the spin about the friction centroid) answers
+//!   "stick" for wrenches well inside the limit (`dynamics::surely_sticks`, derived there);
+//!   the ascent decides the rest, so the answer is the ascent's.
 //!
 //! Wrenches are world-frame forces and torques about the centre of mass; the state's twist
 //! is the world-frame velocity of the centre of mass and the spin.
