@@ -4,7 +4,7 @@
 //! recorded on [`crate::ClosedLoopRun::status`].
 
 use crate::riccati::{RiccatiError, MAX_LYAPUNOV_ORDER};
-use graspless_core_types::{QuantityError, WorkCeiling};
+use graspless_core_types::{CountRefusal, QuantityError, WorkCeiling};
 use graspless_geometry::GeometryError;
 use graspless_sliding_dynamics::SlidingError;
 use serde::{Deserialize, Serialize};
@@ -125,20 +125,14 @@ impl ControlError {
         min: usize,
         ceiling: usize,
     ) -> Result<(), Self> {
-        if value < min {
-            Err(Self::setting(
-                name,
-                format!("must be at least {min}, got {value}"),
-            ))
-        } else if value > ceiling {
-            Err(Self::TooMuchWork {
-                what: name,
+        WorkCeiling::check_count(name, value, min, ceiling).map_err(|r| match r {
+            CountRefusal::BelowMinimum(reason) => Self::setting(name, reason),
+            CountRefusal::AboveCeiling(w) => Self::TooMuchWork {
+                what: w.what,
                 asked: value as f64,
                 limit: ceiling,
-            })
-        } else {
-            Ok(())
-        }
+            },
+        })
     }
 
     pub(crate) fn setting(name: &'static str, reason: impl Into<String>) -> Self {

@@ -65,4 +65,37 @@ impl WorkCeiling {
             ceiling,
         }
     }
+
+    /// `Ok` when the count `value` of `what` lies in `min ..= ceiling` (the one check each
+    /// crate's `count` maps into its own error: below the minimum a setting error, above the
+    /// ceiling too much work).
+    pub fn check_count(
+        what: &'static str,
+        value: usize,
+        min: usize,
+        ceiling: usize,
+    ) -> Result<(), CountRefusal> {
+        if value < min {
+            Err(CountRefusal::BelowMinimum(format!(
+                "must be at least {min}, got {value}"
+            )))
+        } else if value > ceiling {
+            Err(CountRefusal::AboveCeiling(Self::asked(
+                what,
+                value as f64,
+                ceiling as f64,
+            )))
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// Why [`WorkCeiling::check_count`] refused a count.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CountRefusal {
+    /// Below the minimum: the reason, for the crate's setting error.
+    BelowMinimum(String),
+    /// Above the ceiling.
+    AboveCeiling(WorkCeiling),
 }

@@ -50,7 +50,7 @@ mod triple;
 mod twist;
 mod wrench;
 
-pub use error::{QuantityError, WorkCeiling};
+pub use error::{CountRefusal, QuantityError, WorkCeiling};
 pub use goal::GoalError;
 pub use pose::Pose2;
 pub use quantity::{

@@ -3,7 +3,7 @@
 //! Outcomes of a plan (converged, max iterations, diverged, goal unreachable) are not errors:
 //! they are recorded on [`crate::ReleasePlan::status`].
 
-use graspless_core_types::{QuantityError, WorkCeiling};
+use graspless_core_types::{CountRefusal, QuantityError, WorkCeiling};
 use graspless_geometry::GeometryError;
 use thiserror::Error;
 
@@ -140,20 +140,14 @@ impl SlidingError {
         min: usize,
         ceiling: usize,
     ) -> Result<(), Self> {
-        if value < min {
-            Err(Self::setting(
-                name,
-                format!("must be at least {min}, got {value}"),
-            ))
-        } else if value > ceiling {
-            Err(Self::TooMuchWork {
-                what: name,
-                value: Some(value as f64),
-                ceiling: ceiling as f64,
-            })
-        } else {
-            Ok(())
-        }
+        WorkCeiling::check_count(name, value, min, ceiling).map_err(|r| match r {
+            CountRefusal::BelowMinimum(reason) => Self::setting(name, reason),
+            CountRefusal::AboveCeiling(w) => Self::TooMuchWork {
+                what: w.what,
+                value: w.value,
+                ceiling: w.ceiling,
+            },
+        })
     }
 
     pub(crate) fn setting(name: &str, reason: impl Into<String>) -> Self {

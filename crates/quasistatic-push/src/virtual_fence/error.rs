@@ -3,7 +3,7 @@
 //! A goal that the chosen push sequences cannot reach is not an error: the plan's status says
 //! so ([`super::FenceStatus::Infeasible`]).
 
-use graspless_core_types::{QuantityError, WorkCeiling};
+use graspless_core_types::{CountRefusal, QuantityError, WorkCeiling};
 use graspless_geometry::GeometryError;
 use thiserror::Error;
 
@@ -131,20 +131,14 @@ impl FenceError {
         min: usize,
         ceiling: usize,
     ) -> Result<(), Self> {
-        if value < min {
-            Err(Self::setting(
-                name,
-                format!("must be at least {min}, got {value}"),
-            ))
-        } else if value > ceiling {
-            Err(Self::TooMuchWork {
-                what: name,
+        WorkCeiling::check_count(name, value, min, ceiling).map_err(|r| match r {
+            CountRefusal::BelowMinimum(reason) => Self::setting(name, reason),
+            CountRefusal::AboveCeiling(w) => Self::TooMuchWork {
+                what: w.what,
                 value: value as f64,
-                ceiling: ceiling as f64,
-            })
-        } else {
-            Ok(())
-        }
+                ceiling: w.ceiling,
+            },
+        })
     }
 
     pub(crate) fn setting(name: &'static str, reason: impl Into<String>) -> Self {
