@@ -37,16 +37,19 @@ fn part(name: &str) -> Part {
     thesis::part(name).unwrap().unwrap()
 }
 
-/// The tolerance on a slide of a part of radius `radius` from `start` to `end`: 0.1 mm per
-/// metre travelled (at least 0.1 mm) plus, in position, 3e-4 of the part's radius per
-/// radian turned (the cloud's centre of mass is off by ~1e-5 R, and a part spinning about a
-/// slightly wrong centre drifts), and 1 mrad per radian turned (at least 1 mrad).
+/// The tolerance on a slide of a part of radius `radius` from `start` to `end`: 0.05 mm per
+/// metre travelled (at least 0.05 mm) plus, in position, 1.5e-4 of the part's radius per
+/// radian turned, and 0.5 mrad per radian turned (at least 0.5 mrad). Half of what it was
+/// while the reference's cells were squares kept by their centres (a centre of mass off by
+/// ~1e-5 R): with the cells clipped to the outline the reference converges at second order
+/// (sliding_reference_hunt.rs), its worst case over 600 fresh random parts was 0.15 of the
+/// old bar, and the 52 fixed comparisons agree to 3.4e-7 m and 2.2e-4 rad.
 pub(crate) fn tolerance(radius: f64, start: &Pose2, end: &Pose2) -> (f64, f64) {
     let travel = (end.position() - start.position()).norm();
     let turn = (end.theta - start.theta).abs();
     (
-        1e-4 * travel.max(1.0) + 3e-4 * radius * turn,
-        1e-3 * turn.max(1.0),
+        5e-5 * travel.max(1.0) + 1.5e-4 * radius * turn,
+        5e-4 * turn.max(1.0),
     )
 }
 
