@@ -306,9 +306,11 @@ impl ClosedLoop {
             Some(r) => r,
             None => sampling::default_rate(&kp, &kd)?,
         };
+        // The work ceiling first: a rate too high to run is refused as such, before the
+        // sampled design is checked (at 1e300 Hz its spectral radius rounds to 1).
+        let rule = TickRule::new(settings.duration, rate)?;
         let spectral_radius = sampling::check_rate(&kp, &kd, rate)?;
         let lowest_stable_rate = sampling::lowest_stable_rate(&kp, &kd)?;
-        let rule = TickRule::new(settings.duration, rate)?;
         let distributor = ForceDistributor::new(&contacts, model.part().radius(), distribution)?;
         Ok(Self {
             model,
