@@ -199,12 +199,21 @@ fn cor_fan_jacobian(
 ) -> (Wrench2, Matrix3<f64>) {
     let sign = omega.signum();
     let wabs = omega.abs();
-    let mut jac = [0.0; 6];
+    // Each node adds `k v vᵀ` with `v = (n̂, c × n̂)`, `n̂ = −sign d/|d|` and
+    // `k = −area·m/(|ω||d|)`; since `(d, c × d) = A d` with the constant
+    // `A = [[1, 0], [0, 1], [−c_y, c_x]]`, the sum is `A S Aᵀ` with the 2 × 2 moment
+    // `S = Σ k d dᵀ/|d|²`: three sums per node instead of the 3 × 3 outer product.
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
     let w = cor_fan_with(region, c, sign, scale, |d, dn, area_wt, m| {
-        let nh = d * (-sign / dn);
-        let k = -area_wt * m / (wabs * dn);
-        add_outer(&mut jac, Vector3::new(nh.x, nh.y, cross(c, nh)), k);
+        let k = -area_wt * m / (wabs * dn * dn * dn);
+        let kx = k * d.x;
+        sxx += kx * d.x;
+        sxy += kx * d.y;
+        syy += k * d.y * d.y;
     });
+    // A S: its third row, then A S Aᵀ.
+    let (tx, ty) = (-c.y * sxx + c.x * sxy, -c.y * sxy + c.x * syy);
+    let jac = [sxx, sxy, tx, syy, ty, -c.y * tx + c.x * ty];
     (w, full(&jac))
 }
 
