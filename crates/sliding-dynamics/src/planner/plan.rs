@@ -70,7 +70,7 @@ pub struct PlanIterate {
 /// (deterministic, unlike its time).
 ///
 /// A plain slide integrates the release to its stop; a sensitivity slide integrates it with
-/// the final pose's Jacobian (by forward sensitivities on a part: about 1.7 plain slides of
+/// the final pose's Jacobian (by forward sensitivities on a part: about 1.5 plain slides of
 /// work at the same tolerance on one platform, 3.7–4.7 on two platforms of different μ, where
 /// the straddle's pose Jacobian dominates; callgrind, see the crate's `sliding` bench; by
 /// internal differentiation on a body without load Jacobians: about 4). A slide at a looser step-control tolerance than
