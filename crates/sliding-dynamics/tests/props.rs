@@ -110,3 +110,29 @@ proptest! {
         prop_assert!(travel <= e0 / (mu * p.mass() * 9.8) * (1.0 + 1e-6) + 1e-12, "{} vs {}", travel, e0);
     }
 }
+
+/// A fresh-seed case of `hard_parts_slide_to_rest` (2026-12-18): a needle (an ellipse of
+/// aspect 1/92) spun about its centre at μ = 0.05 needs more than the default 20 000 steps
+/// (about 10 s in a release build; it stops after 2.78 s and −19.80 rad with 100 000 steps),
+/// so the slide is refused as `DidNotStop`. A known weakness of the step control near pure
+/// spin on slivers, kept here until it is fixed: `cargo test -- --ignored needle`.
+#[test]
+#[ignore = "known weakness: a spinning needle exceeds the default step budget"]
+fn a_spinning_needle_stops_within_the_default_budget() {
+    let p = graspless_geometry::Part::from_json_str(
+        r#"{"ellipse": {"a": 0.16235698632504042, "b": 0.0017723284758832507}, "areal_density": 1.0}"#,
+    )
+    .unwrap();
+    let sim = SlideSimulator::new(&p, Support::new(0.05, 9.8).unwrap()).unwrap();
+    let s = sim
+        .simulate(
+            &Pose2::IDENTITY,
+            &Twist2::new(0.0, 0.0, -14.246753696678638),
+        )
+        .unwrap();
+    assert!(
+        (s.final_pose.theta + 19.8034).abs() < 1e-3,
+        "{:?}",
+        s.final_pose
+    );
+}
