@@ -1,5 +1,6 @@
-//! The derivative of the support friction (4.13)–(4.17) with respect to the twist, for the
-//! forward sensitivities of the sliding simulator.
+//! The derivative of the support friction (4.13)–(4.17) with respect to the twist, and on two
+//! platforms with respect to the pose (the boundary term along the cut chord of a straddling
+//! part, [`cut_pose_jacobian`]), for the forward sensitivities of the sliding simulator.
 //!
 //! With `v(r) = v + ω × r` and `v̂ = v/|v|`, the derivative of the direction along the twist
 //! component ξ_j is `∂v̂/∂ξ_j = n̂ (n̂ · b_j) / |v|`, `n̂ = v̂⊥`, `b = (e_x, e_y, r⊥)`, so
@@ -16,8 +17,9 @@
 //! Since `n̂·b_j = (n̂, r × n̂)_j`, every node adds a symmetric `k v vᵀ` (the Jacobian of a
 //! gradient: the load is `−∇_ξ` of the dissipated power).
 
-use super::on_part::{cor_fan_with, smooth_nodes};
+use super::on_part::{cor_fan_with, for_each_graded, smooth_nodes};
 use super::{Footprint, SupportModel, COR_FAN_RANGE};
+use crate::boundary::Piece;
 use crate::density::Region;
 use crate::math::{cross, perp};
 use crate::part::Part;
@@ -54,8 +56,8 @@ pub struct LoadJacobian {
 impl SupportModel {
     /// [`SupportModel::load_at`] on a level support and its Jacobians with respect to the
     /// body twist (analytic, per platform) and to the pose (zero off the boundary line; while
-    /// the part straddles it, central differences of the cut load with steps of 1e-6 part
-    /// radii and 1e-6 rad: the cut moves smoothly with the pose).
+    /// the part straddles it, the exact boundary term of `jacobian::cut_pose_jacobian`: the line
+    /// integral along the cut chord).
     pub fn load_at_and_jacobian(
         &self,
         part: &Part,
@@ -76,41 +78,124 @@ impl SupportModel {
         let unit = self.load_unit();
         let scale = part.radius();
         let (k1, k2) = (self.mu() * unit, second.mu() * unit);
-        let (load, twist, straddling) = match self.footprint(part, pose) {
+        let (load, twist, dpose) = match self.footprint(part, pose) {
             Footprint::First => {
                 let (w, j) = friction_wrench_jacobian(self.regions_of(part), body_twist, scale);
-                (w * k1, j * k1, false)
+                (w * k1, j * k1, Matrix3::zeros())
             }
             Footprint::Second => {
                 let (w, j) = friction_wrench_jacobian(self.regions_of(part), body_twist, scale);
-                (w * k2, j * k2, false)
+                (w * k2, j * k2, Matrix3::zeros())
             }
-            Footprint::Straddling { first, second } => {
+            Footprint::Straddling {
+                first,
+                second: beyond,
+            } => {
                 let (w1, j1) = friction_wrench_jacobian(&first, body_twist, scale);
-                let (w2, j2) = friction_wrench_jacobian(&second, body_twist, scale);
-                (w1 * k1 + w2 * k2, j1 * k1 + j2 * k2, true)
+                let (w2, j2) = friction_wrench_jacobian(&beyond, body_twist, scale);
+                let n = second.normal();
+                let line = CutLine {
+                    normal: n,
+                    body_normal: Pose2::new(0.0, 0.0, pose.theta).inverse_rotate(n),
+                    body_offset: -second.distance(pose.position()),
+                };
+                let dp = cut_pose_jacobian(&beyond, &line, body_twist, scale);
+                (w1 * k1 + w2 * k2, j1 * k1 + j2 * k2, dp * (k2 - k1))
             }
         };
-        let mut dpose = Matrix3::zeros();
-        if straddling {
-            let level = super::Tilt::LEVEL;
-            let steps = [1e-6 * scale, 1e-6 * scale, 1e-6];
-            for (c, h) in steps.iter().enumerate() {
-                let shift = |sign: f64| {
-                    let mut p = [pose.x, pose.y, pose.theta];
-                    p[c] += sign * h;
-                    self.load_at(part, &Pose2::new(p[0], p[1], p[2]), body_twist, &level)
-                };
-                let d = (shift(1.0) - shift(-1.0)) * (0.5 / h);
-                dpose.set_column(c, &Vector3::new(d.fx, d.fy, d.torque));
-            }
-        }
         LoadJacobian {
             load,
             twist: matrix(twist),
             pose: matrix(dpose),
         }
     }
+}
+
+/// The boundary line between the platforms as a part at some pose sees it.
+pub(crate) struct CutLine {
+    /// Its unit normal into the second platform (world frame).
+    pub(crate) normal: Vector2<f64>,
+    /// The same normal in the body frame, `n_b = R(θ)ᵀ n`.
+    pub(crate) body_normal: Vector2<f64>,
+    /// The line in the body frame is `n_b · r = d_b`, `d_b = −(n · P − n · p₀)` for the centre
+    /// of mass P and a point p₀ of the line.
+    pub(crate) body_offset: f64,
+}
+
+/// The derivative of the friction integral per unit μ over the cells beyond the line,
+/// `W₂ = −∫_{A₂} p (v̂, r × v̂) dA`, with respect to the pose `(X, Y, θ)` (world position,
+/// orientation), the body twist held: `∂W/∂pose = (μ₂ − μ₁) ∂W₂/∂pose` for the whole load
+/// (per unit of the normal load's factor).
+///
+/// # Derivation
+///
+/// In the body frame the friction density of eqs. (4.13)–(4.14), `w(r) = −p(r) (v̂(r),
+/// r × v̂(r))` with `v(r) = v + ω × r`, does not depend on the pose (the twist is a body
+/// twist, the pressure is the part's); only the cut moves. The load is
+/// `W = μ₁ ∫_A w dA + (μ₂ − μ₁) ∫_{A₂} w dA` with `A₂ = {r ∈ A : φ(r) ≥ 0}`,
+/// `φ(r) = n_b · r − d_b`, `n_b = R(θ)ᵀ n`, `d_b = n · p₀ − n · P`. Moving a level set
+/// (Reynolds' transport theorem on the domain `φ ≥ 0`, `|∇φ| = 1`) gives
+///
+/// ```text
+/// ∂/∂q ∫_{A₂} w dA = ∫_chord w(r) ∂φ/∂q(r) ds,
+/// ∂φ/∂X = n_x,  ∂φ/∂Y = n_y,  ∂φ/∂θ = (∂n_b/∂θ) · r = −n_b⊥ · r = −n_b × r,
+/// ```
+///
+/// the line integral along the cut chord `A ∩ {φ = 0}` of the bounded friction density times
+/// the chord's normal velocity under the pose change; the rest of `∂A₂` (the part's own
+/// boundary) does not move in the body frame. The chord is made of the segments of the
+/// clipped regions that lie on the line (one per density region it crosses, each with its
+/// region's field). The density is bounded but turns with the direction of `v(r)`: when the
+/// centre of rotation `c` is within [`COR_FAN_RANGE`] part radii, the chord's Gauss rule is
+/// graded toward the point nearest to `c` as the load's fan is (`on_part::for_each_graded`;
+/// a centre on the chord, where `v̂` flips, is a cut of the rule), else one 12-point rule.
+/// The thesis states the load (ch. 4, eqs. (4.13)–(4.17)) for one support; the cut and its
+/// transport term are ours (issue 17's two platforms). On a level support only: the normal
+/// load of a tilted or moving platform is not covered (no caller asks).
+pub(crate) fn cut_pose_jacobian(
+    beyond: &[Region],
+    line: &CutLine,
+    twist: &Twist2,
+    scale: f64,
+) -> Matrix3<f64> {
+    let (vx, vy, om) = (twist.vx, twist.vy, twist.omega);
+    let cor = (om != 0.0)
+        .then(|| Vector2::new(-vy / om, vx / om))
+        .filter(|c| c.norm() <= COR_FAN_RANGE * scale);
+    let nb = line.body_normal;
+    let on_line = |p: Vector2<f64>| (nb.dot(&p) - line.body_offset).abs() <= 1e-10 * scale;
+    let mut jac = Matrix3::zeros();
+    for region in beyond {
+        for piece in region.boundary.pieces() {
+            let Piece::Segment { a, b } = *piece else {
+                continue;
+            };
+            if !(on_line(a) && on_line(b)) {
+                continue;
+            }
+            let length = (b - a).norm();
+            let (u_star, h) = match cor {
+                Some(c) => piece.nearest(c),
+                None => (0.5, f64::INFINITY),
+            };
+            for_each_graded(0.0, 1.0, u_star, h, piece, scale, |lo, hi, rule| {
+                let len = hi - lo;
+                for (zn, zw) in rule.nodes.iter().zip(&rule.weights) {
+                    let r = piece.point(lo + len * zn);
+                    let v = Vector2::new(vx - om * r.y, vy + om * r.x);
+                    let vn = v.norm();
+                    if vn == 0.0 {
+                        continue;
+                    }
+                    let q = -region.value(r) * zw * len * length / vn;
+                    let f = Vector3::new(v.x * q, v.y * q, cross(r, v) * q);
+                    let g = Vector3::new(line.normal.x, line.normal.y, -cross(nb, r));
+                    jac += f * g.transpose();
+                }
+            });
+        }
+    }
+    jac
 }
 
 /// The friction wrench per unit μ (as `on_part::friction_wrench`) and its twist Jacobian.
@@ -277,5 +362,149 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A small deterministic generator for the random straddles.
+    struct Lcg(u64);
+
+    impl Lcg {
+        /// Uniform in [lo, hi).
+        fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+        }
+    }
+
+    /// The largest difference between the straddle's exact pose Jacobian and central
+    /// differences of `load_at` (steps 1e-6 part radii and 1e-6 rad), each entry relative
+    /// to its scale `(μ₂ − μ₁) m g / R · R^[i = T] · R^[j = θ]`, for a cut through the body
+    /// point `r0` along the body direction at angle `phi`, the part at `theta`. `None` when
+    /// the part does not straddle.
+    fn straddle_error(
+        base: &SupportModel,
+        part: &Part,
+        r0: Vector2<f64>,
+        phi: f64,
+        theta: f64,
+        twist: &Twist2,
+    ) -> Option<f64> {
+        let (mu1, mu2) = (0.1, 0.25);
+        let pose = Pose2::new(0.03, -0.02, theta);
+        let p0 = pose.transform_point(r0);
+        let dir = pose.rotate(Vector2::new(phi.cos(), phi.sin()));
+        let support = base
+            .with_mu(mu1)
+            .unwrap()
+            .with_second_platform([(p0 - dir).into(), (p0 + dir).into()], mu2)
+            .unwrap();
+        if !matches!(support.footprint(part, &pose), Footprint::Straddling { .. }) {
+            return None;
+        }
+        let lj = support.load_at_and_jacobian(part, &pose, twist);
+        let level = crate::support::Tilt::LEVEL;
+        assert_eq!(lj.load, support.load_at(part, &pose, twist, &level));
+        let radius = part.radius();
+        let total = support.regions_of(part);
+        let weight = crate::mass::integrate_regions(total, |_| 1.0) * support.load_unit();
+        let size = (mu2 - mu1) * weight / radius;
+        let mut worst = 0.0f64;
+        for c in 0..3 {
+            let h = if c == 2 { 1e-6 } else { 1e-6 * radius };
+            let at = |sign: f64| {
+                let mut p = [pose.x, pose.y, pose.theta];
+                p[c] += sign * h;
+                support.load_at(part, &Pose2::new(p[0], p[1], p[2]), twist, &level)
+            };
+            let d = (at(1.0) - at(-1.0)) * (0.5 / h);
+            for (i, fd) in [d.fx, d.fy, d.torque].into_iter().enumerate() {
+                let unit =
+                    size * if i == 2 { radius } else { 1.0 } * if c == 2 { radius } else { 1.0 };
+                worst = worst.max((lj.pose[i][c] - fd).abs() / unit);
+            }
+        }
+        Some(worst)
+    }
+
+    /// The exact pose Jacobian of a straddling part (the boundary term along the cut chord)
+    /// agrees with central differences of the load on random straddles of a polygon, a disk
+    /// (the chord between two arcs), a step density (the chord across two regions), a slope
+    /// density and a given pressure, with random twists, a centre of rotation on the chord
+    /// and just off it, pure translations, and cuts that shave a vertex.
+    #[test]
+    fn straddle_pose_jacobian_matches_central_differences() {
+        let json = |field: &str| {
+            Part::from_json_str(&format!(
+                r#"{{"polygon": [[0,0],[0.072,0],[0.072,0.042],[0,0.042]], "areal_density": {field}}}"#
+            ))
+            .unwrap()
+        };
+        let quad = Part::polygon(&[[0.0, 0.0], [0.06, 0.0], [0.07, 0.04], [0.0, 0.05]], 30.0);
+        let parts = [
+            quad.unwrap(),
+            Part::disk(0.04, 20.0).unwrap(),
+            json(r#"{"step": {"normal": [1, 0], "offset": 0.036, "below": 27, "above": 54}}"#),
+            json(r#"{"linear": {"at_origin": 13.5, "gradient": [700, 0]}}"#),
+        ];
+        let weight = SupportModel::new(0.3, 9.8).unwrap();
+        let pressed = |part: &Part| {
+            let p = super::super::SupportPressure::uniform(part, 3.0).unwrap();
+            SupportModel::with_pressure(0.3, p).unwrap()
+        };
+        let mut rng = Lcg(17);
+        let (mut worst, mut cases) = (0.0f64, 0usize);
+        for (k, part) in parts.iter().enumerate() {
+            let support = if k == 3 {
+                pressed(part)
+            } else {
+                weight.clone()
+            };
+            let radius = part.radius();
+            let boundary = part.regions()[0].boundary.clone();
+            let mut corners: Vec<Vector2<f64>> =
+                boundary.pieces().iter().map(|p| p.start()).collect();
+            if k == 2 {
+                corners = part
+                    .regions()
+                    .iter()
+                    .flat_map(|r| r.boundary.pieces().iter().map(|p| p.start()))
+                    .collect();
+            }
+            for case in 0..40 {
+                let phi = rng.uniform(-3.2, 3.2);
+                let theta = rng.uniform(-3.2, 3.2);
+                // A body point inside (the convex hull of the centre of mass and the
+                // boundary), or just inside a vertex.
+                let r0 = if case % 4 == 3 {
+                    let v = corners[case % corners.len()];
+                    v * (1.0 - rng.uniform(1e-4, 1e-2))
+                } else {
+                    let regions = part.regions();
+                    let b = &regions[case % regions.len()].boundary;
+                    let t = rng.uniform(0.0, b.pieces().len() as f64);
+                    b.point(t) * rng.uniform(0.0, 0.95)
+                };
+                let om = rng.uniform(-6.0, 6.0);
+                let twist = match case % 5 {
+                    // The centre of rotation on the chord, then just off it.
+                    0 => Twist2::new(om * r0.y, -om * r0.x, om),
+                    1 => {
+                        let c0 = r0 + Vector2::new(-phi.sin(), phi.cos()) * (1e-3 * radius);
+                        Twist2::new(om * c0.y, -om * c0.x, om)
+                    }
+                    2 => Twist2::new(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), 0.0),
+                    _ => Twist2::new(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), om),
+                };
+                if let Some(e) = straddle_error(&support, part, r0, phi, theta, &twist) {
+                    assert!(e <= 1e-7, "part {k} case {case}: {e:e} ({twist:?})");
+                    worst = worst.max(e);
+                    cases += 1;
+                }
+            }
+        }
+        eprintln!("straddle pose Jacobian: {cases} cases, worst {worst:e}");
+        assert!(cases >= 120, "{cases}");
     }
 }
