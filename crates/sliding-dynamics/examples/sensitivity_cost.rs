@@ -65,8 +65,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for _ in 0..n {
         black_box(slide(&sim)?);
     }
+    // Every digit (the shortest representation that reads back to the same bits): a
+    // change that must keep the slide bit-identical is checked on this line.
     println!(
-        "{name} on {platforms} platform(s), {kind} x {n}: rests at ({:.6}, {:.6}, {:.6})",
+        "{name} on {platforms} platform(s), {kind} x {n}: rests at ({:?}, {:?}, {:?})",
         rest.x, rest.y, rest.theta
     );
     Ok(())

@@ -17,7 +17,7 @@
 //! Since `n̂·b_j = (n̂, r × n̂)_j`, every node adds a symmetric `k v vᵀ` (the Jacobian of a
 //! gradient: the load is `−∇_ξ` of the dissipated power).
 
-use super::on_part::{cor_fan_with, for_each_graded, smooth_nodes};
+use super::on_part::{cor_fan_with, for_each_graded, smooth_nodes, FanNodeSum};
 use super::{Footprint, SupportModel, COR_FAN_RANGE};
 use crate::boundary::Piece;
 use crate::density::Region;
@@ -273,6 +273,28 @@ fn smooth_fan_jacobian(region: &Region, twist: &Twist2) -> (Wrench2, Matrix3<f64
     (Wrench2::new(fx, fy, t), full(&jac))
 }
 
+/// The moment `S = Σ k d dᵀ/|d|²`, `k = −area·m/(|ω||d|)`, of [`cor_fan_jacobian`], summed
+/// node by node by `on_part::cor_fan_with`.
+#[derive(Debug, Clone, Copy, Default)]
+struct CorMoments {
+    /// |ω|.
+    wabs: f64,
+    sxx: f64,
+    sxy: f64,
+    syy: f64,
+}
+
+impl FanNodeSum for CorMoments {
+    #[inline(always)]
+    fn add(&mut self, d: Vector2<f64>, dn: f64, area_wt: f64, m: f64) {
+        let k = -area_wt * m / (self.wabs * dn * dn * dn);
+        let kx = k * d.x;
+        self.sxx += kx * d.x;
+        self.sxy += kx * d.y;
+        self.syy += k * d.y * d.y;
+    }
+}
+
 /// The load and its Jacobian on the fan from the centre of rotation `c` (spin `omega`), in
 /// one pass over the load's graded boundary rule: `on_part::cor_fan_with` sums the load
 /// (the same code as the load itself) and hands each node to the Jacobian's term.
@@ -288,14 +310,12 @@ fn cor_fan_jacobian(
     // `k = −area·m/(|ω||d|)`; since `(d, c × d) = A d` with the constant
     // `A = [[1, 0], [0, 1], [−c_y, c_x]]`, the sum is `A S Aᵀ` with the 2 × 2 moment
     // `S = Σ k d dᵀ/|d|²`: three sums per node instead of the 3 × 3 outer product.
-    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
-    let w = cor_fan_with(region, c, sign, scale, |d, dn, area_wt, m| {
-        let k = -area_wt * m / (wabs * dn * dn * dn);
-        let kx = k * d.x;
-        sxx += kx * d.x;
-        sxy += kx * d.y;
-        syy += k * d.y * d.y;
-    });
+    let mut s = CorMoments {
+        wabs,
+        ..CorMoments::default()
+    };
+    let w = cor_fan_with(region, c, sign, scale, &mut s);
+    let CorMoments { sxx, sxy, syy, .. } = s;
     // A S: its third row, then A S Aᵀ.
     let (tx, ty) = (-c.y * sxx + c.x * sxy, -c.y * sxy + c.x * syy);
     let jac = [sxx, sxy, tx, syy, ty, -c.y * tx + c.x * ty];

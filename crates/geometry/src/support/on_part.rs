@@ -161,19 +161,37 @@ pub(super) fn smooth_rule_nodes(region: &Region) -> FanNodes {
 
 /// The fan from the centre of rotation `c` over one region; `sign` is the sign of ω.
 fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
-    cor_fan_with(region, c, sign, scale, |_, _, _, _| {})
+    cor_fan_with(region, c, sign, scale, &mut ())
 }
 
-/// [`cor_fan`], calling `node(d, |d|, area · weight, ∫ ρ(c + s d) ds)` at every node of its
-/// graded boundary rule as well (the load's Jacobian sums its own terms on the same nodes).
-pub(super) fn cor_fan_with(
+/// What [`cor_fan_with`] sums at each node besides the load (the load's twist Jacobian); `()`
+/// for the load alone. A `Copy` value, so that each interval of the rule sums into a local
+/// copy (kept in registers) and writes it back: the same additions in the same order.
+pub(super) trait FanNodeSum: Copy {
+    /// One node: `d` (from the centre of rotation to the boundary point), `|d|`, the fan
+    /// triangle's area times the rule's weight, and `∫ ρ(c + s d) ds`.
+    fn add(&mut self, d: Vector2<f64>, dn: f64, area_wt: f64, m: f64);
+}
+
+impl FanNodeSum for () {
+    #[inline(always)]
+    fn add(&mut self, _: Vector2<f64>, _: f64, _: f64, _: f64) {}
+}
+
+/// [`cor_fan`], adding every node of its graded boundary rule to `sums` as well (the load's
+/// Jacobian sums its own terms on the same nodes). The load, the loop invariants and the sums
+/// are copied into locals for each interval and written back after it (the closure's
+/// captures would otherwise be reloaded and stored through pointers at every node); the
+/// arithmetic and its order are the load's own, so the load is the same to the bit.
+pub(super) fn cor_fan_with<S: FanNodeSum>(
     region: &Region,
     c: Vector2<f64>,
     sign: f64,
     scale: f64,
-    mut node: impl FnMut(Vector2<f64>, f64, f64, f64),
+    sums: &mut S,
 ) -> Wrench2 {
     let rho_c = region.value(c);
+    let grad = region.b;
     let mut f = Vector2::zeros();
     let mut t = 0.0;
     for piece in region.boundary.pieces() {
@@ -182,28 +200,29 @@ pub(super) fn cor_fan_with(
             // c on the line of a segment and on it: the fan triangle has no area.
             continue;
         }
-        let mut add = |u: f64, wt: f64| {
-            let d = piece.point(u) - c;
-            let dn = d.norm();
-            if dn == 0.0 {
-                return;
-            }
-            let jac = cross(d, piece.derivative(u));
-            let beta = region.b.dot(&d);
-            let m0 = rho_c / 2.0 + beta / 3.0; // ∫ ρ(c + s d) s ds
-            let m1 = rho_c / 3.0 + beta / 4.0; // ∫ ρ(c + s d) s² ds
-            let uhat = perp(d) * (sign / dn);
-            f -= uhat * (jac * m0 * wt);
-            // r × û with r = c + s d; d × û = sign |d|.
-            t -= (cross(c, uhat) * m0 + sign * dn * m1) * jac * wt;
-            node(d, dn, jac * wt, rho_c + beta / 2.0);
-        };
         for (a, b) in piece.intervals(std::f64::consts::FRAC_PI_8) {
             for_each_graded(a, b, u_star, h, piece, scale, |lo, hi, rule| {
+                let (piece, c, sign, rho_c, grad) = (piece, c, sign, rho_c, grad);
+                let (mut fl, mut tl, mut sl) = (f, t, *sums);
                 let len = hi - lo;
                 for (zn, zw) in rule.nodes.iter().zip(&rule.weights) {
-                    add(lo + len * zn, zw * len);
+                    let (u, wt) = (lo + len * zn, zw * len);
+                    let d = piece.point(u) - c;
+                    let dn = d.norm();
+                    if dn == 0.0 {
+                        continue;
+                    }
+                    let jac = cross(d, piece.derivative(u));
+                    let beta = grad.dot(&d);
+                    let m0 = rho_c / 2.0 + beta / 3.0; // ∫ ρ(c + s d) s ds
+                    let m1 = rho_c / 3.0 + beta / 4.0; // ∫ ρ(c + s d) s² ds
+                    let uhat = perp(d) * (sign / dn);
+                    fl -= uhat * (jac * m0 * wt);
+                    // r × û with r = c + s d; d × û = sign |d|.
+                    tl -= (cross(c, uhat) * m0 + sign * dn * m1) * jac * wt;
+                    sl.add(d, dn, jac * wt, rho_c + beta / 2.0);
                 }
+                (f, t, *sums) = (fl, tl, sl);
             });
         }
     }
