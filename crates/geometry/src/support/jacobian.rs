@@ -17,7 +17,7 @@
 //! Since `n̂·b_j = (n̂, r × n̂)_j`, every node adds a symmetric `k v vᵀ` (the Jacobian of a
 //! gradient: the load is `−∇_ξ` of the dissipated power).
 
-use super::on_part::{cor_fan_with, for_each_graded, smooth_nodes, FanNodeSum};
+use super::on_part::{cor_fan, cor_fan_with, for_each_graded, smooth_nodes, FanNodeSum};
 use super::{Footprint, SupportModel, COR_FAN_RANGE};
 use crate::boundary::Piece;
 use crate::density::Region;
@@ -285,6 +285,18 @@ struct CorMoments {
 }
 
 impl FanNodeSum for CorMoments {
+    /// A segment in closed form ([`segment_moment`]); an arc node by node.
+    fn piece(&mut self, piece: &Piece, c: Vector2<f64>, rho_c: f64, grad: Vector2<f64>) -> bool {
+        let Piece::Segment { a, b } = *piece else {
+            return true;
+        };
+        let [xx, xy, yy] = segment_moment(a, b, c, rho_c, grad);
+        self.sxx += xx / self.wabs;
+        self.sxy += xy / self.wabs;
+        self.syy += yy / self.wabs;
+        false
+    }
+
     #[inline(always)]
     fn add(&mut self, d: Vector2<f64>, dn: f64, area_wt: f64, m: f64) {
         let k = -area_wt * m / (self.wabs * dn * dn * dn);
@@ -293,6 +305,60 @@ impl FanNodeSum for CorMoments {
         self.sxy += kx * d.y;
         self.syy += k * d.y * d.y;
     }
+}
+
+/// `|ω| S` of [`CorMoments`] over the fan from `c` to the segment `a → b` in closed form:
+/// `−∫₀¹ (d × e) m d dᵀ/|d|³ du`, `d = a − c + u e`, `e = b − a`, `m = ρ_c + grad · d/2`
+/// (the nodes' sum is its Gauss rule). With the unit direction `ê`, its normal `n̂ = ê⊥`, the
+/// signed distance `h = n̂ · (a − c)` of the line from `c` and `d = h n̂ + t ê`,
+/// `d × e = −h |e|`, `m = m₀ + m₁ t` (`m₀ = ρ_c + h grad · n̂/2`, `m₁ = grad · ê/2`) and
+///
+/// ```text
+/// |ω| S = h ∫ (m₀ + m₁ t)(h² n̂n̂ᵀ + h t (n̂êᵀ + ên̂ᵀ) + t² êêᵀ)/r³ dt,   r = √(t² + h²),
+/// ∫ dt/r³ = t/(h² r),  ∫ t/r³ = −1/r,  ∫ t²/r³ = asinh(t/|h|) − t/r,  ∫ t³/r³ = r + h²/r.
+/// ```
+///
+/// Zero when `c` lies on the segment's line (`|h|` ≤ 1e-14 of the segment's distance scale:
+/// the fan triangle has no area).
+fn segment_moment(
+    a: Vector2<f64>,
+    b: Vector2<f64>,
+    c: Vector2<f64>,
+    rho_c: f64,
+    grad: Vector2<f64>,
+) -> [f64; 3] {
+    let e = b - a;
+    let len = e.norm();
+    let ac = a - c;
+    if !(len > 0.0) {
+        return [0.0; 3];
+    }
+    let eh = e / len;
+    let nh = perp(eh);
+    let h = nh.dot(&ac);
+    let (t0, t1) = (eh.dot(&ac), eh.dot(&ac) + len);
+    if !(h.abs() > 1e-14 * t0.abs().max(t1.abs())) {
+        return [0.0; 3];
+    }
+    let (r0, r1) = ((t0 * t0 + h * h).sqrt(), (t1 * t1 + h * h).sqrt());
+    // h² ∫ dt/r³, ∫ t/r³, ∫ t²/r³, ∫ t³/r³ over [t0, t1].
+    let k0 = t1 / r1 - t0 / r0;
+    let j1 = 1.0 / r0 - 1.0 / r1;
+    // asinh(t/|h|) = ln((t + r)/|h|); t + r = h²/(r − t) without cancellation for t < 0.
+    let q = |t: f64, r: f64| if t >= 0.0 { t + r } else { h * h / (r - t) };
+    let j2 = (q(t1, r1) / q(t0, r0)).ln() - k0;
+    let j3 = (r1 - r0) - h * h * j1;
+    let m0 = rho_c + 0.5 * h * grad.dot(&nh);
+    let m1 = 0.5 * grad.dot(&eh);
+    // h × (the n̂n̂ᵀ, n̂êᵀ + ên̂ᵀ and êêᵀ weights).
+    let wn = h * (m0 * k0 + m1 * h * h * j1);
+    let wm = h * h * (m0 * j1 + m1 * j2);
+    let we = h * (m0 * j2 + m1 * j3);
+    [
+        wn * nh.x * nh.x + 2.0 * wm * nh.x * eh.x + we * eh.x * eh.x,
+        wn * nh.x * nh.y + wm * (nh.x * eh.y + eh.x * nh.y) + we * eh.x * eh.y,
+        wn * nh.y * nh.y + 2.0 * wm * nh.y * eh.y + we * eh.y * eh.y,
+    ]
 }
 
 /// The load and its Jacobian on the fan from the centre of rotation `c` (spin `omega`), in
@@ -314,7 +380,17 @@ fn cor_fan_jacobian(
         wabs,
         ..CorMoments::default()
     };
-    let w = cor_fan_with(region, c, sign, scale, &mut s);
+    let w = if region.boundary.pieces().iter().all(Piece::is_straight) {
+        // A polygon: the load's own fan (the plain load's code) and the moment segment by
+        // segment in closed form.
+        let rho_c = region.value(c);
+        for piece in region.boundary.pieces() {
+            s.piece(piece, c, rho_c, region.b);
+        }
+        cor_fan(region, c, sign, scale)
+    } else {
+        cor_fan_with(region, c, sign, scale, &mut s)
+    };
     let CorMoments { sxx, sxy, syy, .. } = s;
     // A S: its third row, then A S Aᵀ.
     let (tx, ty) = (-c.y * sxx + c.x * sxy, -c.y * sxy + c.x * syy);
@@ -526,5 +602,81 @@ mod tests {
         }
         eprintln!("straddle pose Jacobian: {cases} cases, worst {worst:e}");
         assert!(cases >= 120, "{cases}");
+    }
+
+    /// The closed-form fan moment of a segment equals a fine graded Gauss sum of the per-node
+    /// form it replaced to 1e-12 of its size (plus the rounding of the line's distance from
+    /// c, for a centre 1e-9 lengths off the line), for centres of rotation near the segment,
+    /// just off its line, beyond its ends and a few lengths away, on graded fields. (The
+    /// load's own nodes gave this kernel to 1e-8 only; the closed form agrees with a 30-digit
+    /// adaptive quadrature, mpmath, to 1e-13 a 1e-4 length off the line, 1e-16 farther.)
+    #[test]
+    fn segment_moment_matches_its_node_sum() {
+        let mut rng = Lcg(5);
+        let mut worst = 0.0f64;
+        for case in 0..400 {
+            let a = Vector2::new(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05));
+            let b = Vector2::new(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05));
+            let e = b - a;
+            let n = perp(e.normalize());
+            let along = rng.uniform(-0.5, 1.5);
+            let off = match case % 4 {
+                0 => 1e-9,
+                1 => 1e-4,
+                2 => 0.01,
+                _ => 0.2,
+            } * e.norm()
+                * if rng.uniform(0.0, 1.0) < 0.5 {
+                    -1.0
+                } else {
+                    1.0
+                };
+            let c = a + e * along + n * off;
+            let grad = Vector2::new(rng.uniform(-300.0, 300.0), rng.uniform(-300.0, 300.0));
+            let rho_c = 30.0;
+            let piece = Piece::Segment { a, b };
+            let (u_star, h) = piece.nearest(c);
+            let mut sum = CorMoments {
+                wabs: 1.0,
+                ..CorMoments::default()
+            };
+            // The load's graded intervals, each cut in 8 with 12 points (the load's own 6
+            // points leave 1e-8 of this kernel, `d dᵀ/|d|³`, near the centre).
+            let fine = crate::quadrature::gauss12();
+            for_each_graded(0.0, 1.0, u_star, h, &piece, 0.05, |lo, hi, _| {
+                for k in 0..8 {
+                    let (lo, hi) = (
+                        lo + (hi - lo) * k as f64 / 8.0,
+                        lo + (hi - lo) * (k + 1) as f64 / 8.0,
+                    );
+                    for (zn, zw) in fine.nodes.iter().zip(&fine.weights) {
+                        let u = lo + (hi - lo) * zn;
+                        let d = piece.point(u) - c;
+                        let area = cross(d, piece.derivative(u)) * zw * (hi - lo);
+                        sum.add(d, d.norm(), area, rho_c + grad.dot(&d) / 2.0);
+                    }
+                }
+            });
+            let closed = segment_moment(a, b, c, rho_c, grad);
+            let nodes = [sum.sxx, sum.sxy, sum.syy];
+            let size = nodes
+                .iter()
+                .chain(&closed)
+                .fold(1e-300f64, |m, x| m.max(x.abs()));
+            // Both take the distance h of the line from c as a difference: its rounding,
+            // ε |a − c| / |h| relative, bounds how well the two can agree.
+            let conditioning = 1e-15 * ((a - c).norm() + e.norm()) / off.abs();
+            for (x, y) in closed.iter().zip(&nodes) {
+                let err = (x - y).abs() / size;
+                assert!(
+                    err <= 1e-12 + conditioning,
+                    "case {case}: {closed:?} vs {nodes:?}"
+                );
+                if conditioning < 1e-12 {
+                    worst = worst.max(err);
+                }
+            }
+        }
+        eprintln!("segment moment: worst {worst:e}");
     }
 }

@@ -160,7 +160,7 @@ pub(super) fn smooth_rule_nodes(region: &Region) -> FanNodes {
 }
 
 /// The fan from the centre of rotation `c` over one region; `sign` is the sign of ω.
-fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
+pub(super) fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
     cor_fan_with(region, c, sign, scale, &mut ())
 }
 
@@ -168,12 +168,20 @@ fn cor_fan(region: &Region, c: Vector2<f64>, sign: f64, scale: f64) -> Wrench2 {
 /// for the load alone. A `Copy` value, so that each interval of the rule sums into a local
 /// copy (kept in registers) and writes it back: the same additions in the same order.
 pub(super) trait FanNodeSum: Copy {
+    /// The fan over one boundary piece (not skipped by the load) from the centre of rotation
+    /// `c` on a region with field `ρ_c + grad · (r − c)`: whether its nodes are to be
+    /// [added](FanNodeSum::add) (else the sum took the piece whole, in closed form).
+    fn piece(&mut self, piece: &Piece, c: Vector2<f64>, rho_c: f64, grad: Vector2<f64>) -> bool;
     /// One node: `d` (from the centre of rotation to the boundary point), `|d|`, the fan
     /// triangle's area times the rule's weight, and `∫ ρ(c + s d) ds`.
     fn add(&mut self, d: Vector2<f64>, dn: f64, area_wt: f64, m: f64);
 }
 
 impl FanNodeSum for () {
+    #[inline(always)]
+    fn piece(&mut self, _: &Piece, _: Vector2<f64>, _: f64, _: Vector2<f64>) -> bool {
+        false
+    }
     #[inline(always)]
     fn add(&mut self, _: Vector2<f64>, _: f64, _: f64, _: f64) {}
 }
@@ -200,6 +208,7 @@ pub(super) fn cor_fan_with<S: FanNodeSum>(
             // c on the line of a segment and on it: the fan triangle has no area.
             continue;
         }
+        let nodes = sums.piece(piece, c, rho_c, grad);
         for (a, b) in piece.intervals(std::f64::consts::FRAC_PI_8) {
             for_each_graded(a, b, u_star, h, piece, scale, |lo, hi, rule| {
                 let (piece, c, sign, rho_c, grad) = (piece, c, sign, rho_c, grad);
@@ -220,7 +229,9 @@ pub(super) fn cor_fan_with<S: FanNodeSum>(
                     fl -= uhat * (jac * m0 * wt);
                     // r × û with r = c + s d; d × û = sign |d|.
                     tl -= (cross(c, uhat) * m0 + sign * dn * m1) * jac * wt;
-                    sl.add(d, dn, jac * wt, rho_c + beta / 2.0);
+                    if nodes {
+                        sl.add(d, dn, jac * wt, rho_c + beta / 2.0);
+                    }
                 }
                 (f, t, *sums) = (fl, tl, sl);
             });
