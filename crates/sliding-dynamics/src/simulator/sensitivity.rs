@@ -34,9 +34,9 @@ const B: usize = 4 * M;
 impl<B2: SlidingBody + ?Sized> SlideSimulator<'_, B2> {
     /// The pose at rest and its Jacobian with respect to the release velocity.
     ///
-    /// By forward sensitivities when the body gives its load's Jacobians (a part: about 1.5
-    /// slides of work on one platform, 1.1–1.4 slides on two; `examples/sensitivity_cost.rs`);
-    /// otherwise by internal numerical
+    /// By forward sensitivities when the body gives its load's Jacobians (a part at its
+    /// Table 4.1 velocity: 1.15–1.27 slides of work on one platform, 1.11–1.21 on two,
+    /// callgrind counts of `examples/sensitivity_cost.rs`); otherwise by internal numerical
     /// differentiation: three copies of the slide, each with one velocity component
     /// perturbed by `relative_step` (times the release speed, divided by k for the spin),
     /// integrated on the nominal slide's steps (the derivative of the discrete solution, free
