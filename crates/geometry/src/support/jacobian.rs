@@ -15,7 +15,10 @@
 //! do not depend on s: the radial integral is `∫ p(c + s d) ds / (|ω||d|)` in closed form. Far
 //! from c the plain fan rule integrates the smooth integrand, node by node with the load.
 //! Since `n̂·b_j = (n̂, r × n̂)_j`, every node adds a symmetric `k v vᵀ` (the Jacobian of a
-//! gradient: the load is `−∇_ξ` of the dissipated power).
+//! gradient: the load is `−∇_ξ` of the dissipated power). On the fan the sum is `A S Aᵀ` with
+//! a 2 × 2 moment S, which a straight boundary piece gives in closed form (`segment_moment`):
+//! a polygon's Jacobian then costs its load (the plain load's own code) and a few terms per
+//! edge; an arc sums S node by node with the load.
 
 use super::on_part::{cor_fan, cor_fan_with, for_each_graded, smooth_nodes, FanNodeSum};
 use super::{Footprint, SupportModel, COR_FAN_RANGE};
