@@ -113,6 +113,7 @@ fn judge_corrected(
             planned: c.release_velocity(),
             planner: s.loaded.settings.planner,
             at: CORRECT_AT,
+            warm: None,
         }),
     };
     let (sensed, run) = s.prepared.track_sensed_recorded(truth, &sensing).unwrap();

@@ -3,10 +3,11 @@
 //! Table 4.1 goal from the default guess (issue 17: plan median ÷ slide median ≤ 3), a warm
 //! re-plan ([`ReleasePlanner::replan`]) on a support 7 % rougher (≤ 2 slides), the same on
 //! two platforms with only the first one 7 % rougher (where the scaled velocity is not the
-//! answer; from [`ReleasePlanner::warm_start`], divided by the slide on that support, also
-//! benched), and one slide with its Jacobian by forward sensitivities (sensitivity median ÷
-//! slide median: what a sensitivity slide costs in plain slides); for the rectangle also
-//! Algorithm 2.
+//! answer; from [`ReleasePlanner::warm_start`], made outside the timed loop: its release
+//! tabulated over the platforms' μ ratio; ≤ 2 slides, divided by the slide of the re-planned
+//! velocity on that support, also benched), and one slide with its Jacobian by forward
+//! sensitivities (sensitivity median ÷ slide median: what a sensitivity slide costs in plain
+//! slides); for the rectangle also Algorithm 2.
 //!
 //! The "slides" of the issue's ratio are slide-equivalents of work (a loose early slide costs
 //! a fraction of one, a sensitivity slide more than one); the plan's own count by kind is
@@ -79,18 +80,23 @@ fn benches(c: &mut Criterion) {
             .unwrap();
         let rougher2 = two.with_mu(1.07 * thesis::MU).unwrap();
         let replanner2 = ReleasePlanner::new(&part, rougher2.clone(), settings).unwrap();
+        let v2 = replanner2
+            .replan(&request, &warm2)
+            .unwrap()
+            .release_velocity;
         c.bench_function(
             &format!("warm re-plan {name} (two platforms, first mu + 7 %)"),
             |b| b.iter(|| replanner2.replan(black_box(&request), &warm2).unwrap()),
         );
-        // The re-plan's own slide-equivalent: a slide on that support (the straddle of two
-        // platforms of different μ makes it dearer than the one-platform slide).
+        // The re-plan's own slide-equivalent: the slide of its velocity on that support (the
+        // straddle of two platforms of different μ makes it dearer than the one-platform
+        // slide).
         let sim2 = SlideSimulator::new(&part, rougher2).unwrap();
         c.bench_function(
             &format!("slide {name} (two platforms, first mu + 7 %)"),
             |b| {
                 b.iter(|| {
-                    sim2.final_pose(black_box(&Pose2::IDENTITY), black_box(&v))
+                    sim2.final_pose(black_box(&Pose2::IDENTITY), black_box(&v2))
                         .unwrap()
                 })
             },

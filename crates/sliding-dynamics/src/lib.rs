@@ -73,9 +73,9 @@ pub use body::{BodyScales, SlidingBody};
 pub use error::SlidingError;
 pub use graspless_geometry::support::{SupportModel, DEFAULT_GRAVITY};
 pub use planner::{
-    GoalOrientation, Method, PlanIterate, PlanRequest, PlanStatus, PlanWork, PlannerSettings,
-    ReleasePlan, ReleasePlanner, VelocityBounds, WarmStart,
-    MAX_ITERATIONS as MAX_PLANNER_ITERATIONS,
+    FrictionNode, GoalOrientation, Method, PlanIterate, PlanRequest, PlanStatus, PlanWork,
+    PlannerSettings, ReleasePlan, ReleasePlanner, VelocityBounds, WarmStart, FRICTION_NODES,
+    FRICTION_RANGE, MAX_ITERATIONS as MAX_PLANNER_ITERATIONS,
 };
 pub use simulator::{
     FinalMotion, FinalMotionKind, IntegrationStats, SimulationSettings, Slide, SlideSample,

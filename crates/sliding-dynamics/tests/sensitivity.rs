@@ -7,7 +7,7 @@ use graspless_core_types::{Pose2, Twist2, Wrench2};
 use graspless_geometry::{MassProperties, Part};
 use graspless_sliding_dynamics::{
     PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, SlideSimulator, SlidingBody,
-    SlidingError, SupportModel, WarmStart,
+    SlidingError, SupportModel, WarmStart, FRICTION_NODES, FRICTION_RANGE,
 };
 use graspless_thesis_data::ch4 as thesis;
 
@@ -141,46 +141,69 @@ fn slides_per_plan_by_kind() {
     }
 }
 
-/// A warm start from the plan on another μ (±10 %): on one platform the slide of μ' is the
-/// slide of μ with every speed scaled by √(μ'/μ), so `replan`'s first shot is the answer (one
-/// plain slide, and `warm_start` takes none). On two platforms with only the first one's μ
-/// changed that shot misses by 7–11e-2 rad (the turn depends on how the friction work splits
-/// between the platforms): `warm_start` adds the final pose's sensitivity to the μ ratio (one
-/// plain slide, before the re-plan), the re-plan's first shot is the linear prediction
-/// (missing by the change's second order, about 2–3e-3 rad) and it goes on with Broyden
-/// updates on plain slides, no sensitivity slide (one costs about four plain slides there):
-/// at most five plain slides (what it reaches; not the issue's ≤ 2, which a first-order
-/// prediction cannot reach at the planner's 1e-9 tolerance). Without the prediction
-/// (`friction_sensitivity: None`) the triangle and the curved part take six. Either way the
-/// plan is checked by simulation.
+/// A warm start from the plan on another μ: on one platform the slide of μ' is the slide of
+/// μ with every speed scaled by √(μ'/μ), so `replan`'s first shot is the answer (one plain
+/// slide, and `warm_start` takes none). On two platforms (boundary at 0.6 of the goal's x,
+/// both at the thesis's μ) with only the first one's μ changed, that shot misses by
+/// 7–11e-2 rad; `warm_start` tabulates the release over the change of ln(μ₂/μ₁) (offline,
+/// before the loop) and the re-plan shoots the interpolated velocity, then one Newton step on
+/// the interpolated Jacobian: at most two plain slides and no sensitivity slide (issue 17 §2:
+/// ≤ 2), on the six thesis parts at μ₁ × {0.9, 0.95, 1.05, 1.1}, each plan checked by
+/// simulation within 1e-8. A table with one node moved (its velocity kept) takes more.
 #[test]
 fn warm_start_replans_on_a_changed_mu() {
-    for name in ["triangle", "curved", "slope"] {
+    let heavy = std::env::var_os("GRASPLESS_HEAVY").is_some();
+    let mut worst_miss = 0.0f64;
+    for name in [
+        "triangle",
+        "rectangle",
+        "pentagon",
+        "curved",
+        "step",
+        "slope",
+    ] {
         let part = thesis::part(name).unwrap().unwrap();
         let goal = Pose2::from(thesis::table_4_1_row(name).unwrap().goal);
         let xb = 0.6 * goal.x;
         let two = support()
             .with_second_platform([[xb, 1.0], [xb, -1.0]], thesis::MU)
             .unwrap();
+        let settings = PlannerSettings {
+            record_history: true,
+            ..PlannerSettings::default()
+        };
         for (platforms, nominal) in [(1, support()), (2, two)] {
-            let planner =
-                ReleasePlanner::new(&part, nominal.clone(), PlannerSettings::default()).unwrap();
+            let planner = ReleasePlanner::new(&part, nominal.clone(), settings).unwrap();
             let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
             assert!(plan.jacobian.is_some(), "{name}");
             let (warm, prep) = planner.warm_start(&Pose2::IDENTITY, &plan).unwrap();
+            let nodes = warm.friction_nodes.len();
+            if platforms == 1 {
+                assert_eq!(prep.total(), 0, "{name}");
+                assert!(warm.friction_sensitivity.is_none() && nodes == 0, "{name}");
+            } else {
+                assert!(warm.friction_sensitivity.is_some(), "{name}");
+                assert_eq!(nodes, FRICTION_NODES, "{name}: {prep:?}");
+                eprintln!("{name}: offline {prep:?} for {nodes} nodes");
+            }
+            // The serde form round-trips and an old one (no nodes) still reads.
+            let json = serde_json::to_value(&warm).unwrap();
             assert_eq!(
-                (prep.slides, prep.sensitivity_slides),
-                (platforms - 1, 0),
-                "{name}"
+                serde_json::from_value::<WarmStart>(json.clone()).unwrap(),
+                warm
             );
-            assert_eq!(
-                warm.friction_sensitivity.is_some(),
-                platforms == 2,
-                "{name}"
-            );
-            for ratio in [0.9, 1.1] {
+            let mut old = json;
+            old.as_object_mut().unwrap().remove("friction_nodes");
+            let old: WarmStart = serde_json::from_value(old).unwrap();
+            assert!(old.friction_nodes.is_empty());
+            let ratios: &[f64] = if heavy {
+                &[0.8, 0.85, 0.9, 0.95, 0.98, 1.02, 1.05, 1.1, 1.15, 1.2]
+            } else {
+                &[0.9, 0.95, 1.05, 1.1]
+            };
+            for &ratio in ratios {
                 let other = nominal.with_mu(thesis::MU * ratio).unwrap();
-                let re = ReleasePlanner::new(&part, other.clone(), PlannerSettings::default())
+                let re = ReleasePlanner::new(&part, other.clone(), settings)
                     .unwrap()
                     .replan(&PlanRequest::from_origin(goal), &warm)
                     .unwrap();
@@ -198,11 +221,30 @@ fn warm_start_replans_on_a_changed_mu() {
                 if platforms == 1 {
                     assert_eq!((w.slides, w.sensitivity_slides), (1, 0), "{what}");
                 } else {
-                    assert!(w.slides <= 5 && w.sensitivity_slides == 0, "{what}: {w:?}");
+                    let miss = re.history[0].residual;
+                    worst_miss = worst_miss.max(miss);
+                    eprintln!("{what}: {w:?}, first shot misses by {miss:.1e}");
+                    assert!(w.slides <= 2 && w.sensitivity_slides == 0, "{what}: {w:?}");
                 }
+            }
+            if platforms == 2 && name == "curved" {
+                // Mutation: the node next to the middle moved to the middle's neighbour on
+                // the other side (its velocity kept): the interpolant is off, more slides.
+                let mut bad = warm.clone();
+                let mid = FRICTION_NODES / 2;
+                bad.friction_nodes[mid + 1].ratio_change *= 0.5;
+                let other = nominal.with_mu(thesis::MU * 0.95).unwrap();
+                let re = ReleasePlanner::new(&part, other, settings)
+                    .unwrap()
+                    .replan(&PlanRequest::from_origin(goal), &bad)
+                    .unwrap();
+                assert!(re.work.total() > 2, "{:?}", re.work);
             }
         }
     }
+    eprintln!(
+        "worst first-shot miss {worst_miss:.1e} with {FRICTION_NODES} nodes over ±{FRICTION_RANGE}"
+    );
     // A warm start that is not finite is a typed error.
     let part = thesis::part("triangle").unwrap().unwrap();
     let planner = ReleasePlanner::new(&part, support(), PlannerSettings::default()).unwrap();

@@ -18,6 +18,27 @@ use graspless_transfer::{
 };
 use std::time::Instant;
 
+/// The release corrections' slides (the re-plan on the identified μ), if any were made.
+fn correction_slides(m: &MonteCarlo) {
+    let mut slides: Vec<usize> = m
+        .samples
+        .iter()
+        .filter_map(|s| s.correction.map(|c| c.simulations))
+        .collect();
+    if slides.is_empty() {
+        return;
+    }
+    slides.sort_unstable();
+    let mean = slides.iter().sum::<usize>() as f64 / slides.len() as f64;
+    println!(
+        "{:16} corrections: {} re-plans, slides mean {mean:.2}, median {}, max {}",
+        "",
+        slides.len(),
+        slides[slides.len() / 2],
+        slides[slides.len() - 1],
+    );
+}
+
 /// After the stop (stage 3): how many runs restarted, how often, and how far the part moved.
 fn after_stop(m: &MonteCarlo) {
     let runs: Vec<_> = m.samples.iter().filter_map(|s| s.stage3.as_ref()).collect();
@@ -129,6 +150,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let m = monte_carlo_with(&r.part, c, &prepared, mode, 0.1, runs, 7)?;
             row(name, c, &m, t.elapsed().as_secs_f64());
             after_stop(&m);
+            correction_slides(&m);
             Ok(())
         };
         show(feedback.name(), &out.chosen, &mode)?;

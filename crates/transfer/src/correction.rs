@@ -6,8 +6,10 @@
 //! correction asked for, at a share `at` of the trajectory (default 0.75: most of the push's
 //! information is in, a quarter of the trajectory is left to change the velocity) the release
 //! velocity is re-planned on the support with the identified μ — the ch. 4 planner's `replan`,
-//! warm-started from the planned velocity scaled by √(μ̂/μ), which on one platform is the
-//! answer and on two a few slides from it — and the rest of the commanded trajectory becomes
+//! warm-started from the planner's [`warm_start`] of the candidate's plan (made once before
+//! the runs): on one platform the planned velocity scaled by √(μ̂/μ), which is the answer
+//! (one slide); on two the release tabulated over the platforms' μ ratio, interpolated and
+//! refined by one Newton step (two slides) — and the rest of the commanded trajectory becomes
 //! a quintic to the same release pose with the commanded release velocity moved by the
 //! re-planned change; the law's model plant takes the identified μ too (certainty
 //! equivalence: its feed-forward then cancels the friction the part meets, so the tracking
@@ -23,7 +25,7 @@ use graspless_cooperative_control::{PlantState, PushedPlant};
 use graspless_core_types::{Pose2, Twist2};
 use graspless_geometry::{Part, SupportModel};
 use graspless_sliding_dynamics::{
-    PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner, WarmStart,
+    PlanRequest, PlanStatus, PlannerSettings, ReleasePlan, ReleasePlanner, WarmStart,
 };
 use serde::{Deserialize, Serialize};
 
@@ -63,6 +65,27 @@ pub struct Replan<'a> {
     pub planner: PlannerSettings,
     /// The share of the trajectory at which to correct (in (0, 1)).
     pub at: f64,
+    /// The planner's warm start from the candidate's plan on `nominal` ([`warm_start`]:
+    /// on two platforms the release tabulated over the platforms' μ ratio, so that the
+    /// re-plan takes two slides), made once before the runs. `None`: the planned velocity
+    /// alone, scaled by √(μ̂/μ) (exact on one platform; on two, a few slides from the
+    /// answer).
+    pub warm: Option<&'a WarmStart>,
+}
+
+/// The warm start a release correction re-plans from ([`Replan::warm`]): the ch. 4
+/// planner's [`ReleasePlanner::warm_start`] from `plan` (planned from `release` on
+/// `nominal`), with `settings`. On two platforms it takes some 30 plain and 7 sensitivity
+/// slides (once per candidate, not per run); on one, none.
+pub fn warm_start(
+    part: &Part,
+    nominal: &SupportModel,
+    settings: PlannerSettings,
+    release: &Pose2,
+    plan: &ReleasePlan,
+) -> Result<WarmStart, TransferError> {
+    let planner = ReleasePlanner::new(part, nominal.clone(), settings)?;
+    Ok(planner.warm_start(release, plan)?.0)
 }
 
 /// A release correction that was made.
@@ -106,19 +129,27 @@ pub(crate) fn replan(
     let support = r.nominal.with_mu(mu)?;
     let planner = ReleasePlanner::new(r.part, support, r.planner)?;
     // The planner's warm start scales the planned velocity by √(μ̂/μ) itself.
-    let warm = WarmStart {
-        release_velocity: r.planned,
-        goal: r.goal,
-        support: r.nominal.clone(),
-        jacobian: None,
-        friction_sensitivity: None,
+    let planned;
+    let warm = match r.warm {
+        Some(w) => w,
+        None => {
+            planned = WarmStart {
+                release_velocity: r.planned,
+                goal: r.goal,
+                support: r.nominal.clone(),
+                jacobian: None,
+                friction_sensitivity: None,
+                friction_nodes: Vec::new(),
+            };
+            &planned
+        }
     };
     let request = PlanRequest {
         start: r.release,
         goal: r.goal,
         initial_guess: None,
     };
-    let plan = planner.replan(&request, &warm)?;
+    let plan = planner.replan(&request, warm)?;
     Ok(ReleaseCorrection {
         at,
         mu,
@@ -221,4 +252,90 @@ pub(crate) fn truth(
         support.clone(),
         *model.settings(),
     )?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ReleaseOrientation, TransferPlanner, TransferTask};
+    use graspless_sliding_dynamics::{SlideSimulator, FRICTION_NODES};
+    use graspless_thesis_data::data_path;
+
+    /// The transfer's task on two platforms (`rectangle_two_platforms.json`, the release
+    /// `graspless run` chooses: 0.3 m at the goal's orientation) at identified μ₁ over ±10 %
+    /// (μ₂ nominal, 21 values): the correction from the planner's warm start re-plans in two
+    /// plain slides on at least 17 of them, and in at most four (where the second shot
+    /// meets the slide's step-control noise and the re-plan goes on on slides ten times
+    /// tighter; this 0.64 s, nearly translating slide's pose is not smooth in the velocity
+    /// below about 1e-8 rad at the planner's default 1e-10), from the planned velocity alone
+    /// in more on average. Each corrected release reaches the goal by simulation at 1e-12
+    /// within 3e-7 (the default 1e-10 slide's own accuracy here: the plans that converged
+    /// on it to 1e-9 miss by up to 1.7e-7 rad at 1e-12).
+    #[test]
+    fn the_correction_replans_in_two_slides_on_two_platforms() {
+        let loaded = TransferTask::load(data_path("tasks/rectangle_two_platforms.json")).unwrap();
+        let r = &loaded.request;
+        let c = TransferPlanner::new(loaded.settings.clone())
+            .unwrap()
+            .candidate(r, 0.3, ReleaseOrientation::Goal)
+            .unwrap()
+            .unwrap();
+        let settings = loaded.settings.planner;
+        let warm = warm_start(
+            &r.part,
+            &r.support,
+            settings,
+            &c.release_pose,
+            &c.release_plan,
+        )
+        .unwrap();
+        assert_eq!(warm.friction_nodes.len(), FRICTION_NODES);
+        let nominal = r.support.mu();
+        let goal = c.release_plan.goal;
+        let (mut two, mut with_warm, mut plain) = (0, 0, 0);
+        let mut worst = 0.0f64;
+        let ratios: Vec<f64> = (0..=20).map(|k| 0.9 + 0.01 * f64::from(k)).collect();
+        for &ratio in &ratios {
+            let mu = nominal * ratio;
+            let with = |warm| Replan {
+                part: &r.part,
+                nominal: &r.support,
+                release: c.release_pose,
+                goal,
+                planned: c.release_velocity(),
+                planner: settings,
+                at: CORRECT_AT,
+                warm,
+            };
+            let fix = replan(&with(Some(&warm)), mu, 0.0, 0.0).unwrap();
+            let what = format!("mu x{ratio}: {fix:?}");
+            assert_eq!(fix.status, PlanStatus::Converged, "{what}");
+            assert!(fix.simulations <= 4, "{what}");
+            two += usize::from(fix.simulations <= 2);
+            with_warm += fix.simulations;
+            let (p, _) = SlideSimulator::new(&r.part, r.support.with_mu(mu).unwrap())
+                .unwrap()
+                .with_tolerance(1e-12)
+                .unwrap()
+                .final_pose(&c.release_pose, &fix.velocity)
+                .unwrap();
+            worst = worst
+                .max(p.distance(&goal))
+                .max((p.theta - goal.theta).abs());
+            assert!(
+                p.distance(&goal) < 3e-7 && (p.theta - goal.theta).abs() < 3e-7,
+                "{what}: {p:?}"
+            );
+            plain += replan(&with(None), mu, 0.0, 0.0).unwrap().simulations;
+        }
+        eprintln!(
+            "{two} of {} in two slides; slides {with_warm} with the warm start, {plain} without; \
+             worst miss at 1e-12 {worst:.1e}",
+            ratios.len()
+        );
+        assert!(
+            two >= 17 && plain > with_warm,
+            "{two}, {with_warm} vs {plain}"
+        );
+    }
 }

@@ -75,9 +75,9 @@ pub mod trajectory;
 pub use candidate::{Planned, ReleaseOrientation, TransferCandidate};
 pub use error::{Refusal, TransferError};
 pub use monte_carlo::{
-    execute, execute_prepared, execute_with, friction_of_run, monte_carlo, monte_carlo_prepared,
-    monte_carlo_with, sensor_seed, support_of_run, MonteCarlo, RunMode, Spread, TransferRun,
-    MAX_RUNS,
+    correction_warm_start, execute, execute_prepared, execute_warm, execute_with, friction_of_run,
+    monte_carlo, monte_carlo_prepared, monte_carlo_with, sensor_seed, support_of_run, MonteCarlo,
+    RunMode, Spread, TransferRun, MAX_RUNS,
 };
 pub use planner::{
     CandidateStatus, CandidateSummary, TransferOutcome, TransferPlanner, TransferStatus,

@@ -20,7 +20,7 @@ use graspless_cooperative_control::PlantState;
 use graspless_core_types::noise::GaussianNoise;
 use graspless_core_types::{angle::wrap_pi, Pose2};
 use graspless_geometry::{Part, SupportModel};
-use graspless_sliding_dynamics::{PlanStatus, PlannerSettings, SlideSimulator};
+use graspless_sliding_dynamics::{PlanStatus, PlannerSettings, SlideSimulator, WarmStart};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -84,6 +84,35 @@ pub struct RunMode<'a> {
     pub correct_before_tilt: bool,
 }
 
+impl RunMode<'_> {
+    /// Whether runs in this mode re-plan the release on the identified μ.
+    pub fn corrects(&self) -> bool {
+        let m = self.feedback.mode;
+        m.identifies() && (self.correct_before_tilt || !m.tilts())
+    }
+}
+
+/// The warm start the release corrections of `mode` re-plan `candidate` from
+/// ([`crate::correction::warm_start`]; `None` when the mode does not correct): made once per
+/// candidate, before a Monte Carlo's runs.
+pub fn correction_warm_start(
+    part: &Part,
+    candidate: &TransferCandidate,
+    mode: &RunMode<'_>,
+) -> Result<Option<WarmStart>, TransferError> {
+    if !mode.corrects() {
+        return Ok(None);
+    }
+    crate::correction::warm_start(
+        part,
+        mode.nominal,
+        mode.planner,
+        &candidate.release_pose,
+        &candidate.release_plan,
+    )
+    .map(Some)
+}
+
 impl<'a> RunMode<'a> {
     /// Open loop on `nominal`.
     pub fn open_loop(nominal: &'a SupportModel) -> Self {
@@ -132,7 +161,9 @@ pub fn execute_prepared(
 }
 
 /// Runs one transfer in `mode` on the `truth` support, the sensors seeded by `seed`; with
-/// `detail`, the identification keeps its history (the estimate at every camera frame).
+/// `detail`, the identification keeps its history (the estimate at every camera frame). A
+/// release correction re-plans from the planned velocity alone ([`execute_warm`] with
+/// `None`; a Monte Carlo makes the planner's warm start once for all its runs).
 pub fn execute_with(
     part: &Part,
     candidate: &TransferCandidate,
@@ -142,6 +173,22 @@ pub fn execute_with(
     seed: u64,
     detail: bool,
 ) -> Result<TransferRun, TransferError> {
+    execute_warm(part, candidate, prepared, mode, truth, seed, detail, None)
+}
+
+/// [`execute_with`], the release correction re-planning from `warm`
+/// ([`correction_warm_start`]; `None`: from the planned velocity alone).
+#[allow(clippy::too_many_arguments)]
+pub fn execute_warm(
+    part: &Part,
+    candidate: &TransferCandidate,
+    prepared: &dyn PreparedStage,
+    mode: &RunMode<'_>,
+    truth: &SupportModel,
+    seed: u64,
+    detail: bool,
+    warm: Option<&WarmStart>,
+) -> Result<TransferRun, TransferError> {
     let fb = &mode.feedback;
     let sensed = if fb.mode.identifies() {
         prepared.deliver_sensed(
@@ -150,7 +197,7 @@ pub fn execute_with(
                 sensors: fb.sensors,
                 seed,
                 mu_prior: mode.mu_prior,
-                correction: (mode.correct_before_tilt || !fb.mode.tilts()).then_some(Replan {
+                correction: mode.corrects().then_some(Replan {
                     part,
                     nominal: mode.nominal,
                     release: candidate.release_pose,
@@ -158,6 +205,7 @@ pub fn execute_with(
                     planned: candidate.release_velocity(),
                     planner: mode.planner,
                     at: mode.correct_at,
+                    warm,
                 }),
             },
         )?
@@ -355,7 +403,8 @@ pub fn monte_carlo_prepared(
 }
 
 /// Runs `runs` transfers in `mode` in parallel (rayon): run k on [`support_of_run`] with the
-/// sensors seeded by [`sensor_seed`].
+/// sensors seeded by [`sensor_seed`], the release corrections (if any) re-planning from the
+/// candidate's [`correction_warm_start`], made once before the runs.
 pub fn monte_carlo_with(
     part: &Part,
     candidate: &TransferCandidate,
@@ -377,11 +426,13 @@ pub fn monte_carlo_with(
             format!("must be in 1..={MAX_RUNS}, got {runs}"),
         ));
     }
+    // The corrections' warm start, once for all runs.
+    let warm = correction_warm_start(part, candidate, mode)?;
     let samples: Vec<TransferRun> = (0..runs)
         .into_par_iter()
         .map(|k| {
             let truth = support_of_run(mode.nominal, friction_error, seed, k)?;
-            execute_with(
+            execute_warm(
                 part,
                 candidate,
                 prepared,
@@ -389,6 +440,7 @@ pub fn monte_carlo_with(
                 &truth,
                 sensor_seed(seed, k),
                 false,
+                warm.as_ref(),
             )
         })
         .collect::<Result<_, _>>()?;

@@ -83,6 +83,7 @@ impl Setup {
                 planned: c.release_velocity(),
                 planner: self.loaded.settings.planner,
                 at: CORRECT_AT,
+                warm: None,
             }),
         };
         self.prepared.track_sensed(truth, &sensing).unwrap()

@@ -33,7 +33,7 @@ pub use guess::VelocityBounds;
 pub(crate) use plan::SolverOutcome;
 pub use plan::{PlanIterate, PlanRequest, PlanStatus, PlanWork, ReleasePlan};
 pub use settings::{GoalOrientation, Method, PlannerSettings, MAX_ITERATIONS};
-pub use warm::WarmStart;
+pub use warm::{FrictionNode, WarmStart, FRICTION_NODES, FRICTION_RANGE};
 
 use crate::{SlideSimulator, SlidingBody, SlidingError, SupportModel};
 use graspless_core_types::{angle::wrap_pi, GoalError, Pose2, Twist2};

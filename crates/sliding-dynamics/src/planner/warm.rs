@@ -2,7 +2,8 @@
 //! correction on an identified μ).
 
 use super::{
-    trust_region, GoalOrientation, Method, PlanRequest, PlanWork, ReleasePlan, ReleasePlanner,
+    trust_region, GoalOrientation, Method, PlanIterate, PlanRequest, PlanStatus, PlanWork,
+    ReleasePlan, ReleasePlanner, SolverOutcome,
 };
 use crate::{SlideSimulator, SlidingBody, SlidingError, SupportModel};
 use graspless_core_types::{angle::wrap_pi, Pose2, Twist2};
@@ -21,9 +22,12 @@ use serde::{Deserialize, Serialize};
 /// shape) the shot is loose and the scaled Jacobian `J/√(μ'g'/(μg))` stands in for the first
 /// sensitivity slide.
 ///
-/// On two platforms, [`ReleasePlanner::warm_start`] adds the final pose's sensitivity to the
-/// ratio of the two platforms' μ ([`WarmStart::friction_sensitivity`]): with it the re-plan
-/// first predicts the corrected velocity in one linear step (see [`ReleasePlanner::replan`]).
+/// On two platforms, [`ReleasePlanner::warm_start`] tabulates the release over the ratio of
+/// the two platforms' μ ([`WarmStart::friction_nodes`]): every support of those platforms
+/// is a node line's with the speeds scaled, so the re-plan interpolates the answer and
+/// refines it by one Newton step (two slides, see [`ReleasePlanner::replan`]). Outside the
+/// table it first predicts the corrected velocity in one linear step from the final pose's
+/// sensitivity to that ratio ([`WarmStart::friction_sensitivity`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WarmStart {
     /// The previous release velocity (world frame).
@@ -40,7 +44,38 @@ pub struct WarmStart {
     /// `(v, μ₁, μ₂)`, so `∂/∂ln μ₁ + ∂/∂ln μ₂ = −½ J v`. `None`: no prediction.
     #[serde(default)]
     pub friction_sensitivity: Option<[f64; 3]>,
+    /// On two platforms: the release solved offline at Chebyshev–Lobatto nodes of the change
+    /// `d` of `ln(μ₂/μ₁)` over `|d| ≤` [`FRICTION_RANGE`] (μ₁ and g held, μ₂ scaled by `eᵈ`),
+    /// each with its velocity and its pose Jacobian, from [`ReleasePlanner::warm_start`]
+    /// (empty: none; the re-plan then takes the linear prediction).
+    #[serde(default)]
+    pub friction_nodes: Vec<FrictionNode>,
 }
+
+/// One node of [`WarmStart::friction_nodes`]: the release that reaches the warm start's goal
+/// on its support with the second platform's μ scaled by `eᵈ`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FrictionNode {
+    /// The change `d` of `ln(μ₂/μ₁)` from the warm start's support.
+    pub ratio_change: f64,
+    /// The release velocity that reaches the goal there (converged at the planner's
+    /// tolerance).
+    pub release_velocity: Twist2,
+    /// The final pose's Jacobian `∂(X, Y, θ)_f/∂(Ẋ, Ẏ, θ̇)` there (a sensitivity slide at
+    /// that velocity), row-major.
+    pub jacobian: [[f64; 3]; 3],
+}
+
+/// The half-width of the range of `d = Δln(μ₂/μ₁)` that [`ReleasePlanner::warm_start`]
+/// tabulates: μ₁ from −22 % to +28 % with μ₂ held, twice the transfer's ±10 % friction
+/// error, with room for the estimate's uncertainty. Outside it [`ReleasePlanner::replan`] takes the linear
+/// prediction.
+pub const FRICTION_RANGE: f64 = 0.25;
+
+/// The number of Chebyshev–Lobatto nodes over ±[`FRICTION_RANGE`] (odd: the middle one is
+/// the plan itself). See [`ReleasePlanner::warm_start`] for the interpolation error against
+/// the node count.
+pub const FRICTION_NODES: usize = 7;
 
 /// The relative step in μ₂ of [`ReleasePlanner::warm_start`]'s one-sided difference: its
 /// truncation error is about a thousandth of the derivative, and the slide's own error
@@ -56,7 +91,56 @@ impl WarmStart {
             support: support.clone(),
             jacobian: plan.jacobian,
             friction_sensitivity: None,
+            friction_nodes: Vec::new(),
         }
+    }
+
+    /// `(c, d)` for a re-plan on `support`: the speed scale `c = sqrt(μ₁'g'/(μ₁g))` and the
+    /// change `d` of `ln(μ₂/μ₁)`, when `support` is this warm start's with only the two
+    /// platforms' μ and g changed (`None` otherwise, or on one platform).
+    fn ratio_change(&self, support: &SupportModel) -> Option<(f64, f64)> {
+        let (old, new) = (self.support.second_platform()?, support.second_platform()?);
+        let same = self
+            .support
+            .with_mu(support.mu())
+            .and_then(|s| s.with_gravity(support.gravity()))
+            .and_then(|s| s.with_second_mu(new.mu()))
+            .is_ok_and(|s| &s == support);
+        if !same {
+            return None;
+        }
+        let c = (support.deceleration() / self.support.deceleration()).sqrt();
+        let d = (new.mu() / support.mu()).ln() - (old.mu() / self.support.mu()).ln();
+        (c.is_finite() && d.is_finite()).then_some((c, d))
+    }
+
+    /// The tabulated release velocity and Jacobian at `d` (barycentric interpolation on
+    /// the nodes, `None` outside their range or without nodes).
+    fn interpolate(&self, d: f64) -> Option<(Vector3<f64>, Matrix3<f64>)> {
+        let nodes = &self.friction_nodes;
+        let (lo, hi) = nodes
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| {
+                (a.min(n.ratio_change), b.max(n.ratio_change))
+            });
+        if nodes.len() < 2 || !(lo <= d && d <= hi) {
+            return None;
+        }
+        let value = |n: &FrictionNode| {
+            let v = n.release_velocity;
+            let mut f = [
+                v.vx, v.vy, v.omega, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            ];
+            for (k, x) in n.jacobian.iter().flatten().enumerate() {
+                f[3 + k] = *x;
+            }
+            f
+        };
+        let d_k: Vec<f64> = nodes.iter().map(|n| n.ratio_change).collect();
+        let f = barycentric(&d_k, &nodes.iter().map(value).collect::<Vec<_>>(), d)?;
+        let v = Vector3::new(f[0], f[1], f[2]);
+        let j = Matrix3::from_fn(|r, k| f[3 + 3 * r + k]);
+        (f.iter().all(|x| x.is_finite())).then_some((v, j))
     }
 
     /// The velocity predicted for `support` in one linear step: the previous velocity plus
@@ -116,6 +200,21 @@ impl WarmStart {
                 ),
             ));
         }
+        let nodes_finite = self.friction_nodes.iter().all(|n| {
+            let v = n.release_velocity;
+            [n.ratio_change, v.vx, v.vy, v.omega]
+                .iter()
+                .chain(n.jacobian.iter().flatten())
+                .all(|x| x.is_finite())
+        });
+        let mut d: Vec<f64> = self.friction_nodes.iter().map(|n| n.ratio_change).collect();
+        d.sort_by(f64::total_cmp);
+        if !nodes_finite || d.windows(2).any(|w| w[0] == w[1]) {
+            return Err(SlidingError::setting(
+                "warm_start",
+                "the friction nodes must be finite, at distinct ratio changes",
+            ));
+        }
         Ok(())
     }
 
@@ -133,10 +232,41 @@ impl WarmStart {
 }
 
 impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
-    /// The warm start from `plan`, made by this planner from `start`, with the final pose's
-    /// sensitivity to the second platform's μ on a support of two platforms (one plain slide
-    /// at the planner's tolerance, a one-sided difference; on one platform none is needed and
-    /// none is taken). The slides it took are returned beside it.
+    /// The warm start from `plan`, made by this planner from `start`. The slides it took
+    /// are returned beside it. On one platform it takes none (the μ-scaled velocity is the
+    /// answer, see [`WarmStart`]). On two platforms, with a converged plan of
+    /// [`Method::TrustRegion`]:
+    ///
+    /// - [`WarmStart::friction_sensitivity`]: the final pose's sensitivity to the second
+    ///   platform's μ (one plain slide at the planner's tolerance, a one-sided difference),
+    ///   for the linear prediction outside the tabulated range;
+    /// - [`WarmStart::friction_nodes`]: the release solved at the [`FRICTION_NODES`]
+    ///   Chebyshev–Lobatto nodes `d_k = −D cos(kπ/(n−1))`, `D =` [`FRICTION_RANGE`], of the
+    ///   change of `ln(μ₂/μ₁)` (μ₂ scaled by `eᵈ`, μ₁ and g held). By the speed scaling of
+    ///   [`WarmStart`] every support of the same platforms with other μ₁, μ₂ and g is one of
+    ///   these with the speeds scaled by `c = sqrt(μ₁'g'/(μ₁g))`: the answer on it is
+    ///   `c v(d)`, `v(d)` the release on the node line, smooth in `d` while the slide
+    ///   crosses the boundary transversally, so a polynomial through the nodes converges
+    ///   geometrically in their number. The middle node is the plan itself; the others are
+    ///   solved by continuation outwards, each from its neighbour (the linear prediction
+    ///   first, then the secant extrapolation of the two nodes before it) on the
+    ///   neighbour's Jacobian (Broyden updates on plain slides), and every node's Jacobian
+    ///   is one sensitivity slide at its velocity, which also checks that it reaches the
+    ///   goal. A node that does not converge leaves the table empty (the re-plan then takes
+    ///   the linear prediction).
+    ///
+    /// Offline cost: about four plain slides and one sensitivity slide per node besides the
+    /// middle one (7 nodes: 27–29 plain and 7 sensitivity slides on the thesis parts, about
+    /// 55 plain-slide equivalents), once per plan.
+    ///
+    /// Interpolation error against the node count: the first shot's largest miss over the
+    /// six thesis parts at μ₁ × {0.9, 0.95, 1.05, 1.1} (boundary at 0.6 of the goal's x,
+    /// `warm_start_replans_on_a_changed_mu`) is 1.7e-7 with 5 nodes, 1.5e-7 with 7 and
+    /// 1.9e-7 with 9: a floor the node count does not lower, the slides' own error at the
+    /// default 1e-10 step control (a release's pose from the 1e-10 and the 1e-11 slide
+    /// differ by up to 1.7e-7 rad on the transfer's two platforms), not the polynomial's;
+    /// the Newton step takes it below the tolerance. With 3 nodes the truncation shows: the
+    /// triangle at μ₁ × 0.9 takes a third slide. 7 leaves a margin for other tasks.
     pub fn warm_start(
         &self,
         start: &Pose2,
@@ -161,22 +291,145 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
         let f = plan.final_pose;
         let s = [(p.x - f.x) / h, (p.y - f.y) / h, (p.theta - f.theta) / h];
         warm.friction_sensitivity = s.iter().all(|v| v.is_finite()).then_some(s);
+        if self.settings.method == Method::TrustRegion {
+            warm.friction_nodes = self
+                .friction_nodes(start, &warm, &mut work)?
+                .unwrap_or_default();
+        }
         Ok((warm, work))
     }
 
-    /// Re-plans `request` from a previous plan on another support ([`WarmStart`]): the
-    /// previous velocity scaled by `c = sqrt(μ'g'/(μg))` (or `request.initial_guess`, if
-    /// given) is shot first (at the planner's tolerance where the scaling is exact, see
-    /// [`WarmStart`], else loose), and if it misses, the trust region steps on the previous
-    /// Jacobian scaled by `1/c` instead of a first sensitivity slide.
+    /// The planner on this support with the second platform's μ scaled by `eᵈ`.
+    fn on_ratio_change(&self, d: f64) -> Result<Self, SlidingError> {
+        let support = self.sim.support();
+        let mu2 = support.second_platform().map_or(support.mu(), |s| s.mu()) * d.exp();
+        let sim = SlideSimulator::new(self.sim.body(), support.with_second_mu(mu2)?)?
+            .with_settings(*self.sim.settings())?;
+        Ok(ReleasePlanner {
+            sim,
+            settings: self.settings,
+        })
+    }
+
+    /// The nodes of [`WarmStart::friction_nodes`] (see [`ReleasePlanner::warm_start`];
+    /// `None`: one did not converge).
+    fn friction_nodes(
+        &self,
+        start: &Pose2,
+        warm: &WarmStart,
+        work: &mut PlanWork,
+    ) -> Result<Option<Vec<FrictionNode>>, SlidingError> {
+        let goal = warm.goal;
+        let ds = lobatto_nodes(FRICTION_NODES, FRICTION_RANGE);
+        let mid = FRICTION_NODES / 2;
+        let v0 = warm.release_velocity;
+        // A node's Jacobian by one sensitivity slide at its velocity, which must reach the
+        // goal.
+        let node = |planner: &Self, d: f64, v: Twist2, work: &mut PlanWork| {
+            work.sensitivity(false);
+            let s = planner
+                .sim
+                .final_pose_sensitivity(start, &v, self.settings.difference_step)?;
+            let p = s.final_pose;
+            let reached = (p.x - goal.x).abs() <= self.settings.position_tolerance
+                && (p.y - goal.y).abs() <= self.settings.position_tolerance
+                && (p.theta - goal.theta).abs() <= self.settings.angle_tolerance;
+            Ok::<_, SlidingError>(reached.then_some(FrictionNode {
+                ratio_change: d,
+                release_velocity: v,
+                jacobian: s.jacobian,
+            }))
+        };
+        let Some(centre) = node(self, 0.0, v0, work)? else {
+            return Ok(None);
+        };
+        let mut out = vec![centre];
+        for side in [
+            (mid + 1..FRICTION_NODES).collect::<Vec<_>>(),
+            (0..mid).rev().collect(),
+        ] {
+            let mut prev = vec![centre];
+            for k in side {
+                let d = ds[k];
+                let planner = self.on_ratio_change(d)?;
+                let last = prev[prev.len() - 1];
+                let guess = match prev.len() {
+                    1 => warm.predict(planner.sim.support(), &goal, 1.0),
+                    _ => {
+                        // The secant through the two nodes before this one.
+                        let before = prev[prev.len() - 2];
+                        let t = (d - last.ratio_change) / (last.ratio_change - before.ratio_change);
+                        let (a, b) = (last.release_velocity, before.release_velocity);
+                        Some(Twist2::new(
+                            a.vx + t * (a.vx - b.vx),
+                            a.vy + t * (a.vy - b.vy),
+                            a.omega + t * (a.omega - b.omega),
+                        ))
+                    }
+                }
+                .unwrap_or(last.release_velocity);
+                let prior = Matrix3::from_fn(|r, c| last.jacobian[r][c]);
+                let mut plan = planner.verify(
+                    start,
+                    &goal,
+                    guess,
+                    trust_region::solve(
+                        &planner,
+                        start,
+                        &goal,
+                        guess,
+                        true,
+                        Some((prior, false)),
+                        true,
+                    ),
+                )?;
+                *work += plan.work;
+                if !plan.converged() {
+                    plan = planner.plan_exact(start, &goal, Some(guess))?;
+                    *work += plan.work;
+                }
+                if !plan.converged() {
+                    return Ok(None);
+                }
+                let Some(n) = node(&planner, d, plan.release_velocity, work)? else {
+                    return Ok(None);
+                };
+                prev.push(n);
+                out.push(n);
+            }
+        }
+        out.sort_by(|a, b| a.ratio_change.total_cmp(&b.ratio_change));
+        Ok(Some(out))
+    }
+
+    /// Re-plans `request` from a previous plan on another support ([`WarmStart`]).
     ///
-    /// On two platforms with a [`WarmStart::friction_sensitivity`] the first shot is the
-    /// linear prediction instead: the scaled velocity plus `c J⁻¹ (Δgoal − S Δd)`, `Δd` the
-    /// change of `ln(μ₂/μ₁)` and `S` the sensitivity (it misses by the change's second order:
-    /// 2–3.4e-3 rad at μ₁ ± 10 % on the thesis parts, against 7–11e-2 rad for the scaled
-    /// velocity). There, with a previous Jacobian, the solve takes no sensitivity slide (one
-    /// costs about four plain slides on two platforms): Broyden updates on plain slides at
-    /// the planner's tolerance.
+    /// **With [`WarmStart::friction_nodes`]** (two platforms, the support the warm start's
+    /// with other μ₁, μ₂ and g, `d = Δln(μ₂/μ₁)` within the nodes' range, no caller's
+    /// guess): the tabulated velocity `v(d)` and Jacobian `J(d)` by barycentric
+    /// interpolation through the nodes, scaled to this support (`c v`, `J/c`, see
+    /// [`WarmStart`]), plus `(J/c)⁻¹ Δgoal` for a changed goal, is shot at the planner's
+    /// tolerance (1 slide); if it misses, one Newton step on `J/c` and a second slide (the
+    /// interpolated Jacobian's error times the first miss, and the miss's square, are far
+    /// below the tolerance). If that still misses, the trust region goes on from the Newton
+    /// step on `J/c` (Broyden updates on plain slides; on slides ten times tighter when the
+    /// miss is within 30 tolerances, the slide's noise floor). The first shot misses by at
+    /// most 1.5e-7 on the thesis parts at μ₁ ± 10 % (see [`ReleasePlanner::warm_start`]),
+    /// against 2–3.4e-3 rad for the linear prediction: two slides on all of them, and on 20
+    /// of 21 identified μ₁ over ±10 % on the transfer's two-platform task (the other: one
+    /// more, on tighter slides).
+    ///
+    /// **Otherwise** the previous velocity scaled by `c = sqrt(μ'g'/(μg))` (or
+    /// `request.initial_guess`, if given) is shot first (at the planner's tolerance where
+    /// the scaling is exact, see [`WarmStart`], else loose), and if it misses, the trust
+    /// region steps on the previous Jacobian scaled by `1/c` instead of a first sensitivity
+    /// slide. On two platforms with a [`WarmStart::friction_sensitivity`] the first shot is
+    /// the linear prediction instead: the scaled velocity plus `c J⁻¹ (Δgoal − S Δd)`, `Δd`
+    /// the change of `ln(μ₂/μ₁)` and `S` the sensitivity (it misses by the change's second
+    /// order: 2–3.4e-3 rad at μ₁ ± 10 % on the thesis parts, against 7–11e-2 rad for the
+    /// scaled velocity). There, with a previous Jacobian, the solve takes no sensitivity
+    /// slide (one costs about four plain slides on two platforms): Broyden updates on plain
+    /// slides at the planner's tolerance.
     ///
     /// With [`GoalOrientation::Modulo2Pi`] the goal's turn is the one nearest to the previous
     /// goal's. A solve that does not converge so falls back to a cold plan from the default
@@ -204,42 +457,49 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
         if self.settings.orientation == GoalOrientation::Modulo2Pi {
             goal.theta = from.goal.theta + wrap_pi(goal.theta - from.goal.theta);
         }
+        let start = request.start;
+        let trivial = start.x == goal.x && start.y == goal.y && start.theta == goal.theta;
+        let tabulated = match request.initial_guess {
+            Some(_) => None,
+            None if self.settings.method != Method::TrustRegion || trivial => None,
+            None => from
+                .ratio_change(self.sim.support())
+                .and_then(|(c, d)| from.interpolate(d).map(|(v, j)| (v * c, j / c))),
+        };
         let predicted = match request.initial_guess {
             Some(_) => None,
             None => from.predict(self.sim.support(), &goal, c),
         };
         let guess = predicted.unwrap_or(guess);
         let fallback = PlanRequest {
-            start: request.start,
+            start,
             goal,
             initial_guess: Some(guess),
         };
-        if self.settings.method != Method::TrustRegion
-            || (request.start.x == goal.x
-                && request.start.y == goal.y
-                && request.start.theta == goal.theta)
-        {
+        if self.settings.method != Method::TrustRegion || trivial {
             return self.plan(&fallback);
         }
-        let prior = from
-            .jacobian
-            .map(|j| nalgebra::Matrix3::from_fn(|r, k| j[r][k] / c));
-        let start = request.start;
-        let mut plan = self.verify(
-            &start,
-            &goal,
-            guess,
-            trust_region::solve(
-                self,
-                &start,
-                &goal,
-                guess,
-                true,
-                prior.map(|j| (j, from.scales_exactly_to(self.sim.support()))),
-                // Two platforms: a sensitivity slide costs about four plain ones there.
-                prior.is_some() && !self.sim.support().is_uniform(),
-            ),
-        )?;
+        let mut plan = match tabulated {
+            Some((v, j)) => self.replan_on_nodes(&start, &goal, &from.goal, v, j)?,
+            None => {
+                let prior = from.jacobian.map(|j| Matrix3::from_fn(|r, k| j[r][k] / c));
+                self.verify(
+                    &start,
+                    &goal,
+                    guess,
+                    trust_region::solve(
+                        self,
+                        &start,
+                        &goal,
+                        guess,
+                        true,
+                        prior.map(|j| (j, from.scales_exactly_to(self.sim.support()))),
+                        // Two platforms: a sensitivity slide costs about four plain ones there.
+                        prior.is_some() && !self.sim.support().is_uniform(),
+                    ),
+                )?
+            }
+        };
         if !plan.converged() {
             let retry = self.plan_exact(&start, &goal, None)?;
             let work = {
@@ -253,5 +513,165 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
         }
         plan.solve_time = t0.elapsed().as_secs_f64();
         Ok(plan)
+    }
+
+    /// The tabulated re-plan (see [`ReleasePlanner::replan`]): `v` and `j` the interpolated
+    /// velocity and pose Jacobian scaled to this support, `tabulated` the goal they reach.
+    fn replan_on_nodes(
+        &self,
+        start: &Pose2,
+        goal: &Pose2,
+        tabulated: &Pose2,
+        v: Vector3<f64>,
+        j: Matrix3<f64>,
+    ) -> Result<ReleasePlan, SlidingError> {
+        let set = &self.settings;
+        let lu = j.lu();
+        let shift = Vector3::new(
+            goal.x - tabulated.x,
+            goal.y - tabulated.y,
+            goal.theta - tabulated.theta,
+        );
+        let mut x = v + lu.solve(&shift).unwrap_or_else(Vector3::zeros);
+        let initial = Twist2::new(x[0], x[1], x[2]);
+        let mut work = PlanWork::default();
+        let mut history = Vec::new();
+        let mut miss = f64::INFINITY;
+        for iteration in 0..2 {
+            let velocity = Twist2::new(x[0], x[1], x[2]);
+            work.slide(false);
+            let Ok((pose, time)) = self.sim.final_pose(start, &velocity) else {
+                break;
+            };
+            let r = Vector3::new(pose.x - goal.x, pose.y - goal.y, pose.theta - goal.theta);
+            if set.record_history {
+                history.push(PlanIterate {
+                    iteration,
+                    release_velocity: velocity,
+                    travel_time: time,
+                    pose,
+                    residual: r.amax(),
+                });
+            }
+            miss = r.amax();
+            if r[0].abs() <= set.position_tolerance
+                && r[1].abs() <= set.position_tolerance
+                && r[2].abs() <= set.angle_tolerance
+            {
+                let outcome = SolverOutcome {
+                    status: PlanStatus::Converged,
+                    velocity,
+                    iterations: iteration,
+                    work,
+                    shooting_residual: None,
+                    history,
+                    simulated: Some((pose, time)),
+                    jacobian: Some(j),
+                };
+                return self.verify(start, goal, initial, outcome);
+            }
+            let Some(dx) = lu.solve(&r).filter(|d| d.iter().all(|v| v.is_finite())) else {
+                break;
+            };
+            x -= dx;
+        }
+        // Still off: the trust region from the last Newton step on the interpolated Jacobian.
+        // A second miss within `NOISE_FLOOR` goal tolerances, left by a Newton step on a
+        // Jacobian that is good to a part in 10⁴, is the slide's own step-control noise (its
+        // pose is not smooth in the velocity below that level: on the transfer's long, nearly
+        // translating slide about 1e-8 rad at the default 1e-10): there, as the cold planner
+        // does, on slides ten times tighter.
+        let guess = Twist2::new(x[0], x[1], x[2]);
+        let goal_tolerance = set.position_tolerance.max(set.angle_tolerance);
+        let tight = (miss <= NOISE_FLOOR * goal_tolerance)
+            .then(|| self.tighter())
+            .flatten();
+        let planner = tight.as_ref().unwrap_or(self);
+        let mut plan = planner.verify(
+            start,
+            goal,
+            initial,
+            trust_region::solve(planner, start, goal, guess, true, Some((j, false)), true),
+        )?;
+        work += plan.work;
+        plan.work = work;
+        plan.simulations = work.total();
+        Ok(plan)
+    }
+}
+
+/// The residual (in goal tolerances) below which a tabulated re-plan's second miss is taken
+/// for the slide's noise floor (as the trust region's own).
+const NOISE_FLOOR: f64 = 30.0;
+
+impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
+    /// The same planner on slides ten times tighter (as the cold planner's last retry).
+    fn tighter(&self) -> Option<Self> {
+        let tolerance = self.settings.simulation.tolerance / 10.0;
+        let sim = self.sim.with_tolerance(tolerance).ok()?;
+        let mut settings = self.settings;
+        settings.simulation.tolerance = tolerance;
+        Some(ReleasePlanner { sim, settings })
+    }
+}
+
+/// `n` Chebyshev–Lobatto points over `[−half, half]`, ascending (`−half cos(kπ/(n−1))`;
+/// the middle one of an odd count exactly 0).
+fn lobatto_nodes(n: usize, half: f64) -> Vec<f64> {
+    (0..n)
+        .map(|k| {
+            if 2 * k + 1 == n {
+                0.0
+            } else {
+                -half * (std::f64::consts::PI * k as f64 / (n - 1) as f64).cos()
+            }
+        })
+        .collect()
+}
+
+/// The polynomial through `(x_k, f_k)` at `t`, by the barycentric formula of the second kind
+/// (weights `w_k = 1/∏_{j≠k}(x_k − x_j)`; stable on Chebyshev points), componentwise.
+fn barycentric<const N: usize>(x: &[f64], f: &[[f64; N]], t: f64) -> Option<[f64; N]> {
+    if let Some(k) = x.iter().position(|&xk| xk == t) {
+        return Some(f[k]);
+    }
+    let mut num = [0.0; N];
+    let mut den = 0.0;
+    for (k, (xk, fk)) in x.iter().zip(f).enumerate() {
+        let w: f64 = x
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| i != k)
+            .map(|(_, xi)| 1.0 / (xk - xi))
+            .product();
+        let a = w / (t - xk);
+        den += a;
+        for (n, v) in num.iter_mut().zip(fk) {
+            *n += a * v;
+        }
+    }
+    let out = num.map(|n| n / den);
+    out.iter().all(|v| v.is_finite()).then_some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn barycentric_interpolation_is_exact_on_polynomials() {
+        let x = lobatto_nodes(5, 0.25);
+        assert_eq!(x[2], 0.0);
+        assert!((x[0] + 0.25).abs() < 1e-15 && (x[4] - 0.25).abs() < 1e-15);
+        let p = |t: f64| [1.0 + 2.0 * t - 3.0 * t * t + 0.5 * t.powi(4), t.powi(3)];
+        let f: Vec<[f64; 2]> = x.iter().map(|&t| p(t)).collect();
+        for t in [-0.2, -0.01, 0.0, 0.13, 0.25] {
+            let g = barycentric(&x, &f, t).unwrap();
+            let e = p(t);
+            assert!(
+                (g[0] - e[0]).abs() < 1e-14 && (g[1] - e[1]).abs() < 1e-14,
+                "{t}"
+            );
+        }
     }
 }
