@@ -6,17 +6,197 @@
 //! fix (see `graspless_transfer::stage3`).
 //!
 //! `cargo run --release -p graspless-transfer --example stage3 -- [RUNS] [--max-tilt-accel A]
-//! [--only-tilt]` (default 10 runs, the issue's table used 1000; `--max-tilt-accel` the
+//! [--only-tilt] [--trace] [--change-weight W] [--first-mu-sigma S]` (default 10 runs, the issue's table used 1000; `--max-tilt-accel` the
 //! actuators' acceleration limit in rad/s² instead of the task's; `--only-tilt`, or the
 //! environment variable `STAGE3_ONLY_TILT`, only the identify + tilt rows). The tilt rows
 //! also say what happened after the stop: the runs whose part restarted while the platform
-//! levelled, and how far it moved.
+//! levelled, and how far it moved. `--trace` instead runs the identify + tilt runs in detail
+//! and measures the controller (issue 17 §3): the largest change of the commanded tilt per
+//! tick in the last 0.1 s before the stop and before that, and the μ₂ estimate's error
+//! while the part straddles the line (relative to the true μ₂, and in its own standard
+//! deviations); then prints the commands of run 0 over its last 0.15 s before the stop.
+//! `--change-weight` and `--first-mu-sigma` set the stage-3 controller's settings of those
+//! names (0 and 0: the controller before issue 17 §3's fixes).
 
+use graspless_geometry::support::Footprint;
+use graspless_transfer::{execute_with, sensor_seed, support_of_run, PreparedStage, TiltRun};
 use graspless_transfer::{
     monte_carlo_with, Feedback, MonteCarlo, MonteCarloRequest, ReleaseOrientation, RunMode,
     TrackedRelease, TransferCandidate, TransferPlanner, TransferTask,
 };
+use rayon::prelude::*;
 use std::time::Instant;
+
+/// Median, p95 and max of `v` (sorted here), formatted with `scale`.
+fn spread(v: &mut [f64], scale: f64) -> String {
+    v.sort_by(f64::total_cmp);
+    let at = |q: f64| v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1] * scale;
+    format!("{:.3} / {:.3} / {:.3}", at(0.5), at(0.95), at(1.0))
+}
+
+/// What `--trace` measures of one detailed stage-3 run.
+struct Trace {
+    /// The largest |Δ command| (either angle, rad) per tick in the last 0.1 s before the stop.
+    jump_end: f64,
+    /// The same before the last 0.1 s.
+    jump_before: f64,
+    /// The largest |command| in the last 0.1 s before the stop (rad).
+    command_end: f64,
+    /// The largest |μ̂₂ − μ₂| / μ₂ while the footprint straddles the line.
+    mu_straddle: f64,
+    /// The largest |μ̂₂ − μ₂| / σ̂ there.
+    z_straddle: f64,
+    /// |μ̂₂ − μ₂| / μ₂ at the stop.
+    mu_stop: f64,
+    /// The largest overshoot while straddling: how far (relative to μ₂) the estimate went
+    /// past the truth from the prior's side.
+    overshoot: f64,
+    /// |μ̂₂ − μ₂| / μ₂ when the footprint is first wholly on the second platform.
+    mu_entered: f64,
+}
+
+fn trace_of(
+    run: &TiltRun,
+    truth: &graspless_geometry::SupportModel,
+    part: &graspless_geometry::Part,
+) -> Option<Trace> {
+    let stop = run.stop?.t;
+    let mu2 = truth.second_platform()?.mu();
+    let steer: Vec<_> = run.samples.iter().filter(|s| s.t < stop - 1e-9).collect();
+    let mut t = Trace {
+        jump_end: 0.0,
+        jump_before: 0.0,
+        command_end: 0.0,
+        mu_straddle: 0.0,
+        z_straddle: 0.0,
+        mu_stop: 0.0,
+        overshoot: 0.0,
+        mu_entered: f64::NAN,
+    };
+    let side = (steer.first()?.mu - mu2).signum();
+    for w in steer.windows(2) {
+        let (a, b) = (w[0].command, w[1].command);
+        let d = (b.alpha - a.alpha).abs().max((b.beta - a.beta).abs());
+        if w[1].t >= stop - 0.1 {
+            t.jump_end = t.jump_end.max(d);
+        } else {
+            t.jump_before = t.jump_before.max(d);
+        }
+    }
+    for s in &steer {
+        if s.t >= stop - 0.1 {
+            t.command_end = t
+                .command_end
+                .max(s.command.alpha.abs().max(s.command.beta.abs()));
+        }
+        match truth.footprint(part, &s.pose) {
+            Footprint::Straddling { .. } => {
+                let e = (s.mu - mu2).abs();
+                t.mu_straddle = t.mu_straddle.max(e / mu2);
+                t.z_straddle = t.z_straddle.max(e / s.sigma.max(1e-12));
+                t.overshoot = t.overshoot.max(-side * (s.mu - mu2) / mu2);
+            }
+            Footprint::Second if t.mu_entered.is_nan() => {
+                t.mu_entered = (s.mu - mu2).abs() / mu2;
+            }
+            _ => {}
+        }
+    }
+    t.mu_stop = steer.last().map_or(0.0, |s| (s.mu - mu2).abs() / mu2);
+    Some(t)
+}
+
+/// `--trace`: `runs` detailed identify + tilt runs (seed 7, as the Monte Carlo's).
+fn trace(
+    part: &graspless_geometry::Part,
+    c: &TransferCandidate,
+    prepared: &dyn PreparedStage,
+    mode: &RunMode<'_>,
+    runs: usize,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let out: Vec<(Trace, TiltRun, f64, f64)> = (0..runs)
+        .into_par_iter()
+        .map(|k| {
+            let truth = support_of_run(mode.nominal, 0.1, 7, k).unwrap();
+            let r = execute_with(part, c, prepared, mode, &truth, sensor_seed(7, k), true).unwrap();
+            let (e1, s1) = r.identification.as_ref().map_or((f64::NAN, f64::NAN), |i| {
+                ((i.mu - truth.mu()) / truth.mu(), i.sigma / i.mu)
+            });
+            let run = r.stage3.expect("a tilt run");
+            (
+                trace_of(&run, &truth, part).expect("it stopped"),
+                run,
+                e1,
+                s1,
+            )
+        })
+        .collect();
+    let mut e1: Vec<f64> = out.iter().map(|o| o.2.abs()).collect();
+    let mut s1: Vec<f64> = out.iter().map(|o| o.3).collect();
+    println!(
+        "  μ₁ identified while pushing: |error| / μ₁ {} %, σ / μ₁ {} %",
+        spread(&mut e1, 1e2),
+        spread(&mut s1, 1e2)
+    );
+    let pick = |f: fn(&Trace) -> f64| out.iter().map(|o| f(&o.0)).collect::<Vec<_>>();
+    println!("{runs} detailed runs (median / p95 / max over the runs):");
+    println!(
+        "  peak |Δ command| per tick, last 0.1 s before the stop: {} mrad",
+        spread(&mut pick(|t| t.jump_end), 1e3)
+    );
+    println!(
+        "  peak |Δ command| per tick, before the last 0.1 s:      {} mrad",
+        spread(&mut pick(|t| t.jump_before), 1e3)
+    );
+    println!(
+        "  peak |command|, last 0.1 s before the stop:            {} mrad",
+        spread(&mut pick(|t| t.command_end), 1e3)
+    );
+    println!(
+        "  peak |μ̂₂ − μ₂| / μ₂ while straddling:                  {} %",
+        spread(&mut pick(|t| t.mu_straddle), 1e2)
+    );
+    println!(
+        "  peak |μ̂₂ − μ₂| / σ̂ while straddling:                   {}",
+        spread(&mut pick(|t| t.z_straddle), 1.0)
+    );
+    println!(
+        "  overshoot past μ₂ while straddling (/ μ₂):             {} %",
+        spread(&mut pick(|t| t.overshoot), 1e2)
+    );
+    println!(
+        "  |μ̂₂ − μ₂| / μ₂ when wholly on platform 2:             {} %",
+        spread(&mut pick(|t| t.mu_entered), 1e2)
+    );
+    println!(
+        "  |μ̂₂ − μ₂| / μ₂ at the stop:                            {} %",
+        spread(&mut pick(|t| t.mu_stop), 1e2)
+    );
+    let within = out
+        .iter()
+        .filter(|o| o.1.status == graspless_transfer::TiltStatus::Reached)
+        .count();
+    println!("  reached {within} of {runs}");
+    let run = &out[0].1;
+    let stop = run.stop.map_or(f64::INFINITY, |s| s.t);
+    println!("run 0: stop at {stop:.3} s; t, command (α, β), tilt (α, β) mrad, speed of the estimate n/a");
+    for s in run
+        .samples
+        .iter()
+        .filter(|s| s.t >= stop - 0.15 && s.t < stop + 0.02)
+    {
+        println!(
+            "  {:.3}  cmd ({:8.3}, {:8.3})  tilt ({:8.3}, {:8.3})  μ̂₂ {:.5}",
+            s.t,
+            1e3 * s.command.alpha,
+            1e3 * s.command.beta,
+            1e3 * s.tilt.alpha,
+            1e3 * s.tilt.beta,
+            s.mu
+        );
+    }
+    Ok(())
+}
 
 /// After the stop (stage 3): how many runs restarted, how often, and how far the part moved.
 fn after_stop(m: &MonteCarlo) {
@@ -58,6 +238,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut runs = 10usize;
     let mut accel: Option<f64> = None;
     let mut only_tilt = std::env::var_os("STAGE3_ONLY_TILT").is_some();
+    let mut traced = false;
+    let (mut change_weight, mut first_mu_sigma) = (None::<f64>, None::<f64>);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -69,6 +251,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 )
             }
             "--only-tilt" => only_tilt = true,
+            "--change-weight" => {
+                change_weight = Some(
+                    args.next()
+                        .ok_or("--change-weight needs a value")?
+                        .parse()?,
+                )
+            }
+            "--first-mu-sigma" => {
+                first_mu_sigma = Some(
+                    args.next()
+                        .ok_or("--first-mu-sigma needs a value")?
+                        .parse()?,
+                )
+            }
+            "--trace" => {
+                traced = true;
+                only_tilt = true;
+            }
             n => runs = n.parse()?,
         }
     }
@@ -83,6 +283,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         base.feedback.tilt.limits.max_tilt_accel = a;
         base.feedback.tilt.limits.validate()?;
     }
+    if let Some(w) = change_weight {
+        base.feedback.tilt.change_weight = w;
+    }
+    if let Some(s) = first_mu_sigma {
+        base.feedback.tilt.first_mu_sigma = s;
+    }
+    base.feedback.tilt.validate()?;
     let base = &base;
     let stage = TrackedRelease::new(
         base.controller,
@@ -91,10 +298,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         loaded.settings.tracking,
     )?;
     println!(
-        "{runs} runs, seed 7, μ₁ = {} and μ₂ = {} each uniform in ±10 %, actuators {:.1} rad/s²",
+        "{runs} runs, seed 7, μ₁ = {} and μ₂ = {} each uniform in ±10 %, actuators {:.1} rad/s², change weight {} m/rad, μ₁ prior {}",
         base.support.mu(),
         base.support.second_platform().map_or(f64::NAN, |s| s.mu()),
         base.feedback.tilt.limits.max_tilt_accel,
+        base.feedback.tilt.change_weight,
+        base.feedback.tilt.first_mu_sigma,
     );
     for feedback in [Feedback::None, Feedback::Identify, Feedback::IdentifyTilt] {
         if only_tilt && feedback != Feedback::IdentifyTilt {
@@ -125,6 +334,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let prepared = stage
                 .prepare_tracking(&r.part, c)?
                 .map_err(|e| format!("refused: {e}"))?;
+            if traced {
+                return trace(&r.part, c, &prepared, mode, runs);
+            }
             let t = Instant::now();
             let m = monte_carlo_with(&r.part, c, &prepared, mode, 0.1, runs, 7)?;
             row(name, c, &m, t.elapsed().as_secs_f64());
@@ -132,7 +344,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Ok(())
         };
         show(feedback.name(), &out.chosen, &mode)?;
-        if feedback == Feedback::IdentifyTilt {
+        if feedback == Feedback::IdentifyTilt && !traced {
             // The release corrected too before stage 3.
             let corrected = RunMode {
                 correct_before_tilt: true,

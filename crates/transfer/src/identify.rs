@@ -9,11 +9,13 @@
 //! pose q and twist ξ) and `W_fixed` the other platform's (known) load. With the known wrench
 //! `W` (the pushers' measured contact forces during the acceleration stage; the pull of gravity
 //! along the tilted platform on stage 3), over a control tick of length h the state
-//! `z = (X, Y, θ, Ẋ, Ẏ, θ̇, μ)` moves by
+//! `z = (X, Y, θ, Ẋ, Ẏ, θ̇, μ, μ_o)` moves by
 //!
 //! ```text
-//! a = M⁻¹ (W + W_fixed + μ L),   q⁺ = q + h ξ + ½ h² a,   ξ⁺ = ξ + h a,   μ⁺ = μ,
+//! a = M⁻¹ (W + μ_o L_o + μ L),   q⁺ = q + h ξ + ½ h² a,   ξ⁺ = ξ + h a,   μ⁺ = μ,   μ_o⁺ = μ_o,
 //! ```
+//!
+//! (`W_fixed = μ_o L_o`, `L_o` the other platform's load per unit μ)
 //!
 //! linear in z for `L` frozen at the estimate: a linear Kalman filter with a time-varying
 //! transition (the direction of `L` is not differentiated: the camera corrects the velocity
@@ -27,6 +29,15 @@
 //! the model holds the part (no information on μ); past the limit the motion opens along the
 //! push.
 //!
+//! **The other platform's μ** (μ_o) is known only as well as its identification. While the
+//! part straddles the line with a share f of its weight on this platform, an error δ_o of
+//! μ_o explains the same friction as an error `δ_o (1 − f)/f` of μ: treated as known, it is
+//! read as this platform's, large while f is small (μ₂ overshot by up to 15 % in the stage-3
+//! Monte Carlo). So μ_o is an eighth state, constant, with its own prior
+//! ([`FrictionEstimator::with_other_mu_sigma`]; default 0: known, the seven-state filter):
+//! the filter then splits a friction deficit between the two by their loads and variances,
+//! and the frames on the other platform alone identify μ_o.
+//!
 //! The estimate's standard deviation is the filter's; seeded runs converge to the true μ
 //! within three of them (`tests/identify.rs` of this crate checks it).
 
@@ -39,8 +50,9 @@ use graspless_geometry::{Part, SupportModel};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-type Vector7 = SVector<f64, 7>;
-type Matrix7 = SMatrix<f64, 7, 7>;
+/// The state: pose, twist, this platform's μ, the other platform's μ.
+type Vector8 = SVector<f64, 8>;
+type Matrix8 = SMatrix<f64, 8, 8>;
 
 /// Which platform's μ an estimator identifies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -96,11 +108,13 @@ pub struct FrictionEstimator<'a> {
     support: SupportModel,
     side: PlatformSide,
     reference_mu: f64,
+    /// The other platform's μ in `support` (its loads are per unit of it).
+    other_reference_mu: f64,
     mass: f64,
     inertia: f64,
     k: f64,
-    z: Vector7,
-    p: Matrix7,
+    z: Vector8,
+    p: Matrix8,
     frames: usize,
     history: Vec<MuEstimate>,
     model_acceleration: f64,
@@ -112,6 +126,18 @@ impl<'a> FrictionEstimator<'a> {
     /// other platform's μ known only to a few per cent.
     pub fn with_model_noise(mut self, acceleration: f64) -> Self {
         self.model_acceleration = acceleration;
+        self
+    }
+
+    /// The same estimator with the other platform's μ estimated too, its prior
+    /// N(`support`'s μ of the other side, `sigma`²) (see the module docs; 0, the default:
+    /// known).
+    pub fn with_other_mu_sigma(mut self, sigma: f64) -> Self {
+        for i in 0..8 {
+            self.p[(i, 7)] = 0.0;
+            self.p[(7, i)] = 0.0;
+        }
+        self.p[(7, 7)] = sigma * sigma;
         self
     }
 
@@ -128,15 +154,26 @@ impl<'a> FrictionEstimator<'a> {
         speed_sigma: (f64, f64),
         mu_sigma: f64,
     ) -> Self {
-        let reference_mu = match side {
-            PlatformSide::First => support.mu(),
-            PlatformSide::Second => support.second_platform().map_or(support.mu(), |s| s.mu()),
+        let second = support.second_platform().map(|s| s.mu());
+        let (reference_mu, other_reference_mu) = match side {
+            // No second platform: its load is zero whatever its μ.
+            PlatformSide::First => (support.mu(), second.unwrap_or(1.0)),
+            PlatformSide::Second => (second.unwrap_or(support.mu()), support.mu()),
         };
         let (q, v) = (start.pose, start.twist);
-        let z = Vector7::from_column_slice(&[q.x, q.y, q.theta, v.vx, v.vy, v.omega, reference_mu]);
+        let z = Vector8::from_column_slice(&[
+            q.x,
+            q.y,
+            q.theta,
+            v.vx,
+            v.vy,
+            v.omega,
+            reference_mu,
+            other_reference_mu,
+        ]);
         let (ps, pa) = pose_sigma;
         let (vs, va) = speed_sigma;
-        let p = Matrix7::from_diagonal(&Vector7::from_column_slice(&[
+        let p = Matrix8::from_diagonal(&Vector8::from_column_slice(&[
             ps * ps,
             ps * ps,
             pa * pa,
@@ -144,12 +181,14 @@ impl<'a> FrictionEstimator<'a> {
             vs * vs,
             va * va,
             mu_sigma * mu_sigma,
+            0.0,
         ]));
         Self {
             part,
             support,
             side,
             reference_mu,
+            other_reference_mu,
             mass: part.mass(),
             inertia: part.inertia(),
             k: (part.inertia() / part.mass()).sqrt(),
@@ -179,8 +218,18 @@ impl<'a> FrictionEstimator<'a> {
         self.p[(6, 6)].max(0.0).sqrt()
     }
 
-    /// The state's covariance (x, y, θ, ẋ, ẏ, θ̇, μ).
-    pub fn covariance(&self) -> &SMatrix<f64, 7, 7> {
+    /// The other platform's estimated μ (its prior's mean while it is taken as known).
+    pub fn other_mu(&self) -> f64 {
+        self.z[7]
+    }
+
+    /// Its standard deviation.
+    pub fn other_sigma(&self) -> f64 {
+        self.p[(7, 7)].max(0.0).sqrt()
+    }
+
+    /// The state's covariance (x, y, θ, ẋ, ẏ, θ̇, μ, μ_o).
+    pub fn covariance(&self) -> &SMatrix<f64, 8, 8> {
         &self.p
     }
 
@@ -195,7 +244,7 @@ impl<'a> FrictionEstimator<'a> {
         }
     }
 
-    /// The loads per unit μ of this platform and the other's load, world frame, for the part
+    /// The loads per unit μ of this platform and of the other, world frame, for the part
     /// moving with the world twist `twist` at `pose` (tilt of the second platform `tilt`).
     fn loads(&self, pose: &Pose2, twist: &Twist2, tilt: &Tilt) -> (Wrench2, Wrench2) {
         let body = twist.world_to_body(pose);
@@ -206,7 +255,7 @@ impl<'a> FrictionEstimator<'a> {
         };
         (
             (this * (1.0 / self.reference_mu)).body_to_world(pose),
-            other.body_to_world(pose),
+            (other * (1.0 / self.other_reference_mu)).body_to_world(pose),
         )
     }
 
@@ -216,8 +265,8 @@ impl<'a> FrictionEstimator<'a> {
     pub fn predict(&mut self, h: f64, known: &Wrench2, known_cov: &Matrix3<f64>, tilt: &Tilt) {
         let st = self.state();
         let speed = st.twist.linear().norm() + self.k * st.twist.omega.abs();
-        let mu = self.mu();
-        let (unit, fixed, stuck) = if speed > REST_SPEED {
+        let (mu, mu_o) = (self.mu(), self.other_mu());
+        let (unit, other, stuck) = if speed > REST_SPEED {
             let (u, f) = self.loads(&st.pose, &st.twist, tilt);
             (u, f, false)
         } else {
@@ -230,17 +279,17 @@ impl<'a> FrictionEstimator<'a> {
             } else {
                 let probe = Twist2::new(dir.x / n, dir.y / n, 0.0);
                 let (u, f) = self.loads(&st.pose, &probe, tilt);
-                let limit = (u * mu + f).force().norm();
+                let limit = (u * mu + f * mu_o).force().norm();
                 (u, f, n <= limit)
             }
         };
         let minv = Vector3::new(1.0 / self.mass, 1.0 / self.mass, 1.0 / self.inertia);
         let w = Vector3::new(known.fx, known.fy, known.torque);
-        let (l, f) = (
+        let (l, lo) = (
             Vector3::new(unit.fx, unit.fy, unit.torque),
-            Vector3::new(fixed.fx, fixed.fy, fixed.torque),
+            Vector3::new(other.fx, other.fy, other.torque),
         );
-        let mut tr = Matrix7::identity();
+        let mut tr = Matrix8::identity();
         let mut next = self.z;
         if stuck {
             // Held by static friction: no acceleration, no information on μ.
@@ -249,18 +298,20 @@ impl<'a> FrictionEstimator<'a> {
                 tr[(i, 3 + i)] = h;
             }
         } else {
-            let a = (w + f + l * mu).component_mul(&minv);
-            let dl = l.component_mul(&minv);
+            let a = (w + lo * mu_o + l * mu).component_mul(&minv);
+            let (dl, dlo) = (l.component_mul(&minv), lo.component_mul(&minv));
             for i in 0..3 {
                 next[i] += h * self.z[3 + i] + 0.5 * h * h * a[i];
                 next[3 + i] += h * a[i];
                 tr[(i, 3 + i)] = h;
                 tr[(i, 6)] = 0.5 * h * h * dl[i];
                 tr[(3 + i, 6)] = h * dl[i];
+                tr[(i, 7)] = 0.5 * h * h * dlo[i];
+                tr[(3 + i, 7)] = h * dlo[i];
             }
         }
         // Input noise through B = [½h² M⁻¹; h M⁻¹; 0], plus the model noise.
-        let mut b = SMatrix::<f64, 7, 3>::zeros();
+        let mut b = SMatrix::<f64, 8, 3>::zeros();
         for i in 0..3 {
             b[(i, i)] = 0.5 * h * h * minv[i];
             b[(3 + i, i)] = h * minv[i];
@@ -287,7 +338,7 @@ impl<'a> FrictionEstimator<'a> {
             measured.y - self.z[1],
             wrap_pi(measured.theta - self.z[2]),
         );
-        let ph = self.p.fixed_view::<7, 3>(0, 0).into_owned();
+        let ph = self.p.fixed_view::<8, 3>(0, 0).into_owned();
         let s = self.p.fixed_view::<3, 3>(0, 0).into_owned() + r;
         let Some(s_inv) = s.try_inverse() else {
             return;
@@ -295,9 +346,9 @@ impl<'a> FrictionEstimator<'a> {
         let gain = ph * s_inv;
         self.z += gain * innov;
         // Joseph form: (I − KH) P (I − KH)ᵀ + K R Kᵀ.
-        let mut ikh = Matrix7::identity();
-        let block = ikh.fixed_view::<7, 3>(0, 0) - gain;
-        ikh.fixed_view_mut::<7, 3>(0, 0).copy_from(&block);
+        let mut ikh = Matrix8::identity();
+        let block = ikh.fixed_view::<8, 3>(0, 0) - gain;
+        ikh.fixed_view_mut::<8, 3>(0, 0).copy_from(&block);
         self.p = ikh * self.p * ikh.transpose() + gain * r * gain.transpose();
         self.frames += 1;
         self.history.push(MuEstimate {

@@ -29,6 +29,9 @@ pub(crate) struct SlideModel {
     /// Where the second platform's tilt axes cross (world): the lever of its motion's
     /// rotating-frame terms.
     pub pivot: Vector2<f64>,
+    /// The weight `w` (m/rad) of the change of tilt in [`Self::choose`]'s objective
+    /// ([`super::TiltSettings::change_weight`]).
+    pub change_weight: f64,
 }
 
 /// The model's time step (s).
@@ -135,8 +138,20 @@ impl SlideModel {
         None
     }
 
-    /// Damped Gauss–Newton steps with backtracking on the target tilt (α, β) towards a
-    /// predicted stop at `goal`, inside the limits, from `warm` (the last tick's choice).
+    /// Levenberg–Marquardt steps with backtracking on the target tilt x = (α, β) towards a
+    /// predicted stop at `goal`, inside the limits, from `warm` (the last tick's choice): they
+    /// minimise `|stop(x) − goal|² + w² |x − warm|²`, `w` = [`Self::change_weight`] (m/rad).
+    ///
+    /// The penalty on the change of tilt keeps the choice well posed as the part stops: the
+    /// stop's sensitivity J to the tilt falls with the speed squared, and a plain
+    /// Gauss–Newton step `−J⁺ r` then grows without bound on the residual r the model's and
+    /// the estimate's errors leave (the command jumped to the pull's cap in the last ticks
+    /// before the stop). With the penalty a step is at most `|r| / (2w)` whatever J and it
+    /// goes to zero with J; as the accepted steps lower the objective, the change from the
+    /// last tick stays below `|r(warm)| / w`: the command holds once the tilt can no longer
+    /// move the stop.
+    /// While J ≫ w (most of the slide) the steps are Gauss–Newton's, and since the penalty
+    /// is on the change from the last tick, a steady choice still zeroes the residual.
     pub fn choose(
         &self,
         p: Vector2<f64>,
@@ -146,6 +161,12 @@ impl SlideModel {
         goal: Vector2<f64>,
     ) -> Tilt {
         let r = |t: Tilt| self.stop(p, v, now, t).map(|s| s - goal);
+        let w = self.change_weight;
+        let anchor = Vector2::new(warm.alpha, warm.beta);
+        // The penalised objective at x with its residual rx.
+        let cost = |x: &Tilt, rx: &Vector2<f64>| {
+            rx.norm_squared() + w * w * (Vector2::new(x.alpha, x.beta) - anchor).norm_squared()
+        };
         let mut x = self.project([warm.alpha, warm.beta]);
         let Some(mut r0) = r(x) else {
             return Tilt::LEVEL;
@@ -170,17 +191,19 @@ impl SlideModel {
             let j = Matrix2::from_columns(&[c0, c1]);
             let jt = j.transpose();
             let jtj = jt * j;
-            let damping = 1e-6 * jtj.trace().max(1e-12);
+            let damping = w * w + 1e-6 * jtj.trace().max(1e-12);
             let Some(inv) = (jtj + Matrix2::identity() * damping).try_inverse() else {
                 break;
             };
-            let d = -(inv * jt * r0);
+            let off = Vector2::new(x.alpha, x.beta) - anchor;
+            let d = -(inv * (jt * r0 + off * (w * w)));
             let mut accepted = false;
             let mut step = 1.0;
+            let before = cost(&x, &r0);
             for _ in 0..4 {
                 let y = self.project([x.alpha + step * d[0], x.beta + step * d[1]]);
                 if let Some(ry) = r(y) {
-                    if ry.norm() < r0.norm() {
+                    if cost(&y, &ry) < before {
                         (x, r0, accepted) = (y, ry, true);
                         break;
                     }
@@ -227,6 +250,7 @@ mod tests {
             pull_share: 0.8,
             // The tilt axes cross halfway along the slide: the platform's motion acts.
             pivot: Vector2::new(0.07, 0.0),
+            change_weight: super::super::TiltSettings::default().change_weight,
         }
     }
 
@@ -271,5 +295,41 @@ mod tests {
         );
         assert!(t.in_plane_gravity(9.8).norm() <= 0.8 * 0.1 * 9.8 * (1.0 + 1e-12));
         assert!(t.beta > 0.0);
+    }
+
+    /// As the part stops the tilt loses its hold on the stop (here 2 cm/s, the stop 0.2 mm
+    /// ahead, the goal 0.36 mm from it): the choice moves the tilt towards the goal by at
+    /// most the miss over the change weight, where the plain Gauss–Newton step (weight 0)
+    /// jumps to the pull's cap.
+    #[test]
+    fn the_choice_holds_as_the_part_stops() {
+        let m = model(0.05);
+        let (p, v) = (Vector2::zeros(), Vector2::new(0.02, 0.0));
+        let warm = Tilt {
+            alpha: 0.002,
+            beta: -0.003,
+        };
+        let now = TiltActuators::at_rest(warm);
+        let s = m.stop(p, v, now, warm).unwrap();
+        let goal = s + Vector2::new(3e-4, 2e-4);
+        let miss = (s - goal).norm();
+        let change = |t: Tilt| (t.alpha - warm.alpha).hypot(t.beta - warm.beta);
+        let t = m.choose(p, v, now, warm, goal);
+        let after = m.stop(p, v, now, t).unwrap();
+        eprintln!(
+            "change {:.3e} rad (bound {:.3e}), miss {miss:.3e} → {:.3e} m",
+            change(t),
+            miss / m.change_weight,
+            (after - goal).norm()
+        );
+        assert!(change(t) <= miss / m.change_weight, "{t:?}");
+        assert!((after - goal).norm() < miss);
+        let plain = SlideModel {
+            change_weight: 0.0,
+            ..m
+        }
+        .choose(p, v, now, warm, goal);
+        eprintln!("plain Gauss–Newton: change {:.3e} rad", change(plain));
+        assert!(change(plain) > 0.03, "{plain:?}");
     }
 }

@@ -81,14 +81,18 @@
 //!
 //! Every camera frame (the control rate is the camera's):
 //! 1. **Estimate.** A Kalman filter ([`crate::identify::FrictionEstimator`] on the second
-//!    platform, the first's μ taken as identified) corrects the state and μ₂ with the frame
-//!    and predicts over the tick under the known pull of the tilt and, while the platform
-//!    moves, what its motion adds: the in-plane rotating-frame terms and the change of the
-//!    second platform's friction with the normal load (at the estimated μ₂).
+//!    platform) corrects the state, μ₂ and μ₁ with the frame and predicts over the tick
+//!    under the known pull of the tilt and, while the platform moves, what its motion adds:
+//!    the in-plane rotating-frame terms and the change of the second platform's friction
+//!    with the normal load (at the estimated μ₂). μ₁ is a state with the push's
+//!    identification as its prior ([`TiltSettings::first_mu_sigma`]): taken as known, its
+//!    error was read as μ₂'s while the part straddles the line (about δ₁ (1 − f)/f for the
+//!    share f beyond it); estimated jointly, the filter splits a friction deficit between
+//!    the two by their loads and variances, and the slide before the line identifies μ₁.
 //! 2. **Guide.** A receding-horizon choice of the target tilt (α, β): the tilt to move
 //!    to through the actuators' profile and then hold such that a point-mass model of the slide stops the
 //!    centre of mass at the goal. The model integrates (10 ms steps)
-//!    `v̇ = p_f − g (μ₁(1 − f) + μ̂₂ f n) v̂`, f the share of the footprint beyond the
+//!    `v̇ = p_f − g (μ̂₁(1 − f) + μ̂₂ f n) v̂`, f the share of the footprint beyond the
 //!    line (linear in the distance of the centre of mass over the footprint's extent), the
 //!    pull `p_f = g_t` wholly beyond and its component along the line's normal, times f,
 //!    while straddling, and `n` the normal load's share of the weight at the centre of mass:
@@ -96,10 +100,18 @@
 //!    (geometry's `PlatformMotion::on_point`, from the actuators' predicted rate and
 //!    acceleration; its in-plane terms join the pull, times f). Without the motion in the
 //!    model and the estimator the Monte Carlo's share within 1 mm fell from 100 % to
-//!    91–95 % (200 runs); two damped Gauss–Newton steps a tick on the two angles (finite
+//!    91–95 % (200 runs); two Levenberg–Marquardt steps a tick on the two angles (finite
 //!    differences, backtracking), warm-started from the last tick, projected on the limits:
 //!    each angle within `max_tilt` and the pull at most [`TiltSettings::pull_share`] of
-//!    μ̂₂ g (so the part always stops and, stopped, stays). Re-planned every tick, so the
+//!    μ̂₂ g (so the part always stops and, stopped, stays). They minimise the predicted
+//!    stop's miss squared plus `w²` times the change of tilt from the last tick squared
+//!    ([`TiltSettings::change_weight`]): as the part stops the stop's sensitivity to the
+//!    tilt vanishes and the plain Gauss–Newton step blew up on the residual left (the
+//!    command jumped to the pull's cap in the last ticks, 58 mrad a tick at the median of
+//!    200 runs); with the penalty the change per tick is below the miss over `w` and goes
+//!    to zero with the sensitivity (1.8 mrad a tick at the median). A penalty rather than a
+//!    hold below a speed, since it needs no threshold and lets the tilt act as long as it
+//!    can still move the stop. Re-planned every tick, so the
 //!    model's errors (μ₁ known to a few per cent, the straddle) are fed back; the actuators'
 //!    profile (rate and acceleration) is in the model, so the law does not ask for what the actuators cannot follow.
 //! 3. **Apply.** Wholly on the second platform, the target. Before the line and while the
@@ -181,6 +193,19 @@ pub struct TiltSettings {
     /// load of the platform's angular acceleration (in (0, 1]; default 0.5; see
     /// [the module docs](self#after-the-stop)).
     pub level_share: f64,
+    /// The weight of the change of tilt against the predicted stop's miss in the guidance's
+    /// objective (m/rad, ≥ 0; default 0.05: a change of 1 mrad is made only when it moves
+    /// the predicted stop by more than about 50 µm, 1/20 of the 1 mm tolerance). It keeps
+    /// the command from jumping as the part stops and the tilt loses its hold on the stop
+    /// (see [the module docs](self#the-controller)); 0 is the plain Gauss–Newton step.
+    pub change_weight: f64,
+    /// The standard deviation of the first platform's μ as the stage-3 estimator's prior,
+    /// relative to the model's (identified) μ₁ (≥ 0; default 0.045: the push identifies μ₁
+    /// on the example task with σ 4.2–4.7 % of it and errors of median 3.0 %, p95 8.6 %,
+    /// 200 runs): the estimator estimates μ₁ with μ₂ so that, while the part
+    /// straddles the line, the friction error of the cells still on the first platform is
+    /// not read as μ₂'s. 0 takes μ₁ as known.
+    pub first_mu_sigma: f64,
 }
 
 impl Default for TiltSettings {
@@ -194,6 +219,8 @@ impl Default for TiltSettings {
             spin_sigma: 0.2,
             model_noise: 0.05,
             level_share: 0.5,
+            change_weight: 0.05,
+            first_mu_sigma: 0.045,
         }
     }
 }
@@ -226,6 +253,17 @@ impl TiltSettings {
                 "stage3.level_share",
                 "must be at most 1 (the whole stick margin)",
             ));
+        }
+        for (name, v) in [
+            ("stage3.change_weight", self.change_weight),
+            ("stage3.first_mu_sigma", self.first_mu_sigma),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(TransferError::setting(
+                    name,
+                    "must be finite and non-negative",
+                ));
+            }
         }
         Ok(*self)
     }

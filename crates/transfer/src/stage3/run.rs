@@ -271,7 +271,10 @@ impl SampledController for TiltFeedback<'_> {
             });
         }
         let (_, lever) = self.share(&est.pose);
+        // The model at the estimates of both μ's (μ₁'s moves only with its prior on,
+        // `TiltSettings::first_mu_sigma`).
         let model = SlideModel {
+            mu1: self.estimator.other_mu().max(1e-3),
             mu2: self.estimator.mu().max(1e-3),
             ..self.slide
         };
@@ -401,7 +404,8 @@ pub(super) fn run(
         (settings.speed_sigma, settings.spin_sigma),
         settings.mu_prior * second.mu(),
     )
-    .with_model_noise(settings.model_noise);
+    .with_model_noise(settings.model_noise)
+    .with_other_mu_sigma(settings.first_mu_sigma * request.model.mu());
     let truth = PushedPlant::new(
         request.part.clone(),
         request.truth.clone(),
@@ -422,6 +426,7 @@ pub(super) fn run(
             limits: settings.limits,
             pull_share: settings.pull_share,
             pivot: second.pivot(),
+            change_weight: settings.change_weight,
         },
         g: request.model.gravity(),
         normal: second.normal(),

@@ -428,8 +428,116 @@ fn the_run_ends_with_the_platform_level_and_the_part_at_rest() {
         stop.t, at_stop.tilt, run.level_accel, run.duration
     );
     assert!(at_stop.tilt.magnitude() > 1e-3, "{:?}", at_stop.tilt);
-    // Levelled below the actuators' limit: the stick bound acts (8.7 rad/s² seen).
-    assert!(run.level_accel > 0.0 && run.level_accel < MAX_TILT_ACCEL);
+    // Levelled within the actuators' limit. The stick bound acted here (8.7 rad/s²) while
+    // the command jumped towards the pull's cap before the stop; with the jump gone the
+    // platform stops at 41 mrad and the bound allows the actuators' 10 rad/s² (the bound
+    // itself: `leveling_at_the_stick_bound_keeps_the_part_where_the_full_acceleration_moves_it`).
+    assert!(run.level_accel > 0.0 && run.level_accel <= MAX_TILT_ACCEL);
     let last = run.samples.last().unwrap();
     assert!(last.tilt.magnitude() < at_stop.tilt.magnitude());
+}
+
+/// The largest change of the command (either angle, rad) from one tick to the next in the
+/// last 0.1 s before the stop.
+fn command_jump_before_stop(run: &TiltRun) -> f64 {
+    let stop = run.stop.expect("it stopped").t;
+    let steer: Vec<_> = run.samples.iter().filter(|s| s.t < stop - 1e-9).collect();
+    steer
+        .windows(2)
+        .filter(|w| w[1].t >= stop - 0.1)
+        .map(|w| {
+            let (a, b) = (w[0].command, w[1].command);
+            (b.alpha - a.alpha).abs().max((b.beta - a.beta).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Issue 17 §3, the command jump before the stop: as the part stops the predicted stop's
+/// sensitivity to the tilt vanishes, and the plain Gauss–Newton choice (change weight 0)
+/// jumped to the pull's cap in the last ticks (a jump of tens of mrad a tick, seen here);
+/// with the penalty on the change of tilt the command changes by at most a few mrad a tick
+/// there (the actuators' rate limit is 2 mrad a tick), and the runs still land.
+#[test]
+fn the_command_does_not_jump_before_the_stop() {
+    let (part, m) = (plate(), model());
+    let goal = Pose2::new(0.4, 0.02, 0.0);
+    let rel = release(nominal_speed(0.4, 0.1, 0.12), 0.0);
+    let plain = TiltController::new(TiltSettings {
+        change_weight: 0.0,
+        ..TiltSettings::default()
+    })
+    .unwrap();
+    let (mut worst, mut worst_plain) = (0.0f64, 0.0f64);
+    for (k, (f1, f2)) in [(1.1, 1.1), (0.9, 0.9), (1.1, 0.9), (0.9, 1.1)]
+        .into_iter()
+        .enumerate()
+    {
+        let truth = m
+            .with_mu(0.1 * f1)
+            .unwrap()
+            .with_second_mu(0.12 * f2)
+            .unwrap();
+        let q = request(&part, &m, &truth, rel, goal, 20 + k as u64);
+        let run = controller().run(&q, true).unwrap();
+        assert_eq!(run.status, TiltStatus::Reached, "{f1} {f2}");
+        let jump = command_jump_before_stop(&run);
+        let jump_plain = command_jump_before_stop(&plain.run(&q, true).unwrap());
+        eprintln!("{f1} {f2}: largest command change in the last 0.1 s {jump:.2e} rad (plain Gauss–Newton {jump_plain:.2e})");
+        worst = worst.max(jump);
+        worst_plain = worst_plain.max(jump_plain);
+    }
+    assert!(worst < 5e-3, "{worst}");
+    assert!(worst_plain > 4.0 * worst, "{worst_plain} {worst}");
+}
+
+/// The largest |μ̂₂ − μ₂| / μ₂ of `run` while the footprint straddles the line on `truth`.
+fn mu2_error_straddling(run: &TiltRun, part: &Part, truth: &SupportModel) -> f64 {
+    let mu2 = truth.second_platform().unwrap().mu();
+    run.samples
+        .iter()
+        .filter(|s| {
+            matches!(
+                truth.footprint(part, &s.pose),
+                graspless_geometry::support::Footprint::Straddling { .. }
+            )
+        })
+        .map(|s| (s.mu - mu2).abs() / mu2)
+        .fold(0.0, f64::max)
+}
+
+/// Issue 17 §3, μ₂ while the part straddles the line: with μ₁ taken as known, the friction
+/// error of the cells still on the first platform is read as μ₂'s, about δ₁ (1 − f)/f for
+/// the share f beyond the line. Here μ₂'s prior is right and μ₁ is 8 % above the model's
+/// (the push's identification errs by that at about its p90): with μ₁ known
+/// (`first_mu_sigma` 0) the estimate of μ₂ leaves the truth by several per cent while the
+/// part straddles; estimated jointly (the default) by far less.
+#[test]
+fn the_first_platforms_friction_error_is_not_read_as_the_seconds() {
+    let (part, m) = (plate(), model());
+    let goal = Pose2::new(0.4, 0.0, 0.0);
+    let truth = m.with_mu(0.108).unwrap();
+    let rel = release(nominal_speed(0.4, 0.108, 0.12), 0.0);
+    let known = TiltController::new(TiltSettings {
+        first_mu_sigma: 0.0,
+        ..TiltSettings::default()
+    })
+    .unwrap();
+    let (mut joint, mut fixed) = (0.0f64, 0.0f64);
+    for seed in 30..33 {
+        let q = request(&part, &m, &truth, rel, goal, seed);
+        let a = controller().run(&q, true).unwrap();
+        let b = known.run(&q, true).unwrap();
+        assert_eq!(a.status, TiltStatus::Reached);
+        let (ea, eb) = (
+            mu2_error_straddling(&a, &part, &truth),
+            mu2_error_straddling(&b, &part, &truth),
+        );
+        eprintln!(
+            "seed {seed}: μ₂'s largest error straddling {ea:.4} joint, {eb:.4} with μ₁ known"
+        );
+        joint = joint.max(ea);
+        fixed = fixed.max(eb);
+    }
+    assert!(fixed > 0.03, "{fixed}");
+    assert!(joint < 0.5 * fixed, "{joint} {fixed}");
 }
