@@ -50,11 +50,10 @@ impl SlideModel {
         ((d + hi) / (hi - lo).max(1e-9)).clamp(0.0, 1.0)
     }
 
-    /// The pull (m/s², world) the tilt gives the cells beyond the line at the share `f`:
-    /// wholly beyond, `g_t`; straddling, only its component along the normal, scaled by `f`
-    /// (the controller applies no torque, see [`Self::applied`]).
-    fn pull(&self, tilt: &Tilt, f: f64) -> Vector2<f64> {
-        let gt = tilt.in_plane_gravity(self.g);
+    /// The pull (m/s², world) the tilt's in-plane gravity `gt` gives the cells beyond the
+    /// line at the share `f`: wholly beyond, `g_t`; straddling, only its component along the
+    /// normal, scaled by `f` (the controller applies no torque, see [`Self::applied`]).
+    fn pull(&self, gt: Vector2<f64>, f: f64) -> Vector2<f64> {
         if f >= 1.0 {
             gt
         } else {
@@ -96,6 +95,10 @@ impl SlideModel {
         let (mut p, mut v, mut actuators) = (p, v, now);
         let mut tilt = actuators.tilt();
         let normal_part = self.applied(&target, Some(self.normal));
+        // The tilt's in-plane gravity and normal factor, recomputed only when the tilt
+        // changes: it holds once the actuators reach what they head for (most steps).
+        let (mut trig_of, mut gt, mut nf) =
+            (tilt, tilt.in_plane_gravity(self.g), tilt.normal_factor());
         for _ in 0..HORIZON {
             let speed = v.norm();
             if speed <= 1e-9 {
@@ -107,7 +110,10 @@ impl SlideModel {
             let heading = if f >= 1.0 { target } else { normal_part };
             let before = actuators.rates();
             let next = actuators.step(&heading, &self.limits, STEP);
-            let (mut mu, mut pull) = (self.mu1 * (1.0 - f), self.pull(&tilt, f));
+            if tilt != trig_of {
+                (trig_of, gt, nf) = (tilt, tilt.in_plane_gravity(self.g), tilt.normal_factor());
+            }
+            let (mut mu, mut pull) = (self.mu1 * (1.0 - f), self.pull(gt, f));
             if f > 0.0 {
                 // The platform's motion over the step (the actuators' rate and its change)
                 // at the centre of mass: its normal load and in-plane terms on the share f.
@@ -118,11 +124,12 @@ impl SlideModel {
                     acceleration: [(after[0] - before[0]) / STEP, (after[1] - before[1]) / STEP],
                 };
                 if motion.is_still() {
-                    mu += self.mu2 * f * tilt.normal_factor();
+                    mu += self.mu2 * f * nf;
                 } else {
-                    let (on, normal) = motion.on_point(p - self.pivot, v, self.g);
-                    mu += self.mu2 * f * normal.max(0.0);
-                    pull += (on - tilt.in_plane_gravity(self.g)) * f;
+                    // `PlatformMotion::on_point` less the gravity known here.
+                    let (frame, normal) = motion.frame_acceleration(p - self.pivot, v);
+                    mu += self.mu2 * f * (nf - normal / self.g).max(0.0);
+                    pull += frame * f;
                 }
             }
             let a = pull - v * (self.g * mu / speed);

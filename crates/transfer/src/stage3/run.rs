@@ -208,36 +208,36 @@ impl TiltFeedback<'_> {
     }
 
     /// The share of the part's weight on the second platform at the estimated pose, and the
-    /// direction of a pull without torque ([`Situation::lever`]).
+    /// direction of a pull without torque (towards the centroid of the cells beyond the line
+    /// while straddling; the line's normal before it; none wholly beyond).
+    ///
+    /// Two probe pulls, along x and along −y: the force is the mass beyond the line times the
+    /// pull, the torque its centroid's lever r: τx = −r_y F, τy = −r_x F. Wholly on one side
+    /// the first tells (no pull: before the line; the whole weight's without torque: beyond),
+    /// so a straddling tick cuts the footprint twice (it was three times, with a footprint
+    /// query first).
     fn share(&self, pose: &graspless_core_types::Pose2) -> (f64, Option<Vector2<f64>>) {
-        match self.model.footprint(self.part, pose) {
-            Footprint::First => (0.0, Some(self.normal)),
-            Footprint::Second => (1.0, None),
-            Footprint::Straddling { .. } => {
-                // Pulls along x and along −y: the force is the mass beyond the line times the
-                // pull, the torque its centroid's lever r: τx = −r_y F, τy = −r_x F.
-                let along_x = Tilt {
-                    alpha: 0.0,
-                    beta: PROBE,
-                };
-                let along_y = Tilt {
-                    alpha: PROBE,
-                    beta: 0.0,
-                };
-                let wx = self.model.gravity_at(self.part, pose, &along_x);
-                let wy = self.model.gravity_at(self.part, pose, &along_y);
-                let full = self.part.mass() * along_x.in_plane_gravity(self.g).x;
-                let share = (wx.fx / full).clamp(0.0, 1.0);
-                let lever = if wx.fx > 0.0 {
-                    let fy = -wy.fy;
-                    Vector2::new(-wy.torque / fy, -wx.torque / wx.fx)
-                } else {
-                    self.normal
-                };
-                let lever = lever.try_normalize(1e-12).unwrap_or(self.normal);
-                (share, Some(lever))
-            }
+        let along_x = Tilt {
+            alpha: 0.0,
+            beta: PROBE,
+        };
+        let wx = self.model.gravity_at(self.part, pose, &along_x);
+        if !(wx.fx > 0.0) {
+            return (0.0, Some(self.normal));
         }
+        let full = self.part.mass() * along_x.in_plane_gravity(self.g).x;
+        if wx.fx == full && wx.torque == 0.0 {
+            return (1.0, None);
+        }
+        let along_y = Tilt {
+            alpha: PROBE,
+            beta: 0.0,
+        };
+        let wy = self.model.gravity_at(self.part, pose, &along_y);
+        let share = (wx.fx / full).clamp(0.0, 1.0);
+        let lever = Vector2::new(wy.torque / wy.fy, -wx.torque / wx.fx);
+        let lever = lever.try_normalize(1e-12).unwrap_or(self.normal);
+        (share, Some(lever))
     }
 }
 
