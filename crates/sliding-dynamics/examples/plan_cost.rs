@@ -1,0 +1,105 @@
+//! What a cold release plan costs in slides (issue 17 §2): runs `N` plain slides, `N`
+//! sensitivity slides or `N` plans of one thesis part (or of all six), so that instruction
+//! counts give "plan ÷ one plain slide".
+//!
+//! `cargo run -p graspless-sliding-dynamics --example plan_cost -- [PART|all] [slide|sensitivity|plan] [N]`
+//! (defaults `all plan 1`) prints each plan's slides by kind. The plain slide is the Table 4.1
+//! velocity of the part, the sensitivity slide the same velocity with the final pose's
+//! Jacobian, the plan the Table 4.1 goal from the default guess; one platform, the thesis's
+//! support. For the ratios, build it as the benches are built (`cargo build --release -p
+//! graspless-sliding-dynamics --example plan_cost`: the dev profile's codegen makes a
+//! sensitivity slide look cheaper, 1.32 plain slides instead of 1.52 on the rectangle) and
+//! count only the measured work under callgrind (setup excluded; deterministic):
+//!
+//! ```text
+//! valgrind --tool=callgrind --toggle-collect='*plan_cost::measure*' --callgrind-out-file=/tmp/cg.out \
+//!     target/release/examples/plan_cost rectangle plan 1
+//! callgrind_annotate /tmp/cg.out | head -n 20    # "PROGRAM TOTALS": instructions
+//! ```
+//!
+//! and divide the plan's count by the slide's (`N` the same). `PART` is one of triangle,
+//! rectangle, pentagon, curved, step, slope.
+
+use graspless_core_types::{Pose2, Twist2};
+use graspless_sliding_dynamics::{
+    PlanRequest, PlanWork, PlannerSettings, ReleasePlanner, SupportModel,
+};
+use graspless_thesis_data::ch4 as thesis;
+
+/// What each of the `N` repetitions runs.
+#[derive(Clone, Copy, PartialEq)]
+enum Kind {
+    Slide,
+    Sensitivity,
+    Plan,
+}
+
+/// The measured work (callgrind collects inside this function only).
+#[inline(never)]
+fn measure(
+    planner: &ReleasePlanner<'_, graspless_geometry::Part>,
+    kind: Kind,
+    velocity: &Twist2,
+    goal: &Pose2,
+    n: usize,
+) -> Result<Option<PlanWork>, Box<dyn std::error::Error>> {
+    let sim = planner.simulator();
+    let step = planner.settings().difference_step;
+    let mut work = None;
+    for _ in 0..n {
+        match kind {
+            Kind::Slide => {
+                std::hint::black_box(sim.final_pose(&Pose2::IDENTITY, velocity)?);
+            }
+            Kind::Sensitivity => {
+                std::hint::black_box(sim.final_pose_sensitivity(
+                    &Pose2::IDENTITY,
+                    velocity,
+                    step,
+                )?);
+            }
+            Kind::Plan => {
+                let plan = planner.plan(&PlanRequest::from_origin(*goal))?;
+                if !plan.converged() {
+                    return Err(format!("plan did not converge: {:?}", plan.status).into());
+                }
+                work = Some(plan.work);
+            }
+        }
+    }
+    Ok(work)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let which = args.first().map_or("all", String::as_str);
+    let kind = match args.get(1).map_or("plan", String::as_str) {
+        "slide" => Kind::Slide,
+        "sensitivity" => Kind::Sensitivity,
+        "plan" => Kind::Plan,
+        other => return Err(format!("unknown kind {other:?} (slide|sensitivity|plan)").into()),
+    };
+    let n: usize = args.get(2).map_or(Ok(1), |s| s.parse())?;
+    let names: Vec<&str> = if which == "all" {
+        thesis::PART_NAMES.to_vec()
+    } else {
+        vec![which]
+    };
+    let support = SupportModel::new(thesis::MU, thesis::G)?;
+    for name in names {
+        let part = thesis::part(name).ok_or_else(|| format!("unknown part {name:?}"))??;
+        let row = thesis::table_4_1_row(name).ok_or("no Table 4.1 row")?;
+        let [vx, vy, omega] = row.planned;
+        let velocity = Twist2::new(vx, vy, omega);
+        let goal = Pose2::from(row.goal);
+        let planner = ReleasePlanner::new(&part, support.clone(), PlannerSettings::default())?;
+        match measure(&planner, kind, &velocity, &goal, n)? {
+            Some(w) => println!(
+                "{name}: {n} plan(s), each {} plain + {} sensitivity slides ({} loose)",
+                w.slides, w.sensitivity_slides, w.loose
+            ),
+            None => println!("{name}: {n} repetition(s)"),
+        }
+    }
+    Ok(())
+}
