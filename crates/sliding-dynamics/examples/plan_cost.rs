@@ -80,6 +80,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         other => return Err(format!("unknown kind {other:?} (slide|sensitivity|plan)").into()),
     };
     let n: usize = args.get(2).map_or(Ok(1), |s| s.parse())?;
+    let tolerance: Option<f64> = args.get(3).map(|s| s.parse()).transpose()?;
     let names: Vec<&str> = if which == "all" {
         thesis::PART_NAMES.to_vec()
     } else {
@@ -92,7 +93,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let [vx, vy, omega] = row.planned;
         let velocity = Twist2::new(vx, vy, omega);
         let goal = Pose2::from(row.goal);
-        let planner = ReleasePlanner::new(&part, support.clone(), PlannerSettings::default())?;
+        let mut settings = PlannerSettings::default();
+        if let Some(t) = tolerance {
+            settings.simulation.tolerance = t;
+        }
+        let planner = ReleasePlanner::new(&part, support.clone(), settings)?;
+        if std::env::var_os("TOL_ERR").is_some() {
+            let sim = planner.simulator();
+            let (p0, _) = sim
+                .with_tolerance(1e-12)?
+                .final_pose(&Pose2::IDENTITY, &velocity)?;
+            for t in [
+                1e-5, 1e-6, 1e-7, 1e-8, 3e-9, 1e-9, 5e-10, 3e-10, 2e-10, 1e-10,
+            ] {
+                let (p, _) = sim
+                    .with_tolerance(t)?
+                    .final_pose(&Pose2::IDENTITY, &velocity)?;
+                println!(
+                    "{name} tol {t:e}: dpos {:.2e} dth {:.2e}",
+                    (p.position() - p0.position()).norm(),
+                    p.theta - p0.theta
+                );
+            }
+            continue;
+        }
         match measure(&planner, kind, &velocity, &goal, n)? {
             Some(w) => println!(
                 "{name}: {n} plan(s), each {} plain + {} sensitivity slides ({} loose)",
