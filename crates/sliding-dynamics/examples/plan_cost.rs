@@ -2,8 +2,11 @@
 //! sensitivity slides or `N` plans of one thesis part (or of all six), so that instruction
 //! counts give "plan ÷ one plain slide".
 //!
-//! `cargo run -p graspless-sliding-dynamics --example plan_cost -- [PART|all] [slide|sensitivity|plan] [N]`
-//! (defaults `all plan 1`) prints each plan's slides by kind. The plain slide is the Table 4.1
+//! `cargo run -p graspless-sliding-dynamics --example plan_cost -- [PART|all] [slide|sensitivity|plan|errors] [N] [TOL]`
+//! (defaults `all plan 1`, `TOL` the simulator's default 1e-10) prints each plan's slides by
+//! kind; `errors` prints how far the slide's pose at rest moves from the one at 1e-12 at
+//! each step-control tolerance from 1e-5 to 1e-10 (the noise floor under which a trial at a
+//! looser tolerance than the last shot's cannot steer it). The plain slide is the Table 4.1
 //! velocity of the part, the sensitivity slide the same velocity with the final pose's
 //! Jacobian, the plan the Table 4.1 goal from the default guess; one platform, the thesis's
 //! support. For the ratios, build it as the benches are built (`cargo build --release -p
@@ -32,6 +35,7 @@ enum Kind {
     Slide,
     Sensitivity,
     Plan,
+    Errors,
 }
 
 /// The measured work (callgrind collects inside this function only).
@@ -58,6 +62,7 @@ fn measure(
                     step,
                 )?);
             }
+            Kind::Errors => {}
             Kind::Plan => {
                 let plan = planner.plan(&PlanRequest::from_origin(*goal))?;
                 if !plan.converged() {
@@ -77,7 +82,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "slide" => Kind::Slide,
         "sensitivity" => Kind::Sensitivity,
         "plan" => Kind::Plan,
-        other => return Err(format!("unknown kind {other:?} (slide|sensitivity|plan)").into()),
+        "errors" => Kind::Errors,
+        other => {
+            return Err(format!("unknown kind {other:?} (slide|sensitivity|plan|errors)").into())
+        }
     };
     let n: usize = args.get(2).map_or(Ok(1), |s| s.parse())?;
     let tolerance: Option<f64> = args.get(3).map(|s| s.parse()).transpose()?;
@@ -98,19 +106,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             settings.simulation.tolerance = t;
         }
         let planner = ReleasePlanner::new(&part, support.clone(), settings)?;
-        if std::env::var_os("TOL_ERR").is_some() {
+        if kind == Kind::Errors {
             let sim = planner.simulator();
             let (p0, _) = sim
                 .with_tolerance(1e-12)?
                 .final_pose(&Pose2::IDENTITY, &velocity)?;
-            for t in [
-                1e-5, 1e-6, 1e-7, 1e-8, 3e-9, 1e-9, 5e-10, 3e-10, 2e-10, 1e-10,
-            ] {
+            for t in [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 3e-10, 1e-10] {
                 let (p, _) = sim
                     .with_tolerance(t)?
                     .final_pose(&Pose2::IDENTITY, &velocity)?;
                 println!(
-                    "{name} tol {t:e}: dpos {:.2e} dth {:.2e}",
+                    "{name} at tolerance {t:e}: {:.2e} m, {:+.2e} rad from the pose at 1e-12",
                     (p.position() - p0.position()).norm(),
                     p.theta - p0.theta
                 );
