@@ -4,7 +4,9 @@
 //!
 //! `cargo run -p graspless-sliding-dynamics --example plan_cost -- [PART|all] [slide|sensitivity|plan|errors] [N] [TOL]`
 //! (defaults `all plan 1`, `TOL` the simulator's default 1e-10) prints each plan's slides by
-//! kind; `errors` prints how far the slide's pose at rest moves from the one at 1e-12 at
+//! kind; `random` plans `N` goals reached by random release velocities around the Table 4.1
+//! one (the robustness benchmark's draw, fixed seed: what a rule change costs off the Table
+//! 4.1 goal); `errors` prints how far the slide's pose at rest moves from the one at 1e-12 at
 //! each step-control tolerance from 1e-5 to 1e-10 (the noise floor under which a trial at a
 //! looser tolerance than the last shot's cannot steer it). The plain slide is the Table 4.1
 //! velocity of the part, the sensitivity slide the same velocity with the final pose's
@@ -35,6 +37,7 @@ enum Kind {
     Slide,
     Sensitivity,
     Plan,
+    Random,
     Errors,
 }
 
@@ -44,13 +47,12 @@ fn measure(
     planner: &ReleasePlanner<'_, graspless_geometry::Part>,
     kind: Kind,
     velocity: &Twist2,
-    goal: &Pose2,
-    n: usize,
+    goals: &[Pose2],
 ) -> Result<Option<PlanWork>, Box<dyn std::error::Error>> {
     let sim = planner.simulator();
     let step = planner.settings().difference_step;
     let mut work = None;
-    for _ in 0..n {
+    for goal in goals {
         match kind {
             Kind::Slide => {
                 std::hint::black_box(sim.final_pose(&Pose2::IDENTITY, velocity)?);
@@ -63,12 +65,14 @@ fn measure(
                 )?);
             }
             Kind::Errors => {}
-            Kind::Plan => {
+            Kind::Plan | Kind::Random => {
                 let plan = planner.plan(&PlanRequest::from_origin(*goal))?;
                 if !plan.converged() {
                     return Err(format!("plan did not converge: {:?}", plan.status).into());
                 }
-                work = Some(plan.work);
+                let mut sum = work.unwrap_or_default();
+                sum += plan.work;
+                work = Some(sum);
             }
         }
     }
@@ -82,9 +86,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "slide" => Kind::Slide,
         "sensitivity" => Kind::Sensitivity,
         "plan" => Kind::Plan,
+        "random" => Kind::Random,
         "errors" => Kind::Errors,
         other => {
-            return Err(format!("unknown kind {other:?} (slide|sensitivity|plan|errors)").into())
+            return Err(
+                format!("unknown kind {other:?} (slide|sensitivity|plan|random|errors)").into(),
+            )
         }
     };
     let n: usize = args.get(2).map_or(Ok(1), |s| s.parse())?;
@@ -123,13 +130,47 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             continue;
         }
-        match measure(&planner, kind, &velocity, &goal, n)? {
+        let goals: Vec<Pose2> = if kind == Kind::Random {
+            random_goals(&planner, &velocity, n)?
+        } else {
+            vec![goal; n]
+        };
+        match measure(&planner, kind, &velocity, &goals)? {
             Some(w) => println!(
-                "{name}: {n} plan(s), each {} plain + {} sensitivity slides ({} loose)",
+                "{name}: {n} plan(s), {} plain + {} sensitivity slides ({} loose) in all",
                 w.slides, w.sensitivity_slides, w.loose
             ),
             None => println!("{name}: {n} repetition(s)"),
         }
     }
     Ok(())
+}
+
+/// `n` goals reached by release velocities drawn uniformly from [½, 3⁄2] × the Table 4.1
+/// velocity per component (a fixed-seed generator: the same goals on every run), as the
+/// robustness benchmark `cargo xtask sliding-bench` draws them.
+fn random_goals(
+    planner: &ReleasePlanner<'_, graspless_geometry::Part>,
+    velocity: &Twist2,
+    n: usize,
+) -> Result<Vec<Pose2>, Box<dyn std::error::Error>> {
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut uniform = || {
+        // SplitMix64.
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        (z ^ (z >> 31)) as f64 / u64::MAX as f64
+    };
+    (0..n)
+        .map(|_| {
+            let v = Twist2::new(
+                velocity.vx * (0.5 + uniform()),
+                velocity.vy * (0.5 + uniform()),
+                velocity.omega * (0.5 + uniform()),
+            );
+            Ok(planner.simulator().final_pose(&Pose2::IDENTITY, &v)?.0)
+        })
+        .collect()
 }
