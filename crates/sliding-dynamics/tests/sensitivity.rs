@@ -105,23 +105,28 @@ fn forward_sensitivities_across_a_boundary_line() {
 
 /// The planner's work on the thesis parts, by kind of slide (`PlanWork`), each asserted as
 /// an upper bound at what the planner reaches: a loose sensitivity slide at the guess, a
-/// second one at the first trial (at the tolerance the chord step after it needs), and a
-/// plain slide for the chord step (the verification reuses it); the curved part's second
-/// step leaves 1e-7 (its quadratic rate is 1.4 there), so one more plain slide. Switching off
-/// the chord rule (the trial before the goal takes its own sensitivity slide) fails here:
-/// three sensitivity slides and no plain one.
+/// second one at the first trial (at the tolerance the step after it needs: 1e-9 for the
+/// triangle and the curved part, the planner's 1e-10 for the others), and a plain slide for
+/// the chord step (the verification reuses it). The curved part's slides at rest move by
+/// 7e-8 rad between tolerances 1e-9 and 1e-10, so its chord step misses by about that and
+/// takes one more plain slide. In instructions (example `plan_cost`, callgrind, release
+/// build) a plan costs 2.55 (triangle), 2.91, 3.05, 3.13 (curved), 2.80 and 2.89 plain
+/// slides at the Table 4.1 velocity. Switching off the chord rule (the trial before the goal
+/// takes its own sensitivity slide) fails here: three sensitivity slides and no plain one;
+/// so does the guess's Jacobian at the planner's tolerance (no loose slide) and a first trial
+/// at 1e-10 that rounding makes count as loose (five divisions of 1e-5 by ten).
 #[test]
 fn slides_per_plan_by_kind() {
-    // (part, plain slides, sensitivity slides) at most.
+    // (part, plain slides, sensitivity slides, loose ones) at most.
     let bounds = [
-        ("triangle", 1, 2),
-        ("rectangle", 1, 2),
-        ("pentagon", 1, 2),
-        ("curved", 2, 2),
-        ("step", 1, 2),
-        ("slope", 1, 2),
+        ("triangle", 1, 2, 2),
+        ("rectangle", 1, 2, 1),
+        ("pentagon", 1, 2, 1),
+        ("curved", 2, 2, 2),
+        ("step", 1, 2, 1),
+        ("slope", 1, 2, 1),
     ];
-    for (name, plain, sensitivity) in bounds {
+    for (name, plain, sensitivity, loose) in bounds {
         let part = thesis::part(name).unwrap().unwrap();
         let goal = Pose2::from(thesis::table_4_1_row(name).unwrap().goal);
         let plan = ReleasePlanner::new(&part, support(), PlannerSettings::default())
@@ -131,7 +136,7 @@ fn slides_per_plan_by_kind() {
         assert_eq!(plan.status, PlanStatus::Converged, "{name}");
         let w = plan.work;
         assert!(
-            w.slides <= plain && w.sensitivity_slides <= sensitivity,
+            w.slides <= plain && w.sensitivity_slides <= sensitivity && w.loose <= loose,
             "{name}: {w:?}"
         );
         // The last shot is a plain slide at the planner's tolerance (the chord rule), the

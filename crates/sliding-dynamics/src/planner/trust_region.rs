@@ -20,7 +20,7 @@
 //! expected to be the answer; on two platforms, where a sensitivity slide costs about four
 //! plain ones, the re-plan runs on secant updates and plain slides only). A trial whose
 //! chord step (on the fresh Jacobian it was stepped with, Broyden-updated) is predicted to
-//! reach the goal is a plain slide, not a sensitivity (≈ 1.7 slides at the planner's
+//! reach the goal is a plain slide, not a sensitivity (≈ 1.5 slides at the planner's
 //! tolerance): on the Table 4.1 goals this takes 0.3–0.5 slides off a plan.
 //! Within `NOISE_FLOOR` (30) goal tolerances, two trials at the planner's tolerance, stepped
 //! on a fresh Jacobian, that still disappoint meet the slide's own step-control noise: the
@@ -69,7 +69,7 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
     let set = planner.settings();
     let sim = planner.simulator();
     let base = set.simulation.tolerance;
-    // Forward sensitivities make a Jacobian cost about 1.7 slides on one platform: exact
+    // Forward sensitivities make a Jacobian cost about 1.5 slides on one platform: exact
     // Newton steps and loose early shots pay. Without them (internal differentiation, 4 slides
     // a Jacobian), or where a Jacobian costs as much (`secant`: a re-plan on two platforms,
     // where the straddle makes a sensitivity slide 3.7–4.7 plain ones), every shot is at
@@ -96,7 +96,14 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
         while tol > base && tol > 3e-3 * r {
             tol /= 10.0;
         }
-        tol.max(base)
+        // Five divisions of 1e-5 by ten give 1.0000000000000003e-10, not the default 1e-10: a
+        // decade within rounding of the planner's tolerance is the planner's tolerance (else
+        // its shot counts as loose, and the convergence test would not accept it).
+        if tol < base * (1.0 + 1e-9) {
+            base
+        } else {
+            tol
+        }
     };
     let at = |tol: f64| {
         if tol <= base {
@@ -119,7 +126,7 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
             full: tol <= base,
         })
     };
-    // The residual and its Jacobian at x (forward sensitivities: about 1.7 slides; internal
+    // The residual and its Jacobian at x (forward sensitivities: about 1.5 slides; internal
     // differentiation: 4).
     let jacobian =
         |x: &Vector3<f64>, tol: f64, sims: &mut PlanWork| -> Option<(Point, Matrix3<f64>)> {
