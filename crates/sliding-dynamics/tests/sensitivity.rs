@@ -110,7 +110,7 @@ fn forward_sensitivities_across_a_boundary_line() {
 /// the chord step (the verification reuses it). The curved part's slides at rest move by
 /// 7e-8 rad between tolerances 1e-9 and 1e-10, so its chord step misses by about that and
 /// takes one more plain slide. In instructions (example `plan_cost`, callgrind, release
-/// build) a plan costs 2.55 (triangle), 2.91, 3.05, 3.13 (curved), 2.80 and 2.89 plain
+/// build) a plan costs 2.57 (triangle), 2.93, 3.06, 3.14 (curved), 2.81 and 2.90 plain
 /// slides at the Table 4.1 velocity. Switching off the chord rule (the trial before the goal
 /// takes its own sensitivity slide) fails here: three sensitivity slides and no plain one;
 /// so does the guess's Jacobian at the planner's tolerance (no loose slide) and a first trial

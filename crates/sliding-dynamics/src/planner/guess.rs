@@ -109,15 +109,15 @@ fn fast_translation_turn(props: &BodyScales, psi: f64, theta0: f64, omega0: f64,
         let (s, c) = (psi - theta).sin_cos();
         (jxx * c * c + 2.0 * jxy * c * s + jyy * s * s) / props.inertia()
     };
-    // y = (θ − θ₀, ω/ω₀): dy₀/ds = ω₀ T y₁ e^{−s}, dy₁/ds = −a(θ) y₁. RK4 in s on [0, 12],
-    // then the tail at a frozen ratio. The step h = 0.2 leaves a relative error of about 1e-5
-    // in the turn, far below the model's own (a few per cent at kω/|v| ≈ 0.15), at a
-    // hundredth of a slide's work; e^{−s} at the nodes by products (no exp per evaluation).
-    let f = |decay: f64, y: [f64; 2]| [omega0 * t_f * y[1] * decay, -a(theta0 + y[0]) * y[1]];
+    // y = (θ − θ₀, ln(ω/ω₀)); RK4 in s on [0, 12], then the tail at a frozen ratio. The
+    // step h = 0.2 leaves a relative error of about 1e-5 in the turn, far below the model's
+    // own (a few per cent at kω/|v| ≈ 0.15), at a hundredth of a slide's work; e^{−s} at the
+    // nodes by products (one exp per evaluation, not two).
+    let f = |decay: f64, y: [f64; 2]| [omega0 * y[1].exp() * t_f * decay, -a(theta0 + y[0])];
     let (h, n): (f64, usize) = (0.2, 60);
     let (half, full) = ((-0.5 * h).exp(), (-h).exp());
     let mut decay = 1.0;
-    let mut y = [0.0, 1.0];
+    let mut y = [0.0, 0.0];
     for _ in 0..n {
         let k1 = f(decay, y);
         let k2 = f(
@@ -134,7 +134,7 @@ fn fast_translation_turn(props: &BodyScales, psi: f64, theta0: f64, omega0: f64,
         }
         decay *= full;
     }
-    y[0] + omega0 * y[1] * t_f * decay / (1.0 + a(theta0 + y[0]))
+    y[0] + omega0 * y[1].exp() * t_f * decay / (1.0 + a(theta0 + y[0]))
 }
 
 /// The spin that turns the part by `dth` in the fast-translation model (secant search).
