@@ -112,27 +112,92 @@ proptest! {
 }
 
 /// A fresh-seed case of `hard_parts_slide_to_rest` (2026-12-18): a needle (an ellipse of
-/// aspect 1/92) spun about its centre at μ = 0.05 needs more than the default 20 000 steps
-/// (about 10 s in a release build; it stops after 2.78 s and −19.80 rad with 100 000 steps),
-/// so the slide is refused as `DidNotStop`. A known weakness of the step control near pure
-/// spin on slivers, kept here until it is fixed: `cargo test -- --ignored needle`.
+/// aspect 1/92) spun about its centre at μ = 0.05. It used to need 35 423 steps (11 752
+/// accepted, 23 671 rejected) and was refused as `DidNotStop` at the default 20 000: the
+/// support load's boundary rule was graded toward only one long side, so the force carried a
+/// spurious 7e-5 μmg that flipped sign as the centre of rotation crossed the long axis, and
+/// the step control chattered on the jump. Graded toward both sides it takes under 100 steps.
+/// The angle is the closed form for a pure spin: ω₀²/(2 θ̈) with the torque
+/// μ m g ∫∫ r dA/A (= 0.068928631817720 m on this ellipse, by adaptive quadrature).
 #[test]
-#[ignore = "known weakness: a spinning needle exceeds the default step budget"]
 fn a_spinning_needle_stops_within_the_default_budget() {
-    let p = graspless_geometry::Part::from_json_str(
-        r#"{"ellipse": {"a": 0.16235698632504042, "b": 0.0017723284758832507}, "areal_density": 1.0}"#,
-    )
+    let (a, b) = (0.16235698632504042, 0.0017723284758832507);
+    let p = graspless_geometry::Part::from_json_str(&format!(
+        r#"{{"ellipse": {{"a": {a}, "b": {b}}}, "areal_density": 1.0}}"#
+    ))
     .unwrap();
-    let sim = SlideSimulator::new(&p, Support::new(0.05, 9.8).unwrap()).unwrap();
+    let (mu, g, w0) = (0.05, 9.8, -14.246753696678638);
+    let sim = SlideSimulator::new(&p, Support::new(mu, g).unwrap()).unwrap();
     let s = sim
-        .simulate(
-            &Pose2::IDENTITY,
-            &Twist2::new(0.0, 0.0, -14.246753696678638),
-        )
+        .simulate(&Pose2::IDENTITY, &Twist2::new(0.0, 0.0, w0))
         .unwrap();
+    let k2 = p.inertia() / p.mass();
+    let alpha = mu * g * 0.068_928_631_817_720 / k2;
+    let theta = -w0 * w0 / (2.0 * alpha);
     assert!(
-        (s.final_pose.theta + 19.8034).abs() < 1e-3,
-        "{:?}",
+        (s.final_pose.theta - theta).abs() < 1e-8 * theta.abs(),
+        "{:?} vs {theta}",
         s.final_pose
     );
+    assert!((s.travel_time - w0.abs() / alpha).abs() < 1e-8 * s.travel_time);
+    assert!(s.final_pose.position().norm() < 1e-12, "{:?}", s.final_pose);
+    assert!(
+        s.stats.steps + s.stats.rejected_steps < 200,
+        "{:?}",
+        s.stats
+    );
+}
+
+/// A thin part: an ellipse or a rectangle of half-length `a` and aspect `aspect`, turned
+/// by `rot` in its file.
+fn sliver(a: f64, aspect: f64, rot: f64, ellipse: bool) -> graspless_geometry::Part {
+    let b = a * aspect;
+    let json = if ellipse {
+        format!(
+            r#"{{"ellipse": {{"a": {a}, "b": {b}, "rotation": {rot}, "center": [0.3, -0.2]}}, "areal_density": 2.0}}"#
+        )
+    } else {
+        let (s, c) = rot.sin_cos();
+        let v: Vec<[f64; 2]> = [(-a, -b), (a, -b), (a, b), (-a, b)]
+            .iter()
+            .map(|&(x, y)| [c * x - s * y + 0.3, s * x + c * y - 0.2])
+            .collect();
+        format!(r#"{{"polygon": {v:?}, "areal_density": 2.0}}"#)
+    };
+    graspless_geometry::Part::from_json_str(&json).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(24)))]
+
+    /// Needles and thin ellipses (1 mm to 0.5 m, aspect 1/5 to 1/1000) spun about a point
+    /// within two widths of their centre stop well within the default step budget (the
+    /// spinning needle above, on random slivers).
+    #[test]
+    fn spun_slivers_stop_within_the_default_budget(
+        a in 1e-3f64..0.5, aspect_exp in 0.7f64..3.0, rot in -3.2f64..3.2, ellipse in any::<bool>(),
+        w in signed_speed(50.0), cx in -2.0f64..2.0, cy in -2.0f64..2.0,
+        th in -3.2f64..3.2, mu in 0.05f64..1.0,
+    ) {
+        let aspect = 10f64.powf(-aspect_exp);
+        let p = sliver(a, aspect, rot, ellipse);
+        // The centre of rotation within a width of the centre, in the part's own axes
+        // (the file's rotated by `rot`), as a world twist at the release pose `th`.
+        let b = a * aspect;
+        let (s, c) = (rot + th).sin_cos();
+        let (x, y) = (cx * b, cy * b);
+        let cor = (c * x - s * y, s * x + c * y);
+        let v = Twist2::new(w * cor.1, -w * cor.0, w);
+        let sim = SlideSimulator::new(&p, Support::new(mu, 9.8).unwrap()).unwrap();
+        let slide = sim.simulate(&Pose2::new(0.0, 0.0, th), &v);
+        prop_assert!(slide.is_ok(), "{:?}", slide.err());
+        let slide = slide.unwrap();
+        // Off the centre the world-frame velocity turns with the part: the steps follow
+        // the turns, on top of the slide's own hundred or so: about 11 a turn, up to 35
+        // (a third rejected) when the centre of rotation crosses the outline four times a
+        // turn (the load's second derivative is log-singular there).
+        let turns = (slide.final_pose.theta - th).abs() / std::f64::consts::TAU;
+        let st = slide.stats;
+        prop_assert!(((st.steps + st.rejected_steps) as f64) < 200.0 + 40.0 * turns, "{:?} {}", st, turns);
+    }
 }

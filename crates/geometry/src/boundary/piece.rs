@@ -239,44 +239,17 @@ impl Piece {
                 best
             }
             Piece::Arc { centre, u0, u1, .. } => {
-                // Ellipse: sample, then Newton on (γ − p) · γ' = 0 from the best sample,
-                // kept inside the sample's bracket (γ'' = −(γ − centre) on an ellipse).
-                let n = 32;
-                let h = (u1 - u0) / n as f64;
+                // Ellipse: sample, then Newton on (γ − p) · γ' = 0 from the best sample.
+                let h = (u1 - u0) / NEAREST_SAMPLES as f64;
                 let mut best = (u0, f64::INFINITY);
-                for k in 0..=n {
+                for k in 0..=NEAREST_SAMPLES {
                     let u = u0 + h * k as f64;
                     let d = (self.point(u) - p).norm();
                     if d < best.1 {
                         best = (u, d);
                     }
                 }
-                // A closed ellipse wraps: its bracket may straddle u0 (≡ u1).
-                let full = u1 - u0 >= std::f64::consts::TAU - 1e-12;
-                let (lo, hi) = if full {
-                    (best.0 - h, best.0 + h)
-                } else {
-                    ((best.0 - h).max(u0), (best.0 + h).min(u1))
-                };
-                let mut u = best.0;
-                for _ in 0..30 {
-                    let g = self.point(u);
-                    let d1 = self.derivative(u);
-                    let f = (g - p).dot(&d1);
-                    let df = d1.norm_squared() - (g - p).dot(&(g - centre));
-                    if df <= 0.0 {
-                        break;
-                    }
-                    let next = (u - f / df).clamp(lo, hi);
-                    let done = (next - u).abs() < 1e-15 * (1.0 + u.abs());
-                    u = next;
-                    if done {
-                        break;
-                    }
-                }
-                if full {
-                    u = u0 + (u - u0).rem_euclid(u1 - u0);
-                }
+                let u = self.refine_nearest(p, centre, best.0);
                 let d = (self.point(u) - p).norm();
                 if d <= best.1 {
                     (u, d)
@@ -286,4 +259,95 @@ impl Piece {
             }
         }
     }
+
+    /// A second local minimum of the distance from `p` along a non-circular arc, away from
+    /// the nearest point `u_star` ([`Piece::nearest`]): `(u, distance)`, or `None` on
+    /// segments, circles (one minimum) and arcs with no other. The best other local minimum
+    /// of the same samples as [`Piece::nearest`], refined by the same Newton iteration.
+    ///
+    /// From a point inside an ellipse the distance has at most two local minima (at most
+    /// four normals); about a thin ellipse's centre both are the middles of the long sides,
+    /// a width apart, and a rule graded toward the nearest point must be graded toward both.
+    pub(crate) fn other_nearest(&self, p: Vector2<f64>, u_star: f64) -> Option<(f64, f64)> {
+        let Piece::Arc {
+            centre,
+            semi_a,
+            semi_b,
+            u0,
+            u1,
+            ..
+        } = *self
+        else {
+            return None;
+        };
+        if semi_a == semi_b {
+            return None;
+        }
+        let n = NEAREST_SAMPLES;
+        let h = (u1 - u0) / n as f64;
+        let full = u1 - u0 >= std::f64::consts::TAU - 1e-12;
+        let dist = |u: f64| (self.point(u) - p).norm();
+        let samples: [f64; NEAREST_SAMPLES + 1] = std::array::from_fn(|k| dist(u0 + h * k as f64));
+        // Parameter distance, on a closed ellipse the shorter way round.
+        let gap = |u: f64, v: f64| {
+            let d = (u - v).abs();
+            if full {
+                d.min(std::f64::consts::TAU - d)
+            } else {
+                d
+            }
+        };
+        let mut best: Option<(f64, f64)> = None;
+        for k in 0..n + usize::from(!full) {
+            let prev = match k {
+                0 if full => samples[n - 1],
+                0 => f64::INFINITY,
+                k => samples[k - 1],
+            };
+            let next = samples.get(k + 1).copied().unwrap_or(f64::INFINITY);
+            let (u, d) = (u0 + h * k as f64, samples[k]);
+            if d <= prev && d <= next && gap(u, u_star) > 1.5 * h && best.is_none_or(|b| d < b.1) {
+                best = Some((u, d));
+            }
+        }
+        let u = self.refine_nearest(p, centre, best?.0);
+        (gap(u, u_star) > h).then(|| (u, dist(u)))
+    }
+
+    /// Newton on `(γ − p) · γ' = 0` from the sample `start` of an arc of the ellipse about
+    /// `centre` (`γ'' = −(γ − centre)`), kept inside the sample's bracket (on a closed
+    /// ellipse the bracket may straddle `u0 ≡ u1`; the result is wrapped into the range).
+    fn refine_nearest(&self, p: Vector2<f64>, centre: Vector2<f64>, start: f64) -> f64 {
+        let (u0, u1) = self.range();
+        let h = (u1 - u0) / NEAREST_SAMPLES as f64;
+        let full = u1 - u0 >= std::f64::consts::TAU - 1e-12;
+        let (lo, hi) = if full {
+            (start - h, start + h)
+        } else {
+            ((start - h).max(u0), (start + h).min(u1))
+        };
+        let mut u = start;
+        for _ in 0..30 {
+            let g = self.point(u);
+            let d1 = self.derivative(u);
+            let f = (g - p).dot(&d1);
+            let df = d1.norm_squared() - (g - p).dot(&(g - centre));
+            if df <= 0.0 {
+                break;
+            }
+            let next = (u - f / df).clamp(lo, hi);
+            let done = (next - u).abs() < 1e-15 * (1.0 + u.abs());
+            u = next;
+            if done {
+                break;
+            }
+        }
+        if full {
+            u = u0 + (u - u0).rem_euclid(u1 - u0);
+        }
+        u
+    }
 }
+
+/// Samples of an elliptic arc's parameter range searched for its nearest point.
+const NEAREST_SAMPLES: usize = 32;

@@ -182,6 +182,12 @@ pub(super) fn cor_fan_with(
             // c on the line of a segment and on it: the fan triangle has no area.
             continue;
         }
+        // An elliptic arc can come close to `c` twice (both long sides of a thin ellipse,
+        // about its centre): each interval is graded toward the nearer of the two. Graded
+        // toward one only, the other side's fan carried a relative error of 7e-5 in the
+        // force of a 92:1 needle spun about its centre, which jumped as `c` crossed the long
+        // axis and the nearest side changed (the slide's step control chattered on it).
+        let other = piece.other_nearest(c, u_star);
         let mut add = |u: f64, wt: f64| {
             let d = piece.point(u) - c;
             let dn = d.norm();
@@ -199,6 +205,15 @@ pub(super) fn cor_fan_with(
             node(d, dn, jac * wt, rho_c + beta / 2.0);
         };
         for (a, b) in piece.intervals(std::f64::consts::FRAC_PI_8) {
+            let (u_star, h) = match other {
+                Some((u2, h2))
+                    if (piece.point(u2.clamp(a, b)) - c).norm()
+                        < (piece.point(u_star.clamp(a, b)) - c).norm() =>
+                {
+                    (u2, h2)
+                }
+                _ => (u_star, h),
+            };
             for_each_graded(a, b, u_star, h, piece, scale, |lo, hi, rule| {
                 let len = hi - lo;
                 for (zn, zw) in rule.nodes.iter().zip(&rule.weights) {
@@ -364,6 +379,36 @@ mod tests {
 
     /// The kept nodes give the same bits as the direct rule (first call), and a region
     /// changed after its nodes were kept is integrated as a fresh one.
+    /// A 92:1 ellipse spun about (and just off) its centre: no force to 1e-15 of the
+    /// friction μmg, the torque the closed form μmg ∫∫ r dA / A (= 0.068928631817720 m,
+    /// adaptive quadrature of ∫ R(φ)³/3 dφ) to 1e-10, and the force continuous as the
+    /// centre of rotation crosses the long axis (graded toward one long side only, it was
+    /// 7e-5 off and jumped by 1.4e-4 there).
+    #[test]
+    fn a_thin_ellipse_is_graded_toward_both_long_sides() {
+        let (a, b) = (0.16235698632504042, 0.0017723284758832507);
+        let json = format!(r#"{{"ellipse": {{"a": {a}, "b": {b}}}, "areal_density": 1.0}}"#);
+        let part = Part::from_json_str(&json).unwrap();
+        let mg = part.mass();
+        let w = friction_wrench(part.regions(), &Twist2::new(0.0, 0.0, -1.0), part.radius())
+            * (1.0 / mg);
+        assert!(w.fx.abs() < 1e-15 && w.fy.abs() < 1e-15, "{w:?}");
+        assert!(
+            (w.torque / 0.068_928_631_817_720 - 1.0).abs() < 1e-10,
+            "{w:?}"
+        );
+        // The centre of rotation at (0, ∓1e-9): vx = ±1e-9 at ω = −1.
+        let f = |vx: f64| {
+            friction_wrench(part.regions(), &Twist2::new(vx, 0.0, -1.0), part.radius()).fx / mg
+        };
+        let (lo, hi) = (f(-1e-9), f(1e-9));
+        let slope = (f(1e-7) - f(-1e-7)) / 2e-7;
+        assert!(
+            (hi - lo - 2e-9 * slope).abs() < 1e-12,
+            "{lo:e} {hi:e} {slope:e}"
+        );
+    }
+
     #[test]
     fn kept_nodes_are_bit_identical_and_never_stale() {
         let json = r#"{"polygon": [[0,0],[0.072,0],[0.072,0.042],[0,0.042]], "areal_density": {"linear": {"at_origin": 13.5, "gradient": [700, 0]}}}"#;
