@@ -117,3 +117,109 @@ fn translation_across_the_boundary_line() {
         "{a:?} {b:?}"
     );
 }
+
+/// A platform tilting slowly (β̇ = 0.02 rad/s, held still at each instant) through the
+/// friction angle atan μ₂: the part rests until β reaches it, then slides off with
+/// `ẍ = g (sin β − μ cos β)`, whose integrals from the break-away time `t_f` are
+/// `v = (g/β̇)(cos β_f − cos β − μ (sin β − sin β_f))` and
+/// `x − x₀ = (g/β̇)((cos β_f + μ sin β_f)(t − t_f) − (sin β − sin β_f)/β̇ + μ (cos β − cos β_f)/β̇)`.
+#[test]
+fn a_platform_tilting_through_the_friction_angle() {
+    let mu2 = 0.1;
+    let p = plant(two(mu2));
+    let (bf, rate, tf, x0) = (mu2.atan(), 0.02, 0.5, 0.5);
+    let beta = |t: f64| bf + rate * (t - tf);
+    let tilt = |t: f64| Tilt::new(0.0, beta(t)).unwrap();
+    let rest = PlantState::at_rest(Pose2::new(x0, 0.0, 0.0));
+    let free = |_: f64, _: &PlantState| Wrench2::ZERO;
+    // Below the friction angle (to 1e-6 of it): at rest, exactly.
+    let before = p.advance_tilted(&rest, 0.0, tf - 1e-6 / rate, tilt, free);
+    assert_eq!(before.unwrap(), rest);
+    let k = G / rate;
+    for t in [0.8, 1.2, 2.0] {
+        let s = p.advance_tilted(&rest, 0.0, t, tilt, free).unwrap();
+        let b = beta(t);
+        let v = k * (bf.cos() - b.cos() - mu2 * (b.sin() - bf.sin()));
+        let x = k
+            * ((bf.cos() + mu2 * bf.sin()) * (t - tf) - (b.sin() - bf.sin()) / rate
+                + mu2 * (b.cos() - bf.cos()) / rate);
+        assert!(x > 1e-4, "{x}");
+        assert!(
+            (s.pose.x - x0 - x).abs() < 1e-3 * x,
+            "t {t}: {} vs {x}",
+            s.pose.x - x0
+        );
+        assert!(
+            (s.twist.vx - v).abs() < 1e-3 * v,
+            "t {t}: {} vs {v}",
+            s.twist.vx
+        );
+        assert!(s.pose.y.abs() < 1e-9 && s.pose.theta.abs() < 1e-9, "{s:?}");
+    }
+}
+
+/// Held at the friction angle (tan β = μ₂ (1 ∓ 1e-6)): the part rests below it and slides
+/// off just above it (tan β = μ₂ (1 + 1e-3)) at `g (sin β − μ cos β)`, to 0.1 %.
+#[test]
+fn held_at_the_friction_angle() {
+    let mu2 = 0.1;
+    let p = plant(two(mu2));
+    let rest = PlantState::at_rest(Pose2::new(0.5, 0.0, 0.3));
+    let below = Tilt::new(0.0, (mu2 * (1.0 - 1e-6)).atan()).unwrap();
+    assert_eq!(coast(&p, rest, 5.0, below), rest);
+    let b = (mu2 * (1.0 + 1e-3)).atan();
+    let a = G * (b.sin() - mu2 * b.cos());
+    let t = 3.0;
+    let s = coast(&p, rest, t, Tilt::new(0.0, b).unwrap());
+    let x = 0.5 * a * t * t;
+    assert!(
+        (s.pose.x - 0.5 - x).abs() < 1e-3 * x,
+        "{} vs {x}",
+        s.pose.x - 0.5
+    );
+    assert!((s.twist.vx - a * t).abs() < 1e-3 * a * t, "{s:?}");
+}
+
+/// Rest at the friction limit on a moving platform: held 1e-4 rad below the friction angle
+/// while it rocks about its tilt axis (β ± 2.5 mrad at 20 rad/s, its angular acceleration
+/// changing the normal load), so the part breaks away and nearly stops again and again.
+/// Near the limit the direction equation's stiffness held the steps to a fraction of the
+/// speed and the 5 s run was refused (`DidNotStop` at the default 20 000 steps); on the slow
+/// manifold it runs in a few thousand. Downhill only: x never falls, and the part neither
+/// turns nor leaves its line.
+#[test]
+fn rest_at_the_friction_limit_on_a_rocking_platform() {
+    use graspless_geometry::support::PlatformMotion;
+    let mu2 = 0.1;
+    let p = plant(two(mu2));
+    let bf = mu2.atan() - 1e-4;
+    let motion = |t: f64| PlatformMotion {
+        tilt: Tilt::new(0.0, bf + (20.0 * t).sin() / 400.0).unwrap(),
+        rate: [0.0, (20.0 * t).cos() / 20.0],
+        acceleration: [0.0, -(20.0 * t).sin()],
+    };
+    let rest = PlantState::at_rest(Pose2::new(0.5, 0.0, 0.0));
+    let mut calls = 0;
+    let end = p.advance_moving(&rest, 0.0, 5.0, motion, |_, _| {
+        calls += 1;
+        Wrench2::ZERO
+    });
+    let end = end.unwrap();
+    assert!(calls < 60_000, "{calls} wrench evaluations");
+    assert!(end.pose.x > 0.5, "{end:?}");
+    // The same in ticks of 50 ms (a controller's), downhill only.
+    let mut s = rest;
+    for k in 0..100 {
+        let next = p
+            .advance_moving(&s, 0.05 * k as f64, 0.05, motion, |_, _| Wrench2::ZERO)
+            .unwrap();
+        assert!(
+            next.pose.x >= s.pose.x,
+            "uphill at tick {k}: {s:?} → {next:?}"
+        );
+        assert!(next.twist.vx >= 0.0, "{next:?}");
+        s = next;
+    }
+    assert!(s.pose.y.abs() < 1e-9 && s.pose.theta.abs() < 1e-9, "{s:?}");
+    assert!((s.pose.x - end.pose.x).abs() < 1e-6, "{s:?} vs {end:?}");
+}

@@ -22,6 +22,14 @@ const STICK_TOLERANCE: f64 = 1e-9;
 /// friction over the speed).
 const OPEN_SPEED: f64 = 1e-3;
 
+/// Accepted steps in a row below [`OPEN_SPEED`] after which the motion is taken on its slow
+/// manifold ([`Integration::slow_direction`]): a stop away from the friction limit halves
+/// its speed at every step (a step is at most half the predicted time to rest) and is
+/// closed within some 25; one near the limit is held by the direction equation's stiffness
+/// (its rate, the friction over the speed, against a deceleration the margin inside the
+/// limit) to steps proportional to the speed, so it would creep to the step budget.
+const SLOW_STEPS: usize = 100;
+
 /// The plant's units.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Scales {
@@ -279,37 +287,18 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
     ) -> Result<Option<[f64; 3]>, SlidingError> {
         let here = *here;
         let pose = Pose2::new(0.0, 0.0, here.theta);
-        let at_rest = |this: &mut Self, xi: &[f64; 3]| {
-            // A body-frame twist direction: the load at the resting pose, in body axes.
-            let (v, k) = (this.sc.speed, this.sc.k);
-            let body = Twist2::new(xi[0] * v, xi[1] * v, xi[2] * v / k);
-            this.loads += 1;
-            // At rest: the Coriolis term is off.
-            let motion = (this.tilt)(tau * this.sc.time);
-            let w = this.plant.support.load_moving(
-                &this.plant.part,
-                &here,
-                &body,
-                &motion,
-                &Twist2::ZERO,
-            );
-            this.scale_wrench(&w)
-        };
-        // g(ξ) = w·ξ − P(ξ) = (w + F_s(ξ))·ξ, concave, maximised over the unit ball.
-        let g = |xi: &[f64; 3], this: &mut Self| {
-            let sup = at_rest(this, xi);
-            let grad = [w[0] + sup[0], w[1] + sup[1], w[2] + sup[2]];
-            (grad[0] * xi[0] + grad[1] * xi[1] + grad[2] * xi[2], grad)
-        };
+        let at_rest = |this: &mut Self, xi: &[f64; 3]| this.load_at_rest(tau, &here, xi);
+        let g = |xi: &[f64; 3], this: &mut Self| this.excess(tau, &here, &w, xi);
         // A sufficient condition first (three loads instead of the ascent's dozens): if it
         // holds, the maximum of g is below zero and the ascent would answer "stick" too
         // (checked against the ascent in builds with debug assertions).
+        let start = [w[0] / wn, w[1] / wn, w[2] / wn];
         if surely_sticks(w, |xi| at_rest(self, xi)) {
             if let Some(e) = self.bad.take() {
                 return Err(e);
             }
             if cfg!(debug_assertions) {
-                let ascent = self.ascend(w, wn, &mut |xi, this| g(xi, this))?;
+                let ascent = self.ascend(start, false, &mut |xi, this| g(xi, this))?;
                 debug_assert!(
                     ascent.0 <= STICK_TOLERANCE,
                     "the stick bound said stick, the ascent found {}",
@@ -318,7 +307,7 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
             }
             return Ok(None);
         }
-        let (val, xi) = self.ascend(w, wn, &mut |xi, this| g(xi, this))?;
+        let (val, xi) = self.ascend(start, false, &mut |xi, this| g(xi, this))?;
         if val <= STICK_TOLERANCE {
             return Ok(None);
         }
@@ -328,15 +317,68 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
         Ok(Some([v.x, v.y, xi[2] / n]))
     }
 
-    /// The projected ascent of the concave `g` over the unit ball from `w`'s direction: the
-    /// largest value found and where.
+    /// The support load at the resting pose `here` for the scaled body twist direction `xi`
+    /// (body axes; the Coriolis term off, as at rest).
+    fn load_at_rest(&mut self, tau: f64, here: &Pose2, xi: &[f64; 3]) -> [f64; 3] {
+        let (v, k) = (self.sc.speed, self.sc.k);
+        let body = Twist2::new(xi[0] * v, xi[1] * v, xi[2] * v / k);
+        self.loads += 1;
+        let motion = (self.tilt)(tau * self.sc.time);
+        let w =
+            self.plant
+                .support
+                .load_moving(&self.plant.part, here, &body, &motion, &Twist2::ZERO);
+        self.scale_wrench(&w)
+    }
+
+    /// `g(ξ) = w·ξ − P(ξ) = (w + F_s(ξ))·ξ` for the scaled body wrench `w` and twist `ξ` at
+    /// the pose `here` (concave, positively homogeneous), and its gradient `w + F_s(ξ)`.
+    fn excess(&mut self, tau: f64, here: &Pose2, w: &[f64; 3], xi: &[f64; 3]) -> (f64, [f64; 3]) {
+        let sup = self.load_at_rest(tau, here, xi);
+        let grad = [w[0] + sup[0], w[1] + sup[1], w[2] + sup[2]];
+        (grad[0] * xi[0] + grad[1] * xi[1] + grad[2] * xi[2], grad)
+    }
+
+    /// The direction of a slow motion (speed below [`OPEN_SPEED`]) on its slow manifold, and
+    /// its scaled acceleration along it: the local maximiser `u` over unit scaled twists,
+    /// from the current direction `q`, of `g(u) = w·u − P(u)` (the rate of work of the net
+    /// wrench per unit speed), and `g(u)`. At low speed the direction relaxes at the rate
+    /// |F_s|/s, far faster than the speed changes near the friction limit, to where the net
+    /// wrench has no component across the motion — a stationary point of `g` on the sphere —
+    /// and the speed then changes at `g(u)`: it falls (the part stops within `s/|g|`) when the
+    /// wrench is inside the limit, grows when it is outside.
+    fn slow_direction(
+        &mut self,
+        tau: f64,
+        st: &PlantState,
+        q: &[f64],
+    ) -> Result<(f64, [f64; 3]), SlidingError> {
+        let ext = self.external(tau, st);
+        if let Some(e) = self.bad.take() {
+            return Err(e);
+        }
+        let rot = Pose2::new(0.0, 0.0, st.pose.theta);
+        let w = self.scale_wrench(&ext.world_to_body(&rot));
+        let n = norm3(q);
+        let lin = rot.inverse_rotate(nalgebra::Vector2::new(q[0], q[1]));
+        let start = [lin.x / n, lin.y / n, q[2] / n];
+        let here = st.pose;
+        let (val, xi) =
+            self.ascend(start, true, &mut |xi, this| this.excess(tau, &here, &w, xi))?;
+        let n = norm3(&xi);
+        let v = rot.rotate(nalgebra::Vector2::new(xi[0] / n, xi[1] / n));
+        Ok((val, [v.x, v.y, xi[2] / n]))
+    }
+
+    /// The projected ascent of the concave `g` from the unit `start`, over the unit ball
+    /// (or, with `sphere`, over the unit sphere): the largest value found and where.
     fn ascend(
         &mut self,
-        w: [f64; 3],
-        wn: f64,
+        start: [f64; 3],
+        sphere: bool,
         g: &mut impl FnMut(&[f64; 3], &mut Self) -> (f64, [f64; 3]),
     ) -> Result<(f64, [f64; 3]), SlidingError> {
-        let mut xi = [w[0] / wn, w[1] / wn, w[2] / wn];
+        let mut xi = start;
         let (mut val, mut grad) = g(&xi, self);
         let mut alpha = 0.5;
         for _ in 0..80 {
@@ -348,7 +390,7 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
             if n == 0.0 || !n.is_finite() {
                 break;
             }
-            if n > 1.0 {
+            if n > 1.0 || sphere {
                 cand.iter_mut().for_each(|c| *c /= n);
             }
             let (gv, gg) = g(&cand, self);
@@ -394,6 +436,8 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
         // The direction of an opening motion (frozen until the speed reaches OPEN_SPEED).
         let mut frozen: Option<[f64; 3]> = None;
         let mut f: Option<[f64; N]> = None;
+        // Accepted steps in a row below OPEN_SPEED.
+        let mut slow = 0;
         while tau < end {
             if budget == 0 {
                 return Err(SlidingError::DidNotStop {
@@ -405,6 +449,7 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
             if speed == 0.0 && frozen.is_none() {
                 // At rest: stick, or break away (now or later in this rest step).
                 f = None;
+                slow = 0;
                 let st = self.state_of(&z);
                 if let Some(dir) = self.breakaway(tau, &st)? {
                     frozen = Some(dir);
@@ -431,6 +476,18 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
                 stats.steps += 1;
                 observe(tau * self.sc.time, &self.state_of(&z));
                 continue;
+            }
+            if slow >= SLOW_STEPS && speed > 0.0 {
+                // Near the friction limit: on the slow manifold, direction frozen there (it
+                // is decided again after as many steps more if the motion stays slow).
+                slow = 0;
+                let st = self.state_of(&z);
+                let (_, u) = self.slow_direction(tau, &st, &z[3..6])?;
+                for i in 0..3 {
+                    z[3 + i] = u[i] * speed;
+                }
+                frozen = Some(u);
+                f = None;
             }
             let k1 = match f {
                 Some(f) => f,
@@ -493,6 +550,11 @@ impl<'a, W: FnMut(f64, &PlantState) -> Wrench2, T: Fn(f64) -> PlatformMotion>
             f = Some(out.f_new);
             tau = if end - tau <= step { end } else { tau + step };
             z[TIME] = tau;
+            slow = if norm3(&z[3..6]) < OPEN_SPEED {
+                slow + 1
+            } else {
+                0
+            };
             if frozen.is_some() && norm3(&z[3..6]) >= OPEN_SPEED {
                 frozen = None;
                 f = None;

@@ -16,6 +16,17 @@
 //!   [`SimulationSettings::closing_speed_ratio`]` · V`, the rest of the motion is closed
 //!   analytically with the direction frozen and the deceleration constant (as the slide
 //!   simulator closes its slides), and the part is at rest.
+//! - **Slow motion at the friction limit.** Below a scaled speed of 1e-3 the direction
+//!   equation is stiff (its rate is the friction over the speed): a motion opening from rest
+//!   keeps its break-away direction up to that speed, and a motion that stays below it for
+//!   100 accepted steps in a row — one near the friction limit, whose deceleration (the
+//!   margin inside the limit) is small against the friction, so that the stiffness would hold
+//!   the steps to a fraction of the speed until the budget ran out — is put on its slow
+//!   manifold: the direction relaxes far faster than the speed changes, to where the net
+//!   wrench has no component across the motion, a local maximiser over unit twists of the
+//!   work rate `w · ξ − P(ξ)` (the stick test's function, on the sphere); the direction is
+//!   frozen there and the speed follows the net wrench along it (stopping inside the limit,
+//!   growing outside), decided again after as many steps if the motion stays slow.
 //! - **Stick.** At rest, the part stays at rest as long as the external wrench `w` lies in
 //!   the support's friction limit: `w · ξ ≤ P(ξ)` for every twist `ξ`, with `P` the power
 //!   the support dissipates (maximum dissipation; for a force through the centre of mass of
