@@ -132,17 +132,56 @@ impl PivotedPart {
         }
     }
 
-    /// One RK4 step of length `h` of the carried part under the torque `torque` held.
+    /// One step of length `h` of the carried part under the torque `torque` held, exact.
+    ///
+    /// For one sign of θ̇ the equation is affine, `I θ̈ = c − b θ̇` with `c = τ + T_O`, so
+    /// with `x = b t / I`: `θ̇(t) = θ̇₀ e^{−x} + (c/I) t φ₁(x)` and
+    /// `θ(t) = θ₀ + θ̇₀ t φ₁(x) + (c/I) t² φ₂(x)`, `φ₁ = (1 − e^{−x})/x`,
+    /// `φ₂ = (x − 1 + e^{−x})/x²`. When `c` opposes the motion the speed reaches zero at
+    /// `t* = (I/b) ln(1 − b θ̇₀/c)` (`−θ̇₀ I/c` undamped): the stop is located there, and
+    /// from rest the part sticks while `|τ| ≤ |T_O|` or starts the other way. (A fixed-step
+    /// RK4 smeared the friction's sign flip over the step and left the speed off by up to
+    /// `T_O/I` times the step.)
     pub fn advance(&self, state: RotorState, torque: f64, h: f64) -> RotorState {
-        let f = |w: f64| self.acceleration(torque, w, true);
-        let w = state.speed;
-        let (k1t, k1w) = (w, f(w));
-        let (k2t, k2w) = (w + 0.5 * h * k1w, f(w + 0.5 * h * k1w));
-        let (k3t, k3w) = (w + 0.5 * h * k2w, f(w + 0.5 * h * k2w));
-        let (k4t, k4w) = (w + h * k3w, f(w + h * k3w));
+        let (i, b) = (self.inertia, self.damping);
+        let (mut th, mut w, mut left) = (state.angle, state.speed, h);
+        // At most a stop and a start from rest.
+        for _ in 0..3 {
+            if !(left > 0.0) {
+                break;
+            }
+            let sign = if w != 0.0 {
+                w.signum()
+            } else if torque.abs() > self.loads[0].1.abs() {
+                torque.signum()
+            } else {
+                break; // sticks for the rest of the step
+            };
+            let c = torque + self.load(sign).map_or(0.0, |l| l.1);
+            // The time to the stop, if the motion decelerates to zero within the step.
+            let stop = if w != 0.0 && c * sign < 0.0 {
+                if b > 0.0 {
+                    (i / b) * (-b * w / c).ln_1p()
+                } else {
+                    -w * i / c
+                }
+            } else {
+                f64::INFINITY
+            };
+            let dt = stop.min(left);
+            let x = b * dt / i;
+            let (phi1, phi2) = phis(x);
+            th += w * dt * phi1 + c / i * dt * dt * phi2;
+            w = if dt == stop {
+                0.0
+            } else {
+                w * (-x).exp() + c / i * dt * phi1
+            };
+            left -= dt;
+        }
         RotorState {
-            angle: state.angle + h / 6.0 * (k1t + 2.0 * k2t + 2.0 * k3t + k4t),
-            speed: w + h / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w),
+            angle: th,
+            speed: w,
         }
     }
 
@@ -160,6 +199,20 @@ impl PivotedPart {
             .required_wrench_against(&Twist2::new(a.x, a.y, accel), &support);
         let tangent = sigma * Vector2::new(-r.y, r.x) / r.norm();
         w.force().dot(&tangent)
+    }
+}
+
+/// `φ₁(x) = (1 − e^{−x})/x` and `φ₂(x) = (x − 1 + e^{−x})/x²` for `x ≥ 0` (series below
+/// 1e-3, where the closed forms cancel).
+fn phis(x: f64) -> (f64, f64) {
+    if x < 1e-3 {
+        (
+            1.0 - x / 2.0 + x * x / 6.0 - x * x * x / 24.0,
+            0.5 - x / 6.0 + x * x / 24.0 - x * x * x / 120.0,
+        )
+    } else {
+        let e = (-x).exp_m1();
+        (-e / x, (x + e) / (x * x))
     }
 }
 
@@ -208,5 +261,125 @@ mod tests {
         let plant = p.plant().clone();
         assert!(PivotedPart::new(plant.clone(), Pose2::IDENTITY, 0.0, 0.0).is_err());
         assert!(PivotedPart::new(plant, Pose2::IDENTITY, 1.0, -1.0).is_err());
+    }
+
+    /// A carried part coasting to a stop inside one step: it stops after `ω₀ I/|T_O|`
+    /// having turned `ω₀² I/(2|T_O|)` (undamped) and stays (no torque); with damping the
+    /// stop is `(I/b) ln(1 + b ω₀/|T_O|)`; a torque beyond the hold turns it back the other
+    /// way with `(τ + |T_O|)/I`. RK4 over the same step (its stages straddling the stop, the
+    /// friction's sign flipping between them) ended it still at ω₀.
+    #[test]
+    fn a_stop_inside_a_step_is_located() {
+        let p = pivot(Pose2::new(0.5, 0.0, 0.0));
+        let tf = p.support_torque(1.0).abs();
+        let i = p.inertia;
+        let w0 = 0.1;
+        let t_stop = w0 * i / tf;
+        let h = 3.0 * t_stop;
+        let s = p.advance(
+            RotorState {
+                angle: 0.2,
+                speed: w0,
+            },
+            0.0,
+            h,
+        );
+        assert_eq!(s.speed, 0.0);
+        let turned = w0 * w0 * i / (2.0 * tf);
+        assert!(
+            (s.angle - 0.2 - turned).abs() < 1e-12 * turned,
+            "{s:?} vs {turned}"
+        );
+        // Split into steps: the same.
+        let mut q = RotorState {
+            angle: 0.2,
+            speed: w0,
+        };
+        for _ in 0..7 {
+            q = p.advance(q, 0.0, h / 7.0);
+        }
+        assert_eq!(q.speed, 0.0);
+        assert!((q.angle - s.angle).abs() < 1e-14, "{q:?} vs {s:?}");
+        // A torque 1.5 |T_O| against the motion: stops at ω₀ I/(2.5 |T_O|), then turns
+        // back at 0.5 |T_O|/I.
+        let tau = -1.5 * tf;
+        let ts = w0 * i / (2.5 * tf);
+        let back = p.advance(
+            RotorState {
+                angle: 0.0,
+                speed: w0,
+            },
+            tau,
+            h,
+        );
+        let a = 0.5 * tf / i;
+        let w_end = -a * (h - ts);
+        let th_end = 0.5 * w0 * ts - 0.5 * a * (h - ts).powi(2);
+        assert!(
+            (back.speed - w_end).abs() < 1e-12 * w_end.abs(),
+            "{back:?} vs {w_end}"
+        );
+        assert!((back.angle - th_end).abs() < 1e-12, "{back:?} vs {th_end}");
+        // Damped: the stop is (I/b) ln(1 + b ω₀/|T_O|), the speed exactly zero after it.
+        let part = p.plant().clone();
+        let b = 0.5 * tf / w0;
+        let damped = PivotedPart::new(part, Pose2::new(0.5, 0.0, 0.0), 1e-3, b).unwrap();
+        let stop = (damped.inertia / b) * (b * w0 / tf).ln_1p();
+        let before = damped.advance(
+            RotorState {
+                angle: 0.0,
+                speed: w0,
+            },
+            0.0,
+            0.999 * stop,
+        );
+        let after = damped.advance(
+            RotorState {
+                angle: 0.0,
+                speed: w0,
+            },
+            0.0,
+            1.001 * stop,
+        );
+        assert!(
+            before.speed > 0.0 && after.speed == 0.0,
+            "{before:?} {after:?}"
+        );
+    }
+
+    /// Away from a stop the exact step agrees with a fine RK4 of `I θ̈ = τ − b θ̇ + T_O`.
+    #[test]
+    fn the_exact_step_matches_a_fine_rk4() {
+        let part = pivot(Pose2::IDENTITY).plant().clone();
+        let p = PivotedPart::new(part, Pose2::new(0.3, 0.1, 0.4), 2e-3, 1e-3).unwrap();
+        let tau = 3.0 * p.support_torque(1.0).abs();
+        let f = |w: f64| p.acceleration(tau, w, true);
+        for x in [1e-6, 0.3] {
+            let h = x * p.inertia / 1e-3;
+            let (mut th, mut w) = (0.0, 0.5);
+            let n = 20_000;
+            let dt = h / n as f64;
+            for _ in 0..n {
+                let (k1t, k1w) = (w, f(w));
+                let (k2t, k2w) = (w + 0.5 * dt * k1w, f(w + 0.5 * dt * k1w));
+                let (k3t, k3w) = (w + 0.5 * dt * k2w, f(w + 0.5 * dt * k2w));
+                let (k4t, k4w) = (w + dt * k3w, f(w + dt * k3w));
+                th += dt / 6.0 * (k1t + 2.0 * k2t + 2.0 * k3t + k4t);
+                w += dt / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w);
+            }
+            let s = p.advance(
+                RotorState {
+                    angle: 0.0,
+                    speed: 0.5,
+                },
+                tau,
+                h,
+            );
+            assert!((s.speed - w).abs() < 1e-12 * w.abs(), "x {x}: {s:?} vs {w}");
+            assert!(
+                (s.angle - th).abs() < 1e-12 * th.abs(),
+                "x {x}: {s:?} vs {th}"
+            );
+        }
     }
 }
