@@ -159,14 +159,7 @@ fn slides_per_plan_by_kind() {
 fn warm_start_replans_on_a_changed_mu() {
     let heavy = std::env::var_os("GRASPLESS_HEAVY").is_some();
     let mut worst_miss = 0.0f64;
-    for name in [
-        "triangle",
-        "rectangle",
-        "pentagon",
-        "curved",
-        "step",
-        "slope",
-    ] {
+    for name in thesis::PART_NAMES {
         let part = thesis::part(name).unwrap().unwrap();
         let goal = Pose2::from(thesis::table_4_1_row(name).unwrap().goal);
         let xb = 0.6 * goal.x;

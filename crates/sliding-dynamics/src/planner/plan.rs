@@ -70,9 +70,9 @@ pub struct PlanIterate {
 /// (deterministic, unlike its time).
 ///
 /// A plain slide integrates the release to its stop; a sensitivity slide integrates it with
-/// the final pose's Jacobian (by forward sensitivities on a part: about 1.5 plain slides of
-/// work at the same tolerance on one platform, 3.7–4.7 on two platforms of different μ, where
-/// the straddle's pose Jacobian dominates; callgrind, see the crate's `sliding` bench; by
+/// the final pose's Jacobian (by forward sensitivities on a part: 1.15–1.27 plain slides of
+/// work at the same tolerance on one platform, 1.11–1.21 on two platforms of different μ
+/// with the straddle's exact pose Jacobian; callgrind, `examples/sensitivity_cost.rs`; by
 /// internal differentiation on a body without load Jacobians: about 4). A slide at a looser step-control tolerance than
 /// the planner's own (an early shot of an inexact Newton step) takes fewer steps: `loose`
 /// counts those among both kinds. The thesis's methods count every shot of G(s) (4.31) and

@@ -17,10 +17,11 @@
 //! tolerance (a warm start that is already the answer costs one slide); a re-plan
 //! ([`super::ReleasePlanner::replan`]) brings the previous plan's Jacobian, which stands in
 //! for the first sensitivity slide (its warm shot loose where the scaled velocity is not
-//! expected to be the answer; on two platforms, where a sensitivity slide costs about four
-//! plain ones, the re-plan runs on secant updates and plain slides only). A trial whose
+//! expected to be the answer; on two platforms the re-plan outside its warm start's table
+//! runs on secant updates and plain slides only, chosen when a sensitivity slide cost about
+//! four plain ones there — 1.1–1.2 since the straddle's pose Jacobian is exact). A trial whose
 //! chord step (on the fresh Jacobian it was stepped with, Broyden-updated) is predicted to
-//! reach the goal is a plain slide, not a sensitivity (≈ 1.5 slides at the planner's
+//! reach the goal is a plain slide, not a sensitivity (1.15–1.27 slides at the planner's
 //! tolerance): on the Table 4.1 goals this takes 0.3–0.5 slides off a plan.
 //! Within `NOISE_FLOOR` (30) goal tolerances, two trials at the planner's tolerance, stepped
 //! on a fresh Jacobian, that still disappoint meet the slide's own step-control noise: the
@@ -69,10 +70,11 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
     let set = planner.settings();
     let sim = planner.simulator();
     let base = set.simulation.tolerance;
-    // Forward sensitivities make a Jacobian cost about 1.5 slides on one platform: exact
+    // Forward sensitivities make a Jacobian cost 1.15–1.27 slides on one platform: exact
     // Newton steps and loose early shots pay. Without them (internal differentiation, 4 slides
-    // a Jacobian), or where a Jacobian costs as much (`secant`: a re-plan on two platforms,
-    // where the straddle makes a sensitivity slide 3.7–4.7 plain ones), every shot is at
+    // a Jacobian), or with `secant` (a re-plan on two platforms outside its warm start's
+    // table, chosen when the straddle made a sensitivity slide 3.7–4.7 plain ones; 1.1–1.2
+    // with its exact pose Jacobian), every shot is at
     // `base` and the Jacobian is kept up to date by Broyden's update.
     let forward = sim.has_forward_sensitivities() && !secant;
     let goal_tolerance = set.position_tolerance.min(set.angle_tolerance);
@@ -126,7 +128,7 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
             full: tol <= base,
         })
     };
-    // The residual and its Jacobian at x (forward sensitivities: about 1.5 slides; internal
+    // The residual and its Jacobian at x (forward sensitivities: 1.15–1.27 slides; internal
     // differentiation: 4).
     let jacobian =
         |x: &Vector3<f64>, tol: f64, sims: &mut PlanWork| -> Option<(Point, Matrix3<f64>)> {

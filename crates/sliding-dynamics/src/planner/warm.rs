@@ -428,7 +428,8 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
     /// the change of `ln(μ₂/μ₁)` and `S` the sensitivity (it misses by the change's second
     /// order: 2–3.4e-3 rad at μ₁ ± 10 % on the thesis parts, against 7–11e-2 rad for the
     /// scaled velocity). There, with a previous Jacobian, the solve takes no sensitivity
-    /// slide (one costs about four plain slides on two platforms): Broyden updates on plain
+    /// slide (chosen when one cost about four plain slides on two platforms; 1.1–1.2 now that
+    /// the straddle's pose Jacobian is exact): Broyden updates on plain
     /// slides at the planner's tolerance.
     ///
     /// With [`GoalOrientation::Modulo2Pi`] the goal's turn is the one nearest to the previous
@@ -494,7 +495,7 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
                         guess,
                         true,
                         prior.map(|j| (j, from.scales_exactly_to(self.sim.support()))),
-                        // Two platforms: a sensitivity slide costs about four plain ones there.
+                        // Two platforms: secant updates on plain slides (see the doc comment).
                         prior.is_some() && !self.sim.support().is_uniform(),
                     ),
                 )?

@@ -55,6 +55,22 @@ fn controller() -> TiltController {
 
 /// The release speed whose level slide stops at `x` (μ₁ up to 0.2 + the footprint, μ₂ after;
 /// the straddle taken as linear in the share).
+/// The four corners (f₁, f₂, support) of μ₁ = 0.1 f₁, μ₂ = 0.12 f₂ (f ∈ {0.9, 1.1}) on
+/// `m`'s two platforms.
+fn corners(m: &SupportModel) -> Vec<(f64, f64, SupportModel)> {
+    [(1.1, 1.1), (0.9, 0.9), (1.1, 0.9), (0.9, 1.1)]
+        .into_iter()
+        .map(|(f1, f2)| {
+            let s = m
+                .with_mu(0.1 * f1)
+                .unwrap()
+                .with_second_mu(0.12 * f2)
+                .unwrap();
+            (f1, f2, s)
+        })
+        .collect()
+}
+
 fn nominal_speed(x: f64, mu1: f64, mu2: f64) -> f64 {
     let g = graspless_geometry::support::DEFAULT_GRAVITY;
     // Work per unit mass: μ₁ g up to the line, the mean over the 6 cm straddle, μ₂ g after.
@@ -88,15 +104,7 @@ fn a_run_with_the_friction_off_lands() {
     assert_eq!(TiltLimits::default().max_tilt_accel, MAX_TILT_ACCEL);
     let fast = TiltController::new(TiltSettings::default()).unwrap();
     let rel = release(nominal_speed(0.4, 0.1, 0.12), 0.0);
-    for (k, (f1, f2)) in [(1.1, 1.1), (0.9, 0.9), (1.1, 0.9), (0.9, 1.1)]
-        .into_iter()
-        .enumerate()
-    {
-        let truth = m
-            .with_mu(0.1 * f1)
-            .unwrap()
-            .with_second_mu(0.12 * f2)
-            .unwrap();
+    for (k, (f1, f2, truth)) in corners(&m).into_iter().enumerate() {
         let run = fast
             .run(&request(&part, &m, &truth, rel, goal, 10 + k as u64), true)
             .unwrap();
@@ -468,15 +476,7 @@ fn the_command_does_not_jump_before_the_stop() {
     })
     .unwrap();
     let (mut worst, mut worst_plain) = (0.0f64, 0.0f64);
-    for (k, (f1, f2)) in [(1.1, 1.1), (0.9, 0.9), (1.1, 0.9), (0.9, 1.1)]
-        .into_iter()
-        .enumerate()
-    {
-        let truth = m
-            .with_mu(0.1 * f1)
-            .unwrap()
-            .with_second_mu(0.12 * f2)
-            .unwrap();
+    for (k, (f1, f2, truth)) in corners(&m).into_iter().enumerate() {
         let q = request(&part, &m, &truth, rel, goal, 20 + k as u64);
         let run = controller().run(&q, true).unwrap();
         assert_eq!(run.status, TiltStatus::Reached, "{f1} {f2}");
