@@ -337,5 +337,29 @@ mod tests {
             two >= 17 && plain > with_warm,
             "{two}, {with_warm} vs {plain}"
         );
+        // Three identified μ of the example's 1000-run Monte Carlo whose second shot missed
+        // by 3e-8–9e-8 rad (the default slide's step-control noise on this long slide, 30–90
+        // goal tolerances): they took 38, 35 and 48 slides (the last GoalUnreachable) when
+        // only misses within 30 tolerances went on to tighter slides; with the chord steps on
+        // slides a hundred times tighter, four each.
+        for mu in [
+            0.106_652_838_552_474_65,
+            0.110_030_464_258_013_56,
+            0.115_681_743_240_086,
+        ] {
+            let r = Replan {
+                part: &r.part,
+                nominal: &r.support,
+                release: c.release_pose,
+                goal,
+                planned: c.release_velocity(),
+                planner: settings,
+                at: CORRECT_AT,
+                warm: Some(&warm),
+            };
+            let fix = replan(&r, mu, 0.0, 0.0).unwrap();
+            assert_eq!(fix.status, PlanStatus::Converged, "mu {mu}: {fix:?}");
+            assert!(fix.simulations <= 4, "mu {mu}: {fix:?}");
+        }
     }
 }

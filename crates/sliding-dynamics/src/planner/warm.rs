@@ -411,13 +411,19 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
     /// [`WarmStart`]), plus `(J/c)⁻¹ Δgoal` for a changed goal, is shot at the planner's
     /// tolerance (1 slide); if it misses, one Newton step on `J/c` and a second slide (the
     /// interpolated Jacobian's error times the first miss, and the miss's square, are far
-    /// below the tolerance). If that still misses, the trust region goes on from the Newton
-    /// step on `J/c` (Broyden updates on plain slides; on slides ten times tighter when the
-    /// miss is within 30 tolerances, the slide's noise floor). The first shot misses by at
-    /// most 1.5e-7 on the thesis parts at μ₁ ± 10 % (see [`ReleasePlanner::warm_start`]),
-    /// against 2–3.4e-3 rad for the linear prediction: two slides on all of them, and on 20
-    /// of 21 identified μ₁ over ±10 % on the transfer's two-platform task (the other: one
-    /// more, on tighter slides).
+    /// below the tolerance). If that still misses but within `TIGHT_BELOW` (10³) goal
+    /// tolerances — the slide's own step-control noise: on the transfer's long, nearly
+    /// translating two-platform slide the default slide's θ is noisy by 3e-8–9e-8 rad, and a
+    /// Newton step makes no progress under it — up to two chord steps on `J/c` follow on
+    /// slides a hundred times tighter (one costs about 2.5 plain slides; they count as plain
+    /// ones in [`PlanWork`]), whose residual is smooth again: the first lands within about
+    /// 1e-11. Beyond that, or if they miss, the trust region goes on from the last step on
+    /// `J/c` (Broyden updates on plain slides; on slides ten times tighter when the miss is
+    /// within 30 tolerances). The first shot misses by at most 1.5e-7 on the thesis parts
+    /// at μ₁ ± 10 % (see [`ReleasePlanner::warm_start`]), against 2–3.4e-3 rad for the
+    /// linear prediction: two slides on all of them; on the transfer's two-platform task's
+    /// 1000-run Monte Carlo a mean 2.04, at most 5 (at most 48 before the tighter chord
+    /// steps, one of them ending `GoalUnreachable`).
     ///
     /// **Otherwise** the previous velocity scaled by `c = sqrt(μ'g'/(μg))` (or
     /// `request.initial_guess`, if given) is shot first (at the planner's tolerance where
@@ -538,10 +544,27 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
         let mut work = PlanWork::default();
         let mut history = Vec::new();
         let mut miss = f64::INFINITY;
-        for iteration in 0..2 {
+        let goal_tolerance = set.position_tolerance.max(set.angle_tolerance);
+        // Two shots on this planner's slides; then, if the second still misses but within
+        // `NOISE_FLOOR` goal tolerances (the slide's own step-control noise, see below), up to
+        // two chord steps on slides a hundred times tighter, whose noise is below the goal
+        // tolerance (the interpolated Jacobian is good to a part in 10⁴, so one chord step
+        // takes the miss under the tighter slide's noise).
+        let tight = self.tighter().and_then(|t| t.tighter());
+        for iteration in 0..4 {
+            let planner = if iteration < 2 {
+                self
+            } else if miss <= TIGHT_BELOW * goal_tolerance {
+                match &tight {
+                    Some(t) => t,
+                    None => break,
+                }
+            } else {
+                break;
+            };
             let velocity = Twist2::new(x[0], x[1], x[2]);
             work.slide(false);
-            let Ok((pose, time)) = self.sim.final_pose(start, &velocity) else {
+            let Ok((pose, time)) = planner.sim.final_pose(start, &velocity) else {
                 break;
             };
             let r = Vector3::new(pose.x - goal.x, pose.y - goal.y, pose.theta - goal.theta);
@@ -569,7 +592,7 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
                     simulated: Some((pose, time)),
                     jacobian: Some(j),
                 };
-                return self.verify(start, goal, initial, outcome);
+                return planner.verify(start, goal, initial, outcome);
             }
             let Some(dx) = lu.solve(&r).filter(|d| d.iter().all(|v| v.is_finite())) else {
                 break;
@@ -583,7 +606,6 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
         // translating slide about 1e-8 rad at the default 1e-10): there, as the cold planner
         // does, on slides ten times tighter.
         let guess = Twist2::new(x[0], x[1], x[2]);
-        let goal_tolerance = set.position_tolerance.max(set.angle_tolerance);
         let tight = (miss <= NOISE_FLOOR * goal_tolerance)
             .then(|| self.tighter())
             .flatten();
@@ -604,6 +626,13 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
 /// The residual (in goal tolerances) below which a tabulated re-plan's second miss is taken
 /// for the slide's noise floor (as the trust region's own).
 const NOISE_FLOOR: f64 = 30.0;
+
+/// The residual (in goal tolerances) below which a tabulated re-plan's second miss is shot
+/// again on slides a hundred times tighter: a Newton step on a Jacobian good to a part in
+/// 10⁴ leaves far less than this unless the slide's step-control noise is in the way (on the
+/// transfer's two-platform task the second miss is 3e-8–9e-8 rad at the default 1e-10, the
+/// first 3e-8–9e-8 too: no progress, the noise).
+const TIGHT_BELOW: f64 = 1e3;
 
 impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
     /// The same planner on slides ten times tighter (as the cold planner's last retry).
