@@ -295,18 +295,18 @@ mod tests {
         let (mut two, mut with_warm, mut plain) = (0, 0, 0);
         let mut worst = 0.0f64;
         let ratios: Vec<f64> = (0..=20).map(|k| 0.9 + 0.01 * f64::from(k)).collect();
+        let with = |warm| Replan {
+            part: &r.part,
+            nominal: &r.support,
+            release: c.release_pose,
+            goal,
+            planned: c.release_velocity(),
+            planner: settings,
+            at: CORRECT_AT,
+            warm,
+        };
         for &ratio in &ratios {
             let mu = nominal * ratio;
-            let with = |warm| Replan {
-                part: &r.part,
-                nominal: &r.support,
-                release: c.release_pose,
-                goal,
-                planned: c.release_velocity(),
-                planner: settings,
-                at: CORRECT_AT,
-                warm,
-            };
             let fix = replan(&with(Some(&warm)), mu, 0.0, 0.0).unwrap();
             let what = format!("mu x{ratio}: {fix:?}");
             assert_eq!(fix.status, PlanStatus::Converged, "{what}");
@@ -347,17 +347,7 @@ mod tests {
             0.110_030_464_258_013_56,
             0.115_681_743_240_086,
         ] {
-            let r = Replan {
-                part: &r.part,
-                nominal: &r.support,
-                release: c.release_pose,
-                goal,
-                planned: c.release_velocity(),
-                planner: settings,
-                at: CORRECT_AT,
-                warm: Some(&warm),
-            };
-            let fix = replan(&r, mu, 0.0, 0.0).unwrap();
+            let fix = replan(&with(Some(&warm)), mu, 0.0, 0.0).unwrap();
             assert_eq!(fix.status, PlanStatus::Converged, "mu {mu}: {fix:?}");
             assert!(fix.simulations <= 4, "mu {mu}: {fix:?}");
         }
