@@ -374,3 +374,57 @@ fn what_the_plant_neglects_of_the_platform_motion_is_small() {
     // Not vacuous: the terms act, more than what is left.
     assert!(terms_dp > 5e-5, "{terms_dp}");
 }
+
+/// The release planner's warm-started correction on two platforms (issue 17 §2: the re-plan
+/// on an identified μ₁ from the tabulated warm start, `ReleasePlanner::replan`) judged by the
+/// tilted reference on two level platforms, which shares no code with the planner's
+/// simulator: the plate released at each re-planned velocity (μ₁ ±10 %, μ₂ held; the goal
+/// asks for a turn, so the part spins across the line) stops within 10 µm and 10 µrad of the
+/// goal. The reference's cloud is 256 × 256 cells: its error at the crossing (cells taken by
+/// their centres) is what is left, and it shrinks with the cells — θ off by 7.8e-5, 2.9e-5,
+/// 7.6e-6 and 1.7e-6 rad at 32, 64, 128 and 256 cells a side (μ₁ × 0.9), the position by
+/// 1e-7 m or less.
+#[test]
+fn warm_started_corrections_stop_at_the_goal_in_the_reference() {
+    use graspless_sliding_dynamics::{PlanRequest, PlanStatus, PlannerSettings, ReleasePlanner};
+    let part = plate();
+    let goal = Pose2::new(0.35, 0.03, 0.2);
+    let planner = ReleasePlanner::new(&part, model(), PlannerSettings::default()).unwrap();
+    let plan = planner.plan(&PlanRequest::from_origin(goal)).unwrap();
+    assert_eq!(plan.status, PlanStatus::Converged, "{plan:?}");
+    let (warm, _) = planner.warm_start(&Pose2::IDENTITY, &plan).unwrap();
+    assert!(!warm.friction_nodes.is_empty());
+    for ratio in [0.9, 1.1] {
+        let mu1 = MU1 * ratio;
+        let support = model().with_mu(mu1).unwrap();
+        let re = ReleasePlanner::new(&part, support, PlannerSettings::default())
+            .unwrap()
+            .replan(&PlanRequest::from_origin(goal), &warm)
+            .unwrap();
+        assert_eq!(re.status, PlanStatus::Converged, "x{ratio}: {re:?}");
+        assert!(re.work.total() <= 2, "x{ratio}: {:?}", re.work);
+        let reference = TiltedReference::with_cloud(
+            graspless_tests::cell_cloud::CellCloud::new(&part, 256, 3),
+            TwoPlatforms {
+                boundary: LINE,
+                mu1,
+                mu2: MU2,
+                g: model().gravity(),
+            },
+            1e-3,
+        );
+        let run = reference.simulate(
+            &Pose2::IDENTITY,
+            &re.release_velocity,
+            re.travel_time + 0.2,
+            &|_| graspless_tests::reference_tilt::TiltState::fixed(0.0, 0.0),
+        );
+        assert!(run.at_rest, "x{ratio}: {run:?}");
+        let (dp, dth) = (
+            run.final_pose.distance(&goal),
+            wrap_pi(run.final_pose.theta - goal.theta).abs(),
+        );
+        eprintln!("x{ratio}: reference stop {dp:.2e} m, {dth:.2e} rad from the goal");
+        assert!(dp < 1e-5 && dth < 1e-5, "x{ratio}: {run:?}");
+    }
+}
