@@ -219,11 +219,7 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
             // Within a few tolerances of the goal the slide's own step-control error can stall
             // the last Newton steps (a thin ellipse spinning fast): once more from the best
             // velocity, warm, on slides ten times tighter.
-            let tolerance = self.settings.simulation.tolerance / 10.0;
-            if let Ok(sim) = self.sim.with_tolerance(tolerance) {
-                let mut settings = self.settings;
-                settings.simulation.tolerance = tolerance;
-                let tight = ReleasePlanner { sim, settings };
+            if let Some(tight) = self.tighter() {
                 let v = plan.release_velocity;
                 let p = tight.verify(
                     start,
@@ -253,6 +249,16 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
     }
 
     /// Simulates the solver's velocity to rest and assembles the plan (the referee's word).
+    /// The same planner on slides ten times tighter (the last retry of a plan, or of a
+    /// re-plan, stalled at the slide's step-control noise).
+    pub(super) fn tighter(&self) -> Option<Self> {
+        let tolerance = self.settings.simulation.tolerance / 10.0;
+        let sim = self.sim.with_tolerance(tolerance).ok()?;
+        let mut settings = self.settings;
+        settings.simulation.tolerance = tolerance;
+        Some(ReleasePlanner { sim, settings })
+    }
+
     fn verify(
         &self,
         start: &Pose2,

@@ -634,17 +634,6 @@ const NOISE_FLOOR: f64 = 30.0;
 /// first 3e-8–9e-8 too: no progress, the noise).
 const TIGHT_BELOW: f64 = 1e3;
 
-impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
-    /// The same planner on slides ten times tighter (as the cold planner's last retry).
-    fn tighter(&self) -> Option<Self> {
-        let tolerance = self.settings.simulation.tolerance / 10.0;
-        let sim = self.sim.with_tolerance(tolerance).ok()?;
-        let mut settings = self.settings;
-        settings.simulation.tolerance = tolerance;
-        Some(ReleasePlanner { sim, settings })
-    }
-}
-
 /// `n` Chebyshev–Lobatto points over `[−half, half]`, ascending (`−half cos(kπ/(n−1))`;
 /// the middle one of an odd count exactly 0).
 fn lobatto_nodes(n: usize, half: f64) -> Vec<f64> {
