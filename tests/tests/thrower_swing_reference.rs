@@ -28,17 +28,6 @@ use std::f64::consts::FRAC_PI_2;
 // 4.4e-2 rad/s, so 1e-5 of it by a ten-thousandth of that. Reached on the six parts:
 // 7.7e-10 m, 4.2e-9 rad, 4.1e-9 m/s at release; 4.2e-9 rad, 1.7e-8 rad/s over the swing.
 
-/// Where the recorded speed stops or reverses within a servo period, the back end's
-/// fixed-step RK4 (`PivotedPart::advance`, four sub-steps a period) does not locate the stop:
-/// the friction's sign flips inside a sub-step, smeared over it, and the speed carries an
-/// error of up to the friction's deceleration `T_f / I` over a sub-step from then on (seen:
-/// 0.04–0.06 of it times a whole period, on CW throws whose encoder reads the first count
-/// backwards and kicks the fence the wrong way first). Each such tick is allowed this many
-/// times `T_f / I` times the servo period in speed, and what that makes by the release
-/// (times the release time in angle, times the lever in position). The Table 4.1 throws
-/// have none.
-const REVERSAL: f64 = 0.25;
-
 /// Release-state agreement in position (m).
 const RELEASE_POSITION: f64 = 2e-7;
 /// ... in orientation (rad).
@@ -173,22 +162,20 @@ struct Judged {
     position: f64,
     angle: f64,
     velocity: f64,
-    /// Servo ticks over which the recorded speed stopped or reversed.
+    /// Servo ticks over which the recorded speed stopped or reversed. Both sides step
+    /// exactly through a stop inside a period (the back end's `PivotedPart::advance` and the
+    /// reference's own `advance` locate it in closed form), so such ticks get no allowance.
     reversals: usize,
-    /// The allowance for them in speed (rad/s; see [`REVERSAL`]), angle (rad), position
-    /// (m) and velocity (m/s).
-    allow: [f64; 4],
 }
 
 impl Judged {
     fn passes(&self) -> bool {
-        let [w, a, p, v] = self.allow;
         self.release_time.abs() <= self.period
-            && self.swing_angle <= SWING_ANGLE + a
-            && self.swing_speed <= SWING_SPEED + w
-            && self.position <= RELEASE_POSITION + p
-            && self.angle <= RELEASE_ANGLE + a
-            && self.velocity <= RELEASE_SPEED + v
+            && self.swing_angle <= SWING_ANGLE
+            && self.swing_speed <= SWING_SPEED
+            && self.position <= RELEASE_POSITION
+            && self.angle <= RELEASE_ANGLE
+            && self.velocity <= RELEASE_SPEED
     }
 }
 
@@ -251,15 +238,6 @@ fn judge(reference: &PivotedReference, s: &SetUp, run: &ThrowRun, radius: f64) -
         .windows(2)
         .filter(|w| w[0].speed != 0.0 && w[1].speed.signum() * w[0].speed.signum() <= 0.0)
         .count();
-    let dw = REVERSAL * j.reversals as f64 * reference.friction_torque() / reference.inertia()
-        * j.period;
-    let lever = reference.mass_and_offset().1.norm();
-    j.allow = [
-        dw,
-        dw * run.release_time,
-        dw * run.release_time * lever,
-        dw * (lever + radius),
-    ];
     j
 }
 
