@@ -77,25 +77,32 @@ impl PlatformMotion {
     /// The angular velocity Ω in the platform's own axes (rad/s):
     /// `(α̇ cos β, β̇, α̇ sin β)` (see the module docs).
     pub fn angular_velocity(&self) -> Vector3<f64> {
-        let (sb, cb) = self.tilt.beta.sin_cos();
-        let [da, db] = self.rate;
-        Vector3::new(da * cb, db, da * sb)
+        self.angular_motion().0
     }
 
     /// The angular acceleration Ω̇ in the platform's own axes (rad/s²):
     /// `(α̈ cos β − α̇ β̇ sin β, β̈, α̈ sin β + α̇ β̇ cos β)`.
     pub fn angular_acceleration(&self) -> Vector3<f64> {
+        self.angular_motion().1
+    }
+
+    /// [`Self::angular_velocity`] and [`Self::angular_acceleration`] from one `sin_cos` of β
+    /// ([`Self::frame_acceleration`] needs both at every point of the load).
+    fn angular_motion(&self) -> (Vector3<f64>, Vector3<f64>) {
         let (sb, cb) = self.tilt.beta.sin_cos();
         let [da, db] = self.rate;
         let [dda, ddb] = self.acceleration;
-        Vector3::new(dda * cb - da * db * sb, ddb, dda * sb + da * db * cb)
+        (
+            Vector3::new(da * cb, db, da * sb),
+            Vector3::new(dda * cb - da * db * sb, ddb, dda * sb + da * db * cb),
+        )
     }
 
     /// The rotating-frame acceleration per unit mass `−2 Ω × v − Ω × (Ω × r) − Ω̇ × r` of a
     /// point at `r` from the pivot moving at `v` (platform axes, in the plane): its in-plane
     /// part and its component along the platform's normal.
     pub fn frame_acceleration(&self, r: Vector2<f64>, v: Vector2<f64>) -> (Vector2<f64>, f64) {
-        let (om, dom) = (self.angular_velocity(), self.angular_acceleration());
+        let (om, dom) = self.angular_motion();
         let (r3, v3) = (Vector3::new(r.x, r.y, 0.0), Vector3::new(v.x, v.y, 0.0));
         let a = -2.0 * om.cross(&v3) - om.cross(&om.cross(&r3)) - dom.cross(&r3);
         (Vector2::new(a.x, a.y), a.z)
