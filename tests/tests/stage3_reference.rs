@@ -125,6 +125,7 @@ fn run(part: &Part, m: &SupportModel, c: &Case) -> TiltRun {
         believed_velocity: c.release.twist,
         sensors: SensorSettings::default(),
         seed: c.seed,
+        first_mu_sigma: None,
     };
     TiltController::new(settings())
         .unwrap()

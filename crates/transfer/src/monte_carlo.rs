@@ -244,6 +244,7 @@ pub fn execute_warm(
                 believed_velocity: believed,
                 sensors: fb.sensors,
                 seed: seed ^ STAGE3_SEED,
+                first_mu_sigma: sensed.identification.as_ref().map(|i| i.sigma),
             },
             detail,
         )?;

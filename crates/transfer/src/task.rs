@@ -297,6 +297,7 @@ mod tests {
                             believed_velocity: release.twist,
                             sensors: r.feedback.sensors,
                             seed: 5,
+                            first_mu_sigma: None,
                         },
                         false,
                     )

@@ -252,6 +252,7 @@ proptest! {
                 believed_velocity: release.twist,
                 sensors: SensorSettings::default(),
                 seed,
+                first_mu_sigma: None,
             },
             true,
         ).unwrap();

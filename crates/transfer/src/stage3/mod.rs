@@ -37,6 +37,7 @@
 //!     believed_velocity: release.twist,
 //!     sensors: SensorSettings::default(),
 //!     seed: 1,
+//!     first_mu_sigma: None,
 //! };
 //! let run = TiltController::new(TiltSettings::default())?.run(&request, false)?;
 //! assert_eq!(run.status, TiltStatus::Reached);
@@ -204,7 +205,10 @@ pub struct TiltSettings {
     /// on the example task with σ 4.2–4.7 % of it and errors of median 3.0 %, p95 8.6 %,
     /// 200 runs): the estimator estimates μ₁ with μ₂ so that, while the part
     /// straddles the line, the friction error of the cells still on the first platform is
-    /// not read as μ₂'s. 0 takes μ₁ as known.
+    /// not read as μ₂'s. 0 takes μ₁ as known. Used where the request brings no σ of its own
+    /// ([`TiltRequest::first_mu_sigma`]; the transfer passes its identification's: on the
+    /// example task's 1000-run Monte Carlo the two give the same errors, 0.148 / 0.324 /
+    /// 0.526 mm median / p95 / max against 0.147 / 0.324 / 0.518, 100 % within).
     pub first_mu_sigma: f64,
 }
 
@@ -290,6 +294,10 @@ pub struct TiltRequest<'a> {
     pub sensors: SensorSettings,
     /// Seed of the camera noise.
     pub seed: u64,
+    /// The standard deviation of the model's μ₁ (absolute): the push's identification's σ
+    /// when there was one (the transfer passes it). `None` takes
+    /// [`TiltSettings::first_mu_sigma`] × μ₁.
+    pub first_mu_sigma: Option<f64>,
 }
 
 /// How a stage-3 run ended.

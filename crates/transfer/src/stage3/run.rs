@@ -388,6 +388,16 @@ pub(super) fn run(
             ),
         ));
     }
+    let first_mu_sigma = match request.first_mu_sigma {
+        Some(s) if s.is_finite() && s >= 0.0 => s,
+        Some(s) => {
+            return Err(TransferError::setting(
+                "first_mu_sigma",
+                format!("must be finite and non-negative, got {s}"),
+            ))
+        }
+        None => settings.first_mu_sigma * request.model.mu(),
+    };
     let camera = sensors.pose_noise;
     let mut noise = GaussianNoise::new(request.seed);
     let first = camera.measure(&request.release.pose, &mut noise);
@@ -405,7 +415,7 @@ pub(super) fn run(
         settings.mu_prior * second.mu(),
     )
     .with_model_noise(settings.model_noise)
-    .with_other_mu_sigma(settings.first_mu_sigma * request.model.mu());
+    .with_other_mu_sigma(first_mu_sigma);
     let truth = PushedPlant::new(
         request.part.clone(),
         request.truth.clone(),

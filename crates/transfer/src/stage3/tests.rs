@@ -46,6 +46,7 @@ fn request<'a>(
         believed_velocity: rel.twist,
         sensors: SensorSettings::default(),
         seed,
+        first_mu_sigma: None,
     }
 }
 
@@ -235,6 +236,20 @@ fn bad_settings_and_requests_are_typed_errors() {
             ..
         })
     ));
+    // A negative or non-finite σ of μ₁.
+    for sigma in [-0.01, f64::NAN, f64::INFINITY] {
+        let q = TiltRequest {
+            first_mu_sigma: Some(sigma),
+            ..request(&part, &m, &m, rel, Pose2::new(0.4, 0.0, 0.0), 0)
+        };
+        assert!(matches!(
+            controller().run(&q, false),
+            Err(TransferError::Setting {
+                name: "first_mu_sigma",
+                ..
+            })
+        ));
+    }
     // Too many ticks.
     let mut q = request(&part, &m, &m, rel, Pose2::new(0.4, 0.0, 0.0), 0);
     q.sensors.camera_rate = 10_000.0;
@@ -527,6 +542,18 @@ fn the_first_platforms_friction_error_is_not_read_as_the_seconds() {
         let q = request(&part, &m, &truth, rel, goal, seed);
         let a = controller().run(&q, true).unwrap();
         let b = known.run(&q, true).unwrap();
+        // The request's own σ of μ₁ (as the transfer passes its identification's) takes the
+        // place of the setting's: 0 in the request is the setting 0, to the bit.
+        let c = controller()
+            .run(
+                &TiltRequest {
+                    first_mu_sigma: Some(0.0),
+                    ..q
+                },
+                true,
+            )
+            .unwrap();
+        assert_eq!(c.final_pose, b.final_pose);
         assert_eq!(a.status, TiltStatus::Reached);
         let (ea, eb) = (
             mu2_error_straddling(&a, &part, &truth),
