@@ -10,8 +10,9 @@
 //!   jump crosses is split along it ([`CellCloud::clipped_cells`]). Area, mass and centre of
 //!   mass are then exact for uniform, linear and step densities whatever the cell size; the
 //!   friction sum is the midpoint rule on each piece, second order in the cell side. (A
-//!   part whose arc edge meets a straight one at a reflex turn, which the outline refuses,
-//!   gets [`CellCloud::new`]'s cells of its radius's square, 400 × 400, refined 5 times.) The
+//!   part whose outline this crate's convexity test refuses gets [`CellCloud::new`]'s cells
+//!   of its radius's square, 400 × 400, refined 5 times; geometry now refuses the one kind
+//!   seen, an arc meeting a straight edge at a reflex turn.) The
 //!   only questions asked of the part are its shape, [`Part::contains`] and
 //!   [`Part::density_at`]. The cloud's own mass, centre of mass and moment of inertia are
 //!   used, not geometry's.
@@ -93,8 +94,9 @@ impl ReferenceSlider {
     /// The cloud [`ReferenceSlider::new`] slides (see there).
     pub fn default_cloud(part: &Part) -> CellCloud {
         let Ok(outline) = Outline::new(part, 0.0) else {
-            // The part file allows an arc edge that meets a straight one at a reflex turn,
-            // which the outline refuses: cells of the radius's square kept by their centres
+            // An outline this file's own convexity test refuses (geometry refuses the one
+            // kind seen, an arc meeting a straight edge at a reflex turn, since its collinear
+            // vertex check): cells of the radius's square kept by their centres
             // (`Part::contains`), 400 × 400 refined 5 times.
             return CellCloud::new(part, 400, 5);
         };

@@ -215,11 +215,30 @@ impl Shape {
                             .sum();
                         area2 < 0.0
                     };
-                    let k = if reversed {
-                        (k + v.len() - 1) % v.len()
+                    let m = v.len();
+                    let (k, far) = if reversed {
+                        ((k + m - 1) % m, (k + m - 1) % m)
                     } else {
-                        k
+                        (k, (k + 1) % m)
                     };
+                    // The edge's other end must be the file's next vertex (or a duplicate of
+                    // it): where that vertex was removed as collinear, the validated edge runs
+                    // on to a later one and the arc would span a longer edge than the file's
+                    // (a file whose arc then meets a straight edge at a reflex turn, i.e. a
+                    // non-convex part, was silently made convex).
+                    let next = v2(vertices[(arc.edge + 1) % n_in]);
+                    let scale = vertices
+                        .iter()
+                        .map(|p| p[0].abs().max(p[1].abs()))
+                        .fold(0.0, f64::max);
+                    if (v[far] - next).norm() > 1e-12 * scale.max(f64::MIN_POSITIVE) {
+                        return Err(GeometryError::InvalidArc {
+                            edge: arc.edge,
+                            reason: "its end vertex was removed as collinear (the arc would span \
+                                     a longer edge than the file's)"
+                                .into(),
+                        });
+                    }
                     mapped.push((k, arc.edge, arc.radius));
                 }
                 polygon_boundary(&v, &mapped)

@@ -2,7 +2,7 @@
 //! when they are not convex, counter-clockwise, single-wound, or have arcs out of range.
 
 use graspless_geometry::boundary::{Boundary, Piece};
-use graspless_geometry::{GeometryError, Part, ScalarField, SupportPressure};
+use graspless_geometry::{ArcEdge, GeometryError, Part, ScalarField, Shape, SupportPressure};
 use nalgebra::Vector2;
 use std::f64::consts::TAU;
 
@@ -127,6 +127,54 @@ fn arcs_on_missing_or_repeated_edges_are_typed_errors() {
         Err(GeometryError::DuplicateArc { edge: 1 })
     ));
     assert!(part(r#"[{"edge": 1, "radius": 0.03}, {"edge": 3, "radius": 0.03}]"#).is_ok());
+}
+
+/// An arc on an edge whose end vertex the validation removes as collinear would span the
+/// merged, longer edge: the file's outline (the arc meeting the next straight edge at a
+/// reflex turn, a non-convex part) was silently made a convex one. Here vertex 1 is 1.2e-7
+/// off the line of its neighbours (the part a property test of the sliding reference found).
+/// Refused, either orientation; an arc on the closing edge of a list that repeats its first
+/// vertex at the end (a duplicate, not a collinear vertex) is still fine.
+#[test]
+fn an_arc_whose_end_vertex_is_collinear_is_refused() {
+    let v = [
+        [0.016449756285089066, 0.010597431573400894],
+        [-8.674764107070824e-8, 8.674764107070824e-8],
+        [-0.016449756285089073, -0.010597431573400887],
+        [0.010597431573400894, -0.016449756285089066],
+    ];
+    let part = |vertices: Vec<[f64; 2]>, edge: usize| {
+        Part::new(
+            Shape::Polygon {
+                vertices,
+                arcs: vec![ArcEdge {
+                    edge,
+                    radius: 0.034272567525671344,
+                }],
+            },
+            ScalarField::Uniform(51.0),
+        )
+    };
+    assert!(matches!(
+        part(v.to_vec(), 0),
+        Err(GeometryError::InvalidArc { edge: 0, .. })
+    ));
+    // Clockwise: edge 1 of the reversed list runs from the kept vertex 2 to the collinear 1.
+    let rev: Vec<[f64; 2]> = v.iter().rev().copied().collect();
+    assert!(matches!(
+        part(rev, 1),
+        Err(GeometryError::InvalidArc { edge: 1, .. })
+    ));
+    // An arc on the edge that ends at the far vertex is not affected.
+    assert!(part(v.to_vec(), 2).is_ok());
+    let closed = |edge| {
+        Part::from_json_str(&format!(
+            r#"{{"polygon": [[0,0],[0.08,0],[0.08,0.05],[0,0.05],[0,0]], "areal_density": 1,
+                "arcs": [{{"edge": {edge}, "radius": 0.05}}]}}"#
+        ))
+    };
+    assert!(closed(3).is_ok());
+    assert!(closed(1).is_ok());
 }
 
 /// A support pressure deserialises only through validation.
