@@ -6,9 +6,11 @@
 //! (defaults `all plan 1`, `TOL` the simulator's default 1e-10) prints each plan's slides by
 //! kind; `random` plans `N` goals reached by random release velocities around the Table 4.1
 //! one (the robustness benchmark's draw, fixed seed: what a rule change costs off the Table
-//! 4.1 goal); `errors` prints how far the slide's pose at rest moves from the one at 1e-12 at
-//! each step-control tolerance from 1e-5 to 1e-10 (the noise floor under which a trial at a
-//! looser tolerance than the last shot's cannot steer it). The plain slide is the Table 4.1
+//! 4.1 goal); `errors` prints how far the slide's pose at rest lies from a converged reference (the
+//! slide at 1e-14, itself checked against 1e-12 and 1e-13) at each step-control tolerance
+//! from 1e-5 to 1e-10, for the Table 4.1 velocity and `N` random releases (default 20, the
+//! draw of `random`; the noise floor under which a trial at a looser tolerance than the
+//! last shot's cannot steer it). The plain slide is the Table 4.1
 //! velocity of the part, the sensitivity slide the same velocity with the final pose's
 //! Jacobian, the plan the Table 4.1 goal from the default guess; one platform, the thesis's
 //! support. For the ratios, build it as the benches are built (`cargo build --release -p
@@ -27,7 +29,8 @@
 
 use graspless_core_types::{Pose2, Twist2};
 use graspless_sliding_dynamics::{
-    PlanRequest, PlanWork, PlannerSettings, ReleasePlanner, SupportModel,
+    PlanRequest, PlanWork, PlannerSettings, ReleasePlanner, SimulationSettings, SlideSimulator,
+    SupportModel,
 };
 use graspless_thesis_data::ch4 as thesis;
 
@@ -114,20 +117,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let planner = ReleasePlanner::new(&part, support.clone(), settings)?;
         if kind == Kind::Errors {
-            let sim = planner.simulator();
-            let (p0, _) = sim
-                .with_tolerance(1e-12)?
-                .final_pose(&Pose2::IDENTITY, &velocity)?;
-            for t in [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 3e-10, 1e-10] {
-                let (p, _) = sim
-                    .with_tolerance(t)?
-                    .final_pose(&Pose2::IDENTITY, &velocity)?;
-                println!(
-                    "{name} at tolerance {t:e}: {:.2e} m, {:+.2e} rad from the pose at 1e-12",
-                    (p.position() - p0.position()).norm(),
-                    p.theta - p0.theta
-                );
-            }
+            errors(name, &part, &support, &velocity, n)?;
             continue;
         }
         let goals: Vec<Pose2> = if kind == Kind::Random {
@@ -146,14 +136,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// `n` goals reached by release velocities drawn uniformly from [½, 3⁄2] × the Table 4.1
-/// velocity per component (a fixed-seed generator: the same goals on every run), as the
-/// robustness benchmark `cargo xtask sliding-bench` draws them.
+/// `n` goals reached by release velocities drawn by [`random_velocities`].
 fn random_goals(
     planner: &ReleasePlanner<'_, graspless_geometry::Part>,
     velocity: &Twist2,
     n: usize,
 ) -> Result<Vec<Pose2>, Box<dyn std::error::Error>> {
+    random_velocities(velocity, n)
+        .iter()
+        .map(|v| Ok(planner.simulator().final_pose(&Pose2::IDENTITY, v)?.0))
+        .collect()
+}
+
+/// `n` release velocities drawn uniformly from [½, 3⁄2] × the Table 4.1 velocity per
+/// component (a fixed-seed generator: the same draw on every run), as the robustness
+/// benchmark `cargo xtask sliding-bench` draws them.
+fn random_velocities(velocity: &Twist2, n: usize) -> Vec<Twist2> {
     let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
     let mut uniform = || {
         // SplitMix64.
@@ -165,12 +163,79 @@ fn random_goals(
     };
     (0..n)
         .map(|_| {
-            let v = Twist2::new(
+            Twist2::new(
                 velocity.vx * (0.5 + uniform()),
                 velocity.vy * (0.5 + uniform()),
                 velocity.omega * (0.5 + uniform()),
-            );
-            Ok(planner.simulator().final_pose(&Pose2::IDENTITY, &v)?.0)
+            )
         })
         .collect()
+}
+
+/// The `errors` mode: how far the pose at rest lies from a converged reference, at each
+/// step-control tolerance τ, for the Table 4.1 velocity and `n` random releases (the draw
+/// of [`random_velocities`]; `n` = 1 means the default 20). Prints the reference's own
+/// convergence (1e-12 against 1e-13 and 1e-14 steps, the reference being the 1e-14 slide),
+/// then one line per τ: the Table 4.1 slide's position (m) and orientation (rad) errors
+/// and the worst of the random releases', each also in units of τ, the steps taken, and
+/// whether the sensitivity slide's pose is the plain slide's to the bit.
+fn errors(
+    name: &str,
+    part: &graspless_geometry::Part,
+    support: &SupportModel,
+    table: &Twist2,
+    n: usize,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let n = if n <= 1 { 20 } else { n };
+    let at = |tolerance: f64| {
+        SlideSimulator::new(part, support.clone())?.with_settings(SimulationSettings {
+            tolerance,
+            max_steps: SimulationSettings::MAX_STEPS,
+            ..SimulationSettings::default()
+        })
+    };
+    let mut velocities = vec![*table];
+    velocities.extend(random_velocities(table, n));
+    let reference = at(1e-14)?;
+    let refs = velocities
+        .iter()
+        .map(|v| reference.final_pose(&Pose2::IDENTITY, v).map(|p| p.0))
+        .collect::<Result<Vec<_>, _>>()?;
+    let dist = |p: &Pose2, q: &Pose2| ((p.position() - q.position()).norm(), p.theta - q.theta);
+    for t in [1e-12, 1e-13] {
+        let sim = at(t)?;
+        let (mut pos, mut ang) = (0.0f64, 0.0f64);
+        for (v, r) in velocities.iter().zip(&refs) {
+            let (d, a) = dist(&sim.final_pose(&Pose2::IDENTITY, v)?.0, r);
+            pos = pos.max(d);
+            ang = ang.max(a.abs());
+        }
+        println!("{name} reference check: at {t:e} the worst of {} releases lies {pos:.1e} m, {ang:.1e} rad from the 1e-14 slide", velocities.len());
+    }
+    println!(
+        "{name}:    tol | Table 4.1: pos m (/tol)   theta rad (/tol)  steps | {n} random: worst pos /tol, worst theta /tol | sens = plain"
+    );
+    for t in [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 3e-10, 1e-10] {
+        let sim = at(t)?;
+        let mut rows = Vec::with_capacity(velocities.len());
+        let mut same = true;
+        for (v, r) in velocities.iter().zip(&refs) {
+            let slide = sim.simulate(&Pose2::IDENTITY, v)?;
+            let sens = sim.final_pose_sensitivity(&Pose2::IDENTITY, v, 1e-6)?;
+            same &= sens.final_pose == slide.final_pose;
+            let (d, a) = dist(&slide.final_pose, r);
+            rows.push((d, a, slide.stats.steps + slide.stats.rejected_steps));
+        }
+        let (d0, a0, steps) = rows[0];
+        let worst_pos = rows[1..].iter().map(|r| r.0).fold(0.0, f64::max);
+        let worst_ang = rows[1..].iter().map(|r| r.1.abs()).fold(0.0, f64::max);
+        println!(
+            "{name}: {t:6.0e} | {d0:8.2e} ({:5.2}) {a0:+9.2e} ({:6.2}) {steps:5} | {:6.2} {:6.2} | {same}",
+            d0 / t,
+            a0 / t,
+            worst_pos / t,
+            worst_ang / t
+        );
+    }
+    Ok(())
 }
