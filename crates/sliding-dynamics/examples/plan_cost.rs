@@ -10,7 +10,8 @@
 //! slide at 1e-14, itself checked against 1e-12 and 1e-13) at each step-control tolerance
 //! from 1e-5 to 1e-10, for the Table 4.1 velocity and `N` random releases (default 20, the
 //! draw of `random`; the noise floor under which a trial at a looser tolerance than the
-//! last shot's cannot steer it). The plain slide is the Table 4.1
+//! last shot's cannot steer it); `platform-errors` the same on two platforms (a second one
+//! beyond x = 0.6 of the goal's, its μ 1.2 times the first's). The plain slide is the Table 4.1
 //! velocity of the part, the sensitivity slide the same velocity with the final pose's
 //! Jacobian, the plan the Table 4.1 goal from the default guess; one platform, the thesis's
 //! support. For the ratios, build it as the benches are built (`cargo build --release -p
@@ -42,6 +43,7 @@ enum Kind {
     Plan,
     Random,
     Errors,
+    PlatformErrors,
 }
 
 /// The measured work (callgrind collects inside this function only).
@@ -67,7 +69,7 @@ fn measure(
                     step,
                 )?);
             }
-            Kind::Errors => {}
+            Kind::Errors | Kind::PlatformErrors => {}
             Kind::Plan | Kind::Random => {
                 let plan = planner.plan(&PlanRequest::from_origin(*goal))?;
                 if !plan.converged() {
@@ -91,10 +93,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "plan" => Kind::Plan,
         "random" => Kind::Random,
         "errors" => Kind::Errors,
+        "platform-errors" => Kind::PlatformErrors,
         other => {
-            return Err(
-                format!("unknown kind {other:?} (slide|sensitivity|plan|random|errors)").into(),
+            return Err(format!(
+                "unknown kind {other:?} (slide|sensitivity|plan|random|errors|platform-errors)"
             )
+            .into())
         }
     };
     let n: usize = args.get(2).map_or(Ok(1), |s| s.parse())?;
@@ -118,6 +122,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let planner = ReleasePlanner::new(&part, support.clone(), settings)?;
         if kind == Kind::Errors {
             errors(name, &part, &support, &velocity, n)?;
+            continue;
+        }
+        if kind == Kind::PlatformErrors {
+            // A second platform beyond x = 0.6 of the goal's, its μ 1.2 times the first's.
+            let line = [[0.6 * goal.x, 1.0], [0.6 * goal.x, -1.0]];
+            let two = support.with_second_platform(line, 1.2 * thesis::MU)?;
+            errors(name, &part, &two, &velocity, n)?;
             continue;
         }
         let goals: Vec<Pose2> = if kind == Kind::Random {
@@ -177,8 +188,9 @@ fn random_velocities(velocity: &Twist2, n: usize) -> Vec<Twist2> {
 /// of [`random_velocities`]; `n` = 1 means the default 20). Prints the reference's own
 /// convergence (1e-12 against 1e-13 and 1e-14 steps, the reference being the 1e-14 slide),
 /// then one line per τ: the Table 4.1 slide's position (m) and orientation (rad) errors
-/// and the worst of the random releases', each also in units of τ, the steps taken, and
-/// whether the sensitivity slide's pose is the plain slide's to the bit.
+/// and the worst of the random releases', each also in units of τ, the steps taken (with
+/// the rejected ones), the worst relative travel-time error of all the releases in units
+/// of τ, and whether the sensitivity slide's pose is the plain slide's to the bit.
 fn errors(
     name: &str,
     part: &graspless_geometry::Part,
@@ -199,42 +211,45 @@ fn errors(
     let reference = at(1e-14)?;
     let refs = velocities
         .iter()
-        .map(|v| reference.final_pose(&Pose2::IDENTITY, v).map(|p| p.0))
+        .map(|v| reference.final_pose(&Pose2::IDENTITY, v))
         .collect::<Result<Vec<_>, _>>()?;
     let dist = |p: &Pose2, q: &Pose2| ((p.position() - q.position()).norm(), p.theta - q.theta);
     for t in [1e-12, 1e-13] {
         let sim = at(t)?;
         let (mut pos, mut ang) = (0.0f64, 0.0f64);
         for (v, r) in velocities.iter().zip(&refs) {
-            let (d, a) = dist(&sim.final_pose(&Pose2::IDENTITY, v)?.0, r);
+            let (d, a) = dist(&sim.final_pose(&Pose2::IDENTITY, v)?.0, &r.0);
             pos = pos.max(d);
             ang = ang.max(a.abs());
         }
         println!("{name} reference check: at {t:e} the worst of {} releases lies {pos:.1e} m, {ang:.1e} rad from the 1e-14 slide", velocities.len());
     }
     println!(
-        "{name}:    tol | Table 4.1: pos m (/tol)   theta rad (/tol)  steps | {n} random: worst pos /tol, worst theta /tol | sens = plain"
+        "{name}:    tol | Table 4.1: pos m (/tol)   theta rad (/tol)  steps | {n} random: worst pos /tol, worst theta /tol | all: worst time /tol | sens = plain"
     );
     for t in [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 3e-10, 1e-10] {
         let sim = at(t)?;
         let mut rows = Vec::with_capacity(velocities.len());
         let mut same = true;
+        let mut worst_time = 0.0f64;
         for (v, r) in velocities.iter().zip(&refs) {
             let slide = sim.simulate(&Pose2::IDENTITY, v)?;
             let sens = sim.final_pose_sensitivity(&Pose2::IDENTITY, v, 1e-6)?;
             same &= sens.final_pose == slide.final_pose;
-            let (d, a) = dist(&slide.final_pose, r);
+            let (d, a) = dist(&slide.final_pose, &r.0);
+            worst_time = worst_time.max((slide.travel_time / r.1 - 1.0).abs());
             rows.push((d, a, slide.stats.steps + slide.stats.rejected_steps));
         }
         let (d0, a0, steps) = rows[0];
         let worst_pos = rows[1..].iter().map(|r| r.0).fold(0.0, f64::max);
         let worst_ang = rows[1..].iter().map(|r| r.1.abs()).fold(0.0, f64::max);
         println!(
-            "{name}: {t:6.0e} | {d0:8.2e} ({:5.2}) {a0:+9.2e} ({:6.2}) {steps:5} | {:6.2} {:6.2} | {same}",
+            "{name}: {t:6.0e} | {d0:8.2e} ({:5.2}) {a0:+9.2e} ({:6.2}) {steps:5} | {:6.2} {:6.2} | {:8.2} | {same}",
             d0 / t,
             a0 / t,
             worst_pos / t,
-            worst_ang / t
+            worst_ang / t,
+            worst_time / t
         );
     }
     Ok(())

@@ -35,6 +35,16 @@ pub trait SlidingBody {
     /// ∫∫ r ρ dA (kg·m): the first radial moment of the mass about the centre of mass, which
     /// sets the friction torque of a spin in place (eq. 4.64 with ERRATA 9).
     fn radial_moment(&self) -> f64;
+    /// A label of the smooth piece of the support load at `pose` with the body-frame centre
+    /// of rotation `cor` (relative to the centre of mass) on `support`: the load is C¹ but
+    /// not C² where the label changes, and the simulator ends a step on each such
+    /// crossing (its second derivative is log-singular where the centre of rotation
+    /// crosses the footprint's boundary, a density line or the platforms' line, and jumps
+    /// where the platforms' line crosses a corner of the footprint). `None` (the default):
+    /// the body does not say, and no crossing is located.
+    fn load_piece(&self, _pose: &Pose2, _cor: [f64; 2], _support: &SupportModel) -> Option<u64> {
+        None
+    }
     /// The second moments `[∫∫ ρ x² dA, ∫∫ ρ x y dA, ∫∫ ρ y² dA]` about the centre of mass in
     /// the body frame (kg·m²); their trace is I₀ (A.6)–(A.8). They set how fast a spin decays
     /// during a fast translation (used for initial guesses only).
@@ -59,6 +69,47 @@ impl SlidingBody for Part {
     }
     fn radial_moment(&self) -> f64 {
         self.integrate(|p| p.norm())
+    }
+    /// The density region holding the centre of rotation ([`Part::regions`]) and the
+    /// platform under it; on two platforms also which corners of the regions, and which
+    /// points of their arcs extreme along the line's normal, lie on the second (the first
+    /// 48 such points).
+    fn load_piece(&self, pose: &Pose2, cor: [f64; 2], support: &SupportModel) -> Option<u64> {
+        let c = nalgebra::Vector2::new(cor[0], cor[1]);
+        let tol = 1e-12 * self.radius() * self.radius();
+        let regions = self.regions();
+        let second = support.second_platform();
+        let on_second = |p| second.is_some_and(|s| s.contains(pose.transform_point(p)));
+        let mut label = match regions.iter().position(|r| r.boundary.contains(c, tol)) {
+            Some(i) => 1 + 2 * i as u64 + u64::from(on_second(c)),
+            None => 0,
+        };
+        if let Some(s) = second {
+            // The line crosses a corner, or touches an arc where the arc is extreme along
+            // the line's normal.
+            let n = pose.inverse_rotate(s.normal());
+            let mut bit = 16;
+            let mut mark = |on: bool| {
+                if bit < 64 {
+                    label |= u64::from(on) << bit;
+                    bit += 1;
+                }
+            };
+            for piece in regions.iter().flat_map(|r| r.boundary.pieces()) {
+                mark(on_second(piece.start()));
+                if let Some((_, ea, eb)) = piece.ellipse_axes() {
+                    let u = n.dot(&eb).atan2(n.dot(&ea));
+                    for u in [u, u + std::f64::consts::PI] {
+                        mark(
+                            piece
+                                .arc_param(u)
+                                .is_some_and(|u| on_second(piece.point(u))),
+                        );
+                    }
+                }
+            }
+        }
+        Some(label)
     }
     fn second_moments(&self) -> [f64; 3] {
         [

@@ -330,6 +330,64 @@ fn converges_in_step_size() {
     }
 }
 
+/// Issue 17: the pose at rest is as accurate in radians as in metres, in proportion to the
+/// step-control tolerance τ. On each thesis part's Table 4.1 velocity, on one platform and on
+/// two (a second one beyond x = 0.6 of the goal's, its μ 1.2 times the first's), the slide at
+/// τ = 1e-6, 1e-8 and 1e-10 stops within τ m and 3 τ rad of the slide at 1e-13 (itself within
+/// 1e-11 rad of the one at 1e-14), and so do three releases around it within 10 τ rad; the
+/// sensitivity slide's pose is the plain slide's to the bit. Before the crossing events and
+/// the direction's k/L weight the one-platform curved slide was 16, 29 and 133 τ rad off, the
+/// pentagon's 6, 1.4 and 35 τ; on two platforms the worst Table 4.1 slide was 142 τ off at
+/// 1e-10 (`plan_cost errors`, `platform-errors`).
+#[test]
+fn final_pose_error_is_proportional_to_the_tolerance() {
+    let one = SupportModel::new(thesis::MU, thesis::G).unwrap();
+    for (name, part) in six_parts() {
+        let row = thesis::table_4_1_row(name).unwrap();
+        let [vx, vy, omega] = row.planned;
+        let line = [[0.6 * row.goal[0], 1.0], [0.6 * row.goal[0], -1.0]];
+        let two = one.with_second_platform(line, 1.2 * thesis::MU).unwrap();
+        for (platforms, support) in [(1, &one), (2, &two)] {
+            let at = |tolerance| {
+                SlideSimulator::new(&part, support.clone())
+                    .unwrap()
+                    .with_settings(SimulationSettings {
+                        tolerance,
+                        max_steps: SimulationSettings::MAX_STEPS,
+                        ..Default::default()
+                    })
+                    .unwrap()
+            };
+            let releases = [
+                (1.0, 1.0, 1.0),
+                (0.6, 1.3, 1.2),
+                (1.4, 0.8, 0.7),
+                (0.9, 0.6, 1.4),
+            ];
+            for (j, (a, b, c)) in releases.into_iter().enumerate() {
+                let v = Twist2::new(a * vx, b * vy, c * omega);
+                let (reference, _) = at(1e-13).final_pose(&Pose2::IDENTITY, &v).unwrap();
+                let bound = if j == 0 { 3.0 } else { 10.0 };
+                for tol in [1e-6, 1e-8, 1e-10] {
+                    let sim = at(tol);
+                    let (p, _) = sim.final_pose(&Pose2::IDENTITY, &v).unwrap();
+                    let position = (p.position() - reference.position()).norm();
+                    let theta = (p.theta - reference.theta).abs();
+                    assert!(
+                        position <= tol && theta <= bound * tol,
+                        "{name} on {platforms} platform(s), release {j}, tolerance {tol:e}: \
+                         {position:.2e} m, {theta:.2e} rad"
+                    );
+                    let s = sim
+                        .final_pose_sensitivity(&Pose2::IDENTITY, &v, 1e-6)
+                        .unwrap();
+                    assert_eq!(s.final_pose, p, "{name} on {platforms}, release {j}");
+                }
+            }
+        }
+    }
+}
+
 /// The frozen-step Jacobian agrees with central differences of converged slides.
 #[test]
 fn sensitivity_matches_central_differences() {

@@ -24,6 +24,9 @@ impl SlidingBody for Internal<'_> {
     fn radial_moment(&self) -> f64 {
         self.0.radial_moment()
     }
+    fn load_piece(&self, pose: &Pose2, cor: [f64; 2], support: &SupportModel) -> Option<u64> {
+        self.0.load_piece(pose, cor, support)
+    }
     fn second_moments(&self) -> [f64; 3] {
         self.0.second_moments()
     }

@@ -176,7 +176,25 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
             .fixed_step
             .unwrap_or(0.05 * (self.settings.tolerance / 1e-10).powf(0.2));
         let h_max = 4.0;
+        // Goal-oriented error weights. The scaled angle kθ/L is measured in units of L/k rad:
+        // weight it by k/L so that the orientation is as accurate in radians as the position
+        // is in metres. An error δ in the direction û or in ln s moves the rest of the slide
+        // by about σ² δ in place (σ² L δ m, σ² (L/k) δ rad), so their weights carry the same
+        // k/L and, late in the slide (σ small), may grow as 1/σ², up to a relative 1e-6 (the
+        // time, moved by σ δ, keeps that much). Above τ = 1e-10 the steps are long enough
+        // for the embedded estimate of the direction's error to fall behind its effect on
+        // the orientation (a direction weight of 1 leaves 6.5 τ on the step part's Table 4.1
+        // slide at 1e-6, 0.5 leaves 1.2 τ): its weight falls as (1e-10/τ)^0.1 there.
+        let tol = self.settings.tolerance;
+        let w_angle = (self.props.gyration_radius / sc.length).clamp(1e-3, 1.0);
+        let w_direction = w_angle * (1e-10 / tol).min(1.0).powf(0.1);
+        let loose_max = (1e-6 / tol).max(1.0);
         let mut budget = self.settings.max_steps;
+        // The label of the load's smooth piece at the step's start (see `piece_at`),
+        // and whether the step being tried was cut to end on a crossing.
+        let locate = self.settings.fixed_step.is_none();
+        let mut piece = if locate { self.piece_at(sc, &y) } else { None };
+        let mut cut = false;
         while y[LN_S] > ln_stop {
             if budget == 0 || !(h > 1e-12) {
                 // A dissipative load keeps every scaled equation bounded, so neither can
@@ -186,15 +204,10 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
                 });
             }
             budget -= 1;
-            // Goal-oriented error weights: an error δ in the direction or in ln s moves the
-            // rest of the slide by about σ δ in time and σ² δ in place, so late in the slide
-            // (σ small) they may grow as 1/σ, up to a relative 1e-6.
             let sigma = y[LN_S].exp();
-            let loose = (1.0 / sigma).min((1e-6 / self.settings.tolerance).max(1.0));
-            // The scaled angle kθ/L is measured in units of L/k rad; weight it so the
-            // orientation is as accurate in radians as the position is in metres.
-            let w_angle = (self.props.gyration_radius / sc.length).clamp(1e-3, 1.0);
-            let weight = [1.0, 1.0, w_angle, loose, loose, loose, loose, 1.0];
+            let loose = (1.0 / (sigma * sigma)).min(loose_max);
+            let w_dir = w_direction * loose;
+            let weight = [1.0, 1.0, w_angle, w_dir, w_dir, w_dir, w_dir, 1.0];
             let out = ode.step(&y, &f, h, &weight);
             if let Some(e) = nonfinite(&bad) {
                 return Err(e);
@@ -204,6 +217,36 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
                 h *= crate::ode::step_factor(out.err).min(0.9);
                 continue;
             }
+            // A step over which the load crosses into another smooth piece (the centre of
+            // rotation crossing the footprint's boundary, a density line or the platforms'
+            // line; the platforms' line crossing a corner of the footprint) is cut to end on
+            // the crossing (located on the dense output): the error estimate of a step that
+            // straddles the load's singular second derivative misses its error. The straddling step counts as rejected; the cut one is taken as it ends, and
+            // the step after it grows from the cut size (a step that starts on the crossing
+            // at the old size misses its error too).
+            let piece_new = if locate {
+                self.piece_at(sc, &out.y_new)
+            } else {
+                None
+            };
+            if !cut && piece.is_some() && piece_new != piece {
+                let (mut lo, mut hi) = (0.0f64, 1.0f64);
+                while hi - lo > 1e-9 {
+                    let mid = 0.5 * (lo + hi);
+                    if self.piece_at(sc, &out.dense.eval(mid)) == piece {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                if hi > 1e-3 && hi < 0.999 {
+                    stats.rejected_steps += 1;
+                    cut = true;
+                    h *= hi;
+                    continue;
+                }
+            }
+            cut = false;
             let mut y_new = out.y_new;
             for m in 0..normalized {
                 let o = m * M;
@@ -216,6 +259,7 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
             let halt = observe(&y, &y_new, &out.dense);
             y = y_new;
             f = out.f_new;
+            piece = piece_new;
             if halt {
                 break;
             }
@@ -225,6 +269,21 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
         }
         stats.load_evaluations = ode.evaluations * loads;
         Ok(RunEnd { y, f, stats })
+    }
+
+    /// The label of the load's smooth piece ([`SlidingBody::load_piece`]) at the scaled
+    /// state `z`: its pose and its body-frame centre of rotation (for a pure translation,
+    /// the centre of mass's own label with the centre of rotation off the part).
+    pub(super) fn piece_at(&self, sc: &Scales, z: &[f64]) -> Option<u64> {
+        let k = self.props.gyration_radius;
+        let pose = self.pose_of(sc, z);
+        let b = Twist2::new(z[3], z[4], z[5] / k).world_to_body(&Pose2::new(0.0, 0.0, pose.theta));
+        let cor = if b.omega == 0.0 {
+            [f64::INFINITY, f64::INFINITY]
+        } else {
+            [-b.vy / b.omega, b.vx / b.omega]
+        };
+        self.body.load_piece(&pose, cor, &self.support)
     }
 
     /// The stop: closes the remaining motion of a member analytically (direction frozen,
