@@ -38,7 +38,12 @@
 //!
 //! The integrator is Dormand–Prince 5(4) with step control on the scaled state
 //! (lengths in units of `s₀²/(μg)`, times in `s₀/(μg)`); its dense output locates the
-//! fixed-time and `v_f = ε` events the thesis's formulation (4.21)–(4.31) needs.
+//! fixed-time and `v_f = ε` events the thesis's formulation (4.21)–(4.31) needs. The error
+//! weights are goal-oriented (the angle, the direction and ln s weighted by their effect on
+//! the pose at rest in radians), and a step is cut to end where the load stops being C²
+//! ([`crate::SlidingBody::load_piece`]: the centre of rotation crossing the footprint's
+//! boundary, a density line or the platforms' line), so that the pose at rest lies within
+//! about τ m and 3 τ rad of the exact one at tolerance τ (`docs/sliding.md`).
 
 mod dynamics;
 mod events;

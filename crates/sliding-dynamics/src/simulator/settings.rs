@@ -9,7 +9,8 @@ use serde::{Deserialize, Serialize};
 #[serde(default)]
 pub struct SimulationSettings {
     /// Absolute and relative tolerance of the Dormand–Prince step control on the scaled
-    /// state (lengths in units of s₀²/(μg)). Default `1e-10`; range (0, 1e-2].
+    /// state (lengths in units of s₀²/(μg)): the pose at rest of a thesis part is then within
+    /// about τ m and 3 τ rad of the exact one. Default `1e-10`; range (0, 1e-2].
     pub tolerance: f64,
     /// A fixed step in the dissipation time τ instead of step control (for convergence
     /// studies). Default `None` (adaptive); range (0, 10].
