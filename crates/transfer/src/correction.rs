@@ -263,14 +263,15 @@ mod tests {
 
     /// The transfer's task on two platforms (`rectangle_two_platforms.json`, the release
     /// `graspless run` chooses: 0.3 m at the goal's orientation) at identified μ₁ over ±10 %
-    /// (μ₂ nominal, 21 values): the correction from the planner's warm start re-plans in two
-    /// plain slides on at least 17 of them, and in at most four (where the second shot
-    /// meets the slide's step-control noise and the re-plan goes on on slides ten times
-    /// tighter; this 0.64 s, nearly translating slide's pose is not smooth in the velocity
-    /// below about 1e-8 rad at the planner's default 1e-10), from the planned velocity alone
-    /// in more on average. Each corrected release reaches the goal by simulation at 1e-12
-    /// within 3e-7 (the default 1e-10 slide's own accuracy here: the plans that converged
-    /// on it to 1e-9 miss by up to 1.7e-7 rad at 1e-12).
+    /// (μ₂ nominal, 21 values): the correction from the planner's warm start re-plans in at
+    /// most two plain slides on every one (in one, measured: the table's interpolated
+    /// velocity already lands within the tolerance), from the planned velocity alone in
+    /// more (81 slides in all against 21). Each
+    /// corrected release reaches the goal by simulation at 1e-12 within 1.5e-9 (the planner's
+    /// 1e-9 and the default 1e-10 slide's own error, within τ m and 3 τ rad since the slide
+    /// steps onto its crossings: 1.3e-10 measured; before, this 0.64 s slide across the
+    /// platforms' line missed by up to 1.7e-7 rad at 1e-12, and 4 of the 21 took a third and
+    /// fourth slide on slides ten times tighter).
     #[test]
     fn the_correction_replans_in_two_slides_on_two_platforms() {
         let loaded = TransferTask::load(data_path("tasks/rectangle_two_platforms.json")).unwrap();
@@ -310,7 +311,7 @@ mod tests {
             let fix = replan(&with(Some(&warm)), mu, 0.0, 0.0).unwrap();
             let what = format!("mu x{ratio}: {fix:?}");
             assert_eq!(fix.status, PlanStatus::Converged, "{what}");
-            assert!(fix.simulations <= 4, "{what}");
+            assert!(fix.simulations <= 2, "{what}");
             two += usize::from(fix.simulations <= 2);
             with_warm += fix.simulations;
             let (p, _) = SlideSimulator::new(&r.part, r.support.with_mu(mu).unwrap())
@@ -323,7 +324,7 @@ mod tests {
                 .max(p.distance(&goal))
                 .max((p.theta - goal.theta).abs());
             assert!(
-                p.distance(&goal) < 3e-7 && (p.theta - goal.theta).abs() < 3e-7,
+                p.distance(&goal) < 1.5e-9 && (p.theta - goal.theta).abs() < 1.5e-9,
                 "{what}: {p:?}"
             );
             plain += replan(&with(None), mu, 0.0, 0.0).unwrap().simulations;
@@ -334,14 +335,15 @@ mod tests {
             ratios.len()
         );
         assert!(
-            two >= 17 && plain > with_warm,
+            two == ratios.len() && plain > with_warm,
             "{two}, {with_warm} vs {plain}"
         );
         // Three identified μ of the example's 1000-run Monte Carlo whose second shot missed
-        // by 3e-8–9e-8 rad (the default slide's step-control noise on this long slide, 30–90
-        // goal tolerances): they took 38, 35 and 48 slides (the last GoalUnreachable) when
-        // only misses within 30 tolerances went on to tighter slides; with the chord steps on
-        // slides a hundred times tighter, four each.
+        // by 3e-8–9e-8 rad when the default slide carried that much step-control noise on
+        // this long slide (30–90 goal tolerances): they took 38, 35 and 48 slides (the last
+        // GoalUnreachable) when only misses within 30 tolerances went on to tighter slides,
+        // four each with the chord steps on slides a hundred times tighter, and one each
+        // since the slide is accurate to its tolerance.
         for mu in [
             0.106_652_838_552_474_65,
             0.110_030_464_258_013_56,
@@ -349,7 +351,7 @@ mod tests {
         ] {
             let fix = replan(&with(Some(&warm)), mu, 0.0, 0.0).unwrap();
             assert_eq!(fix.status, PlanStatus::Converged, "mu {mu}: {fix:?}");
-            assert!(fix.simulations <= 4, "mu {mu}: {fix:?}");
+            assert!(fix.simulations <= 2, "mu {mu}: {fix:?}");
         }
     }
 }

@@ -25,7 +25,8 @@ use serde::{Deserialize, Serialize};
 /// On two platforms, [`ReleasePlanner::warm_start`] tabulates the release over the ratio of
 /// the two platforms' μ ([`WarmStart::friction_nodes`]): every support of those platforms
 /// is a node line's with the speeds scaled, so the re-plan interpolates the answer and
-/// refines it by one Newton step (two slides, see [`ReleasePlanner::replan`]). Outside the
+/// refines it by one Newton step where the interpolated shot misses (at most two slides, see
+/// [`ReleasePlanner::replan`]; one on the thesis parts and the transfer's task). Outside the
 /// table it first predicts the corrected velocity in one linear step from the final pose's
 /// sensitivity to that ratio ([`WarmStart::friction_sensitivity`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -261,12 +262,13 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
     ///
     /// Interpolation error against the node count: the first shot's largest miss over the
     /// six thesis parts at μ₁ × {0.9, 0.95, 1.05, 1.1} (boundary at 0.6 of the goal's x,
-    /// `warm_start_replans_on_a_changed_mu`) is 1.7e-7 with 5 nodes, 1.5e-7 with 7 and
-    /// 1.9e-7 with 9: a floor the node count does not lower, the slides' own error at the
-    /// default 1e-10 step control (a release's pose from the 1e-10 and the 1e-11 slide
-    /// differ by up to 1.7e-7 rad on the transfer's two platforms), not the polynomial's;
-    /// the Newton step takes it below the tolerance. With 3 nodes the truncation shows: the
-    /// triangle at μ₁ × 0.9 takes a third slide. 7 leaves a margin for other tasks.
+    /// `warm_start_replans_on_a_changed_mu`) is 5.9e-8 with 5 nodes, 6.6e-10 with 7 and
+    /// 7.5e-10 with 9: with 7 the polynomial's error is below the slides' own (the default
+    /// 1e-10 slide is within τ m and 3 τ rad of a converged one) and the interpolated shot
+    /// itself lands within the 1e-9 tolerance, one slide, on all 24 re-plans; with 5 each
+    /// takes the Newton step, a second slide; with 3 the triangle at μ₁ × 0.9 takes a third.
+    /// (Before the slide stepped onto its crossings its own error, up to 1.7e-7 rad on the
+    /// transfer's two platforms, was the floor at every node count.)
     pub fn warm_start(
         &self,
         start: &Pose2,
@@ -412,18 +414,21 @@ impl<B: SlidingBody + ?Sized> ReleasePlanner<'_, B> {
     /// tolerance (1 slide); if it misses, one Newton step on `J/c` and a second slide (the
     /// interpolated Jacobian's error times the first miss, and the miss's square, are far
     /// below the tolerance). If that still misses but within `TIGHT_BELOW` (10³) goal
-    /// tolerances — the slide's own step-control noise: on the transfer's long, nearly
-    /// translating two-platform slide the default slide's θ is noisy by 3e-8–9e-8 rad, and a
-    /// Newton step makes no progress under it — up to two chord steps on `J/c` follow on
+    /// tolerances — the slide's own step-control noise, where the slides are looser than the
+    /// goal (on the transfer's long, nearly translating two-platform slide the default
+    /// slide's θ was noisy by 3e-8–9e-8 rad before it stepped onto its crossings, and a
+    /// Newton step made no progress under it) — up to two chord steps on `J/c` follow on
     /// slides a hundred times tighter (one costs about 2.5 plain slides; they count as plain
     /// ones in [`PlanWork`]), whose residual is smooth again: the first lands within about
     /// 1e-11. Beyond that, or if they miss, the trust region goes on from the last step on
     /// `J/c` (Broyden updates on plain slides; on slides ten times tighter when the miss is
-    /// within 30 tolerances). The first shot misses by at most 1.5e-7 on the thesis parts
+    /// within 30 tolerances). The first shot misses by at most 6.6e-10 on the thesis parts
     /// at μ₁ ± 10 % (see [`ReleasePlanner::warm_start`]), against 2–3.4e-3 rad for the
-    /// linear prediction: two slides on all of them; on the transfer's two-platform task's
-    /// 1000-run Monte Carlo a mean 2.04, at most 5 (at most 48 before the tighter chord
-    /// steps, one of them ending `GoalUnreachable`).
+    /// linear prediction: one slide on all of them; on the transfer's two-platform task's
+    /// 1000-run Monte Carlo one on every run (a mean 2.04 and at most 5 while the slide's own
+    /// error, up to 1.7e-7 rad there, was above the tolerance; at most 48 before the tighter
+    /// chord steps, one of them ending `GoalUnreachable`). The tighter chord steps are kept
+    /// for slides whose error is above the tolerance (a caller's looser step control).
     ///
     /// **Otherwise** the previous velocity scaled by `c = sqrt(μ'g'/(μg))` (or
     /// `request.initial_guess`, if given) is shot first (at the planner's tolerance where
