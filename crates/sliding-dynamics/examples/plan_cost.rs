@@ -2,13 +2,17 @@
 //! sensitivity slides or `N` plans of one thesis part (or of all six), so that instruction
 //! counts give "plan ÷ one plain slide".
 //!
-//! `cargo run -p graspless-sliding-dynamics --example plan_cost -- [PART|all] [slide|sensitivity|plan|errors] [N] [TOL]`
+//! `cargo run -p graspless-sliding-dynamics --example plan_cost -- [PART|all] [slide|sensitivity|plan|random|errors|guess] [N] [TOL]`
 //! (defaults `all plan 1`, `TOL` the simulator's default 1e-10) prints each plan's slides by
 //! kind; `random` plans `N` goals reached by random release velocities around the Table 4.1
 //! one (the robustness benchmark's draw, fixed seed: what a rule change costs off the Table
 //! 4.1 goal); `errors` prints how far the slide's pose at rest moves from the one at 1e-12 at
 //! each step-control tolerance from 1e-5 to 1e-10 (the noise floor under which a trial at a
-//! looser tolerance than the last shot's cannot steer it). The plain slide is the Table 4.1
+//! looser tolerance than the last shot's cannot steer it); `guess` computes the default guess
+//! for the Table 4.1 goal `N` times (its cost, under callgrind) and prints its residual, the
+//! pose at rest of one slide at 1e-12 from it minus the goal (x, y in m, θ in rad, and the
+//! position along and across the straight line to the goal), and with `N` > 1 the median and
+//! largest residual over `N` goals of the `random` draw. The plain slide is the Table 4.1
 //! velocity of the part, the sensitivity slide the same velocity with the final pose's
 //! Jacobian, the plan the Table 4.1 goal from the default guess; one platform, the thesis's
 //! support. For the ratios, build it as the benches are built (`cargo build --release -p
@@ -39,6 +43,7 @@ enum Kind {
     Plan,
     Random,
     Errors,
+    Guess,
 }
 
 /// The measured work (callgrind collects inside this function only).
@@ -65,6 +70,9 @@ fn measure(
                 )?);
             }
             Kind::Errors => {}
+            Kind::Guess => {
+                std::hint::black_box(planner.default_guess(&Pose2::IDENTITY, goal));
+            }
             Kind::Plan | Kind::Random => {
                 let plan = planner.plan(&PlanRequest::from_origin(*goal))?;
                 if !plan.converged() {
@@ -88,10 +96,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "plan" => Kind::Plan,
         "random" => Kind::Random,
         "errors" => Kind::Errors,
+        "guess" => Kind::Guess,
         other => {
-            return Err(
-                format!("unknown kind {other:?} (slide|sensitivity|plan|random|errors)").into(),
+            return Err(format!(
+                "unknown kind {other:?} (slide|sensitivity|plan|random|errors|guess)"
             )
+            .into())
         }
     };
     let n: usize = args.get(2).map_or(Ok(1), |s| s.parse())?;
@@ -130,6 +140,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             continue;
         }
+        if kind == Kind::Guess {
+            measure(&planner, kind, &velocity, &vec![goal; n])?;
+            guess_residuals(&planner, name, &goal, &velocity, n)?;
+            continue;
+        }
         let goals: Vec<Pose2> = if kind == Kind::Random {
             random_goals(&planner, &velocity, n)?
         } else {
@@ -142,6 +157,59 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ),
             None => println!("{name}: {n} repetition(s)"),
         }
+    }
+    Ok(())
+}
+
+/// The default guess's residual on `goal` (one slide at 1e-12) and, for `n` > 1, the median
+/// and largest residual over `n` goals of the `random` draw.
+fn guess_residuals(
+    planner: &ReleasePlanner<'_, graspless_geometry::Part>,
+    name: &str,
+    goal: &Pose2,
+    velocity: &Twist2,
+    n: usize,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let exact = planner.simulator().with_tolerance(1e-12)?;
+    let residual = |goal: &Pose2| -> Result<[f64; 5], Box<dyn std::error::Error>> {
+        let guess = planner.default_guess(&Pose2::IDENTITY, goal);
+        let (p, _) = exact.final_pose(&Pose2::IDENTITY, &guess)?;
+        let (dx, dy) = (p.x - goal.x, p.y - goal.y);
+        let d = goal.x.hypot(goal.y).max(f64::MIN_POSITIVE);
+        let (ux, uy) = (goal.x / d, goal.y / d);
+        Ok([
+            dx,
+            dy,
+            p.theta - goal.theta,
+            dx * ux + dy * uy,
+            dy * ux - dx * uy,
+        ])
+    };
+    let [x, y, th, along, across] = residual(goal)?;
+    println!(
+        "{name}: guess residual x {x:+.2e} m, y {y:+.2e} m, θ {th:+.2e} rad \
+         (along {along:+.2e} m, across {across:+.2e} m)"
+    );
+    if n > 1 {
+        let goals = random_goals(planner, velocity, n)?;
+        let mut pos = Vec::with_capacity(n);
+        let mut ang = Vec::with_capacity(n);
+        for g in &goals {
+            let [x, y, th, ..] = residual(g)?;
+            pos.push(x.hypot(y));
+            ang.push(th.abs());
+        }
+        for v in [&mut pos, &mut ang] {
+            v.sort_by(f64::total_cmp);
+        }
+        println!(
+            "{name}: over {n} random goals, position median {:.2e} max {:.2e} m, \
+             θ median {:.2e} max {:.2e} rad",
+            pos[n / 2],
+            pos[n - 1],
+            ang[n / 2],
+            ang[n - 1]
+        );
     }
     Ok(())
 }

@@ -39,6 +39,13 @@ pub trait SlidingBody {
     /// the body frame (kg·m²); their trace is I₀ (A.6)–(A.8). They set how fast a spin decays
     /// during a fast translation (used for initial guesses only).
     fn second_moments(&self) -> [f64; 3];
+    /// The third moments `[∫∫ ρ x³, ∫∫ ρ x² y, ∫∫ ρ x y², ∫∫ ρ y³]` about the centre of mass in
+    /// the body frame (kg·m³): with the second moments they set the friction load of a fast
+    /// translation to second order in the spin (used for initial guesses only). The default
+    /// is zero (a body symmetric about its centre of mass).
+    fn third_moments(&self) -> [f64; 4] {
+        [0.0; 4]
+    }
 }
 
 impl SlidingBody for Part {
@@ -67,11 +74,20 @@ impl SlidingBody for Part {
             self.integrate(|p| p.y * p.y),
         ]
     }
+    fn third_moments(&self) -> [f64; 4] {
+        [
+            self.integrate(|p| p.x * p.x * p.x),
+            self.integrate(|p| p.x * p.x * p.y),
+            self.integrate(|p| p.x * p.y * p.y),
+            self.integrate(|p| p.y * p.y * p.y),
+        ]
+    }
 }
 
 /// The validated mass properties the dynamics (4.18) need (geometry's [`MassProperties`]),
 /// with the scales derived from them: the radius of gyration k = sqrt(I₀/m) that makes
-/// translation and spin commensurate, the mean contact radius and the second moments.
+/// translation and spin commensurate, the mean contact radius and the second and third
+/// moments.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BodyScales {
     /// Mass, centre of mass and inertia I₀ about it.
@@ -82,6 +98,13 @@ pub struct BodyScales {
     pub mean_radius: f64,
     /// `[∫∫ ρ x², ∫∫ ρ x y, ∫∫ ρ y²]` about the COM, body frame (kg·m²).
     pub second_moments: [f64; 3],
+    /// `[∫∫ ρ x³, ∫∫ ρ x² y, ∫∫ ρ x y², ∫∫ ρ y³]` about the COM, body frame (kg·m³).
+    pub third_moments: [f64; 4],
+    /// Four point masses `[x, y, fraction of m]` (body frame about the COM, m) with the
+    /// body's mass, centre of mass and second moments and, where four positive weights can
+    /// carry them, its third moments: the default release guess's stand-in for the body
+    /// (kept here so that a guess does not rebuild it).
+    pub mass_points: [[f64; 3]; 4],
 }
 
 impl BodyScales {
@@ -106,11 +129,18 @@ impl BodyScales {
         {
             return Err(SlidingError::SecondMoments(j));
         }
+        let third = body.third_moments();
+        if let Some(&bad_moment) = third.iter().find(|v| !v.is_finite()) {
+            return Err(bad("third moment", bad_moment));
+        }
+        let k = (i / m).sqrt();
         Ok(Self {
             mass_properties,
-            gyration_radius: (i / m).sqrt(),
+            gyration_radius: k,
+            mass_points: crate::planner::four_point_rule(m, k, &j, &third),
             mean_radius: r / m,
             second_moments: j,
+            third_moments: third,
         })
     }
 

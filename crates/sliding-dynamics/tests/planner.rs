@@ -348,6 +348,36 @@ fn bounds_reproduce_the_thesis_curved_part_numbers() {
     );
 }
 
+/// The default guess (the point model's Newton step, issue 17 §2) lands near each Table 4.1
+/// goal: one slide at 1e-12 from it rests within 2.5e-4 m per axis and the per-part angle
+/// below (measured: 1.2e-5–1.7e-4 m; 1.3e-3, 1.4e-3, 1.7e-3, 1.3e-2, 3.8e-3, 3.4e-3 rad).
+/// The fast-translation guess it replaced fails every row: 1.2e-3–3.7e-3 m along the
+/// motion (5–15× the bound) and 3.7e-2, 7.6e-3, 6.6e-3, 2.9e-2, 2.1e-2, 1.3e-2 rad.
+#[test]
+fn default_guess_lands_near_the_table_4_1_goals() {
+    let angle_bounds = [
+        ("triangle", 2e-3),
+        ("rectangle", 2e-3),
+        ("pentagon", 2.5e-3),
+        ("curved", 2e-2),
+        ("step", 6e-3),
+        ("slope", 5e-3),
+    ];
+    for (name, angle) in angle_bounds {
+        let part = part(name);
+        let goal = Pose2::from(thesis::table_4_1_row(name).unwrap().goal);
+        let planner = ReleasePlanner::new(&part, support(), PlannerSettings::default()).unwrap();
+        let guess = planner.default_guess(&Pose2::IDENTITY, &goal);
+        let exact = planner.simulator().with_tolerance(1e-12).unwrap();
+        let (p, _) = exact.final_pose(&Pose2::IDENTITY, &guess).unwrap();
+        let (dx, dy, dth) = (p.x - goal.x, p.y - goal.y, p.theta - goal.theta);
+        assert!(
+            dx.abs() < 2.5e-4 && dy.abs() < 2.5e-4 && dth.abs() < angle,
+            "{name}: guess {guess:?} rests {dx:e} m, {dy:e} m, {dth:e} rad from the goal"
+        );
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: cases(24), ..ProptestConfig::default() })]
 

@@ -105,24 +105,26 @@ fn forward_sensitivities_across_a_boundary_line() {
 
 /// The planner's work on the thesis parts, by kind of slide (`PlanWork`), each asserted as
 /// an upper bound at what the planner reaches: a loose sensitivity slide at the guess, a
-/// second one at the first trial (at the tolerance the step after it needs: 1e-9 for the
-/// triangle and the curved part, the planner's 1e-10 for the others), and a plain slide for
-/// the chord step (the verification reuses it). The curved part's slides at rest move by
-/// 7e-8 rad between tolerances 1e-9 and 1e-10, so its chord step misses by about that and
-/// takes one more plain slide. In instructions (example `plan_cost`, callgrind, release
-/// build) a plan costs 2.57 (triangle), 2.93, 3.06, 3.14 (curved), 2.81 and 2.90 plain
-/// slides at the Table 4.1 velocity. Switching off the chord rule (the trial before the goal
-/// takes its own sensitivity slide) fails here: three sensitivity slides and no plain one;
-/// so does the guess's Jacobian at the planner's tolerance (no loose slide) and a first trial
-/// at 1e-10 that rounding makes count as loose (five divisions of 1e-5 by ten).
+/// second one at the first trial (at the planner's 1e-10: from the point-model guess, within
+/// 0.2 mm and 1.3e-2 rad of the goal, the step after it finishes on all six), and a plain
+/// slide for the chord step (the verification reuses it). With the fast-translation guess
+/// (a few mm off) the curved part took a fourth, plain slide and the triangle's first trial
+/// ran loose (1e-9). In instructions (example `plan_cost`, callgrind, release build) a plan
+/// costs 2.58 (triangle), 2.55, 2.68, 2.44 (curved), 2.50 and 2.52 plain slides at the
+/// Table 4.1 velocity. Switching off the chord rule (the trial before the goal takes its own
+/// sensitivity slide) fails here: three sensitivity slides and no plain one; so does the
+/// guess's Jacobian at the planner's tolerance (no loose slide), a first trial at 1e-10 that
+/// rounding makes count as loose (five divisions of 1e-5 by ten), and a loose Jacobian taken
+/// for exact (`LOOSE_JACOBIAN` 0: the chord rule takes the triangle's and the rectangle's
+/// first trial for the last, two plain slides).
 #[test]
 fn slides_per_plan_by_kind() {
     // (part, plain slides, sensitivity slides, loose ones) at most.
     let bounds = [
-        ("triangle", 1, 2, 2),
+        ("triangle", 1, 2, 1),
         ("rectangle", 1, 2, 1),
         ("pentagon", 1, 2, 1),
-        ("curved", 2, 2, 2),
+        ("curved", 1, 2, 1),
         ("step", 1, 2, 1),
         ("slope", 1, 2, 1),
     ];

@@ -29,6 +29,7 @@ mod shooting;
 mod trust_region;
 mod warm;
 
+pub(crate) use guess::four_point_rule;
 pub use guess::VelocityBounds;
 pub(crate) use plan::SolverOutcome;
 pub use plan::{PlanIterate, PlanRequest, PlanStatus, PlanWork, ReleasePlan};
@@ -95,10 +96,12 @@ impl<'a, B: SlidingBody + ?Sized> ReleasePlanner<'a, B> {
         VelocityBounds::new(self.sim.mass_properties(), self.sim.support(), start, goal)
     }
 
-    /// The default initial guess: a straight slide `v = sqrt(2μg d)` towards the goal with the
-    /// spin that the small-spin asymptotics of (4.15)–(4.17) predict for the goal's turn
-    /// (exact for a pure translation); when that spin would not be small, the energy-balance
-    /// estimate [`ReleasePlanner::energy_guess`]. Both stay inside the box (4.65).
+    /// The default initial guess: the release velocity that brings a four-point stand-in for
+    /// the body (its moments to order three, [`crate::BodyScales::mass_points`]) to rest at the
+    /// goal, one Newton step on that model from a straight slide `v = sqrt(2μg d)` towards
+    /// the goal with the spin that the small-spin asymptotics of (4.15)–(4.17) predict for the
+    /// goal's turn (exact for a pure translation); that start is the energy-balance estimate
+    /// [`ReleasePlanner::energy_guess`] when the spin would not be small.
     pub fn default_guess(&self, start: &Pose2, goal: &Pose2) -> Twist2 {
         guess::default_guess(self.sim.mass_properties(), self.sim.support(), start, goal)
     }

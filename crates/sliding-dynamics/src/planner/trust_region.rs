@@ -54,6 +54,14 @@ const LOOSEST: f64 = 1e-5;
 /// would have finished paid a fourth slide (callgrind, plan ÷ slide: triangle 3.09 → 2.43,
 /// step 2.90 → 2.67, slope 3.04 → 2.73; curved 2.73 → 3.12, whose second step's rate is 1.4).
 const CURVATURE_PRIOR: f64 = 0.2;
+/// The relative error of a Jacobian from a sensitivity slide at [`LOOSEST`]: its Newton step
+/// leaves this fraction of the residual however close the point (the first trial from the
+/// default guess lands 0.05–3 % of the guess's residual away on the thesis's parts, 1.4–2.9 %
+/// on the three that the linear model alone predicts within 1e-7). With a guess a few
+/// millimetres off the quadratic rate dominates; with the point-model guess (within
+/// 0.1 mm and 1e-3 rad on most goals) this does, and without it the chord rule takes the
+/// first trial for the last and pays a slide more.
+const LOOSE_JACOBIAN: f64 = 0.03;
 /// Residuals (in goal tolerances) below which a disappointing exact step is taken for the
 /// slide's own noise floor.
 const NOISE_FLOOR: f64 = 30.0;
@@ -244,6 +252,9 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
     } else {
         base
     };
+    // Whether `j` came from a sensitivity slide looser than the planner's tolerance (a
+    // previous plan's Jacobian does not).
+    let mut loose_jacobian = start_point.is_none() && first > base;
     let (mut cur, mut j) = match start_point {
         Some(pj) => pj,
         None => match jacobian(&x0, first, &mut simulations) {
@@ -297,6 +308,7 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
             if !fresh {
                 if let Some((pt, jn)) = jacobian(&cur.x, base, &mut simulations) {
                     (cur, j, fresh) = (pt, jn, true);
+                    loose_jacobian = false;
                     continue;
                 }
             }
@@ -312,7 +324,16 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
         // The residual the trial should leave: what the linear model predicts, or (a Newton
         // step predicts zero) the quadratic rate observed so far, at first |r|²/span.
         let now = resid_max(&cur.r);
-        let expected = resid_max(&(cur.r + j * p)).max(curvature * now * now);
+        // A Jacobian from a loose slide is itself off by up to LOOSE_JACOBIAN (relative): its
+        // Newton step leaves at least that fraction of the residual.
+        let jacobian_error = if loose_jacobian {
+            LOOSE_JACOBIAN * now
+        } else {
+            0.0
+        };
+        let expected = resid_max(&(cur.r + j * p))
+            .max(curvature * now * now)
+            .max(jacobian_error);
         let x_trial = cur.x + p;
         // With forward sensitivities every trial that is not expected to be the last brings
         // its own Jacobian (exact Newton steps, quadratic convergence), at the tolerance its
@@ -373,7 +394,10 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
         let accepted = rho > 1e-4;
         if let Some(t) = trial {
             match (accepted, trial_j) {
-                (true, Some(jn)) => (j, fresh) = (jn, true),
+                (true, Some(jn)) => {
+                    (j, fresh) = (jn, true);
+                    loose_jacobian = !t.full;
+                }
                 _ => {
                     // Broyden's secant update (as in (4.48)), on every trial that gave a value.
                     broyden_update(&mut j, &p, &(t.r - cur.r));
@@ -406,7 +430,10 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
                 base
             };
             match jacobian(&cur.x, tol, &mut simulations) {
-                Some((pt, jn)) => (cur, j, fresh) = (pt, jn, true),
+                Some((pt, jn)) => {
+                    loose_jacobian = !pt.full;
+                    (cur, j, fresh) = (pt, jn, true);
+                }
                 None => return diverged(&cur.x, it, simulations, history),
             }
         }
