@@ -115,8 +115,8 @@ fn forward_sensitivities_across_a_boundary_line() {
 /// sensitivity slide) fails here: three sensitivity slides and no plain one; so does the
 /// guess's Jacobian at the planner's tolerance (no loose slide), a first trial at 1e-10 that
 /// rounding makes count as loose (five divisions of 1e-5 by ten), and a loose Jacobian taken
-/// for exact (`LOOSE_JACOBIAN` 0: the chord rule takes the triangle's and the rectangle's
-/// first trial for the last, two plain slides).
+/// for exact (`LOOSE_JACOBIAN` 0: on the two drawn goals the chord rule takes the first
+/// trial for the last, three plain slides and one sensitivity).
 #[test]
 fn slides_per_plan_by_kind() {
     // (part, plain slides, sensitivity slides, loose ones) at most.
@@ -128,9 +128,23 @@ fn slides_per_plan_by_kind() {
         ("step", 1, 2, 1),
         ("slope", 1, 2, 1),
     ];
-    for (name, plain, sensitivity, loose) in bounds {
+    // Two goals of the robustness draw (`plan_cost triangle random 12`, the 9th and the
+    // 12th), where the guess lands within 1e-3 rad and a first trial on the loose Jacobian
+    // taken for exact would be a plain slide (three plain slides and a sensitivity one).
+    let drawn = [
+        [0.17645509271447263, 0.08618717578116651, 0.9138501256279061],
+        [0.2571473559170384, 0.10195606089282576, 1.0984461649992456],
+    ];
+    let goals = bounds
+        .iter()
+        .map(|&(name, plain, sensitivity, loose)| {
+            let goal = thesis::table_4_1_row(name).unwrap().goal;
+            (name, goal, plain, sensitivity, loose)
+        })
+        .chain(drawn.map(|goal| ("triangle", goal, 1, 2, 1)));
+    for (name, goal, plain, sensitivity, loose) in goals {
         let part = thesis::part(name).unwrap().unwrap();
-        let goal = Pose2::from(thesis::table_4_1_row(name).unwrap().goal);
+        let goal = Pose2::from(goal);
         let plan = ReleasePlanner::new(&part, support(), PlannerSettings::default())
             .unwrap()
             .plan(&PlanRequest::from_origin(goal))
