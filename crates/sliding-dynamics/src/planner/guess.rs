@@ -69,16 +69,17 @@ pub(crate) fn energy_guess(
 }
 
 /// The default guess: the release velocity that brings a four-point stand-in for the part
-/// ([`PointModel`]) to rest at the goal, falling back to [`energy_guess`] when that model
-/// cannot be solved.
+/// ([`PointModel`]) to rest at the goal, or the model's start (below) where the model's
+/// slide fails.
 ///
 /// The model's slide starts from the first-order fast translation: while `k|ω| ≪ |v|` the
 /// friction force is `−μ m g v̂`, so the part slides straight with `v = μg (T − t)`,
 /// `T = sqrt(2 d/(μg))`, and the torque is `−μg ω J_∥/|v|` with `J_∥ = ∫∫ ρ (r·v̂)² dA` (the
 /// second moment along the motion), which for a constant ratio `a = J_∥/I₀` turns the part by
-/// `ω₀ T/(1 + a)`. Newton steps on the model (its Jacobian by forward differences, then
-/// Broyden's update) correct that start to second order in the spin and through the stop,
-/// where the expansion fails.
+/// `ω₀ T/(1 + a)` (when that spin would not be small, k|ω₀| > |v|/2, the start is
+/// [`energy_guess`]). A Newton step on the model (its Jacobian by forward differences)
+/// corrects that start to second order in the spin and through the stop, where the
+/// expansion fails.
 pub(crate) fn default_guess(
     props: &BodyScales,
     support: &SupportModel,
@@ -120,8 +121,8 @@ pub(crate) fn default_guess(
 const MODEL_STEPS: usize = 1;
 /// The model's fixed RK4 step in the dissipation time τ (see [`crate::simulator`]): the speed
 /// falls by e^{−τ} at most, so 0.3 takes about 17 steps to the closing speed. Against a step
-/// of 0.1 it moves the model's pose at rest by 1e-5 m and 1e-3 rad on the thesis's parts,
-/// below the model's own error (1e-4 m, 1e-2 rad).
+/// of 0.01 it moves the model's pose at rest by at most 1.5e-4 m and 5e-4 rad at the Table
+/// 4.1 velocities, below the model's own error there (up to 5e-4 m and 1.3e-2 rad).
 const MODEL_STEP: f64 = 0.3;
 /// The model's slide is closed with the direction frozen (as the simulator's) once the speed
 /// has fallen to this fraction of the release speed.
@@ -276,8 +277,10 @@ impl PointModel {
                 break;
             };
             if step == MODEL_STEPS {
-                // The last step is taken without its slide.
-                x += d;
+                // The last step is taken without its slide (none longer than the unknown).
+                if d.norm() <= x.norm() {
+                    x += d;
+                }
                 break;
             }
             let xn = x + d;
