@@ -60,7 +60,7 @@ const CURVATURE_PRIOR: f64 = 0.2;
 /// on the three that the linear model alone predicts within 1e-7). With a guess a few
 /// millimetres off the quadratic rate dominates; with the point-model guess (within
 /// 0.1 mm and 1e-3 rad on most goals) this does, and without it the chord rule takes the
-/// first trial for the last and pays a slide more.
+/// first trial for the last and pays a slide more. Cold starts only (see its use).
 const LOOSE_JACOBIAN: f64 = 0.03;
 /// Residuals (in goal tolerances) below which a disappointing exact step is taken for the
 /// slide's own noise floor.
@@ -325,8 +325,10 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
         // step predicts zero) the quadratic rate observed so far, at first |r|²/span.
         let now = resid_max(&cur.r);
         // A Jacobian from a loose slide is itself off by up to LOOSE_JACOBIAN (relative): its
-        // Newton step leaves at least that fraction of the residual.
-        let jacobian_error = if loose_jacobian {
+        // Newton step leaves at least that fraction of the residual. Counted on cold starts
+        // (the default guess and the restarts) only: a caller's guess keeps the rule it had
+        // (Table 4.2's eight guesses take the same slides as before).
+        let jacobian_error = if loose_jacobian && !warm {
             LOOSE_JACOBIAN * now
         } else {
             0.0
