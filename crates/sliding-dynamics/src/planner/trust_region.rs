@@ -44,6 +44,19 @@ struct Point {
 
 /// The loosest step-control tolerance of an early shot.
 const LOOSEST: f64 = 1e-5;
+/// The step-control tolerance of a cold start's first sensitivity slide, at the default guess.
+/// The slide is within about τ m and 3 τ rad of a converged one at every τ (see the
+/// simulator), and the point-model guess is within about 1e-4 m and 1e-3 rad of the Table
+/// 4.1 goals: at 1e-4 the loose slide's error is a few per cent of the residual, as the loose
+/// Jacobian's (`LOOSE_JACOBIAN`). Since the slide stepped onto its crossings a loose slide
+/// costs more than it did (a sensitivity slide at 1e-5 is 0.46–0.74 of a plain one, at 1e-4
+/// 0.34–0.55): callgrind, plan ÷ slide on the Table 4.1 goals / the `random 40` average,
+/// triangle, rectangle, pentagon, curved, step, slope — at 1e-5 3.00, 2.85, 3.08, 2.55, 2.88,
+/// 2.91 / 3.21, 3.13, 2.97, 2.74, 3.25, 2.97; at 5e-5 2.78, 2.74, 2.96, 2.55, 2.75, 2.80 /
+/// 3.17, 3.04, 2.86, 2.67, 3.13, 2.86; at 1e-4 2.80, 2.70, 2.89, 2.43, 2.77, 2.74 / 3.37,
+/// 3.01, 2.90, 2.74, 3.12, 2.86 (the triangle's drawn goals with large turns take a Newton
+/// step more from the looser slide).
+const GUESS_TOLERANCE: f64 = 1e-4;
 /// The prior on the quadratic rate `c` of the Newton steps (`|r₊| ≈ c |r|²`, r in m and
 /// rad), relative to the task's span: `c = CURVATURE_PRIOR / span` until a step measures it.
 /// On the thesis's parts the first step measures `c · span` between 0.002 and 0.18; the prior
@@ -248,7 +261,7 @@ pub(super) fn solve<B: SlidingBody + ?Sized>(
         }
         tol
     } else if forward {
-        LOOSEST.max(base)
+        GUESS_TOLERANCE.max(base)
     } else {
         base
     };
