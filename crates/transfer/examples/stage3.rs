@@ -6,7 +6,7 @@
 //! fix (see `graspless_transfer::stage3`).
 //!
 //! `cargo run --release -p graspless-transfer --example stage3 -- [RUNS] [--max-tilt-accel A]
-//! [--only-tilt] [--trace] [--change-weight W] [--first-mu-sigma S]` (default 10 runs, the issue's table used 1000; `--max-tilt-accel` the
+//! [--only-tilt] [--trace] [--change-weight W] [--first-mu-sigma S] [--worst N]` (default 10 runs, the issue's table used 1000; `--max-tilt-accel` the
 //! actuators' acceleration limit in rad/s² instead of the task's; `--only-tilt`, or the
 //! environment variable `STAGE3_ONLY_TILT`, only the identify + tilt rows). The tilt rows
 //! also say what happened after the stop: the runs whose part restarted while the platform
@@ -16,7 +16,12 @@
 //! while the part straddles the line (relative to the true μ₂, and in its own standard
 //! deviations); then prints the commands of run 0 over its last 0.15 s before the stop.
 //! `--change-weight` and `--first-mu-sigma` set the stage-3 controller's settings of those
-//! names (0 and 0: the controller before issue 17 §3's fixes).
+//! names (0 and 0: the controller before issue 17 §3's fixes). `--worst N` after the tilt
+//! row re-runs its N worst runs (by position error) in detail and prints each one's
+//! timeline: the true frictions and the identified μ₁, when the footprint reaches the
+//! second platform and is wholly on it, the speed, the command and the tilt, whether the
+//! command is at the pull's cap and the actuators at their rate limit, the guidance's
+//! predicted stop's miss over time, the tilt at the stop and what the leveling did.
 
 use graspless_geometry::support::Footprint;
 use graspless_transfer::{execute_with, sensor_seed, support_of_run, PreparedStage, TiltRun};
@@ -219,6 +224,145 @@ fn trace(
     Ok(())
 }
 
+/// `--worst N`: the `n` worst runs of `m` (by position error) again in detail, each one's
+/// timeline (see the module docs).
+#[allow(clippy::too_many_arguments)]
+fn worst(
+    part: &graspless_geometry::Part,
+    c: &TransferCandidate,
+    prepared: &dyn PreparedStage,
+    mode: &RunMode<'_>,
+    m: &MonteCarlo,
+    goal: graspless_core_types::Pose2,
+    limits: &graspless_transfer::stage3::TiltLimits,
+    pull_share: f64,
+    n: usize,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let mut order: Vec<usize> = (0..m.samples.len()).collect();
+    order.sort_by(|&a, &b| {
+        m.samples[b]
+            .position_error
+            .total_cmp(&m.samples[a].position_error)
+    });
+    let g = mode.nominal.gravity();
+    // The runs beyond 1 mm by the true μ₂'s offset from the nominal and the sign of the
+    // push's μ₁ error: where the misses come from.
+    let nominal2 = mode.nominal.second_platform().map_or(f64::NAN, |s| s.mu());
+    let mut bins = [[(0usize, 0usize); 2]; 4];
+    for s in &m.samples {
+        let d = s.friction2.map_or(0.0, |f| f / nominal2 - 1.0);
+        let b = (((d + 0.1) / 0.05).floor() as usize).min(3);
+        let e1 = s.identification.as_ref().map_or(0.0, |i| i.mu - s.friction);
+        let cell = &mut bins[b][usize::from(e1 > 0.0)];
+        cell.1 += 1;
+        if s.position_error > 1e-3 {
+            cell.0 += 1;
+        }
+    }
+    println!("  beyond 1 mm / runs by μ₂ − nominal (rows) and the identified μ₁ low | high:");
+    for (b, row) in bins.iter().enumerate() {
+        println!(
+            "    μ₂ {:+3} … {:+3} %: {:3} / {:3} | {:3} / {:3}",
+            -10 + 5 * b as i32,
+            -5 + 5 * b as i32,
+            row[0].0,
+            row[0].1,
+            row[1].0,
+            row[1].1
+        );
+    }
+    for &k in order.iter().take(n) {
+        let truth = support_of_run(mode.nominal, 0.1, 7, k)?;
+        let r = execute_with(part, c, prepared, mode, &truth, sensor_seed(7, k), true)?;
+        let Some(run) = r.stage3.as_ref() else {
+            continue;
+        };
+        let mu2 = truth.second_platform().map_or(f64::NAN, |s| s.mu());
+        let mu1_id = r.identification.as_ref().map_or(f64::NAN, |i| i.mu);
+        println!(
+            "run {k}: error {:.3} mm ({:.3} mm in the Monte Carlo), {:.2} mrad; μ₁ {:.4} (identified {:.4}, {:+.1} %), μ₂ {mu2:.4}; restarts {}, creep {:.4} mm",
+            1e3 * r.position_error,
+            1e3 * m.samples[k].position_error,
+            1e3 * r.orientation_error,
+            truth.mu(),
+            mu1_id,
+            1e2 * (mu1_id - truth.mu()) / truth.mu(),
+            run.restarts,
+            1e3 * run.creep,
+        );
+        let wholly = run
+            .samples
+            .iter()
+            .find(|s| truth.footprint(part, &s.pose) == Footprint::Second)
+            .map(|s| s.t);
+        let stop = run.stop.map_or(f64::INFINITY, |s| s.t);
+        let at_stop = run.samples.iter().rev().find(|s| s.t < stop - 1e-9);
+        println!(
+            "  entry {:?} s, wholly on platform 2 {:?} s, stop {stop:.3} s at ({:.4}, {:.4}) m, tilt at the stop {}, end {:.3} s; final miss ({:+.3}, {:+.3}) mm",
+            run.entry.map(|e| (e.t * 1e3).round() / 1e3),
+            wholly.map(|t| (t * 1e3).round() / 1e3),
+            run.stop.map_or(f64::NAN, |s| s.pose.x),
+            run.stop.map_or(f64::NAN, |s| s.pose.y),
+            at_stop.map_or("n/a".into(), |s| format!(
+                "({:.2}, {:.2}) mrad",
+                1e3 * s.tilt.alpha,
+                1e3 * s.tilt.beta
+            )),
+            run.duration,
+            1e3 * (r.final_pose.x - goal.x),
+            1e3 * (r.final_pose.y - goal.y),
+        );
+        println!("  t s | pos x, y mm from goal | speed mm/s | μ̂₂ | command α, β mrad | tilt α, β mrad | rate α, β rad/s | sat | predicted stop's miss x, y mm");
+        let h = 1.0 / mode.feedback.sensors.camera_rate;
+        for (i, s) in run.samples.iter().enumerate() {
+            let last = i + 1 == run.samples.len();
+            let near_stop = (s.t - stop).abs() < 0.1 + 1e-9;
+            // Every tick from the entry to 0.2 s after the footprint is wholly on platform
+            // 2 (where μ₂ is learnt and the command settles) and around the stop.
+            let learning = run.entry.is_some_and(|e| s.t >= e.t - 1e-9)
+                && wholly.is_none_or(|w| s.t <= w + 0.2 + 1e-9);
+            if !(i % 10 == 0 || near_stop || learning || last) {
+                continue;
+            }
+            let next = run.samples.get(i + 1);
+            let speed = next.map_or(0.0, |q| (q.pose.position() - s.pose.position()).norm() / h);
+            let rate = next.map_or([0.0, 0.0], |q| {
+                [(q.tilt.alpha - s.tilt.alpha) / h, (q.tilt.beta - s.tilt.beta) / h]
+            });
+            let pull = s.command.in_plane_gravity(g).norm();
+            let cap = pull_share * s.mu * g;
+            let mut sat = String::new();
+            if pull >= cap * (1.0 - 1e-6) {
+                sat.push('P');
+            }
+            if s.command.alpha.abs().max(s.command.beta.abs()) >= limits.max_tilt * (1.0 - 1e-9) {
+                sat.push('T');
+            }
+            if rate[0].abs().max(rate[1].abs()) >= limits.max_tilt_rate * (1.0 - 1e-6) {
+                sat.push('R');
+            }
+            let miss = s.predicted_stop.map_or("-".into(), |p| {
+                format!("({:+8.3}, {:+8.3})", 1e3 * (p[0] - goal.x), 1e3 * (p[1] - goal.y))
+            });
+            println!(
+                "  {:.2} | ({:+8.2}, {:+8.2}) | {:7.2} | {:.4} | ({:6.2}, {:6.2}) | ({:6.2}, {:6.2}) | ({:+.3}, {:+.3}) | {sat:3} | {miss}",
+                s.t,
+                1e3 * (s.pose.x - goal.x),
+                1e3 * (s.pose.y - goal.y),
+                1e3 * speed,
+                s.mu,
+                1e3 * s.command.alpha,
+                1e3 * s.command.beta,
+                1e3 * s.tilt.alpha,
+                1e3 * s.tilt.beta,
+                rate[0],
+                rate[1],
+            );
+        }
+    }
+    Ok(())
+}
+
 /// After the stop (stage 3): how many runs restarted, how often, and how far the part moved.
 fn after_stop(m: &MonteCarlo) {
     let runs: Vec<_> = m.samples.iter().filter_map(|s| s.stage3.as_ref()).collect();
@@ -260,6 +404,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut accel: Option<f64> = None;
     let mut only_tilt = std::env::var_os("STAGE3_ONLY_TILT").is_some();
     let mut traced = false;
+    let mut worst_n = 0usize;
     let (mut change_weight, mut first_mu_sigma) = (None::<f64>, None::<f64>);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -286,6 +431,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         .parse()?,
                 )
             }
+            "--worst" => worst_n = args.next().ok_or("--worst needs a value")?.parse()?,
             "--trace" => {
                 traced = true;
                 only_tilt = true;
@@ -363,6 +509,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             row(name, c, &m, t.elapsed().as_secs_f64());
             after_stop(&m);
             correction_slides(&m);
+            if worst_n > 0 && mode.feedback.mode == Feedback::IdentifyTilt {
+                let tilt = &mode.feedback.tilt;
+                worst(
+                    &r.part,
+                    c,
+                    &prepared,
+                    mode,
+                    &m,
+                    r.goal,
+                    &tilt.limits,
+                    tilt.pull_share,
+                    worst_n,
+                )?;
+            }
             Ok(())
         };
         show(feedback.name(), &out.chosen, &mode)?;

@@ -329,6 +329,10 @@ pub struct TiltSample {
     pub mu: f64,
     /// Its standard deviation.
     pub sigma: f64,
+    /// Where the guidance's model predicts the centre of mass stops under the command
+    /// (world x, y; `None` after the stop, below the hold speed or with no stop in the
+    /// horizon).
+    pub predicted_stop: Option<[f64; 2]>,
 }
 
 /// A moment of the run: when and where.

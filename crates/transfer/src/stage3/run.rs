@@ -126,6 +126,7 @@ impl TiltFeedback<'_> {
         command: Tilt,
         applied: Tilt,
         limits: TiltLimits,
+        predicted_stop: Option<[f64; 2]>,
     ) -> (Tilt, [f64; 2]) {
         let before = self.actuators.rates();
         let next = self.actuators.step(&applied, &limits, h);
@@ -146,6 +147,7 @@ impl TiltFeedback<'_> {
                 command,
                 mu: self.estimator.mu(),
                 sigma: self.estimator.sigma(),
+                predicted_stop,
             });
         }
         self.peak_tilt = self.peak_tilt.max(next.magnitude());
@@ -254,7 +256,8 @@ impl SampledController for TiltFeedback<'_> {
             // rest; the truth checks the stick).
             let estimate = self.estimator.state().pose;
             let level = Tilt::LEVEL;
-            let (next, accel) = self.actuate(t, h, state, estimate, level, level, self.level);
+            let (next, accel) =
+                self.actuate(t, h, state, estimate, level, level, self.level, None);
             let held = HeldInput::tilt_moving(self.tilt, next, accel);
             self.tilt = next;
             return Ok(held);
@@ -279,6 +282,7 @@ impl SampledController for TiltFeedback<'_> {
             ..self.slide
         };
         let v = est.twist.linear();
+        let mut predicted = None;
         if v.norm() > HOLD_SPEED {
             self.target = model.choose(
                 est.pose.position(),
@@ -287,9 +291,23 @@ impl SampledController for TiltFeedback<'_> {
                 self.target,
                 self.goal.position(),
             );
+            if self.detail {
+                predicted = model
+                    .stop(est.pose.position(), v, self.actuators, self.target)
+                    .map(|s| [s.x, s.y]);
+            }
         }
         let applied = model.applied(&self.target, lever);
-        let (next, accel) = self.actuate(t, h, state, est.pose, self.target, applied, self.limits);
+        let (next, accel) = self.actuate(
+            t,
+            h,
+            state,
+            est.pose,
+            self.target,
+            applied,
+            self.limits,
+            predicted,
+        );
         // The estimator's prediction under the pull it knows (the tilt at mid-tick) and, with
         // the platform moving, what its motion changes: the in-plane rotating-frame terms and
         // the change of the second platform's friction with the normal load (at the
