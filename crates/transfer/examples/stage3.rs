@@ -327,7 +327,10 @@ fn worst(
             let next = run.samples.get(i + 1);
             let speed = next.map_or(0.0, |q| (q.pose.position() - s.pose.position()).norm() / h);
             let rate = next.map_or([0.0, 0.0], |q| {
-                [(q.tilt.alpha - s.tilt.alpha) / h, (q.tilt.beta - s.tilt.beta) / h]
+                [
+                    (q.tilt.alpha - s.tilt.alpha) / h,
+                    (q.tilt.beta - s.tilt.beta) / h,
+                ]
             });
             let pull = s.command.in_plane_gravity(g).norm();
             let cap = pull_share * s.mu * g;
@@ -342,7 +345,11 @@ fn worst(
                 sat.push('R');
             }
             let miss = s.predicted_stop.map_or("-".into(), |p| {
-                format!("({:+8.3}, {:+8.3})", 1e3 * (p[0] - goal.x), 1e3 * (p[1] - goal.y))
+                format!(
+                    "({:+8.3}, {:+8.3})",
+                    1e3 * (p[0] - goal.x),
+                    1e3 * (p[1] - goal.y)
+                )
             });
             println!(
                 "  {:.2} | ({:+8.2}, {:+8.2}) | {:7.2} | {:.4} | ({:6.2}, {:6.2}) | ({:6.2}, {:6.2}) | ({:+.3}, {:+.3}) | {sat:3} | {miss}",

@@ -256,8 +256,7 @@ impl SampledController for TiltFeedback<'_> {
             // rest; the truth checks the stick).
             let estimate = self.estimator.state().pose;
             let level = Tilt::LEVEL;
-            let (next, accel) =
-                self.actuate(t, h, state, estimate, level, level, self.level, None);
+            let (next, accel) = self.actuate(t, h, state, estimate, level, level, self.level, None);
             let held = HeldInput::tilt_moving(self.tilt, next, accel);
             self.tilt = next;
             return Ok(held);
