@@ -6,7 +6,7 @@
 //! fix (see `graspless_transfer::stage3`).
 //!
 //! `cargo run --release -p graspless-transfer --example stage3 -- [RUNS] [--max-tilt-accel A]
-//! [--only-tilt] [--trace] [--change-weight W] [--first-mu-sigma S] [--worst N]` (default 10 runs, the issue's table used 1000; `--max-tilt-accel` the
+//! [--only-tilt] [--trace] [--change-weight W] [--first-mu-sigma S] [--worst N] [--hedge-sigmas K] [--recourse-time T]` (default 10 runs, the issue's table used 1000; `--max-tilt-accel` the
 //! actuators' acceleration limit in rad/s² instead of the task's; `--only-tilt`, or the
 //! environment variable `STAGE3_ONLY_TILT`, only the identify + tilt rows). The tilt rows
 //! also say what happened after the stop: the runs whose part restarted while the platform
@@ -16,7 +16,9 @@
 //! while the part straddles the line (relative to the true μ₂, and in its own standard
 //! deviations); then prints the commands of run 0 over its last 0.15 s before the stop.
 //! `--change-weight` and `--first-mu-sigma` set the stage-3 controller's settings of those
-//! names (0 and 0: the controller before issue 17 §3's fixes). `--worst N` after the tilt
+//! names (0 and 0: the controller before issue 17 §3's fixes); `--hedge-sigmas K` and
+//! `--recourse-time T` the guidance's hedge (K 0: the certainty-equivalent law before it),
+//! `--model-noise` and `--pull-share` those settings. `--worst N` after the tilt
 //! row re-runs its N worst runs (by position error) in detail and prints each one's
 //! timeline: the true frictions and the identified μ₁, when the footprint reaches the
 //! second platform and is wholly on it, the speed, the command and the tilt, whether the
@@ -413,6 +415,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut traced = false;
     let mut worst_n = 0usize;
     let (mut change_weight, mut first_mu_sigma) = (None::<f64>, None::<f64>);
+    let (mut model_noise, mut pull_share) = (None::<f64>, None::<f64>);
+    let (mut hedge_sigmas, mut recourse_time) = (None::<f64>, None::<f64>);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -435,6 +439,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 first_mu_sigma = Some(
                     args.next()
                         .ok_or("--first-mu-sigma needs a value")?
+                        .parse()?,
+                )
+            }
+            "--model-noise" => {
+                model_noise = Some(args.next().ok_or("--model-noise needs a value")?.parse()?)
+            }
+            "--pull-share" => {
+                pull_share = Some(args.next().ok_or("--pull-share needs a value")?.parse()?)
+            }
+            "--hedge-sigmas" => {
+                hedge_sigmas = Some(args.next().ok_or("--hedge-sigmas needs a value")?.parse()?)
+            }
+            "--recourse-time" => {
+                recourse_time = Some(
+                    args.next()
+                        .ok_or("--recourse-time needs a value")?
                         .parse()?,
                 )
             }
@@ -463,6 +483,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(s) = first_mu_sigma {
         base.feedback.tilt.first_mu_sigma = s;
     }
+    if let Some(n) = model_noise {
+        base.feedback.tilt.model_noise = n;
+    }
+    if let Some(p) = pull_share {
+        base.feedback.tilt.pull_share = p;
+    }
+    if let Some(k) = hedge_sigmas {
+        base.feedback.tilt.hedge_sigmas = k;
+    }
+    if let Some(t) = recourse_time {
+        base.feedback.tilt.recourse_time = t;
+    }
     base.feedback.tilt.validate()?;
     let base = &base;
     let stage = TrackedRelease::new(
@@ -472,12 +504,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         loaded.settings.tracking,
     )?;
     println!(
-        "{runs} runs, seed 7, μ₁ = {} and μ₂ = {} each uniform in ±10 %, actuators {:.1} rad/s², change weight {} m/rad, μ₁ prior {}",
+        "{runs} runs, seed 7, μ₁ = {} and μ₂ = {} each uniform in ±10 %, actuators {:.1} rad/s², change weight {} m/rad, μ₁ prior {}, hedge ±{} σ after {} s",
         base.support.mu(),
         base.support.second_platform().map_or(f64::NAN, |s| s.mu()),
         base.feedback.tilt.limits.max_tilt_accel,
         base.feedback.tilt.change_weight,
         base.feedback.tilt.first_mu_sigma,
+        base.feedback.tilt.hedge_sigmas,
+        base.feedback.tilt.recourse_time,
     );
     for feedback in [Feedback::None, Feedback::Identify, Feedback::IdentifyTilt] {
         if only_tilt && feedback != Feedback::IdentifyTilt {

@@ -4,7 +4,7 @@
 
 use super::{TiltActuators, TiltLimits};
 use graspless_geometry::support::{PlatformMotion, Tilt};
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 
 /// The controller's point-mass model of the slide from the estimated state.
 #[derive(Debug, Clone, Copy)]
@@ -34,6 +34,34 @@ pub(crate) struct SlideModel {
     pub change_weight: f64,
 }
 
+/// The hedged choice of [`SlideModel::choose_hedged`]: the target now and each friction
+/// scenario's target once the camera tells the scenarios apart.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Hedge {
+    /// What the actuators head for now.
+    pub first: Tilt,
+    /// The recourse if μ₂ is the lower scenario.
+    pub low: Tilt,
+    /// The recourse if μ₂ is the higher scenario.
+    pub high: Tilt,
+}
+
+impl Hedge {
+    /// All level.
+    pub fn level() -> Self {
+        Self::all(Tilt::LEVEL)
+    }
+
+    /// All `t`.
+    pub fn all(t: Tilt) -> Self {
+        Self {
+            first: t,
+            low: t,
+            high: t,
+        }
+    }
+}
+
 /// The model's time step (s).
 const STEP: f64 = 0.01;
 /// The model's longest prediction (steps): 30 s.
@@ -42,6 +70,11 @@ const HORIZON: usize = 3000;
 const ITERATIONS: usize = 2;
 
 impl SlideModel {
+    /// The model steps in `time` (s), at least one.
+    pub fn steps(time: f64) -> usize {
+        ((time / STEP).round() as usize).max(1)
+    }
+
     /// The share of the weight beyond the line of a footprint whose centre of mass is at `p`
     /// (linear in the distance over the footprint's extent).
     pub fn share(&self, p: Vector2<f64>) -> f64 {
@@ -92,14 +125,33 @@ impl SlideModel {
         now: TiltActuators,
         target: Tilt,
     ) -> Option<Vector2<f64>> {
+        self.stop_switching(p, v, now, target, HORIZON, target)
+    }
+
+    /// [`Self::stop`] with the actuators heading for `first` for `switch` model steps and
+    /// for `then` after them.
+    pub fn stop_switching(
+        &self,
+        p: Vector2<f64>,
+        v: Vector2<f64>,
+        now: TiltActuators,
+        first: Tilt,
+        switch: usize,
+        then: Tilt,
+    ) -> Option<Vector2<f64>> {
         let (mut p, mut v, mut actuators) = (p, v, now);
         let mut tilt = actuators.tilt();
-        let normal_part = self.applied(&target, Some(self.normal));
+        let mut target = first;
+        let mut normal_part = self.applied(&target, Some(self.normal));
         // The tilt's in-plane gravity and normal factor, recomputed only when the tilt
         // changes: it holds once the actuators reach what they head for (most steps).
         let (mut trig_of, mut gt, mut nf) =
             (tilt, tilt.in_plane_gravity(self.g), tilt.normal_factor());
-        for _ in 0..HORIZON {
+        for step in 0..HORIZON {
+            if step == switch {
+                target = then;
+                normal_part = self.applied(&target, Some(self.normal));
+            }
             let speed = v.norm();
             if speed <= 1e-9 {
                 return Some(p);
@@ -224,6 +276,125 @@ impl SlideModel {
         x
     }
 
+    /// The hedged choice: a first target `first` the actuators head for during `switch`
+    /// model steps, then, for each of the two friction scenarios μ̂₂ ∓ `sigma`, the target
+    /// that scenario moves to once the camera has told it apart (`low`, `high`). Minimises
+    /// the two scenarios' predicted misses squared plus `w²` times the first target's
+    /// change from the last tick and the recourses' departures from the first target
+    /// squared (Levenberg–Marquardt as in [`Self::choose`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn choose_hedged(
+        &self,
+        p: Vector2<f64>,
+        v: Vector2<f64>,
+        now: TiltActuators,
+        warm: Hedge,
+        goal: Vector2<f64>,
+        sigma: f64,
+        switch: usize,
+    ) -> Hedge {
+        let lo = SlideModel {
+            mu2: (self.mu2 - sigma).max(1e-3),
+            ..*self
+        };
+        let hi = SlideModel {
+            mu2: self.mu2 + sigma,
+            ..*self
+        };
+        let w = self.change_weight;
+        let anchor = Vector2::new(warm.first.alpha, warm.first.beta);
+        let vec = |t: &Tilt| Vector2::new(t.alpha, t.beta);
+        let tilt = |x: Vector2<f64>| Tilt {
+            alpha: x[0],
+            beta: x[1],
+        };
+        // The residuals: the two misses and the three penalties.
+        let residual = |h: &Hedge| -> Option<SVector<f64, 10>> {
+            let rl = lo.stop_switching(p, v, now, h.first, switch, h.low)? - goal;
+            let rh = hi.stop_switching(p, v, now, h.first, switch, h.high)? - goal;
+            let f = vec(&h.first);
+            let a = (f - anchor) * w;
+            let b = (vec(&h.low) - f) * w;
+            let c = (vec(&h.high) - f) * w;
+            Some(SVector::<f64, 10>::from_column_slice(&[
+                rl.x, rl.y, rh.x, rh.y, a.x, a.y, b.x, b.y, c.x, c.y,
+            ]))
+        };
+        let project = |h: &Hedge| Hedge {
+            first: self.project([h.first.alpha, h.first.beta]),
+            low: self.project([h.low.alpha, h.low.beta]),
+            high: self.project([h.high.alpha, h.high.beta]),
+        };
+        let mut x = project(&warm);
+        let Some(mut r0) = residual(&x) else {
+            return Hedge::level();
+        };
+        let h = 1e-3 * self.limits.max_tilt;
+        for _ in 0..ITERATIONS {
+            if r0.rows(0, 4).norm() < 1e-6 {
+                break;
+            }
+            let mut j = SMatrix::<f64, 10, 6>::zeros();
+            // Finite differences of the misses: the first target moves both, each recourse
+            // its own scenario's.
+            for k in 0..2 {
+                let mut d = Vector2::zeros();
+                d[k] = h;
+                let f = tilt(vec(&x.first) + d);
+                let rl = lo.stop_switching(p, v, now, f, switch, x.low);
+                let rh = hi.stop_switching(p, v, now, f, switch, x.high);
+                let l = tilt(vec(&x.low) + d);
+                let rl2 = lo.stop_switching(p, v, now, x.first, switch, l);
+                let g = tilt(vec(&x.high) + d);
+                let rh2 = hi.stop_switching(p, v, now, x.first, switch, g);
+                let (Some(rl), Some(rh), Some(rl2), Some(rh2)) = (rl, rh, rl2, rh2) else {
+                    return x;
+                };
+                let (rl, rh, rl2, rh2) = (rl - goal, rh - goal, rl2 - goal, rh2 - goal);
+                for i in 0..2 {
+                    j[(i, k)] = (rl[i] - r0[i]) / h;
+                    j[(2 + i, k)] = (rh[i] - r0[2 + i]) / h;
+                    j[(i, 2 + k)] = (rl2[i] - r0[i]) / h;
+                    j[(2 + i, 4 + k)] = (rh2[i] - r0[2 + i]) / h;
+                }
+                // The penalties (linear).
+                j[(4 + k, k)] = w;
+                j[(6 + k, k)] = -w;
+                j[(6 + k, 2 + k)] = w;
+                j[(8 + k, k)] = -w;
+                j[(8 + k, 4 + k)] = w;
+            }
+            let jt = j.transpose();
+            let jtj = jt * j;
+            let damping = 1e-6 * jtj.trace().max(1e-12);
+            let Some(inv) = (jtj + SMatrix::<f64, 6, 6>::identity() * damping).try_inverse() else {
+                break;
+            };
+            let d = -(inv * (jt * r0));
+            let before = r0.norm_squared();
+            let mut accepted = false;
+            let mut step = 1.0;
+            for _ in 0..4 {
+                let y = project(&Hedge {
+                    first: tilt(vec(&x.first) + Vector2::new(d[0], d[1]) * step),
+                    low: tilt(vec(&x.low) + Vector2::new(d[2], d[3]) * step),
+                    high: tilt(vec(&x.high) + Vector2::new(d[4], d[5]) * step),
+                });
+                if let Some(ry) = residual(&y) {
+                    if ry.norm_squared() < before {
+                        (x, r0, accepted) = (y, ry, true);
+                        break;
+                    }
+                }
+                step *= 0.5;
+            }
+            if !accepted {
+                break;
+            }
+        }
+        x
+    }
+
     /// What the controller applies of a target: wholly on the second platform, the target.
     /// Before the line (`lever` the line's normal) and while the part straddles it (`lever`
     /// towards the centroid of the cells beyond it), only the target's pull along the lever,
@@ -302,6 +473,40 @@ mod tests {
         );
         assert!(t.in_plane_gravity(9.8).norm() <= 0.8 * 0.1 * 9.8 * (1.0 + 1e-12));
         assert!(t.beta > 0.0);
+    }
+
+    /// The hedged choice: each friction scenario's stop, with the shared first target for
+    /// the recourse time and its own after, reaches a goal both can reach; with σ 0 the
+    /// scenarios are one and its first target stops there too, as the certainty-equivalent
+    /// choice's does.
+    #[test]
+    fn the_hedged_choice_reaches_a_reachable_goal_in_both_scenarios() {
+        let m = model(0.05);
+        let (p, v, now) = (
+            Vector2::zeros(),
+            Vector2::new(0.5, 0.0),
+            TiltActuators::default(),
+        );
+        let goal = Vector2::new(0.14, 0.01);
+        let (sigma, switch) = (0.005, 3);
+        let mut h = Hedge::level();
+        for _ in 0..5 {
+            h = m.choose_hedged(p, v, now, h, goal, sigma, switch);
+        }
+        for (mu2, then) in [(0.1 - sigma, h.low), (0.1 + sigma, h.high)] {
+            let s = SlideModel { mu2, ..m }
+                .stop_switching(p, v, now, h.first, switch, then)
+                .unwrap();
+            assert!((s - goal).norm() < 1e-4, "{mu2}: {s} {h:?}");
+        }
+        // The scenarios need opposite corrections: the lower friction less pull along x.
+        assert!(h.low.beta < h.high.beta, "{h:?}");
+        let mut one = Hedge::level();
+        for _ in 0..5 {
+            one = m.choose_hedged(p, v, now, one, goal, 0.0, switch);
+        }
+        let s = m.stop(p, v, now, one.first).unwrap();
+        assert!((s - goal).norm() < 1e-4, "{s} {one:?}");
     }
 
     /// As the part stops the tilt loses its hold on the stop (here 2 cm/s, the stop 0.2 mm

@@ -115,6 +115,36 @@
 //!    can still move the stop. Re-planned every tick, so the
 //!    model's errors (μ₁ known to a few per cent, the straddle) are fed back; the actuators'
 //!    profile (rate and acceleration) is in the model, so the law does not ask for what the actuators cannot follow.
+//!
+//!    **The hedge** ([`TiltSettings::hedge_sigmas`], [`TiltSettings::recourse_time`]). μ₂
+//!    is learnt on the second platform alone, over the slide's last half second or so (on
+//!    the example task μ̂₂'s error when the footprint is first wholly beyond the line is
+//!    still the prior's, 4.2 / 9.8 % median / p95 of 300 runs, and 0.18 / 0.50 % at the
+//!    stop). Chosen at μ̂₂ alone (certainty equivalence), the tilt follows every early swing
+//!    of the estimate, and actuators that are slow to reverse (at 2 rad/s² the rate limit
+//!    takes 0.1 s to reach, a reversal of it 0.2 s) cannot undo it before the stop: on the
+//!    example task's 1000-run Monte Carlo at 2 rad/s² 94.6 % landed within 1 mm, and 100 %
+//!    when the guidance was given the true μ's (the estimate, not the model or the
+//!    actuators' profile, was what missed; the worst runs' timelines: the example's
+//!    `--worst`). So the law chooses over two friction scenarios μ̂₂ ∓ kσ̂ (k = 3) that
+//!    share the first move: the actuators head for a first target for the recourse time
+//!    (30 ms), then each scenario for its own target
+//!    (the guidance's `choose_hedged`); the objective is the two scenarios'
+//!    predicted misses squared plus `w²` times the first target's change from the last tick
+//!    and each scenario's departure from the first target (six unknowns, the same two
+//!    Levenberg–Marquardt steps a tick). The first target is applied: a tilt from which
+//!    either scenario can still stop at the goal, rather than the tilt that bets on μ̂₂. As
+//!    σ̂ shrinks the scenarios merge and the choice is the certainty-equivalent one.
+//!    Measured (1000 runs, share within 1 mm and 0.01 rad at 2 rad/s²): k = 3 with a
+//!    recourse after 20, 30, 50 ms 99.0, 99.5, 98.2 %; k = 2 after 30, 50, 100 ms 98.7,
+//!    98.0, 95.0 %; k = 1 after 10, 50, 100, 200 ms 97.3, 96.6, 94.5, 94.7 %; k = 4 after
+//!    50 ms 98.3 %. At 10 and 5 rad/s² the default changes little (100 % both; 0.147 /
+//!    0.311 / 0.527 mm median / p95 / max at 10 rad/s², was 0.148 / 0.324 / 0.526). Its
+//!    cost: about a third more CPU time in the Monte Carlo (two scenarios' finite
+//!    differences). Tried at 2 rad/s² and not kept: the change weight 0, 0.2, 0.5 m/rad
+//!    (90.4, 93.2, 82.2 % against 94.6 % at 0.05), the estimator's model noise 0.02, 0.1
+//!    m/s² (93.7, 94.8 %), the pull's cap at 0.5 of μ̂₂ g (94.5 %: the cap never bound in
+//!    the worst runs). `hedge_sigmas` 0 is the law before the hedge.
 //! 3. **Apply.** Wholly on the second platform, the target. Before the line and while the
 //!    part straddles it, only the target's pull along the direction without torque (the
 //!    line's normal before it; the centroid of the cells beyond it while straddling): the
@@ -210,6 +240,15 @@ pub struct TiltSettings {
     /// example task's 1000-run Monte Carlo the two give the same errors, 0.148 / 0.324 /
     /// 0.526 mm median / p95 / max against 0.147 / 0.324 / 0.518, 100 % within).
     pub first_mu_sigma: f64,
+    /// The hedge of the guidance against the μ₂ estimate's error, in its standard
+    /// deviations (≥ 0; default 3): the law chooses the tilt to head for now such that
+    /// both scenarios μ̂₂ ± 3σ̂ can still stop at the goal with their own tilt after
+    /// [`Self::recourse_time`] (see [the module docs](self#the-controller)). 0 is the
+    /// certainty-equivalent choice at μ̂₂ alone (the law before the hedge).
+    pub hedge_sigmas: f64,
+    /// When the hedge's scenarios may move to their own tilts (s, in (0, 1]; default 0.03,
+    /// three camera frames at 100 Hz).
+    pub recourse_time: f64,
 }
 
 impl Default for TiltSettings {
@@ -225,6 +264,8 @@ impl Default for TiltSettings {
             level_share: 0.5,
             change_weight: 0.05,
             first_mu_sigma: 0.045,
+            hedge_sigmas: 3.0,
+            recourse_time: 0.03,
         }
     }
 }
@@ -261,6 +302,7 @@ impl TiltSettings {
         for (name, v) in [
             ("stage3.change_weight", self.change_weight),
             ("stage3.first_mu_sigma", self.first_mu_sigma),
+            ("stage3.hedge_sigmas", self.hedge_sigmas),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(TransferError::setting(
@@ -268,6 +310,13 @@ impl TiltSettings {
                     "must be finite and non-negative",
                 ));
             }
+        }
+        positive("stage3.recourse_time", self.recourse_time)?;
+        if self.recourse_time > 1.0 {
+            return Err(TransferError::setting(
+                "stage3.recourse_time",
+                "must be at most 1 s",
+            ));
         }
         Ok(*self)
     }

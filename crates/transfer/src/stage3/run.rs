@@ -1,7 +1,7 @@
 //! The stage-3 loop: the estimator, the guidance law and the actuators as a controller of
 //! the workspace's one tick loop, on the true plant.
 
-use super::guidance::SlideModel;
+use super::guidance::{Hedge, SlideModel};
 use super::{
     StageMark, TiltActuators, TiltLimits, TiltRequest, TiltRun, TiltSample, TiltSettings,
     TiltStatus, MAX_TICKS,
@@ -78,6 +78,12 @@ pub(crate) fn leveling_accel(
 }
 
 struct TiltFeedback<'a> {
+    /// The hedge's scenarios μ̂₂ ± `hedge_sigmas` σ̂ (0: the certainty-equivalent choice).
+    hedge_sigmas: f64,
+    /// The recourse time in model steps.
+    recourse_steps: usize,
+    /// The last tick's hedged choice (its warm start).
+    hedge: Hedge,
     part: &'a Part,
     model: &'a SupportModel,
     goal: graspless_core_types::Pose2,
@@ -280,16 +286,30 @@ impl SampledController for TiltFeedback<'_> {
             mu2: self.estimator.mu().max(1e-3),
             ..self.slide
         };
+
         let v = est.twist.linear();
         let mut predicted = None;
         if v.norm() > HOLD_SPEED {
-            self.target = model.choose(
-                est.pose.position(),
-                v,
-                self.actuators,
-                self.target,
-                self.goal.position(),
-            );
+            if self.hedge_sigmas > 0.0 {
+                self.hedge = model.choose_hedged(
+                    est.pose.position(),
+                    v,
+                    self.actuators,
+                    self.hedge,
+                    self.goal.position(),
+                    self.estimator.sigma() * self.hedge_sigmas,
+                    self.recourse_steps,
+                );
+                self.target = self.hedge.first;
+            } else {
+                self.target = model.choose(
+                    est.pose.position(),
+                    v,
+                    self.actuators,
+                    self.target,
+                    self.goal.position(),
+                );
+            }
             if self.detail {
                 predicted = model
                     .stop(est.pose.position(), v, self.actuators, self.target)
@@ -439,6 +459,9 @@ pub(super) fn run(
         SimulationSettings::default(),
     )?;
     let mut fb = TiltFeedback {
+        hedge_sigmas: settings.hedge_sigmas,
+        recourse_steps: SlideModel::steps(settings.recourse_time),
+        hedge: Hedge::level(),
         part: request.part,
         model: request.model,
         goal: request.goal,

@@ -568,3 +568,50 @@ fn the_first_platforms_friction_error_is_not_read_as_the_seconds() {
     assert!(fixed > 0.03, "{fixed}");
     assert!(joint < 0.5 * fixed, "{joint} {fixed}");
 }
+
+/// Issue 17 §4, slow actuators (2 rad/s², a fifth of the default): the μ₂ estimate is
+/// learnt on the second platform over the slide's last half second, and with the
+/// certainty-equivalent law (`hedge_sigmas` 0, the law before the hedge) each early swing
+/// of the estimate commands a tilt the actuators then cannot undo in time (here one of
+/// the twelve runs, the four friction corners × three camera seeds, stops 1.15 mm away:
+/// the corner μ₁ − 10 %, μ₂ + 10 %, seed 0; the worst of the others 0.45 mm). The hedged
+/// law keeps both μ̂₂ ± 3σ̂ reachable: all land within 0.5 mm (the worst 0.36 mm; that
+/// corner 0.32 mm).
+#[test]
+fn slow_actuators_land_with_the_hedge() {
+    let (part, m) = (plate(), model());
+    let slow = TiltSettings {
+        limits: TiltLimits {
+            max_tilt_accel: 2.0,
+            ..TiltLimits::default()
+        },
+        ..TiltSettings::default()
+    };
+    let hedged = TiltController::new(slow).unwrap();
+    let plain = TiltController::new(TiltSettings {
+        hedge_sigmas: 0.0,
+        ..slow
+    })
+    .unwrap();
+    // A 0.35 m slide: 0.5 s on the second platform.
+    let goal = Pose2::new(0.35, 0.01, 0.0);
+    let rel = release(nominal_speed(0.35, 0.1, 0.12), 0.0);
+    let (mut worst, mut worst_plain) = (0.0f64, 0.0f64);
+    for (k, (f1, f2, truth)) in corners(&m).into_iter().enumerate() {
+        for seed in 0..3u64 {
+            let q = request(&part, &m, &truth, rel, goal, 40 + 4 * seed + k as u64);
+            let a = hedged.run(&q, false).unwrap();
+            let b = plain.run(&q, false).unwrap();
+            eprintln!(
+                "{f1} {f2} seed {seed}: hedged {:.3} mm, certainty-equivalent {:.3} mm",
+                1e3 * a.position_error,
+                1e3 * b.position_error
+            );
+            assert_eq!(a.status, TiltStatus::Reached, "{f1} {f2} seed {seed}");
+            worst = worst.max(a.position_error);
+            worst_plain = worst_plain.max(b.position_error);
+        }
+    }
+    assert!(worst < 0.5e-3, "{worst}");
+    assert!(worst_plain > 1e-3, "{worst_plain}");
+}
