@@ -140,8 +140,9 @@
 //!    98.0, 95.0 %; k = 1 after 10, 50, 100, 200 ms 97.3, 96.6, 94.5, 94.7 %; k = 4 after
 //!    50 ms 98.3 %. At 10 and 5 rad/s² the default changes little (100 % both; 0.147 /
 //!    0.311 / 0.527 mm median / p95 / max at 10 rad/s², was 0.148 / 0.324 / 0.526). Its
-//!    cost: about a third more CPU time in the Monte Carlo (two scenarios' finite
-//!    differences). Tried at 2 rad/s² and not kept: the change weight 0, 0.2, 0.5 m/rad
+//!    cost (two scenarios' finite differences): the guidance's instructions four times the
+//!    certainty-equivalent choice's, about 50 M instructions more per run (callgrind, the
+//!    example with 20 runs a tilt row: 8.45 → 10.44 G in all, the plan included). Tried at 2 rad/s² and not kept: the change weight 0, 0.2, 0.5 m/rad
 //!    (90.4, 93.2, 82.2 % against 94.6 % at 0.05), the estimator's model noise 0.02, 0.1
 //!    m/s² (93.7, 94.8 %), the pull's cap at 0.5 of μ̂₂ g (94.5 %: the cap never bound in
 //!    the worst runs). `hedge_sigmas` 0 is the law before the hedge.

@@ -286,7 +286,6 @@ impl SampledController for TiltFeedback<'_> {
             mu2: self.estimator.mu().max(1e-3),
             ..self.slide
         };
-
         let v = est.twist.linear();
         let mut predicted = None;
         if v.norm() > HOLD_SPEED {
