@@ -41,7 +41,7 @@ pub struct TiltLimits {
     pub max_tilt_rate: f64,
     /// Largest acceleration of each angle (rad/s², in (0, [`MAX_TILT_ACCEL`]]; default 10, a
     /// servo-driven platform; at 2 rad/s² the rate limit takes 0.1 s to reach and the share
-    /// of the example task's runs within 1 mm and 0.01 rad falls from 100 % to 99.5 %, 1000
+    /// of the example task's runs within 1 mm and 0.01 rad falls from 100 % to 99.4 %, 1000
     /// runs, with the guidance's hedge; 94.6 % without it): a real actuator cannot jump its
     /// rate.
     #[serde(default = "default_max_tilt_accel")]

@@ -68,6 +68,8 @@ const STEP: f64 = 0.01;
 const HORIZON: usize = 3000;
 /// Gauss–Newton iterations per tick (warm-started from the last tick's choice).
 const ITERATIONS: usize = 2;
+/// The hedged choice's iterations per tick (warm-started from the last tick's).
+const HEDGED_ITERATIONS: usize = 1;
 
 impl SlideModel {
     /// The model steps in `time` (s), at least one.
@@ -281,7 +283,11 @@ impl SlideModel {
     /// that scenario moves to once the camera has told it apart (`low`, `high`). Minimises
     /// the two scenarios' predicted misses squared plus `w²` times the first target's
     /// change from the last tick and the recourses' departures from the first target
-    /// squared (Levenberg–Marquardt as in [`Self::choose`]).
+    /// squared (Levenberg–Marquardt as in [`Self::choose`], one iteration a tick). The first
+    /// target moves towards the scenarios' targets by the penalties' balance, and only
+    /// while a scenario still misses (by more than 1 µm): once both reach the goal with
+    /// their recourse the choice holds, so the tilt applied changes when the estimate
+    /// makes one scenario's goal unreachable from it, not with every change of μ̂₂.
     #[allow(clippy::too_many_arguments)]
     pub fn choose_hedged(
         &self,
@@ -330,7 +336,7 @@ impl SlideModel {
             return Hedge::level();
         };
         let h = 1e-3 * self.limits.max_tilt;
-        for _ in 0..ITERATIONS {
+        for _ in 0..HEDGED_ITERATIONS {
             if r0.rows(0, 4).norm() < 1e-6 {
                 break;
             }
@@ -477,8 +483,7 @@ mod tests {
 
     /// The hedged choice: each friction scenario's stop, with the shared first target for
     /// the recourse time and its own after, reaches a goal both can reach; with σ 0 the
-    /// scenarios are one and its first target stops there too, as the certainty-equivalent
-    /// choice's does.
+    /// scenarios are one.
     #[test]
     fn the_hedged_choice_reaches_a_reachable_goal_in_both_scenarios() {
         let m = model(0.05);
@@ -489,8 +494,9 @@ mod tests {
         );
         let goal = Vector2::new(0.14, 0.01);
         let (sigma, switch) = (0.005, 3);
+        // Ticks of one iteration each, warm-started, as in the loop.
         let mut h = Hedge::level();
-        for _ in 0..5 {
+        for _ in 0..20 {
             h = m.choose_hedged(p, v, now, h, goal, sigma, switch);
         }
         for (mu2, then) in [(0.1 - sigma, h.low), (0.1 + sigma, h.high)] {
@@ -501,11 +507,17 @@ mod tests {
         }
         // The scenarios need opposite corrections: the lower friction less pull along x.
         assert!(h.low.beta < h.high.beta, "{h:?}");
+        assert!(h.first.magnitude() <= 0.05);
+        // σ 0: the scenarios are one, their recourses the same tilt, and it reaches the goal.
         let mut one = Hedge::level();
-        for _ in 0..5 {
+        for _ in 0..20 {
             one = m.choose_hedged(p, v, now, one, goal, 0.0, switch);
         }
-        let s = m.stop(p, v, now, one.first).unwrap();
+        let apart = (one.low.alpha - one.high.alpha).hypot(one.low.beta - one.high.beta);
+        assert!(apart < 1e-12, "{one:?}");
+        let s = m
+            .stop_switching(p, v, now, one.first, switch, one.low)
+            .unwrap();
         assert!((s - goal).norm() < 1e-4, "{s} {one:?}");
     }
 

@@ -131,21 +131,24 @@
 //!    (30 ms), then each scenario for its own target
 //!    (the guidance's `choose_hedged`); the objective is the two scenarios'
 //!    predicted misses squared plus `w²` times the first target's change from the last tick
-//!    and each scenario's departure from the first target (six unknowns, the same two
-//!    Levenberg–Marquardt steps a tick). The first target is applied: a tilt from which
-//!    either scenario can still stop at the goal, rather than the tilt that bets on μ̂₂. As
-//!    σ̂ shrinks the scenarios merge and the choice is the certainty-equivalent one.
-//!    Measured (1000 runs, share within 1 mm and 0.01 rad at 2 rad/s²): k = 3 with a
-//!    recourse after 20, 30, 50 ms 99.0, 99.5, 98.2 %; k = 2 after 30, 50, 100 ms 98.7,
-//!    98.0, 95.0 %; k = 1 after 10, 50, 100, 200 ms 97.3, 96.6, 94.5, 94.7 %; k = 4 after
-//!    50 ms 98.3 %. At 10 and 5 rad/s² the default changes little (100 % both; 0.147 /
-//!    0.311 / 0.527 mm median / p95 / max at 10 rad/s², was 0.148 / 0.324 / 0.526). Its
-//!    cost (two scenarios' finite differences): the guidance's instructions four times the
-//!    certainty-equivalent choice's, about 50 M instructions more per run (callgrind, the
-//!    example with 20 runs a tilt row: 8.45 → 10.44 G in all, the plan included). Tried at 2 rad/s² and not kept: the change weight 0, 0.2, 0.5 m/rad
-//!    (90.4, 93.2, 82.2 % against 94.6 % at 0.05), the estimator's model noise 0.02, 0.1
-//!    m/s² (93.7, 94.8 %), the pull's cap at 0.5 of μ̂₂ g (94.5 %: the cap never bound in
-//!    the worst runs). `hedge_sigmas` 0 is the law before the hedge.
+//!    and each scenario's departure from the first target (six unknowns, one
+//!    Levenberg–Marquardt step a tick, warm-started). The first target is applied: a tilt
+//!    from which either scenario can still stop at the goal, rather than the tilt that bets
+//!    on μ̂₂; it moves only while a scenario misses. As σ̂ shrinks the scenarios merge.
+//!    Measured (1000 runs, share within 1 mm and 0.01 rad at 2 rad/s², with two steps a
+//!    tick): k = 3 with a recourse after 20, 30, 50 ms 99.0, 99.5, 98.2 %; k = 2 after 30,
+//!    50, 100 ms 98.7, 98.0, 95.0 %; k = 1 after 10, 50, 100, 200 ms 97.3, 96.6, 94.5,
+//!    94.7 %; k = 4 after 50 ms 98.3 %. The default (k = 3, 30 ms, one step a tick):
+//!    2 rad/s² 99.4 % (0.205 / 0.527 / 3.77 mm median / p95 / max), 5 rad/s² 99.8 %
+//!    (0.159 / 0.362 / 1.17), 10 rad/s² 100 % (0.145 / 0.311 / 0.526; the law at μ̂₂ alone
+//!    0.148 / 0.324 / 0.526). Two steps a tick gave 99.5 % and 100 % at 2 and 5 rad/s² for
+//!    twice the guidance's work; one step costs about 9 % more instructions than the law
+//!    at μ̂₂ alone in the whole example (callgrind, 20 runs a tilt row: 8.45 → 9.21 G, two
+//!    steps 10.44 G; the guidance itself 0.66 → 1.39 G). Tried at 2 rad/s² and not kept:
+//!    the change weight 0, 0.2, 0.5 m/rad (90.4, 93.2, 82.2 % against 94.6 % at 0.05),
+//!    the estimator's model noise 0.02, 0.1 m/s² (93.7, 94.8 %), the pull's cap at 0.5 of
+//!    μ̂₂ g (94.5 %: the cap never bound in the worst runs). `hedge_sigmas` 0 is the law
+//!    before the hedge.
 //! 3. **Apply.** Wholly on the second platform, the target. Before the line and while the
 //!    part straddles it, only the target's pull along the direction without torque (the
 //!    line's normal before it; the centroid of the cells beyond it while straddling): the

@@ -575,8 +575,8 @@ fn the_first_platforms_friction_error_is_not_read_as_the_seconds() {
 /// of the estimate commands a tilt the actuators then cannot undo in time (here one of
 /// the twelve runs, the four friction corners × three camera seeds, stops 1.15 mm away:
 /// the corner μ₁ − 10 %, μ₂ + 10 %, seed 0; the worst of the others 0.45 mm). The hedged
-/// law keeps both μ̂₂ ± 3σ̂ reachable: all land within 0.5 mm (the worst 0.36 mm; that
-/// corner 0.32 mm).
+/// law keeps both μ̂₂ ± 3σ̂ reachable: all land within 0.5 mm (the worst 0.39 mm; that
+/// corner 0.31 mm).
 #[test]
 fn slow_actuators_land_with_the_hedge() {
     let (part, m) = (plate(), model());
