@@ -1,7 +1,7 @@
 //! The stage-3 loop: the estimator, the guidance law and the actuators as a controller of
 //! the workspace's one tick loop, on the true plant.
 
-use super::guidance::SlideModel;
+use super::guidance::{Hedge, SlideModel};
 use super::{
     StageMark, TiltActuators, TiltLimits, TiltRequest, TiltRun, TiltSample, TiltSettings,
     TiltStatus, MAX_TICKS,
@@ -78,6 +78,12 @@ pub(crate) fn leveling_accel(
 }
 
 struct TiltFeedback<'a> {
+    /// The hedge's scenarios μ̂₂ ± `hedge_sigmas` σ̂ (0: the certainty-equivalent choice).
+    hedge_sigmas: f64,
+    /// The recourse time in model steps.
+    recourse_steps: usize,
+    /// The last tick's hedged choice (its warm start).
+    hedge: Hedge,
     part: &'a Part,
     model: &'a SupportModel,
     goal: graspless_core_types::Pose2,
@@ -126,6 +132,7 @@ impl TiltFeedback<'_> {
         command: Tilt,
         applied: Tilt,
         limits: TiltLimits,
+        predicted_stop: Option<[f64; 2]>,
     ) -> (Tilt, [f64; 2]) {
         let before = self.actuators.rates();
         let next = self.actuators.step(&applied, &limits, h);
@@ -146,6 +153,7 @@ impl TiltFeedback<'_> {
                 command,
                 mu: self.estimator.mu(),
                 sigma: self.estimator.sigma(),
+                predicted_stop,
             });
         }
         self.peak_tilt = self.peak_tilt.max(next.magnitude());
@@ -254,7 +262,7 @@ impl SampledController for TiltFeedback<'_> {
             // rest; the truth checks the stick).
             let estimate = self.estimator.state().pose;
             let level = Tilt::LEVEL;
-            let (next, accel) = self.actuate(t, h, state, estimate, level, level, self.level);
+            let (next, accel) = self.actuate(t, h, state, estimate, level, level, self.level, None);
             let held = HeldInput::tilt_moving(self.tilt, next, accel);
             self.tilt = next;
             return Ok(held);
@@ -279,17 +287,45 @@ impl SampledController for TiltFeedback<'_> {
             ..self.slide
         };
         let v = est.twist.linear();
+        let mut predicted = None;
         if v.norm() > HOLD_SPEED {
-            self.target = model.choose(
-                est.pose.position(),
-                v,
-                self.actuators,
-                self.target,
-                self.goal.position(),
-            );
+            if self.hedge_sigmas > 0.0 {
+                self.hedge = model.choose_hedged(
+                    est.pose.position(),
+                    v,
+                    self.actuators,
+                    self.hedge,
+                    self.goal.position(),
+                    self.estimator.sigma() * self.hedge_sigmas,
+                    self.recourse_steps,
+                );
+                self.target = self.hedge.first;
+            } else {
+                self.target = model.choose(
+                    est.pose.position(),
+                    v,
+                    self.actuators,
+                    self.target,
+                    self.goal.position(),
+                );
+            }
+            if self.detail {
+                predicted = model
+                    .stop(est.pose.position(), v, self.actuators, self.target)
+                    .map(|s| [s.x, s.y]);
+            }
         }
         let applied = model.applied(&self.target, lever);
-        let (next, accel) = self.actuate(t, h, state, est.pose, self.target, applied, self.limits);
+        let (next, accel) = self.actuate(
+            t,
+            h,
+            state,
+            est.pose,
+            self.target,
+            applied,
+            self.limits,
+            predicted,
+        );
         // The estimator's prediction under the pull it knows (the tilt at mid-tick) and, with
         // the platform moving, what its motion changes: the in-plane rotating-frame terms and
         // the change of the second platform's friction with the normal load (at the
@@ -422,6 +458,9 @@ pub(super) fn run(
         SimulationSettings::default(),
     )?;
     let mut fb = TiltFeedback {
+        hedge_sigmas: settings.hedge_sigmas,
+        recourse_steps: SlideModel::steps(settings.recourse_time),
+        hedge: Hedge::level(),
         part: request.part,
         model: request.model,
         goal: request.goal,
