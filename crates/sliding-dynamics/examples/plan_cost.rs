@@ -103,10 +103,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "errors" => Kind::Errors,
         "platform-errors" => Kind::PlatformErrors,
         "guess" => Kind::Guess,
-        other => return Err(format!(
-            "unknown kind {other:?} (slide|sensitivity|plan|random|errors|platform-errors|guess)"
-        )
-        .into()),
+        other => {
+            const KINDS: &str = "slide|sensitivity|plan|random|errors|platform-errors|guess";
+            return Err(format!("unknown kind {other:?} ({KINDS})").into());
+        }
     };
     let n: usize = args.get(2).map_or(Ok(1), |s| s.parse())?;
     let tolerance: Option<f64> = args.get(3).map(|s| s.parse()).transpose()?;
