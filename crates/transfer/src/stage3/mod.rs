@@ -139,7 +139,7 @@
 //!    tick): k = 3 with a recourse after 20, 30, 50 ms 99.0, 99.5, 98.2 %; k = 2 after 30,
 //!    50, 100 ms 98.7, 98.0, 95.0 %; k = 1 after 10, 50, 100, 200 ms 97.3, 96.6, 94.5,
 //!    94.7 %; k = 4 after 50 ms 98.3 %. The default (k = 3, 30 ms, one step a tick):
-//!    2 rad/s² 99.4 % (0.205 / 0.527 / 3.77 mm median / p95 / max), 5 rad/s² 99.8 %
+//!    2 rad/s² 99.4 % (0.206 / 0.534 / 3.77 mm median / p95 / max), 5 rad/s² 99.8 %
 //!    (0.159 / 0.362 / 1.17), 10 rad/s² 100 % (0.145 / 0.311 / 0.526; the law at μ̂₂ alone
 //!    0.148 / 0.324 / 0.526). Two steps a tick gave 99.5 % and 100 % at 2 and 5 rad/s² for
 //!    twice the guidance's work; one step costs about 9 % more instructions than the law
