@@ -330,24 +330,27 @@ pub(crate) fn four_point_rule(
         .map(|[x, y, w]| [x * k, y * k, w])
 }
 
+/// The monomials of the moments [`match_moments`] matches, in its order:
+/// `1, x, y, x², xy, y², x³, x²y, xy², y³`.
+fn monomials(x: f64, y: f64) -> [f64; 10] {
+    [
+        1.0,
+        x,
+        y,
+        x * x,
+        x * y,
+        y * y,
+        x * x * x,
+        x * x * y,
+        x * y * y,
+        y * y * y,
+    ]
+}
+
 /// Minimum-norm Newton steps on the positions and weights of `rule` until its moments
 /// `[Σw, Σwx, Σwy, Σwx², Σwxy, Σwy², Σwx³, Σwx²y, Σwxy², Σwy³]` are `target` (to 1e-12);
 /// `None` if they do not converge in 20 steps or a weight ends below 1 %.
 fn match_moments(rule: [[f64; 3]; 4], target: &[f64; 10]) -> Option<[[f64; 3]; 4]> {
-    let monomials = |x: f64, y: f64| {
-        [
-            1.0,
-            x,
-            y,
-            x * x,
-            x * y,
-            y * y,
-            x * x * x,
-            x * x * y,
-            x * y * y,
-            y * y * y,
-        ]
-    };
     let mut pts = rule;
     for _ in 0..20 {
         let mut res = SVector::<f64, 10>::from_column_slice(target).neg();
@@ -496,18 +499,7 @@ mod tests {
             let mut got = [0.0; 10];
             for [x, y, w] in props.mass_points {
                 assert!(w > 0.01, "{name}: weight {w}");
-                let mono = [
-                    1.0,
-                    x,
-                    y,
-                    x * x,
-                    x * y,
-                    y * y,
-                    x * x * x,
-                    x * x * y,
-                    x * y * y,
-                ];
-                for (g, t) in got.iter_mut().zip(mono.iter().chain([y * y * y].iter())) {
+                for (g, t) in got.iter_mut().zip(monomials(x, y)) {
                     *g += w * m * t;
                 }
             }

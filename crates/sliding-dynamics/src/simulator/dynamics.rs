@@ -278,11 +278,9 @@ impl<B: SlidingBody + ?Sized> SlideSimulator<'_, B> {
         let k = self.props.gyration_radius;
         let pose = self.pose_of(sc, z);
         let b = Twist2::new(z[3], z[4], z[5] / k).world_to_body(&Pose2::new(0.0, 0.0, pose.theta));
-        let cor = if b.omega == 0.0 {
-            [f64::INFINITY, f64::INFINITY]
-        } else {
-            [-b.vy / b.omega, b.vx / b.omega]
-        };
+        let cor = b
+            .centre_of_rotation()
+            .map_or([f64::INFINITY; 2], |c| [c.x, c.y]);
         self.body.load_piece(&pose, cor, &self.support)
     }
 
