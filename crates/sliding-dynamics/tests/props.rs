@@ -193,11 +193,16 @@ proptest! {
         prop_assert!(slide.is_ok(), "{:?}", slide.err());
         let slide = slide.unwrap();
         // Off the centre the world-frame velocity turns with the part: the steps follow
-        // the turns, on top of the slide's own hundred or so: about 11 a turn, up to 35
-        // (a third rejected) when the centre of rotation crosses the outline four times a
-        // turn (the load's second derivative is log-singular there).
+        // the turns, on top of the slide's own hundred or so: about 11 a turn, and where the
+        // centre of rotation keeps crossing the outline (the load's second derivative is
+        // log-singular there) each crossing is a step cut to end on it, the step after it
+        // growing back from the cut size: up to 133 a turn, a fifth rejected, on 400 random
+        // slivers (150 a turn as the bound; 35 before the slide stepped onto its crossings,
+        // when such slides carried up to 130 τ of orientation error). A 140-turn spin takes
+        // about 15 000 of the default 20 000 steps: spins of a few hundred turns end in a
+        // typed `DidNotStop`.
         let turns = (slide.final_pose.theta - th).abs() / std::f64::consts::TAU;
         let st = slide.stats;
-        prop_assert!(((st.steps + st.rejected_steps) as f64) < 200.0 + 40.0 * turns, "{:?} {}", st, turns);
+        prop_assert!(((st.steps + st.rejected_steps) as f64) < 200.0 + 150.0 * turns, "{:?} {}", st, turns);
     }
 }
